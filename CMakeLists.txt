@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(raycontact VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Ray-cast OBB-tree collision detection and elastic-foundation cartilage contact")
+
+if(NOT DEFINED PROJECT_IS_TOP_LEVEL)
+  string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" PROJECT_IS_TOP_LEVEL)
+endif()
+option(RAYCONTACT_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(RAYCONTACT_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(RAYCONTACT_BUILD_EXAMPLES "Build the examples and the CLI" ${PROJECT_IS_TOP_LEVEL})
+option(RAYCONTACT_WERROR "Treat warnings as errors on our own targets" OFF)
+set(RAYCONTACT_CUDA "AUTO" CACHE STRING "Build the CUDA component: AUTO (if nvcc is found), ON, OFF")
+set(RAYCONTACT_KNEE_DIR "${PROJECT_SOURCE_DIR}/../shared/data/knee-lenhart2015" CACHE PATH
+    "Folder of the Lenhart 2015 knee meshes (tests and benchmarks skip when absent)")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+add_library(raycontact INTERFACE)
+add_library(raycontact::raycontact ALIAS raycontact)
+target_include_directories(raycontact INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(raycontact INTERFACE cxx_std_17)
+target_link_libraries(raycontact INTERFACE Eigen3::Eigen Threads::Threads)
+
+# Warnings for our own targets only (never leaked to consumers).
+add_library(raycontact_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(raycontact_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+  if(RAYCONTACT_WERROR)
+    target_compile_options(raycontact_warnings INTERFACE -Werror)
+  endif()
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/raycontact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS raycontact EXPORT raycontactTargets)
+install(EXPORT raycontactTargets NAMESPACE raycontact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
+configure_package_config_file(cmake/raycontactConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/raycontactConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/raycontactConfigVersion.cmake COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/raycontactConfig.cmake ${PROJECT_BINARY_DIR}/raycontactConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
+
+add_subdirectory(cuda)
+
+if(RAYCONTACT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RAYCONTACT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(RAYCONTACT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,116 @@
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../execution/policy.hpp"
+#include "../geometry/obb.hpp"
+#include "../mesh/diagnostics.hpp"
+#include "../mesh/triangle_mesh.hpp"
+#include "../tree/build.hpp"
+#include "layer.hpp"
+#include "pressure_law.hpp"
+
+namespace raycontact {
+
+/// Settings of a contact evaluation (documented defaults).
+template <class T>
+struct ContactConfig {
+  PressureLaw law = PressureLaw::logarithmic;  // Eq. 1 of the paper
+  LayerModel layers = LayerModel::lumped;
+  /// Depth window: only hits with min_proximity <= d <= max_proximity are searched, in metres
+  /// (d > 0 overlap, d < 0 gap). The ray parameter window is t in [-max_proximity, -min_proximity].
+  T min_proximity = T(-0.01);
+  T max_proximity = T(0.01);
+  /// Log law: beyond d = log_limit * h the law continues along its tangent (see pressure_law.hpp).
+  T log_limit = T(0.95);
+  /// Only target faces that face the casting face count as hits (QueryOptions::facing_only).
+  bool facing_only = false;
+  /// Point about which the moment is reported, in the target frame, metres.
+  Vec3<T> moment_point{T(0), T(0), T(0)};
+};
+
+/// One casting mesh (tibia, patella) against one target mesh (femur) with its prebuilt tree,
+/// the two cartilage layers and per-face data. Everything here is immutable during evaluation;
+/// per-call state (cache, per-face results) is owned by the caller.
+template <class T, class BV = Obb<T>>
+struct ContactPair {
+  using Scalar = T;
+  using BoundingVolume = BV;
+  TriangleMesh<T> casting;
+  TriangleMesh<T> target;
+  Tree<BV> target_tree;
+  Layer<T> casting_layer;
+  Layer<T> target_layer;
+  /// Per-face thickness in metres (empty: the layer's uniform thickness).
+  std::vector<T> casting_thickness;
+  std::vector<T> target_thickness;
+  /// Per-casting-face region label in [0, region_count) (empty: one region).
+  std::vector<std::int32_t> casting_region;
+  std::int32_t region_count = 1;
+  ContactConfig<T> config;
+
+  [[nodiscard]] T casting_h(std::size_t f) const { return casting_thickness.empty() ? casting_layer.thickness : casting_thickness[f]; }
+  [[nodiscard]] T target_h(std::size_t f) const { return target_thickness.empty() ? target_layer.thickness : target_thickness[f]; }
+};
+
+/// Throws Error when the configuration or a per-face array is unusable (max < min proximity, NaN,
+/// log_limit outside (0, 1), wrong array sizes, non-positive thickness, bad region labels).
+template <class T, class BV>
+void validate(const ContactPair<T, BV>& pair) {
+  require_valid(pair.casting, "casting mesh");
+  require_valid(pair.target, "target mesh");
+  validate(pair.casting_layer, "casting layer");
+  validate(pair.target_layer, "target layer");
+  const ContactConfig<T>& c = pair.config;
+  if (!(std::isfinite(c.min_proximity) && std::isfinite(c.max_proximity)))
+    throw Error("contact window: min_proximity and max_proximity must be finite");
+  if (!(c.max_proximity >= c.min_proximity))
+    throw Error("contact window: max_proximity (" + std::to_string(double(c.max_proximity)) + ") < min_proximity (" +
+                std::to_string(double(c.min_proximity)) + ")");
+  if (!(c.log_limit > T(0) && c.log_limit < T(1))) throw Error("log_limit must be in (0, 1)");
+  if (!is_finite(c.moment_point)) throw Error("moment_point must be finite");
+  auto check_h = [](const std::vector<T>& h, std::size_t n, const std::string& what) {
+    if (h.empty()) return;
+    if (h.size() != n)
+      throw Error(what + " thickness has " + std::to_string(h.size()) + " values for " + std::to_string(n) + " faces");
+    for (std::size_t i = 0; i < h.size(); ++i)
+      if (!(std::isfinite(h[i]) && h[i] > T(0)))
+        throw Error(what + " thickness of face " + std::to_string(i) + " is not a positive length");
+  };
+  check_h(pair.casting_thickness, pair.casting.face_count(), "casting");
+  check_h(pair.target_thickness, pair.target.face_count(), "target");
+  if (pair.region_count < 1) throw Error("region_count must be at least 1");
+  if (!pair.casting_region.empty()) {
+    if (pair.casting_region.size() != pair.casting.face_count()) throw Error("casting_region size differs from the casting face count");
+    for (std::size_t i = 0; i < pair.casting_region.size(); ++i)
+      if (pair.casting_region[i] < 0 || pair.casting_region[i] >= pair.region_count)
+        throw Error("casting face " + std::to_string(i) + " has region label " + std::to_string(pair.casting_region[i]) +
+                    " outside [0, " + std::to_string(pair.region_count) + ")");
+  }
+  if (pair.target_tree.face_ids.size() != pair.target.face_count())
+    throw Error("target tree was not built from the target mesh (face counts differ)");
+}
+
+/// Builds the target tree with `policy` and returns a validated pair (uniform thickness, one region).
+template <class BV = void, class Policy, class T>
+[[nodiscard]] auto make_contact_pair(const ExecutionPolicy<Policy>& policy, TriangleMesh<T> casting, TriangleMesh<T> target,
+                                     const Layer<T>& casting_layer, const Layer<T>& target_layer,
+                                     const ContactConfig<T>& config = {}, const BuildConfig& build_config = {}) {
+  using B = std::conditional_t<std::is_void_v<BV>, Obb<T>, BV>;
+  require_valid(casting, "casting mesh");
+  require_valid(target, "target mesh");
+  ContactPair<T, B> pair;
+  pair.target_tree = build<B>(policy.derived(), target, build_config);
+  pair.casting = std::move(casting);
+  pair.target = std::move(target);
+  pair.casting_layer = casting_layer;
+  pair.target_layer = target_layer;
+  pair.config = config;
+  validate(pair);
+  return pair;
+}
+
+}  // namespace raycontact

@@ -1,0 +1,59 @@
+#pragma once
+#include <cmath>
+#include <vector>
+
+#include "../execution/policy.hpp"
+#include "../mesh/triangle_mesh.hpp"
+#include "../query/nearest_hit.hpp"
+#include "../tree/tree.hpp"
+
+namespace raycontact {
+
+/// How cartilage thickness is measured from the bone (paper Sec. 2.2).
+template <class T>
+struct ThicknessConfig {
+  T max_distance = T(0.01);  // search the bone up to this far below the surface, metres
+  T min_thickness = T(0.0005);
+  T max_thickness = T(0.008);
+  T fallback = T(0.003);     // used where no bone is found within max_distance
+};
+
+template <class T>
+struct ThicknessResult {
+  std::vector<T> thickness;  // per cartilage face, metres
+  std::size_t missed = 0;    // no bone hit: fallback used
+  std::size_t clamped = 0;   // outside [min_thickness, max_thickness]: clamped
+};
+
+/// Local thickness of each cartilage face: distance from its centre along its inward normal
+/// (-n, toward the bone) to the nearest bone face of `bone_tree` (bone in the cartilage's frame).
+template <class Policy, class BV>
+ThicknessResult<typename BV::Scalar> compute_thickness(const ExecutionPolicy<Policy>& policy,
+                                                       const TriangleMesh<typename BV::Scalar>& cartilage,
+                                                       const Tree<BV>& bone_tree,
+                                                       const ThicknessConfig<typename BV::Scalar>& cfg = {}) {
+  using T = typename BV::Scalar;
+  ThicknessResult<T> out;
+  const std::size_t n = cartilage.face_count();
+  out.thickness.assign(n, cfg.fallback);
+  std::vector<char> status(n, 0);
+  const TreeView<BV> view = bone_tree.view();
+  for_each_range(policy.derived(), n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t f = b; f < e; ++f) {
+      const Ray<T> ray{cartilage.centroids()[f], -cartilage.normals()[f]};
+      const RayHit<T> h = nearest_hit(view, ray, T(0), cfg.max_distance);
+      if (!h.valid() || !(cartilage.areas()[f] > T(0))) {
+        status[f] = 1;
+        continue;
+      }
+      T t = h.t;
+      if (t < cfg.min_thickness) t = cfg.min_thickness, status[f] = 2;
+      if (t > cfg.max_thickness) t = cfg.max_thickness, status[f] = 2;
+      out.thickness[f] = t;
+    }
+  });
+  for (char s : status) out.missed += s == 1, out.clamped += s == 2;
+  return out;
+}
+
+}  // namespace raycontact

@@ -1,0 +1,5 @@
+#pragma once
+/// Layer `core`: configuration macros, errors, scalar traits.
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/scalar_traits.hpp"

@@ -1,0 +1,3 @@
+#pragma once
+/// Layer `execution`: policy tags (seq, par) and the range loop they dispatch.
+#include "execution/policy.hpp"

@@ -1,0 +1,10 @@
+#pragma once
+/// Layer `mesh`: the indexed triangle mesh, file readers and writers, diagnostics, generators.
+#include "mesh/diagnostics.hpp"
+#include "mesh/generate.hpp"
+#include "mesh/obj.hpp"
+#include "mesh/read_mesh.hpp"
+#include "mesh/read_options.hpp"
+#include "mesh/stl.hpp"
+#include "mesh/triangle_mesh.hpp"
+#include "mesh/vtp.hpp"

@@ -1,0 +1,117 @@
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "triangle_mesh.hpp"
+
+namespace raycontact {
+
+/// What mesh-info reports. Lengths in mesh units; density assumes the mesh is in metres.
+struct MeshDiagnostics {
+  std::size_t vertices = 0, faces = 0;
+  double area = 0;                     // sum of face areas
+  double density_per_mm2 = 0;          // faces / (area in mm^2), metres assumed
+  double edge_min = 0, edge_mean = 0, edge_max = 0;
+  double bbox_diagonal = 0;
+  std::size_t degenerate_faces = 0;    // zero area, or area < 1e-12 * (longest edge)^2 (slivers)
+  std::size_t non_finite_vertices = 0;
+  std::size_t unused_vertices = 0;
+  std::size_t boundary_edges = 0;      // used by one face
+  std::size_t non_manifold_edges = 0;  // used by three or more faces
+  std::size_t inconsistent_edges = 0;  // two faces traverse the edge in the same direction
+  std::size_t duplicate_faces = 0;     // same three vertices as an earlier face
+  std::vector<std::string> warnings;   // e.g. implausible size for metres
+};
+
+/// Counts everything in MeshDiagnostics; never throws (it is meant for broken meshes).
+template <class T>
+MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
+  MeshDiagnostics d;
+  d.vertices = mesh.vertex_count();
+  d.faces = mesh.face_count();
+  std::vector<char> used(mesh.vertex_count(), 0);
+  Vec3<double> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const auto& v : mesh.vertices()) {
+    if (!is_finite(v)) {
+      ++d.non_finite_vertices;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], double(v[k])), hi[k] = std::max(hi[k], double(v[k]));
+  }
+  if (d.vertices > d.non_finite_vertices) d.bbox_diagonal = norm(hi - lo);
+  struct EdgeUse { std::uint32_t count = 0; std::int32_t forward = 0; };
+  std::unordered_map<std::uint64_t, EdgeUse> use;
+  use.reserve(3 * mesh.face_count());
+  std::unordered_map<std::uint64_t, std::uint32_t> seen_faces;
+  double esum = 0;
+  std::size_t ecount = 0;
+  d.edge_min = INFINITY;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const auto& fc = mesh.faces()[f];
+    double longest = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = fc[std::size_t(k)], b = fc[std::size_t((k + 1) % 3)];
+      used[a] = 1;
+      const double len = double(norm(mesh.vertices()[a] - mesh.vertices()[b]));
+      if (std::isfinite(len)) {
+        esum += len, ++ecount;
+        d.edge_min = std::min(d.edge_min, len), d.edge_max = std::max(d.edge_max, len);
+        longest = std::max(longest, len);
+      }
+      const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+      EdgeUse& u = use[key];
+      ++u.count;
+      u.forward += a < b ? 1 : -1;
+    }
+    const double area = double(mesh.areas()[f]);
+    d.area += area;
+    if (!(area > 1e-12 * longest * longest)) ++d.degenerate_faces;
+    std::array<std::uint32_t, 3> s = fc;
+    std::sort(s.begin(), s.end());
+    const std::uint64_t fkey = (std::uint64_t(s[0]) * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t(s[1]) << 21) ^ s[2];
+    if (!seen_faces.emplace(fkey, std::uint32_t(f)).second) {
+      const auto& o = mesh.faces()[seen_faces[fkey]];
+      std::array<std::uint32_t, 3> so = o;
+      std::sort(so.begin(), so.end());
+      if (so == s) ++d.duplicate_faces;
+    }
+  }
+  for (const auto& [key, u] : use) {
+    if (u.count == 1) ++d.boundary_edges;
+    else if (u.count == 2 && u.forward != 0) ++d.inconsistent_edges;
+    else if (u.count > 2) ++d.non_manifold_edges;
+  }
+  for (char c : used) d.unused_vertices += c ? 0 : 1;
+  d.edge_mean = ecount ? esum / double(ecount) : 0;
+  if (ecount == 0) d.edge_min = 0;
+  d.density_per_mm2 = d.area > 0 ? double(d.faces) / (d.area * 1e6) : 0;
+  if (d.faces == 0) d.warnings.push_back("mesh has no faces");
+  if (d.bbox_diagonal > 1.0)
+    d.warnings.push_back("bounding box diagonal " + std::to_string(d.bbox_diagonal) +
+                         " is over 1 m: a millimetre file read as metres? (use --units mm / ReadOptions::scale = 1e-3)");
+  if (d.bbox_diagonal > 0 && d.bbox_diagonal < 1e-3)
+    d.warnings.push_back("bounding box diagonal " + std::to_string(d.bbox_diagonal) +
+                         " is under 1 mm: a metre file scaled as millimetres?");
+  if (d.non_finite_vertices) d.warnings.push_back(std::to_string(d.non_finite_vertices) + " vertices have NaN/Inf coordinates");
+  if (d.inconsistent_edges)
+    d.warnings.push_back(std::to_string(d.inconsistent_edges) + " edges join faces of opposite orientation");
+  if (d.degenerate_faces) d.warnings.push_back(std::to_string(d.degenerate_faces) + " degenerate (zero-area or sliver) faces");
+  return d;
+}
+
+/// Throws Error (naming `what` and the offending vertex) unless the mesh has faces and only
+/// finite coordinates; called by everything that builds a tree or a contact pair.
+template <class T>
+void require_valid(const TriangleMesh<T>& mesh, const std::string& what) {
+  if (mesh.empty()) throw Error(what + ": mesh has no faces");
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
+    if (!is_finite(mesh.vertices()[i]))
+      throw Error(what + ": vertex " + std::to_string(i) + " has a non-finite (NaN or Inf) coordinate");
+}
+
+}  // namespace raycontact

@@ -1,0 +1,158 @@
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../execution/policy.hpp"
+#include "../mesh/triangle_mesh.hpp"
+#include "bv_fit.hpp"
+#include "tree.hpp"
+
+namespace raycontact {
+
+/// Top-down builder settings (documented defaults).
+struct BuildConfig {
+  /// Triangles per leaf; 1 is the paper's tree (a box around every single triangle).
+  std::uint32_t leaf_size = 1;
+  /// Below this depth a node is split at the mean centroid along its longest axis; deeper nodes
+  /// (and nodes whose mean split puts every triangle on one side) are split at the median, which
+  /// bounds the depth by max_mean_split_depth + log2(n).
+  std::uint32_t max_mean_split_depth = 32;
+  /// Subtrees with fewer triangles are built on the calling thread (parallel builds only).
+  std::uint32_t parallel_grain = 4096;
+};
+
+/// Depth limit of any tree (traversal stacks are sized from it).
+inline constexpr std::uint32_t max_tree_depth = 96;
+
+namespace detail {
+
+template <class BV>
+class TopDownBuilder {
+ public:
+  TopDownBuilder(const std::vector<FaceMoments>& fm, std::vector<std::uint32_t>& prims, const BuildConfig& cfg)
+      : fm_(fm), prims_(prims), cfg_(cfg) {}
+
+  /// Appends the subtree over prims_[begin, end) to `out` in pre-order (indices relative to
+  /// out.size() at entry + base); returns its depth. `spawn_levels` > 0 builds the left child on
+  /// a new thread; the layout is the same as the sequential one by construction.
+  std::uint32_t build(std::vector<Node<BV>>& out, std::uint32_t base, std::uint32_t begin, std::uint32_t end,
+                      std::uint32_t depth, int spawn_levels) {
+    const std::uint32_t n = end - begin;
+    Eigen::Matrix3d axes;
+    const BV bv = BvFit<BV>::fit(fm_, prims_.data() + begin, n, axes);
+    const std::size_t self = out.size();
+    out.push_back(Node<BV>{bv, begin, n});
+    if (n <= cfg_.leaf_size) return 1;
+    const std::uint32_t mid = split(bv, axes, begin, end, depth);
+    out[self].count = 0;
+    std::uint32_t dl = 0, dr = 0;
+    if (spawn_levels > 0 && n >= cfg_.parallel_grain) {
+      std::vector<Node<BV>> left;
+      std::thread th([&] { dl = build(left, 0, begin, mid, depth + 1, spawn_levels - 1); });
+      std::vector<Node<BV>> right;
+      dr = build(right, 0, mid, end, depth + 1, spawn_levels - 1);
+      th.join();
+      append(out, left, std::uint32_t(base + out.size()));
+      out[self].index = std::uint32_t(base + out.size());
+      append(out, right, std::uint32_t(base + out.size()));
+    } else {
+      dl = build(out, base, begin, mid, depth + 1, spawn_levels);
+      out[self].index = std::uint32_t(base + out.size());
+      dr = build(out, base, mid, end, depth + 1, spawn_levels);
+    }
+    return 1 + std::max(dl, dr);
+  }
+
+ private:
+  static void append(std::vector<Node<BV>>& out, const std::vector<Node<BV>>& sub, std::uint32_t offset) {
+    for (Node<BV> nd : sub) {
+      if (!nd.is_leaf()) nd.index += offset;
+      out.push_back(nd);
+    }
+  }
+
+  std::uint32_t split(const BV& bv, const Eigen::Matrix3d& axes, std::uint32_t begin, std::uint32_t end,
+                      std::uint32_t depth) {
+    const Eigen::Vector3d ext = BvFit<BV>::extents(bv);
+    int k = 0;
+    if (ext[1] > ext[k]) k = 1;
+    if (ext[2] > ext[k]) k = 2;
+    const Eigen::Vector3d axis = axes.col(k);
+    auto proj = [&](std::uint32_t f) { return fm_[f].centroid.dot(axis); };
+    std::uint32_t* first = prims_.data() + begin;
+    std::uint32_t* last = prims_.data() + end;
+    if (depth < cfg_.max_mean_split_depth) {
+      double mean = 0;
+      for (auto* p = first; p != last; ++p) mean += proj(*p);
+      mean /= double(end - begin);
+      // stable_partition keeps the order deterministic and independent of threads.
+      auto* m = std::stable_partition(first, last, [&](std::uint32_t f) { return proj(f) < mean; });
+      if (m != first && m != last) return std::uint32_t(m - prims_.data());
+    }
+    const std::uint32_t mid = begin + (end - begin) / 2;
+    std::nth_element(first, prims_.data() + mid, last, [&](std::uint32_t a, std::uint32_t b) {
+      const double pa = proj(a), pb = proj(b);
+      return pa < pb || (pa == pb && a < b);
+    });
+    return mid;
+  }
+
+  const std::vector<FaceMoments>& fm_;
+  std::vector<std::uint32_t>& prims_;
+  const BuildConfig& cfg_;
+};
+
+template <class BV, class T>
+Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& cfg, int spawn_levels) {
+  static_assert(std::is_same_v<typename BV::Scalar, T>, "bounding volume and mesh must share the scalar type");
+  if (cfg.leaf_size < 1) throw Error("BuildConfig::leaf_size must be at least 1");
+  if (mesh.face_count() >= std::size_t(UINT32_MAX)) throw Error("mesh has too many faces for a tree (>= 2^32)");
+  Tree<BV> tree;
+  const auto n = std::uint32_t(mesh.face_count());
+  if (n == 0) return tree;
+  const std::vector<FaceMoments> fm = face_moments(mesh);
+  tree.face_ids.resize(n);
+  std::iota(tree.face_ids.begin(), tree.face_ids.end(), 0u);
+  tree.nodes.reserve(2 * std::size_t(n));
+  TopDownBuilder<BV> b(fm, tree.face_ids, cfg);
+  tree.depth = b.build(tree.nodes, 0, 0, n, 0, spawn_levels);
+  if (tree.depth > max_tree_depth) throw Error("tree depth exceeds the supported maximum");
+  tree.triangles.resize(n);
+  tree.face_slots.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    tree.triangles[i] = mesh.triangle(tree.face_ids[i]);
+    tree.face_slots[tree.face_ids[i]] = i;
+  }
+  return tree;
+}
+
+}  // namespace detail
+
+/// Builds a top-down tree of bounding volumes BV (Obb<T> or Aabb<T>) over the mesh's faces, on
+/// the calling thread. Empty meshes give an empty tree (every query misses).
+template <class BV, class T>
+[[nodiscard]] Tree<BV> build(const SequentialPolicy&, const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+  return detail::build_tree<BV>(mesh, cfg, 0);
+}
+
+/// Parallel build: the top levels' subtrees are built on separate threads; the result is
+/// identical, node for node, to the sequential build.
+template <class BV, class T>
+[[nodiscard]] Tree<BV> build(const ParallelPolicy& policy, const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+  int levels = 0;
+  while ((1u << levels) < policy.thread_count()) ++levels;
+  return detail::build_tree<BV>(mesh, cfg, levels);
+}
+
+/// Sequential build (no policy given).
+template <class BV, class T>
+[[nodiscard]] Tree<BV> build(const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+  return build<BV>(seq, mesh, cfg);
+}
+
+}  // namespace raycontact
