@@ -20,6 +20,8 @@ struct SequentialPolicy : ExecutionPolicy<SequentialPolicy> {};
 /// header-only library free of a runtime that every consumer would have to link, and static
 /// chunking keeps results identical to `seq` (no per-thread reductions: see contact/evaluate.hpp).
 struct ParallelPolicy : ExecutionPolicy<ParallelPolicy> {
+  constexpr ParallelPolicy() = default;
+  constexpr explicit ParallelPolicy(unsigned thread_count_, std::size_t grain_ = 2048) : threads(thread_count_), grain(grain_) {}
   /// Threads to use; 0 = std::thread::hardware_concurrency().
   unsigned threads = 0;
   /// Ranges shorter than this run on the calling thread (thread start-up costs ~20 us).

@@ -26,9 +26,6 @@ struct BuildConfig {
   std::uint32_t parallel_grain = 4096;
 };
 
-/// Depth limit of any tree (traversal stacks are sized from it).
-inline constexpr std::uint32_t max_tree_depth = 96;
-
 namespace detail {
 
 template <class BV>

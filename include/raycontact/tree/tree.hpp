@@ -6,6 +6,9 @@
 
 namespace raycontact {
 
+/// Depth limit of any tree (traversal stacks are sized from it; the builder enforces it).
+inline constexpr std::uint32_t max_tree_depth = 96;
+
 /// One node of a flattened bounding-volume tree in depth-first pre-order. Internal nodes
 /// (count == 0) have their left child at the next index and their right child at `index`;
 /// leaves (count > 0) own primitives [index, index + count) of the tree's primitive arrays.

@@ -1,0 +1,25 @@
+find_package(doctest REQUIRED)
+
+add_executable(raycontact_tests
+  test_main.cpp test_geometry.cpp test_query.cpp test_io.cpp test_contact.cpp test_diagnostics.cpp)
+target_link_libraries(raycontact_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
+target_compile_definitions(raycontact_tests PRIVATE
+  RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+add_test(NAME unit COMMAND raycontact_tests)
+
+# Every public header compiles on its own: one generated translation unit per header.
+file(GLOB_RECURSE RAYCONTACT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/raycontact/*.hpp)
+set(header_tus)
+foreach(h IN LISTS RAYCONTACT_HEADERS)
+  if(h MATCHES "/detail/")
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER "${h}" id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
+  file(WRITE ${tu}.in "#include <${h}>\n#include <${h}>  // include guard works\n")
+  configure_file(${tu}.in ${tu} COPYONLY)
+  list(APPEND header_tus ${tu})
+endforeach()
+add_library(raycontact_header_check OBJECT ${header_tus})
+target_link_libraries(raycontact_header_check PRIVATE raycontact::raycontact raycontact_warnings)
