@@ -1,1 +1,499 @@
-int main(){}
+// raycontact: command-line front end of the library.
+//   raycontact contact --casting tibia.stl --target femur.stl [options]   contact summary + VTP pressure map
+//   raycontact mesh-info file.stl [--units mm] [--against other.stl]      mesh diagnostics
+//   raycontact demo --out DIR                                             sphere pressed into a layer, vs closed form
+// Lengths on the command line are in --units (default m) unless they carry a suffix (3mm, 0.003m);
+// moduli are in Pa unless suffixed (10MPa). Output is SI: m, m^2, Pa, N, N m.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <raycontact/raycontact.hpp>
+
+namespace {
+
+using namespace raycontact;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses "3", "3mm", "10MPa": value times the suffix's SI factor, or times default_scale without one.
+double parse_quantity(const std::string& flag, const std::string& text, double default_scale, bool length) {
+  std::size_t pos = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &pos);
+  } catch (...) {
+    throw UsageError(flag + ": '" + text + "' is not a number");
+  }
+  const std::string suffix = text.substr(pos);
+  static const std::map<std::string, double> lengths{{"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}, {"um", 1e-6}};
+  static const std::map<std::string, double> moduli{{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"GPa", 1e9}};
+  if (suffix.empty()) return v * default_scale;
+  const auto& table = length ? lengths : moduli;
+  const auto it = table.find(suffix);
+  if (it == table.end()) throw UsageError(flag + ": unknown unit '" + suffix + "' in '" + text + "'");
+  return v * it->second;
+}
+
+/// Minimal flag parser: --name value... ; flags may repeat their values count.
+class Args {
+ public:
+  Args(int argc, char** argv, int first) {
+    for (int i = first; i < argc; ++i) items_.emplace_back(argv[i]);
+  }
+  bool flag(const std::string& name) {
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      if (items_[i] == name) {
+        items_.erase(items_.begin() + long(i));
+        return true;
+      }
+    return false;
+  }
+  std::optional<std::vector<std::string>> values(const std::string& name, std::size_t n) {
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      if (items_[i] == name) {
+        if (i + n >= items_.size())
+          throw UsageError(name + " needs " + std::to_string(n) + " value(s)");
+        std::vector<std::string> v(items_.begin() + long(i) + 1, items_.begin() + long(i + n) + 1);
+        items_.erase(items_.begin() + long(i), items_.begin() + long(i + n) + 1);
+        return v;
+      }
+    return std::nullopt;
+  }
+  std::optional<std::string> value(const std::string& name) {
+    auto v = values(name, 1);
+    return v ? std::optional<std::string>((*v)[0]) : std::nullopt;
+  }
+  std::optional<std::string> positional() {
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      if (items_[i].rfind("--", 0) != 0) {
+        std::string v = items_[i];
+        items_.erase(items_.begin() + long(i));
+        return v;
+      }
+    return std::nullopt;
+  }
+  void finish() const {
+    if (!items_.empty()) throw UsageError("unknown or misplaced argument '" + items_[0] + "' (see --help)");
+  }
+
+ private:
+  std::vector<std::string> items_;
+};
+
+// ---------------------------------------------------------------- JSON output
+std::string jnum(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+std::string jvec(const Vec3<double>& v) { return "[" + jnum(v.x) + ", " + jnum(v.y) + ", " + jnum(v.z) + "]"; }
+std::string jstr(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+std::string json_summary(const ContactSummary<double>& s, const std::string& indent) {
+  std::ostringstream o;
+  o << "{\n"
+    << indent << "  \"contacting_faces\": " << s.contacting_faces << ",\n"
+    << indent << "  \"contact_area_m2\": " << jnum(s.contact_area) << ",\n"
+    << indent << "  \"force_N\": " << jvec(s.force) << ",\n"
+    << indent << "  \"force_magnitude_N\": " << jnum(norm(s.force)) << ",\n"
+    << indent << "  \"moment_Nm\": " << jvec(s.moment) << ",\n"
+    << indent << "  \"center_of_pressure_m\": " << jvec(s.center_of_pressure) << ",\n"
+    << indent << "  \"mean_pressure_area_weighted_Pa\": " << jnum(s.mean_pressure_area_weighted) << ",\n"
+    << indent << "  \"mean_pressure_per_face_Pa\": " << jnum(s.mean_pressure_per_face) << ",\n"
+    << indent << "  \"max_pressure_Pa\": " << jnum(s.max_pressure) << ",\n"
+    << indent << "  \"faces_beyond_thickness\": " << s.faces_beyond_thickness << ",\n"
+    << indent << "  \"faces_log_law_extrapolated\": " << s.faces_extrapolated << "\n"
+    << indent << "}";
+  return o.str();
+}
+
+// ---------------------------------------------------------------- contact
+struct ContactOptions {
+  std::string casting, target, casting_bone, target_bone, vtp, regions;
+  double units = 1.0;
+  Pose<double> pose = Pose<double>::Identity();
+  Layer<double> casting_layer, target_layer;
+  ContactConfig<double> config;
+  unsigned threads = 0;
+  bool json = false, aabb = false;
+};
+
+struct ContactRun {
+  ContactReport<double> report;
+  ContactFields<double> fields;
+  std::size_t casting_faces = 0, target_faces = 0;
+  double build_ms = 0, eval_ms = 0;
+  ThicknessResult<double> casting_th, target_th;
+};
+
+/// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
+template <class BV>
+ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, TriangleMesh<double> target) {
+  ContactRun run;
+  const ParallelPolicy policy(o.threads);
+  auto t0 = Clock::now();
+  auto pair = make_contact_pair<BV>(policy, std::move(casting), std::move(target), o.casting_layer, o.target_layer, o.config);
+  run.build_ms = ms_since(t0);
+  const ReadOptions ro{o.units};
+  if (!o.casting_bone.empty()) {
+    const auto bone = read_mesh<double>(o.casting_bone, ro);
+    require_valid(bone, o.casting_bone);
+    run.casting_th = compute_thickness(policy, pair.casting, build<Obb<double>>(policy, bone));
+    pair.casting_thickness = run.casting_th.thickness;
+  }
+  if (!o.target_bone.empty()) {
+    const auto bone = read_mesh<double>(o.target_bone, ro);
+    require_valid(bone, o.target_bone);
+    run.target_th = compute_thickness(policy, pair.target, build<Obb<double>>(policy, bone));
+    pair.target_thickness = run.target_th.thickness;
+  }
+  if (!o.regions.empty()) {
+    // plane:px,py,pz,nx,ny,nz (point in --units, casting frame)
+    if (o.regions.rfind("plane:", 0) != 0) throw UsageError("--regions: expected plane:px,py,pz,nx,ny,nz");
+    std::vector<double> v;
+    std::stringstream ss(o.regions.substr(6));
+    std::string item;
+    while (std::getline(ss, item, ',')) v.push_back(parse_quantity("--regions", item, 1.0, true));
+    if (v.size() != 6) throw UsageError("--regions plane: needs 6 comma-separated numbers");
+    pair.casting_region = plane_regions(pair.casting, Vec3<double>{v[0] * o.units, v[1] * o.units, v[2] * o.units},
+                                        Vec3<double>{v[3], v[4], v[5]});
+    pair.region_count = 2;
+  }
+  validate(pair);
+  t0 = Clock::now();
+  run.report = evaluate(policy, pair, o.pose, run.fields);
+  run.eval_ms = ms_since(t0);
+  run.casting_faces = pair.casting.face_count();
+  run.target_faces = pair.target.face_count();
+  if (!o.vtp.empty()) {
+    std::vector<double> region(pair.casting.face_count(), 0.0), face(pair.casting.face_count());
+    for (std::size_t f = 0; f < face.size(); ++f) {
+      face[f] = run.fields.target_face[f];
+      if (!pair.casting_region.empty()) region[f] = pair.casting_region[f];
+    }
+    auto placed = pair.casting;  // written in the target frame, so it overlays the target in ParaView
+    placed.transform(o.pose.linear(), o.pose.translation());
+    write_vtp(o.vtp, placed,
+              {{"pressure_Pa", run.fields.pressure, 1}, {"depth_m", run.fields.depth, 1},
+               {"thickness_m", run.fields.thickness, 1}, {"hit_face", face, 1}, {"region", region, 1}});
+  }
+  return run;
+}
+
+Eigen::Matrix3d rotation_xyz_degrees(double a, double b, double c) {
+  const double d = 3.14159265358979323846 / 180.0;
+  // Body-fixed X-Y-Z (OpenSim's convention): R = Rx(a) Ry(b) Rz(c).
+  return (Eigen::AngleAxisd(a * d, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(b * d, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(c * d, Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+void print_contact(const ContactOptions& o, const ContactRun& r) {
+  const auto& t = r.report.total;
+  if (o.json) {
+    std::cout << "{\n  \"casting\": {\"file\": " << jstr(o.casting) << ", \"faces\": " << r.casting_faces << "},\n"
+              << "  \"target\": {\"file\": " << jstr(o.target) << ", \"faces\": " << r.target_faces << "},\n"
+              << "  \"frame\": \"target mesh frame; force and moment act on the casting body\",\n"
+              << "  \"moment_point_m\": " << jvec(o.config.moment_point) << ",\n"
+              << "  \"total\": " << json_summary(t, "  ") << ",\n  \"regions\": [";
+    for (std::size_t i = 0; i < r.report.regions.size(); ++i)
+      std::cout << (i ? ", " : "") << json_summary(r.report.regions[i], "  ");
+    std::cout << "],\n  \"faces_with_hit\": " << r.report.faces_with_hit
+              << ",\n  \"degenerate_casting_faces_skipped\": " << r.report.degenerate_faces_skipped
+              << ",\n  \"thickness_rays\": {\"casting_missed\": " << r.casting_th.missed
+              << ", \"casting_clamped\": " << r.casting_th.clamped << ", \"target_missed\": " << r.target_th.missed
+              << ", \"target_clamped\": " << r.target_th.clamped << "},\n  \"time_ms\": {\"tree_build\": "
+              << jnum(r.build_ms) << ", \"evaluate\": " << jnum(r.eval_ms) << "}\n}\n";
+    return;
+  }
+  std::printf("casting %s (%zu faces) vs target %s (%zu faces)\n", o.casting.c_str(), r.casting_faces, o.target.c_str(),
+              r.target_faces);
+  std::printf("contacting faces  %zu (of %zu with a hit)\n", t.contacting_faces, r.report.faces_with_hit);
+  std::printf("contact area      %.3f mm^2\n", t.contact_area * 1e6);
+  std::printf("force on casting  (%.4g, %.4g, %.4g) N, |F| = %.4g N (target frame)\n", t.force.x, t.force.y, t.force.z,
+              norm(t.force));
+  std::printf("centre of press.  (%.4f, %.4f, %.4f) mm\n", t.center_of_pressure.x * 1e3, t.center_of_pressure.y * 1e3,
+              t.center_of_pressure.z * 1e3);
+  std::printf("pressure          mean %.4g MPa (area-weighted), %.4g MPa (per face), max %.4g MPa\n",
+              t.mean_pressure_area_weighted * 1e-6, t.mean_pressure_per_face * 1e-6, t.max_pressure * 1e-6);
+  if (t.faces_beyond_thickness || t.faces_extrapolated)
+    std::printf("warning           %zu faces overlap beyond the layer thickness; %zu on the log law's linear continuation\n",
+                t.faces_beyond_thickness, t.faces_extrapolated);
+  std::printf("time              tree %.2f ms, evaluation %.3f ms\n", r.build_ms, r.eval_ms);
+}
+
+ContactOptions parse_contact(Args& a) {
+  ContactOptions o;
+  if (auto u = a.value("--units")) {
+    if (*u == "m") o.units = 1.0;
+    else if (*u == "mm") o.units = 1e-3;
+    else throw UsageError("--units must be m or mm");
+  }
+  auto req = [&](const char* name) {
+    auto v = a.value(name);
+    if (!v) throw UsageError(std::string(name) + " is required");
+    return *v;
+  };
+  o.casting = req("--casting");
+  o.target = req("--target");
+  o.casting_bone = a.value("--casting-bone").value_or("");
+  o.target_bone = a.value("--target-bone").value_or("");
+  o.vtp = a.value("--vtp").value_or("");
+  o.regions = a.value("--regions").value_or("");
+  auto len = [&](const char* name, double& out) {
+    if (auto v = a.value(name)) out = parse_quantity(name, *v, o.units, true);
+  };
+  auto mod = [&](const char* name, double& out) {
+    if (auto v = a.value(name)) out = parse_quantity(name, *v, 1.0, false);
+  };
+  auto num = [&](const char* name, double& out) {
+    if (auto v = a.value(name)) out = parse_quantity(name, *v, 1.0, false);
+  };
+  double E = o.casting_layer.youngs_modulus, nu = o.casting_layer.poissons_ratio, h = o.casting_layer.thickness;
+  mod("--E", E);
+  num("--nu", nu);
+  len("--thickness", h);
+  o.casting_layer = o.target_layer = Layer<double>{E, nu, h};
+  mod("--casting-E", o.casting_layer.youngs_modulus);
+  mod("--target-E", o.target_layer.youngs_modulus);
+  num("--casting-nu", o.casting_layer.poissons_ratio);
+  num("--target-nu", o.target_layer.poissons_ratio);
+  len("--casting-thickness", o.casting_layer.thickness);
+  len("--target-thickness", o.target_layer.thickness);
+  len("--max-proximity", o.config.max_proximity);
+  len("--min-proximity", o.config.min_proximity);
+  if (auto law = a.value("--law")) {
+    if (*law == "log") o.config.law = PressureLaw::logarithmic;
+    else if (*law == "linear") o.config.law = PressureLaw::linear;
+    else throw UsageError("--law must be log or linear");
+  }
+  const bool lumped = a.flag("--lumped"), two = a.flag("--two-layer");
+  if (lumped && two) throw UsageError("--lumped and --two-layer exclude each other");
+  o.config.layers = two ? LayerModel::two_layer : LayerModel::lumped;
+  o.config.facing_only = a.flag("--facing-only");
+  o.aabb = a.flag("--aabb");
+  o.json = a.flag("--json");
+  if (auto t = a.value("--threads")) o.threads = unsigned(std::stoul(*t));
+  if (auto mp = a.values("--moment-point", 3))
+    for (int k = 0; k < 3; ++k) o.config.moment_point[k] = parse_quantity("--moment-point", (*mp)[std::size_t(k)], o.units, true);
+  Eigen::Vector3d tr = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  if (auto t = a.values("--translate", 3))
+    for (int k = 0; k < 3; ++k) tr[k] = parse_quantity("--translate", (*t)[std::size_t(k)], o.units, true);
+  if (auto r = a.values("--rotate-xyz", 3))
+    R = rotation_xyz_degrees(std::stod((*r)[0]), std::stod((*r)[1]), std::stod((*r)[2]));
+  if (auto pf = a.value("--pose")) {
+    std::ifstream in(*pf);
+    if (!in) throw Error(*pf + ": cannot open pose file");
+    Eigen::Matrix4d m;
+    for (int i = 0; i < 16; ++i)
+      if (!(in >> m(i / 4, i % 4))) throw Error(*pf + ": expected 16 numbers (a row-major 4x4 matrix), got " + std::to_string(i));
+    if (!m.allFinite()) throw Error(*pf + ": pose has NaN or Inf entries");
+    R = m.topLeftCorner<3, 3>();
+    tr = m.topRightCorner<3, 1>() * o.units;
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
+      throw Error(*pf + ": the 3x3 block is not a rotation");
+  }
+  o.pose.linear() = R;
+  o.pose.translation() = tr;
+  return o;
+}
+
+int cmd_contact(Args& a) {
+  ContactOptions o = parse_contact(a);
+  a.finish();
+  const ReadOptions ro{o.units};
+  auto casting = read_mesh<double>(o.casting, ro);
+  auto target = read_mesh<double>(o.target, ro);
+  const ContactRun r = o.aabb ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
+                              : run_contact<Obb<double>>(o, std::move(casting), std::move(target));
+  print_contact(o, r);
+  return 0;
+}
+
+// ---------------------------------------------------------------- mesh-info
+int cmd_mesh_info(Args& a) {
+  double units = 1.0;
+  if (auto u = a.value("--units")) units = *u == "mm" ? 1e-3 : (*u == "m" ? 1.0 : throw UsageError("--units must be m or mm"));
+  const auto against = a.value("--against");
+  const bool json = a.flag("--json");
+  const auto file = a.positional();
+  if (!file) throw UsageError("mesh-info needs a mesh file");
+  a.finish();
+  const auto mesh = read_mesh<double>(*file, ReadOptions{units, true});
+  const MeshDiagnostics d = diagnose(mesh);
+  std::optional<FacingReport> facing;
+  if (against) {
+    const auto other = read_mesh<double>(*against, ReadOptions{units});
+    require_valid(other, *against);
+    if (d.non_finite_vertices == 0) facing = check_facing(mesh, build<Obb<double>>(par, other), 0.01);
+  }
+  if (json) {
+    std::cout << "{\n  \"file\": " << jstr(*file) << ",\n  \"vertices\": " << d.vertices << ",\n  \"faces\": " << d.faces
+              << ",\n  \"area_m2\": " << jnum(d.area) << ",\n  \"density_triangles_per_mm2\": " << jnum(d.density_per_mm2)
+              << ",\n  \"edge_length_m\": {\"min\": " << jnum(d.edge_min) << ", \"mean\": " << jnum(d.edge_mean)
+              << ", \"max\": " << jnum(d.edge_max) << "},\n  \"bbox_diagonal_m\": " << jnum(d.bbox_diagonal)
+              << ",\n  \"degenerate_faces\": " << d.degenerate_faces << ",\n  \"duplicate_faces\": " << d.duplicate_faces
+              << ",\n  \"non_finite_vertices\": " << d.non_finite_vertices << ",\n  \"unused_vertices\": " << d.unused_vertices
+              << ",\n  \"boundary_edges\": " << d.boundary_edges << ",\n  \"non_manifold_edges\": " << d.non_manifold_edges
+              << ",\n  \"inconsistently_oriented_edges\": " << d.inconsistent_edges;
+    if (facing)
+      std::cout << ",\n  \"facing\": {\"against\": " << jstr(*against) << ", \"faces_with_hit\": " << facing->faces_with_hit
+                << ", \"opposed\": " << facing->opposed << ", \"aligned\": " << facing->aligned
+                << ", \"hits_in_front\": " << facing->hits_in_front << ", \"hits_behind\": " << facing->hits_behind << "}";
+    std::cout << ",\n  \"warnings\": [";
+    for (std::size_t i = 0; i < d.warnings.size(); ++i) std::cout << (i ? ", " : "") << jstr(d.warnings[i]);
+    std::cout << "]\n}\n";
+    return 0;
+  }
+  std::printf("%s\n  vertices %zu, faces %zu, area %.2f mm^2, density %.3f triangles/mm^2\n", file->c_str(), d.vertices,
+              d.faces, d.area * 1e6, d.density_per_mm2);
+  std::printf("  edges: min %.4g mm, mean %.4g mm, max %.4g mm; bounding-box diagonal %.4g mm\n", d.edge_min * 1e3,
+              d.edge_mean * 1e3, d.edge_max * 1e3, d.bbox_diagonal * 1e3);
+  std::printf("  boundary edges %zu, non-manifold edges %zu, inconsistently oriented edges %zu\n", d.boundary_edges,
+              d.non_manifold_edges, d.inconsistent_edges);
+  std::printf("  degenerate faces %zu, duplicate faces %zu, non-finite vertices %zu, unused vertices %zu\n",
+              d.degenerate_faces, d.duplicate_faces, d.non_finite_vertices, d.unused_vertices);
+  if (facing) {
+    std::printf("  against %s: %zu faces hit it within 10 mm; normals opposed %zu, aligned %zu%s\n", against->c_str(),
+                facing->faces_with_hit, facing->opposed, facing->aligned,
+                facing->aligned > facing->opposed ? "  <- normals do not face each other: flip one mesh" : "");
+  }
+  for (const auto& w : d.warnings) std::printf("  warning: %s\n", w.c_str());
+  return 0;
+}
+
+// ---------------------------------------------------------------- demo
+/// Closed forms of the sphere-on-layer force (see tests/test_contact.cpp for the derivation).
+double sphere_force(PressureLaw law, double k, double h, double R, double delta) {
+  const double pi = 3.14159265358979323846;
+  if (law == PressureLaw::linear) return k / h * pi * delta * delta * (R - delta / 3);
+  const double c = h - delta + R;
+  auto G = [&](double w) { return -c * (w * std::log(w / h) - w) + 0.5 * w * w * std::log(w / h) - 0.25 * w * w; };
+  return -2 * pi * k * (G(h - delta) - G(h));
+}
+
+int cmd_demo(Args& a) {
+  const std::string out = a.value("--out").value_or("results");
+  const bool quick = a.flag("--quick");
+  a.finish();
+  std::filesystem::create_directories(out);
+  // A 50 mm radius sphere (a femoral condyle's order of size) pressed into a 24 x 24 mm layer
+  // of 2 x 3 mm cartilage, E = 10 MPa, nu = 0.45.
+  const double R = 0.05, half = 0.012;
+  const std::size_t n = quick ? 48 : 120;
+  const auto plate = make_height_field<double>(-half, half, -half, half, n, n, [](double, double) { return 0.0; });
+  const auto sphere = make_sphere_cap<double>(R, R, half, 2 * n);  // touching at delta = 0
+  write_stl(out + "/layer.stl", plate);
+  write_stl(out + "/sphere.stl", sphere);
+  std::ofstream csv(out + "/sphere_force.csv");
+  csv << "indentation_mm,law,force_N,force_closed_form_N,relative_error,contact_area_mm2,max_pressure_MPa\n";
+  std::printf("sphere (R = 50 mm) into a 6 mm layer: %zu casting faces, %zu target faces\n", plate.face_count(),
+              sphere.face_count());
+  std::printf("%10s %8s %12s %12s %10s\n", "delta[mm]", "law", "F[N]", "exact[N]", "rel.err");
+  double worst = 0;
+  ContactRun last;
+  for (PressureLaw law : {PressureLaw::linear, PressureLaw::logarithmic})
+    for (int i = 1; i <= 12; ++i) {
+      const double delta = 0.0001 * i;
+      ContactOptions o;
+      o.casting = out + "/layer.stl";
+      o.target = out + "/sphere.stl";
+      o.config.law = law;
+      o.config.min_proximity = 0;
+      o.config.max_proximity = 0.003;
+      o.pose.translation() = Eigen::Vector3d(0, 0, delta);  // raise the layer into the sphere
+      if (law == PressureLaw::logarithmic && i == 8) o.vtp = out + "/pressure_map.vtp";
+      const ContactRun r = run_contact<Obb<double>>(o, read_stl<double>(o.casting), read_stl<double>(o.target));
+      const double k = aggregate_modulus(o.casting_layer.youngs_modulus, o.casting_layer.poissons_ratio);
+      const double exact = sphere_force(law, k, 0.006, R, delta);
+      const double f = -r.report.total.force.z, err = (f - exact) / exact;
+      worst = std::max(worst, std::abs(err));
+      const char* name = law == PressureLaw::linear ? "linear" : "log";
+      std::printf("%10.2f %8s %12.3f %12.3f %10.2e\n", delta * 1e3, name, f, exact, err);
+      csv << delta * 1e3 << ',' << name << ',' << f << ',' << exact << ',' << err << ','
+          << r.report.total.contact_area * 1e6 << ',' << r.report.total.max_pressure * 1e-6 << '\n';
+      if (o.vtp.size()) last = r;
+    }
+  std::printf("worst relative force error %.2e; wrote %s/sphere_force.csv, %s/pressure_map.vtp\n", worst, out.c_str(),
+              out.c_str());
+  // Bound from the refinement study in the tests (O(cell^2)): 2.5 mm / n cells.
+  const double bound = quick ? 2e-2 : 5e-3;
+  if (worst > bound) {
+    std::fprintf(stderr, "demo: force error %.3g exceeds %.3g\n", worst, bound);
+    return 1;
+  }
+  return 0;
+}
+
+void usage() {
+  std::puts(
+      "raycontact: ray-cast OBB-tree cartilage contact (elastic foundation)\n"
+      "\n"
+      "  raycontact contact --casting FILE --target FILE [options]\n"
+      "      --casting-bone FILE --target-bone FILE   thickness from rays to the bone (else uniform)\n"
+      "      --units m|mm                 units of the files and of unsuffixed lengths (default m)\n"
+      "      --translate X Y Z            casting mesh position in the target frame\n"
+      "      --rotate-xyz A B C           degrees, body-fixed X-Y-Z (OpenSim), applied before --translate\n"
+      "      --pose FILE                  4x4 row-major casting-to-target transform (translation in --units)\n"
+      "      --E PA --nu V --thickness L  both layers (default 10MPa, 0.45, 3mm); --casting-E, --target-E,\n"
+      "                                   --casting-nu, --target-nu, --casting-thickness, --target-thickness override one\n"
+      "      --law log|linear             Eq. 1 (default) or the linear law\n"
+      "      --lumped | --two-layer       h = h_c + h_t with averaged E, nu (default) | springs in series\n"
+      "      --min-proximity L --max-proximity L   depth window (default -10mm .. 10mm)\n"
+      "      --facing-only                only target faces facing the casting face are hits\n"
+      "      --regions plane:px,py,pz,nx,ny,nz     two regions split by a plane (casting frame)\n"
+      "      --moment-point X Y Z         moment reference point, target frame (default origin)\n"
+      "      --vtp FILE                   pressure map (casting mesh in the target frame, per-face arrays)\n"
+      "      --json                       print the summary as JSON\n"
+      "      --threads N --aabb           worker threads (0 = all); AABB tree instead of OBB\n"
+      "  raycontact mesh-info FILE [--units m|mm] [--against OTHER] [--json]\n"
+      "  raycontact demo [--out DIR] [--quick]   sphere pressed into a layer vs the closed form\n"
+      "\n"
+      "Lengths accept suffixes (3mm, 0.003m), moduli too (10MPa). Output is SI (m, Pa, N).");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    usage();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  try {
+    Args args(argc, argv, 2);
+    if (cmd == "contact") return cmd_contact(args);
+    if (cmd == "mesh-info") return cmd_mesh_info(args);
+    if (cmd == "demo") return cmd_demo(args);
+    throw UsageError("unknown command '" + cmd + "'");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "raycontact: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "raycontact: error: %s\n", e.what());
+    return 1;
+  }
+}
