@@ -1,0 +1,8 @@
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "raycontact: Google Benchmark not found, benchmarks are not built (apt-get install libbenchmark-dev)")
+  return()
+endif()
+add_executable(raycontact_bench_core bench_core.cpp)
+target_link_libraries(raycontact_bench_core PRIVATE raycontact::raycontact benchmark::benchmark raycontact_warnings)
+target_compile_definitions(raycontact_bench_core PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}")

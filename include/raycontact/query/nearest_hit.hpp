@@ -25,6 +25,17 @@ struct QueryStats {
 };
 
 namespace detail {
+template <class BV>
+struct BoxTesterOf;
+template <class T>
+struct BoxTesterOf<Aabb<T>> {
+  using type = AabbRay<T>;
+};
+template <class T>
+struct BoxTesterOf<Obb<T>> {
+  using type = ObbRay<T>;
+};
+
 template <class T>
 RAYCONTACT_HD RAYCONTACT_INLINE bool facing(const TriangleEdges<T>& tri, const Ray<T>& ray, T t) {
   const T s = dot(cross(tri.e1, tri.e2), ray.dir);
@@ -63,6 +74,8 @@ template <class BV>
   using T = typename BV::Scalar;
   RayHit<T> best = seed;
   if (tree.node_count == 0) return best;
+  if (!(is_finite(ray.origin) && is_finite(ray.dir))) return best;  // NaN means no hit
+  const typename detail::BoxTesterOf<BV>::type test(ray);
   T best_abs = best.valid() ? (best.t < T(0) ? -best.t : best.t) : infinity<T>();
   T lo = t_min > -best_abs ? t_min : -best_abs;
   T hi = t_max < best_abs ? t_max : best_abs;
@@ -75,7 +88,7 @@ template <class BV>
   int top = 0;
   std::uint64_t boxes_tested = 1, boxes_hit = 0, tris_tested = 0;
   {
-    const Interval<T> iv = intersect(tree.nodes[0].bv, ray, lo, hi);
+    const Interval<T> iv = test(tree.nodes[0].bv, lo, hi);
     if (!iv.empty()) stack[top++] = {0u, min_abs(iv)}, ++boxes_hit;
   }
   while (top > 0) {
@@ -98,8 +111,8 @@ template <class BV>
       continue;
     }
     const std::uint32_t l = e.node + 1, r = nd.index;
-    const Interval<T> il = intersect(tree.nodes[l].bv, ray, lo, hi);
-    const Interval<T> ir = intersect(tree.nodes[r].bv, ray, lo, hi);
+    const Interval<T> il = test(tree.nodes[l].bv, lo, hi);
+    const Interval<T> ir = test(tree.nodes[r].bv, lo, hi);
     boxes_tested += 2;
     const bool hl = !il.empty(), hr = !ir.empty();
     boxes_hit += std::uint64_t(hl) + std::uint64_t(hr);

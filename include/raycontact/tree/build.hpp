@@ -87,8 +87,8 @@ class TopDownBuilder {
       double mean = 0;
       for (auto* p = first; p != last; ++p) mean += proj(*p);
       mean /= double(end - begin);
-      // stable_partition keeps the order deterministic and independent of threads.
-      auto* m = std::stable_partition(first, last, [&](std::uint32_t f) { return proj(f) < mean; });
+      // std::partition is deterministic: the same range gives the same result on any thread.
+      auto* m = std::partition(first, last, [&](std::uint32_t f) { return proj(f) < mean; });
       if (m != first && m != last) return std::uint32_t(m - prims_.data());
     }
     const std::uint32_t mid = begin + (end - begin) / 2;
