@@ -112,6 +112,20 @@ TEST_CASE_TEMPLATE("invariants: p >= 0, seq == par, cache == no cache along a tr
   }
 }
 
+TEST_CASE_TEMPLATE("the three tree types give identical contact results", T, float, double) {
+  const auto wide = sphere_pair<T>(40, PressureLaw::logarithmic);
+  const auto obb = make_contact_pair<Obb<T>>(seq, wide.casting, wide.target, wide.casting_layer, wide.target_layer, wide.config);
+  const auto aabb = make_contact_pair<Aabb<T>>(seq, wide.casting, wide.target, wide.casting_layer, wide.target_layer, wide.config);
+  ContactFields<T> fw, fo, fa;
+  Pose<T> pose = Pose<T>::Identity();
+  pose.rotate(Eigen::AngleAxis<T>(T(0.05), Eigen::Matrix<T, 3, 1>(T(1), T(0), T(0))));
+  const auto rw = evaluate(wide, pose, fw), ro = evaluate(obb, pose, fo), ra = evaluate(aabb, pose, fa);
+  check_same_report(rw, ro);
+  check_same_report(rw, ra);
+  CHECK(fw.target_face == fo.target_face);
+  CHECK(fw.target_face == fa.target_face);
+}
+
 TEST_CASE("invariants: rigid motion of both meshes leaves the summary unchanged") {
   const auto base = sphere_pair<double>(50, PressureLaw::linear);
   ContactFields<double> fields;

@@ -37,10 +37,34 @@ void check_tree_invariants(const Tree<BV>& tree, const TriangleMesh<T>& mesh) {
   CHECK(leaf_faces == mesh.face_count());
 }
 
+template <class T>
+void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh) {
+  std::size_t leaf_faces = 0;
+  for (const WideNode& n : tree.nodes)
+    for (int i = 0; i < 4; ++i) {
+      if (n.count[i] == 0) {
+        if (n.child[i] != UINT32_MAX) REQUIRE(n.child[i] < tree.nodes.size());
+        continue;
+      }
+      leaf_faces += n.count[i];
+      for (std::uint32_t k = n.child[i]; k < n.child[i] + n.count[i]; ++k)
+        for (std::uint32_t vi : mesh.faces()[tree.face_ids[k]])
+          for (int a = 0; a < 3; ++a) {  // the float box contains the exact vertex
+            CHECK(double(n.lo[a][i]) <= double(mesh.vertices()[vi][a]));
+            CHECK(double(n.hi[a][i]) >= double(mesh.vertices()[vi][a]));
+          }
+    }
+  CHECK(leaf_faces == mesh.face_count());
+}
+
 template <class BV, class T>
 void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const BuildConfig& cfg, int rays) {
   const Tree<BV> tree = build<BV>(mesh, cfg);
   check_tree_invariants(tree, mesh);
+  const WideTree<T> wide = collapse_to_wide(tree);
+  check_wide_invariants(wide, mesh);
+  std::vector<Ray<T>> batch;
+  std::vector<RayHit<T>> expected;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   int hits = 0;
@@ -53,6 +77,9 @@ void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const 
       const RayHit<T> a = nearest_hit(tree.view(), ray, lo, hi, opt, RayHit<T>::none(), &stats);
       const RayHit<T> b = nearest_hit_brute_force(mesh, ray, lo, hi, opt);
       REQUIRE(a.face == b.face);  // the same triangle routine and order: exactly equal
+      const RayHit<T> w = nearest_hit(wide.view(), ray, lo, hi, opt);
+      REQUIRE(w.face == b.face);  // float boxes, tested conservatively: still exact
+      if (w.valid()) CHECK(w.t == b.t);
       if (a.valid()) {
         CHECK(a.t == b.t);
         ++hits;
@@ -64,6 +91,18 @@ void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const 
     }
   }
   CHECK(hits > rays / 20);  // the test must exercise hits, not just misses
+  // Interleaved batch traversal returns, ray for ray, what the single-ray query returns.
+  std::mt19937 rng2(seed + 99);
+  for (int i = 0; i < rays; ++i) {
+    batch.push_back(test::random_ray<T>(rng2));
+    expected.push_back(nearest_hit_brute_force(mesh, batch.back(), T(-0.03), T(0.03)));
+  }
+  std::vector<RayHit<T>> got(batch.size());
+  nearest_hits<T, 4>(wide.view(), batch.data(), batch.size(), T(-0.03), T(0.03), nullptr, got.data());
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    REQUIRE(got[i].face == expected[i].face);
+    if (got[i].valid()) CHECK(got[i].t == expected[i].t);
+  }
 }
 
 }  // namespace
@@ -97,6 +136,7 @@ TEST_CASE_TEMPLATE("axis-parallel rays through vertices and edges of an axis-ali
         REQUIRE(b.valid());
         CHECK(nearest_hit(obb.view(), ray, T(-1), T(1)).face == b.face);
         CHECK(nearest_hit(aabb.view(), ray, T(-1), T(1)).face == b.face);
+        CHECK(nearest_hit(collapse_to_wide(obb).view(), ray, T(-1), T(1)).face == b.face);
       }
   }
 }
@@ -106,6 +146,7 @@ TEST_CASE_TEMPLATE("degenerate queries: empty tree, NaN ray, empty window", T, f
   CHECK(empty.empty());
   const Ray<T> ray{{T(0), T(0), T(1)}, {T(0), T(0), T(-1)}};
   CHECK_FALSE(nearest_hit(empty.view(), ray, T(-1), T(1)).valid());
+  CHECK_FALSE(nearest_hit(collapse_to_wide(empty).view(), ray, T(-1), T(1)).valid());
   const auto plate = make_height_field<T>(T(-1), T(1), T(-1), T(1), 4, 4, [](T, T) { return T(0); });
   const auto tree = build<Obb<T>>(plate);
   CHECK(nearest_hit(tree.view(), ray, T(-2), T(2)).valid());
@@ -113,6 +154,13 @@ TEST_CASE_TEMPLATE("degenerate queries: empty tree, NaN ray, empty window", T, f
   CHECK_FALSE(nearest_hit(tree.view(), Ray<T>{{nan, T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-2), T(2)).valid());
   CHECK_FALSE(nearest_hit(tree.view(), ray, T(2), T(-2)).valid());
   CHECK_FALSE(nearest_hit(tree.view(), ray, T(-0.5), T(0.5)).valid());  // plane at t = 1
+  const auto wide = build_wide(seq, plate);
+  CHECK(nearest_hit(wide.view(), ray, T(-2), T(2)).valid());
+  CHECK_FALSE(nearest_hit(wide.view(), Ray<T>{{nan, T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-2), T(2)).valid());
+  CHECK_FALSE(nearest_hit(wide.view(), ray, T(-0.5), T(0.5)).valid());
+  // A single-triangle mesh: the root is one leaf lane.
+  const TriangleMesh<T> one({{T(-1), T(-1), T(0)}, {T(1), T(-1), T(0)}, {T(0), T(1), T(0)}}, {{0, 1, 2}});
+  CHECK(nearest_hit(build_wide(seq, one).view(), ray, T(-2), T(2)).face == 0);
 }
 
 TEST_CASE_TEMPLATE("parallel build is identical to the sequential build", T, float, double) {
@@ -141,6 +189,7 @@ TEST_CASE("real knee: tibia casting rays against the femur tree equal brute forc
   CHECK(femur.face_count() == 29782);
   CHECK(tibia.face_count() == 8602);
   const auto tree = build<Obb<double>>(femur);
+  const auto wide = build_wide(seq, femur);
   const auto ftree = build<Obb<float>>(read_stl<float>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl"));
   int hits = 0;
   for (std::size_t f = 0; f < tibia.face_count(); f += 23) {
@@ -148,6 +197,7 @@ TEST_CASE("real knee: tibia casting rays against the femur tree equal brute forc
     const RayHit<double> a = nearest_hit(tree.view(), ray, -0.01, 0.01);
     const RayHit<double> b = nearest_hit_brute_force(femur, ray, -0.01, 0.01);
     REQUIRE(a.face == b.face);
+    REQUIRE(nearest_hit(wide.view(), ray, -0.01, 0.01).face == b.face);
     if (a.valid()) {
       ++hits;
       CHECK(a.t == b.t);

@@ -137,7 +137,8 @@ struct ContactOptions {
   Layer<double> casting_layer, target_layer;
   ContactConfig<double> config;
   unsigned threads = 0;
-  bool json = false, aabb = false;
+  bool json = false;
+  std::string tree = "wide";  // wide | obb | aabb
 };
 
 struct ContactRun {
@@ -149,24 +150,24 @@ struct ContactRun {
 };
 
 /// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
-template <class BV>
+template <class Accel>
 ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, TriangleMesh<double> target) {
   ContactRun run;
   const ParallelPolicy policy(o.threads);
   auto t0 = Clock::now();
-  auto pair = make_contact_pair<BV>(policy, std::move(casting), std::move(target), o.casting_layer, o.target_layer, o.config);
+  auto pair = make_contact_pair<Accel>(policy, std::move(casting), std::move(target), o.casting_layer, o.target_layer, o.config);
   run.build_ms = ms_since(t0);
   const ReadOptions ro{o.units};
   if (!o.casting_bone.empty()) {
     const auto bone = read_mesh<double>(o.casting_bone, ro);
     require_valid(bone, o.casting_bone);
-    run.casting_th = compute_thickness(policy, pair.casting, build<Obb<double>>(policy, bone));
+    run.casting_th = compute_thickness(policy, pair.casting, build_wide(policy, bone));
     pair.casting_thickness = run.casting_th.thickness;
   }
   if (!o.target_bone.empty()) {
     const auto bone = read_mesh<double>(o.target_bone, ro);
     require_valid(bone, o.target_bone);
-    run.target_th = compute_thickness(policy, pair.target, build<Obb<double>>(policy, bone));
+    run.target_th = compute_thickness(policy, pair.target, build_wide(policy, bone));
     pair.target_thickness = run.target_th.thickness;
   }
   if (!o.regions.empty()) {
@@ -293,7 +294,10 @@ ContactOptions parse_contact(Args& a) {
   if (lumped && two) throw UsageError("--lumped and --two-layer exclude each other");
   o.config.layers = two ? LayerModel::two_layer : LayerModel::lumped;
   o.config.facing_only = a.flag("--facing-only");
-  o.aabb = a.flag("--aabb");
+  if (auto t = a.value("--tree")) {
+    if (*t != "wide" && *t != "obb" && *t != "aabb") throw UsageError("--tree must be wide, obb or aabb");
+    o.tree = *t;
+  }
   o.json = a.flag("--json");
   if (auto t = a.value("--threads")) o.threads = unsigned(std::stoul(*t));
   if (auto mp = a.values("--moment-point", 3))
@@ -327,8 +331,9 @@ int cmd_contact(Args& a) {
   const ReadOptions ro{o.units};
   auto casting = read_mesh<double>(o.casting, ro);
   auto target = read_mesh<double>(o.target, ro);
-  const ContactRun r = o.aabb ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
-                              : run_contact<Obb<double>>(o, std::move(casting), std::move(target));
+  const ContactRun r = o.tree == "obb"    ? run_contact<Obb<double>>(o, std::move(casting), std::move(target))
+                       : o.tree == "aabb" ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
+                                          : run_contact<WideTree<double>>(o, std::move(casting), std::move(target));
   print_contact(o, r);
   return 0;
 }
@@ -348,7 +353,7 @@ int cmd_mesh_info(Args& a) {
   if (against) {
     const auto other = read_mesh<double>(*against, ReadOptions{units});
     require_valid(other, *against);
-    if (d.non_finite_vertices == 0) facing = check_facing(mesh, build<Obb<double>>(par, other), 0.01);
+    if (d.non_finite_vertices == 0) facing = check_facing(mesh, build_wide(par, other), 0.01);
   }
   if (json) {
     std::cout << "{\n  \"file\": " << jstr(*file) << ",\n  \"vertices\": " << d.vertices << ",\n  \"faces\": " << d.faces
@@ -426,7 +431,7 @@ int cmd_demo(Args& a) {
       o.config.max_proximity = 0.003;
       o.pose.translation() = Eigen::Vector3d(0, 0, delta);  // raise the layer into the sphere
       if (law == PressureLaw::logarithmic && i == 8) o.vtp = out + "/pressure_map.vtp";
-      const ContactRun r = run_contact<Obb<double>>(o, read_stl<double>(o.casting), read_stl<double>(o.target));
+      const ContactRun r = run_contact<WideTree<double>>(o, read_stl<double>(o.casting), read_stl<double>(o.target));
       const double k = aggregate_modulus(o.casting_layer.youngs_modulus, o.casting_layer.poissons_ratio);
       const double exact = sphere_force(law, k, 0.006, R, delta);
       const double f = -r.report.total.force.z, err = (f - exact) / exact;
@@ -468,7 +473,9 @@ void usage() {
       "      --moment-point X Y Z         moment reference point, target frame (default origin)\n"
       "      --vtp FILE                   pressure map (casting mesh in the target frame, per-face arrays)\n"
       "      --json                       print the summary as JSON\n"
-      "      --threads N --aabb           worker threads (0 = all); AABB tree instead of OBB\n"
+      "      --threads N                  worker threads (0 = all hardware threads)\n"
+      "      --tree wide|obb|aabb         4-wide float-box tree (default, fastest), or the paper's binary\n"
+      "                                   OBB tree, or a binary AABB tree: all give identical results\n"
       "  raycontact mesh-info FILE [--units m|mm] [--against OTHER] [--json]\n"
       "  raycontact demo [--out DIR] [--quick]   sphere pressed into a layer vs the closed form\n"
       "\n"

@@ -2,4 +2,5 @@
 /// Layer `core`: configuration macros, errors, scalar traits.
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/float_rounding.hpp"
 #include "core/scalar_traits.hpp"

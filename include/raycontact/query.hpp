@@ -3,3 +3,4 @@
 #include "query/brute_force.hpp"
 #include "query/facing_check.hpp"
 #include "query/nearest_hit.hpp"
+#include "query/nearest_hit_wide.hpp"

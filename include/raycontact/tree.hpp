@@ -3,3 +3,4 @@
 #include "tree/build.hpp"
 #include "tree/bv_fit.hpp"
 #include "tree/tree.hpp"
+#include "tree/wide_tree.hpp"

@@ -10,6 +10,7 @@
 #include "../mesh/diagnostics.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "../tree/build.hpp"
+#include "../tree/wide_tree.hpp"
 #include "layer.hpp"
 #include "pressure_law.hpp"
 
@@ -32,16 +33,39 @@ struct ContactConfig {
   Vec3<T> moment_point{T(0), T(0), T(0)};
 };
 
+/// The tree type a contact pair uses for the key Accel: a bounding volume (Obb<T> as in the paper,
+/// Aabb<T>) means the binary Tree<BV>; WideTree<T> (the default: fastest on CPUs) is itself.
+template <class Accel>
+struct TreeTypeFor {
+  using type = Tree<Accel>;
+};
+template <class T>
+struct TreeTypeFor<WideTree<T>> {
+  using type = WideTree<T>;
+};
+
+/// Builds the tree type of TreeTypeFor<Accel> over a mesh.
+template <class BV, class Policy, class T>
+Tree<BV> build_accel(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh, const BuildConfig& cfg,
+                     const Tree<BV>*) {
+  return build<BV>(policy.derived(), mesh, cfg);
+}
+template <class T, class Policy>
+WideTree<T> build_accel(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh, const BuildConfig& cfg,
+                        const WideTree<T>*) {
+  return build_wide(policy, mesh, cfg);
+}
+
 /// One casting mesh (tibia, patella) against one target mesh (femur) with its prebuilt tree,
 /// the two cartilage layers and per-face data. Everything here is immutable during evaluation;
 /// per-call state (cache, per-face results) is owned by the caller.
-template <class T, class BV = Obb<T>>
+template <class T, class Accel = WideTree<T>>
 struct ContactPair {
   using Scalar = T;
-  using BoundingVolume = BV;
+  using TreeType = typename TreeTypeFor<Accel>::type;
   TriangleMesh<T> casting;
   TriangleMesh<T> target;
-  Tree<BV> target_tree;
+  TreeType target_tree;
   Layer<T> casting_layer;
   Layer<T> target_layer;
   /// Per-face thickness in metres (empty: the layer's uniform thickness).
@@ -94,16 +118,17 @@ void validate(const ContactPair<T, BV>& pair) {
     throw Error("target tree was not built from the target mesh (face counts differ)");
 }
 
-/// Builds the target tree with `policy` and returns a validated pair (uniform thickness, one region).
-template <class BV = void, class Policy, class T>
+/// Builds the target tree with `policy` and returns a validated pair (uniform thickness, one
+/// region). Accel: void (WideTree<T>), Obb<T>, Aabb<T> or WideTree<T>; see TreeTypeFor.
+template <class Accel = void, class Policy, class T>
 [[nodiscard]] auto make_contact_pair(const ExecutionPolicy<Policy>& policy, TriangleMesh<T> casting, TriangleMesh<T> target,
                                      const Layer<T>& casting_layer, const Layer<T>& target_layer,
                                      const ContactConfig<T>& config = {}, const BuildConfig& build_config = {}) {
-  using B = std::conditional_t<std::is_void_v<BV>, Obb<T>, BV>;
+  using A = std::conditional_t<std::is_void_v<Accel>, WideTree<T>, Accel>;
   require_valid(casting, "casting mesh");
   require_valid(target, "target mesh");
-  ContactPair<T, B> pair;
-  pair.target_tree = build<B>(policy.derived(), target, build_config);
+  ContactPair<T, A> pair;
+  pair.target_tree = build_accel(policy, target, build_config, static_cast<const typename ContactPair<T, A>::TreeType*>(nullptr));
   pair.casting = std::move(casting);
   pair.target = std::move(target);
   pair.casting_layer = casting_layer;

@@ -9,6 +9,7 @@
 #include "../core/error.hpp"
 #include "../execution/policy.hpp"
 #include "../query/nearest_hit.hpp"
+#include "../query/nearest_hit_wide.hpp"
 #include "contact_pair.hpp"
 #include "layer.hpp"
 #include "pressure_law.hpp"
@@ -41,8 +42,8 @@ struct FaceContact {
   bool beyond_thickness, extrapolated, seeded;
 };
 
-template <class T, class BV>
-FaceKernelParams<T> face_kernel_params(const ContactPair<T, BV>& pair) {
+template <class T, class Accel>
+FaceKernelParams<T> face_kernel_params(const ContactPair<T, Accel>& pair) {
   const ContactConfig<T>& c = pair.config;
   const T ec = pair.casting_layer.youngs_modulus, et = pair.target_layer.youngs_modulus;
   const T nc = pair.casting_layer.poissons_ratio, nt = pair.target_layer.poissons_ratio;
@@ -64,11 +65,11 @@ FaceKernelParams<T> face_kernel_params(const ContactPair<T, BV>& pair) {
 /// One casting face: ray from its centre c along its outward normal n (both in the target frame),
 /// nearest target hit in the window (seeded with the cached face when it is still hit), depth
 /// d = -t (Eq. 2), thickness and pressure.
-template <class BV>
-[[nodiscard]] RAYCONTACT_HD FaceContact<typename BV::Scalar> evaluate_face(
-    const TreeView<BV>& tree, const FaceKernelParams<typename BV::Scalar>& k, const Vec3<typename BV::Scalar>& c,
-    const Vec3<typename BV::Scalar>& n, std::uint32_t casting_face, std::int32_t cached_face, QueryStats* stats) {
-  using T = typename BV::Scalar;
+template <class View>
+[[nodiscard]] RAYCONTACT_HD FaceContact<typename View::Scalar> evaluate_face(
+    const View& tree, const FaceKernelParams<typename View::Scalar>& k, const Vec3<typename View::Scalar>& c,
+    const Vec3<typename View::Scalar>& n, std::uint32_t casting_face, std::int32_t cached_face, QueryStats* stats) {
+  using T = typename View::Scalar;
   const Ray<T> ray{c, n};
   const QueryOptions opt{k.facing_only};
   RayHit<T> seed = RayHit<T>::none();
@@ -98,8 +99,8 @@ using Pose = Eigen::Transform<T, 3, Eigen::Isometry>;
 /// (nullable) seeds each face's search with its previous hit and is updated. Results are the same
 /// with and without the cache and for every policy: faces are independent and the totals are
 /// summed afterwards in face order in Acc precision on the calling thread.
-template <class Acc = double, class Policy, class T, class BV>
-ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPair<T, BV>& pair, const Pose<T>& pose,
+template <class Acc = double, class Policy, class T, class Accel>
+ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPair<T, Accel>& pair, const Pose<T>& pose,
                           ContactFields<T>& fields, ContactCache* cache = nullptr, QueryStats* stats = nullptr) {
   const Eigen::Matrix<T, 4, 4> m = pose.matrix();
   if (!m.allFinite()) throw Error("evaluate: the pose has NaN or Inf entries");
@@ -113,7 +114,7 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
   fields.target_face.resize(n);
   if (cache && cache->previous_face.size() != n) cache->previous_face.assign(n, -1);
   const FaceKernelParams<T> k = face_kernel_params(pair);
-  const TreeView<BV> tree = pair.target_tree.view();
+  const auto tree = pair.target_tree.view();
   const Eigen::Matrix<T, 3, 1> tr = pose.translation();
   std::vector<char> flags(n);
   std::mutex stats_mutex;
@@ -214,8 +215,8 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
 }
 
 /// Sequential evaluation (no policy given).
-template <class Acc = double, class T, class BV>
-ContactReport<T> evaluate(const ContactPair<T, BV>& pair, const Pose<T>& pose, ContactFields<T>& fields,
+template <class Acc = double, class T, class Accel>
+ContactReport<T> evaluate(const ContactPair<T, Accel>& pair, const Pose<T>& pose, ContactFields<T>& fields,
                           ContactCache* cache = nullptr, QueryStats* stats = nullptr) {
   return evaluate<Acc>(seq, pair, pose, fields, cache, stats);
 }

@@ -5,7 +5,9 @@
 #include "../execution/policy.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "../query/nearest_hit.hpp"
+#include "../query/nearest_hit_wide.hpp"
 #include "../tree/tree.hpp"
+#include "../tree/wide_tree.hpp"
 
 namespace raycontact {
 
@@ -27,17 +29,17 @@ struct ThicknessResult {
 
 /// Local thickness of each cartilage face: distance from its centre along its inward normal
 /// (-n, toward the bone) to the nearest bone face of `bone_tree` (bone in the cartilage's frame).
-template <class Policy, class BV>
-ThicknessResult<typename BV::Scalar> compute_thickness(const ExecutionPolicy<Policy>& policy,
-                                                       const TriangleMesh<typename BV::Scalar>& cartilage,
-                                                       const Tree<BV>& bone_tree,
-                                                       const ThicknessConfig<typename BV::Scalar>& cfg = {}) {
-  using T = typename BV::Scalar;
+template <class Policy, class TreeT>
+ThicknessResult<typename TreeT::Scalar> compute_thickness(const ExecutionPolicy<Policy>& policy,
+                                                          const TriangleMesh<typename TreeT::Scalar>& cartilage,
+                                                          const TreeT& bone_tree,
+                                                          const ThicknessConfig<typename TreeT::Scalar>& cfg = {}) {
+  using T = typename TreeT::Scalar;
   ThicknessResult<T> out;
   const std::size_t n = cartilage.face_count();
   out.thickness.assign(n, cfg.fallback);
   std::vector<char> status(n, 0);
-  const TreeView<BV> view = bone_tree.view();
+  const auto view = bone_tree.view();
   for_each_range(policy.derived(), n, [&](std::size_t b, std::size_t e) {
     for (std::size_t f = b; f < e; ++f) {
       const Ray<T> ray{cartilage.centroids()[f], -cartilage.normals()[f]};

@@ -4,6 +4,7 @@
 #include "../mesh/triangle_mesh.hpp"
 #include "../tree/tree.hpp"
 #include "nearest_hit.hpp"
+#include "nearest_hit_wide.hpp"
 
 namespace raycontact {
 
@@ -19,12 +20,12 @@ struct FacingReport {
 /// For each face of `mesh` (in the other mesh's frame), the nearest hit of the line along its
 /// normal in [-max_distance, max_distance]; counts the relative orientation of the two normals.
 /// With outward normals on both cartilage surfaces, nearly all hits should be `opposed`.
-template <class BV>
-FacingReport check_facing(const TriangleMesh<typename BV::Scalar>& mesh, const Tree<BV>& other,
-                          typename BV::Scalar max_distance) {
-  using T = typename BV::Scalar;
+template <class TreeT>
+FacingReport check_facing(const TriangleMesh<typename TreeT::Scalar>& mesh, const TreeT& other,
+                          typename TreeT::Scalar max_distance) {
+  using T = typename TreeT::Scalar;
   FacingReport r;
-  const TreeView<BV> view = other.view();
+  const auto view = other.view();
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     if (!(mesh.areas()[f] > T(0))) continue;
     const Ray<T> ray{mesh.centroids()[f], mesh.normals()[f]};

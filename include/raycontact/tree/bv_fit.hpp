@@ -56,11 +56,12 @@ struct BvFit<Aabb<T>> {
     const Eigen::Vector3d pad = Eigen::Vector3d::Constant(ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() +
                                                           ScalarTraits<T>::box_padding_abs);
     lo -= pad, hi += pad;
-    // Round outwards when converting to T so that the T box contains the double box.
+    // Converting to T rounds by at most half an ulp; the padding (>= 1e-5 relative for float)
+    // is far larger, so the T box still contains the triangles.
     Aabb<T> box;
     for (int k = 0; k < 3; ++k) {
-      box.lo[k] = std::nextafter(T(lo[k]), -infinity<T>());
-      box.hi[k] = std::nextafter(T(hi[k]), infinity<T>());
+      box.lo[k] = T(lo[k] - 4 * std::numeric_limits<T>::epsilon() * std::abs(lo[k]));
+      box.hi[k] = T(hi[k] + 4 * std::numeric_limits<T>::epsilon() * std::abs(hi[k]));
     }
     return box;
   }

@@ -1,0 +1,282 @@
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "../core/config.hpp"
+#include "../core/float_rounding.hpp"
+#include "../geometry/ray_triangle.hpp"
+#include "../tree/wide_tree.hpp"
+#include "nearest_hit.hpp"
+
+#if defined(__SSE2__) && !defined(__CUDA_ARCH__) && !defined(RAYCONTACT_NO_SIMD)
+#include <emmintrin.h>
+#define RAYCONTACT_WIDE_SSE 1
+#endif
+
+namespace raycontact {
+
+namespace detail {
+
+/// The ray in float for the four-lane box tests, made conservative by padding every box by e in
+/// position: float rounding of the origin, of lo - o and of the product with 1/d moves a slab plane
+/// by at most e = 4 eps_f (|o|_inf + W), W the largest |t| that can still hit the tree. The
+/// padding is folded into two shifted origins: (lo - (o + e)) / d and (hi - (o - e)) / d are the
+/// slab bounds of the box grown by e (for either sign of d), at no extra cost per node. A zero
+/// direction component gives +-inf bounds: the padded slab then holds the ray or not, exactly.
+struct WideRay {
+#if defined(RAYCONTACT_WIDE_SSE)
+  __m128 o_lo[3], o_hi[3], inv[3];
+#else
+  float o_lo[3], o_hi[3], inv[3];
+#endif
+};
+
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE WideRay make_wide_ray(const Ray<T>& ray, T w) {
+  WideRay r;
+  const double big = double(std::max(std::abs(ray.origin.x), std::max(std::abs(ray.origin.y), std::abs(ray.origin.z))));
+  const double e = 4.0 * double(std::numeric_limits<float>::epsilon()) * (big + double(w)) + 1e-30;
+  for (int k = 0; k < 3; ++k) {
+    const float o_lo = round_up_f(double(ray.origin[k]) + e);
+    const float o_hi = round_down_f(double(ray.origin[k]) - e);
+    const float inv = float(T(1) / ray.dir[k]);
+#if defined(RAYCONTACT_WIDE_SSE)
+    r.o_lo[k] = _mm_set1_ps(o_lo), r.o_hi[k] = _mm_set1_ps(o_hi), r.inv[k] = _mm_set1_ps(inv);
+#else
+    r.o_lo[k] = o_lo, r.o_hi[k] = o_hi, r.inv[k] = inv;
+#endif
+  }
+  return r;
+}
+
+/// Intervals of the ray in the four lanes' (padded) boxes, clipped to [lo, hi]; returns the lane
+/// mask of non-empty intervals and their smallest |t| in key[].
+RAYCONTACT_HD RAYCONTACT_INLINE int test_lanes(const WideNode& n, const WideRay& r, float lo, float hi, float key[4]) {
+#if defined(RAYCONTACT_WIDE_SSE)
+  __m128 t0 = _mm_set1_ps(lo), t1 = _mm_set1_ps(hi);
+  for (int k = 0; k < 3; ++k) {
+    const __m128 a = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.lo[k]), r.o_lo[k]), r.inv[k]);
+    const __m128 b = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.hi[k]), r.o_hi[k]), r.inv[k]);
+    // min/max return their second operand when one is NaN (0 * inf): keep t0/t1 then.
+    t0 = _mm_max_ps(_mm_min_ps(a, b), t0);
+    t1 = _mm_min_ps(_mm_max_ps(a, b), t1);
+  }
+  const int mask = _mm_movemask_ps(_mm_cmple_ps(t0, t1));
+  // key = t0 > 0 ? t0 : (t1 < 0 ? -t1 : 0) = max(t0, -t1, 0) on a non-empty interval
+  const __m128 k4 = _mm_max_ps(_mm_max_ps(t0, _mm_sub_ps(_mm_setzero_ps(), t1)), _mm_setzero_ps());
+  _mm_storeu_ps(key, k4);
+  return mask;
+#else
+  int mask = 0;
+  for (int i = 0; i < 4; ++i) {
+    float t0 = lo, t1 = hi;
+    for (int k = 0; k < 3; ++k) {
+      const float a = (n.lo[k][i] - r.o_lo[k]) * r.inv[k];
+      const float b = (n.hi[k][i] - r.o_hi[k]) * r.inv[k];
+      const float near = a < b ? a : b;
+      const float far = a < b ? b : a;
+      t0 = near > t0 ? near : t0;
+      t1 = far < t1 ? far : t1;
+    }
+    if (t0 <= t1) mask |= 1 << i;
+    const float m = t0 > -t1 ? t0 : -t1;
+    key[i] = m > 0.0f ? m : 0.0f;
+  }
+  return mask;
+#endif
+}
+
+}  // namespace detail
+
+/// Tests one face (by mesh face index), e.g. the previous step's hit.
+template <class T>
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE RayHit<T> intersect_face(const WideTreeView<T>& tree, const Ray<T>& ray,
+                                                                      T t_min, T t_max, std::int32_t face,
+                                                                      const QueryOptions& opt = {}) {
+  if (face < 0 || std::uint32_t(face) >= tree.face_count) return RayHit<T>::none();
+  const TriangleEdges<T>& tri = tree.triangles[tree.face_slots[face]];
+  RayHit<T> h = intersect(tri, ray, t_min, t_max, face);
+  if (h.valid() && opt.facing_only && !detail::facing(tri, ray, h.t)) return RayHit<T>::none();
+  return h;
+}
+
+namespace detail {
+
+/// One nearest-hit traversal of a wide tree as a resumable state machine: step() visits one node.
+/// nearest_hit runs one to completion; nearest_hits interleaves several, so that the CPU overlaps
+/// their (otherwise serial) node-to-node latency chains. Same code, so the same answers.
+template <class T>
+class WideTraversal {
+ public:
+  RAYCONTACT_HD WideTraversal() {}
+  RAYCONTACT_HD void start(const WideTreeView<T>& tree, const Ray<T>& ray, T t_min, T t_max, const QueryOptions& opt,
+                           RayHit<T> seed) {
+    tree_ = &tree;
+    ray_ = ray;
+    opt_ = opt;
+    t_min_ = t_min;
+    t_max_ = t_max;
+    best_ = seed;
+    top_ = 0;
+    nodes_ = boxes_hit_ = tris_ = 0;
+    if (tree.node_count == 0) return;
+    if (!(is_finite(ray.origin) && is_finite(ray.dir))) return;  // NaN means no hit
+    best_abs_ = best_.valid() ? (best_.t < T(0) ? -best_.t : best_.t) : infinity<T>();
+    lo_ = t_min > -best_abs_ ? t_min : -best_abs_;
+    hi_ = t_max < best_abs_ ? t_max : best_abs_;
+    // W: the largest |t| at which the ray can be in the tree's bounds (bounds the float slack).
+    const Interval<T> root = intersect(tree.bounds, ray, lo_, hi_);
+    if (root.empty()) return;
+    const T w = std::max(std::abs(root.t0), std::abs(root.t1));
+    wr_ = make_wide_ray(ray, w);
+    lo_f_ = round_down_f(double(root.t0));
+    hi_f_ = round_up_f(double(root.t1));
+    best_f_ = round_up_f(double(best_abs_));
+    stack_[top_++] = {0u, 0.0f};
+  }
+  [[nodiscard]] RAYCONTACT_HD bool done() const { return top_ == 0; }
+  [[nodiscard]] RAYCONTACT_HD const RayHit<T>& result() const { return best_; }
+
+  /// Pops one stack entry and, unless pruned, tests its four lanes.
+  RAYCONTACT_HD RAYCONTACT_INLINE void step() {
+    const Entry e = stack_[--top_];
+    if (e.key > best_f_) return;
+    const WideNode& n = tree_->nodes[e.node];
+    ++nodes_;
+    float key[4];
+    const int mask = test_lanes(n, wr_, lo_f_, hi_f_, key);
+    // Hit lanes: inner nodes are pushed (the nearer of two on top); leaf triangles are tested at
+    // once, which tightens the bound before the pushed nodes pop.
+    const int first_push = top_;
+    for (int bits = mask; bits != 0; bits &= bits - 1) {
+      const int i = ctz(unsigned(bits));
+      ++boxes_hit_;
+      if (n.count[i] == 0) {
+        stack_[top_++] = {n.child[i], key[i]};
+        continue;
+      }
+      for (std::uint32_t s = n.child[i]; s < n.child[i] + n.count[i]; ++s) leaf_triangle(s);
+    }
+    if (top_ - first_push == 2 && stack_[top_ - 1].key > stack_[top_ - 2].key) {
+      const Entry t = stack_[top_ - 1];
+      stack_[top_ - 1] = stack_[top_ - 2];
+      stack_[top_ - 2] = t;
+    }
+  }
+
+  RAYCONTACT_HD void add_stats(QueryStats* stats) const {
+    if (!stats) return;
+    stats->boxes_tested += 4 * nodes_;
+    stats->boxes_hit += boxes_hit_;
+    stats->triangles_tested += tris_;
+  }
+
+ private:
+  struct Entry {
+    std::uint32_t node;
+    float key;
+  };
+  RAYCONTACT_HD static RAYCONTACT_INLINE int ctz(unsigned v) {
+#if defined(__CUDA_ARCH__)
+    return __ffs(int(v)) - 1;
+#else
+    return __builtin_ctz(v);
+#endif
+  }
+  RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(std::uint32_t s) {
+    ++tris_;
+    const TriangleEdges<T>& tri = tree_->triangles[s];
+    const auto face = std::int32_t(tree_->face_ids[s]);
+    const RayHit<T> h = intersect(tri, ray_, lo_, hi_, face);
+    if (!h.valid() || !nearer(h.t, h.face, best_.t, best_.face)) return;
+    if (opt_.facing_only && !facing(tri, ray_, h.t)) return;
+    best_ = h;
+    best_abs_ = h.t < T(0) ? -h.t : h.t;
+    lo_ = t_min_ > -best_abs_ ? t_min_ : -best_abs_;
+    hi_ = t_max_ < best_abs_ ? t_max_ : best_abs_;
+    best_f_ = round_up_f(double(best_abs_));
+    const float lf = round_down_f(double(lo_)), hf = round_up_f(double(hi_));
+    lo_f_ = lf > lo_f_ ? lf : lo_f_;
+    hi_f_ = hf < hi_f_ ? hf : hi_f_;
+  }
+
+  const WideTreeView<T>* tree_ = nullptr;
+  Ray<T> ray_;
+  QueryOptions opt_;
+  T t_min_, t_max_, lo_, hi_, best_abs_;
+  RayHit<T> best_;
+  WideRay wr_;
+  float lo_f_, hi_f_, best_f_;
+  int top_ = 0;
+  std::uint32_t nodes_ = 0, boxes_hit_ = 0, tris_ = 0;
+  Entry stack_[4 * max_tree_depth];
+};
+
+}  // namespace detail
+
+/// Nearest hit on a 4-wide tree: same contract and same answer as nearest_hit on a binary tree
+/// (see query/nearest_hit.hpp). Boxes are tested in float, four at a time, conservatively; the
+/// triangles in T, so the result is the exact minimum of the order `nearer`.
+template <class T>
+[[nodiscard]] RAYCONTACT_HD RayHit<T> nearest_hit(const WideTreeView<T>& tree, const Ray<T>& ray, T t_min, T t_max,
+                                                 const QueryOptions& opt = {}, RayHit<T> seed = RayHit<T>::none(),
+                                                 QueryStats* stats = nullptr) {
+  detail::WideTraversal<T> tr;
+  tr.start(tree, ray, t_min, t_max, opt, seed);
+  while (!tr.done()) tr.step();
+  tr.add_stats(stats);
+  return tr.result();
+}
+
+/// Nearest hits of n rays (as nearest_hit, one by one), traversed `lanes` at a time in
+/// interleaved steps; hits[i] gets ray i's answer. seeds may be nullptr.
+template <class T, int Lanes = 4>
+RAYCONTACT_HD void nearest_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n, T t_min, T t_max,
+                                const RayHit<T>* seeds, RayHit<T>* hits, const QueryOptions& opt = {},
+                                QueryStats* stats = nullptr) {
+  detail::WideTraversal<T> tr[Lanes];
+  std::size_t slot_ray[Lanes];
+  std::size_t next = 0;
+  int active = 0;
+  for (int l = 0; l < Lanes; ++l) {
+    slot_ray[l] = SIZE_MAX;
+    while (next < n) {  // rays that finish at once (outside the tree) are written straight away
+      const std::size_t i = next++;
+      tr[l].start(tree, rays[i], t_min, t_max, opt, seeds ? seeds[i] : RayHit<T>::none());
+      if (tr[l].done()) {
+        hits[i] = tr[l].result();
+        tr[l].add_stats(stats);
+        continue;
+      }
+      slot_ray[l] = i;
+      ++active;
+      break;
+    }
+  }
+  while (active > 0) {
+    for (int l = 0; l < Lanes; ++l) {
+      if (slot_ray[l] == SIZE_MAX) continue;
+      tr[l].step();
+      if (!tr[l].done()) continue;
+      hits[slot_ray[l]] = tr[l].result();
+      tr[l].add_stats(stats);
+      slot_ray[l] = SIZE_MAX;
+      --active;
+      while (next < n) {
+        const std::size_t i = next++;
+        tr[l].start(tree, rays[i], t_min, t_max, opt, seeds ? seeds[i] : RayHit<T>::none());
+        if (tr[l].done()) {
+          hits[i] = tr[l].result();
+          tr[l].add_stats(stats);
+          continue;
+        }
+        slot_ray[l] = i;
+        ++active;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace raycontact

@@ -1,0 +1,208 @@
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../core/float_rounding.hpp"
+#include "../execution/policy.hpp"
+#include "../geometry/aabb.hpp"
+#include "../mesh/triangle_mesh.hpp"
+#include "build.hpp"
+#include "tree.hpp"
+
+namespace raycontact {
+
+/// A node of the 4-wide tree: the axis-aligned boxes of up to four children in float,
+/// structure-of-arrays ([axis][lane]) so that one SIMD instruction tests all four. Lane i is an
+/// inner node (count[i] == 0, child[i] = its node index), a leaf (count[i] > 0, triangles
+/// [child[i], child[i] + count[i]) in leaf order) or empty (count 0, child = UINT32_MAX, and
+/// lo = hi = +inf, a box no ray enters).
+/// Boxes are rounded outward from double, so they contain their triangles exactly.
+struct WideNode {
+  alignas(16) float lo[3][4];
+  alignas(16) float hi[3][4];
+  std::uint32_t child[4];
+  std::uint32_t count[4];
+};
+
+/// Non-owning, trivially copyable view of a WideTree (what traversals need).
+template <class T>
+struct WideTreeView {
+  using Scalar = T;
+  const WideNode* nodes;
+  std::uint32_t node_count;
+  const TriangleEdges<T>* triangles;  // in leaf order
+  const std::uint32_t* face_ids;      // leaf order -> mesh face index
+  const std::uint32_t* face_slots;    // mesh face index -> leaf order
+  std::uint32_t face_count;
+  Aabb<T> bounds;                     // of the whole mesh, in T
+};
+
+/// 4-wide tree with float child boxes, collapsed from a binary top-down tree: the faster query
+/// structure on CPUs. Queries on it return exactly what the binary tree returns (the triangle
+/// tests run in T; the float box tests are made conservative, see query/nearest_hit_wide.hpp).
+template <class T>
+struct WideTree {
+  using Scalar = T;
+  std::vector<WideNode> nodes;
+  std::vector<TriangleEdges<T>> triangles;
+  std::vector<std::uint32_t> face_ids;
+  std::vector<std::uint32_t> face_slots;
+  Aabb<T> bounds{};
+  std::uint32_t depth = 0;
+
+  [[nodiscard]] WideTreeView<T> view() const {
+    return {nodes.data(), std::uint32_t(nodes.size()), triangles.data(), face_ids.data(), face_slots.data(),
+            std::uint32_t(face_ids.size()), bounds};
+  }
+  [[nodiscard]] bool empty() const { return nodes.empty(); }
+};
+
+namespace detail {
+
+template <class BV>
+class WideCollapser {
+ public:
+  using T = typename BV::Scalar;
+  WideCollapser(const Tree<BV>& bin, WideTree<T>& out) : bin_(bin), out_(out) {
+    // Exact (double) AABB of every binary node's triangles, bottom-up (children follow parents).
+    box_.resize(bin.nodes.size());
+    for (std::size_t i = bin.nodes.size(); i-- > 0;) {
+      const Node<BV>& nd = bin.nodes[i];
+      Box b;
+      if (nd.is_leaf()) {
+        for (std::uint32_t k = nd.index; k < nd.index + nd.count; ++k) {
+          const TriangleEdges<T>& t = bin.triangles[k];
+          const Vec3<double> v0 = cast<double>(t.v0);
+          // vertices exactly as the triangle test sees them: v0, v0 + e1, v0 + e2 (rounded in T)
+          const Vec3<T> v1 = t.v0 + t.e1, v2 = t.v0 + t.e2;
+          b.add(v0);
+          b.add(cast<double>(v1));
+          b.add(cast<double>(v2));
+          // the test uses e1, e2 directly, so also cover v0 + e (in double) against rounding in v1
+          b.add(v0 + cast<double>(t.e1));
+          b.add(v0 + cast<double>(t.e2));
+        }
+        // Cover the ray-triangle test's barycentric slack (as BvFit does for the binary tree).
+        const Vec3<double> ext = b.hi - b.lo;
+        const double pad = double(ScalarTraits<T>::box_padding) * std::max(ext.x, std::max(ext.y, ext.z)) +
+                           double(ScalarTraits<T>::box_padding_abs);
+        b.lo = b.lo - Vec3<double>{pad, pad, pad};
+        b.hi = b.hi + Vec3<double>{pad, pad, pad};
+      } else {
+        b = box_[i + 1];
+        b.merge(box_[nd.index]);
+      }
+      box_[i] = b;
+    }
+  }
+
+  std::uint32_t collapse(std::uint32_t bin_node, std::uint32_t depth) {
+    const std::uint32_t self = std::uint32_t(out_.nodes.size());
+    out_.nodes.emplace_back();
+    std::uint32_t lanes[4];
+    int n = 0;
+    const Node<BV>& nd = bin_.nodes[bin_node];
+    if (nd.is_leaf()) {
+      lanes[n++] = bin_node;  // a tree that is a single leaf: one lane
+    } else {
+      lanes[n++] = bin_node + 1;
+      lanes[n++] = nd.index;
+      // Open the inner lane with the largest box surface until there are four lanes.
+      while (n < 4) {
+        int best = -1;
+        double best_area = -1;
+        for (int i = 0; i < n; ++i)
+          if (!bin_.nodes[lanes[i]].is_leaf() && box_[lanes[i]].area() > best_area) best = i, best_area = box_[lanes[i]].area();
+        if (best < 0) break;
+        const std::uint32_t open = lanes[best];
+        lanes[best] = open + 1;
+        lanes[n++] = bin_.nodes[open].index;
+      }
+    }
+    std::uint32_t max_depth = depth;
+    for (int i = 0; i < 4; ++i) {
+      WideNode& w = out_.nodes[self];
+      if (i >= n) {
+        // lo = hi = +inf: every slab interval of this box is empty, whatever the ray's direction
+        for (int a = 0; a < 3; ++a) w.lo[a][i] = w.hi[a][i] = std::numeric_limits<float>::infinity();
+        w.child[i] = UINT32_MAX;
+        w.count[i] = 0;
+        continue;
+      }
+      const Box& b = box_[lanes[i]];
+      for (int a = 0; a < 3; ++a) {
+        w.lo[a][i] = round_down(b.lo[a]);
+        w.hi[a][i] = round_up(b.hi[a]);
+      }
+      const Node<BV>& c = bin_.nodes[lanes[i]];
+      if (c.is_leaf()) {
+        w.child[i] = c.index;
+        w.count[i] = c.count;
+      } else {
+        const std::uint32_t sub = collapse(lanes[i], depth + 1);  // may reallocate: index again
+        out_.nodes[self].child[i] = sub;
+        out_.nodes[self].count[i] = 0;
+        max_depth = std::max(max_depth, out_.depth);
+      }
+    }
+    out_.depth = std::max(max_depth, depth + 1);
+    return self;
+  }
+
+ private:
+  struct Box {
+    Vec3<double> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    void add(const Vec3<double>& p) {
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+    }
+    void merge(const Box& o) {
+      add(o.lo);
+      add(o.hi);
+    }
+    [[nodiscard]] double area() const {
+      const Vec3<double> e = hi - lo;
+      return e.x * e.y + e.y * e.z + e.z * e.x;
+    }
+  };
+  static float round_down(double v) { return round_down_f(v); }
+  static float round_up(double v) { return round_up_f(v); }
+  const Tree<BV>& bin_;
+  WideTree<T>& out_;
+  std::vector<Box> box_;
+};
+
+}  // namespace detail
+
+/// Collapses a binary tree (any bounding volume) into a 4-wide tree; leaves and their triangle
+/// order are kept, so both answer every query identically.
+template <class BV>
+[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(const Tree<BV>& bin) {
+  using T = typename BV::Scalar;
+  WideTree<T> out;
+  out.triangles = bin.triangles;
+  out.face_ids = bin.face_ids;
+  out.face_slots = bin.face_slots;
+  if (bin.nodes.empty()) return out;
+  out.nodes.reserve(bin.nodes.size() / 2 + 1);
+  detail::WideCollapser<BV> c(bin, out);
+  c.collapse(0, 0);
+  const WideNode& root = out.nodes[0];
+  Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()}, hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
+  for (int i = 0; i < 4; ++i)
+    for (int a = 0; a < 3; ++a)
+      if (root.child[i] != UINT32_MAX) lo[a] = std::min(lo[a], T(root.lo[a][i])), hi[a] = std::max(hi[a], T(root.hi[a][i]));
+  out.bounds = {lo, hi};
+  return out;
+}
+
+/// Builds the binary AABB tree with `policy` and collapses it (BuildConfig as for build()).
+template <class Policy, class T>
+[[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
+                                     const BuildConfig& cfg = {}) {
+  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, cfg));
+}
+
+}  // namespace raycontact
