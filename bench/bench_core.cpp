@@ -15,78 +15,85 @@ namespace {
 
 const std::string kKnee = RAYCONTACT_KNEE_DIR;
 
+template <class T>
 struct Knee {
-  TriangleMesh<double> tibia, femur;
+  TriangleMesh<T> tibia, femur;
   bool ok = false;
 };
 
-const Knee& knee() {
-  static const Knee k = [] {
-    Knee out;
+template <class T = double>
+const Knee<T>& knee() {
+  static const Knee<T> k = [] {
+    Knee<T> out;
     if (!std::filesystem::exists(kKnee + "/lenhart2015-R-femur-cartilage.stl")) return out;
-    out.tibia = read_stl<double>(kKnee + "/lenhart2015-R-tibia-cartilage.stl");
-    out.femur = read_stl<double>(kKnee + "/lenhart2015-R-femur-cartilage.stl");
+    out.tibia = read_stl<T>(kKnee + "/lenhart2015-R-tibia-cartilage.stl");
+    out.femur = read_stl<T>(kKnee + "/lenhart2015-R-femur-cartilage.stl");
     out.ok = true;
     return out;
   }();
   return k;
 }
 
-ContactConfig<double> knee_config() {
-  ContactConfig<double> c;  // window +-10 mm (the default), model's linear law
+template <class T>
+ContactConfig<T> knee_config() {
+  ContactConfig<T> c;  // window +-10 mm (the default), model's linear law
   c.law = PressureLaw::linear;
   return c;
 }
 
-/// Brute-force per-face hits at the model pose (computed once; ~0.3 G triangle tests).
+/// Brute-force per-face hits at the model pose (computed once per scalar; ~0.3 G triangle tests).
+template <class T>
 const std::vector<std::int32_t>& brute_force_faces() {
   static const std::vector<std::int32_t> faces = [] {
-    const Knee& k = knee();
+    const Knee<T>& k = knee<T>();
     std::vector<std::int32_t> out(k.tibia.face_count());
     for_each_range(par, out.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t f = b; f < e; ++f)
-        out[f] = nearest_hit_brute_force(k.femur, Ray<double>{k.tibia.centroids()[f], k.tibia.normals()[f]}, -0.01, 0.01).face;
+        out[f] = nearest_hit_brute_force(k.femur, Ray<T>{k.tibia.centroids()[f], k.tibia.normals()[f]}, T(-0.01), T(0.01)).face;
     });
     return out;
   }();
   return faces;
 }
 
-template <class BV>
-bool validate_against_brute_force(benchmark::State& state, const ContactPair<double, BV>& pair) {
-  ContactFields<double> fields;
-  (void)evaluate(pair, Pose<double>::Identity(), fields);
-  if (fields.target_face != brute_force_faces()) {
+template <class T, class Accel>
+bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, Accel>& pair) {
+  ContactFields<T> fields;
+  (void)evaluate(pair, Pose<T>::Identity(), fields);
+  if (fields.target_face != brute_force_faces<T>()) {
     state.SkipWithError("tree hits differ from the brute-force reference");
     return false;
   }
   return true;
 }
 
-template <class BV>
+template <class Accel>
 void BM_TreeBuild(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
   BuildConfig cfg;
   cfg.leaf_size = std::uint32_t(state.range(0));
+  using TreeT = typename TreeTypeFor<Accel>::type;
   for (auto _ : state) {
-    Tree<BV> t = build<BV>(seq, knee().femur, cfg);
+    TreeT t = build_accel(seq, knee().femur, cfg, static_cast<const TreeT*>(nullptr));
     benchmark::DoNotOptimize(t.nodes.data());
   }
   state.counters["triangles/s"] = benchmark::Counter(double(knee().femur.face_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["nodes"] = double(build_accel(seq, knee().femur, cfg, static_cast<const TreeT*>(nullptr)).nodes.size());
 }
 
-template <class BV>
+template <class Accel>
 void BM_ContactCold(benchmark::State& state) {
-  if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
+  using T = typename Accel::Scalar;
+  if (!knee<T>().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
   BuildConfig bc;
   bc.leaf_size = std::uint32_t(state.range(0));
-  const auto pair = make_contact_pair<BV>(seq, knee().tibia, knee().femur, Layer<double>{}, Layer<double>{}, knee_config(), bc);
+  const auto pair = make_contact_pair<Accel>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), bc);
   if (!validate_against_brute_force(state, pair)) return;
-  ContactFields<double> fields;
+  ContactFields<T> fields;
   QueryStats stats;
-  (void)evaluate(pair, Pose<double>::Identity(), fields, nullptr, &stats);
+  (void)evaluate(pair, Pose<T>::Identity(), fields, nullptr, &stats);
   for (auto _ : state) {
-    auto r = evaluate(pair, Pose<double>::Identity(), fields);
+    auto r = evaluate(pair, Pose<T>::Identity(), fields);
     benchmark::DoNotOptimize(r.total.force);
   }
   const double rays = double(pair.casting.face_count());
@@ -97,27 +104,29 @@ void BM_ContactCold(benchmark::State& state) {
 }
 
 /// Smooth trajectory: 0.05 mm and 0.1 degree per step, back and forth over 40 steps.
-Pose<double> trajectory_pose(long step) {
+template <class T>
+Pose<T> trajectory_pose(long step) {
   const long s = step % 80 < 40 ? step % 80 : 80 - step % 80;
   Pose<double> p = Pose<double>::Identity();
   p.translate(Eigen::Vector3d(0.00005 * double(s) * 0.6, 0.00005 * double(s) * 0.2, 0.00005 * double(s) * 0.77));
   p.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979 / 180 * double(s), Eigen::Vector3d::UnitZ()));
-  return p;
+  return p.cast<T>();
 }
 
-template <class BV>
+template <class Accel>
 void BM_ContactWarm(benchmark::State& state) {
-  if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
+  using T = typename Accel::Scalar;
+  if (!knee<T>().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
   BuildConfig bc;
   bc.leaf_size = std::uint32_t(state.range(0));
-  const auto pair = make_contact_pair<BV>(seq, knee().tibia, knee().femur, Layer<double>{}, Layer<double>{}, knee_config(), bc);
+  const auto pair = make_contact_pair<Accel>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), bc);
   if (!validate_against_brute_force(state, pair)) return;
-  ContactFields<double> fields, check;
+  ContactFields<T> fields, check;
   ContactCache cache;
   // Cache must not change results along the trajectory.
   for (long s = 0; s < 80; ++s) {
-    (void)evaluate(pair, trajectory_pose(s), fields, &cache);
-    (void)evaluate(pair, trajectory_pose(s), check);
+    (void)evaluate(pair, trajectory_pose<T>(s), fields, &cache);
+    (void)evaluate(pair, trajectory_pose<T>(s), check);
     if (fields.target_face != check.target_face || fields.pressure != check.pressure)
       return state.SkipWithError("cached evaluation differs from the uncached one");
   }
@@ -125,7 +134,7 @@ void BM_ContactWarm(benchmark::State& state) {
   QueryStats stats;
   std::size_t seeds = 0, steps = 0;
   for (auto _ : state) {
-    auto r = evaluate(pair, trajectory_pose(++step), fields, &cache, &stats);
+    auto r = evaluate(pair, trajectory_pose<T>(++step), fields, &cache, &stats);
     seeds += r.cache_seeds;
     ++steps;
     benchmark::DoNotOptimize(r.total.force);
@@ -138,7 +147,7 @@ void BM_ContactWarm(benchmark::State& state) {
 
 void BM_ContactParallel(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
-  const auto pair = make_contact_pair(seq, knee().tibia, knee().femur, Layer<double>{}, Layer<double>{}, knee_config());
+  const auto pair = make_contact_pair(seq, knee().tibia, knee().femur, Layer<double>{}, Layer<double>{}, knee_config<double>());
   ContactFields<double> fields;
   const ParallelPolicy policy(unsigned(state.range(0)), 256);
   for (auto _ : state) {
@@ -150,7 +159,7 @@ void BM_ContactParallel(benchmark::State& state) {
 
 void BM_BruteForce(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
-  const Knee& k = knee();
+  const Knee<double>& k = knee();
   for (auto _ : state) {
     std::int64_t hits = 0;
     for (std::size_t f = 0; f < k.tibia.face_count(); ++f)
@@ -164,10 +173,15 @@ void BM_BruteForce(benchmark::State& state) {
 
 BENCHMARK_TEMPLATE(BM_TreeBuild, Obb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_TreeBuild, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_TreeBuild, WideTree<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Obb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactWarm, Obb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactWarm, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<float>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactWarm, Obb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactWarm, Aabb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<double>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<float>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactParallel)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond)->Iterations(2);
 

@@ -62,20 +62,12 @@ FaceKernelParams<T> face_kernel_params(const ContactPair<T, Accel>& pair) {
           pair.target_layer.thickness};
 }
 
-/// One casting face: ray from its centre c along its outward normal n (both in the target frame),
-/// nearest target hit in the window (seeded with the cached face when it is still hit), depth
-/// d = -t (Eq. 2), thickness and pressure.
-template <class View>
-[[nodiscard]] RAYCONTACT_HD FaceContact<typename View::Scalar> evaluate_face(
-    const View& tree, const FaceKernelParams<typename View::Scalar>& k, const Vec3<typename View::Scalar>& c,
-    const Vec3<typename View::Scalar>& n, std::uint32_t casting_face, std::int32_t cached_face, QueryStats* stats) {
-  using T = typename View::Scalar;
-  const Ray<T> ray{c, n};
-  const QueryOptions opt{k.facing_only};
-  RayHit<T> seed = RayHit<T>::none();
-  if (cached_face >= 0) seed = intersect_face(tree, ray, k.t_min, k.t_max, cached_face, opt);
-  const RayHit<T> hit = nearest_hit(tree, ray, k.t_min, k.t_max, opt, seed, stats);
-  FaceContact<T> r{T(0), T(0), T(0), -1, false, false, seed.valid()};
+/// Depth, thickness and pressure of casting face `casting_face` given its nearest hit (Eq. 2 with
+/// the sign convention of contact/depth.hpp: d = -t along the outward casting normal).
+template <class T>
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE FaceContact<T> face_contact(const RayHit<T>& hit, const FaceKernelParams<T>& k,
+                                                                         std::uint32_t casting_face, bool seeded) {
+  FaceContact<T> r{T(0), T(0), T(0), -1, false, false, seeded};
   if (!hit.valid()) return r;
   r.target_face = hit.face;
   r.depth = -hit.t;
@@ -91,6 +83,36 @@ template <class View>
   return r;
 }
 
+/// One casting face: ray from its centre c along its outward normal n (both in the target frame),
+/// nearest target hit in the window (seeded with the cached face when it is still hit), depth
+/// d = -t (Eq. 2), thickness and pressure. The per-thread kernel of device back ends.
+template <class View>
+[[nodiscard]] RAYCONTACT_HD FaceContact<typename View::Scalar> evaluate_face(
+    const View& tree, const FaceKernelParams<typename View::Scalar>& k, const Vec3<typename View::Scalar>& c,
+    const Vec3<typename View::Scalar>& n, std::uint32_t casting_face, std::int32_t cached_face, QueryStats* stats) {
+  using T = typename View::Scalar;
+  const Ray<T> ray{c, n};
+  const QueryOptions opt{k.facing_only};
+  RayHit<T> seed = RayHit<T>::none();
+  if (cached_face >= 0) seed = intersect_face(tree, ray, k.t_min, k.t_max, cached_face, opt);
+  return face_contact(nearest_hit(tree, ray, k.t_min, k.t_max, opt, seed, stats), k, casting_face, seed.valid());
+}
+
+namespace detail {
+/// Nearest hits of a block of rays: interleaved traversal on wide trees, one by one otherwise.
+template <class T>
+void block_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n, T t_min, T t_max, const RayHit<T>* seeds,
+                RayHit<T>* hits, const QueryOptions& opt, QueryStats* stats) {
+  nearest_hits<T, 4>(tree, rays, n, t_min, t_max, seeds, hits, opt, stats);
+}
+template <class BV>
+void block_hits(const TreeView<BV>& tree, const Ray<typename BV::Scalar>* rays, std::size_t n, typename BV::Scalar t_min,
+                typename BV::Scalar t_max, const RayHit<typename BV::Scalar>* seeds, RayHit<typename BV::Scalar>* hits,
+                const QueryOptions& opt, QueryStats* stats) {
+  for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(tree, rays[i], t_min, t_max, opt, seeds[i], stats);
+}
+}  // namespace detail
+
 /// Rigid pose of the casting mesh in the target frame: x_target = pose * x_casting.
 template <class T>
 using Pose = Eigen::Transform<T, 3, Eigen::Isometry>;
@@ -102,8 +124,8 @@ using Pose = Eigen::Transform<T, 3, Eigen::Isometry>;
 template <class Acc = double, class Policy, class T, class Accel>
 ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPair<T, Accel>& pair, const Pose<T>& pose,
                           ContactFields<T>& fields, ContactCache* cache = nullptr, QueryStats* stats = nullptr) {
-  const Eigen::Matrix<T, 4, 4> m = pose.matrix();
-  if (!m.allFinite()) throw Error("evaluate: the pose has NaN or Inf entries");
+  const Eigen::Matrix<T, 4, 4> pose_matrix = pose.matrix();
+  if (!pose_matrix.allFinite()) throw Error("evaluate: the pose has NaN or Inf entries");
   const Eigen::Matrix<T, 3, 3> R = pose.linear();
   if (!((R.transpose() * R - Eigen::Matrix<T, 3, 3>::Identity()).cwiseAbs().maxCoeff() < T(1e-3)))
     throw Error("evaluate: the pose's rotation part is not orthonormal");
@@ -120,27 +142,41 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
   std::mutex stats_mutex;
   for_each_range(policy.derived(), n, [&](std::size_t begin, std::size_t end) {
     QueryStats local;
-    for (std::size_t f = begin; f < end; ++f) {
-      if (!(pair.casting.areas()[f] > T(0))) {
-        fields.depth[f] = fields.pressure[f] = fields.thickness[f] = T(0);
-        fields.target_face[f] = -1;
-        flags[f] = 8;
-        if (cache) cache->previous_face[f] = -1;
-        continue;
+    constexpr std::size_t block = 64;
+    Ray<T> rays[block];
+    RayHit<T> seeds[block], hits[block];
+    std::uint32_t faces[block];
+    const QueryOptions opt{k.facing_only};
+    for (std::size_t b0 = begin; b0 < end; b0 += block) {
+      std::size_t m = 0;
+      for (std::size_t f = b0; f < std::min(end, b0 + block); ++f) {
+        if (!(pair.casting.areas()[f] > T(0))) {  // degenerate: no normal, no ray
+          fields.depth[f] = fields.pressure[f] = fields.thickness[f] = T(0);
+          fields.target_face[f] = -1;
+          flags[f] = 8;
+          if (cache) cache->previous_face[f] = -1;
+          continue;
+        }
+        const Vec3<T>& c0 = pair.casting.centroids()[f];
+        const Vec3<T>& n0 = pair.casting.normals()[f];
+        const Eigen::Matrix<T, 3, 1> c = R * Eigen::Matrix<T, 3, 1>(c0.x, c0.y, c0.z) + tr;
+        const Eigen::Matrix<T, 3, 1> nn = R * Eigen::Matrix<T, 3, 1>(n0.x, n0.y, n0.z);
+        rays[m] = Ray<T>{{c.x(), c.y(), c.z()}, {nn.x(), nn.y(), nn.z()}};
+        const std::int32_t cached = cache ? cache->previous_face[f] : -1;
+        seeds[m] = cached >= 0 ? intersect_face(tree, rays[m], k.t_min, k.t_max, cached, opt) : RayHit<T>::none();
+        faces[m++] = std::uint32_t(f);
       }
-      const Vec3<T>& c0 = pair.casting.centroids()[f];
-      const Vec3<T>& n0 = pair.casting.normals()[f];
-      const Eigen::Matrix<T, 3, 1> c = R * Eigen::Matrix<T, 3, 1>(c0.x, c0.y, c0.z) + tr;
-      const Eigen::Matrix<T, 3, 1> nn = R * Eigen::Matrix<T, 3, 1>(n0.x, n0.y, n0.z);
-      const FaceContact<T> r = evaluate_face(tree, k, Vec3<T>{c.x(), c.y(), c.z()}, Vec3<T>{nn.x(), nn.y(), nn.z()},
-                                             std::uint32_t(f), cache ? cache->previous_face[f] : -1,
-                                             stats ? &local : nullptr);
-      fields.depth[f] = r.depth;
-      fields.pressure[f] = r.pressure;
-      fields.thickness[f] = r.thickness;
-      fields.target_face[f] = r.target_face;
-      flags[f] = char((r.beyond_thickness ? 1 : 0) | (r.extrapolated ? 2 : 0) | (r.seeded ? 4 : 0));
-      if (cache) cache->previous_face[f] = r.target_face;
+      detail::block_hits(tree, rays, m, k.t_min, k.t_max, seeds, hits, opt, stats ? &local : nullptr);
+      for (std::size_t i = 0; i < m; ++i) {
+        const std::uint32_t f = faces[i];
+        const FaceContact<T> r = face_contact(hits[i], k, f, seeds[i].valid());
+        fields.depth[f] = r.depth;
+        fields.pressure[f] = r.pressure;
+        fields.thickness[f] = r.thickness;
+        fields.target_face[f] = r.target_face;
+        flags[f] = char((r.beyond_thickness ? 1 : 0) | (r.extrapolated ? 2 : 0) | (r.seeded ? 4 : 0));
+        if (cache) cache->previous_face[f] = r.target_face;
+      }
     }
     if (stats) {
       std::lock_guard<std::mutex> lock(stats_mutex);

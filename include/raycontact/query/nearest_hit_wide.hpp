@@ -38,8 +38,9 @@ RAYCONTACT_HD RAYCONTACT_INLINE WideRay make_wide_ray(const Ray<T>& ray, T w) {
   const double big = double(std::max(std::abs(ray.origin.x), std::max(std::abs(ray.origin.y), std::abs(ray.origin.z))));
   const double e = 4.0 * double(std::numeric_limits<float>::epsilon()) * (big + double(w)) + 1e-30;
   for (int k = 0; k < 3; ++k) {
-    const float o_lo = round_up_f(double(ray.origin[k]) + e);
-    const float o_hi = round_down_f(double(ray.origin[k]) - e);
+    // Converting to float moves these by at most half an ulp of |o| < e: padding 2e keeps >= e.
+    const float o_lo = float(double(ray.origin[k]) + 2 * e);
+    const float o_hi = float(double(ray.origin[k]) - 2 * e);
     const float inv = float(T(1) / ray.dir[k]);
 #if defined(RAYCONTACT_WIDE_SSE)
     r.o_lo[k] = _mm_set1_ps(o_lo), r.o_hi[k] = _mm_set1_ps(o_hi), r.inv[k] = _mm_set1_ps(inv);
@@ -125,14 +126,18 @@ class WideTraversal {
     best_abs_ = best_.valid() ? (best_.t < T(0) ? -best_.t : best_.t) : infinity<T>();
     lo_ = t_min > -best_abs_ ? t_min : -best_abs_;
     hi_ = t_max < best_abs_ ? t_max : best_abs_;
-    // W: the largest |t| at which the ray can be in the tree's bounds (bounds the float slack).
-    const Interval<T> root = intersect(tree.bounds, ray, lo_, hi_);
-    if (root.empty()) return;
-    const T w = std::max(std::abs(root.t0), std::abs(root.t1));
+    // W: the largest |t| still searched; an unbounded window is bounded by the tree's bounds.
+    T w = std::max(std::abs(lo_), std::abs(hi_));
+    if (!(w < infinity<T>())) {
+      const Interval<T> root = intersect(tree.bounds, ray, lo_, hi_);
+      if (root.empty()) return;
+      lo_ = root.t0, hi_ = root.t1;
+      w = std::max(std::abs(lo_), std::abs(hi_));
+    }
     wr_ = make_wide_ray(ray, w);
-    lo_f_ = round_down_f(double(root.t0));
-    hi_f_ = round_up_f(double(root.t1));
-    best_f_ = round_up_f(double(best_abs_));
+    lo_f_ = widen_down(lo_);
+    hi_f_ = widen_up(hi_);
+    best_f_ = widen_up(best_abs_);
     stack_[top_++] = {0u, 0.0f};
   }
   [[nodiscard]] RAYCONTACT_HD bool done() const { return top_ == 0; }
@@ -184,6 +189,15 @@ class WideTraversal {
     return __builtin_ctz(v);
 #endif
   }
+  /// Float bounds no tighter than v: a relative 2^-20 is far more than float's half-ulp rounding.
+  RAYCONTACT_HD static RAYCONTACT_INLINE float widen_up(T v) {
+    const double d = double(v);
+    return float(d + (d < 0 ? -d : d) * 0x1p-20 + 1e-30);
+  }
+  RAYCONTACT_HD static RAYCONTACT_INLINE float widen_down(T v) {
+    const double d = double(v);
+    return float(d - (d < 0 ? -d : d) * 0x1p-20 - 1e-30);
+  }
   RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(std::uint32_t s) {
     ++tris_;
     const TriangleEdges<T>& tri = tree_->triangles[s];
@@ -195,8 +209,8 @@ class WideTraversal {
     best_abs_ = h.t < T(0) ? -h.t : h.t;
     lo_ = t_min_ > -best_abs_ ? t_min_ : -best_abs_;
     hi_ = t_max_ < best_abs_ ? t_max_ : best_abs_;
-    best_f_ = round_up_f(double(best_abs_));
-    const float lf = round_down_f(double(lo_)), hf = round_up_f(double(hi_));
+    best_f_ = widen_up(best_abs_);
+    const float lf = widen_down(lo_), hf = widen_up(hi_);
     lo_f_ = lf > lo_f_ ? lf : lo_f_;
     hi_f_ = hf < hi_f_ ? hf : hi_f_;
   }
