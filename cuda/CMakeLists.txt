@@ -20,3 +20,7 @@ add_library(raycontact_cuda STATIC kernels_compile_check.cu)
 add_library(raycontact::cuda ALIAS raycontact_cuda)
 target_link_libraries(raycontact_cuda PUBLIC raycontact)
 target_compile_features(raycontact_cuda PUBLIC cuda_std_17)
+# std::numeric_limits, std::max and std::abs are constexpr host functions used by the shared kernels.
+target_compile_options(raycontact_cuda PUBLIC $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+# Eigen 3.4 (host-only here) triggers nvcc note 20012 on its defaulted functions.
+target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-diag-suppress=20012>)

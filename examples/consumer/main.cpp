@@ -1,0 +1,23 @@
+// A flat 3 mm + 3 mm cartilage layer pressed 0.5 mm into a 50 mm sphere: the README's example.
+#include <cstdio>
+#include <raycontact/raycontact.hpp>
+
+int main() {
+  using namespace raycontact;
+  // Casting mesh: a 24 mm square layer, normals +z. Target: the lower cap of a sphere touching it.
+  auto layer = make_height_field<double>(-0.012, 0.012, -0.012, 0.012, 96, 96, [](double, double) { return 0.0; });
+  auto sphere = make_sphere_cap<double>(0.05, 0.05, 0.012, 192);
+  ContactConfig<double> cfg;  // log law (Eq. 1), lumped layers, window -10..10 mm
+  const Layer<double> cartilage{10e6, 0.45, 0.003};  // E [Pa], nu, thickness [m]
+  const auto pair = make_contact_pair(par, layer, sphere, cartilage, cartilage, cfg);
+
+  Pose<double> pose = Pose<double>::Identity();  // casting -> target frame
+  pose.translate(Eigen::Vector3d(0, 0, 0.0005));  // raise the layer 0.5 mm into the sphere
+  ContactFields<double> fields;  // per-face depth, pressure, hit face
+  ContactCache cache;            // temporal coherence: reuse across time steps
+  const ContactReport<double> r = evaluate(par, pair, pose, fields, &cache);
+
+  std::printf("contact area %.2f mm^2, force %.1f N, max pressure %.2f MPa\n", r.total.contact_area * 1e6,
+              -r.total.force.z, r.total.max_pressure * 1e-6);
+  return r.total.contacting_faces > 0 && -r.total.force.z > 200 && -r.total.force.z < 300 ? 0 : 1;
+}
