@@ -31,7 +31,8 @@ namespace detail {
 template <class BV>
 class TopDownBuilder {
  public:
-  TopDownBuilder(const std::vector<FaceMoments>& fm, std::vector<std::uint32_t>& prims, const BuildConfig& cfg)
+  using FaceData = typename BvFit<BV>::FaceData;
+  TopDownBuilder(const std::vector<FaceData>& fm, std::vector<std::uint32_t>& prims, const BuildConfig& cfg)
       : fm_(fm), prims_(prims), cfg_(cfg) {}
 
   /// Appends the subtree over prims_[begin, end) to `out` in pre-order (indices relative to
@@ -99,7 +100,7 @@ class TopDownBuilder {
     return mid;
   }
 
-  const std::vector<FaceMoments>& fm_;
+  const std::vector<FaceData>& fm_;
   std::vector<std::uint32_t>& prims_;
   const BuildConfig& cfg_;
 };
@@ -112,7 +113,7 @@ Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& cfg, int spa
   Tree<BV> tree;
   const auto n = std::uint32_t(mesh.face_count());
   if (n == 0) return tree;
-  const std::vector<FaceMoments> fm = face_moments(mesh);
+  const auto fm = BvFit<BV>::face_data(mesh);
   tree.face_ids.resize(n);
   std::iota(tree.face_ids.begin(), tree.face_ids.end(), 0u);
   tree.nodes.reserve(2 * std::size_t(n));

@@ -44,14 +44,31 @@ std::vector<FaceMoments> face_moments(const TriangleMesh<T>& mesh) {
 template <class BV>
 struct BvFit;
 
+/// Per-face data of AABB builds: the face's box and centroid (72 bytes: a build streams it per level).
+struct FaceBox {
+  Eigen::Vector3d lo, hi, centroid;
+};
+
 template <class T>
 struct BvFit<Aabb<T>> {
+  using FaceData = FaceBox;
+  static std::vector<FaceBox> face_data(const TriangleMesh<T>& mesh) {
+    std::vector<FaceBox> out(mesh.face_count());
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+      Eigen::Vector3d p[3];
+      for (int k = 0; k < 3; ++k) {
+        const auto& v = mesh.vertices()[mesh.faces()[f][std::size_t(k)]];
+        p[k] = Eigen::Vector3d(double(v.x), double(v.y), double(v.z));
+      }
+      out[f] = {p[0].cwiseMin(p[1]).cwiseMin(p[2]), p[0].cwiseMax(p[1]).cwiseMax(p[2]), (p[0] + p[1] + p[2]) / 3.0};
+    }
+    return out;
+  }
   /// Tight box around the vertices, padded by ScalarTraits<T>::box_padding.
-  static Aabb<T> fit(const std::vector<FaceMoments>& fm, const std::uint32_t* prims, std::size_t n,
+  static Aabb<T> fit(const std::vector<FaceBox>& fb, const std::uint32_t* prims, std::size_t n,
                      Eigen::Matrix3d& split_axes) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
-    for (std::size_t i = 0; i < n; ++i)
-      for (const auto& p : fm[prims[i]].p) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    for (std::size_t i = 0; i < n; ++i) lo = lo.cwiseMin(fb[prims[i]].lo), hi = hi.cwiseMax(fb[prims[i]].hi);
     split_axes = Eigen::Matrix3d::Identity();
     const Eigen::Vector3d pad = Eigen::Vector3d::Constant(ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() +
                                                           ScalarTraits<T>::box_padding_abs);
@@ -72,6 +89,8 @@ struct BvFit<Aabb<T>> {
 
 template <class T>
 struct BvFit<Obb<T>> {
+  using FaceData = FaceMoments;
+  static std::vector<FaceMoments> face_data(const TriangleMesh<T>& mesh) { return face_moments(mesh); }
   /// Axes: eigenvectors of the area-weighted covariance of the triangles (Gottschalk et al. 1996,
   /// as PQP fits them); extents: from the vertices projected on those axes; padded.
   static Obb<T> fit(const std::vector<FaceMoments>& fm, const std::uint32_t* prims, std::size_t n,

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -67,8 +68,16 @@ class WideCollapser {
  public:
   using T = typename BV::Scalar;
   WideCollapser(const Tree<BV>& bin, WideTree<T>& out) : bin_(bin), out_(out) {
-    // Exact (double) AABB of every binary node's triangles, bottom-up (children follow parents).
     box_.resize(bin.nodes.size());
+    if constexpr (std::is_same_v<BV, Aabb<T>>) {
+      // The binary AABBs already contain their triangles with padding (BvFit): reuse them.
+      for (std::size_t i = 0; i < bin.nodes.size(); ++i) {
+        box_[i].lo = cast<double>(bin.nodes[i].bv.lo);
+        box_[i].hi = cast<double>(bin.nodes[i].bv.hi);
+      }
+      return;
+    }
+    // Exact (double) AABB of every binary node's triangles, bottom-up (children follow parents).
     for (std::size_t i = bin.nodes.size(); i-- > 0;) {
       const Node<BV>& nd = bin.nodes[i];
       Box b;
