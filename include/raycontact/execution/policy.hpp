@@ -5,6 +5,8 @@
 #include <thread>
 #include <vector>
 
+#include "thread_pool.hpp"
+
 namespace raycontact {
 
 /// CRTP base of every execution policy (dispatch by overload, like Thrust's execution_policy_base).
@@ -16,16 +18,17 @@ struct ExecutionPolicy {
 /// Sequential execution on the calling thread.
 struct SequentialPolicy : ExecutionPolicy<SequentialPolicy> {};
 
-/// Parallel execution on std::threads started per call. std::thread rather than OpenMP keeps the
-/// header-only library free of a runtime that every consumer would have to link, and static
-/// chunking keeps results identical to `seq` (no per-thread reductions: see contact/evaluate.hpp).
+/// Parallel execution on a process-wide pool of std::threads (execution/thread_pool.hpp).
+/// std::thread rather than OpenMP keeps the header-only library free of a runtime that every
+/// consumer would have to link; fixed chunk boundaries keep results identical to `seq` (no
+/// per-thread reductions: see contact/evaluate.hpp).
 struct ParallelPolicy : ExecutionPolicy<ParallelPolicy> {
   constexpr ParallelPolicy() = default;
-  constexpr explicit ParallelPolicy(unsigned thread_count_, std::size_t grain_ = 2048) : threads(thread_count_), grain(grain_) {}
-  /// Threads to use; 0 = std::thread::hardware_concurrency().
+  constexpr explicit ParallelPolicy(unsigned thread_count_, std::size_t grain_ = 512) : threads(thread_count_), grain(grain_) {}
+  /// Threads to use, the caller included; 0 = std::thread::hardware_concurrency().
   unsigned threads = 0;
-  /// Ranges shorter than this run on the calling thread (thread start-up costs ~20 us).
-  std::size_t grain = 2048;
+  /// Minimum items per chunk: shorter loops run on the calling thread.
+  std::size_t grain = 512;
 
   [[nodiscard]] unsigned thread_count() const {
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
@@ -42,36 +45,23 @@ void for_each_range(const SequentialPolicy&, std::size_t n, Body&& body) {
   if (n > 0) body(std::size_t(0), n);
 }
 
-/// Calls body(begin, end) over [0, n) split into one contiguous chunk per thread. The body must
-/// only write to per-index outputs. An exception in any chunk is rethrown on the caller.
+/// Calls body(begin, end) over [0, n) in contiguous chunks of at least `grain` items, a few per
+/// thread for balance, on the pool. The body must only write to per-index outputs. An exception
+/// in any chunk is rethrown on the caller.
 template <class Body>
 void for_each_range(const ParallelPolicy& policy, std::size_t n, Body&& body) {
-  const std::size_t threads = std::min<std::size_t>(policy.thread_count(), (n + policy.grain - 1) / std::max<std::size_t>(policy.grain, 1));
-  if (threads <= 1) {
+  const std::size_t threads = policy.thread_count();
+  const std::size_t grain = std::max<std::size_t>(policy.grain, 1);
+  const std::size_t chunks = std::min((n + grain - 1) / grain, 4 * threads);
+  if (threads <= 1 || chunks <= 1) {
     if (n > 0) body(std::size_t(0), n);
     return;
   }
-  std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> errors(threads);
-  const std::size_t chunk = (n + threads - 1) / threads;
-  for (std::size_t t = 1; t < threads; ++t) {
-    const std::size_t b = t * chunk, e = std::min(n, b + chunk);
-    pool.emplace_back([&, t, b, e] {
-      try {
-        if (b < e) body(b, e);
-      } catch (...) {
-        errors[t] = std::current_exception();
-      }
-    });
-  }
-  try {
-    body(std::size_t(0), std::min(n, chunk));
-  } catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  const std::size_t size = (n + chunks - 1) / chunks;
+  detail::ThreadPool::instance().run(chunks, unsigned(threads), [&](std::size_t c) {
+    const std::size_t b = c * size, e = std::min(n, b + size);
+    if (b < e) body(b, e);
+  });
 }
 
 }  // namespace raycontact
