@@ -147,6 +147,7 @@ struct ContactRun {
   std::size_t casting_faces = 0, target_faces = 0;
   double build_ms = 0, eval_ms = 0;
   ThicknessResult<double> casting_th, target_th;
+  std::vector<std::string> warnings;
 };
 
 /// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
@@ -187,6 +188,28 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
   run.report = evaluate(policy, pair, o.pose, run.fields);
   run.eval_ms = ms_since(t0);
   run.casting_faces = pair.casting.face_count();
+  // Input sanity: implausible sizes (units) and normals that do not face each other.
+  for (const auto& [name, mesh] : {std::pair<const char*, const TriangleMesh<double>*>{"casting", &pair.casting},
+                                   {"target", &pair.target}}) {
+    const MeshDiagnostics d = diagnose(*mesh);
+    if (d.bbox_diagonal > 1.0 || d.bbox_diagonal < 1e-3)
+      run.warnings.push_back(std::string(name) + " mesh: " + d.warnings.front());
+    if (d.inconsistent_edges)
+      run.warnings.push_back(std::string(name) + " mesh: " + std::to_string(d.inconsistent_edges) +
+                             " edges join faces of opposite orientation (inconsistent winding)");
+  }
+  {
+    auto placed = pair.casting;
+    placed.transform(o.pose.linear(), o.pose.translation());
+    const FacingReport f = check_facing(placed, pair.target_tree, pair.config.max_proximity - pair.config.min_proximity);
+    if (f.aligned > f.opposed)
+      run.warnings.push_back("the normals of " + std::to_string(f.aligned) + " of " + std::to_string(f.faces_with_hit) +
+                             " casting faces point the same way as the target faces they hit: one mesh is probably "
+                             "flipped (both need outward normals, facing each other)");
+  }
+  if (run.report.total.faces_beyond_thickness)
+    run.warnings.push_back(std::to_string(run.report.total.faces_beyond_thickness) +
+                           " faces overlap deeper than the layer thickness (d >= h)");
   run.target_faces = pair.target.face_count();
   if (!o.vtp.empty()) {
     std::vector<double> region(pair.casting.face_count(), 0.0), face(pair.casting.face_count());
@@ -226,7 +249,9 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
               << ",\n  \"thickness_rays\": {\"casting_missed\": " << r.casting_th.missed
               << ", \"casting_clamped\": " << r.casting_th.clamped << ", \"target_missed\": " << r.target_th.missed
               << ", \"target_clamped\": " << r.target_th.clamped << "},\n  \"time_ms\": {\"tree_build\": "
-              << jnum(r.build_ms) << ", \"evaluate\": " << jnum(r.eval_ms) << "}\n}\n";
+              << jnum(r.build_ms) << ", \"evaluate\": " << jnum(r.eval_ms) << "},\n  \"warnings\": [";
+    for (std::size_t i = 0; i < r.warnings.size(); ++i) std::cout << (i ? ", " : "") << jstr(r.warnings[i]);
+    std::cout << "]\n}\n";
     return;
   }
   std::printf("casting %s (%zu faces) vs target %s (%zu faces)\n", o.casting.c_str(), r.casting_faces, o.target.c_str(),
@@ -243,6 +268,7 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
     std::printf("warning           %zu faces overlap beyond the layer thickness; %zu on the log law's linear continuation\n",
                 t.faces_beyond_thickness, t.faces_extrapolated);
   std::printf("time              tree %.2f ms, evaluation %.3f ms\n", r.build_ms, r.eval_ms);
+  for (const auto& w : r.warnings) std::printf("warning           %s\n", w.c_str());
 }
 
 ContactOptions parse_contact(Args& a) {

@@ -68,15 +68,9 @@ class WideCollapser {
  public:
   using T = typename BV::Scalar;
   WideCollapser(const Tree<BV>& bin, WideTree<T>& out) : bin_(bin), out_(out) {
+    // The binary AABBs already contain their triangles with padding (BvFit): box() reads them.
+    if constexpr (std::is_same_v<BV, Aabb<T>>) return;
     box_.resize(bin.nodes.size());
-    if constexpr (std::is_same_v<BV, Aabb<T>>) {
-      // The binary AABBs already contain their triangles with padding (BvFit): reuse them.
-      for (std::size_t i = 0; i < bin.nodes.size(); ++i) {
-        box_[i].lo = cast<double>(bin.nodes[i].bv.lo);
-        box_[i].hi = cast<double>(bin.nodes[i].bv.hi);
-      }
-      return;
-    }
     // Exact (double) AABB of every binary node's triangles, bottom-up (children follow parents).
     for (std::size_t i = bin.nodes.size(); i-- > 0;) {
       const Node<BV>& nd = bin.nodes[i];
@@ -124,7 +118,7 @@ class WideCollapser {
         int best = -1;
         double best_area = -1;
         for (int i = 0; i < n; ++i)
-          if (!bin_.nodes[lanes[i]].is_leaf() && box_[lanes[i]].area() > best_area) best = i, best_area = box_[lanes[i]].area();
+          if (!bin_.nodes[lanes[i]].is_leaf() && box(lanes[i]).area() > best_area) best = i, best_area = box(lanes[i]).area();
         if (best < 0) break;
         const std::uint32_t open = lanes[best];
         lanes[best] = open + 1;
@@ -141,7 +135,7 @@ class WideCollapser {
         w.count[i] = 0;
         continue;
       }
-      const Box& b = box_[lanes[i]];
+      const Box b = box(lanes[i]);
       for (int a = 0; a < 3; ++a) {
         w.lo[a][i] = round_down(b.lo[a]);
         w.hi[a][i] = round_up(b.hi[a]);
@@ -176,6 +170,16 @@ class WideCollapser {
       return e.x * e.y + e.y * e.z + e.z * e.x;
     }
   };
+  Box box(std::uint32_t i) const {
+    if constexpr (std::is_same_v<BV, Aabb<T>>) {
+      Box b;
+      b.lo = cast<double>(bin_.nodes[i].bv.lo);
+      b.hi = cast<double>(bin_.nodes[i].bv.hi);
+      return b;
+    } else {
+      return box_[i];
+    }
+  }
   static float round_down(double v) { return round_down_f(v); }
   static float round_up(double v) { return round_up_f(v); }
   const Tree<BV>& bin_;
@@ -185,16 +189,11 @@ class WideCollapser {
 
 }  // namespace detail
 
-/// Collapses a binary tree (any bounding volume) into a 4-wide tree; leaves and their triangle
-/// order are kept, so both answer every query identically.
+namespace detail {
 template <class BV>
-[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(const Tree<BV>& bin) {
+void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   using T = typename BV::Scalar;
-  WideTree<T> out;
-  out.triangles = bin.triangles;
-  out.face_ids = bin.face_ids;
-  out.face_slots = bin.face_slots;
-  if (bin.nodes.empty()) return out;
+  if (bin.nodes.empty()) return;
   out.nodes.reserve(bin.nodes.size() / 2 + 1);
   detail::WideCollapser<BV> c(bin, out);
   c.collapse(0, 0);
@@ -204,6 +203,29 @@ template <class BV>
     for (int a = 0; a < 3; ++a)
       if (root.child[i] != UINT32_MAX) lo[a] = std::min(lo[a], T(root.lo[a][i])), hi[a] = std::max(hi[a], T(root.hi[a][i]));
   out.bounds = {lo, hi};
+}
+}  // namespace detail
+
+/// Collapses a binary tree (any bounding volume) into a 4-wide tree; leaves and their triangle
+/// order are kept, so both answer every query identically.
+template <class BV>
+[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(const Tree<BV>& bin) {
+  WideTree<typename BV::Scalar> out;
+  detail::collapse_nodes(bin, out);
+  out.triangles = bin.triangles;
+  out.face_ids = bin.face_ids;
+  out.face_slots = bin.face_slots;
+  return out;
+}
+
+/// Same, taking the binary tree's triangle arrays over instead of copying them.
+template <class BV>
+[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(Tree<BV>&& bin) {
+  WideTree<typename BV::Scalar> out;
+  detail::collapse_nodes(bin, out);
+  out.triangles = std::move(bin.triangles);
+  out.face_ids = std::move(bin.face_ids);
+  out.face_slots = std::move(bin.face_slots);
   return out;
 }
 
@@ -211,7 +233,7 @@ template <class BV>
 template <class Policy, class T>
 [[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
                                      const BuildConfig& cfg = {}) {
-  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, cfg));
+  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, cfg));  // rvalue: arrays are moved
 }
 
 }  // namespace raycontact
