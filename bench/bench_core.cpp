@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <raycontact/raycontact.hpp>
 
@@ -67,6 +68,21 @@ bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, 
   return true;
 }
 
+/// The knee pair with leaf size state.range(0), validated against brute force (nullopt: skipped).
+template <class Accel>
+std::optional<ContactPair<typename Accel::Scalar, Accel>> knee_pair(benchmark::State& state) {
+  using T = typename Accel::Scalar;
+  if (!knee<T>().ok) {
+    state.SkipWithError(("knee data not found at " + kKnee).c_str());
+    return std::nullopt;
+  }
+  BuildConfig bc;
+  bc.leaf_size = std::uint32_t(state.range(0));
+  auto pair = make_contact_pair<Accel>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), bc);
+  if (!validate_against_brute_force(state, pair)) return std::nullopt;
+  return pair;
+}
+
 template <class Accel>
 void BM_TreeBuild(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
@@ -84,11 +100,9 @@ void BM_TreeBuild(benchmark::State& state) {
 template <class Accel>
 void BM_ContactCold(benchmark::State& state) {
   using T = typename Accel::Scalar;
-  if (!knee<T>().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
-  BuildConfig bc;
-  bc.leaf_size = std::uint32_t(state.range(0));
-  const auto pair = make_contact_pair<Accel>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), bc);
-  if (!validate_against_brute_force(state, pair)) return;
+  std::optional<ContactPair<T, Accel>> made = knee_pair<Accel>(state);
+  if (!made) return;
+  const ContactPair<T, Accel>& pair = *made;
   ContactFields<T> fields;
   QueryStats stats;
   (void)evaluate(pair, Pose<T>::Identity(), fields, nullptr, &stats);
@@ -116,11 +130,9 @@ Pose<T> trajectory_pose(long step) {
 template <class Accel>
 void BM_ContactWarm(benchmark::State& state) {
   using T = typename Accel::Scalar;
-  if (!knee<T>().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
-  BuildConfig bc;
-  bc.leaf_size = std::uint32_t(state.range(0));
-  const auto pair = make_contact_pair<Accel>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), bc);
-  if (!validate_against_brute_force(state, pair)) return;
+  std::optional<ContactPair<T, Accel>> made = knee_pair<Accel>(state);
+  if (!made) return;
+  const ContactPair<T, Accel>& pair = *made;
   ContactFields<T> fields, check;
   ContactCache cache;
   // Cache must not change results along the trajectory.

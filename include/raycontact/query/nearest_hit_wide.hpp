@@ -253,9 +253,11 @@ RAYCONTACT_HD void nearest_hits(const WideTreeView<T>& tree, const Ray<T>* rays,
   std::size_t slot_ray[Lanes];
   std::size_t next = 0;
   int active = 0;
-  for (int l = 0; l < Lanes; ++l) {
+  // Gives lane l the next ray that needs traversal; rays that finish at once (outside the tree)
+  // are written straight away.
+  auto refill = [&](int l) {
     slot_ray[l] = SIZE_MAX;
-    while (next < n) {  // rays that finish at once (outside the tree) are written straight away
+    while (next < n) {
       const std::size_t i = next++;
       tr[l].start(tree, rays[i], t_min, t_max, opt, seeds ? seeds[i] : RayHit<T>::none());
       if (tr[l].done()) {
@@ -265,9 +267,10 @@ RAYCONTACT_HD void nearest_hits(const WideTreeView<T>& tree, const Ray<T>* rays,
       }
       slot_ray[l] = i;
       ++active;
-      break;
+      return;
     }
-  }
+  };
+  for (int l = 0; l < Lanes; ++l) refill(l);
   while (active > 0) {
     for (int l = 0; l < Lanes; ++l) {
       if (slot_ray[l] == SIZE_MAX) continue;
@@ -275,20 +278,8 @@ RAYCONTACT_HD void nearest_hits(const WideTreeView<T>& tree, const Ray<T>* rays,
       if (!tr[l].done()) continue;
       hits[slot_ray[l]] = tr[l].result();
       tr[l].add_stats(stats);
-      slot_ray[l] = SIZE_MAX;
       --active;
-      while (next < n) {
-        const std::size_t i = next++;
-        tr[l].start(tree, rays[i], t_min, t_max, opt, seeds ? seeds[i] : RayHit<T>::none());
-        if (tr[l].done()) {
-          hits[i] = tr[l].result();
-          tr[l].add_stats(stats);
-          continue;
-        }
-        slot_ray[l] = i;
-        ++active;
-        break;
-      }
+      refill(l);
     }
   }
 }
