@@ -13,6 +13,7 @@ set(RAYCONTACT_CUDA "AUTO" CACHE STRING "Build the CUDA component: AUTO (if nvcc
 set(RAYCONTACT_KNEE_DIR "${PROJECT_SOURCE_DIR}/../shared/data/knee-lenhart2015" CACHE PATH
     "Folder of the Lenhart 2015 knee meshes (tests and benchmarks skip when absent)")
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
@@ -33,7 +34,6 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/raycontact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS raycontact EXPORT raycontactTargets)
