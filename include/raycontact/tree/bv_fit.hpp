@@ -119,7 +119,18 @@ struct BvFit<Obb<T>> {
       cov /= double(3 * n);
     }
     Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns
-    if (cov.allFinite() && cov.norm() > 0) {
+    if (n == 1 && fm[prims[0]].area > 0) {
+      // One triangle (every leaf of the paper's tree): its longest edge, the in-plane
+      // perpendicular and the normal give the tightest box; no eigen-solve needed.
+      const FaceMoments& m = fm[prims[0]];
+      Eigen::Vector3d e[3] = {m.p[1] - m.p[0], m.p[2] - m.p[1], m.p[0] - m.p[2]};
+      int k = 0;
+      if (e[1].squaredNorm() > e[k].squaredNorm()) k = 1;
+      if (e[2].squaredNorm() > e[k].squaredNorm()) k = 2;
+      axes.col(0) = e[k].normalized();
+      axes.col(2) = e[0].cross(-e[2]).normalized();
+      axes.col(1) = axes.col(2).cross(axes.col(0));
+    } else if (cov.allFinite() && cov.norm() > 0) {
       // Scale to unit size first: computeDirect is accurate only for well-scaled matrices.
       const double scale = cov.cwiseAbs().maxCoeff();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
