@@ -57,10 +57,11 @@ const std::vector<std::int32_t>& brute_force_faces() {
   return faces;
 }
 
-template <class T, class Accel>
-bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, Accel>& pair) {
+/// Checks that evaluating the pair with `policy` hits, face for face, what brute force hits.
+template <class T, class Accel, class Policy = SequentialPolicy>
+bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, Accel>& pair, const Policy& policy = {}) {
   ContactFields<T> fields;
-  (void)evaluate(pair, Pose<T>::Identity(), fields);
+  (void)evaluate(policy, pair, Pose<T>::Identity(), fields);
   if (fields.target_face != brute_force_faces<T>()) {
     state.SkipWithError("tree hits differ from the brute-force reference");
     return false;
@@ -88,13 +89,19 @@ void BM_TreeBuild(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
   BuildConfig cfg;
   cfg.leaf_size = std::uint32_t(state.range(0));
-  using TreeT = typename TreeTypeFor<Accel>::type;
+  // Validate first: the tree built with this configuration answers every casting ray as brute force.
+  const auto tree = build_accel<Accel>(seq, knee().femur, cfg);
+  const std::vector<std::int32_t>& reference = brute_force_faces<double>();
+  for (std::size_t f = 0; f < knee().tibia.face_count(); ++f)
+    if (nearest_hit(tree.view(), Ray<double>{knee().tibia.centroids()[f], knee().tibia.normals()[f]}, -0.01, 0.01).face !=
+        reference[f])
+      return state.SkipWithError("tree hits differ from the brute-force reference");
   for (auto _ : state) {
-    TreeT t = build_accel(seq, knee().femur, cfg, static_cast<const TreeT*>(nullptr));
+    auto t = build_accel<Accel>(seq, knee().femur, cfg);
     benchmark::DoNotOptimize(t.nodes.data());
   }
   state.counters["triangles/s"] = benchmark::Counter(double(knee().femur.face_count()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["nodes"] = double(build_accel(seq, knee().femur, cfg, static_cast<const TreeT*>(nullptr)).nodes.size());
+  state.counters["nodes"] = double(tree.nodes.size());
 }
 
 template <class Accel>
@@ -162,6 +169,7 @@ void BM_ContactParallel(benchmark::State& state) {
   const auto pair = make_contact_pair(seq, knee().tibia, knee().femur, Layer<double>{}, Layer<double>{}, knee_config<double>());
   ContactFields<double> fields;
   const ParallelPolicy policy(unsigned(state.range(0)), 256);
+  if (!validate_against_brute_force(state, pair, policy)) return;
   for (auto _ : state) {
     auto r = evaluate(policy, pair, Pose<double>::Identity(), fields);
     benchmark::DoNotOptimize(r.total.force);

@@ -1,6 +1,7 @@
 #pragma once
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -11,6 +12,16 @@ namespace test {
 inline std::string knee_dir() { return RAYCONTACT_KNEE_DIR; }
 inline bool have_knee() { return std::filesystem::exists(knee_dir() + "/lenhart2015-R-femur-cartilage.stl"); }
 inline std::string tmp(const std::string& name) { return std::string(RAYCONTACT_TEST_TMP) + "/" + name; }
+
+/// The message of the raycontact::Error that f throws, or "" when it throws none.
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const raycontact::Error& e) {
+    return e.what();
+  }
+  return "";
+}
 
 /// Bumpy, randomly rotated height field: a stand-in for a cartilage surface (metres scale).
 template <class T>

@@ -238,12 +238,7 @@ TEST_CASE("thickness from a ray to the bone; misses use the fallback and are cou
 TEST_CASE("bad parameters and inputs are rejected with a clear message") {
   auto pair = sphere_pair<double>(10, PressureLaw::logarithmic);
   auto expect = [](const std::function<void()>& f, const std::string& text) {
-    std::string msg;
-    try {
-      f();
-    } catch (const Error& e) {
-      msg = e.what();
-    }
+    const std::string msg = test::error_of(f);
     INFO(msg);
     CHECK(msg.find(text) != std::string::npos);
   };

@@ -39,3 +39,21 @@ TEST_CASE("diagnostics: counts, density, boundary, orientation, non-manifold, du
   CHECK(d.warnings[0].find("millimetre file read as metres") != std::string::npos);
   CHECK(d.density_per_mm2 == doctest::Approx(2e-6));
 }
+
+TEST_CASE("facing check: opposed outward normals, and a flipped mesh detected") {
+  // Casting plate at z = 0 with normals +z; target plate 1 mm above with normals -z (outward,
+  // facing the casting plate), then the same target flipped.
+  const auto casting = make_height_field<double>(0, 0.01, 0, 0.01, 10, 10, [](double, double) { return 0.0; });
+  auto target = make_height_field<double>(-0.002, 0.012, -0.002, 0.012, 14, 14, [](double, double) { return 0.001; }, true);
+  FacingReport r = check_facing(casting, build_wide(seq, target), 0.01);
+  CHECK(r.faces_with_hit == casting.face_count());
+  CHECK(r.opposed == casting.face_count());
+  CHECK(r.aligned == 0);
+  CHECK(r.hits_in_front == casting.face_count());  // a 1 mm gap along +normal
+  target.flip_orientation();
+  r = check_facing(casting, build<Obb<double>>(target), 0.01);
+  CHECK(r.aligned == casting.face_count());
+  CHECK(r.opposed == 0);
+  // Out of reach: nothing within 0.5 mm.
+  CHECK(check_facing(casting, build_wide(seq, target), 0.0005).faces_with_hit == 0);
+}

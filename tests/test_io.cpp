@@ -13,15 +13,6 @@ void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 std::string base64(const std::string& in) {
   static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -95,30 +86,30 @@ TEST_CASE("STL: binary and ASCII round trip, welding, unit scale, 'solid' header
 
 TEST_CASE("STL: bad input gives errors that name the file and the line or count") {
   write_bytes(test::tmp("empty.stl"), "");
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("empty.stl")); }).find("empty.stl: empty file") != std::string::npos);
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("missing-file.stl")); }).find("cannot open") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("empty.stl")); }).find("empty.stl: empty file") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("missing-file.stl")); }).find("cannot open") != std::string::npos);
   write_bytes(test::tmp("short.stl"), std::string(60, 'x'));
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("short.stl")); }).find("too short") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("short.stl")); }).find("too short") != std::string::npos);
 
   std::string bytes = detail::read_file_bytes(test::tmp("rt.stl"));
   write_bytes(test::tmp("truncated.stl"), bytes.substr(0, bytes.size() - 17));
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("truncated.stl")); }).find("truncated or corrupt") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("truncated.stl")); }).find("truncated or corrupt") != std::string::npos);
   std::string huge = bytes;  // a count near 2^32 must not be allocated
   const std::uint32_t count = 0xFFFFFFF0u;
   std::memcpy(huge.data() + 80, &count, 4);
   write_bytes(test::tmp("huge_count.stl"), huge);
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("huge_count.stl")); }).find("4294967280 triangles") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("huge_count.stl")); }).find("4294967280 triangles") != std::string::npos);
 
   write_bytes(test::tmp("badnum.stl"),
               "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0.5.3 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n");
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("badnum.stl")); }).find("badnum.stl:5: ASCII STL: malformed number '0.5.3'") !=
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("badnum.stl")); }).find("badnum.stl:5: ASCII STL: malformed number '0.5.3'") !=
         std::string::npos);
   write_bytes(test::tmp("noendloop.stl"),
               "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendfacet\nendsolid\n");
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("noendloop.stl")); }).find(":7:") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("noendloop.stl")); }).find(":7:") != std::string::npos);
   write_bytes(test::tmp("nan.stl"),
               "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n");
-  CHECK(error_of([] { (void)read_stl<double>(test::tmp("nan.stl")); }).find("triangle 0 has a non-finite") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("nan.stl")); }).find("triangle 0 has a non-finite") != std::string::npos);
   // mesh-info can still load it, to report it.
   CHECK(read_stl<double>(test::tmp("nan.stl"), ReadOptions{1.0, true}).face_count() == 1);
 }
@@ -129,11 +120,11 @@ TEST_CASE("OBJ: quads and n-gons triangulated, negative indices, errors name the
   write_bytes(test::tmp("neg.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -4/1 -3/2 -2/3\nf 1 3 4\n");
   check_square(read_mesh<double>(test::tmp("neg.obj")));
   write_bytes(test::tmp("range.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nf 1 2 9\n");
-  CHECK(error_of([] { (void)read_obj<double>(test::tmp("range.obj")); }).find("range.obj:5: OBJ: face index 9 out of range") !=
+  CHECK(test::error_of([] { (void)read_obj<double>(test::tmp("range.obj")); }).find("range.obj:5: OBJ: face index 9 out of range") !=
         std::string::npos);
   write_bytes(test::tmp("zero.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 0 1 2\n");
-  CHECK(error_of([] { (void)read_obj<double>(test::tmp("zero.obj")); }).find(":4:") != std::string::npos);
-  CHECK(error_of([] { (void)read_mesh<double>(test::tmp("x.ply")); }).find("unknown mesh format") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_obj<double>(test::tmp("zero.obj")); }).find(":4:") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_mesh<double>(test::tmp("x.ply")); }).find("unknown mesh format") != std::string::npos);
 }
 
 TEST_CASE("VTP: ascii, inline binary, appended raw and base64; the writer's output reads back") {
@@ -179,19 +170,19 @@ TEST_CASE("VTP: ascii, inline binary, appended raw and base64; the writer's outp
                            appended("type=\"Int32\" Name=\"connectivity\"", p.size()),
                            appended("type=\"Int64\" Name=\"offsets\"", p.size() + c.size()),
                            "<AppendedData encoding=\"raw\">\n_" + p + c + o + "\n</AppendedData>\n"));
-  CHECK(error_of([] { (void)read_vtp<double>(test::tmp("badoff.vtp")); }).find("header says") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("badoff.vtp")); }).find("header says") != std::string::npos);
   write_bytes(test::tmp("trunc64.vtp"),
               vtp_document(binary_array("type=\"Float32\" NumberOfComponents=\"3\"", with_header(square_points)).substr(0, 80) + "</DataArray>",
                            ascii_conn, ascii_off));
-  CHECK(error_of([] { (void)read_vtp<double>(test::tmp("trunc64.vtp")); }).find("base64") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("trunc64.vtp")); }).find("base64") != std::string::npos);
   std::string z = vtp_document(ascii_pts, ascii_conn, ascii_off);
   z.replace(z.find("header_type"), 0, "compressor=\"vtkZLibDataCompressor\" ");
   write_bytes(test::tmp("zlib.vtp"), z);
-  CHECK(error_of([] { (void)read_vtp<double>(test::tmp("zlib.vtp")); }).find("uncompressed") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("zlib.vtp")); }).find("uncompressed") != std::string::npos);
   write_bytes(test::tmp("enc.vtp"), vtp_document(ascii_pts, ascii_conn, "<DataArray type=\"Int64\" Name=\"offsets\" format=\"uuencode\">3 6</DataArray>"));
-  CHECK(error_of([] { (void)read_vtp<double>(test::tmp("enc.vtp")); }).find("unknown format") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("enc.vtp")); }).find("unknown format") != std::string::npos);
   write_bytes(test::tmp("range.vtp"), vtp_document(ascii_pts, "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 0 2 7</DataArray>", ascii_off));
-  CHECK(error_of([] { (void)read_vtp<double>(test::tmp("range.vtp")); }).find("references point 7") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("range.vtp")); }).find("references point 7") != std::string::npos);
 
   // Writer -> reader round trip with cell arrays.
   const auto mesh = test::random_surface<double>(2, 6);

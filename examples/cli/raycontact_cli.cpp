@@ -29,15 +29,31 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Parses "3", "3mm", "10MPa": value times the suffix's SI factor, or times default_scale without one.
-double parse_quantity(const std::string& flag, const std::string& text, double default_scale, bool length) {
-  std::size_t pos = 0;
+/// The number at the start of text; pos gets the length it took. A clear error when there is none.
+double leading_number(const std::string& flag, const std::string& text, std::size_t& pos) {
+  pos = 0;
   double v = 0;
   try {
     v = std::stod(text, &pos);
   } catch (...) {
-    throw UsageError(flag + ": '" + text + "' is not a number");
+    pos = 0;
   }
+  if (pos == 0) throw UsageError(flag + ": '" + text + "' is not a number");
+  return v;
+}
+
+/// A plain number (no unit suffix).
+double parse_number(const std::string& flag, const std::string& text) {
+  std::size_t pos = 0;
+  const double v = leading_number(flag, text, pos);
+  if (pos != text.size()) throw UsageError(flag + ": '" + text + "' is not a number");
+  return v;
+}
+
+/// Parses "3", "3mm", "10MPa": value times the suffix's SI factor, or times default_scale without one.
+double parse_quantity(const std::string& flag, const std::string& text, double default_scale, bool length) {
+  std::size_t pos = 0;
+  const double v = leading_number(flag, text, pos);
   const std::string suffix = text.substr(pos);
   static const std::map<std::string, double> lengths{{"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}, {"um", 1e-6}};
   static const std::map<std::string, double> moduli{{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"GPa", 1e9}};
@@ -46,6 +62,13 @@ double parse_quantity(const std::string& flag, const std::string& text, double d
   const auto it = table.find(suffix);
   if (it == table.end()) throw UsageError(flag + ": unknown unit '" + suffix + "' in '" + text + "'");
   return v * it->second;
+}
+
+/// --units m|mm: the scale of mesh files and of lengths given without a suffix.
+double parse_units(const std::string& text) {
+  if (text == "m") return 1.0;
+  if (text == "mm") return 1e-3;
+  throw UsageError("--units must be m or mm");
 }
 
 /// Minimal flag parser: --name value... ; flags may repeat their values count.
@@ -177,10 +200,10 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
     std::vector<double> v;
     std::stringstream ss(o.regions.substr(6));
     std::string item;
-    while (std::getline(ss, item, ',')) v.push_back(parse_quantity("--regions", item, 1.0, true));
+    while (std::getline(ss, item, ','))  // point: lengths in --units (or suffixed); normal: numbers
+      v.push_back(v.size() < 3 ? parse_quantity("--regions", item, o.units, true) : parse_number("--regions", item));
     if (v.size() != 6) throw UsageError("--regions plane: needs 6 comma-separated numbers");
-    pair.casting_region = plane_regions(pair.casting, Vec3<double>{v[0] * o.units, v[1] * o.units, v[2] * o.units},
-                                        Vec3<double>{v[3], v[4], v[5]});
+    pair.casting_region = plane_regions(pair.casting, Vec3<double>{v[0], v[1], v[2]}, Vec3<double>{v[3], v[4], v[5]});
     pair.region_count = 2;
   }
   validate(pair);
@@ -193,20 +216,19 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
                                    {"target", &pair.target}}) {
     const MeshDiagnostics d = diagnose(*mesh);
     if (d.bbox_diagonal > 1.0 || d.bbox_diagonal < 1e-3)
-      run.warnings.push_back(std::string(name) + " mesh: " + d.warnings.front());
+      run.warnings.push_back(std::string(name) + " mesh: bounding-box diagonal " + std::to_string(d.bbox_diagonal) +
+                             " m is implausible for a joint: check --units");
     if (d.inconsistent_edges)
       run.warnings.push_back(std::string(name) + " mesh: " + std::to_string(d.inconsistent_edges) +
                              " edges join faces of opposite orientation (inconsistent winding)");
   }
-  {
-    auto placed = pair.casting;
-    placed.transform(o.pose.linear(), o.pose.translation());
-    const FacingReport f = check_facing(placed, pair.target_tree, pair.config.max_proximity - pair.config.min_proximity);
-    if (f.aligned > f.opposed)
-      run.warnings.push_back("the normals of " + std::to_string(f.aligned) + " of " + std::to_string(f.faces_with_hit) +
-                             " casting faces point the same way as the target faces they hit: one mesh is probably "
-                             "flipped (both need outward normals, facing each other)");
-  }
+  auto placed = pair.casting;  // in the target frame: for the facing check and the VTP overlay
+  placed.transform(o.pose.linear(), o.pose.translation());
+  const FacingReport facing = check_facing(placed, pair.target_tree, pair.config.max_proximity - pair.config.min_proximity);
+  if (facing.aligned > facing.opposed)
+    run.warnings.push_back("the normals of " + std::to_string(facing.aligned) + " of " + std::to_string(facing.faces_with_hit) +
+                           " casting faces point the same way as the target faces they hit: one mesh is probably "
+                           "flipped (both need outward normals, facing each other)");
   if (run.report.total.faces_beyond_thickness)
     run.warnings.push_back(std::to_string(run.report.total.faces_beyond_thickness) +
                            " faces overlap deeper than the layer thickness (d >= h)");
@@ -217,8 +239,6 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
       face[f] = run.fields.target_face[f];
       if (!pair.casting_region.empty()) region[f] = pair.casting_region[f];
     }
-    auto placed = pair.casting;  // written in the target frame, so it overlays the target in ParaView
-    placed.transform(o.pose.linear(), o.pose.translation());
     write_vtp(o.vtp, placed,
               {{"pressure_Pa", run.fields.pressure, 1}, {"depth_m", run.fields.depth, 1},
                {"thickness_m", run.fields.thickness, 1}, {"hit_face", face, 1}, {"region", region, 1}});
@@ -273,11 +293,7 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
 
 ContactOptions parse_contact(Args& a) {
   ContactOptions o;
-  if (auto u = a.value("--units")) {
-    if (*u == "m") o.units = 1.0;
-    else if (*u == "mm") o.units = 1e-3;
-    else throw UsageError("--units must be m or mm");
-  }
+  if (auto u = a.value("--units")) o.units = parse_units(*u);
   auto req = [&](const char* name) {
     auto v = a.value(name);
     if (!v) throw UsageError(std::string(name) + " is required");
@@ -296,7 +312,7 @@ ContactOptions parse_contact(Args& a) {
     if (auto v = a.value(name)) out = parse_quantity(name, *v, 1.0, false);
   };
   auto num = [&](const char* name, double& out) {
-    if (auto v = a.value(name)) out = parse_quantity(name, *v, 1.0, false);
+    if (auto v = a.value(name)) out = parse_number(name, *v);
   };
   double E = o.casting_layer.youngs_modulus, nu = o.casting_layer.poissons_ratio, h = o.casting_layer.thickness;
   mod("--E", E);
@@ -325,7 +341,11 @@ ContactOptions parse_contact(Args& a) {
     o.tree = *t;
   }
   o.json = a.flag("--json");
-  if (auto t = a.value("--threads")) o.threads = unsigned(std::stoul(*t));
+  if (auto t = a.value("--threads")) {
+    const double n = parse_number("--threads", *t);
+    if (!(n >= 0 && n <= 4096 && n == std::floor(n))) throw UsageError("--threads must be a whole number >= 0");
+    o.threads = unsigned(n);
+  }
   if (auto mp = a.values("--moment-point", 3))
     for (int k = 0; k < 3; ++k) o.config.moment_point[k] = parse_quantity("--moment-point", (*mp)[std::size_t(k)], o.units, true);
   Eigen::Vector3d tr = Eigen::Vector3d::Zero();
@@ -333,7 +353,8 @@ ContactOptions parse_contact(Args& a) {
   if (auto t = a.values("--translate", 3))
     for (int k = 0; k < 3; ++k) tr[k] = parse_quantity("--translate", (*t)[std::size_t(k)], o.units, true);
   if (auto r = a.values("--rotate-xyz", 3))
-    R = rotation_xyz_degrees(std::stod((*r)[0]), std::stod((*r)[1]), std::stod((*r)[2]));
+    R = rotation_xyz_degrees(parse_number("--rotate-xyz", (*r)[0]), parse_number("--rotate-xyz", (*r)[1]),
+                             parse_number("--rotate-xyz", (*r)[2]));
   if (auto pf = a.value("--pose")) {
     std::ifstream in(*pf);
     if (!in) throw Error(*pf + ": cannot open pose file");
@@ -367,7 +388,7 @@ int cmd_contact(Args& a) {
 // ---------------------------------------------------------------- mesh-info
 int cmd_mesh_info(Args& a) {
   double units = 1.0;
-  if (auto u = a.value("--units")) units = *u == "mm" ? 1e-3 : (*u == "m" ? 1.0 : throw UsageError("--units must be m or mm"));
+  if (auto u = a.value("--units")) units = parse_units(*u);
   const auto against = a.value("--against");
   const bool json = a.flag("--json");
   const auto file = a.positional();

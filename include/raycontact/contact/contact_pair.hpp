@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -45,15 +46,13 @@ struct TreeTypeFor<WideTree<T>> {
 };
 
 /// Builds the tree type of TreeTypeFor<Accel> over a mesh.
-template <class BV, class Policy, class T>
-Tree<BV> build_accel(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh, const BuildConfig& cfg,
-                     const Tree<BV>*) {
-  return build<BV>(policy.derived(), mesh, cfg);
-}
-template <class T, class Policy>
-WideTree<T> build_accel(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh, const BuildConfig& cfg,
-                        const WideTree<T>*) {
-  return build_wide(policy, mesh, cfg);
+template <class Accel, class Policy, class T>
+[[nodiscard]] typename TreeTypeFor<Accel>::type build_accel(const ExecutionPolicy<Policy>& policy,
+                                                            const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+  if constexpr (std::is_same_v<typename TreeTypeFor<Accel>::type, WideTree<T>>)
+    return build_wide(policy, mesh, cfg);
+  else
+    return build<Accel>(policy.derived(), mesh, cfg);
 }
 
 /// One casting mesh (tibia, patella) against one target mesh (femur) with its prebuilt tree,
@@ -128,7 +127,7 @@ template <class Accel = void, class Policy, class T>
   require_valid(casting, "casting mesh");
   require_valid(target, "target mesh");
   ContactPair<T, A> pair;
-  pair.target_tree = build_accel(policy, target, build_config, static_cast<const typename ContactPair<T, A>::TreeType*>(nullptr));
+  pair.target_tree = build_accel<A>(policy, target, build_config);
   pair.casting = std::move(casting);
   pair.target = std::move(target);
   pair.casting_layer = casting_layer;

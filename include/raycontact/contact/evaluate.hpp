@@ -63,7 +63,8 @@ FaceKernelParams<T> face_kernel_params(const ContactPair<T, Accel>& pair) {
 }
 
 /// Depth, thickness and pressure of casting face `casting_face` given its nearest hit (Eq. 2 with
-/// the sign convention of contact/depth.hpp: d = -t along the outward casting normal).
+/// the sign convention of contact/depth.hpp: d = -t along the outward casting normal). Plain
+/// data in and out: the per-face kernel a device back end shares.
 template <class T>
 [[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE FaceContact<T> face_contact(const RayHit<T>& hit, const FaceKernelParams<T>& k,
                                                                          std::uint32_t casting_face, bool seeded) {
@@ -81,21 +82,6 @@ template <class T>
   r.beyond_thickness = p.beyond_thickness;
   r.extrapolated = p.extrapolated;
   return r;
-}
-
-/// One casting face: ray from its centre c along its outward normal n (both in the target frame),
-/// nearest target hit in the window (seeded with the cached face when it is still hit), depth
-/// d = -t (Eq. 2), thickness and pressure. The per-thread kernel of device back ends.
-template <class View>
-[[nodiscard]] RAYCONTACT_HD FaceContact<typename View::Scalar> evaluate_face(
-    const View& tree, const FaceKernelParams<typename View::Scalar>& k, const Vec3<typename View::Scalar>& c,
-    const Vec3<typename View::Scalar>& n, std::uint32_t casting_face, std::int32_t cached_face, QueryStats* stats) {
-  using T = typename View::Scalar;
-  const Ray<T> ray{c, n};
-  const QueryOptions opt{k.facing_only};
-  RayHit<T> seed = RayHit<T>::none();
-  if (cached_face >= 0) seed = intersect_face(tree, ray, k.t_min, k.t_max, cached_face, opt);
-  return face_contact(nearest_hit(tree, ray, k.t_min, k.t_max, opt, seed, stats), k, casting_face, seed.valid());
 }
 
 namespace detail {

@@ -1,33 +1,15 @@
 #pragma once
-#include <cstdint>
-#include <cstring>
-#include <limits>
-
 #include "config.hpp"
 
 namespace raycontact::detail {
 
-/// Neighbour of a finite float toward +inf (up) or -inf (down), by bit arithmetic (std::nextafter
-/// is an out-of-line libm call, too slow for a per-ray path).
-RAYCONTACT_HD RAYCONTACT_INLINE float next_float_up(float f) {
-  if (f != f || f == std::numeric_limits<float>::infinity()) return f;
-  if (f == 0.0f) return std::numeric_limits<float>::denorm_min();
-  std::uint32_t u;
-  std::memcpy(&u, &f, 4);
-  u = f > 0.0f ? u + 1 : u - 1;
-  std::memcpy(&f, &u, 4);
-  return f;
+/// A float no smaller (float_above) or no greater (float_below) than v: v moved outward by a
+/// relative 2^-20 (8 float ulps, far more than the half-ulp rounding of the conversion) and by
+/// 1e-30 before rounding; infinities stay infinite. Cheap enough for per-ray paths
+/// (std::nextafter is an out-of-line libm call).
+RAYCONTACT_HD RAYCONTACT_INLINE float float_above(double v) {
+  return float((v >= 0 ? v * (1 + 0x1p-20) : v * (1 - 0x1p-20)) + 1e-30);
 }
-RAYCONTACT_HD RAYCONTACT_INLINE float next_float_down(float f) { return -next_float_up(-f); }
-
-/// Largest float <= v and smallest float >= v: conservative conversions from double.
-RAYCONTACT_HD RAYCONTACT_INLINE float round_down_f(double v) {
-  const float f = float(v);
-  return double(f) > v ? next_float_down(f) : f;
-}
-RAYCONTACT_HD RAYCONTACT_INLINE float round_up_f(double v) {
-  const float f = float(v);
-  return double(f) < v ? next_float_up(f) : f;
-}
+RAYCONTACT_HD RAYCONTACT_INLINE float float_below(double v) { return -float_above(-v); }
 
 }  // namespace raycontact::detail

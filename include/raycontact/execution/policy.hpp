@@ -1,9 +1,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
-#include <exception>
 #include <thread>
-#include <vector>
 
 #include "thread_pool.hpp"
 

@@ -31,7 +31,7 @@ template <class T>
   return intersect(box, ray.origin, Vec3<T>{T(1) / ray.dir.x, T(1) / ray.dir.y, T(1) / ray.dir.z}, t_min, t_max);
 }
 
-/// Per-ray precomputation for repeated AABB tests (see BoxTester in query/nearest_hit.hpp).
+/// Per-ray precomputation for repeated AABB tests (see BoxTesterOf in query/nearest_hit.hpp).
 template <class T>
 struct AabbRay {
   Vec3<T> origin, inv_dir;

@@ -11,13 +11,8 @@ template <class T>
 [[nodiscard]] RayHit<T> nearest_hit_brute_force(const TriangleMesh<T>& mesh, const Ray<T>& ray, T t_min, T t_max,
                                                 const QueryOptions& opt = {}) {
   RayHit<T> best = RayHit<T>::none();
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const TriangleEdges<T> tri = mesh.triangle(f);
-    const RayHit<T> h = intersect(tri, ray, t_min, t_max, std::int32_t(f));
-    if (!h.valid() || !nearer(h.t, h.face, best.t, best.face)) continue;
-    if (opt.facing_only && !detail::facing(tri, ray, h.t)) continue;
-    best = h;
-  }
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    detail::improve(mesh.triangle(f), ray, t_min, t_max, std::int32_t(f), opt, best);
   return best;
 }
 

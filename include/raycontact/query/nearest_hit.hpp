@@ -41,19 +41,31 @@ RAYCONTACT_HD RAYCONTACT_INLINE bool facing(const TriangleEdges<T>& tri, const R
   const T s = dot(cross(tri.e1, tri.e2), ray.dir);
   return t >= T(0) ? s < T(0) : s > T(0);
 }
+
+/// The one acceptance rule of every query: replaces `best` by the hit of `tri` (face `face`) if
+/// that hit lies in [lo, hi], passes the facing filter and comes first in the order `nearer`.
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE bool improve(const TriangleEdges<T>& tri, const Ray<T>& ray, T lo, T hi,
+                                             std::int32_t face, const QueryOptions& opt, RayHit<T>& best) {
+  const RayHit<T> h = intersect(tri, ray, lo, hi, face);
+  if (!h.valid() || !nearer(h.t, h.face, best.t, best.face)) return false;
+  if (opt.facing_only && !facing(tri, ray, h.t)) return false;
+  best = h;
+  return true;
+}
 }  // namespace detail
 
-/// Tests one face of the tree (by mesh face index), e.g. the face hit at the previous time step.
-template <class BV>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE RayHit<typename BV::Scalar> intersect_face(
-    const TreeView<BV>& tree, const Ray<typename BV::Scalar>& ray, typename BV::Scalar t_min,
-    typename BV::Scalar t_max, std::int32_t face, const QueryOptions& opt = {}) {
-  using T = typename BV::Scalar;
-  if (face < 0 || std::uint32_t(face) >= tree.face_count) return RayHit<T>::none();
-  const TriangleEdges<T>& tri = tree.triangles[tree.face_slots[face]];
-  RayHit<T> h = intersect(tri, ray, t_min, t_max, face);
-  if (h.valid() && opt.facing_only && !detail::facing(tri, ray, h.t)) return RayHit<T>::none();
-  return h;
+/// Tests one face of a tree (binary or wide view, by mesh face index), e.g. the face hit at the
+/// previous time step: its hit in [t_min, t_max] that passes the facing filter, or none.
+template <class View>
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE RayHit<typename View::Scalar> intersect_face(
+    const View& tree, const Ray<typename View::Scalar>& ray, typename View::Scalar t_min,
+    typename View::Scalar t_max, std::int32_t face, const QueryOptions& opt = {}) {
+  using T = typename View::Scalar;
+  RayHit<T> best = RayHit<T>::none();
+  if (face >= 0 && std::uint32_t(face) < tree.face_count)
+    detail::improve(tree.triangles[tree.face_slots[face]], ray, t_min, t_max, face, opt, best);
+  return best;
 }
 
 /// Nearest hit of the line origin + t dir, t in [t_min, t_max] (both signs), with the tree's
@@ -98,13 +110,8 @@ template <class BV>
     if (nd.is_leaf()) {
       for (std::uint32_t i = nd.index; i < nd.index + nd.count; ++i) {
         ++tris_tested;
-        const TriangleEdges<T>& tri = tree.triangles[i];
-        const auto face = std::int32_t(tree.face_ids[i]);
-        const RayHit<T> h = intersect(tri, ray, lo, hi, face);
-        if (!h.valid() || !nearer(h.t, h.face, best.t, best.face)) continue;
-        if (opt.facing_only && !detail::facing(tri, ray, h.t)) continue;
-        best = h;
-        best_abs = h.t < T(0) ? -h.t : h.t;
+        if (!detail::improve(tree.triangles[i], ray, lo, hi, std::int32_t(tree.face_ids[i]), opt, best)) continue;
+        best_abs = best.t < T(0) ? -best.t : best.t;
         lo = t_min > -best_abs ? t_min : -best_abs;
         hi = t_max < best_abs ? t_max : best_abs;
       }

@@ -90,18 +90,6 @@ RAYCONTACT_HD RAYCONTACT_INLINE int test_lanes(const WideNode& n, const WideRay&
 
 }  // namespace detail
 
-/// Tests one face (by mesh face index), e.g. the previous step's hit.
-template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE RayHit<T> intersect_face(const WideTreeView<T>& tree, const Ray<T>& ray,
-                                                                      T t_min, T t_max, std::int32_t face,
-                                                                      const QueryOptions& opt = {}) {
-  if (face < 0 || std::uint32_t(face) >= tree.face_count) return RayHit<T>::none();
-  const TriangleEdges<T>& tri = tree.triangles[tree.face_slots[face]];
-  RayHit<T> h = intersect(tri, ray, t_min, t_max, face);
-  if (h.valid() && opt.facing_only && !detail::facing(tri, ray, h.t)) return RayHit<T>::none();
-  return h;
-}
-
 namespace detail {
 
 /// One nearest-hit traversal of a wide tree as a resumable state machine: step() visits one node.
@@ -135,9 +123,9 @@ class WideTraversal {
       w = std::max(std::abs(lo_), std::abs(hi_));
     }
     wr_ = make_wide_ray(ray, w);
-    lo_f_ = widen_down(lo_);
-    hi_f_ = widen_up(hi_);
-    best_f_ = widen_up(best_abs_);
+    lo_f_ = float_below(lo_);
+    hi_f_ = float_above(hi_);
+    best_f_ = float_above(best_abs_);
     stack_[top_++] = {0u, 0.0f};
   }
   [[nodiscard]] RAYCONTACT_HD bool done() const { return top_ == 0; }
@@ -189,28 +177,14 @@ class WideTraversal {
     return __builtin_ctz(v);
 #endif
   }
-  /// Float bounds no tighter than v: a relative 2^-20 is far more than float's half-ulp rounding.
-  RAYCONTACT_HD static RAYCONTACT_INLINE float widen_up(T v) {
-    const double d = double(v);
-    return float(d + (d < 0 ? -d : d) * 0x1p-20 + 1e-30);
-  }
-  RAYCONTACT_HD static RAYCONTACT_INLINE float widen_down(T v) {
-    const double d = double(v);
-    return float(d - (d < 0 ? -d : d) * 0x1p-20 - 1e-30);
-  }
   RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(std::uint32_t s) {
     ++tris_;
-    const TriangleEdges<T>& tri = tree_->triangles[s];
-    const auto face = std::int32_t(tree_->face_ids[s]);
-    const RayHit<T> h = intersect(tri, ray_, lo_, hi_, face);
-    if (!h.valid() || !nearer(h.t, h.face, best_.t, best_.face)) return;
-    if (opt_.facing_only && !facing(tri, ray_, h.t)) return;
-    best_ = h;
-    best_abs_ = h.t < T(0) ? -h.t : h.t;
+    if (!improve(tree_->triangles[s], ray_, lo_, hi_, std::int32_t(tree_->face_ids[s]), opt_, best_)) return;
+    best_abs_ = best_.t < T(0) ? -best_.t : best_.t;
     lo_ = t_min_ > -best_abs_ ? t_min_ : -best_abs_;
     hi_ = t_max_ < best_abs_ ? t_max_ : best_abs_;
-    best_f_ = widen_up(best_abs_);
-    const float lf = widen_down(lo_), hf = widen_up(hi_);
+    best_f_ = float_above(best_abs_);
+    const float lf = float_below(lo_), hf = float_above(hi_);
     lo_f_ = lf > lo_f_ ? lf : lo_f_;
     hi_f_ = hf < hi_f_ ? hf : hi_f_;
   }

@@ -92,9 +92,47 @@ struct BvFit<Obb<T>> {
   using FaceData = FaceMoments;
   static std::vector<FaceMoments> face_data(const TriangleMesh<T>& mesh) { return face_moments(mesh); }
   /// Axes: eigenvectors of the area-weighted covariance of the triangles (Gottschalk et al. 1996,
-  /// as PQP fits them); extents: from the vertices projected on those axes; padded.
+  /// as PQP fits them; a single triangle uses its own frame); extents: from the vertices
+  /// projected on those axes; padded.
   static Obb<T> fit(const std::vector<FaceMoments>& fm, const std::uint32_t* prims, std::size_t n,
                     Eigen::Matrix3d& split_axes) {
+    const Eigen::Matrix3d axes = principal_axes(fm, prims, n);  // columns
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& p : fm[prims[i]].p) {
+        const Eigen::Vector3d q = axes.transpose() * p;
+        lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+      }
+    const Eigen::Vector3d center = axes * (0.5 * (lo + hi));
+    const double pad = ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() + ScalarTraits<T>::box_padding_abs;
+    // Padding also covers the rounding of centre and axes to T (relative error ~ epsilon(T)).
+    const double rounding = 8.0 * double(std::numeric_limits<T>::epsilon()) * ((hi - lo).norm() + center.norm());
+    Obb<T> box;
+    for (int k = 0; k < 3; ++k) {
+      box.center[k] = T(center[k]);
+      box.axis[k] = {T(axes(0, k)), T(axes(1, k)), T(axes(2, k))};
+      box.half[k] = T(0.5 * (hi[k] - lo[k]) + pad + rounding);
+    }
+    split_axes = axes;
+    return box;
+  }
+  /// Box axes for faces prims[0, n): a single triangle's own frame, else the covariance's
+  /// eigenvectors (largest variance first), else (degenerate input) the coordinate axes.
+  static Eigen::Matrix3d principal_axes(const std::vector<FaceMoments>& fm, const std::uint32_t* prims, std::size_t n) {
+    Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns
+    if (n == 1 && fm[prims[0]].area > 0) {
+      // One triangle (every leaf of the paper's tree): its longest edge, the in-plane
+      // perpendicular and the normal give the tightest box; no eigen-solve needed.
+      const FaceMoments& m = fm[prims[0]];
+      Eigen::Vector3d e[3] = {m.p[1] - m.p[0], m.p[2] - m.p[1], m.p[0] - m.p[2]};
+      int k = 0;
+      if (e[1].squaredNorm() > e[k].squaredNorm()) k = 1;
+      if (e[2].squaredNorm() > e[k].squaredNorm()) k = 2;
+      axes.col(0) = e[k].normalized();
+      axes.col(2) = e[0].cross(-e[2]).normalized();
+      axes.col(1) = axes.col(2).cross(axes.col(0));
+      return axes;
+    }
     double area = 0;
     Eigen::Vector3d am = Eigen::Vector3d::Zero();
     Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -118,19 +156,7 @@ struct BvFit<Obb<T>> {
         for (const auto& p : fm[prims[i]].p) cov += (p - mean) * (p - mean).transpose();
       cov /= double(3 * n);
     }
-    Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns
-    if (n == 1 && fm[prims[0]].area > 0) {
-      // One triangle (every leaf of the paper's tree): its longest edge, the in-plane
-      // perpendicular and the normal give the tightest box; no eigen-solve needed.
-      const FaceMoments& m = fm[prims[0]];
-      Eigen::Vector3d e[3] = {m.p[1] - m.p[0], m.p[2] - m.p[1], m.p[0] - m.p[2]};
-      int k = 0;
-      if (e[1].squaredNorm() > e[k].squaredNorm()) k = 1;
-      if (e[2].squaredNorm() > e[k].squaredNorm()) k = 2;
-      axes.col(0) = e[k].normalized();
-      axes.col(2) = e[0].cross(-e[2]).normalized();
-      axes.col(1) = axes.col(2).cross(axes.col(0));
-    } else if (cov.allFinite() && cov.norm() > 0) {
+    if (cov.allFinite() && cov.norm() > 0) {
       // Scale to unit size first: computeDirect is accurate only for well-scaled matrices.
       const double scale = cov.cwiseAbs().maxCoeff();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
@@ -143,24 +169,7 @@ struct BvFit<Obb<T>> {
         axes.col(2) = axes.col(0).cross(axes.col(1));
       }
     }
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
-    for (std::size_t i = 0; i < n; ++i)
-      for (const auto& p : fm[prims[i]].p) {
-        const Eigen::Vector3d q = axes.transpose() * p;
-        lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
-      }
-    const Eigen::Vector3d center = axes * (0.5 * (lo + hi));
-    const double pad = ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() + ScalarTraits<T>::box_padding_abs;
-    // Padding also covers the rounding of centre and axes to T (relative error ~ epsilon(T)).
-    const double rounding = 8.0 * double(std::numeric_limits<T>::epsilon()) * ((hi - lo).norm() + center.norm());
-    Obb<T> box;
-    for (int k = 0; k < 3; ++k) {
-      box.center[k] = T(center[k]);
-      box.axis[k] = {T(axes(0, k)), T(axes(1, k)), T(axes(2, k))};
-      box.half[k] = T(0.5 * (hi[k] - lo[k]) + pad + rounding);
-    }
-    split_axes = axes;
-    return box;
+    return axes;
   }
   static Eigen::Vector3d extents(const Obb<T>& b) {
     return Eigen::Vector3d(double(b.half.x), double(b.half.y), double(b.half.z));

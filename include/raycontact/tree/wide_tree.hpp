@@ -52,7 +52,6 @@ struct WideTree {
   std::vector<std::uint32_t> face_ids;
   std::vector<std::uint32_t> face_slots;
   Aabb<T> bounds{};
-  std::uint32_t depth = 0;
 
   [[nodiscard]] WideTreeView<T> view() const {
     return {nodes.data(), std::uint32_t(nodes.size()), triangles.data(), face_ids.data(), face_slots.data(),
@@ -102,7 +101,8 @@ class WideCollapser {
     }
   }
 
-  std::uint32_t collapse(std::uint32_t bin_node, std::uint32_t depth) {
+  /// Appends the wide node over binary node `bin_node` and, depth first, its inner lanes.
+  void collapse(std::uint32_t bin_node) {
     const std::uint32_t self = std::uint32_t(out_.nodes.size());
     out_.nodes.emplace_back();
     std::uint32_t lanes[4];
@@ -117,15 +117,17 @@ class WideCollapser {
       while (n < 4) {
         int best = -1;
         double best_area = -1;
-        for (int i = 0; i < n; ++i)
-          if (!bin_.nodes[lanes[i]].is_leaf() && box(lanes[i]).area() > best_area) best = i, best_area = box(lanes[i]).area();
+        for (int i = 0; i < n; ++i) {
+          if (bin_.nodes[lanes[i]].is_leaf()) continue;
+          const double area = box(lanes[i]).area();
+          if (area > best_area) best = i, best_area = area;
+        }
         if (best < 0) break;
         const std::uint32_t open = lanes[best];
         lanes[best] = open + 1;
         lanes[n++] = bin_.nodes[open].index;
       }
     }
-    std::uint32_t max_depth = depth;
     for (int i = 0; i < 4; ++i) {
       WideNode& w = out_.nodes[self];
       if (i >= n) {
@@ -137,22 +139,19 @@ class WideCollapser {
       }
       const Box b = box(lanes[i]);
       for (int a = 0; a < 3; ++a) {
-        w.lo[a][i] = round_down(b.lo[a]);
-        w.hi[a][i] = round_up(b.hi[a]);
+        w.lo[a][i] = float_below(b.lo[a]);
+        w.hi[a][i] = float_above(b.hi[a]);
       }
       const Node<BV>& c = bin_.nodes[lanes[i]];
       if (c.is_leaf()) {
         w.child[i] = c.index;
         w.count[i] = c.count;
       } else {
-        const std::uint32_t sub = collapse(lanes[i], depth + 1);  // may reallocate: index again
-        out_.nodes[self].child[i] = sub;
-        out_.nodes[self].count[i] = 0;
-        max_depth = std::max(max_depth, out_.depth);
+        w.child[i] = std::uint32_t(out_.nodes.size());  // the subtree starts at the next node
+        w.count[i] = 0;
+        collapse(lanes[i]);  // may reallocate out_.nodes: w is not used after this
       }
     }
-    out_.depth = std::max(max_depth, depth + 1);
-    return self;
   }
 
  private:
@@ -180,23 +179,18 @@ class WideCollapser {
       return box_[i];
     }
   }
-  static float round_down(double v) { return round_down_f(v); }
-  static float round_up(double v) { return round_up_f(v); }
   const Tree<BV>& bin_;
   WideTree<T>& out_;
   std::vector<Box> box_;
 };
 
-}  // namespace detail
-
-namespace detail {
 template <class BV>
 void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   using T = typename BV::Scalar;
   if (bin.nodes.empty()) return;
   out.nodes.reserve(bin.nodes.size() / 2 + 1);
-  detail::WideCollapser<BV> c(bin, out);
-  c.collapse(0, 0);
+  WideCollapser<BV> c(bin, out);
+  c.collapse(0);
   const WideNode& root = out.nodes[0];
   Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()}, hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
   for (int i = 0; i < 4; ++i)
