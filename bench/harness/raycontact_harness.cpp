@@ -1,0 +1,613 @@
+// raycontact-harness: the paper's mesh-density study (Sec. 2.6, Figures 6 and 7).
+//
+// At one pose (the casting body pushed along the joint's compressive axis until the contact force
+// equals a target load, found at the finest density), both cartilage meshes are generated or
+// remeshed at each density of a log-spaced sweep; for each level the harness reports the contact
+// metrics and their error against the finest level, and times the CPU paths (sequential and
+// parallel, cold and warm cache, the paper's binary OBB tree, a binary AABB tree, the default wide
+// tree and the brute-force loop under a time cap). Output: harness.csv, harness.md and, through
+// bench/plot_harness.py, the figures.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <raycontact/mesh/quality.hpp>
+#include <raycontact/mesh/remesh.hpp>
+#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/query/box_census.hpp>
+#include <raycontact/raycontact.hpp>
+
+using namespace raycontact;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Options {
+  std::string out = "results/harness";
+  bool quick = false;
+  std::string pair = "tf";  // tf: tibia on femur, pf: patella on femur
+  bool real_knee = false;
+  std::string knee_dir = RAYCONTACT_KNEE_DIR;
+  std::string casting, target, casting_bone, target_bone;  // user files (override the knee)
+  std::vector<double> densities;
+  int levels = 0;
+  double min_density = 0.02, max_density = 144;
+  double body_mass = 61, bw_multiple = 2.5, load = 0;  // load (N) overrides body weights
+  double youngs = 5e6, nu = 0.45;
+  std::string law = "log";
+  double brute_cap = 60;  // seconds per level
+  double census_rays = 20000;
+  unsigned threads = 0;
+  bool plots = true;
+  Vec3<double> axis{0, 0, 0};    // compressive axis in the target frame (default per pair)
+  Vec3<double> offset{0, 0, 0};  // casting frame origin in the target frame at the model pose
+  bool offset_given = false, axis_given = false;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "raycontact-harness: " << why << "\n"
+            << "usage: raycontact-harness [--quick] [--out DIR] [--pair tf|pf] [--real-knee [--knee-dir DIR]]\n"
+               "         [--casting F --target F [--casting-bone F] [--target-bone F] [--offset X,Y,Z] [--axis X,Y,Z]]\n"
+               "         [--densities A,B,..] [--levels N] [--min-density D] [--max-density D]\n"
+               "         [--body-mass KG] [--bw X] [--load N] [--E PA] [--nu V] [--law log|linear]\n"
+               "         [--brute-cap S] [--census-rays N] [--threads N] [--no-plots]\n"
+               "Densities in triangles/mm^2, lengths in metres. Defaults: the built-in synthetic knee,\n"
+               "tibia on femur, 2.5 x body weight of a 61 kg subject, E = 5 MPa, nu = 0.45, log law (the paper).\n";
+  std::exit(2);
+}
+
+std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !std::isfinite(x)) usage("not a number list: " + s);
+    v.push_back(x);
+  }
+  return v;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  bool levels_given = false, max_given = false, cap_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) usage("missing value after " + a);
+      return argv[++i];
+    };
+    auto num = [&]() {
+      const std::string s = next();
+      char* end = nullptr;
+      const double x = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(x)) usage("not a number after " + a + ": " + s);
+      return x;
+    };
+    auto vec = [&]() {
+      const auto v = parse_list(next());
+      if (v.size() != 3) usage(a + " needs X,Y,Z");
+      return Vec3<double>{v[0], v[1], v[2]};
+    };
+    if (a == "--quick") o.quick = true;
+    else if (a == "--out") o.out = next();
+    else if (a == "--pair") o.pair = next();
+    else if (a == "--real-knee") o.real_knee = true;
+    else if (a == "--knee-dir") o.knee_dir = next();
+    else if (a == "--casting") o.casting = next();
+    else if (a == "--target") o.target = next();
+    else if (a == "--casting-bone") o.casting_bone = next();
+    else if (a == "--target-bone") o.target_bone = next();
+    else if (a == "--densities") o.densities = parse_list(next());
+    else if (a == "--levels") o.levels = int(num()), levels_given = true;
+    else if (a == "--min-density") o.min_density = num();
+    else if (a == "--max-density") o.max_density = num(), max_given = true;
+    else if (a == "--body-mass") o.body_mass = num();
+    else if (a == "--bw") o.bw_multiple = num();
+    else if (a == "--load") o.load = num();
+    else if (a == "--E") o.youngs = num();
+    else if (a == "--nu") o.nu = num();
+    else if (a == "--law") o.law = next();
+    else if (a == "--brute-cap") o.brute_cap = num(), cap_given = true;
+    else if (a == "--census-rays") o.census_rays = num();
+    else if (a == "--threads") o.threads = unsigned(num());
+    else if (a == "--no-plots") o.plots = false;
+    else if (a == "--offset") o.offset = vec(), o.offset_given = true;
+    else if (a == "--axis") o.axis = vec(), o.axis_given = true;
+    else if (a == "--help" || a == "-h") usage("help");
+    else usage("unknown option " + a);
+  }
+  if (o.pair != "tf" && o.pair != "pf") usage("--pair must be tf or pf");
+  if (o.law != "log" && o.law != "linear") usage("--law must be log or linear");
+  if (o.casting.empty() != o.target.empty()) usage("--casting and --target go together");
+  if (o.quick) {
+    if (!max_given) o.max_density = o.real_knee || !o.casting.empty() ? 10 : 20;
+    if (!levels_given) o.levels = 12;
+    if (!cap_given) o.brute_cap = 3;
+    o.census_rays = std::min(o.census_rays, 5000.0);
+  }
+  if (o.levels == 0) o.levels = 14;
+  if (o.densities.empty()) {
+    if (o.levels < 2 || !(o.min_density > 0) || !(o.max_density > o.min_density)) usage("need --levels >= 2 and 0 < min < max density");
+    for (int k = 0; k < o.levels; ++k)
+      o.densities.push_back(o.min_density * std::pow(o.max_density / o.min_density, double(k) / (o.levels - 1)));
+    if (2.6 > o.min_density && 2.6 < o.max_density) o.densities.push_back(2.6);  // the paper's converged density
+  }
+  std::sort(o.densities.begin(), o.densities.end());
+  o.densities.erase(std::unique(o.densities.begin(), o.densities.end()), o.densities.end());
+  for (double d : o.densities)
+    if (!(d > 0) || d > 2000) usage("densities must be in (0, 2000] triangles/mm^2");
+  if (!(o.body_mass > 0) || !(o.bw_multiple > 0) || o.load < 0) usage("load, body mass and multiple must be positive");
+  if (!o.axis_given) o.axis = o.pair == "tf" ? Vec3<double>{0, 1, 0} : Vec3<double>{-1, 0, 0};
+  if (!(norm(o.axis) > 0)) usage("--axis must not be zero");
+  o.axis = normalized(o.axis);
+  return o;
+}
+
+/// The meshes of one density level, ready for a contact pair.
+struct LevelMeshes {
+  TriangleMesh<double> casting, target;
+  std::vector<double> casting_h, target_h;
+  std::size_t thickness_missed = 0;
+  MeshQuality qc, qt;
+  double prepare_s = 0;
+};
+
+/// Where meshes come from: the synthetic knee (generated at each density) or files (remeshed).
+class Source {
+ public:
+  explicit Source(const Options& o) : o_(o) {
+    if (!o.casting.empty()) {
+      files_ = true;
+      load(o.casting, o.target, o.casting_bone, o.target_bone);
+      if (o.offset_given) offset_ = o.offset;
+      name_ = o.casting + " on " + o.target;
+    } else if (o.real_knee) {
+      files_ = true;
+      const std::string d = o.knee_dir + "/lenhart2015-R-";
+      const std::string c = o.pair == "tf" ? "tibia" : "patella";
+      if (!std::filesystem::exists(d + "femur-cartilage.stl"))
+        throw Error("--real-knee: no Lenhart 2015 meshes in " + o.knee_dir + " (set --knee-dir)");
+      load(d + c + "-cartilage.stl", d + "femur-cartilage.stl", d + c + "-bone.stl", d + "femur-bone.stl");
+      if (o.pair == "pf") offset_ = {0.053, 0.005, 0.004};  // pf_r default pose (the data README)
+      if (o.offset_given) offset_ = o.offset;
+      name_ = std::string("real knee (Lenhart 2015), ") + (o.pair == "tf" ? "tibia" : "patella") + " on femur, remeshed";
+    } else {
+      name_ = std::string("synthetic knee, ") + (o.pair == "tf" ? "tibia" : "patella") + " on femur";
+      if (o.pair == "pf") offset_ = make_synthetic_knee<double>(0.05).patella_origin;
+      if (o.offset_given) offset_ = o.offset;
+    }
+  }
+  const std::string& name() const { return name_; }
+  Vec3<double> offset() const { return offset_; }
+
+  LevelMeshes at(double density) const {
+    const auto t0 = Clock::now();
+    LevelMeshes m;
+    if (!files_) {
+      SyntheticKnee<double> k = make_synthetic_knee<double>(density);
+      const bool tf = o_.pair == "tf";
+      m.casting = tf ? std::move(k.tibia_cartilage) : std::move(k.patella_cartilage);
+      m.target = std::move(k.femur_cartilage);
+      // Thickness the paper's way: a ray from each face to its bone.
+      const auto cb = build_wide(par, tf ? k.tibia_bone : k.patella_bone, BuildConfig{});
+      const auto tb = build_wide(par, k.femur_bone, BuildConfig{});
+      auto hc = compute_thickness(par, m.casting, cb), ht = compute_thickness(par, m.target, tb);
+      m.casting_h = std::move(hc.thickness);
+      m.target_h = std::move(ht.thickness);
+      m.thickness_missed = hc.missed + ht.missed;
+    } else {
+      RemeshConfig rc;
+      rc.density_per_mm2 = density;
+      m.casting = remesh(casting_, rc);
+      m.target = remesh(target_, rc);
+      if (casting_bone_tree_) {
+        auto h = compute_thickness(par, m.casting, *casting_bone_tree_);
+        m.casting_h = std::move(h.thickness);
+        m.thickness_missed += h.missed;
+      }
+      if (target_bone_tree_) {
+        auto h = compute_thickness(par, m.target, *target_bone_tree_);
+        m.target_h = std::move(h.thickness);
+        m.thickness_missed += h.missed;
+      }
+    }
+    m.qc = mesh_quality(m.casting);
+    m.qt = mesh_quality(m.target);
+    m.prepare_s = seconds_since(t0);
+    return m;
+  }
+
+ private:
+  void load(const std::string& c, const std::string& t, const std::string& cb, const std::string& tb) {
+    casting_ = read_mesh<double>(c);
+    target_ = read_mesh<double>(t);
+    if (!cb.empty()) casting_bone_tree_ = std::make_shared<WideTree<double>>(build_wide(par, read_mesh<double>(cb), BuildConfig{}));
+    if (!tb.empty()) target_bone_tree_ = std::make_shared<WideTree<double>>(build_wide(par, read_mesh<double>(tb), BuildConfig{}));
+  }
+  const Options& o_;
+  bool files_ = false;
+  std::string name_;
+  Vec3<double> offset_{0, 0, 0};
+  TriangleMesh<double> casting_, target_;
+  std::shared_ptr<WideTree<double>> casting_bone_tree_, target_bone_tree_;
+};
+
+Layer<double> layer(const Options& o) {
+  Layer<double> l;
+  l.youngs_modulus = o.youngs;
+  l.poissons_ratio = o.nu;
+  l.thickness = 0.003;
+  return l;
+}
+
+ContactConfig<double> contact_config(const Options& o) {
+  ContactConfig<double> c;
+  c.law = o.law == "log" ? PressureLaw::logarithmic : PressureLaw::linear;
+  return c;
+}
+
+template <class Accel>
+ContactPair<double, Accel> make_pair_for(const Options& o, const LevelMeshes& m) {
+  auto p = make_contact_pair<Accel>(seq, m.casting, m.target, layer(o), layer(o), contact_config(o));
+  p.casting_thickness = m.casting_h;
+  p.target_thickness = m.target_h;
+  validate(p);
+  return p;
+}
+
+Pose<double> pose_at(const Options& o, const Vec3<double>& offset, double delta) {
+  Pose<double> p = Pose<double>::Identity();
+  p.translation() = Eigen::Vector3d(offset.x + delta * o.axis.x, offset.y + delta * o.axis.y, offset.z + delta * o.axis.z);
+  return p;
+}
+
+/// Median of repeated timings (ms): at least min_reps runs and until min_total_ms is spent.
+double median_ms(const std::function<void()>& f, int min_reps, double min_total_ms) {
+  std::vector<double> t;
+  const auto start = Clock::now();
+  while (int(t.size()) < min_reps || (seconds_since(start) * 1e3 < min_total_ms && t.size() < 1000)) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(seconds_since(t0) * 1e3);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+double build_ms(const std::function<void()>& f, int reps) { return median_ms(f, reps, 0); }
+
+struct Metrics {
+  double force = 0, mean_p = 0, max_p = 0, area = 0;
+  Vec3<double> cop{0, 0, 0};
+  std::size_t faces = 0;
+};
+
+Metrics metrics(const ContactReport<double>& r, const Vec3<double>& axis) {
+  Metrics m;
+  m.force = -dot(r.total.force, axis);  // the compressive reaction on the casting body
+  m.mean_p = r.total.mean_pressure_area_weighted;
+  m.max_p = r.total.max_pressure;
+  m.area = r.total.contact_area;
+  m.cop = r.total.center_of_pressure;
+  m.faces = r.total.contacting_faces;
+  return m;
+}
+
+struct Row {
+  double requested = 0;
+  LevelMeshes meshes;  // counts and quality only (meshes freed after the level)
+  Metrics m;
+  double err_p = 0, err_area = 0, err_cop = 0;
+  double build_wide = 0, build_obb = 0, build_aabb = 0;
+  double seq_cold = 0, seq_warm = 0, par_cold = 0, obb = 0, aabb = 0;
+  double wide_boxes = 0, obb_boxes = 0, aabb_boxes = 0, wide_tris = 0, obb_tris = 0, aabb_tris = 0;
+  double obb_census_hit = 0, obb_census_fp = 0, aabb_census_hit = 0, aabb_census_fp = 0;
+  std::size_t census_rays = 0;
+  double brute = -1;
+  std::string brute_status = "not run";
+  std::size_t brute_mismatches = 0;
+};
+
+/// Brute force: every casting ray against every target face, with the same pressure kernel.
+/// Stops (returns < 0) once `cap_s` is exceeded: its time is only ever measured.
+double brute_force_ms(const ContactPair<double>& pair, const Pose<double>& pose, const ContactFields<double>& reference,
+                      double cap_s, std::size_t& mismatches) {
+  const auto t0 = Clock::now();
+  const FaceKernelParams<double> k = face_kernel_params(pair);
+  const Eigen::Matrix3d R = pose.linear();
+  const Eigen::Vector3d tr = pose.translation();
+  double psum = 0;
+  mismatches = 0;
+  for (std::size_t f = 0; f < pair.casting.face_count(); ++f) {
+    if ((f & 31) == 0 && seconds_since(t0) > cap_s) return -1;
+    if (!(pair.casting.areas()[f] > 0)) continue;
+    const Vec3<double>& c0 = pair.casting.centroids()[f];
+    const Vec3<double>& n0 = pair.casting.normals()[f];
+    const Eigen::Vector3d c = R * Eigen::Vector3d(c0.x, c0.y, c0.z) + tr, n = R * Eigen::Vector3d(n0.x, n0.y, n0.z);
+    const Ray<double> ray{{c.x(), c.y(), c.z()}, {n.x(), n.y(), n.z()}};
+    const RayHit<double> h = nearest_hit_brute_force(pair.target, ray, k.t_min, k.t_max);
+    const FaceContact<double> fc = face_contact(h, k, std::uint32_t(f), false);
+    psum += fc.pressure;
+    if (fc.target_face != reference.target_face[f]) ++mismatches;
+  }
+  const double ms = seconds_since(t0) * 1e3;
+  if (!std::isfinite(psum)) mismatches = pair.casting.face_count();
+  return ms;
+}
+
+std::string machine_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+}
+
+/// A number for CSV/markdown; "" for NaN/Inf and for the -1 of "not measured" times.
+std::string fmt(double x, int prec = 4) {
+  if (!std::isfinite(x)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, x);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Options o = parse(argc, argv);
+  std::filesystem::create_directories(o.out);
+  const auto t_start = Clock::now();
+  const Source src(o);
+  const double load = o.load > 0 ? o.load : o.bw_multiple * o.body_mass * 9.81;
+  const ParallelPolicy pol(o.threads);
+  std::printf("raycontact-harness: %s, %zu densities %.3g..%.3g triangles/mm^2%s\n", src.name().c_str(), o.densities.size(),
+              o.densities.front(), o.densities.back(), o.quick ? " (quick)" : "");
+  std::printf("  machine: %s; parallel runs use %u threads\n", machine_name().c_str(), pol.thread_count());
+
+  // 1. The pose: at the finest density, push the casting body along the axis until the
+  //    compressive force equals the load (bracket, then Illinois regula falsi on the force).
+  const double finest = o.densities.back();
+  LevelMeshes fine = src.at(finest);
+  auto fine_pair = make_pair_for<WideTree<double>>(o, fine);
+  ContactFields<double> fields;
+  auto force_at = [&](double delta) {
+    return metrics(evaluate(pol, fine_pair, pose_at(o, src.offset(), delta), fields), o.axis).force - load;
+  };
+  double a = 0, fa = force_at(a), b = 0, fb = fa;
+  const double step = 2.5e-4;
+  int guard = 0;
+  if (fa < 0) {
+    do b += step, fb = force_at(b); while (fb < 0 && ++guard < 80);
+    a = b - step, fa = force_at(a);
+  } else {
+    do a -= step, fa = force_at(a); while (fa > 0 && ++guard < 80);
+    b = a + step, fb = force_at(b);
+  }
+  if (fa > 0 || fb < 0) throw Error("could not bracket the target load along the compressive axis (20 mm searched)");
+  double delta = b;
+  int side = 0;
+  for (int it = 0; it < 60; ++it) {
+    delta = (a * fb - b * fa) / (fb - fa);
+    const double fd = force_at(delta);
+    if (std::abs(fd) < 1e-4 * load || b - a < 1e-9) break;
+    if (fd < 0) {
+      a = delta, fa = fd;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = delta, fb = fd;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  const Pose<double> pose = pose_at(o, src.offset(), delta);
+  const Metrics ref = metrics(evaluate(pol, fine_pair, pose, fields), o.axis);
+  std::printf("  pose: casting body moved %.4f mm along (%.3g, %.3g, %.3g): force %.1f N (target %.1f N = %.2f x %.0f kg x g)\n",
+              delta * 1e3, o.axis.x, o.axis.y, o.axis.z, ref.force, load, load / (o.body_mass * 9.81), o.body_mass);
+  fine_pair = {};
+  fine = {};
+
+  // 2. The sweep, coarse to fine.
+  std::vector<Row> rows;
+  bool brute_over_cap = false;
+  double work_done = 0, work_total = 0;
+  for (double d : o.densities) work_total += d;
+  for (std::size_t li = 0; li < o.densities.size(); ++li) {
+    const double dens = o.densities[li];
+    Row row;
+    row.requested = dens;
+    LevelMeshes m = src.at(dens);
+    const int reps = o.quick ? 3 : 5;
+    const double min_ms = o.quick ? 30 : 200;
+    auto wide = make_pair_for<WideTree<double>>(o, m);
+    auto obb = make_pair_for<Obb<double>>(o, m);
+    auto aabb = make_pair_for<Aabb<double>>(o, m);
+    row.build_wide = build_ms([&] { (void)build_wide(seq, m.target, BuildConfig{}); }, reps);
+    row.build_obb = build_ms([&] { (void)build<Obb<double>>(seq, m.target, BuildConfig{}); }, reps);
+    row.build_aabb = build_ms([&] { (void)build<Aabb<double>>(seq, m.target, BuildConfig{}); }, reps);
+
+    ContactFields<double> f_wide, f_other;
+    const ContactReport<double> rep = evaluate(seq, wide, pose, f_wide);
+    row.m = metrics(rep, o.axis);
+    // The three trees must agree face for face (one acceptance rule, one order).
+    (void)evaluate(seq, obb, pose, f_other);
+    if (f_other.target_face != f_wide.target_face) throw Error("OBB and wide trees disagree at density " + fmt(dens));
+    (void)evaluate(seq, aabb, pose, f_other);
+    if (f_other.target_face != f_wide.target_face) throw Error("AABB and wide trees disagree at density " + fmt(dens));
+    QueryStats sw, so, sa;
+    (void)evaluate(seq, wide, pose, f_other, nullptr, &sw);
+    (void)evaluate(seq, obb, pose, f_other, nullptr, &so);
+    (void)evaluate(seq, aabb, pose, f_other, nullptr, &sa);
+    const double nrays = double(m.casting.face_count());
+    row.wide_boxes = double(sw.boxes_tested) / nrays, row.wide_tris = double(sw.triangles_tested) / nrays;
+    row.obb_boxes = double(so.boxes_tested) / nrays, row.obb_tris = double(so.triangles_tested) / nrays;
+    row.aabb_boxes = double(sa.boxes_tested) / nrays, row.aabb_tris = double(sa.triangles_tested) / nrays;
+
+    row.seq_cold = median_ms([&] { (void)evaluate(seq, wide, pose, f_other); }, reps, min_ms);
+    row.par_cold = median_ms([&] { (void)evaluate(pol, wide, pose, f_other); }, reps, min_ms);
+    row.obb = median_ms([&] { (void)evaluate(seq, obb, pose, f_other); }, reps, min_ms);
+    row.aabb = median_ms([&] { (void)evaluate(seq, aabb, pose, f_other); }, reps, min_ms);
+    {  // warm: alternate between the pose and a step of 0.05 mm / 0.1 deg, each seeded by the last
+      Pose<double> p2 = pose;
+      p2.translate(Eigen::Vector3d(5e-5, 0, 0));
+      p2.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979323846 / 180, Eigen::Vector3d(o.axis.x, o.axis.y, o.axis.z)));
+      ContactCache cache;
+      (void)evaluate(seq, wide, pose, f_other, &cache);
+      int flip = 0;
+      row.seq_warm = median_ms([&] { (void)evaluate(seq, wide, (flip++ & 1) ? pose : p2, f_other, &cache); }, reps, min_ms);
+    }
+    {  // census on up to census_rays casting faces, evenly spread
+      const std::size_t n = m.casting.face_count();
+      const std::size_t stride = std::max<std::size_t>(1, std::size_t(double(n) / std::max(1.0, o.census_rays)));
+      const FaceKernelParams<double> k = face_kernel_params(wide);
+      BoxCensus co, ca;
+      const Eigen::Matrix3d R = pose.linear();
+      const Eigen::Vector3d tr = pose.translation();
+      for (std::size_t f = 0; f < n; f += stride) {
+        const Vec3<double>& c0 = m.casting.centroids()[f];
+        const Vec3<double>& n0 = m.casting.normals()[f];
+        const Eigen::Vector3d c = R * Eigen::Vector3d(c0.x, c0.y, c0.z) + tr, nn = R * Eigen::Vector3d(n0.x, n0.y, n0.z);
+        const Ray<double> ray{{c.x(), c.y(), c.z()}, {nn.x(), nn.y(), nn.z()}};
+        co += box_census(obb.target_tree.view(), ray, k.t_min, k.t_max);
+        ca += box_census(aabb.target_tree.view(), ray, k.t_min, k.t_max);
+        ++row.census_rays;
+      }
+      const double cr = double(std::max<std::size_t>(1, row.census_rays));
+      row.obb_census_hit = double(co.boxes_hit) / cr, row.obb_census_fp = double(co.false_positives) / cr;
+      row.aabb_census_hit = double(ca.boxes_hit) / cr, row.aabb_census_fp = double(ca.false_positives) / cr;
+    }
+    if (brute_over_cap) {
+      row.brute_status = "skipped (a coarser level exceeded the cap)";
+    } else {
+      row.brute = brute_force_ms(wide, pose, f_wide, o.brute_cap, row.brute_mismatches);
+      if (row.brute < 0) {
+        row.brute_status = "exceeded cap of " + fmt(o.brute_cap) + " s";
+        brute_over_cap = true;
+      } else if (row.brute_mismatches) {
+        throw Error("brute force and tree disagree on " + std::to_string(row.brute_mismatches) + " faces at density " + fmt(dens));
+      } else {
+        row.brute_status = "ok";
+      }
+    }
+    m.casting = {};
+    m.target = {};
+    m.casting_h.clear();
+    m.target_h.clear();
+    row.meshes = std::move(m);
+    rows.push_back(std::move(row));
+    work_done += dens;
+    const double el = seconds_since(t_start);
+    const Row& r = rows.back();
+    std::printf("[%2zu/%zu] %8.3f tri/mm^2 (reached %.3f / %.3f): %7zu x %7zu faces | F %7.1f N, mean %.3f MPa, area %7.1f mm^2 "
+                "| seq %.3g ms, par %.3g, warm %.3g, OBB %.3g, AABB %.3g, brute %s | %.0f s elapsed, ~%.0f s left\n",
+                li + 1, o.densities.size(), dens, r.meshes.qc.density_per_mm2, r.meshes.qt.density_per_mm2, r.meshes.qc.faces,
+                r.meshes.qt.faces, r.m.force, r.m.mean_p * 1e-6, r.m.area * 1e6, r.seq_cold, r.par_cold, r.seq_warm, r.obb, r.aabb,
+                r.brute >= 0 ? (fmt(r.brute) + " ms").c_str() : r.brute_status.c_str(), el,
+                el * (work_total - work_done) / std::max(work_done, 1e-9));
+    std::fflush(stdout);
+  }
+
+  // 3. Errors against the finest level and the converged density.
+  const Row& fin = rows.back();
+  const double patch = std::sqrt(std::max(fin.m.area, 1e-12));  // COP error relative to the patch size
+  for (Row& r : rows) {
+    r.err_p = std::abs(r.m.mean_p - fin.m.mean_p) / std::max(fin.m.mean_p, 1e-30);
+    r.err_area = std::abs(r.m.area - fin.m.area) / std::max(fin.m.area, 1e-30);
+    r.err_cop = r.m.faces ? norm(r.m.cop - fin.m.cop) / patch : 1.0;
+  }
+  double converged = -1;
+  for (std::size_t i = rows.size(); i-- > 0;) {
+    const Row& r = rows[i];
+    if (std::max({r.err_p, r.err_area, r.err_cop}) <= 0.01) converged = r.requested;
+    else break;
+  }
+  const Row* at26 = nullptr;
+  for (const Row& r : rows)
+    if (!at26 || std::abs(std::log(r.requested / 2.6)) < std::abs(std::log(at26->requested / 2.6))) at26 = &r;
+
+  // 4. CSV and markdown.
+  {
+    std::ofstream csv(o.out + "/harness.csv");
+    csv << "density_requested,casting_faces,target_faces,casting_density,target_density,casting_q_p05,target_q_p05,"
+           "casting_edge_cv,target_edge_cv,thickness_missed,contacting_faces,force_N,mean_pressure_MPa,max_pressure_MPa,"
+           "contact_area_mm2,cop_x_mm,cop_y_mm,cop_z_mm,err_mean_pressure,err_area,err_cop,build_wide_ms,build_obb_ms,"
+           "build_aabb_ms,seq_cold_ms,seq_warm_ms,par_cold_ms,par_threads,obb_ms,aabb_ms,wide_boxes_per_ray,obb_boxes_per_ray,"
+           "aabb_boxes_per_ray,wide_tris_per_ray,obb_tris_per_ray,aabb_tris_per_ray,census_rays,obb_census_boxes_hit,"
+           "obb_census_false_positives,aabb_census_boxes_hit,aabb_census_false_positives,brute_ms,brute_status,gpu_ms,gpu_status\n";
+    for (const Row& r : rows) {
+      csv << fmt(r.requested, 6) << ',' << r.meshes.qc.faces << ',' << r.meshes.qt.faces << ',' << fmt(r.meshes.qc.density_per_mm2, 6)
+          << ',' << fmt(r.meshes.qt.density_per_mm2, 6) << ',' << fmt(r.meshes.qc.q_p05) << ',' << fmt(r.meshes.qt.q_p05) << ','
+          << fmt(r.meshes.qc.edge_cv) << ',' << fmt(r.meshes.qt.edge_cv) << ',' << r.meshes.thickness_missed << ',' << r.m.faces << ','
+          << fmt(r.m.force, 7) << ',' << fmt(r.m.mean_p * 1e-6, 7) << ',' << fmt(r.m.max_p * 1e-6, 7) << ',' << fmt(r.m.area * 1e6, 7)
+          << ',' << fmt(r.m.cop.x * 1e3, 7) << ',' << fmt(r.m.cop.y * 1e3, 7) << ',' << fmt(r.m.cop.z * 1e3, 7) << ','
+          << fmt(r.err_p) << ',' << fmt(r.err_area) << ',' << fmt(r.err_cop) << ',' << fmt(r.build_wide) << ',' << fmt(r.build_obb)
+          << ',' << fmt(r.build_aabb) << ',' << fmt(r.seq_cold) << ',' << fmt(r.seq_warm) << ',' << fmt(r.par_cold) << ','
+          << pol.thread_count() << ',' << fmt(r.obb) << ',' << fmt(r.aabb) << ',' << fmt(r.wide_boxes) << ',' << fmt(r.obb_boxes)
+          << ',' << fmt(r.aabb_boxes) << ',' << fmt(r.wide_tris) << ',' << fmt(r.obb_tris) << ',' << fmt(r.aabb_tris) << ','
+          << r.census_rays << ',' << fmt(r.obb_census_hit) << ',' << fmt(r.obb_census_fp) << ',' << fmt(r.aabb_census_hit) << ','
+          << fmt(r.aabb_census_fp) << ',' << (r.brute >= 0 ? fmt(r.brute) : "") << ',' << r.brute_status << ",,"
+          << "no CUDA back end in this build" << '\n';
+    }
+  }
+  {
+    std::ofstream md(o.out + "/harness.md");
+    md << "# Mesh-density study (raycontact-harness" << (o.quick ? " --quick" : "") << ")\n\n"
+       << "- geometry: " << src.name() << "\n- machine: " << machine_name() << "; parallel: " << pol.thread_count() << " threads\n"
+       << "- pose: casting body moved " << fmt(delta * 1e3) << " mm along the compressive axis; force " << fmt(ref.force) << " N ("
+       << fmt(load / (o.body_mass * 9.81), 3) << " x body weight of " << fmt(o.body_mass, 3) << " kg) at the finest density\n"
+       << "- contact: " << (o.law == "log" ? "logarithmic law (Eq. 1)" : "linear law") << ", E = " << fmt(o.youngs * 1e-6) << " MPa, nu = "
+       << fmt(o.nu) << ", lumped layers, thickness by bone rays, window +-10 mm\n"
+       << "- converged density (mean pressure, area and COP within 1 % of the finest level, and stay so): "
+       << (converged > 0 ? fmt(converged) + " triangles/mm^2" : std::string("not reached")) << " (paper: 2.6)\n"
+       << "- COP error: distance to the finest level's COP divided by sqrt(contact area) at the finest level ("
+       << fmt(patch * 1e3) << " mm)\n";
+    if (at26 && at26->brute > 0)
+      md << "- at " << fmt(at26->requested) << " triangles/mm^2: brute force " << fmt(at26->brute) << " ms vs sequential wide tree "
+         << fmt(at26->seq_cold) << " ms = " << fmt(at26->brute / at26->seq_cold) << "x, vs the paper's OBB tree " << fmt(at26->obb)
+         << " ms = " << fmt(at26->brute / at26->obb) << "x (paper: > 1000x)\n";
+    md << "- GPU: no CUDA back end in this build (issue 4); times exclude tree builds (reported separately)\n\n"
+       << "| tri/mm^2 | casting faces | target faces | mean p (MPa) | area (mm^2) | err p | err area | err COP | seq (ms) | "
+          "par (ms) | warm (ms) | OBB (ms) | AABB (ms) | brute (ms) | brute / seq | OBB / seq | FP/ray OBB | FP/ray AABB |\n"
+       << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const Row& r : rows) {
+      md << "| " << fmt(r.requested, 3) << " | " << r.meshes.qc.faces << " | " << r.meshes.qt.faces << " | " << fmt(r.m.mean_p * 1e-6)
+         << " | " << fmt(r.m.area * 1e6) << " | " << fmt(100 * r.err_p, 2) << " % | " << fmt(100 * r.err_area, 2) << " % | "
+         << fmt(100 * r.err_cop, 2) << " % | " << fmt(r.seq_cold, 3) << " | " << fmt(r.par_cold, 3) << " | " << fmt(r.seq_warm, 3)
+         << " | " << fmt(r.obb, 3) << " | " << fmt(r.aabb, 3) << " | " << (r.brute > 0 ? fmt(r.brute, 3) : r.brute_status) << " | "
+         << (r.brute > 0 ? fmt(r.brute / r.seq_cold, 3) + "x" : "") << " | " << fmt(r.obb / r.seq_cold, 3) << "x | "
+         << fmt(r.obb_census_fp, 3) << " | " << fmt(r.aabb_census_fp, 3) << " |\n";
+    }
+  }
+  std::printf("converged density: %s triangles/mm^2 (paper: 2.6); wrote %s/harness.csv and harness.md (%.0f s)\n",
+              converged > 0 ? fmt(converged).c_str() : "not reached", o.out.c_str(), seconds_since(t_start));
+
+  // 5. Figures (Python + matplotlib).
+  if (o.plots) {
+    std::fflush(stdout);
+    const char* py = std::getenv("RAYCONTACT_PYTHON");
+    const std::string cmd = std::string(py ? py : "python3") + " \"" RAYCONTACT_PLOT_SCRIPT "\" \"" + o.out + "\"";
+    if (std::system(cmd.c_str()) != 0)
+      std::printf("figures not written: %s failed (needs python3-matplotlib); the CSV is complete\n", cmd.c_str());
+  }
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "raycontact-harness: error: %s\n", e.what());
+  return 1;
+}
