@@ -5,6 +5,17 @@ target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact rayconta
 target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
                            RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py")
 install(TARGETS raycontact_harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(RAYCONTACT_BUILD_TESTS)
+  # CI smoke: the quick sweep on the synthetic knee, then a sanity check of its CSV.
+  find_package(Python3 COMPONENTS Interpreter)
+  set(harness_dir ${CMAKE_CURRENT_BINARY_DIR}/harness-quick)
+  add_test(NAME harness_quick COMMAND raycontact_harness --quick --out ${harness_dir})
+  if(Python3_FOUND)
+    set_tests_properties(harness_quick PROPERTIES ENVIRONMENT "RAYCONTACT_PYTHON=${Python3_EXECUTABLE}")
+    add_test(NAME harness_quick_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.py ${harness_dir})
+    set_tests_properties(harness_quick_check PROPERTIES DEPENDS harness_quick)
+  endif()
+endif()
 
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

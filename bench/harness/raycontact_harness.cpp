@@ -595,6 +595,18 @@ int main(int argc, char** argv) try {
          << fmt(r.obb_census_fp, 3) << " | " << fmt(r.aabb_census_fp, 3) << " |\n";
     }
   }
+  {
+    std::ofstream sm(o.out + "/summary.csv");
+    sm << "key,value\n"
+       << "geometry,\"" << src.name() << "\"\nmachine,\"" << machine_name() << "\"\nmode," << (o.quick ? "quick" : "full") << "\n"
+       << "load_N," << fmt(load, 7) << "\nforce_at_finest_N," << fmt(ref.force, 7) << "\ndisplacement_mm," << fmt(delta * 1e3, 7) << "\n"
+       << "converged_density," << (converged > 0 ? fmt(converged, 6) : "") << "\n"
+       << "density_near_2.6," << (at26 ? fmt(at26->requested, 6) : "") << "\n"
+       << "brute_over_seq_near_2.6," << (at26 && at26->brute > 0 ? fmt(at26->brute / at26->seq_cold) : "") << "\n"
+       << "brute_over_obb_near_2.6," << (at26 && at26->brute > 0 ? fmt(at26->brute / at26->obb) : "") << "\n"
+       << "seq_ms_at_finest," << fmt(fin.seq_cold) << "\npar_ms_at_finest," << fmt(fin.par_cold) << "\nobb_ms_at_finest," << fmt(fin.obb)
+       << "\n";
+  }
   std::printf("converged density: %s triangles/mm^2 (paper: 2.6); wrote %s/harness.csv and harness.md (%.0f s)\n",
               converged > 0 ? fmt(converged).c_str() : "not reached", o.out.c_str(), seconds_since(t_start));
 
