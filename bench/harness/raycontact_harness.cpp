@@ -27,6 +27,8 @@
 #include <raycontact/query/box_census.hpp>
 #include <raycontact/raycontact.hpp>
 
+#include "../keep_freed_memory.hpp"
+
 using namespace raycontact;
 using Clock = std::chrono::steady_clock;
 
@@ -371,6 +373,7 @@ std::string fmt(double x, int prec = 4) {
 }  // namespace
 
 int main(int argc, char** argv) try {
+  keep_freed_memory();
   const Options o = parse(argc, argv);
   std::filesystem::create_directories(o.out);
   const auto t_start = Clock::now();
@@ -421,19 +424,20 @@ int main(int argc, char** argv) try {
   const Metrics ref = metrics(evaluate(pol, fine_pair, pose, fields), o.axis);
   std::printf("  pose: casting body moved %.4f mm along (%.3g, %.3g, %.3g): force %.1f N (target %.1f N = %.2f x %.0f kg x g)\n",
               delta * 1e3, o.axis.x, o.axis.y, o.axis.z, ref.force, load, load / (o.body_mass * 9.81), o.body_mass);
-  fine_pair = {};
-  fine = {};
+  fine_pair = {};  // the finest level's meshes are kept for its row of the sweep
 
   // 2. The sweep, coarse to fine.
   std::vector<Row> rows;
   bool brute_over_cap = false;
+  // Progress estimate: a level's cost taken as proportional to density + 0.5 (fixed costs).
   double work_done = 0, work_total = 0;
-  for (double d : o.densities) work_total += d;
+  for (double d : o.densities) work_total += d + 0.5;
+  const auto t_sweep = Clock::now();
   for (std::size_t li = 0; li < o.densities.size(); ++li) {
     const double dens = o.densities[li];
     Row row;
     row.requested = dens;
-    LevelMeshes m = src.at(dens);
+    LevelMeshes m = li + 1 == o.densities.size() ? std::move(fine) : src.at(dens);
     const int reps = o.quick ? 3 : 5;
     const double min_ms = o.quick ? 30 : 200;
     auto wide = make_pair_for<WideTree<double>>(o, m);
@@ -512,15 +516,15 @@ int main(int argc, char** argv) try {
     m.target_h.clear();
     row.meshes = std::move(m);
     rows.push_back(std::move(row));
-    work_done += dens;
-    const double el = seconds_since(t_start);
+    work_done += dens + 0.5;
+    const double el = seconds_since(t_start), sweep_el = seconds_since(t_sweep);
     const Row& r = rows.back();
     std::printf("[%2zu/%zu] %8.3f tri/mm^2 (reached %.3f / %.3f): %7zu x %7zu faces | F %7.1f N, mean %.3f MPa, area %7.1f mm^2 "
                 "| seq %.3g ms, par %.3g, warm %.3g, OBB %.3g, AABB %.3g, brute %s | %.0f s elapsed, ~%.0f s left\n",
                 li + 1, o.densities.size(), dens, r.meshes.qc.density_per_mm2, r.meshes.qt.density_per_mm2, r.meshes.qc.faces,
                 r.meshes.qt.faces, r.m.force, r.m.mean_p * 1e-6, r.m.area * 1e6, r.seq_cold, r.par_cold, r.seq_warm, r.obb, r.aabb,
                 r.brute >= 0 ? (fmt(r.brute) + " ms").c_str() : r.brute_status.c_str(), el,
-                el * (work_total - work_done) / std::max(work_done, 1e-9));
+                sweep_el * (work_total - work_done) / std::max(work_done, 1e-9));
     std::fflush(stdout);
   }
 
