@@ -1,5 +1,5 @@
-# raycontact::cuda, the optional GPU component (issue 4). For now it only proves that the
-# device-safe leaf kernels of include/ compile with nvcc; nothing in include/ depends on this folder.
+# raycontact::cuda, the optional GPU component (cuda/include/raycontact/cuda/device_pair.hpp):
+# configured only when CMake finds nvcc (or RAYCONTACT_CUDA=ON); nothing in include/ depends on it.
 include(CheckLanguage)
 if(RAYCONTACT_CUDA STREQUAL "OFF")
   return()
@@ -13,14 +13,31 @@ if(NOT CMAKE_CUDA_COMPILER)
   return()
 endif()
 if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-  set(CMAKE_CUDA_ARCHITECTURES 90)
+  set(CMAKE_CUDA_ARCHITECTURES 90)  # H100 / H200; set -DCMAKE_CUDA_ARCHITECTURES=native elsewhere
 endif()
 enable_language(CUDA)
-add_library(raycontact_cuda STATIC kernels_compile_check.cu)
+add_library(raycontact_cuda STATIC src/device_pair.cu kernels_compile_check.cu)
 add_library(raycontact::cuda ALIAS raycontact_cuda)
+target_include_directories(raycontact_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(raycontact_cuda PUBLIC raycontact)
 target_compile_features(raycontact_cuda PUBLIC cuda_std_17)
+set_target_properties(raycontact_cuda PROPERTIES POSITION_INDEPENDENT_CODE ON CUDA_RUNTIME_LIBRARY Static)
 # std::numeric_limits, std::max and std::abs are constexpr host functions used by the shared kernels.
 target_compile_options(raycontact_cuda PUBLIC $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+# No fused multiply-adds: device arithmetic rounds like the host's, so hits agree bit for bit.
 # Eigen 3.4 (host-only here) triggers nvcc note 20012 on its defaulted functions.
-target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-diag-suppress=20012>)
+target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false -diag-suppress=20012>)
+find_package(CUDAToolkit REQUIRED)
+target_link_libraries(raycontact_cuda PUBLIC CUDA::cudart_static)
+
+find_package(doctest QUIET)
+if(RAYCONTACT_BUILD_TESTS AND doctest_FOUND)
+  add_executable(raycontact_cuda_tests tests/test_cuda.cpp)
+  target_link_libraries(raycontact_cuda_tests PRIVATE raycontact_cuda doctest::doctest raycontact_warnings)
+  target_compile_definitions(raycontact_cuda_tests PRIVATE
+    RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+  # Without a GPU (CI) every case skips with a message and the test passes.
+  add_test(NAME cuda_unit COMMAND raycontact_cuda_tests)
+endif()
+add_executable(raycontact_bench_cuda bench/bench_cuda.cpp)
+target_link_libraries(raycontact_bench_cuda PRIVATE raycontact_cuda raycontact_warnings)

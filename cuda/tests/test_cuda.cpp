@@ -1,0 +1,195 @@
+// GPU tests: every device result against the CPU sequential path (the reference) on random
+// surfaces, the synthetic knee and the real knee. Without a CUDA device every case is skipped
+// with a message (CI has none); run on a GPU machine and record the results (README).
+#define DOCTEST_CONFIG_IMPLEMENT
+#include <doctest/doctest.h>
+
+#include <cstdio>
+
+#include <raycontact/cuda/device_pair.hpp>
+#include <raycontact/mesh/synthetic_knee.hpp>
+
+#include "../../tests/helpers.hpp"
+
+using namespace raycontact;
+
+namespace {
+
+bool gpu() {
+  static const bool ok = cuda::device_available();
+  return ok;
+}
+#define REQUIRE_GPU()                                              \
+  if (!gpu()) {                                                    \
+    MESSAGE("skipped: no CUDA device (" << cuda::device_name() << ")"); \
+    return;                                                        \
+  }
+
+template <class T>
+Pose<T> pose_t(T x, T y, T z, T angle_deg = T(0)) {
+  Pose<T> p = Pose<T>::Identity();
+  p.translation() = Eigen::Matrix<T, 3, 1>(x, y, z);
+  p.rotate(Eigen::AngleAxis<T>(angle_deg * T(3.14159265358979323846 / 180), Eigen::Matrix<T, 3, 1>(T(0.3), T(0.9), T(0.1)).normalized()));
+  return p;
+}
+
+/// Relative difference, with an absolute floor for values near zero.
+double rel(double a, double b, double floor) { return std::abs(a - b) / std::max(std::abs(b), floor); }
+
+/// The device report must equal the CPU one: the same hit faces (checked through fields when
+/// given), the same counts, sums within `tol` (float: 1e-4; double: 1e-9 relative, reduction
+/// order differs).
+template <class T>
+void compare(const ContactReport<T>& g, const ContactReport<T>& c, double tol) {
+  CHECK(g.faces_with_hit == c.faces_with_hit);
+  CHECK(g.degenerate_faces_skipped == c.degenerate_faces_skipped);
+  REQUIRE(g.regions.size() == c.regions.size());
+  std::vector<std::pair<const ContactSummary<T>*, const ContactSummary<T>*>> s{{&g.total, &c.total}};
+  for (std::size_t i = 0; i < g.regions.size(); ++i) s.push_back({&g.regions[i], &c.regions[i]});
+  for (auto [a, b] : s) {
+    CHECK(a->contacting_faces == b->contacting_faces);
+    CHECK(a->faces_beyond_thickness == b->faces_beyond_thickness);
+    const double fs = std::max(1e-12, norm(cast<double>(b->force)));
+    CHECK(rel(a->contact_area, b->contact_area, 1e-12) < tol);
+    CHECK(norm(cast<double>(a->force - b->force)) / fs < tol);
+    CHECK(rel(a->mean_pressure_area_weighted, b->mean_pressure_area_weighted, 1.0) < tol);
+    CHECK(rel(a->max_pressure, b->max_pressure, 1.0) < tol);
+    CHECK(norm(cast<double>(a->center_of_pressure - b->center_of_pressure)) < tol * 0.05);  // 0.05 m scale
+  }
+}
+
+template <class T>
+void random_pairs_case() {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const auto casting = test::random_surface<T>(seed, 40);
+    const auto target = test::random_surface<T>(seed + 100, 60);
+    Layer<T> l;
+    ContactConfig<T> cfg;
+    cfg.law = seed % 2 ? PressureLaw::logarithmic : PressureLaw::linear;
+    cfg.layers = seed % 3 ? LayerModel::lumped : LayerModel::two_layer;
+    auto pair = make_contact_pair(seq, casting, target, l, l, cfg);
+    pair.casting_region = plane_regions(pair.casting, Vec3<T>{T(0), T(0), T(0)}, Vec3<T>{T(1), T(0), T(0)});
+    pair.region_count = 2;
+    validate(pair);
+    cuda::Policy policy;
+    for (auto how : {cuda::TreeBuild::device_lbvh, cuda::TreeBuild::host_binary_aabb}) {
+      cuda::DevicePair<T> dev(policy, pair, how);
+      for (int k = 0; k < 4; ++k) {
+        const Pose<T> pose = pose_t<T>(T(0.001 * k), T(-0.0005 * k), T(0.0002), T(2 * k));
+        ContactFields<T> fc, fg;
+        const ContactReport<T> c = evaluate(seq, pair, pose, fc);
+        const ContactReport<T> g = dev.evaluate(pose, &fg, k % 2 == 0);
+        INFO("seed " << seed << " pose " << k << " tree " << int(how));
+        CHECK(fg.target_face == fc.target_face);  // the same hit face for every casting face
+        std::size_t off = 0;
+        for (std::size_t f = 0; f < fc.pressure.size(); ++f) off += rel(fg.pressure[f], fc.pressure[f], 1.0) > 1e-5;
+        CHECK(off == 0);
+        compare(g, c, sizeof(T) == 4 ? 1e-4 : 1e-9);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("cuda: random surfaces, float and double, both trees, both laws, regions, cache on/off") {
+  REQUIRE_GPU();
+  random_pairs_case<double>();
+  random_pairs_case<float>();
+}
+
+TEST_CASE("cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; cache == no cache") {
+  REQUIRE_GPU();
+  for (double density : {2.6, 40.0}) {
+    const SyntheticKnee<double> k = make_synthetic_knee<double>(density);
+    Layer<double> l;
+    l.youngs_modulus = 5e6;
+    auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l);
+    pair.casting_thickness = k.tibia_thickness;
+    pair.target_thickness = k.femur_thickness;
+    pair.casting_region = k.tibia_region;
+    pair.region_count = 2;
+    validate(pair);
+    cuda::Policy policy;
+    cuda::DevicePair<double> dev(policy, pair);
+    std::vector<Pose<double>> poses;
+    for (int i = 0; i < 16; ++i) poses.push_back(pose_t<double>(0.0002 * (i % 4), 0.0012 + 0.00005 * i, 0.0, 0.3 * i));
+    const auto batch = dev.evaluate_batch(poses, true);
+    const auto batch2 = dev.evaluate_batch(poses, true);  // seeded by the first batch
+    ContactFields<double> fc, fg;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      INFO("density " << density << " pose " << i);
+      const ContactReport<double> c = evaluate(seq, pair, poses[i], fc);
+      compare(batch[i], c, 1e-9);
+      compare(batch2[i], c, 1e-9);
+      CHECK(batch2[i].cache_seeds > 0);
+      // Deterministic: the same sums bit for bit, with and without the cache.
+      CHECK(batch2[i].total.force.y == batch[i].total.force.y);
+      const ContactReport<double> single = dev.evaluate(poses[i], &fg, false);
+      CHECK(fg.target_face == fc.target_face);
+      CHECK(single.total.force.y == batch[i].total.force.y);
+    }
+    // Both pairs of a knee in one launch.
+    auto pf = make_contact_pair(seq, k.patella_cartilage, k.femur_cartilage, l, l);
+    cuda::DevicePair<double> dpf(policy, pf);
+    const Pose<double> ppf = pose_t<double>(k.patella_origin.x - 0.001, k.patella_origin.y, k.patella_origin.z);
+    const auto both = cuda::evaluate_pairs<double>({&dev, &dpf}, {poses[3], ppf});
+    compare(both[0], evaluate(seq, pair, poses[3], fc), 1e-9);
+    compare(both[1], evaluate(seq, pf, ppf, fc), 1e-9);
+    MESSAGE("synthetic knee " << density << " tri/mm^2: LBVH " << dev.tree_info().nodes << " nodes, depth "
+                              << dev.tree_info().depth << ", built in " << dev.tree_info().build_ms << " ms");
+  }
+}
+
+TEST_CASE("cuda: real knee (Lenhart 2015), tibia and patella on femur, float and double") {
+  REQUIRE_GPU();
+  if (!test::have_knee()) {
+    MESSAGE("skipped: no knee data in " << test::knee_dir());
+    return;
+  }
+  const auto tibia = read_stl<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
+  const auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
+  Layer<double> l;
+  auto pair = make_contact_pair(seq, tibia, femur, l, l);
+  cuda::Policy policy;
+  cuda::DevicePair<double> dev(policy, pair);
+  ContactFields<double> fc, fg;
+  for (int k = 0; k < 5; ++k) {
+    const Pose<double> pose = pose_t<double>(0.0, 0.0002 * k, 0.0, 0.2 * k);
+    const auto c = evaluate(seq, pair, pose, fc);
+    const auto g = dev.evaluate(pose, &fg);
+    CHECK(fg.target_face == fc.target_face);
+    compare(g, c, 1e-9);
+  }
+  // float: the same faces for all but rounding-borderline rays, sums within 1e-4.
+  auto tibia_f = read_stl<float>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
+  auto femur_f = read_stl<float>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
+  Layer<float> lf;
+  auto pf = make_contact_pair(seq, tibia_f, femur_f, lf, lf);
+  cuda::DevicePair<float> devf(policy, pf);
+  ContactFields<float> cf, gf;
+  const Pose<float> pose = pose_t<float>(0.0f, 0.0005f, 0.0f, 0.5f);
+  const auto c = evaluate(seq, pf, pose, cf);
+  const auto g = devf.evaluate(pose, &gf);
+  CHECK(gf.target_face == cf.target_face);
+  compare(g, c, 1e-4);
+}
+
+TEST_CASE("cuda: bad input is rejected at the host boundary") {
+  REQUIRE_GPU();
+  const auto mesh = test::random_surface<double>(3, 10);
+  Layer<double> l;
+  auto pair = make_contact_pair(seq, mesh, mesh, l, l);
+  cuda::Policy policy;
+  cuda::DevicePair<double> dev(policy, pair);
+  Pose<double> bad = Pose<double>::Identity();
+  bad.translation().x() = std::nan("");
+  CHECK(test::error_of([&] { (void)dev.evaluate(bad); }).find("NaN") != std::string::npos);
+}
+
+int main(int argc, char** argv) {
+  if (!cuda::device_available()) std::printf("raycontact cuda tests: %s: every GPU test is skipped\n", cuda::device_name().c_str());
+  else std::printf("raycontact cuda tests on %s\n", cuda::device_name().c_str());
+  doctest::Context ctx(argc, argv);
+  return ctx.run();
+}
