@@ -5,6 +5,10 @@ target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact rayconta
 target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
                            RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py")
 install(TARGETS raycontact_harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET raycontact_cuda)  # the GPU column of Figure 7
+  target_link_libraries(raycontact_harness PRIVATE raycontact_cuda)
+  target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_HAVE_CUDA)
+endif()
 if(RAYCONTACT_BUILD_TESTS)
   # CI smoke: the quick sweep on the synthetic knee, then a sanity check of its CSV.
   find_package(Python3 COMPONENTS Interpreter)

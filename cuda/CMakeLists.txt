@@ -20,10 +20,10 @@ add_library(raycontact_cuda STATIC src/device_pair.cu kernels_compile_check.cu)
 add_library(raycontact::cuda ALIAS raycontact_cuda)
 target_include_directories(raycontact_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(raycontact_cuda PUBLIC raycontact)
-target_compile_features(raycontact_cuda PUBLIC cuda_std_17)
+target_compile_features(raycontact_cuda PRIVATE cuda_std_17)
 set_target_properties(raycontact_cuda PROPERTIES POSITION_INDEPENDENT_CODE ON CUDA_RUNTIME_LIBRARY Static)
 # std::numeric_limits, std::max and std::abs are constexpr host functions used by the shared kernels.
-target_compile_options(raycontact_cuda PUBLIC $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
 # No fused multiply-adds: device arithmetic rounds like the host's, so hits agree bit for bit.
 # Eigen 3.4 (host-only here) triggers nvcc note 20012 on its defaulted functions.
 target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false -diag-suppress=20012>)

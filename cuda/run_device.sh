@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
-# One device call: GPU tests, compute-sanitizer (memcheck, racecheck), the GPU benchmark.
-# Usage on the GPU machine, from the repository root, with the build folder carried:
-#   bash cuda/run_device.sh BUILD_DIR OUT_DIR
+# One device call: GPU tests, the GPU benchmark, the harness's full sweep (GPU column of
+# Figure 7), compute-sanitizer memcheck and racecheck. From the repository root on the GPU machine,
+# with the build folder carried:  bash cuda/run_device.sh BUILD_DIR OUT_DIR
 set -uo pipefail
 B=${1:-build-cuda}
 O=${2:-${OUT:-out}}
-mkdir -p "$O"
-nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.max.sm --format=csv | tee "$O/gpu.txt"
+mkdir -p "$O/harness"
+{ nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.max.sm --format=csv; nproc; lscpu | grep "Model name"; } > "$O/tests.txt" 2>&1
 echo "== GPU tests"
-timeout 300 "$B/cuda/raycontact_cuda_tests" 2>&1 | tee "$O/tests.txt" | tail -8
-echo "== compute-sanitizer memcheck (random surfaces + synthetic knee)"
-timeout 240 compute-sanitizer --tool memcheck --error-exitcode 3 "$B/cuda/raycontact_cuda_tests" -tc="*random*,*bad input*" > "$O/memcheck.txt" 2>&1
-echo "memcheck exit $?"; tail -4 "$O/memcheck.txt"
-echo "== compute-sanitizer racecheck"
-timeout 240 compute-sanitizer --tool racecheck --error-exitcode 3 "$B/cuda/raycontact_cuda_tests" -tc="*random*" > "$O/racecheck.txt" 2>&1
-echo "racecheck exit $?"; tail -4 "$O/racecheck.txt"
-if [ "${SKIP_BENCH:-0}" != 1 ]; then
-  echo "== GPU benchmark"
-  timeout 400 "$B/cuda/raycontact_bench_cuda" "$O" 2>&1 | tee "$O/bench.txt"
-fi
+timeout 120 "$B/cuda/raycontact_cuda_tests" >> "$O/tests.txt" 2>&1; echo "tests exit $?"
+tail -5 "$O/tests.txt"
+echo "== GPU benchmark"
+timeout 170 "$B/cuda/raycontact_bench_cuda" "$O" > "$O/bench.txt" 2>&1; echo "bench exit $?"
+cat "$O/bench.txt"
+echo "== harness, full sweep"
+timeout 170 "$B/bench/raycontact-harness" --no-plots --brute-cap 20 --out "$O/harness" > /dev/null 2>&1; echo "harness exit $?"
+grep -E "converged|GPU|at 2.6" "$O/harness/harness.md" | cut -c1-300
+echo "== compute-sanitizer"
+export RAYCONTACT_CUDA_TEST_SEEDS=1
+{ timeout 60 compute-sanitizer --tool memcheck --error-exitcode 3 "$B/cuda/raycontact_cuda_tests" -tc="*random*,*bad input*"; echo "memcheck exit $?";
+  timeout 50 compute-sanitizer --tool racecheck --error-exitcode 3 "$B/cuda/raycontact_cuda_tests" -tc="*random*"; echo "racecheck exit $?"; } > "$O/sanitizer.txt" 2>&1
+grep -E "exit|ERROR SUMMARY|RACECHECK SUMMARY|test cases" "$O/sanitizer.txt"

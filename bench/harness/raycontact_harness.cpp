@@ -28,6 +28,9 @@
 #include <raycontact/raycontact.hpp>
 
 #include "../keep_freed_memory.hpp"
+#if defined(RAYCONTACT_HAVE_CUDA)
+#include <raycontact/cuda/device_pair.hpp>
+#endif
 
 using namespace raycontact;
 using Clock = std::chrono::steady_clock;
@@ -321,6 +324,8 @@ struct Row {
   std::size_t census_rays = 0;
   double brute = -1;
   std::string brute_status = "not run";
+  double gpu = -1, gpu_build = -1;
+  std::string gpu_status = "no CUDA back end in this build";
   std::size_t brute_mismatches = 0;
 };
 
@@ -497,6 +502,21 @@ int main(int argc, char** argv) try {
       row.obb_census_hit = double(co.boxes_hit) / cr, row.obb_census_fp = double(co.false_positives) / cr;
       row.aabb_census_hit = double(ca.boxes_hit) / cr, row.aabb_census_fp = double(ca.false_positives) / cr;
     }
+#if defined(RAYCONTACT_HAVE_CUDA)
+    if (cuda::device_available()) {
+      // One pose end to end as the paper timed it: pose up, kernels, summaries down.
+      static cuda::Policy policy;
+      cuda::DevicePair<double> dev(policy, wide);
+      row.gpu_build = dev.tree_info().build_ms;
+      ContactFields<double> fg;
+      (void)dev.evaluate(pose, &fg, false);
+      if (fg.target_face != f_wide.target_face) throw Error("GPU and CPU hit faces differ at density " + fmt(dens));
+      row.gpu = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 10, min_ms);
+      row.gpu_status = "ok, " + cuda::device_name();
+    } else {
+      row.gpu_status = "no CUDA device: " + cuda::device_name();
+    }
+#endif
     if (brute_over_cap) {
       row.brute_status = "skipped (a coarser level exceeded the cap)";
     } else {
@@ -554,7 +574,8 @@ int main(int argc, char** argv) try {
            "contact_area_mm2,cop_x_mm,cop_y_mm,cop_z_mm,err_mean_pressure,err_area,err_cop,build_wide_ms,build_obb_ms,"
            "build_aabb_ms,seq_cold_ms,seq_warm_ms,par_cold_ms,par_threads,obb_ms,aabb_ms,wide_boxes_per_ray,obb_boxes_per_ray,"
            "aabb_boxes_per_ray,wide_tris_per_ray,obb_tris_per_ray,aabb_tris_per_ray,census_rays,obb_census_boxes_hit,"
-           "obb_census_false_positives,aabb_census_boxes_hit,aabb_census_false_positives,brute_ms,brute_status,gpu_ms,gpu_status\n";
+           "obb_census_false_positives,aabb_census_boxes_hit,aabb_census_false_positives,brute_ms,brute_status,gpu_ms,gpu_status,"
+           "gpu_build_ms\n";
     for (const Row& r : rows) {
       csv << fmt(r.requested, 6) << ',' << r.meshes.qc.faces << ',' << r.meshes.qt.faces << ',' << fmt(r.meshes.qc.density_per_mm2, 6)
           << ',' << fmt(r.meshes.qt.density_per_mm2, 6) << ',' << fmt(r.meshes.qc.q_p05) << ',' << fmt(r.meshes.qt.q_p05) << ','
@@ -566,8 +587,8 @@ int main(int argc, char** argv) try {
           << pol.thread_count() << ',' << fmt(r.obb) << ',' << fmt(r.aabb) << ',' << fmt(r.wide_boxes) << ',' << fmt(r.obb_boxes)
           << ',' << fmt(r.aabb_boxes) << ',' << fmt(r.wide_tris) << ',' << fmt(r.obb_tris) << ',' << fmt(r.aabb_tris) << ','
           << r.census_rays << ',' << fmt(r.obb_census_hit) << ',' << fmt(r.obb_census_fp) << ',' << fmt(r.aabb_census_hit) << ','
-          << fmt(r.aabb_census_fp) << ',' << (r.brute >= 0 ? fmt(r.brute) : "") << ',' << r.brute_status << ",,"
-          << "no CUDA back end in this build" << '\n';
+          << fmt(r.aabb_census_fp) << ',' << (r.brute >= 0 ? fmt(r.brute) : "") << ',' << r.brute_status << ','
+          << (r.gpu >= 0 ? fmt(r.gpu) : "") << ",\"" << r.gpu_status << "\"," << (r.gpu_build >= 0 ? fmt(r.gpu_build) : "") << '\n';
     }
   }
   {
@@ -586,17 +607,19 @@ int main(int argc, char** argv) try {
       md << "- at " << fmt(at26->requested) << " triangles/mm^2: brute force " << fmt(at26->brute) << " ms vs sequential wide tree "
          << fmt(at26->seq_cold) << " ms = " << fmt(at26->brute / at26->seq_cold) << "x, vs the paper's OBB tree " << fmt(at26->obb)
          << " ms = " << fmt(at26->brute / at26->obb) << "x (paper: > 1000x)\n";
-    md << "- GPU: no CUDA back end in this build (issue 4); times exclude tree builds (reported separately)\n\n"
+    md << "- GPU: " << rows.back().gpu_status << " (times per pose include the pose upload and the summaries' download); "
+       << "times exclude tree builds (reported separately in the CSV)\n\n"
        << "| tri/mm^2 | casting faces | target faces | mean p (MPa) | area (mm^2) | err p | err area | err COP | seq (ms) | "
-          "par (ms) | warm (ms) | OBB (ms) | AABB (ms) | brute (ms) | brute / seq | OBB / seq | FP/ray OBB | FP/ray AABB |\n"
-       << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+          "par (ms) | warm (ms) | OBB (ms) | AABB (ms) | brute (ms) | brute / seq | OBB / seq | FP/ray OBB | FP/ray AABB | GPU (ms) | seq / GPU |\n"
+       << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const Row& r : rows) {
       md << "| " << fmt(r.requested, 3) << " | " << r.meshes.qc.faces << " | " << r.meshes.qt.faces << " | " << fmt(r.m.mean_p * 1e-6)
          << " | " << fmt(r.m.area * 1e6) << " | " << fmt(100 * r.err_p, 2) << " % | " << fmt(100 * r.err_area, 2) << " % | "
          << fmt(100 * r.err_cop, 2) << " % | " << fmt(r.seq_cold, 3) << " | " << fmt(r.par_cold, 3) << " | " << fmt(r.seq_warm, 3)
          << " | " << fmt(r.obb, 3) << " | " << fmt(r.aabb, 3) << " | " << (r.brute > 0 ? fmt(r.brute, 3) : r.brute_status) << " | "
          << (r.brute > 0 ? fmt(r.brute / r.seq_cold, 3) + "x" : "") << " | " << fmt(r.obb / r.seq_cold, 3) << "x | "
-         << fmt(r.obb_census_fp, 3) << " | " << fmt(r.aabb_census_fp, 3) << " |\n";
+         << fmt(r.obb_census_fp, 3) << " | " << fmt(r.aabb_census_fp, 3) << " | " << (r.gpu > 0 ? fmt(r.gpu, 3) : "") << " | "
+         << (r.gpu > 0 ? fmt(r.seq_cold / r.gpu, 3) + "x" : "") << " |\n";
     }
   }
   {

@@ -69,6 +69,7 @@ struct Pinned {
 constexpr int kThreads = 256;
 constexpr int kFields = 19;  // doubles per Sums
 constexpr int kMaxRegions = 4;
+constexpr int kFacesPerThread = 2;
 
 /// Partial sums of one region of one evaluation (doubles: exact counts up to 2^53).
 struct Sums {
@@ -86,6 +87,7 @@ struct PairView {
   const std::int32_t* region;  // nullptr: one region
   std::int32_t nreg;
   std::uint32_t n;
+  std::uint32_t blocks;  // this pair's blocks per job (a fixed function of n: results do not depend on batching)
   FaceKernelParams<T> k;
   Vec3<T> moment_point;
   std::int32_t* cache;  // n per slot
@@ -146,7 +148,8 @@ __global__ void __launch_bounds__(kThreads) contact_kernel(const PairView<T>* pa
     for (int g = 0; g < nreg; ++g)
       for (int i = 0; i < kFields; ++i) racc[g][i] = 0.0;
   QueryStats qs;
-  for (std::uint32_t f = blockIdx.x * kThreads + threadIdx.x; f < P.n; f += gridDim.x * kThreads) {
+  const std::uint32_t stride = P.blocks * kThreads;
+  for (std::uint32_t f = blockIdx.x * kThreads + threadIdx.x; blockIdx.x < P.blocks && f < P.n; f += stride) {
     if (!(P.area[f] > T(0))) {
       tot[18] += 1.0;
       if (cache) cache[f] = -1;
@@ -391,16 +394,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int sm_count() {
-  static const int count = [] {
-    int dev = 0, sms = 0;
-    RC_CUDA(cudaGetDevice(&dev));
-    RC_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
-    return sms;
-  }();
-  return count;
-}
-
 }  // namespace
 
 bool device_available() {
@@ -461,6 +454,7 @@ struct DevicePair<T>::Impl {
     v.region = region.p;
     v.nreg = nreg;
     v.n = n;
+    v.blocks = std::max(1u, (n + kThreads * kFacesPerThread - 1) / (kThreads * kFacesPerThread));
     v.k = k;
     v.k.casting_h = casting_h.p;
     v.k.target_h = target_h.p;
@@ -628,17 +622,15 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const
                                        const std::vector<Job>& jobs, const std::vector<Pose<T>>& poses, QueryStats* stats) {
   const cudaStream_t s = lead.stream;
   std::int32_t slots = 1;
-  std::uint32_t maxn = 1;
+  std::uint32_t blocks = 1;
   std::vector<PairView<T>> views;
   for (auto* p : pairs) {
     if (p->stream != s) throw Error("cuda evaluate_pairs: all pairs must use the same policy (stream)");
     slots = std::max(slots, p->nreg + 1);
-    maxn = std::max(maxn, p->n);
     views.push_back(p->make_view());
+    blocks = std::max(blocks, views.back().blocks);
   }
   const std::uint32_t nj = std::uint32_t(jobs.size());
-  const std::uint32_t want = std::uint32_t((std::size_t(2048) * sm_count() / kThreads + nj - 1) / nj);
-  const std::uint32_t blocks = std::max(1u, std::min((maxn + kThreads - 1) / kThreads, std::max(8u, want)));
   lead.h_poses.reserve(12 * poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) pose_rows(poses[i], lead.h_poses.p + 12 * i);
   lead.view.upload(views.data(), views.size(), s);

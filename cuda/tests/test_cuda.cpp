@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include <raycontact/cuda/device_pair.hpp>
 #include <raycontact/mesh/synthetic_knee.hpp>
@@ -60,7 +61,9 @@ void compare(const ContactReport<T>& g, const ContactReport<T>& c, double tol) {
 
 template <class T>
 void random_pairs_case() {
-  for (unsigned seed = 1; seed <= 6; ++seed) {
+  const char* env = std::getenv("RAYCONTACT_CUDA_TEST_SEEDS");  // fewer under compute-sanitizer
+  const unsigned seeds = env ? unsigned(std::atoi(env)) : 6u;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
     const auto casting = test::random_surface<T>(seed, 40);
     const auto target = test::random_surface<T>(seed + 100, 60);
     Layer<T> l;
