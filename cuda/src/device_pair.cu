@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <raycontact/core/error.hpp>
@@ -444,9 +445,16 @@ struct DevicePair<T>::Impl {
   Buffer<Counters> counters;
   Pinned<T> h_poses;
   Pinned<Sums> h_sums;
+  Pinned<Counters> h_counters;
+  cudaGraphExec_t graph = nullptr;
+  std::string graph_key;
+  ~Impl() {
+    if (graph) cudaGraphExecDestroy(graph);
+  }
 
   PairView<T> make_view() const {
     PairView<T> v;
+    std::memset(static_cast<void*>(&v), 0, sizeof v);  // padding too: the bytes are the graph's key
     v.tree = {nodes.p, std::uint32_t(nodes.n), tris.p, face_ids.p, face_slots.p, std::uint32_t(face_ids.n)};
     v.centroid = centroid.p;
     v.normal = normal.p;
@@ -631,29 +639,47 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const
     blocks = std::max(blocks, views.back().blocks);
   }
   const std::uint32_t nj = std::uint32_t(jobs.size());
+  // The per-call work (pose copy, two kernels, sums copy) is one CUDA graph, captured again only
+  // when what it reads changes (pairs' device pointers, jobs, sizes): a replay costs one launch.
+  std::string key(reinterpret_cast<const char*>(views.data()), views.size() * sizeof(PairView<T>));
+  key.append(reinterpret_cast<const char*>(jobs.data()), jobs.size() * sizeof(Job));
+  key += std::to_string(poses.size()) + (stats ? "s" : "-");
   lead.h_poses.reserve(12 * poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) pose_rows(poses[i], lead.h_poses.p + 12 * i);
-  lead.view.upload(views.data(), views.size(), s);
-  lead.jobs.upload(jobs.data(), jobs.size(), s);
-  lead.poses.resize(12 * poses.size());
-  RC_CUDA(cudaMemcpyAsync(lead.poses.p, lead.h_poses.p, 12 * poses.size() * sizeof(T), cudaMemcpyHostToDevice, s));
-  lead.partials.resize(std::size_t(nj) * blocks * slots);
-  lead.sums.resize(std::size_t(nj) * slots);
-  if (stats) {
+  if (key != lead.graph_key || !lead.graph) {
+    if (lead.graph) cudaGraphExecDestroy(lead.graph), lead.graph = nullptr;
+    lead.graph_key.clear();
+    lead.view.upload(views.data(), views.size(), s);
+    lead.jobs.upload(jobs.data(), jobs.size(), s);
+    lead.poses.resize(12 * poses.size());
+    lead.partials.resize(std::size_t(nj) * blocks * slots);
+    lead.sums.resize(std::size_t(nj) * slots);
+    lead.h_sums.reserve(std::size_t(nj) * slots);
     lead.counters.resize(1);
-    RC_CUDA(cudaMemsetAsync(lead.counters.p, 0, sizeof(Counters), s));
+    lead.h_counters.reserve(1);
+    RC_CUDA(cudaStreamSynchronize(s));  // the uploads above read pageable memory
+    cudaGraph_t graph = nullptr;
+    RC_CUDA(cudaStreamBeginCapture(s, cudaStreamCaptureModeThreadLocal));
+    RC_CUDA(cudaMemcpyAsync(lead.poses.p, lead.h_poses.p, 12 * poses.size() * sizeof(T), cudaMemcpyHostToDevice, s));
+    if (stats) RC_CUDA(cudaMemsetAsync(lead.counters.p, 0, sizeof(Counters), s));
+    contact_kernel<T><<<dim3(blocks, nj), kThreads, 0, s>>>(lead.view.p, lead.jobs.p, lead.poses.p, lead.partials.p, slots,
+                                                           stats ? lead.counters.p : nullptr);
+    reduce_kernel<<<nj, kThreads, 0, s>>>(lead.partials.p, blocks, slots, lead.sums.p);
+    RC_CUDA(cudaMemcpyAsync(lead.h_sums.p, lead.sums.p, std::size_t(nj) * slots * sizeof(Sums), cudaMemcpyDeviceToHost, s));
+    if (stats) RC_CUDA(cudaMemcpyAsync(lead.h_counters.p, lead.counters.p, sizeof(Counters), cudaMemcpyDeviceToHost, s));
+    RC_CUDA(cudaStreamEndCapture(s, &graph));
+    RC_LAUNCH("contact_kernel / reduce_kernel capture");
+    const cudaError_t e = cudaGraphInstantiate(&lead.graph, graph, 0);
+    cudaGraphDestroy(graph);
+    check(e, "cudaGraphInstantiate");
+    lead.graph_key = key;
   }
-  contact_kernel<T><<<dim3(blocks, nj), kThreads, 0, s>>>(lead.view.p, lead.jobs.p, lead.poses.p, lead.partials.p, slots,
-                                                         stats ? lead.counters.p : nullptr);
-  RC_LAUNCH("contact_kernel");
-  reduce_kernel<<<nj, kThreads, 0, s>>>(lead.partials.p, blocks, slots, lead.sums.p);
-  RC_LAUNCH("reduce_kernel");
-  lead.h_sums.reserve(std::size_t(nj) * slots);
-  RC_CUDA(cudaMemcpyAsync(lead.h_sums.p, lead.sums.p, std::size_t(nj) * slots * sizeof(Sums), cudaMemcpyDeviceToHost, s));
-  Counters hc{};
-  if (stats) RC_CUDA(cudaMemcpyAsync(&hc, lead.counters.p, sizeof hc, cudaMemcpyDeviceToHost, s));
+  RC_CUDA(cudaGraphLaunch(lead.graph, s));
   RC_CUDA(cudaStreamSynchronize(s));
-  if (stats) stats->boxes_tested += hc.boxes_tested, stats->boxes_hit += hc.boxes_hit, stats->triangles_tested += hc.triangles_tested;
+  if (stats) {
+    const Counters& hc = *lead.h_counters.p;
+    stats->boxes_tested += hc.boxes_tested, stats->boxes_hit += hc.boxes_hit, stats->triangles_tested += hc.triangles_tested;
+  }
   std::vector<ContactReport<T>> out(nj);
   for (std::uint32_t j = 0; j < nj; ++j) {
     const auto* p = pairs[jobs[j].pair];
