@@ -2,7 +2,7 @@ find_package(doctest REQUIRED)
 
 add_executable(raycontact_tests
   test_main.cpp test_execution.cpp test_geometry.cpp test_query.cpp test_io.cpp test_contact.cpp test_diagnostics.cpp
-  test_synthetic.cpp test_remesh.cpp)
+  test_synthetic.cpp test_remesh.cpp test_bad_input.cpp)
 target_link_libraries(raycontact_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
 target_compile_definitions(raycontact_tests PRIVATE
   RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -24,3 +24,17 @@ foreach(h IN LISTS RAYCONTACT_HEADERS)
 endforeach()
 add_library(raycontact_header_check OBJECT ${header_tus})
 target_link_libraries(raycontact_header_check PRIVATE raycontact::raycontact raycontact_warnings)
+
+# libFuzzer targets for the mesh readers (clang only): -DRAYCONTACT_FUZZ=ON.
+option(RAYCONTACT_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(RAYCONTACT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RAYCONTACT_FUZZ needs clang (libFuzzer)")
+  endif()
+  foreach(r stl obj vtp)
+    add_executable(raycontact_fuzz_${r} fuzz/fuzz_${r}.cpp)
+    target_link_libraries(raycontact_fuzz_${r} PRIVATE raycontact::raycontact)
+    target_compile_options(raycontact_fuzz_${r} PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+    target_link_options(raycontact_fuzz_${r} PRIVATE -fsanitize=fuzzer,address,undefined)
+  endforeach()
+endif()

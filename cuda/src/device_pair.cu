@@ -191,7 +191,7 @@ __global__ void __launch_bounds__(kThreads) contact_kernel(const PairView<T>* pa
       v[13] += p * a * cx, v[14] += p * a * cy, v[15] += p * a * cz;
     };
     add(tot);
-    if (nreg > 1) add(racc[P.region[f]]);
+    if (nreg > 1) add(racc[P.region ? P.region[f] : 0]);
   }
   if (counters) {
     atomicAdd(&counters->boxes_tested, (unsigned long long)qs.boxes_tested);
@@ -521,6 +521,7 @@ void DevicePair<T>::init(const Policy& policy, const HostPairData<T>& d) {
 
   const TriangleMesh<T>& t = *d.target;
   const std::uint32_t nt = std::uint32_t(t.face_count());
+  if (nt == 0 || m.n == 0) throw Error("cuda: empty casting or target mesh");
   if (d.host_tree) {  // copy the host's binary AABB tree
     const auto t0 = std::chrono::steady_clock::now();
     const Tree<Aabb<T>>& h = *d.host_tree;

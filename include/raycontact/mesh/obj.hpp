@@ -15,8 +15,7 @@ namespace raycontact {
 /// negative indices are relative to the last vertex). Polygons are fan-triangulated; other
 /// records (vt, vn, g, o, s, usemtl, mtllib, l, comments) are ignored.
 template <class T>
-TriangleMesh<T> read_obj(const std::string& path, const ReadOptions& opt = {}) {
-  const std::string bytes = detail::read_file_bytes(path);
+TriangleMesh<T> parse_obj(const std::string& bytes, const std::string& path, const ReadOptions& opt = {}) {
   std::vector<std::array<double, 3>> points;
   std::vector<typename TriangleMesh<T>::Face> faces;
   std::size_t pos = 0;
@@ -42,7 +41,7 @@ TriangleMesh<T> read_obj(const std::string& path, const ReadOptions& opt = {}) {
       for (int k = 0; k < 3; ++k) {
         if (!tok.next(a, b)) throw fail("vertex with fewer than 3 coordinates");
         if (!detail::parse_double(a, b, p[std::size_t(k)]))
-          throw fail("malformed number '" + std::string(a, std::min<std::ptrdiff_t>(b - a, 40)) + "'");
+          throw fail("malformed number '" + detail::quote_token(a, b) + "'");
       }
       points.push_back(p);
     } else if (key == "f") {
@@ -51,7 +50,7 @@ TriangleMesh<T> read_obj(const std::string& path, const ReadOptions& opt = {}) {
         const char* slash = std::find(a, b, '/');
         long long idx;
         if (!detail::parse_long(a, slash, idx) || idx == 0)
-          throw fail("malformed face index '" + std::string(a, std::min<std::ptrdiff_t>(b - a, 40)) + "'");
+          throw fail("malformed face index '" + detail::quote_token(a, b) + "'");
         const long long n = static_cast<long long>(points.size());
         const long long zero_based = idx > 0 ? idx - 1 : n + idx;
         if (zero_based < 0 || zero_based >= n)
@@ -65,6 +64,12 @@ TriangleMesh<T> read_obj(const std::string& path, const ReadOptions& opt = {}) {
     }
   }
   return detail::indexed_mesh<T>(points, std::move(faces), opt, path);
+}
+
+/// Reads the file at `path` and parses it with parse_obj (errors name the file).
+template <class T>
+TriangleMesh<T> read_obj(const std::string& path, const ReadOptions& opt = {}) {
+  return parse_obj<T>(detail::read_file_bytes(path), path, opt);
 }
 
 }  // namespace raycontact

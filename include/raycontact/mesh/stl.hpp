@@ -49,12 +49,12 @@ inline std::vector<std::array<double, 3>> parse_stl_ascii(const std::string& byt
   auto token = [&](std::string_view want) {
     if (!tok.next(a, b)) throw fail("unexpected end of file, expected '" + std::string(want) + "'");
     if (std::string_view(a, std::size_t(b - a)) != want)
-      throw fail("expected '" + std::string(want) + "', found '" + std::string(a, std::min<std::ptrdiff_t>(b - a, 40)) + "'");
+      throw fail("expected '" + std::string(want) + "', found '" + quote_token(a, b) + "'");
   };
   auto number = [&]() {
     if (!tok.next(a, b)) throw fail("unexpected end of file, expected a number");
     double v;
-    if (!parse_double(a, b, v)) throw fail("malformed number '" + std::string(a, std::min<std::ptrdiff_t>(b - a, 40)) + "'");
+    if (!parse_double(a, b, v)) throw fail("malformed number '" + quote_token(a, b) + "'");
     return v;
   };
   std::vector<std::array<double, 3>> soup;
@@ -104,8 +104,7 @@ inline std::vector<std::array<double, 3>> parse_stl_ascii(const std::string& byt
 /// Reads a binary or ASCII STL (auto-detected: a file is binary when its size is exactly
 /// 84 + 50 * count, even if its 80-byte header starts with "solid"). Vertices are welded.
 template <class T>
-TriangleMesh<T> read_stl(const std::string& path, const ReadOptions& opt = {}) {
-  const std::string bytes = detail::read_file_bytes(path);
+TriangleMesh<T> parse_stl(const std::string& bytes, const std::string& path, const ReadOptions& opt = {}) {
   if (bytes.empty()) throw Error(path + ": empty file");
   if (bytes.size() >= 84) {
     std::uint32_t count = 0;
@@ -120,6 +119,12 @@ TriangleMesh<T> read_stl(const std::string& path, const ReadOptions& opt = {}) {
                 " bytes: too short for a binary STL (84-byte minimum) and not ASCII STL");
   }
   return detail::weld_soup<T>(detail::parse_stl_ascii(bytes, path), opt, path);
+}
+
+/// Reads the file at `path` and parses it with parse_stl (errors name the file).
+template <class T>
+TriangleMesh<T> read_stl(const std::string& path, const ReadOptions& opt = {}) {
+  return parse_stl<T>(detail::read_file_bytes(path), path, opt);
 }
 
 /// Writes a binary STL (float precision), e.g. for generated geometry.

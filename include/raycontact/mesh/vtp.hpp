@@ -136,9 +136,8 @@ inline double vtk_value(const char* p, const std::string& type, bool swap) {
 /// Polygons are fan-triangulated; triangle strips are unpacked; verts and lines are ignored.
 /// zlib/lz4-compressed files are rejected with an error saying how to re-save them.
 template <class T>
-TriangleMesh<T> read_vtp(const std::string& path, const ReadOptions& opt = {}) {
+TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, const ReadOptions& opt = {}) {
   using detail::VtkArrayRef;
-  const std::string text = detail::read_file_bytes(path);
   if (text.empty()) throw Error(path + ": empty file");
   detail::VtkXmlScanner scan(text, path);
   detail::XmlTag tag;
@@ -241,7 +240,7 @@ TriangleMesh<T> read_vtp(const std::string& path, const ReadOptions& opt = {}) {
       while (tok.next(f, l)) {
         double v;
         if (!detail::parse_double(f, l, v))
-          throw Error(where + ": malformed number '" + std::string(f, std::min<std::ptrdiff_t>(l - f, 40)) + "'");
+          throw Error(where + ": malformed number '" + detail::quote_token(f, l) + "'");
         values.push_back(v);
       }
     } else {
@@ -361,6 +360,12 @@ TriangleMesh<T> read_vtp(const std::string& path, const ReadOptions& opt = {}) {
     cells(p.strip_conn, p.strip_off, p.n_strips, true);
   }
   return detail::indexed_mesh<T>(points, std::move(faces), opt, path);
+}
+
+/// Reads the file at `path` and parses it with parse_vtp (errors name the file).
+template <class T>
+TriangleMesh<T> read_vtp(const std::string& path, const ReadOptions& opt = {}) {
+  return parse_vtp<T>(detail::read_file_bytes(path), path, opt);
 }
 
 /// One per-face array for write_vtp (components values per face, face-major).

@@ -11,6 +11,18 @@
 
 namespace raycontact::detail {
 
+/// Up to 40 bytes of a token for an error message, bytes outside printable ASCII as \xNN.
+inline std::string quote_token(const char* first, const char* last) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (const char* p = first; p < last && p < first + 40; ++p) {
+    const unsigned char c = static_cast<unsigned char>(*p);
+    if (c >= 32 && c < 127) out += char(c);
+    else out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+  }
+  return out;
+}
+
 /// Whole file as bytes; throws Error naming the file when it cannot be opened.
 inline std::string read_file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
