@@ -41,7 +41,7 @@ Pose<double> pose_at(double dy, double ang_deg = 0) {
 
 int main(int argc, char** argv) try {
   const std::string out = argc > 1 ? argv[1] : ".";
-  std::vector<double> densities{0.02, 0.08, 0.3, 1.2, 2.6, 10, 40, 144, 272};
+  std::vector<double> densities{0.02, 0.3, 2.6, 10, 40, 144, 272};
   if (argc > 2) densities = {std::atof(argv[2])};
   if (!cuda::device_available()) {
     std::printf("bench_cuda: %s: nothing to measure\n", cuda::device_name().c_str());
@@ -64,11 +64,11 @@ int main(int argc, char** argv) try {
     pair.casting_thickness = k.tibia_thickness;
     pair.target_thickness = k.femur_thickness;
     validate(pair);
-    const int reps = d >= 100 ? 3 : 7;
+    const int reps = d >= 100 ? 3 : 5;
     const double cpu_build_wide = median_ms([&] { (void)build_wide(seq, pair.target, BuildConfig{}); }, reps, 100);
     const double cpu_build_aabb = median_ms([&] { (void)build<Aabb<double>>(seq, pair.target, BuildConfig{}); }, reps, 100);
     ContactFields<double> fields, gfields;
-    const double cpu = median_ms([&] { (void)evaluate(seq, pair, pose, fields); }, reps, 200);
+    const double cpu = median_ms([&] { (void)evaluate(seq, pair, pose, fields); }, reps, 100);
     // correctness first: the GPU must hit the same faces
     cuda::DevicePair<double> dev(policy, pair);
     std::vector<double> builds;
@@ -84,17 +84,17 @@ int main(int argc, char** argv) try {
     auto bin = make_contact_pair<Aabb<double>>(seq, k.tibia_cartilage, k.femur_cartilage, l, l);
     (void)evaluate(seq, bin, pose, fields, nullptr, &cs);
     const double n = double(pair.casting.face_count());
-    const double single = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 20, 300);
+    const double single = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 20, 100);
     int flip = 0;
     const Pose<double> p2 = pose_at(1.4632e-3 + 5e-5, 0.1);
-    const double cached = median_ms([&] { (void)dev.evaluate((flip++ & 1) ? pose : p2, nullptr, true); }, 20, 300);
+    const double cached = median_ms([&] { (void)dev.evaluate((flip++ & 1) ? pose : p2, nullptr, true); }, 20, 100);
     std::vector<std::pair<int, double>> per_pose;
     int smallest = -1;
-    for (int b : {1, 2, 4, 8, 16, 64, 256, 1024}) {
+    for (int b : {1, 2, 4, 16, 64, 1024}) {
       if (double(b) * n > 6e8) break;
       std::vector<Pose<double>> poses;
       for (int i = 0; i < b; ++i) poses.push_back(pose_at(1.4632e-3 + 1e-6 * (i % 50), 0.01 * i));
-      const double t = median_ms([&] { (void)dev.evaluate_batch(poses, false); }, 5, 200) / b;
+      const double t = median_ms([&] { (void)dev.evaluate_batch(poses, false); }, 3, 60) / b;
       per_pose.push_back({b, t});
       if (smallest < 0 && t < cpu) smallest = b;
     }
@@ -110,7 +110,7 @@ int main(int argc, char** argv) try {
     auto pf = make_contact_pair(seq, kf.tibia_cartilage, kf.femur_cartilage, lf, lf);
     cuda::DevicePair<float> devf(policy, pf);
     Pose<float> posef = pose.cast<float>();
-    const double single_f = median_ms([&] { (void)devf.evaluate(posef, nullptr, false); }, 20, 300);
+    const double single_f = median_ms([&] { (void)devf.evaluate(posef, nullptr, false); }, 20, 100);
     std::printf("%8.3g %9zu %9zu | %8.3g %8.3g %3.0f/%-4.0f | %9.4g %9.4g %9.4g %9.4g %9.4g | %6.1fx %6.1fx %6.1fx | %d\n", d,
                 pair.casting.face_count(), pair.target.face_count(), cpu_build_aabb, builds[1], double(cs.boxes_tested) / n,
                 double(gs.boxes_tested) / n, cpu, single, at(16), at(64), at(1024), cpu / single, cpu / at(64),

@@ -191,6 +191,7 @@ void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   out.nodes.reserve(bin.nodes.size() / 2 + 1);
   WideCollapser<BV> c(bin, out);
   c.collapse(0);
+  out.nodes.shrink_to_fit();  // about a third of the reserved binary-node count is used
   const WideNode& root = out.nodes[0];
   Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()}, hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
   for (int i = 0; i < 4; ++i)
