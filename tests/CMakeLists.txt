@@ -5,7 +5,8 @@ add_executable(raycontact_tests
   test_synthetic.cpp test_remesh.cpp test_bad_input.cpp)
 target_link_libraries(raycontact_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
 target_compile_definitions(raycontact_tests PRIVATE
-  RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  RAYCONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 add_test(NAME unit COMMAND raycontact_tests)
 

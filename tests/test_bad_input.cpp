@@ -89,3 +89,9 @@ TEST_CASE("catalogue: casting mesh entirely inside a closed target: finite, flag
   const FacingReport fr = check_facing(inner, pair.target_tree, 0.01);
   CHECK(fr.aligned > fr.opposed);  // the check says the normals point the same way
 }
+
+TEST_CASE("catalogue: fuzzer findings stay fixed (tests/fuzz/regressions)") {
+  // VTP point id 2.1e30: the error message cast it to long long (undefined behaviour).
+  const std::string msg = test::error_of([] { (void)read_vtp<double>(std::string(RAYCONTACT_SOURCE_DIR) + "/tests/fuzz/regressions/vtp_huge_point_id.vtp"); });
+  CHECK(msg.find("references point 2.11111e+30") != std::string::npos);
+}

@@ -342,7 +342,7 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
         for (std::size_t k = begin; k < end; ++k) {
           const double id = conn[k];
           if (!(id >= 0 && id < double(p.n_points)))
-            throw Error(path + ": VTP: cell " + std::to_string(c) + " references point " + std::to_string((long long)id) +
+            throw Error(path + ": VTP: cell " + std::to_string(c) + " references point " + detail::number_text(id) +
                         " but the piece has " + std::to_string(p.n_points) + " points");
           v.push_back(std::uint32_t(base + std::size_t(id)));
         }

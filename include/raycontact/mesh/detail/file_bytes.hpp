@@ -2,6 +2,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -10,6 +11,15 @@
 #include "../../core/error.hpp"
 
 namespace raycontact::detail {
+
+/// A number read from a file, for an error message: integral values as integers, anything
+/// else (huge, fractional, NaN) as printed by %g, never through an out-of-range cast.
+inline std::string number_text(double x) {
+  if (std::isfinite(x) && std::abs(x) < 9e15 && x == std::floor(x)) return std::to_string(static_cast<long long>(x));
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", x);
+  return b;
+}
 
 /// Up to 40 bytes of a token for an error message, bytes outside printable ASCII as \xNN.
 inline std::string quote_token(const char* first, const char* last) {
