@@ -4,6 +4,7 @@
 
 #include <raycontact/mesh/quality.hpp>
 #include <raycontact/mesh/remesh.hpp>
+#include <raycontact/mesh/subdivide.hpp>
 #include <raycontact/query/box_census.hpp>
 
 #include "helpers.hpp"
@@ -131,4 +132,19 @@ TEST_CASE("box census: finds every triangle hit; false positives are hit boxes w
       }
     }
   }
+}
+
+TEST_CASE("midpoint subdivision: 4x faces, the same surface, area and orientation") {
+  const auto cap = make_sphere_cap<double>(0.02, 0.02, 0.012, 8);
+  const auto s1 = subdivide_midpoint(cap);
+  const auto s2 = subdivide_midpoint(s1);
+  CHECK(s1.face_count() == 4 * cap.face_count());
+  CHECK(s2.face_count() == 16 * cap.face_count());
+  check_valid(s2);
+  CHECK(diagnose(s2).boundary_edges == 4 * diagnose(cap).boundary_edges);
+  const MeshQuality q0 = mesh_quality(cap), q2 = mesh_quality(s2);
+  CHECK(q2.area_mm2 == doctest::Approx(q0.area_mm2).epsilon(1e-12));  // flat pieces: area unchanged
+  CHECK(q2.density_per_mm2 == doctest::Approx(16 * q0.density_per_mm2).epsilon(1e-12));
+  for (std::size_t f = 0; f < s2.face_count(); ++f) CHECK(s2.normals()[f].z < 0);
+  for (std::size_t i = 0; i < cap.vertex_count(); ++i) CHECK(s2.vertices()[i].x == cap.vertices()[i].x);  // input vertices first
 }

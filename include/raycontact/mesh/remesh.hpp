@@ -10,6 +10,7 @@
 #include "detail/closest_grid.hpp"
 #include "diagnostics.hpp"
 #include "quality.hpp"
+#include "subdivide.hpp"
 #include "triangle_mesh.hpp"
 
 namespace raycontact {
@@ -222,36 +223,23 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
     std::size_t n = 0;
     for (const auto& e : w.edges()) mean += norm(w.p[e[1]] - w.p[e[0]]), ++n;
     mean /= double(std::max<std::size_t>(n, 1));
-    while (mean > 3.0 * L && w.f.size() < (std::size_t(1) << 25)) {
-      std::vector<std::array<std::uint32_t, 3>> nf;
-      std::vector<std::array<std::uint32_t, 2>> keys;
-      std::vector<std::uint32_t> mids;
-      auto mid = [&](std::uint32_t a, std::uint32_t b) {  // midpoints deduplicated through a sorted table
-        const std::array<std::uint32_t, 2> k{std::min(a, b), std::max(a, b)};
-        const auto it = std::lower_bound(keys.begin(), keys.end(), k);
-        return mids[std::size_t(it - keys.begin())];
-      };
-      keys = w.edges();
-      mids.resize(keys.size());
-      for (std::size_t i = 0; i < keys.size(); ++i)
-        mids[i] = w.add_vertex(0.5 * (w.p[keys[i][0]] + w.p[keys[i][1]]), w.boundary[keys[i][0]] && w.boundary[keys[i][1]]);
-      for (std::size_t i = 0; i < w.f.size(); ++i) {
-        if (w.face_dead[i]) continue;
-        const auto g = w.f[i];
-        const std::uint32_t ab = mid(g[0], g[1]), bc = mid(g[1], g[2]), ca = mid(g[2], g[0]);
-        nf.push_back({g[0], ab, ca});
-        nf.push_back({ab, g[1], bc});
-        nf.push_back({ca, bc, g[2]});
-        nf.push_back({ab, bc, ca});
+    if (mean > 3.0 * L) {
+      TriangleMesh<double> cur(w.p, w.f);
+      while (mean > 3.0 * L && cur.face_count() < (std::size_t(1) << 25)) {
+        cur = subdivide_midpoint(cur);  // input vertices keep their indices (corner flags stay valid)
+        mean *= 0.5;
+        ++rep.subdivisions;
       }
-      w.f = std::move(nf);
+      w.p = cur.vertices();
+      w.f.assign(cur.faces().begin(), cur.faces().end());
       w.face_dead.assign(w.f.size(), 0);
-      for (auto& l : w.vf) l.clear();
+      w.vert_dead.assign(w.p.size(), 0);
+      w.boundary.assign(w.p.size(), 0);
+      w.corner.resize(w.p.size(), 0);
+      w.vf.assign(w.p.size(), {});
       for (std::uint32_t i = 0; i < w.f.size(); ++i)
         for (std::uint32_t v : w.f[i]) w.vf[v].push_back(i);
       w.rebuild_boundary();
-      mean *= 0.5;
-      ++rep.subdivisions;
     }
   }
 
