@@ -21,6 +21,8 @@ if(RAYCONTACT_BUILD_TESTS)
   endif()
 endif()
 
+add_subdirectory(compare)
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "raycontact: Google Benchmark not found, microbenchmarks are not built (apt-get install libbenchmark-dev)")
