@@ -84,10 +84,16 @@ void random_pairs_case() {
         const ContactReport<T> g = dev.evaluate(pose, &fg, k % 2 == 0);
         INFO("seed " << seed << " pose " << k << " tree " << int(how));
         CHECK(fg.target_face == fc.target_face);  // the same hit face for every casting face
+        // double: the same arithmetic (no FMA), so pressures agree to rounding. float: depths carry
+        // the rounding of metre-scale coordinates (~1e-9 m at 0.01 m), which for 10 um overlaps is
+        // ~1e-4 relative: per-face pressures within 1e-3 of the largest, sums within 1e-3.
+        const double pmax = double(c.total.max_pressure);
         std::size_t off = 0;
-        for (std::size_t f = 0; f < fc.pressure.size(); ++f) off += rel(fg.pressure[f], fc.pressure[f], 1.0) > 1e-5;
+        for (std::size_t f = 0; f < fc.pressure.size(); ++f)
+          off += sizeof(T) == 8 ? rel(fg.pressure[f], fc.pressure[f], 1.0) > 1e-9
+                                : std::abs(double(fg.pressure[f]) - double(fc.pressure[f])) > 1e-3 * pmax + 1.0;
         CHECK(off == 0);
-        compare(g, c, sizeof(T) == 4 ? 1e-4 : 1e-9);
+        compare(g, c, sizeof(T) == 4 ? 1e-3 : 1e-9);
       }
     }
   }
@@ -164,7 +170,7 @@ TEST_CASE("cuda: real knee (Lenhart 2015), tibia and patella on femur, float and
     CHECK(fg.target_face == fc.target_face);
     compare(g, c, 1e-9);
   }
-  // float: the same faces for all but rounding-borderline rays, sums within 1e-4.
+  // float: the same faces, sums within 1e-3 (see the random-surface case).
   auto tibia_f = read_stl<float>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
   auto femur_f = read_stl<float>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
   Layer<float> lf;
@@ -175,7 +181,7 @@ TEST_CASE("cuda: real knee (Lenhart 2015), tibia and patella on femur, float and
   const auto c = evaluate(seq, pf, pose, cf);
   const auto g = devf.evaluate(pose, &gf);
   CHECK(gf.target_face == cf.target_face);
-  compare(g, c, 1e-4);
+  compare(g, c, 1e-3);
 }
 
 TEST_CASE("cuda: bad input is rejected at the host boundary") {
