@@ -44,10 +44,11 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/raycontactConfigVersion.c
 install(FILES ${PROJECT_BINARY_DIR}/raycontactConfig.cmake ${PROJECT_BINARY_DIR}/raycontactConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
 
-add_subdirectory(cuda)
-
 if(RAYCONTACT_BUILD_TESTS)
-  enable_testing()
+  enable_testing()  # before cuda/: its GPU tests register with ctest too
+endif()
+add_subdirectory(cuda)
+if(RAYCONTACT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(RAYCONTACT_BUILD_EXAMPLES)
