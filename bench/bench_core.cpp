@@ -10,7 +10,6 @@
 
 #include <raycontact/raycontact.hpp>
 
-#include "keep_freed_memory.hpp"
 
 using namespace raycontact;
 
@@ -207,11 +206,3 @@ BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<float>)->Arg(1)->Arg(2)->Unit(benchm
 BENCHMARK(BM_ContactParallel)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond)->Iterations(2);
 
-int main(int argc, char** argv) {
-  keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

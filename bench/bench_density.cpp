@@ -9,7 +9,6 @@
 #include <memory>
 
 #include <raycontact/mesh/synthetic_knee.hpp>
-#include "keep_freed_memory.hpp"
 #include <raycontact/raycontact.hpp>
 
 using namespace raycontact;
@@ -111,11 +110,3 @@ BENCHMARK(BM_Contact)->DENSITIES->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

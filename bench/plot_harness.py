@@ -23,6 +23,12 @@ def num(s):
         return None
 
 
+def save(fig, path):
+    for ext in ("png", "svg"):
+        fig.savefig(f"{path}.{ext}", dpi=130)
+    plt.close(fig)
+
+
 def main(out):
     with open(f"{out}/harness.csv", newline="") as f:
         rows = list(csv.DictReader(f))
@@ -53,9 +59,7 @@ def main(out):
     a.legend(fontsize=8)
     fig.suptitle("Mesh convergence at one pose (cf. paper Figure 6)")
     fig.tight_layout()
-    for ext in ("png", "svg"):
-        fig.savefig(f"{out}/fig6_convergence.{ext}", dpi=130)
-    plt.close(fig)
+    save(fig, f"{out}/fig6_convergence")
 
     # Figure 7: timing
     fig, ax = plt.subplots(figsize=(7.5, 5))
@@ -77,9 +81,7 @@ def main(out):
     ax.legend(fontsize=8)
     ax.set_title("Contact evaluation time at one pose (cf. paper Figure 7)")
     fig.tight_layout()
-    for ext in ("png", "svg"):
-        fig.savefig(f"{out}/fig7_timing.{ext}", dpi=130)
-    plt.close(fig)
+    save(fig, f"{out}/fig7_timing")
     print(f"plot_harness.py: wrote {out}/fig6_convergence.png/.svg and {out}/fig7_timing.png/.svg")
 
 

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include <doctest/doctest.h>
 #include <raycontact/raycontact.hpp>
 
 namespace test {
@@ -12,6 +13,17 @@ namespace test {
 inline std::string knee_dir() { return RAYCONTACT_KNEE_DIR; }
 inline bool have_knee() { return std::filesystem::exists(knee_dir() + "/lenhart2015-R-femur-cartilage.stl"); }
 inline std::string tmp(const std::string& name) { return std::string(RAYCONTACT_TEST_TMP) + "/" + name; }
+
+/// A generated or remeshed mesh must be clean: no degenerate, non-manifold, inconsistently
+/// oriented or duplicate faces, no unused vertices.
+inline void check_clean_mesh(const raycontact::TriangleMesh<double>& m) {
+  const raycontact::MeshDiagnostics d = raycontact::diagnose(m);
+  CHECK(d.degenerate_faces == 0);
+  CHECK(d.non_manifold_edges == 0);
+  CHECK(d.inconsistent_edges == 0);
+  CHECK(d.unused_vertices == 0);
+  CHECK(d.duplicate_faces == 0);
+}
 
 /// The message of the raycontact::Error that f throws, or "" when it throws none.
 inline std::string error_of(const std::function<void()>& f) {

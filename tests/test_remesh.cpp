@@ -11,16 +11,6 @@
 
 using namespace raycontact;
 
-namespace {
-void check_valid(const TriangleMesh<double>& m) {
-  const MeshDiagnostics d = diagnose(m);
-  CHECK(d.degenerate_faces == 0);
-  CHECK(d.non_manifold_edges == 0);
-  CHECK(d.inconsistent_edges == 0);
-  CHECK(d.unused_vertices == 0);
-  CHECK(d.duplicate_faces == 0);
-}
-}  // namespace
 
 TEST_CASE("remesh: a flat square to coarser and finer densities keeps plane, outline and orientation") {
   // 20 x 20 mm square at ~2 triangles/mm^2 (diagonals alternate), normals +z.
@@ -31,7 +21,7 @@ TEST_CASE("remesh: a flat square to coarser and finer densities keeps plane, out
     cfg.density_per_mm2 = density;
     RemeshReport rep;
     const TriangleMesh<double> m = remesh(square, cfg, &rep);
-    check_valid(m);
+    test::check_clean_mesh(m);
     // Density within 8 % (boundary rows are whole edges; small meshes round more).
     CHECK(std::abs(rep.after.density_per_mm2 / density - 1) < (density < 1 ? 0.15 : 0.08));
     CHECK(rep.after.q_p05 > 0.7);
@@ -59,7 +49,7 @@ TEST_CASE("remesh: a sphere cap stays on the input surface") {
   cfg.density_per_mm2 = 10.0;
   RemeshReport rep;
   const TriangleMesh<double> m = remesh(cap, cfg, &rep);
-  check_valid(m);
+  test::check_clean_mesh(m);
   CHECK(std::abs(rep.after.density_per_mm2 / 10.0 - 1) < 0.08);
   CHECK(rep.after.area_mm2 == doctest::Approx(rep.before.area_mm2).epsilon(0.005));
   // Projected onto the input's flat faces: never farther from the sphere than their sagitta.
@@ -81,7 +71,7 @@ TEST_CASE("remesh: the real tibial cartilage to the paper's converged density") 
   cfg.density_per_mm2 = 2.6;
   RemeshReport rep;
   const TriangleMesh<double> m = remesh(tibia, cfg, &rep);
-  check_valid(m);
+  test::check_clean_mesh(m);
   CHECK(std::abs(rep.after.density_per_mm2 / 2.6 - 1) < 0.05);
   CHECK(rep.after.area_mm2 == doctest::Approx(rep.before.area_mm2).epsilon(0.01));
   CHECK(rep.after.q_p05 > 0.8);
@@ -140,7 +130,7 @@ TEST_CASE("midpoint subdivision: 4x faces, the same surface, area and orientatio
   const auto s2 = subdivide_midpoint(s1);
   CHECK(s1.face_count() == 4 * cap.face_count());
   CHECK(s2.face_count() == 16 * cap.face_count());
-  check_valid(s2);
+  test::check_clean_mesh(s2);
   CHECK(diagnose(s2).boundary_edges == 4 * diagnose(cap).boundary_edges);
   const MeshQuality q0 = mesh_quality(cap), q2 = mesh_quality(s2);
   CHECK(q2.area_mm2 == doctest::Approx(q0.area_mm2).epsilon(1e-12));  // flat pieces: area unchanged

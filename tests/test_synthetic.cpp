@@ -12,18 +12,13 @@ using namespace raycontact;
 namespace {
 void check_mesh(const TriangleMesh<double>& m, double density, const char* what) {
   INFO(what << " at " << density << " triangles/mm^2");
-  const MeshDiagnostics d = diagnose(m);
-  CHECK(d.degenerate_faces == 0);
-  CHECK(d.non_manifold_edges == 0);
-  CHECK(d.inconsistent_edges == 0);
-  CHECK(d.unused_vertices == 0);
-  CHECK(d.duplicate_faces == 0);
+  test::check_clean_mesh(m);
   const MeshQuality q = mesh_quality(m);
   // Rows are rounded to whole segments: the density reached is within a few percent of the
   // request once a patch has many rows (coarse levels: within 25 %).
   const double tol = density >= 1 ? 0.04 : 0.25;
   CHECK(std::abs(q.density_per_mm2 / density - 1) < tol);
-  // Near-equilateral: 95 % of triangles have radius ratio > 0.8 (0.866 for the lattice's own shape).
+  // Near-equilateral: 95 % of triangles have radius ratio > 0.8 (1 for an equilateral triangle).
   if (density >= 1) CHECK(q.q_p05 > 0.8);
 }
 }  // namespace

@@ -135,9 +135,14 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       ref[i] = {h.valid() ? h.t : std::nan(""), h.face};
     }
     std::vector<RayHit<double>> hits(n);
+    auto agree = [&](const std::string& who) {  // every timed raycontact variant returns the reference faces
+      for (std::size_t i = 0; i < n; ++i)
+        if (hits[i].face != ref[i].face) throw Error(c.name + ": " + who + " differs from the reference on ray " + std::to_string(i));
+    };
     const Timing cold = time_it([&] {
       for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
     }, repeats);
+    agree("seq cold");
     rows.push_back({"raycontact seq, cold (wide tree)", b, cold, ""});
     const Timing warm = time_it([&] {
       for (std::size_t i = 0; i < n; ++i) {
@@ -145,23 +150,27 @@ std::vector<Row> run_case(const Case& c, int repeats) {
         hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow, QueryOptions{}, seed);
       }
     }, repeats);
+    agree("seq warm");
     rows.push_back({"raycontact seq, warm (cached face)", b, warm, ""});
     const Timing para = time_it([&] {
       for_each_range(par, n, [&](std::size_t a, std::size_t e) {
         for (std::size_t i = a; i < e; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
       });
     }, repeats);
+    agree("par");
     rows.push_back({"raycontact par (" + std::to_string(par.thread_count()) + " threads)", b, para, ""});
     const auto obb = build<Obb<double>>(seq, c.target, BuildConfig{});
     const Timing bo = time_it([&] { (void)build<Obb<double>>(seq, c.target, BuildConfig{}); }, repeats);
     const Timing qo = time_it([&] {
       for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(obb.view(), c.rays[i], -kWindow, kWindow);
     }, std::max(3, repeats / 2));
+    agree("OBB tree");
     rows.push_back({"raycontact seq, paper's binary OBB tree", bo, qo, ""});
     if (c.brute) {  // quadratic: measured at the base density only
       const Timing brute = time_it([&] {
         for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit_brute_force(c.target, c.rays[i], -kWindow, kWindow);
       }, repeats);
+      agree("brute force");
       rows.push_back({"brute force loop", {}, brute, ""});
     }
   }

@@ -471,6 +471,7 @@ int main(int argc, char** argv) try {
 
     row.seq_cold = median_ms([&] { (void)evaluate(seq, wide, pose, f_other); }, reps, min_ms);
     row.par_cold = median_ms([&] { (void)evaluate(pol, wide, pose, f_other); }, reps, min_ms);
+    if (f_other.target_face != f_wide.target_face) throw Error("parallel and sequential hits differ at density " + fmt(dens));
     row.obb = median_ms([&] { (void)evaluate(seq, obb, pose, f_other); }, reps, min_ms);
     row.aabb = median_ms([&] { (void)evaluate(seq, aabb, pose, f_other); }, reps, min_ms);
     {  // warm: alternate between the pose and a step of 0.05 mm / 0.1 deg, each seeded by the last

@@ -71,38 +71,53 @@ struct RemeshWork {
     return g[0];
   }
   Vec3<double> normal(const Face& g) const { return cross(p[g[1]] - p[g[0]], p[g[2]] - p[g[0]]); }
-  std::vector<std::array<std::uint32_t, 2>> edges() const {
+  /// Every use of an edge by a live face as (min, max), sorted (an interior edge appears twice).
+  std::vector<std::array<std::uint32_t, 2>> edge_uses() const {
     std::vector<std::array<std::uint32_t, 2>> e;
     e.reserve(3 * f.size());
     for (std::size_t i = 0; i < f.size(); ++i) {
       if (face_dead[i]) continue;
       for (int k = 0; k < 3; ++k) {
-        std::uint32_t a = f[i][std::size_t(k)], b = f[i][std::size_t((k + 1) % 3)];
+        const std::uint32_t a = f[i][std::size_t(k)], b = f[i][std::size_t((k + 1) % 3)];
         e.push_back({std::min(a, b), std::max(a, b)});
       }
     }
     std::sort(e.begin(), e.end());
+    return e;
+  }
+  std::vector<std::array<std::uint32_t, 2>> edges() const {
+    std::vector<std::array<std::uint32_t, 2>> e = edge_uses();
     e.erase(std::unique(e.begin(), e.end()), e.end());
     return e;
   }
-  void rebuild_boundary() {
-    std::fill(boundary.begin(), boundary.end(), 0);
-    std::vector<std::array<std::uint32_t, 2>> e;
-    e.reserve(3 * f.size());
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      if (face_dead[i]) continue;
-      for (int k = 0; k < 3; ++k) {
-        std::uint32_t a = f[i][std::size_t(k)], b = f[i][std::size_t((k + 1) % 3)];
-        e.push_back({std::min(a, b), std::max(a, b)});
-      }
-    }
-    std::sort(e.begin(), e.end());
+  /// Edges used by exactly one live face.
+  std::vector<std::array<std::uint32_t, 2>> boundary_edges() const {
+    const std::vector<std::array<std::uint32_t, 2>> e = edge_uses();
+    std::vector<std::array<std::uint32_t, 2>> out;
     for (std::size_t i = 0; i < e.size();) {
       std::size_t j = i;
       while (j < e.size() && e[j] == e[i]) ++j;
-      if (j - i == 1) boundary[e[i][0]] = boundary[e[i][1]] = 1;
+      if (j - i == 1) out.push_back(e[i]);
       i = j;
     }
+    return out;
+  }
+  void rebuild_boundary() {
+    std::fill(boundary.begin(), boundary.end(), 0);
+    for (const auto& e : boundary_edges()) boundary[e[0]] = boundary[e[1]] = 1;
+  }
+  /// Starts over from vertices and faces (corner flags kept for the vertices they cover).
+  void reset(std::vector<Vec3<double>> points, std::vector<Face> faces) {
+    p = std::move(points);
+    f = std::move(faces);
+    face_dead.assign(f.size(), 0);
+    vert_dead.assign(p.size(), 0);
+    boundary.assign(p.size(), 0);
+    corner.resize(p.size(), 0);
+    vf.assign(p.size(), {});
+    for (std::uint32_t i = 0; i < f.size(); ++i)
+      for (std::uint32_t v : f[i]) vf[v].push_back(i);
+    rebuild_boundary();
   }
   std::uint32_t add_vertex(const Vec3<double>& x, bool on_boundary) {
     p.push_back(x);
@@ -153,36 +168,11 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
   for (std::size_t i = 0; i < input.face_count(); ++i)
     if (input.areas()[i] > T(0)) rf.push_back(input.faces()[i]);
   detail::RemeshWork w;
-  w.p = rp;
-  w.f.assign(input.faces().begin(), input.faces().end());
-  w.face_dead.assign(w.f.size(), 0);
-  w.vert_dead.assign(w.p.size(), 0);
-  w.boundary.assign(w.p.size(), 0);
-  w.corner.assign(w.p.size(), 0);
-  w.vf.assign(w.p.size(), {});
-  for (std::uint32_t i = 0; i < w.f.size(); ++i)
-    for (std::uint32_t v : w.f[i]) w.vf[v].push_back(i);
-  w.rebuild_boundary();
-  std::vector<std::array<std::uint32_t, 2>> rb;  // boundary segments of the input
+  w.reset(rp, std::vector<detail::RemeshWork::Face>(input.faces().begin(), input.faces().end()));
+  const std::vector<std::array<std::uint32_t, 2>> rb = w.boundary_edges();  // boundary segments of the input
   {
-    std::vector<std::array<std::uint32_t, 3>> e;  // (min, max, directed a) of every edge
-    for (const auto& g : w.f)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = g[std::size_t(k)], b = g[std::size_t((k + 1) % 3)];
-        e.push_back({std::min(a, b), std::max(a, b), a});
-      }
-    std::sort(e.begin(), e.end());
     std::vector<std::vector<std::uint32_t>> bn(w.p.size());
-    for (std::size_t i = 0; i < e.size();) {
-      std::size_t j = i;
-      while (j < e.size() && e[j][0] == e[i][0] && e[j][1] == e[i][1]) ++j;
-      if (j - i == 1) {
-        rb.push_back({e[i][0], e[i][1]});
-        bn[e[i][0]].push_back(e[i][1]);
-        bn[e[i][1]].push_back(e[i][0]);
-      }
-      i = j;
-    }
+    for (const auto& e : rb) bn[e[0]].push_back(e[1]), bn[e[1]].push_back(e[0]);
     const double cos_corner = std::cos(cfg.corner_angle_deg * 3.14159265358979323846 / 180.0);
     for (std::size_t v = 0; v < bn.size(); ++v) {
       if (bn[v].size() != 2) {
@@ -230,16 +220,7 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
         mean *= 0.5;
         ++rep.subdivisions;
       }
-      w.p = cur.vertices();
-      w.f.assign(cur.faces().begin(), cur.faces().end());
-      w.face_dead.assign(w.f.size(), 0);
-      w.vert_dead.assign(w.p.size(), 0);
-      w.boundary.assign(w.p.size(), 0);
-      w.corner.resize(w.p.size(), 0);
-      w.vf.assign(w.p.size(), {});
-      for (std::uint32_t i = 0; i < w.f.size(); ++i)
-        for (std::uint32_t v : w.f[i]) w.vf[v].push_back(i);
-      w.rebuild_boundary();
+      w.reset(cur.vertices(), std::vector<detail::RemeshWork::Face>(cur.faces().begin(), cur.faces().end()));
     }
   }
 
@@ -395,27 +376,11 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
     }
     // boundary neighbours: the other ends of boundary edges
     std::vector<std::array<std::uint32_t, 2>> bnb(nv, {~0u, ~0u});
-    {
-      std::vector<std::array<std::uint32_t, 2>> e;
-      for (std::size_t i = 0; i < w.f.size(); ++i) {
-        if (w.face_dead[i]) continue;
-        for (int k = 0; k < 3; ++k) {
-          const std::uint32_t a = w.f[i][std::size_t(k)], b = w.f[i][std::size_t((k + 1) % 3)];
-          e.push_back({std::min(a, b), std::max(a, b)});
-        }
+    for (const auto& e : w.boundary_edges())
+      for (int s2 = 0; s2 < 2; ++s2) {
+        auto& slot = bnb[e[std::size_t(s2)]];
+        (slot[0] == ~0u ? slot[0] : slot[1]) = e[std::size_t(1 - s2)];
       }
-      std::sort(e.begin(), e.end());
-      for (std::size_t i = 0; i < e.size();) {
-        std::size_t j = i;
-        while (j < e.size() && e[j] == e[i]) ++j;
-        if (j - i == 1)
-          for (int s = 0; s < 2; ++s) {
-            auto& slot = bnb[e[i][std::size_t(s)]];
-            (slot[0] == ~0u ? slot[0] : slot[1]) = e[i][std::size_t(1 - s)];
-          }
-        i = j;
-      }
-    }
     for (std::uint32_t v = 0; v < nv; ++v) {
       if (w.vert_dead[v] || w.corner[v]) continue;
       if (w.boundary[v]) {

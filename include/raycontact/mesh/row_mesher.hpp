@@ -9,15 +9,9 @@
 
 namespace raycontact {
 
-/// Parameter coordinates of a vertex made by mesh_rows: row parameter v and position u along it.
-struct RowUv {
-  double u, v;
-};
-
-/// A patch meshed by mesh_rows: vertices (double, metres) with their (u, v), and faces.
+/// A patch meshed by mesh_rows: vertices (double, the point function's units) and faces.
 struct RowPatch {
   std::vector<Vec3<double>> vertices;
-  std::vector<RowUv> uv;
   std::vector<std::array<std::uint32_t, 3>> faces;
 };
 
@@ -80,7 +74,6 @@ RowPatch mesh_rows(const PointFn& point, double edge, bool flip = false) {
     for (int i = 0; i <= segs; ++i) {
       const double u = segs == 0 ? 0.5 : (i == segs ? 1.0 : invert(su, length * double(i) / segs));
       out.vertices.push_back(point(u, v));
-      out.uv.push_back({u, v});
     }
   }
   auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
