@@ -6,5 +6,6 @@
 #include "contact/layer.hpp"
 #include "contact/pressure_law.hpp"
 #include "contact/regions.hpp"
+#include "contact/stiffness.hpp"
 #include "contact/summary.hpp"
 #include "contact/thickness.hpp"

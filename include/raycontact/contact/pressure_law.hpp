@@ -91,4 +91,25 @@ template <class T>
   return r;
 }
 
+/// dp/dd of single_layer_pressure at d (the same branches: 0 out of contact, K/h linear,
+/// K/(h - d) on the log law, K/(h - d*) on its tangent continuation).
+template <class T>
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T single_layer_slope(PressureLaw law, T d, T h, T k, T log_limit) {
+  if (!(d > T(0))) return T(0);
+  if (law == PressureLaw::linear) return k / h;
+  const T ds = log_limit * h;
+  return k / (h - (d < ds ? d : ds));
+}
+
+/// dp/dd of two_layer_pressure at d: 1 / (sum h_i / K_i) linear; 1 / g'(p) on the log law, g the
+/// series overlap, p the pressure at min(d, d*) (constant beyond d*, the tangent continuation).
+template <class T>
+[[nodiscard]] RAYCONTACT_HD T two_layer_slope(PressureLaw law, T d, T hc, T kc, T ht, T kt, T log_limit) {
+  if (!(d > T(0))) return T(0);
+  if (law == PressureLaw::linear) return T(1) / (hc / kc + ht / kt);
+  const T ds = log_limit * (hc + ht);
+  const T p = two_layer_pressure(law, d < ds ? d : ds, hc, kc, ht, kt, log_limit).pressure;
+  return T(1) / (hc / kc * std::exp(-p / kc) + ht / kt * std::exp(-p / kt));
+}
+
 }  // namespace raycontact

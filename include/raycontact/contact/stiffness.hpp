@@ -1,0 +1,102 @@
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "../core/error.hpp"
+#include "evaluate.hpp"
+
+namespace raycontact {
+
+/// 6x6 contact stiffness of a pair at a pose: how the wrench on the casting body (force; moment
+/// about config.moment_point, both in the target frame, as in ContactSummary) changes with a small
+/// rigid motion of the casting body. Columns: a twist (v, w) in the target frame that moves a
+/// casting point x to x + v + w x (x - moment_point); rows: (force, moment). Units: N/m, N,
+/// N m/m, N m/rad. Analytic, from the per-face springs of the last evaluation: each contacting
+/// face keeps its hit on the plane of its hit target triangle (the exact derivative wherever no
+/// hit crosses a target edge), its depth changes with the face centroid and normal, its pressure
+/// with the law's slope, and its force turns with the normal. Not symmetric in general: the force
+/// follows the casting normal. Faces entering or leaving contact add nothing (zero pressure at
+/// zero depth).
+template <class Acc = double>
+struct ContactStiffness {
+  Eigen::Matrix<Acc, 6, 6> matrix = Eigen::Matrix<Acc, 6, 6>::Zero();
+  std::size_t faces = 0;         // contacting faces that contributed
+  std::size_t grazing_faces = 0; // contacting faces whose ray is nearly parallel to the hit plane
+                                 // (|n . m| < 1e-6): left out, counted
+};
+
+/// `fields` must come from evaluate() of the same pair at the same pose.
+template <class Acc = double, class T, class Accel>
+ContactStiffness<Acc> contact_stiffness(const ContactPair<T, Accel>& pair, const Pose<T>& pose, const ContactFields<T>& fields) {
+  using V = Eigen::Matrix<Acc, 3, 1>;
+  using M3 = Eigen::Matrix<Acc, 3, 3>;
+  const std::size_t n = pair.casting.face_count();
+  if (fields.pressure.size() != n || fields.depth.size() != n || fields.target_face.size() != n)
+    throw Error("contact_stiffness: fields hold " + std::to_string(fields.pressure.size()) + " faces for a casting mesh of " +
+                std::to_string(n) + " (evaluate the pair at this pose first)");
+  const FaceKernelParams<T> k = face_kernel_params(pair);
+  const M3 R = pose.linear().template cast<Acc>();
+  const V tr = pose.translation().template cast<Acc>();
+  const V mp(Acc(pair.config.moment_point.x), Acc(pair.config.moment_point.y), Acc(pair.config.moment_point.z));
+  auto vec = [](const Vec3<T>& a) { return V(Acc(a.x), Acc(a.y), Acc(a.z)); };
+  auto skew = [](const V& a) {
+    M3 s;
+    s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+    return s;
+  };
+  ContactStiffness<Acc> out;
+  for (std::size_t f = 0; f < n; ++f) {
+    const std::int32_t j = fields.target_face[f];
+    const Acc p = Acc(fields.pressure[f]);
+    if (j < 0 || !(p > Acc(0))) continue;
+    const V nn = R * vec(pair.casting.normals()[f]);
+    const V c = R * vec(pair.casting.centroids()[f]) + tr;
+    const V m = vec(pair.target.normals()[std::size_t(j)]);
+    const Acc nm = nn.dot(m);
+    if (!(std::abs(nm) >= Acc(1e-6))) {
+      ++out.grazing_faces;
+      continue;
+    }
+    const T d = fields.depth[f];
+    const T hc = k.casting_h ? k.casting_h[f] : k.casting_h_uniform;
+    const T ht = k.target_h ? k.target_h[std::size_t(j)] : k.target_h_uniform;
+    const Acc slope = Acc(k.layers == LayerModel::lumped ? single_layer_slope(k.law, d, hc + ht, k.k_lumped, k.log_limit)
+                                                         : two_layer_slope(k.law, d, hc, k.k_casting, ht, k.k_target, k.log_limit));
+    const Acc a = Acc(pair.casting.areas()[f]);
+    const V r = c - mp;
+    const Acc t = -Acc(d);  // ray parameter of the hit: d = -t
+    // dd = g_v . v + g_w . w (the hit held on the target plane through the hit, normal m).
+    const V gv = m / nm;
+    const V gw = (r.cross(m) + t * nn.cross(m)) / nm;
+    const V F = -p * a * nn;
+    // dF = -A p' n (g . twist) - A p (w x n)
+    M3 dFv = -a * slope * nn * gv.transpose();
+    M3 dFw = -a * slope * nn * gw.transpose() + a * p * skew(nn);
+    // M = r x F: dM = (v + w x r) x F + r x dF
+    const M3 dMv = -skew(F) + skew(r) * dFv;
+    const M3 dMw = skew(F) * skew(r) + skew(r) * dFw;
+    out.matrix.template block<3, 3>(0, 0) += dFv;
+    out.matrix.template block<3, 3>(0, 3) += dFw;
+    out.matrix.template block<3, 3>(3, 0) += dMv;
+    out.matrix.template block<3, 3>(3, 3) += dMw;
+    ++out.faces;
+  }
+  return out;
+}
+
+/// The pose after the twist (v, w) of contact_stiffness: a rotation by |w| about w through the
+/// moment point, then the translation v, applied to `pose` (first order: x -> x + v + w x (x - mp)).
+template <class T>
+[[nodiscard]] Pose<T> apply_twist(const Pose<T>& pose, const Eigen::Matrix<T, 6, 1>& twist, const Vec3<T>& moment_point) {
+  const Eigen::Matrix<T, 3, 1> mp(moment_point.x, moment_point.y, moment_point.z), w = twist.template tail<3>();
+  Pose<T> delta = Pose<T>::Identity();
+  const T angle = w.norm();
+  if (angle > T(0)) delta.linear() = Eigen::AngleAxis<T>(angle, w / angle).toRotationMatrix();
+  delta.translation() = mp + twist.template head<3>() - delta.linear() * mp;
+  return delta * pose;
+}
+
+}  // namespace raycontact
