@@ -23,3 +23,8 @@ if(RAYCONTACT_BUILD_TESTS)
   set_tests_properties(cli_rejects_bad_poisson PROPERTIES DEPENDS example_demo
                        PASS_REGULAR_EXPRESSION "Poisson.s ratio must be in \\(-1, 0.5\\)")
 endif()
+
+# The gait example (issue 7): quasi-static knee mechanics over a walking cycle.
+add_executable(gait gait/gait.cpp)
+target_link_libraries(gait PRIVATE raycontact::raycontact raycontact_warnings)
+target_compile_definitions(gait PRIVATE RAYCONTACT_GAIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gait")

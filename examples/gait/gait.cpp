@@ -1,0 +1,151 @@
+// gait: tibiofemoral and patellofemoral cartilage contact over a walking cycle, quasi-static
+// (prescribed flexion, static-optimization knee mechanics like OpenSim JAM's COMAK; not CMC).
+// See examples/gait/README.md.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <raycontact/mesh/vtp.hpp>
+
+#include "normative.hpp"
+#include "output.hpp"
+#include "solver.hpp"
+#include "synthetic_model.hpp"
+
+namespace {
+
+struct Options {
+  std::string out = "results";
+  int frames = 101;
+  double density = 2.6;
+  bool vtp = true, plots = true, quiet = false;
+  bool fd_stiffness = false;
+  bool compare_stiffness = false;
+};
+
+[[noreturn]] void usage(int code) {
+  std::printf(
+      "usage: gait [--out DIR] [--frames N] [--density D] [--fd-stiffness] [--compare-stiffness]\n"
+      "            [--no-vtp] [--no-plots] [--quiet]\n"
+      "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and writes\n"
+      "  DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + matplotlib) and ParaView files\n"
+      "  (DIR/vtp/*.vtp, DIR/knee.pvd).\n"
+      "  --density D          cartilage mesh density, triangles/mm^2 (default 2.6, the paper's)\n"
+      "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic stiffness\n"
+      "  --compare-stiffness  run the cycle with both and report the speed-up\n");
+  std::exit(code);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "gait: %s needs a value\n", a.c_str());
+        usage(2);
+      }
+      return argv[++i];
+    };
+    auto number = [&](const std::string& v) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end || !std::isfinite(x)) {
+        std::fprintf(stderr, "gait: %s expects a number, got '%s'\n", a.c_str(), v.c_str());
+        usage(2);
+      }
+      return x;
+    };
+    if (a == "--out") o.out = next();
+    else if (a == "--frames") o.frames = int(number(next()));
+    else if (a == "--density") o.density = number(next());
+    else if (a == "--fd-stiffness") o.fd_stiffness = true;
+    else if (a == "--compare-stiffness") o.compare_stiffness = true;
+    else if (a == "--no-vtp") o.vtp = false;
+    else if (a == "--no-plots") o.plots = false;
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "-h" || a == "--help") usage(0);
+    else {
+      std::fprintf(stderr, "gait: unknown option '%s'\n", a.c_str());
+      usage(2);
+    }
+  }
+  if (o.frames < 2 || o.frames > 100000) {
+    std::fprintf(stderr, "gait: --frames must be in [2, 100000]\n");
+    std::exit(2);
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  try {
+    using clock = std::chrono::steady_clock;
+    const auto t_build = clock::now();
+    const gait::Model model = gait::make_synthetic_model(o.density);
+    const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
+    std::filesystem::create_directories(o.out);
+    if (!o.quiet)
+      std::printf("gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f s), %d frames\n",
+                  model.name.c_str(), o.density, model.tf_pair.casting.face_count(), model.pf_pair.casting.face_count(),
+                  model.tf_pair.target.face_count(), build_s, o.frames);
+
+    gait::CycleSettings settings;
+    settings.frames = o.frames;
+    settings.progress = !o.quiet;
+    settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
+    gait::SolverOptions sopt;
+    sopt.analytic_stiffness = !o.fd_stiffness;
+    const gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
+    gait::write_csv(o.out + "/gait.csv", model, cycle);
+    gait::write_outline(o.out + "/plateau_outline.csv", model);
+    if (o.vtp) gait::write_pvd(o.out + "/knee.pvd", cycle);
+
+    std::string compare;
+    if (o.compare_stiffness) {
+      gait::SolverOptions fd = sopt;
+      fd.analytic_stiffness = !sopt.analytic_stiffness;
+      gait::CycleSettings quiet = settings;
+      quiet.progress = false;
+      quiet.vtp_dir.clear();
+      if (!o.quiet) std::printf("gait: the same cycle with the %s contact Jacobian...\n", fd.analytic_stiffness ? "analytic" : "finite-difference");
+      const gait::CycleResult other = gait::run_cycle(model, fd, quiet);
+      const gait::CycleResult& an = sopt.analytic_stiffness ? cycle : other;
+      const gait::CycleResult& fdr = sopt.analytic_stiffness ? other : cycle;
+      std::ostringstream s;
+      s << "| contact Jacobian | cycle (s) | contact evaluations | iterations | frames converged |\n|---|---|---|---|---|\n";
+      for (const auto* r : {&an, &fdr})
+        s << "| " << (r == &an ? "analytic stiffness" : "forward differences") << " | " << r->seconds << " | " << r->evaluations
+          << " | " << r->iterations << " | " << r->converged << " / " << r->frames.size() << " |\n";
+      s << "\nSpeed-up of the analytic stiffness: " << fdr.seconds / an.seconds << "x on the cycle time.\n";
+      compare = s.str();
+      if (!o.quiet) std::printf("%s", compare.c_str());
+    }
+    gait::write_summary(o.out + "/summary.md", model, cycle, o.density, build_s, compare);
+    if (!o.quiet) {
+      std::ifstream in(o.out + "/summary.md");
+      std::cout << in.rdbuf();
+    }
+    if (o.plots) {
+      const char* py = std::getenv("RAYCONTACT_PYTHON");
+      const std::string script = std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py";
+      const std::string cmd = std::string(py && *py ? py : "python3") + " \"" + script + "\" \"" + o.out + "\"";
+      if (std::system(cmd.c_str()) != 0)
+        std::fprintf(stderr, "gait: plotting failed (needs python3 with matplotlib: apt-get install python3-matplotlib); "
+                             "the CSV files are written\n");
+    }
+    return cycle.converged == int(cycle.frames.size()) ? 0 : 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gait: %s\n", e.what());
+    return 1;
+  }
+}

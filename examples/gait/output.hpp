@@ -1,0 +1,325 @@
+#pragma once
+/// The cycle loop and what it writes: CSV per frame, summary with the paper's numbers, ParaView
+/// VTP per frame per mesh + a PVD time series, console progress.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <raycontact/core/error.hpp>
+#include <raycontact/mesh/vtp.hpp>
+
+#include "normative.hpp"
+#include "solver.hpp"
+
+namespace gait {
+
+constexpr double kGravity = 9.81;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct FrameResult {
+  GaitFrame input;
+  Coordinates q;
+  ForceState state;
+  FrameDiagnostics diag;
+  Vec3 cop_tibia[2];  // medial / lateral centre of pressure in the tibia frame (m); NaN without contact
+  std::vector<std::string> vtp_files;  // tibia, patella, ligaments (relative to the PVD)
+};
+
+struct CycleResult {
+  std::vector<FrameResult> frames;
+  double seconds = 0;         // solving (writing the ParaView files excluded)
+  double output_seconds = 0;  // writing the ParaView files
+  Timers timers;
+  long evaluations = 0, iterations = 0;
+  int converged = 0;
+  double body_weight = 0;  // N
+  std::vector<std::string> static_files;  // femur cartilage (written once)
+};
+
+struct CycleSettings {
+  int frames = 101;
+  bool progress = true;
+  std::string vtp_dir;  // empty: no ParaView output
+  int settle_iterations = 300;
+};
+
+/// External generalized forces on the tibiofemoral coordinates at a frame (see normative.hpp).
+inline Vec6 external_load(const GaitFrame& f, double mass) {
+  const double bw = mass * kGravity;
+  Vec6 q;
+  q << f.flexion_moment * mass, f.adduction_moment * mass, 0, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
+  return q;
+}
+
+inline void write_ligament_vtp(const std::string& path, const Model& m, const std::array<Pose, 3>& poses, const ForceState& s) {
+  std::ofstream out(path);
+  if (!out) throw raycontact::Error(path + ": cannot open for writing");
+  std::size_t points = 0;
+  for (const auto& g : m.ligaments) points += g.path.size();
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfLines=\"" << m.ligaments.size() << "\">\n<Points>\n"
+      << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& g : m.ligaments)
+    for (const auto& p : g.path) {
+      const Vec3 x = world(poses, p);
+      out << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
+    }
+  out << "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  std::size_t k = 0;
+  for (const auto& g : m.ligaments) {
+    for (std::size_t i = 0; i < g.path.size(); ++i) out << k++ << ' ';
+    out << '\n';
+  }
+  out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  k = 0;
+  for (const auto& g : m.ligaments) out << (k += g.path.size()) << '\n';
+  out << "</DataArray>\n</Lines>\n<CellData>\n<DataArray type=\"Float64\" Name=\"force_N\" format=\"ascii\">\n";
+  for (double f : s.ligament_force) out << f << '\n';
+  out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"strain\" format=\"ascii\">\n";
+  for (double e : s.ligament_strain) out << e << '\n';
+  out << "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  if (!out) throw raycontact::Error(path + ": write failed");
+}
+
+inline raycontact::TriangleMesh<double> placed(const raycontact::TriangleMesh<double>& mesh, const Pose& pose) {
+  std::vector<raycontact::Vec3<double>> v;
+  v.reserve(mesh.vertex_count());
+  for (const auto& p : mesh.vertices()) {
+    const Vec3 x = pose * Vec3(p.x, p.y, p.z);
+    v.push_back({x.x(), x.y(), x.z()});
+  }
+  return raycontact::TriangleMesh<double>(std::move(v), mesh.faces());
+}
+
+inline void write_casting_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh, const Pose& pose,
+                              const raycontact::ContactFields<double>& f) {
+  raycontact::VtpCellArray p{"pressure_MPa", {}, 1}, d{"depth_mm", {}, 1};
+  for (std::size_t i = 0; i < mesh.face_count(); ++i) {
+    p.values.push_back(f.pressure[i] * 1e-6);
+    d.values.push_back(f.depth[i] * 1e3);
+  }
+  raycontact::write_vtp(path, placed(mesh, pose), {p, d});
+}
+
+/// Runs the cycle: settle at frame 0, then each frame warm-started (linear extrapolation of the
+/// secondary coordinates from the two previous frames).
+inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const CycleSettings& cs) {
+  using clock = std::chrono::steady_clock;
+  CycleResult out;
+  out.body_weight = m.body_mass * kGravity;
+  Solver solver(m, sopt);
+  if (!cs.vtp_dir.empty()) {
+    std::filesystem::create_directories(cs.vtp_dir);
+    raycontact::write_vtp(cs.vtp_dir + "/femur_cartilage.vtp", m.tf_pair.target);
+    out.static_files.push_back("vtp/femur_cartilage.vtp");
+  }
+  const auto t0 = clock::now();
+  Coordinates q, prev, prev2;
+  for (int i = 0; i < cs.frames; ++i) {
+    FrameResult fr;
+    fr.input = normative_frame(100.0 * i / (cs.frames - 1));
+    // Predictor: the secondary coordinates follow flexion (the patellar tendon is nearly
+    // inextensible), so extrapolate along the secant in flexion, which also turns with it.
+    const double flex = fr.input.flexion_deg * kDeg, dflex = prev.tf[0] - prev2.tf[0];
+    if (i >= 2 && std::abs(dflex) > 1e-4) {
+      const double s = std::clamp((flex - prev.tf[0]) / dflex, -2.0, 2.0);
+      q.tf = prev.tf + s * (prev.tf - prev2.tf);
+      q.pf = prev.pf + s * (prev.pf - prev2.pf);
+    }
+    q.tf[0] = flex;
+    fr.diag = solver.solve(q, external_load(fr.input, m.body_mass), fr.state, i == 0 ? cs.settle_iterations : 0);
+    if (!fr.diag.converged && i > 0) {  // retry from the previous frame's solution
+      Coordinates r = prev;
+      r.tf[0] = q.tf[0];
+      ForceState st;
+      FrameDiagnostics d2 = solver.solve(r, external_load(fr.input, m.body_mass), st, cs.settle_iterations);
+      d2.iterations += fr.diag.iterations;
+      d2.evaluations += fr.diag.evaluations;
+      if (d2.residual < fr.diag.residual) {
+        q = r;
+        fr.state = std::move(st);
+        fr.diag = d2;
+      }
+    }
+    fr.q = q;
+    const auto poses = m.poses(q);
+    for (int r = 0; r < 2; ++r) {
+      fr.cop_tibia[r] = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+      if (fr.state.tf.regions[std::size_t(r)].contacting_faces > 0) {
+        const auto& c = fr.state.tf.regions[std::size_t(r)].center_of_pressure;
+        fr.cop_tibia[r] = poses[tibia].inverse() * Vec3(c.x, c.y, c.z);
+      }
+    }
+    if (!cs.vtp_dir.empty()) {
+      const auto t_io = clock::now();
+      char name[64];
+      std::snprintf(name, sizeof name, "%04d", i);
+      write_casting_vtp(cs.vtp_dir + "/tibia_cartilage_" + name + ".vtp", m.tf_pair.casting, poses[tibia], fr.state.tf_fields);
+      write_casting_vtp(cs.vtp_dir + "/patella_cartilage_" + name + ".vtp", m.pf_pair.casting, poses[patella], fr.state.pf_fields);
+      write_ligament_vtp(cs.vtp_dir + "/ligaments_" + name + ".vtp", m, poses, fr.state);
+      for (const char* part : {"tibia_cartilage_", "patella_cartilage_", "ligaments_"})
+        fr.vtp_files.push_back(std::string("vtp/") + part + name + ".vtp");
+      out.output_seconds += std::chrono::duration<double>(clock::now() - t_io).count();
+    }
+    out.evaluations += fr.diag.evaluations;
+    out.iterations += fr.diag.iterations;
+    out.converged += fr.diag.converged ? 1 : 0;
+    prev2 = prev;
+    prev = q;
+    if (i == 0) prev2 = q;
+    out.frames.push_back(std::move(fr));
+    if (cs.progress) {
+      const double el = std::chrono::duration<double>(clock::now() - t0).count();
+      std::printf("\rframe %d of %d  %5.1f %% cycle  elapsed %.1f s  remaining ~%.1f s   ", i + 1, cs.frames,
+                  out.frames.back().input.percent, el, el / (i + 1) * (cs.frames - i - 1));
+      std::fflush(stdout);
+    }
+  }
+  if (cs.progress) std::printf("\n");
+  out.seconds = std::chrono::duration<double>(clock::now() - t0).count() - out.output_seconds;
+  out.timers = solver.timers();
+  return out;
+}
+
+inline double magnitude(const raycontact::Vec3<double>& f) { return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z); }
+
+inline void write_csv(const std::string& path, const Model& m, const CycleResult& c) {
+  std::ofstream out(path);
+  if (!out) throw raycontact::Error(path + ": cannot open for writing");
+  out << std::setprecision(7);
+  out << "percent_cycle,flexion_deg,grf_vertical_bw,ext_flexion_moment_Nm,ext_adduction_moment_Nm,"
+         "tf_force_N,tf_force_bw,tf_medial_N,tf_medial_bw,tf_lateral_N,tf_lateral_bw,"
+         "tf_medial_mean_MPa,tf_lateral_mean_MPa,tf_medial_max_MPa,tf_lateral_max_MPa,tf_medial_area_mm2,tf_lateral_area_mm2,"
+         "cop_medial_x_mm,cop_medial_y_mm,cop_medial_z_mm,cop_lateral_x_mm,cop_lateral_y_mm,cop_lateral_z_mm,"
+         "pf_force_N,pf_force_bw,pf_mean_MPa,pf_max_MPa,pf_area_mm2,";
+  for (const auto& g : m.ligaments) out << "lig_" << g.name << "_N,";
+  for (const auto& mu : m.muscles) out << "mus_" << mu.name << "_N,";
+  out << "reserve_Nm,tf_adduction_deg,tf_rotation_deg,tf_tx_mm,tf_ty_mm,tf_tz_mm,"
+         "pf_flexion_deg,pf_tilt_deg,pf_rotation_deg,pf_tx_mm,pf_ty_mm,pf_tz_mm,"
+         "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_residual_N\n";
+  const double bw = c.body_weight;
+  for (const auto& f : c.frames) {
+    const auto& s = f.state;
+    const auto& med = s.tf.regions[0];
+    const auto& lat = s.tf.regions[1];
+    out << f.input.percent << ',' << f.input.flexion_deg << ',' << f.input.grf_vertical_bw << ','
+        << f.input.flexion_moment * m.body_mass << ',' << f.input.adduction_moment * m.body_mass << ',';
+    const double ft = magnitude(s.tf.total.force), fm = magnitude(med.force), fl = magnitude(lat.force);
+    out << ft << ',' << ft / bw << ',' << fm << ',' << fm / bw << ',' << fl << ',' << fl / bw << ',';
+    out << med.mean_pressure_area_weighted * 1e-6 << ',' << lat.mean_pressure_area_weighted * 1e-6 << ','
+        << med.max_pressure * 1e-6 << ',' << lat.max_pressure * 1e-6 << ',' << med.contact_area * 1e6 << ','
+        << lat.contact_area * 1e6 << ',';
+    for (int r = 0; r < 2; ++r)
+      for (int k = 0; k < 3; ++k) out << f.cop_tibia[r][k] * 1e3 << ',';
+    const double fp = magnitude(s.pf.total.force);
+    out << fp << ',' << fp / bw << ',' << s.pf.total.mean_pressure_area_weighted * 1e-6 << ',' << s.pf.total.max_pressure * 1e-6
+        << ',' << s.pf.total.contact_area * 1e6 << ',';
+    for (double x : s.ligament_force) out << x << ',';
+    for (double x : s.muscle_force) out << x << ',';
+    out << s.reserve << ',';
+    for (int k = 1; k < 3; ++k) out << f.q.tf[k] / kDeg << ',';
+    for (int k = 3; k < 6; ++k) out << f.q.tf[k] * 1e3 << ',';
+    for (int k = 0; k < 3; ++k) out << f.q.pf[k] / kDeg << ',';
+    for (int k = 3; k < 6; ++k) out << f.q.pf[k] * 1e3 << ',';
+    out << f.diag.iterations << ',' << f.diag.evaluations << ',' << f.diag.residual << ',' << (f.diag.converged ? 1 : 0) << ','
+        << s.residual.segment<3>(2).norm() << ',' << s.residual.segment<3>(8).norm() << '\n';
+  }
+  if (!out) throw raycontact::Error(path + ": write failed");
+}
+
+inline void write_outline(const std::string& path, const Model& m) {
+  std::ofstream out(path);
+  if (!out) throw raycontact::Error(path + ": cannot open for writing");
+  out << "region,x_mm,z_mm\n";
+  for (std::size_t r = 0; r < m.plateau_outline.size(); ++r)
+    for (const Vec3& p : m.plateau_outline[r]) out << (r == 0 ? "medial" : "lateral") << ',' << p.x() * 1e3 << ',' << p.z() * 1e3 << '\n';
+}
+
+inline void write_pvd(const std::string& path, const CycleResult& c) {
+  std::ofstream out(path);
+  if (!out) throw raycontact::Error(path + ": cannot open for writing");
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& f : c.frames) {
+    int part = 0;
+    for (const auto& s : c.static_files)
+      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\"" << s << "\"/>\n";
+    for (const auto& s : f.vtp_files)
+      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\"" << s << "\"/>\n";
+  }
+  out << "</Collection>\n</VTKFile>\n";
+}
+
+/// Peaks and ranges the paper reports, from the cycle (stance: 0-62 %).
+struct CycleFindings {
+  double tf_peak1_bw = 0, tf_peak2_bw = 0, medial_share = 0;
+  double med_p_peak1 = 0, med_p_peak2 = 0, lat_p_max = 0, lat_p_max_percent = 0;
+  double cop_med_range = 0, cop_lat_range = 0, cop_med_x_peak1 = 0, cop_med_x_peak2 = 0;
+};
+
+inline CycleFindings findings(const CycleResult& c) {
+  CycleFindings f;
+  double med_sum = 0, tot_sum = 0;
+  double mn[2] = {1e9, 1e9}, mx[2] = {-1e9, -1e9};
+  int i1 = -1, i2 = -1;
+  for (std::size_t i = 0; i < c.frames.size(); ++i) {
+    const auto& fr = c.frames[i];
+    const double pc = fr.input.percent;
+    const double tf = magnitude(fr.state.tf.total.force) / c.body_weight;
+    const double pm = fr.state.tf.regions[0].mean_pressure_area_weighted * 1e-6;
+    const double pl = fr.state.tf.regions[1].mean_pressure_area_weighted * 1e-6;
+    if (pc <= 62) {
+      med_sum += magnitude(fr.state.tf.regions[0].force);
+      tot_sum += magnitude(fr.state.tf.regions[0].force) + magnitude(fr.state.tf.regions[1].force);
+      if (pc < 31 && tf > f.tf_peak1_bw) f.tf_peak1_bw = tf, i1 = int(i);
+      if (pc >= 31 && tf > f.tf_peak2_bw) f.tf_peak2_bw = tf, i2 = int(i);
+      if (pc < 31) f.med_p_peak1 = std::max(f.med_p_peak1, pm);
+      else f.med_p_peak2 = std::max(f.med_p_peak2, pm);
+    }
+    if (pl > f.lat_p_max) f.lat_p_max = pl, f.lat_p_max_percent = pc;
+    for (int r = 0; r < 2; ++r)
+      if (std::isfinite(fr.cop_tibia[r].x())) {
+        mn[r] = std::min(mn[r], fr.cop_tibia[r].x());
+        mx[r] = std::max(mx[r], fr.cop_tibia[r].x());
+      }
+  }
+  f.medial_share = tot_sum > 0 ? med_sum / tot_sum : 0;
+  f.cop_med_range = mx[0] > mn[0] ? (mx[0] - mn[0]) * 1e3 : 0;
+  f.cop_lat_range = mx[1] > mn[1] ? (mx[1] - mn[1]) * 1e3 : 0;
+  if (i1 >= 0) f.cop_med_x_peak1 = c.frames[std::size_t(i1)].cop_tibia[0].x() * 1e3;
+  if (i2 >= 0) f.cop_med_x_peak2 = c.frames[std::size_t(i2)].cop_tibia[0].x() * 1e3;
+  return f;
+}
+
+inline void write_summary(const std::string& path, const Model& m, const CycleResult& c, double density, double build_s,
+                          const std::string& extra) {
+  std::ofstream out(path);
+  if (!out) throw raycontact::Error(path + ": cannot open for writing");
+  const CycleFindings f = findings(c);
+  const double n = double(c.frames.size());
+  out << std::setprecision(3);
+  out << "# gait: " << m.name << ", " << c.frames.size() << " frames, " << density << " triangles/mm^2\n\n";
+  out << "| finding | this run | paper (Figure 5, Section 3.1) |\n|---|---|---|\n";
+  out << "| TF force, stance peaks (BW) | " << f.tf_peak1_bw << " / " << f.tf_peak2_bw << " | double peak (in vivo 2.2-2.6 BW, Kutzner 2010) |\n";
+  out << "| medial share of the TF force in stance | " << 100 * f.medial_share << " % | majority medial |\n";
+  out << "| medial mean pressure, stance peaks (MPa) | " << f.med_p_peak1 << " / " << f.med_p_peak2 << " | 6.7 / 6.5 |\n";
+  out << "| lateral mean pressure, peak (MPa) at % cycle | " << f.lat_p_max << " at " << f.lat_p_max_percent << " % | 5.0 near heel strike |\n";
+  out << "| medial COP AP at the 1st / 2nd TF peak (mm, + anterior) | " << f.cop_med_x_peak1 << " / " << f.cop_med_x_peak2
+      << " | posterior at the 1st, anterior at the 2nd |\n";
+  out << "| COP AP range medial / lateral (mm) | " << f.cop_med_range << " / " << f.cop_lat_range << " | 14.7 / 10.8 |\n\n";
+  out << "Cycle: " << c.seconds << " s for " << c.frames.size() << " frames (" << 1e3 * c.seconds / n << " ms per frame; model build "
+      << build_s << " s; ParaView files " << c.output_seconds << " s), " << c.converged << " of " << c.frames.size() << " frames converged, " << c.iterations << " iterations, "
+      << c.evaluations << " contact evaluations (TF + PF).\n\n";
+  out << "Per frame: contact " << 1e3 * c.timers.contact / n << " ms, ligaments (with their Jacobian) " << 1e3 * c.timers.ligaments / n
+      << " ms, muscles (static optimization) " << 1e3 * c.timers.muscles / n << " ms, solver " << 1e3 * c.timers.solver / n << " ms.\n";
+  if (!extra.empty()) out << "\n" << extra;
+}
+
+}  // namespace gait

@@ -1,0 +1,433 @@
+#pragma once
+/// Quasi-static knee equilibrium at one frame: flexion prescribed; the 11 secondary coordinates
+/// (tibiofemoral adduction, rotation, 3 translations; 6 patellofemoral) solved so that contact,
+/// ligaments, muscles and the external load balance; muscle activations by static optimization of
+/// the flexion-moment balance: minimize sum a_i^2 + (r / R)^2 subject to the flexion balance,
+/// a_min <= a_i <= 1, r a reserve actuator of weight R. KKT: a_i = clamp(lambda c_i, a_min, 1),
+/// r = lambda R^2, c_i muscle i's effective flexion generalized force; the multiplier lambda is
+/// found by a bracketed root search on the true flexion residual at equilibrium. The secondary
+/// coordinates by a Newton method with an energy line search (see inner_solve); contact
+/// Jacobian from the library's analytic 6x6 contact stiffness (or finite differences, to
+/// compare), ligament and muscle Jacobian by central differences (cheap: no contact).
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <raycontact/contact/stiffness.hpp>
+
+#include "model.hpp"
+
+namespace gait {
+
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Mat6x6 = Eigen::Matrix<double, 6, 6>;
+
+/// Twist (v at the femur origin; w) of a body per unit change of each joint coordinate: column i
+/// moves a body point x by (v_i + w_i x x) dq_i. Central differences of the joint transform.
+inline Mat6x6 joint_twists(const Vec6& q, const Vec3& offset) {
+  Mat6x6 j;
+  for (int i = 0; i < 6; ++i) {
+    const double h = 1e-7;
+    Vec6 a = q, b = q;
+    a[i] += h;
+    b[i] -= h;
+    const Pose pa = custom_joint(a, offset), pb = custom_joint(b, offset), p0 = custom_joint(q, offset);
+    const Eigen::Matrix3d dr = (pa.linear() - pb.linear()) / (2 * h) * p0.linear().transpose();
+    const Vec3 w(0.5 * (dr(2, 1) - dr(1, 2)), 0.5 * (dr(0, 2) - dr(2, 0)), 0.5 * (dr(1, 0) - dr(0, 1)));
+    const Vec3 dt = (pa.translation() - pb.translation()) / (2 * h);
+    j.col(i) << dt - w.cross(p0.translation()), w;
+  }
+  return j;
+}
+
+/// Derivative of a path's length with respect to the 12 coordinates.
+inline Vec12 path_gradient(const std::array<Pose, 3>& poses, const Mat6x6& jt, const Mat6x6& jp, const std::vector<PathPoint>& path) {
+  Vec12 g = Vec12::Zero();
+  auto add = [&](const PathPoint& p, const Vec3& u, double sign) {
+    if (p.body == femur) return;
+    const Mat6x6& j = p.body == tibia ? jt : jp;
+    const Vec3 x = world(poses, p);
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 dx = j.col(i).head<3>() + j.col(i).tail<3>().cross(x);
+      g[(p.body == tibia ? 0 : 6) + i] += sign * u.dot(dx);
+    }
+  };
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Vec3 d = world(poses, path[k]) - world(poses, path[k - 1]);
+    const double l = d.norm();
+    if (!(l > 0)) continue;
+    const Vec3 u = d / l;
+    add(path[k], u, 1);
+    add(path[k - 1], u, -1);
+  }
+  return g;
+}
+
+struct SolverOptions {
+  int max_iterations = 60;         // Newton iterations per inner solve
+  int max_frame_iterations = 400;  // all inner iterations of one frame
+  double tolerance = 1.0;          // N on translational rows, N m / lever on rotational rows
+  double lever = 0.05;             // m: scales rotations (rad) and moments (N m) to m and N
+  double max_step = 1e-3;          // m (scaled): largest change of a coordinate per iterate
+  double reserve_weight = 10.0;    // N m: reserve generalized force per unit "activation"
+  double min_activation = 0.01;
+  double tether_strain = 0.005;    // see Solver::ligament_forces    // muscle tone: keeps the quadriceps-patella-tendon chain taut
+  bool analytic_stiffness = true;  // false: contact Jacobian by forward differences
+};
+
+/// Everything computed at one state.
+struct ForceState {
+  raycontact::ContactReport<double> tf, pf;
+  raycontact::ContactFields<double> tf_fields, pf_fields;   // per casting face
+  Vec6 tf_wrench = Vec6::Zero(), pf_wrench = Vec6::Zero();  // on tibia / patella, femur frame, about its origin
+  std::vector<double> ligament_force, ligament_strain, ligament_length;
+  std::vector<double> activation, muscle_force;
+  double reserve = 0;  // N m on the flexion coordinate
+  Vec12 q_contact = Vec12::Zero(), q_ligament = Vec12::Zero(), q_muscle = Vec12::Zero(), q_external = Vec12::Zero();
+  Eigen::Matrix<double, 11, 1> residual;  // generalized-force balance of the secondary coordinates
+  double flexion_residual = 0;            // N m: balance of the prescribed flexion coordinate
+  double merit = 0;                       // max |scaled residual| (convergence test)
+  double norm = 0;                        // 2-norm of the scaled residual (what the steps reduce)
+};
+
+struct FrameDiagnostics {
+  int iterations = 0;
+  int evaluations = 0;  // full contact evaluations (both pairs)
+  double residual = 0;  // max |scaled residual| at the end
+  bool converged = false;
+};
+
+struct Timers {
+  double contact = 0, ligaments = 0, muscles = 0, solver = 0;
+};
+
+class Solver {
+ public:
+  explicit Solver(const Model& model, SolverOptions opt = {}) : m_(model), opt_(opt) {}
+
+  /// Solves one frame in place (q.tf[0] is the prescribed flexion; the rest is the initial guess).
+  /// Outer loop: static optimization of the flexion balance with each muscle's effective
+  /// generalized force on the flexion coordinate, the secondary coordinates following at
+  /// equilibrium (a Schur complement of the current Jacobian: the quadriceps extend the knee only
+  /// through the patella and its tendon). Inner loop: Levenberg-Marquardt on the 11 secondary
+  /// coordinates with the activations held.
+  FrameDiagnostics solve(Coordinates& q, const Vec6& external_tf, ForceState& out, int max_iterations = 0) {
+    using clock = std::chrono::steady_clock;
+    const auto t_start = clock::now();
+    const double contact_before = timers_.contact, lig_before = timers_.ligaments, mus_before = timers_.muscles;
+    FrameDiagnostics d;
+    const int iters = max_iterations > 0 ? max_iterations : opt_.max_iterations;
+    if (activation_.size() != m_.muscles.size()) activation_.assign(m_.muscles.size(), opt_.min_activation);
+    ForceState cur = evaluate_state(q, external_tf, activation_, reserve_);
+    ++d.evaluations;
+    inner_solve(q, external_tf, cur, d, iters);
+    // Effective flexion generalized force of each muscle at full activation, the secondary
+    // coordinates following at equilibrium (held for the frame).
+    const std::vector<double> c = effective_moment_arms(q, cur, d.evaluations);
+    const double rr = opt_.reserve_weight * opt_.reserve_weight;
+    auto set_lambda = [&](double lambda) {
+      for (std::size_t i = 0; i < c.size(); ++i) activation_[i] = std::clamp(lambda * c[i], opt_.min_activation, 1.0);
+      reserve_ = lambda * rr;
+      lambda_ = lambda;
+    };
+    auto slope = [&](double lambda) {  // dF/dlambda predicted by the linearization
+      double sum = rr;
+      for (double ci : c)
+        if (lambda * ci > opt_.min_activation && lambda * ci < 1) sum += ci * ci;
+      return sum;
+    };
+    auto flexion_balance = [&](double lambda) {
+      set_lambda(lambda);
+      cur = evaluate_state(q, external_tf, activation_, reserve_);
+      ++d.evaluations;
+      inner_solve(q, external_tf, cur, d, std::min(iters, opt_.max_frame_iterations - d.iterations));
+      return cur.flexion_residual;
+    };
+    auto done = [&] { return cur.merit <= opt_.tolerance && std::abs(cur.flexion_residual) / opt_.lever <= opt_.tolerance; };
+    // F(lambda), the flexion residual at equilibrium, increases with lambda: Newton steps from
+    // the predicted slope until the root is bracketed, then Illinois regula falsi.
+    double l0 = lambda_, f0 = flexion_balance(l0);
+    double la = 0, fa = 0, lb = 0, fb = 0;
+    bool bracket = false;
+    int side = 0;
+    for (int outer = 0; outer < 40 && !done() && d.iterations < opt_.max_frame_iterations; ++outer) {
+      double l1;
+      if (!bracket) {
+        l1 = l0 - f0 / slope(l0);
+      } else {
+        l1 = (la * fb - lb * fa) / (fb - fa);
+      }
+      const double f1 = flexion_balance(l1);
+      if (!bracket && f1 * f0 < 0) {
+        bracket = true;
+        la = l0, fa = f0, lb = l1, fb = f1;
+      } else if (bracket) {
+        if (f1 * fb < 0) {
+          la = lb, fa = fb;
+          side = 0;
+        } else if (++side >= 2) {
+          fa *= 0.5;  // Illinois: halve the stale end
+        }
+        lb = l1, fb = f1;
+      }
+      l0 = l1, f0 = f1;
+    }
+    d.residual = std::max(cur.merit, std::abs(cur.flexion_residual) / opt_.lever);
+    d.converged = d.residual <= opt_.tolerance;
+    out = std::move(cur);
+    const double total = std::chrono::duration<double>(clock::now() - t_start).count();
+    timers_.solver += total - (timers_.contact - contact_before) - (timers_.ligaments - lig_before) - (timers_.muscles - mus_before);
+    return d;
+  }
+
+  /// The state at q with the given activations (contact with the temporal-coherence caches).
+  ForceState evaluate_state(const Coordinates& q, const Vec6& external_tf, const std::vector<double>& activation, double reserve) {
+    using clock = std::chrono::steady_clock;
+    ForceState s;
+    const auto poses = m_.poses(q);
+    const Mat6x6 jt = joint_twists(q.tf, Vec3::Zero()), jp = joint_twists(q.pf, m_.patella_offset);
+    auto t0 = clock::now();
+    s.tf = raycontact::evaluate(m_.tf_pair, poses[tibia], s.tf_fields, &tf_cache_);
+    s.pf = raycontact::evaluate(m_.pf_pair, poses[patella], s.pf_fields, &pf_cache_);
+    auto t1 = clock::now();
+    timers_.contact += std::chrono::duration<double>(t1 - t0).count();
+    s.tf_wrench = wrench(s.tf);
+    s.pf_wrench = wrench(s.pf);
+    s.q_contact << jt.transpose() * s.tf_wrench, jp.transpose() * s.pf_wrench;
+    s.q_ligament = ligament_forces(poses, jt, jp, &s);
+    auto t2 = clock::now();
+    timers_.ligaments += std::chrono::duration<double>(t2 - t1).count();
+    s.q_external.head<6>() = external_tf;
+    s.activation = activation;
+    s.muscle_force.resize(activation.size());
+    for (std::size_t i = 0; i < activation.size(); ++i) s.muscle_force[i] = activation[i] * m_.muscles[i].max_force;
+    s.reserve = reserve;
+    s.q_muscle = muscle_forces(poses, jt, jp, activation);
+    s.q_muscle[0] += reserve;
+    timers_.muscles += std::chrono::duration<double>(clock::now() - t2).count();
+    const Vec12 total = s.q_contact + s.q_ligament + s.q_muscle + s.q_external;
+    s.flexion_residual = total[0];
+    s.residual = total.tail<11>();
+    s.merit = 0;
+    for (int r = 0; r < 11; ++r) {
+      const double v = s.residual[r] / (is_rotation(r) ? opt_.lever : 1);
+      s.merit = std::max(s.merit, std::abs(v));
+      s.norm += v * v;
+    }
+    s.norm = std::sqrt(s.norm);
+    return s;
+  }
+
+  void reset_caches() {
+    tf_cache_.clear();
+    pf_cache_.clear();
+  }
+  [[nodiscard]] const Timers& timers() const { return timers_; }
+
+  /// Index i of the 11 secondary coordinates: tf adduction, rotation, tx, ty, tz, then pf 0..5.
+  static double& coord(Coordinates& q, int i) { return i < 5 ? q.tf[i + 1] : q.pf[i - 5]; }
+  static bool is_rotation(int i) { return i < 2 || (i >= 5 && i < 8); }
+
+ private:
+  static Vec6 wrench(const raycontact::ContactReport<double>& r) {
+    Vec6 w;
+    w << r.total.force.x, r.total.force.y, r.total.force.z, r.total.moment.x, r.total.moment.y, r.total.moment.z;
+    return w;
+  }
+
+  /// Generalized forces of the ligaments. For the Jacobian (`tethered`), a slack ligament
+  /// (strain < 0) gets the law's slope at tether_strain as a fictitious stiffness: a slack tendon
+  /// then still tells Newton which way restores its length (without it a slack patellar tendon leaves
+  /// the patella on the convex trochlea with no restoring direction). Residuals use the true law.
+  Vec12 ligament_forces(const std::array<Pose, 3>& poses, const Mat6x6& jt, const Mat6x6& jp, ForceState* s,
+                        bool tethered = false) const {
+    Vec12 qf = Vec12::Zero();
+    for (const Ligament& g : m_.ligaments) {
+      const double l = path_length(poses, g.path), e = l / g.law.slack_length - 1;
+      const double f = tethered && e < 0 ? blankevoort_slope(g.law, opt_.tether_strain) * e : blankevoort_force(g.law, e);
+      if (tethered ? f != 0 : f > 0) qf -= f * path_gradient(poses, jt, jp, g.path);
+      if (s) {
+        s->ligament_force.push_back(f);
+        s->ligament_strain.push_back(e);
+        s->ligament_length.push_back(l);
+      }
+    }
+    return qf;
+  }
+
+  Vec12 muscle_forces(const std::array<Pose, 3>& poses, const Mat6x6& jt, const Mat6x6& jp, const std::vector<double>& a) const {
+    Vec12 qf = Vec12::Zero();
+    for (std::size_t i = 0; i < m_.muscles.size(); ++i)
+      if (a[i] > 0) qf -= a[i] * m_.muscles[i].max_force * path_gradient(poses, jt, jp, m_.muscles[i].path);
+    return qf;
+  }
+
+  /// Newton on the 11 secondary coordinates, activations held, treating the residual as the
+  /// negative gradient of the potential energy (quasi-static equilibrium is an energy minimum):
+  /// the stiffness H = -dR/dy is shifted by mu I until the step does positive work (R . step > 0,
+  /// energy decreases), and the line search brackets the energy minimum along the step by the
+  /// sign of R(alpha) . step (a secant search). A slack patellar tendon then lets the quadriceps
+  /// pull the patella up the trochlea instead of leaving it balanced on the convex groove, where a
+  /// plain least-squares step stalls. Scaled variables: rotations x lever, moments / lever.
+  void inner_solve(Coordinates& q, const Vec6& external_tf, ForceState& cur, FrameDiagnostics& d, int iters) {
+    using V11 = Eigen::Matrix<double, 11, 1>;
+    using M11 = Eigen::Matrix<double, 11, 11>;
+    auto scaled = [&](const ForceState& st) {
+      V11 r;
+      for (int i = 0; i < 11; ++i) r[i] = st.residual[i] / (is_rotation(i) ? opt_.lever : 1);
+      return r;
+    };
+    auto moved = [&](const Coordinates& from, const V11& step) {
+      Coordinates t = from;
+      for (int i = 0; i < 11; ++i) coord(t, i) += step[i] / (is_rotation(i) ? opt_.lever : 1);
+      return t;
+    };
+    double mu = 0;
+    for (int it = 0; it < iters && cur.merit > opt_.tolerance; ++it, ++d.iterations) {
+      const M11 jac = jacobian(q, cur, d.evaluations).bottomRows<11>();
+      M11 h;
+      for (int r = 0; r < 11; ++r)
+        for (int c = 0; c < 11; ++c) h(r, c) = -jac(r, c) / (is_rotation(r) ? opt_.lever : 1) / (is_rotation(c) ? opt_.lever : 1);
+      const V11 r0 = scaled(cur);
+      const double scale = h.diagonal().cwiseAbs().maxCoeff() + 1e-12;
+      V11 step = V11::Zero();
+      for (int tries = 0; tries < 30; ++tries) {
+        step = (h + mu * scale * M11::Identity()).partialPivLu().solve(r0);
+        if (step.allFinite() && r0.dot(step) > 0) break;
+        mu = mu > 0 ? mu * 4 : 1e-6;
+      }
+      mu *= 0.25;
+      if (mu < 1e-8) mu = 0;
+      const double big = step.cwiseAbs().maxCoeff();
+      if (!(big > 0) || !std::isfinite(big)) break;
+      if (big > opt_.max_step) step *= opt_.max_step / big;
+      // Secant search on g(alpha) = R(alpha) . step: g(0) > 0; find a point with g ~ 0 or accept
+      // alpha = 1 while the energy still falls (g(1) > 0).
+      const double g0 = r0.dot(step);
+      double a_lo = 0, g_lo = g0, a_hi = 1;
+      ForceState best = evaluate_state(moved(q, step), external_tf, activation_, reserve_);
+      ++d.evaluations;
+      double g_hi = scaled(best).dot(step), a_best = 1;
+      // The full Newton step is taken whenever it reduces the residual (local quadratic
+      // convergence); the energy bracket only steers the steps that do not.
+      const bool newton_ok = best.norm < 0.9 * cur.norm;
+      for (int ls = 0; ls < 6 && !newton_ok && g_hi < -0.5 * g0; ++ls) {
+        const double a = std::clamp(a_lo + (a_hi - a_lo) * g_lo / (g_lo - g_hi), a_lo + 0.1 * (a_hi - a_lo), a_hi - 0.1 * (a_hi - a_lo));
+        ForceState t = evaluate_state(moved(q, a * step), external_tf, activation_, reserve_);
+        ++d.evaluations;
+        const double g = scaled(t).dot(step);
+        best = std::move(t);
+        a_best = a;
+        if (g > 0) {
+          a_lo = a, g_lo = g;
+          if (g < 0.5 * g0) break;
+        } else {
+          a_hi = a, g_hi = g;
+        }
+      }
+      q = moved(q, a_best * step);
+      cur = std::move(best);
+    }
+  }
+
+  /// Each muscle's flexion generalized force at full activation with the secondary coordinates
+  /// at equilibrium: g_0 - J_0 J_s^-1 g_s (a Schur complement of the Jacobian; the quadriceps
+  /// extend the knee only through the patella and its tendon).
+  std::vector<double> effective_moment_arms(const Coordinates& q, const ForceState& cur, int& evaluations) {
+    const Eigen::Matrix<double, 12, 11> jac = jacobian(q, cur, evaluations);
+    const Eigen::Matrix<double, 11, 11> j11 = jac.bottomRows<11>();
+    const auto qr = j11.colPivHouseholderQr();
+    const auto poses = m_.poses(q);
+    const Mat6x6 jt = joint_twists(q.tf, Vec3::Zero()), jp = joint_twists(q.pf, m_.patella_offset);
+    std::vector<double> c(m_.muscles.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const Vec12 g = -m_.muscles[i].max_force * path_gradient(poses, jt, jp, m_.muscles[i].path);
+      const Eigen::Matrix<double, 11, 1> dy = qr.solve(Eigen::Matrix<double, 11, 1>(g.tail<11>()));
+      c[i] = g[0] - jac.row(0).dot(dy);
+    }
+    return c;
+  }
+
+  /// d(all 12 generalized forces)/d(secondary coordinates), 12 x 11, at the current state.
+ public:
+  Eigen::Matrix<double, 12, 11> jacobian(const Coordinates& q, const ForceState& s, int& evaluations) {
+    using clock = std::chrono::steady_clock;
+    Eigen::Matrix<double, 12, 11> j = Eigen::Matrix<double, 12, 11>::Zero();
+    const Mat6x6 jt = joint_twists(q.tf, Vec3::Zero()), jp = joint_twists(q.pf, m_.patella_offset);
+    auto t0 = clock::now();
+    if (opt_.analytic_stiffness) {
+      const auto poses = m_.poses(q);
+      const Mat6x6 kt = raycontact::contact_stiffness(m_.tf_pair, poses[tibia], s.tf_fields).matrix;
+      const Mat6x6 kp = raycontact::contact_stiffness(m_.pf_pair, poses[patella], s.pf_fields).matrix;
+      const Mat6x6 dt = jt.transpose() * kt * jt, dp = jp.transpose() * kp * jp;
+      j.block<6, 5>(0, 0) = dt.block<6, 5>(0, 1);
+      j.block<6, 6>(6, 5) = dp;
+      // The joint's twist basis turns with the coordinates: d(J^T)/dq W, W held (no contact call).
+      for (int c = 0; c < 11; ++c) {
+        const double h = 1e-7;
+        Coordinates a = q, b = q;
+        coord(a, c) += h;
+        coord(b, c) -= h;
+        if (c < 5)
+          j.block<6, 1>(0, c) += (joint_twists(a.tf, Vec3::Zero()) - joint_twists(b.tf, Vec3::Zero())).transpose() * s.tf_wrench / (2 * h);
+        else
+          j.block<6, 1>(6, c) +=
+              (joint_twists(a.pf, m_.patella_offset) - joint_twists(b.pf, m_.patella_offset)).transpose() * s.pf_wrench / (2 * h);
+      }
+    } else {
+      const double h = 1e-6;
+      for (int c = 0; c < 11; ++c) {
+        Coordinates qq = q;
+        coord(qq, c) += h;
+        const auto poses = m_.poses(qq);
+        Vec12 qc = s.q_contact;
+        if (c < 5) {
+          const auto r = raycontact::evaluate(m_.tf_pair, poses[tibia], scratch_, &tf_cache_);
+          qc.head<6>() = joint_twists(qq.tf, Vec3::Zero()).transpose() * wrench(r);
+        } else {
+          const auto r = raycontact::evaluate(m_.pf_pair, poses[patella], scratch_, &pf_cache_);
+          qc.tail<6>() = joint_twists(qq.pf, m_.patella_offset).transpose() * wrench(r);
+        }
+        ++evaluations;
+        j.col(c) += (qc - s.q_contact) / h;
+      }
+    }
+    auto t1 = clock::now();
+    timers_.contact += std::chrono::duration<double>(t1 - t0).count();
+    // Ligaments and muscles (activations held): central differences, no contact involved.
+    for (int c = 0; c < 11; ++c) {
+      const double h = 1e-7;
+      Coordinates a = q, b = q;
+      coord(a, c) += h;
+      coord(b, c) -= h;
+      auto side = [&](const Coordinates& x) {
+        const auto p = m_.poses(x);
+        const Mat6x6 t = joint_twists(x.tf, Vec3::Zero()), u = joint_twists(x.pf, m_.patella_offset);
+        return Vec12(ligament_forces(p, t, u, nullptr, true) + muscle_forces(p, t, u, s.activation));
+      };
+      j.col(c) += (side(a) - side(b)) / (2 * h);
+    }
+    timers_.ligaments += std::chrono::duration<double>(clock::now() - t1).count();
+    return j;
+  }
+
+  std::vector<double>& activation() { return activation_; }
+
+ private:
+  const Model& m_;
+  SolverOptions opt_;
+  raycontact::ContactCache tf_cache_, pf_cache_;
+  raycontact::ContactFields<double> scratch_;
+  std::vector<double> activation_;  // warm start: the previous frame's
+  double reserve_ = 0;
+  double lambda_ = 0;  // static-optimization multiplier of the previous frame
+  Timers timers_;
+};
+
+}  // namespace gait
