@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,8 +19,17 @@
 #include "output.hpp"
 #include "solver.hpp"
 #include "synthetic_model.hpp"
+#ifdef RAYCONTACT_GAIT_OSIM
+#include "opensim_model.hpp"
+#endif
 
 namespace {
+
+double mesh_density(const raycontact::TriangleMesh<double>& m) {  // triangles per mm^2
+  double area = 0;
+  for (double a : m.areas()) area += a;
+  return double(m.face_count()) / (area * 1e6);
+}
 
 struct Options {
   std::string out = "results";
@@ -28,16 +38,19 @@ struct Options {
   bool vtp = true, plots = true, quiet = false;
   bool fd_stiffness = false;
   bool compare_stiffness = false;
+  std::string real_knee;  // data folder; empty: the built-in knee
 };
 
 [[noreturn]] void usage(int code) {
   std::printf(
-      "usage: gait [--out DIR] [--frames N] [--density D] [--fd-stiffness] [--compare-stiffness]\n"
-      "            [--no-vtp] [--no-plots] [--quiet]\n"
+      "usage: gait [--out DIR] [--frames N] [--density D] [--real-knee [DATA]] [--fd-stiffness]\n"
+      "            [--compare-stiffness] [--no-vtp] [--no-plots] [--quiet]\n"
       "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and writes\n"
       "  DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + matplotlib) and ParaView files\n"
       "  (DIR/vtp/*.vtp, DIR/knee.pvd).\n"
       "  --density D          cartilage mesh density, triangles/mm^2 (default 2.6, the paper's)\n"
+      "  --real-knee [DATA]   the Lenhart 2015 knee and its measured walking (meshes, lenhart2015.osim,\n"
+      "                       walking/); DATA defaults to ../shared/data/knee-lenhart2015\n"
       "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic stiffness\n"
       "  --compare-stiffness  run the cycle with both and report the speed-up\n");
   std::exit(code);
@@ -66,6 +79,7 @@ Options parse(int argc, char** argv) {
     if (a == "--out") o.out = next();
     else if (a == "--frames") o.frames = int(number(next()));
     else if (a == "--density") o.density = number(next());
+    else if (a == "--real-knee") o.real_knee = (i + 1 < argc && argv[i + 1][0] != '-') ? argv[++i] : RAYCONTACT_KNEE_DIR;
     else if (a == "--fd-stiffness") o.fd_stiffness = true;
     else if (a == "--compare-stiffness") o.compare_stiffness = true;
     else if (a == "--no-vtp") o.vtp = false;
@@ -91,15 +105,25 @@ int main(int argc, char** argv) {
   try {
     using clock = std::chrono::steady_clock;
     const auto t_build = clock::now();
+    gait::CycleSettings settings;
+#ifdef RAYCONTACT_GAIT_OSIM
+    const gait::Model model = o.real_knee.empty() ? gait::make_synthetic_model(o.density) : gait::make_lenhart_model(o.real_knee);
+    if (!o.real_knee.empty()) {
+      auto measured = std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee));
+      const double mass = model.body_mass;
+      settings.source = [measured, mass](double percent) { return gait::measured_frame(*measured, percent, mass); };
+    }
+#else
+    if (!o.real_knee.empty()) throw raycontact::Error("--real-knee: this gait was built without pugixml (apt-get install libpugixml-dev)");
     const gait::Model model = gait::make_synthetic_model(o.density);
+#endif
     const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
     std::filesystem::create_directories(o.out);
     if (!o.quiet)
       std::printf("gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f s), %d frames\n",
-                  model.name.c_str(), o.density, model.tf_pair.casting.face_count(), model.pf_pair.casting.face_count(),
+                  model.name.c_str(), o.real_knee.empty() ? o.density : mesh_density(model.tf_pair.casting), model.tf_pair.casting.face_count(), model.pf_pair.casting.face_count(),
                   model.tf_pair.target.face_count(), build_s, o.frames);
 
-    gait::CycleSettings settings;
     settings.frames = o.frames;
     settings.progress = !o.quiet;
     settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
@@ -130,7 +154,7 @@ int main(int argc, char** argv) {
       compare = s.str();
       if (!o.quiet) std::printf("%s", compare.c_str());
     }
-    gait::write_summary(o.out + "/summary.md", model, cycle, o.density, build_s, compare);
+    gait::write_summary(o.out + "/summary.md", model, cycle, o.real_knee.empty() ? o.density : mesh_density(model.tf_pair.casting), build_s, compare);
     if (!o.quiet) {
       std::ifstream in(o.out + "/summary.md");
       std::cout << in.rdbuf();

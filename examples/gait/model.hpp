@@ -93,8 +93,9 @@ struct Model {
   raycontact::ContactPair<double> tf_pair, pf_pair;  // casting tibia / patella, target femur
   std::vector<Ligament> ligaments;
   std::vector<Muscle> muscles;
-  /// Tibial plateau outline (tibia frame, m) for the COP plot: medial and lateral polygons.
+  /// Tibial plateau outline (tibia frame, m) for the COP plot: polylines.
   std::vector<std::vector<Vec3>> plateau_outline;
+  std::size_t points_skipped = 0;  // path points a model file had that this model leaves out
   /// Meshes for the ParaView output (bones in their frames).
   raycontact::TriangleMesh<double> femur_bone, tibia_bone, patella_bone;
 

@@ -8,6 +8,7 @@
 ///   J Biomech 31:423-430; Kutzner I et al. 2013, J Biomech 46:1354-1360);
 /// - mediolateral ground reaction force: small, medially directed (Winter 2009).
 /// Stance 0-62 % of the cycle, swing 62-100 %.
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -51,6 +52,7 @@ struct GaitFrame {
   double grf_vertical_bw = 0, grf_ap_bw = 0, grf_ml_bw = 0;  // on the foot, body weights
   double flexion_moment = 0;    // external flexion moment (N m/kg) = internal extensor moment
   double adduction_moment = 0;  // external adduction moment (N m/kg)
+  double rotation_moment = 0;   // external internal-rotation moment (N m/kg)
 };
 
 inline GaitFrame normative_frame(double percent) {

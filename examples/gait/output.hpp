@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -49,13 +50,15 @@ struct CycleSettings {
   bool progress = true;
   std::string vtp_dir;  // empty: no ParaView output
   int settle_iterations = 300;
+  std::function<GaitFrame(double percent)> source = normative_frame;  // prescribed flexion and load
 };
 
 /// External generalized forces on the tibiofemoral coordinates at a frame (see normative.hpp).
 inline Vec6 external_load(const GaitFrame& f, double mass) {
   const double bw = mass * kGravity;
   Vec6 q;
-  q << f.flexion_moment * mass, f.adduction_moment * mass, 0, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
+  q << f.flexion_moment * mass, f.adduction_moment * mass, f.rotation_moment * mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw,
+      f.grf_ml_bw * bw;
   return q;
 }
 
@@ -125,7 +128,7 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   Coordinates q, prev, prev2;
   for (int i = 0; i < cs.frames; ++i) {
     FrameResult fr;
-    fr.input = normative_frame(100.0 * i / (cs.frames - 1));
+    fr.input = cs.source(100.0 * i / (cs.frames - 1));
     // Predictor: the secondary coordinates follow flexion (the patellar tendon is nearly
     // inextensible), so extrapolate along the secant in flexion, which also turns with it.
     const double flex = fr.input.flexion_deg * kDeg, dflex = prev.tf[0] - prev2.tf[0];
@@ -195,7 +198,7 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   out << std::setprecision(7);
-  out << "percent_cycle,flexion_deg,grf_vertical_bw,ext_flexion_moment_Nm,ext_adduction_moment_Nm,"
+  out << "percent_cycle,flexion_deg,ext_force_vertical_bw,ext_flexion_moment_Nm,ext_adduction_moment_Nm,"
          "tf_force_N,tf_force_bw,tf_medial_N,tf_medial_bw,tf_lateral_N,tf_lateral_bw,"
          "tf_medial_mean_MPa,tf_lateral_mean_MPa,tf_medial_max_MPa,tf_lateral_max_MPa,tf_medial_area_mm2,tf_lateral_area_mm2,"
          "cop_medial_x_mm,cop_medial_y_mm,cop_medial_z_mm,cop_lateral_x_mm,cop_lateral_y_mm,cop_lateral_z_mm,"
@@ -238,9 +241,9 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
 inline void write_outline(const std::string& path, const Model& m) {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
-  out << "region,x_mm,z_mm\n";
+  out << "segment,x_mm,z_mm\n";
   for (std::size_t r = 0; r < m.plateau_outline.size(); ++r)
-    for (const Vec3& p : m.plateau_outline[r]) out << (r == 0 ? "medial" : "lateral") << ',' << p.x() * 1e3 << ',' << p.z() * 1e3 << '\n';
+    for (const Vec3& p : m.plateau_outline[r]) out << r << ',' << p.x() * 1e3 << ',' << p.z() * 1e3 << '\n';
 }
 
 inline void write_pvd(const std::string& path, const CycleResult& c) {
