@@ -144,3 +144,69 @@ TEST_CASE("the cycle is reproducible: same output twice, analytic and finite-dif
     CHECK((a.frames[i].q.tf.tail<3>() - c.frames[i].q.tf.tail<3>()).norm() < 5e-5);
   }
 }
+
+#ifdef RAYCONTACT_GAIT_OSIM
+#include <fstream>
+
+#include "helpers.hpp"
+#include "opensim_model.hpp"
+
+namespace {
+std::string write_tmp(const std::string& name, const std::string& text) {
+  const std::string p = test::tmp(name);
+  std::ofstream(p) << text;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("OpenSim files: missing, truncated or malformed files fail with a message naming the file") {
+  CHECK(test::error_of([] { (void)read_table("/nonexistent/x.sto"); }).find("/nonexistent/x.sto: cannot open") != std::string::npos);
+  const std::string head = "Coordinates\nversion=1\nendheader\ntime\ta\tb\n";
+  const std::string trunc = write_tmp("trunc.sto", head + "0 1 2\n0.1 1\n");
+  CHECK(test::error_of([&] { (void)read_table(trunc); }).find("trunc.sto:6: 2 values for 3 columns (truncated?)") != std::string::npos);
+  const std::string bad = write_tmp("bad.sto", head + "0 1 2\n0.1 1 nan\n");
+  CHECK(test::error_of([&] { (void)read_table(bad); }).find("bad.sto:6: not a finite number") != std::string::npos);
+  const std::string nohead = write_tmp("nohead.sto", "time a\n0 1\n");
+  CHECK(test::error_of([&] { (void)read_table(nohead); }).find("no 'endheader'") != std::string::npos);
+  const std::string back = write_tmp("back.sto", head + "0.1 1 2\n0.1 1 2\n");
+  CHECK(test::error_of([&] { (void)read_table(back); }).find("time does not increase") != std::string::npos);
+  const Table ok = read_table(write_tmp("ok.sto", head + "0 1 2\n1 3 6\n"));
+  CHECK(ok.at(ok.column("b"), 0.5) == doctest::Approx(4));
+  CHECK(test::error_of([&] { (void)ok.column("c"); }).find("no column 'c'") != std::string::npos);
+
+  CHECK(test::error_of([] { (void)read_osim_soft_tissue("/nonexistent/m.osim"); }).find("/nonexistent/m.osim: cannot open") !=
+        std::string::npos);
+  const std::string broken = write_tmp("broken.osim", "<OpenSimDocument><Model><ForceSet><objects>");
+  CHECK(test::error_of([&] { (void)read_osim_soft_tissue(broken); }).find("broken.osim: XML error") != std::string::npos);
+  const std::string empty = write_tmp("empty.osim", "<OpenSimDocument><Model/></OpenSimDocument>");
+  CHECK(test::error_of([&] { (void)read_osim_soft_tissue(empty); }).find("no Blankevoort1991Ligament") != std::string::npos);
+}
+
+TEST_CASE("Lenhart model from the .osim: ligaments, knee muscles, frames through the fixed joints") {
+  if (!test::have_knee() || !std::filesystem::exists(test::knee_dir() + "/lenhart2015.osim")) {
+    MESSAGE("skipped: knee data not found at " << test::knee_dir());
+    return;
+  }
+  const OsimSoftTissue st = read_osim_soft_tissue(test::knee_dir() + "/lenhart2015.osim");
+  CHECK(st.ligaments.size() == 76);
+  CHECK(st.muscles.size() >= 10);
+  const Coordinates zero;
+  Model m;
+  m.patella_offset = Vec3(0.053, 0.005, 0.004);
+  const auto poses = m.poses(zero);
+  // Model pose strains are the model's reference strains: within the Lenhart ranges.
+  for (const auto& g : st.ligaments) {
+    INFO(g.name);
+    CHECK(ligament_strain(g, poses) > -0.2);
+    CHECK(ligament_strain(g, poses) < 0.1);
+  }
+  const Mat6x6 jt = joint_twists(zero.tf, Vec3::Zero()), jp = joint_twists(zero.pf, m.patella_offset);
+  for (const auto& mu : st.muscles) {
+    const double dl = path_gradient(poses, jt, jp, mu.path)[0];  // d length / d flexion
+    INFO(mu.name << " dL/dflex " << dl);
+    if (mu.name.rfind("vas", 0) == 0) CHECK(dl == 0);  // vasti end on the patella
+    if (mu.name.rfind("sem", 0) == 0 || mu.name.rfind("bf", 0) == 0 || mu.name.rfind("gas", 0) == 0)
+      CHECK(dl < -0.005);  // knee flexors: > 5 mm moment arm (the gastrocnemii through their condylar wrap)
+  }
+}
+#endif
