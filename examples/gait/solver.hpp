@@ -159,7 +159,12 @@ class Solver {
     for (int outer = 0; outer < 40 && !done() && d.iterations < opt_.max_frame_iterations; ++outer) {
       double l1;
       if (!bracket) {
-        l1 = l0 - f0 / slope(l0);
+        // Trust region: activations change by at most 0.1 and the reserve by 20 N m per step
+        // (a far jump can pull the patella off the trochlea into another equilibrium).
+        double cmax = 0;
+        for (double ci : c) cmax = std::max(cmax, std::abs(ci));
+        const double limit = std::min(cmax > 0 ? 0.1 / cmax : 1e300, 20.0 / rr);
+        l1 = l0 + std::clamp(-f0 / slope(l0), -limit, limit);
       } else {
         l1 = (la * fb - lb * fa) / (fb - fa);
       }
