@@ -57,6 +57,22 @@ std::string show(const Mat6& m) {
   return s.str();
 }
 
+/// The analytic stiffness at `pose` against central differences (steps hv, hw).
+struct FdComparison {
+  std::size_t contacting_faces = 0, stiffness_faces = 0;
+  double error = 0;  // block_error
+  std::string matrices;
+};
+
+template <class Accel>
+FdComparison compare_with_fd(const ContactPair<double, Accel>& pair, const Pose<double>& pose, double hv, double hw) {
+  ContactFields<double> f;
+  const auto rep = evaluate(pair, pose, f);
+  const auto s = contact_stiffness(pair, pose, f);
+  const Mat6 fd = finite_difference_stiffness(pair, pose, hv, hw);
+  return {rep.total.contacting_faces, s.faces, block_error(s.matrix, fd), "analytic\n" + show(s.matrix) + "\nfd\n" + show(fd)};
+}
+
 }  // namespace
 
 TEST_CASE("contact stiffness: flat layer on a flat layer, linear law, equals K A / h") {
@@ -111,15 +127,11 @@ TEST_CASE("contact stiffness equals central differences: sphere on a layer, both
       Pose<double> pose = Pose<double>::Identity();
       pose.translate(Eigen::Vector3d(0.0015, -0.001, 0.0001));
       pose.rotate(Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 0.5, 0).normalized()));
-      ContactFields<double> f;
-      const auto rep = evaluate(pair, pose, f);
-      REQUIRE(rep.total.contacting_faces > 200);
-      const auto s = contact_stiffness(pair, pose, f);
-      const Mat6 fd = finite_difference_stiffness(pair, pose, 1e-7, 1e-6);
-      const double err = block_error(s.matrix, fd);
-      INFO("law " << int(law) << " layers " << int(layers) << "\nanalytic\n" << show(s.matrix) << "\nfd\n" << show(fd));
-      CHECK(err < 1e-3);
-      CHECK(s.faces == rep.total.contacting_faces);
+      const FdComparison c = compare_with_fd(pair, pose, 1e-7, 1e-6);
+      REQUIRE(c.contacting_faces > 200);
+      INFO("law " << int(law) << " layers " << int(layers) << "\n" << c.matrices);
+      CHECK(c.error < 1e-3);
+      CHECK(c.stiffness_faces == c.contacting_faces);
     }
 }
 
@@ -141,16 +153,14 @@ TEST_CASE("contact stiffness equals central differences on the synthetic knee (t
   pose.translate(Eigen::Vector3d(0.001, 0.0008, 0.0005));
   pose.rotate(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ()));  // ~17 degrees of flexion
   pose.rotate(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()));
+  const FdComparison c = compare_with_fd(pair, pose, 2e-7, 2e-6);
+  REQUIRE(c.contacting_faces > 500);
+  MESSAGE("synthetic knee 10 tri/mm^2: " << c.stiffness_faces << " faces, stiffness vs central differences " << c.error);
+  INFO(c.matrices);
+  CHECK(c.error < 2e-3);
   ContactFields<double> f;
-  const auto rep = evaluate(pair, pose, f);
-  REQUIRE(rep.total.contacting_faces > 500);
-  const auto s = contact_stiffness(pair, pose, f);
-  const Mat6 fd = finite_difference_stiffness(pair, pose, 2e-7, 2e-6);
-  const double err = block_error(s.matrix, fd);
-  MESSAGE("synthetic knee 10 tri/mm^2: " << s.faces << " faces, stiffness vs central differences " << err);
-  INFO("analytic\n" << show(s.matrix) << "\nfd\n" << show(fd));
-  CHECK(err < 2e-3);
-  CHECK(s.matrix(1, 1) < 0);  // pushing the tibia up (+y) into the femur pushes it back down harder
+  evaluate(pair, pose, f);
+  CHECK(contact_stiffness(pair, pose, f).matrix(1, 1) < 0);  // pushing the tibia up (+y) into the femur pushes it back down harder
 }
 
 TEST_CASE("contact stiffness: no contact is zero; fields from another pair are rejected") {

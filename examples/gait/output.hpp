@@ -139,11 +139,25 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
     }
     q.tf[0] = flex;
     fr.diag = solver.solve(q, external_load(fr.input, m.body_mass), fr.state, i == 0 ? cs.settle_iterations : 0);
-    if (!fr.diag.converged && i > 0) {  // retry from the previous frame's solution
+    if (!fr.diag.converged && i > 0) {
+      // Continuation: walk from the previous frame's solution to this frame in four substeps
+      // of flexion and load (needed where frames are far apart, e.g. a coarse --frames).
       Coordinates r = prev;
-      r.tf[0] = q.tf[0];
       ForceState st;
-      FrameDiagnostics d2 = solver.solve(r, external_load(fr.input, m.body_mass), st, cs.settle_iterations);
+      FrameDiagnostics d2;
+      const GaitFrame from = out.frames.back().input;
+      for (int k = 1; k <= 4; ++k) {
+        const double w = k / 4.0;
+        GaitFrame mid = fr.input;
+        mid.flexion_deg = (1 - w) * from.flexion_deg + w * fr.input.flexion_deg;
+        const Vec6 load = (1 - w) * external_load(from, m.body_mass) + w * external_load(fr.input, m.body_mass);
+        r.tf[0] = mid.flexion_deg * kDeg;
+        const FrameDiagnostics dk = solver.solve(r, load, st, cs.settle_iterations);
+        d2.iterations += dk.iterations;
+        d2.evaluations += dk.evaluations;
+        d2.residual = dk.residual;
+        d2.converged = dk.converged;
+      }
       d2.iterations += fr.diag.iterations;
       d2.evaluations += fr.diag.evaluations;
       if (d2.residual < fr.diag.residual) {
