@@ -52,7 +52,7 @@ TEST_CASE("custom joint: hand-computed transforms (flexion about -z, then adduct
   CHECK((p * Vec3(1, 0, 0) - Vec3(0, 0, -1)).norm() < 1e-12);
 }
 
-TEST_CASE("joint twists and path gradients equal finite differences") {
+TEST_CASE("joint twists (analytic) and path gradients equal finite differences") {
   Vec6 q;
   q << 0.4, 0.05, -0.1, 0.002, -0.001, 0.003;
   const Vec3 off(0.05, 0.01, 0);
@@ -71,8 +71,7 @@ TEST_CASE("joint twists and path gradients equal finite differences") {
   c.tf = q;
   c.pf << 0.2, 0.01, 0.02, -0.001, -0.004, 0.001;
   for (const auto& g : m.ligaments) {
-    const auto poses = m.poses(c);
-    const Vec12 grad = path_gradient(poses, joint_twists(c.tf, Vec3::Zero()), joint_twists(c.pf, m.patella_offset), g.path);
+    const Vec12 grad = path_gradient(kinematics(m, c), g.path);
     for (int i = 0; i < 12; ++i) {
       Coordinates a = c, b = c;
       (i < 6 ? a.tf[i] : a.pf[i - 6]) += 1e-7;
@@ -192,17 +191,17 @@ TEST_CASE("Lenhart model from the .osim: ligaments, knee muscles, frames through
   CHECK(st.muscles.size() >= 10);
   const Coordinates zero;
   Model m;
-  m.patella_offset = Vec3(0.053, 0.005, 0.004);
-  const auto poses = m.poses(zero);
+  m.patella_offset = kLenhartPatellaOffset;
+  const Kinematics k = kinematics(m, zero);
+  const auto& poses = k.poses;
   // Model pose strains are the model's reference strains: within the Lenhart ranges.
   for (const auto& g : st.ligaments) {
     INFO(g.name);
     CHECK(ligament_strain(g, poses) > -0.2);
     CHECK(ligament_strain(g, poses) < 0.1);
   }
-  const Mat6x6 jt = joint_twists(zero.tf, Vec3::Zero()), jp = joint_twists(zero.pf, m.patella_offset);
   for (const auto& mu : st.muscles) {
-    const double dl = path_gradient(poses, jt, jp, mu.path)[0];  // d length / d flexion
+    const double dl = path_gradient(k, mu.path)[0];  // d length / d flexion
     INFO(mu.name << " dL/dflex " << dl);
     if (mu.name.rfind("vas", 0) == 0) CHECK(dl == 0);  // vasti end on the patella
     if (mu.name.rfind("sem", 0) == 0 || mu.name.rfind("bf", 0) == 0 || mu.name.rfind("gas", 0) == 0)

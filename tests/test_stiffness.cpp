@@ -109,9 +109,9 @@ TEST_CASE("contact stiffness: flat layer on a flat layer, linear law, equals K A
 
 TEST_CASE("contact stiffness equals central differences: sphere on a layer, both laws, both layer models") {
   // A smooth target (fine sphere cap) tilted and off-centre, moment point away from the origin.
-  // Tolerance 1e-3 of each block's largest entry: the finite differences also see hits crossing
-  // target edges (the cap is faceted), which the analytic derivative holds fixed; halving the
-  // steps leaves the difference at this level (truncation error is far below it).
+  // Measured 2e-10 to 5e-10 of each block's largest entry (steps of 0.1 um / 1 urad: almost no
+  // hit crosses a target edge within a step); tolerance 1e-7, which still leaves room for
+  // rounding on other compilers and catches any wrong term (those are O(1)).
   for (PressureLaw law : {PressureLaw::linear, PressureLaw::logarithmic})
     for (LayerModel layers : {LayerModel::lumped, LayerModel::two_layer}) {
       auto plate = make_height_field<double>(-0.012, 0.012, -0.012, 0.012, 60, 60, [](double, double) { return 0.0; });
@@ -129,8 +129,9 @@ TEST_CASE("contact stiffness equals central differences: sphere on a layer, both
       pose.rotate(Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 0.5, 0).normalized()));
       const FdComparison c = compare_with_fd(pair, pose, 1e-7, 1e-6);
       REQUIRE(c.contacting_faces > 200);
-      INFO("law " << int(law) << " layers " << int(layers) << "\n" << c.matrices);
-      CHECK(c.error < 1e-3);
+      MESSAGE("sphere, law " << int(law) << " layers " << int(layers) << ": stiffness vs central differences " << c.error);
+      INFO(c.matrices);
+      CHECK(c.error < 1e-7);
       CHECK(c.stiffness_faces == c.contacting_faces);
     }
 }

@@ -248,10 +248,7 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
 
 Eigen::Matrix3d rotation_xyz_degrees(double a, double b, double c) {
   const double d = 3.14159265358979323846 / 180.0;
-  // Body-fixed X-Y-Z (OpenSim's convention): R = Rx(a) Ry(b) Rz(c).
-  return (Eigen::AngleAxisd(a * d, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(b * d, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(c * d, Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
+  return rotation_xyz(a * d, b * d, c * d);  // body-fixed X-Y-Z (OpenSim's convention)
 }
 
 void print_contact(const ContactOptions& o, const ContactRun& r) {

@@ -11,25 +11,16 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <vector>
 
-#include <raycontact/mesh/vtp.hpp>
+#include <raycontact/mesh/quality.hpp>
 
-#include "normative.hpp"
 #include "output.hpp"
-#include "solver.hpp"
 #include "synthetic_model.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
 #include "opensim_model.hpp"
 #endif
 
 namespace {
-
-double mesh_density(const raycontact::TriangleMesh<double>& m) {  // triangles per mm^2
-  double area = 0;
-  for (double a : m.areas()) area += a;
-  return double(m.face_count()) / (area * 1e6);
-}
 
 struct Options {
   std::string out = "results";
@@ -118,10 +109,11 @@ int main(int argc, char** argv) {
     const gait::Model model = gait::make_synthetic_model(o.density);
 #endif
     const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
+    const double density = raycontact::mesh_quality(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
     std::filesystem::create_directories(o.out);
     if (!o.quiet)
       std::printf("gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f s), %d frames\n",
-                  model.name.c_str(), o.real_knee.empty() ? o.density : mesh_density(model.tf_pair.casting), model.tf_pair.casting.face_count(), model.pf_pair.casting.face_count(),
+                  model.name.c_str(), density, model.tf_pair.casting.face_count(), model.pf_pair.casting.face_count(),
                   model.tf_pair.target.face_count(), build_s, o.frames);
 
     settings.frames = o.frames;
@@ -154,7 +146,7 @@ int main(int argc, char** argv) {
       compare = s.str();
       if (!o.quiet) std::printf("%s", compare.c_str());
     }
-    gait::write_summary(o.out + "/summary.md", model, cycle, o.real_knee.empty() ? o.density : mesh_density(model.tf_pair.casting), build_s, compare);
+    gait::write_summary(o.out + "/summary.md", model, cycle, density, build_s, compare);
     if (!o.quiet) {
       std::ifstream in(o.out + "/summary.md");
       std::cout << in.rdbuf();

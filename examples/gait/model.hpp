@@ -95,9 +95,9 @@ struct Model {
   std::vector<Muscle> muscles;
   /// Tibial plateau outline (tibia frame, m) for the COP plot: polylines.
   std::vector<std::vector<Vec3>> plateau_outline;
-  std::size_t points_skipped = 0;  // path points a model file had that this model leaves out
-  /// Meshes for the ParaView output (bones in their frames).
-  raycontact::TriangleMesh<double> femur_bone, tibia_bone, patella_bone;
+  /// Counted simplifications of a model read from a file (see opensim_model.hpp).
+  std::size_t points_skipped = 0;   // path points left out (moving, conditional, unconnected)
+  std::size_t wrap_via_points = 0;  // wrap surfaces replaced by one via point
 
   [[nodiscard]] std::array<Pose, 3> poses(const Coordinates& q) const {
     return {Pose::Identity(), custom_joint(q.tf), custom_joint(q.pf, patella_offset)};

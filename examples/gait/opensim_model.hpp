@@ -24,6 +24,7 @@
 #include <pugixml.hpp>
 
 #include <raycontact/contact/thickness.hpp>
+#include <raycontact/geometry/rotation.hpp>
 #include <raycontact/core/error.hpp>
 #include <raycontact/mesh/stl.hpp>
 #include <raycontact/tree/build.hpp>
@@ -108,6 +109,10 @@ inline Table read_table(const std::string& path) {
   return t;
 }
 
+/// The patella frame in the femur frame at the Lenhart model's default pf_r coordinates (data
+/// README): translating the patella meshes by it gives their model pose.
+inline const Vec3 kLenhartPatellaOffset(0.053, 0.005, 0.004);
+
 namespace detail {
 
 inline Vec3 vec3_of(const pugi::xml_node& n, const std::string& what, const std::string& path) {
@@ -117,10 +122,10 @@ inline Vec3 vec3_of(const pugi::xml_node& n, const std::string& what, const std:
   return v;
 }
 
-/// OpenSim orientation: body-fixed X-Y-Z rotations.
-inline Eigen::Matrix3d xyz_rotation(const Vec3& a) {
-  return (Eigen::AngleAxisd(a.x(), Vec3::UnitX()) * Eigen::AngleAxisd(a.y(), Vec3::UnitY()) * Eigen::AngleAxisd(a.z(), Vec3::UnitZ()))
-      .toRotationMatrix();
+/// An OpenSim orientation (body-fixed X-Y-Z angles) of a node.
+inline Eigen::Matrix3d orientation_of(const pugi::xml_node& n, const std::string& what, const std::string& path) {
+  const Vec3 a = vec3_of(n, what, path);
+  return raycontact::rotation_xyz(a.x(), a.y(), a.z());
 }
 
 inline std::string last_name(std::string s) {
@@ -169,7 +174,7 @@ inline FrameGraph frame_graph(const pugi::xml_node& model, const std::string& pa
       const std::string body = last_name(f.child_value("socket_parent"));
       Pose p = Pose::Identity();
       p.translate(vec3_of(f.child("translation"), jname + " frame translation", path));
-      p.linear() = xyz_rotation(vec3_of(f.child("orientation"), jname + " frame orientation", path));
+      p.linear() = orientation_of(f.child("orientation"), jname + " frame orientation", path);
       g.frames[f.attribute("name").value()] = {body, p};
     }
     if (jname == "knee_r" || jname == "pf_r") continue;
@@ -264,7 +269,7 @@ inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
         if (!g.pose_in(b.attribute("name").value(), name, base)) continue;
         Pose local = Pose::Identity();
         local.translate(detail::vec3_of(w.child("translation"), "wrap translation", path));
-        local.linear() = detail::xyz_rotation(detail::vec3_of(w.child("xyz_body_rotation"), "wrap rotation", path));
+        local.linear() = detail::orientation_of(w.child("xyz_body_rotation"), "wrap rotation", path);
         Vec3 axes;
         if (kind == "WrapEllipsoid") axes = detail::vec3_of(w.child("dimensions"), "wrap dimensions", path);
         else axes = Vec3(std::atof(w.child_value("radius")), std::atof(w.child_value("radius")), 1e9);
@@ -272,11 +277,7 @@ inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
         break;
       }
     }
-  const std::array<Pose, 3> model_pose{Pose::Identity(), Pose::Identity(), [] {
-                                         Pose p = Pose::Identity();
-                                         p.translate(Vec3(0.053, 0.005, 0.004));
-                                         return p;
-                                       }()};
+  const std::array<Pose, 3> model_pose{Pose::Identity(), Pose::Identity(), custom_joint(Vec6::Zero(), kLenhartPatellaOffset)};
   auto wrap_path = [&](const pugi::xml_node& force, std::vector<PathPoint>& pts) {
     for (const pugi::xml_node& pw : force.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
       auto w = wraps.find(pw.child_value("wrap_object"));
@@ -362,24 +363,22 @@ inline Model make_lenhart_model(const std::string& dir) {
   auto stl = [&](const std::string& name) { return raycontact::read_stl<double>(dir + "/lenhart2015-R-" + name + ".stl"); };
   Model m;
   m.name = "Lenhart 2015 knee";
-  m.patella_offset = Vec3(0.053, 0.005, 0.004);  // pf_r at its default coordinates (data README)
+  m.patella_offset = kLenhartPatellaOffset;
   auto femur_c = stl("femur-cartilage"), tibia_c = stl("tibia-cartilage"), patella_c = stl("patella-cartilage");
-  m.femur_bone = stl("femur-bone");
-  m.tibia_bone = stl("tibia-bone");
-  m.patella_bone = stl("patella-bone");
+  const auto femur_b = stl("femur-bone"), tibia_b = stl("tibia-bone"), patella_b = stl("patella-bone");
   auto thickness = [](const raycontact::TriangleMesh<double>& c, const raycontact::TriangleMesh<double>& bone) {
     const auto tree = raycontact::build<raycontact::Aabb<double>>(raycontact::seq, bone);
     return raycontact::compute_thickness(raycontact::seq, c, tree).thickness;
   };
   const auto cfg = gait_contact_config();
   m.tf_pair = raycontact::make_contact_pair(raycontact::seq, tibia_c, femur_c, gait_layer(), gait_layer(), cfg);
-  m.tf_pair.casting_thickness = thickness(tibia_c, m.tibia_bone);
-  m.tf_pair.target_thickness = thickness(femur_c, m.femur_bone);
+  m.tf_pair.casting_thickness = thickness(tibia_c, tibia_b);
+  m.tf_pair.target_thickness = thickness(femur_c, femur_b);
   m.tf_pair.region_count = 2;
   for (const auto& c : m.tf_pair.casting.centroids()) m.tf_pair.casting_region.push_back(c.z < 0 ? 0 : 1);
   raycontact::validate(m.tf_pair);
   m.pf_pair = raycontact::make_contact_pair(raycontact::seq, patella_c, femur_c, gait_layer(), gait_layer(), cfg);
-  m.pf_pair.casting_thickness = thickness(patella_c, m.patella_bone);
+  m.pf_pair.casting_thickness = thickness(patella_c, patella_b);
   m.pf_pair.target_thickness = m.tf_pair.target_thickness;
   raycontact::validate(m.pf_pair);
   m.plateau_outline = boundary_segments(m.tf_pair.casting);
@@ -387,6 +386,7 @@ inline Model make_lenhart_model(const std::string& dir) {
   m.ligaments = std::move(st.ligaments);
   m.muscles = std::move(st.muscles);
   m.points_skipped = st.points_skipped;
+  m.wrap_via_points = st.wrap_via_points;
   return m;
 }
 

@@ -92,16 +92,6 @@ inline void write_ligament_vtp(const std::string& path, const Model& m, const st
   if (!out) throw raycontact::Error(path + ": write failed");
 }
 
-inline raycontact::TriangleMesh<double> placed(const raycontact::TriangleMesh<double>& mesh, const Pose& pose) {
-  std::vector<raycontact::Vec3<double>> v;
-  v.reserve(mesh.vertex_count());
-  for (const auto& p : mesh.vertices()) {
-    const Vec3 x = pose * Vec3(p.x, p.y, p.z);
-    v.push_back({x.x(), x.y(), x.z()});
-  }
-  return raycontact::TriangleMesh<double>(std::move(v), mesh.faces());
-}
-
 inline void write_casting_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh, const Pose& pose,
                               const raycontact::ContactFields<double>& f) {
   raycontact::VtpCellArray p{"pressure_MPa", {}, 1}, d{"depth_mm", {}, 1};
@@ -109,11 +99,13 @@ inline void write_casting_vtp(const std::string& path, const raycontact::Triangl
     p.values.push_back(f.pressure[i] * 1e-6);
     d.values.push_back(f.depth[i] * 1e3);
   }
-  raycontact::write_vtp(path, placed(mesh, pose), {p, d});
+  raycontact::TriangleMesh<double> placed = mesh;  // in the femur frame
+  placed.transform(pose.linear(), pose.translation());
+  raycontact::write_vtp(path, placed, {p, d});
 }
 
-/// Runs the cycle: settle at frame 0, then each frame warm-started (linear extrapolation of the
-/// secondary coordinates from the two previous frames).
+/// Runs the cycle: settle at frame 0, then each frame warm-started (extrapolation of the secondary
+/// coordinates along the secant in flexion), with a continuation fallback.
 inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const CycleSettings& cs) {
   using clock = std::chrono::steady_clock;
   CycleResult out;
@@ -148,10 +140,8 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       const GaitFrame from = out.frames.back().input;
       for (int k = 1; k <= 4; ++k) {
         const double w = k / 4.0;
-        GaitFrame mid = fr.input;
-        mid.flexion_deg = (1 - w) * from.flexion_deg + w * fr.input.flexion_deg;
         const Vec6 load = (1 - w) * external_load(from, m.body_mass) + w * external_load(fr.input, m.body_mass);
-        r.tf[0] = mid.flexion_deg * kDeg;
+        r.tf[0] = ((1 - w) * from.flexion_deg + w * fr.input.flexion_deg) * kDeg;
         const FrameDiagnostics dk = solver.solve(r, load, st, cs.settle_iterations);
         d2.iterations += dk.iterations;
         d2.evaluations += dk.evaluations;
@@ -334,8 +324,12 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
   out << "Cycle: " << c.seconds << " s for " << c.frames.size() << " frames (" << 1e3 * c.seconds / n << " ms per frame; model build "
       << build_s << " s; ParaView files " << c.output_seconds << " s), " << c.converged << " of " << c.frames.size() << " frames converged, " << c.iterations << " iterations, "
       << c.evaluations << " contact evaluations (TF + PF).\n\n";
-  out << "Per frame: contact " << 1e3 * c.timers.contact / n << " ms, ligaments (with their Jacobian) " << 1e3 * c.timers.ligaments / n
-      << " ms, muscles (static optimization) " << 1e3 * c.timers.muscles / n << " ms, solver " << 1e3 * c.timers.solver / n << " ms.\n";
+  out << "Per frame: contact (evaluations and stiffness) " << 1e3 * c.timers.contact / n
+      << " ms, ligaments (forces, and the ligament and muscle Jacobian) " << 1e3 * c.timers.ligaments / n << " ms, muscle forces "
+      << 1e3 * c.timers.muscles / n << " ms, solver (static optimization, linear algebra) " << 1e3 * c.timers.solver / n << " ms.\n";
+  if (m.points_skipped + m.wrap_via_points > 0)
+    out << "\nModel file: " << m.points_skipped << " path points left out, " << m.wrap_via_points
+        << " wrap surfaces replaced by one via point each.\n";
   if (!extra.empty()) out << "\n" << extra;
 }
 

@@ -28,43 +28,52 @@ namespace gait {
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat6x6 = Eigen::Matrix<double, 6, 6>;
 
-/// Twist (v at the femur origin; w) of a body per unit change of each joint coordinate: column i
-/// moves a body point x by (v_i + w_i x x) dq_i. Central differences of the joint transform.
+/// Twist (v at the femur origin; w) of a body per unit change of each coordinate of
+/// custom_joint(q, offset): column i moves a body point x by (v_i + w_i x x) dq_i. Analytic:
+/// w_0 = -z, w_1 = Rz(-q0) x, w_2 = Rz(-q0) Rx(q1) y, v = -w x t for the rotations; v = e_i,
+/// w = 0 for the translations.
 inline Mat6x6 joint_twists(const Vec6& q, const Vec3& offset) {
-  Mat6x6 j;
-  for (int i = 0; i < 6; ++i) {
-    const double h = 1e-7;
-    Vec6 a = q, b = q;
-    a[i] += h;
-    b[i] -= h;
-    const Pose pa = custom_joint(a, offset), pb = custom_joint(b, offset), p0 = custom_joint(q, offset);
-    const Eigen::Matrix3d dr = (pa.linear() - pb.linear()) / (2 * h) * p0.linear().transpose();
-    const Vec3 w(0.5 * (dr(2, 1) - dr(1, 2)), 0.5 * (dr(0, 2) - dr(2, 0)), 0.5 * (dr(1, 0) - dr(0, 1)));
-    const Vec3 dt = (pa.translation() - pb.translation()) / (2 * h);
-    j.col(i) << dt - w.cross(p0.translation()), w;
+  const Eigen::Matrix3d a = Eigen::AngleAxisd(-q[0], Vec3::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d b = a * Eigen::AngleAxisd(q[1], Vec3::UnitX()).toRotationMatrix();
+  const Vec3 t = offset + q.tail<3>();
+  const Vec3 w[3] = {-Vec3::UnitZ(), a * Vec3::UnitX(), b * Vec3::UnitY()};
+  Mat6x6 j = Mat6x6::Zero();
+  for (int i = 0; i < 3; ++i) {
+    j.col(i) << -w[i].cross(t), w[i];
+    j(i, 3 + i) = 1;
   }
   return j;
 }
 
+/// Body poses and joint twists at a set of coordinates: what every force evaluation needs.
+struct Kinematics {
+  std::array<Pose, 3> poses;
+  Mat6x6 jt, jp;  // joint_twists of the tibia and the patella
+};
+
+inline Kinematics kinematics(const Model& m, const Coordinates& q) {
+  return {m.poses(q), joint_twists(q.tf, Vec3::Zero()), joint_twists(q.pf, m.patella_offset)};
+}
+
 /// Derivative of a path's length with respect to the 12 coordinates.
-inline Vec12 path_gradient(const std::array<Pose, 3>& poses, const Mat6x6& jt, const Mat6x6& jp, const std::vector<PathPoint>& path) {
+inline Vec12 path_gradient(const Kinematics& k, const std::vector<PathPoint>& path) {
   Vec12 g = Vec12::Zero();
   auto add = [&](const PathPoint& p, const Vec3& u, double sign) {
     if (p.body == femur) return;
-    const Mat6x6& j = p.body == tibia ? jt : jp;
-    const Vec3 x = world(poses, p);
+    const Mat6x6& j = p.body == tibia ? k.jt : k.jp;
+    const Vec3 x = world(k.poses, p);
     for (int i = 0; i < 6; ++i) {
       const Vec3 dx = j.col(i).head<3>() + j.col(i).tail<3>().cross(x);
       g[(p.body == tibia ? 0 : 6) + i] += sign * u.dot(dx);
     }
   };
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    const Vec3 d = world(poses, path[k]) - world(poses, path[k - 1]);
+  for (std::size_t n = 1; n < path.size(); ++n) {
+    const Vec3 d = world(k.poses, path[n]) - world(k.poses, path[n - 1]);
     const double l = d.norm();
     if (!(l > 0)) continue;
     const Vec3 u = d / l;
-    add(path[k], u, 1);
-    add(path[k - 1], u, -1);
+    add(path[n], u, 1);
+    add(path[n - 1], u, -1);
   }
   return g;
 }
@@ -76,8 +85,8 @@ struct SolverOptions {
   double lever = 0.05;             // m: scales rotations (rad) and moments (N m) to m and N
   double max_step = 1e-3;          // m (scaled): largest change of a coordinate per iterate
   double reserve_weight = 10.0;    // N m: reserve generalized force per unit "activation"
-  double min_activation = 0.01;
-  double tether_strain = 0.005;    // see Solver::ligament_forces    // muscle tone: keeps the quadriceps-patella-tendon chain taut
+  double min_activation = 0.01;    // muscle tone: keeps the quadriceps-patella-tendon chain taut
+  double tether_strain = 0.005;    // see Solver::ligament_forces
   bool analytic_stiffness = true;  // false: contact Jacobian by forward differences
 };
 
@@ -86,7 +95,7 @@ struct ForceState {
   raycontact::ContactReport<double> tf, pf;
   raycontact::ContactFields<double> tf_fields, pf_fields;   // per casting face
   Vec6 tf_wrench = Vec6::Zero(), pf_wrench = Vec6::Zero();  // on tibia / patella, femur frame, about its origin
-  std::vector<double> ligament_force, ligament_strain, ligament_length;
+  std::vector<double> ligament_force, ligament_strain;
   std::vector<double> activation, muscle_force;
   double reserve = 0;  // N m on the flexion coordinate
   Vec12 q_contact = Vec12::Zero(), q_ligament = Vec12::Zero(), q_muscle = Vec12::Zero(), q_external = Vec12::Zero();
@@ -115,8 +124,8 @@ class Solver {
   /// Outer loop: static optimization of the flexion balance with each muscle's effective
   /// generalized force on the flexion coordinate, the secondary coordinates following at
   /// equilibrium (a Schur complement of the current Jacobian: the quadriceps extend the knee only
-  /// through the patella and its tendon). Inner loop: Levenberg-Marquardt on the 11 secondary
-  /// coordinates with the activations held.
+  /// through the patella and its tendon), the multiplier by a bracketed root search. Inner loop:
+  /// Newton with an energy line search on the 11 secondary coordinates, activations held.
   FrameDiagnostics solve(Coordinates& q, const Vec6& external_tf, ForceState& out, int max_iterations = 0) {
     using clock = std::chrono::steady_clock;
     const auto t_start = clock::now();
@@ -149,6 +158,12 @@ class Solver {
       inner_solve(q, external_tf, cur, d, std::min(iters, opt_.max_frame_iterations - d.iterations));
       return cur.flexion_residual;
     };
+    // Trust region of the multiplier's Newton steps: activations change by at most 0.1 and the
+    // reserve by 20 N m per step (a far jump can pull the patella off the trochlea into another
+    // equilibrium).
+    double cmax = 0;
+    for (double ci : c) cmax = std::max(cmax, std::abs(ci));
+    const double limit = std::min(cmax > 0 ? 0.1 / cmax : 1e300, 20.0 / rr);
     auto done = [&] { return cur.merit <= opt_.tolerance && std::abs(cur.flexion_residual) / opt_.lever <= opt_.tolerance; };
     // F(lambda), the flexion residual at equilibrium, increases with lambda: Newton steps from
     // the predicted slope until the root is bracketed, then Illinois regula falsi.
@@ -159,11 +174,6 @@ class Solver {
     for (int outer = 0; outer < 40 && !done() && d.iterations < opt_.max_frame_iterations; ++outer) {
       double l1;
       if (!bracket) {
-        // Trust region: activations change by at most 0.1 and the reserve by 20 N m per step
-        // (a far jump can pull the patella off the trochlea into another equilibrium).
-        double cmax = 0;
-        for (double ci : c) cmax = std::max(cmax, std::abs(ci));
-        const double limit = std::min(cmax > 0 ? 0.1 / cmax : 1e300, 20.0 / rr);
         l1 = l0 + std::clamp(-f0 / slope(l0), -limit, limit);
       } else {
         l1 = (la * fb - lb * fa) / (fb - fa);
@@ -195,17 +205,16 @@ class Solver {
   ForceState evaluate_state(const Coordinates& q, const Vec6& external_tf, const std::vector<double>& activation, double reserve) {
     using clock = std::chrono::steady_clock;
     ForceState s;
-    const auto poses = m_.poses(q);
-    const Mat6x6 jt = joint_twists(q.tf, Vec3::Zero()), jp = joint_twists(q.pf, m_.patella_offset);
+    const Kinematics k = kinematics(m_, q);
     auto t0 = clock::now();
-    s.tf = raycontact::evaluate(m_.tf_pair, poses[tibia], s.tf_fields, &tf_cache_);
-    s.pf = raycontact::evaluate(m_.pf_pair, poses[patella], s.pf_fields, &pf_cache_);
+    s.tf = raycontact::evaluate(m_.tf_pair, k.poses[tibia], s.tf_fields, &tf_cache_);
+    s.pf = raycontact::evaluate(m_.pf_pair, k.poses[patella], s.pf_fields, &pf_cache_);
     auto t1 = clock::now();
     timers_.contact += std::chrono::duration<double>(t1 - t0).count();
     s.tf_wrench = wrench(s.tf);
     s.pf_wrench = wrench(s.pf);
-    s.q_contact << jt.transpose() * s.tf_wrench, jp.transpose() * s.pf_wrench;
-    s.q_ligament = ligament_forces(poses, jt, jp, &s);
+    s.q_contact << k.jt.transpose() * s.tf_wrench, k.jp.transpose() * s.pf_wrench;
+    s.q_ligament = ligament_forces(k, &s);
     auto t2 = clock::now();
     timers_.ligaments += std::chrono::duration<double>(t2 - t1).count();
     s.q_external.head<6>() = external_tf;
@@ -213,31 +222,30 @@ class Solver {
     s.muscle_force.resize(activation.size());
     for (std::size_t i = 0; i < activation.size(); ++i) s.muscle_force[i] = activation[i] * m_.muscles[i].max_force;
     s.reserve = reserve;
-    s.q_muscle = muscle_forces(poses, jt, jp, activation);
+    s.q_muscle = muscle_forces(k, activation);
     s.q_muscle[0] += reserve;
     timers_.muscles += std::chrono::duration<double>(clock::now() - t2).count();
     const Vec12 total = s.q_contact + s.q_ligament + s.q_muscle + s.q_external;
     s.flexion_residual = total[0];
     s.residual = total.tail<11>();
-    s.merit = 0;
-    for (int r = 0; r < 11; ++r) {
-      const double v = s.residual[r] / (is_rotation(r) ? opt_.lever : 1);
-      s.merit = std::max(s.merit, std::abs(v));
-      s.norm += v * v;
-    }
-    s.norm = std::sqrt(s.norm);
+    const Eigen::Matrix<double, 11, 1> scaled = scaled_residual(s);
+    s.merit = scaled.cwiseAbs().maxCoeff();
+    s.norm = scaled.norm();
     return s;
   }
 
-  void reset_caches() {
-    tf_cache_.clear();
-    pf_cache_.clear();
-  }
   [[nodiscard]] const Timers& timers() const { return timers_; }
 
   /// Index i of the 11 secondary coordinates: tf adduction, rotation, tx, ty, tz, then pf 0..5.
   static double& coord(Coordinates& q, int i) { return i < 5 ? q.tf[i + 1] : q.pf[i - 5]; }
   static bool is_rotation(int i) { return i < 2 || (i >= 5 && i < 8); }
+
+  /// The secondary residual in scaled units: rotational rows (N m) divided by the lever.
+  [[nodiscard]] Eigen::Matrix<double, 11, 1> scaled_residual(const ForceState& st) const {
+    Eigen::Matrix<double, 11, 1> r;
+    for (int i = 0; i < 11; ++i) r[i] = st.residual[i] / (is_rotation(i) ? opt_.lever : 1);
+    return r;
+  }
 
  private:
   static Vec6 wrench(const raycontact::ContactReport<double>& r) {
@@ -250,26 +258,24 @@ class Solver {
   /// (strain < 0) gets the law's slope at tether_strain as a fictitious stiffness: a slack tendon
   /// then still tells Newton which way restores its length (without it a slack patellar tendon leaves
   /// the patella on the convex trochlea with no restoring direction). Residuals use the true law.
-  Vec12 ligament_forces(const std::array<Pose, 3>& poses, const Mat6x6& jt, const Mat6x6& jp, ForceState* s,
-                        bool tethered = false) const {
+  Vec12 ligament_forces(const Kinematics& k, ForceState* s, bool tethered = false) const {
     Vec12 qf = Vec12::Zero();
     for (const Ligament& g : m_.ligaments) {
-      const double l = path_length(poses, g.path), e = l / g.law.slack_length - 1;
+      const double e = ligament_strain(g, k.poses);
       const double f = tethered && e < 0 ? blankevoort_slope(g.law, opt_.tether_strain) * e : blankevoort_force(g.law, e);
-      if (tethered ? f != 0 : f > 0) qf -= f * path_gradient(poses, jt, jp, g.path);
+      if (tethered ? f != 0 : f > 0) qf -= f * path_gradient(k, g.path);
       if (s) {
         s->ligament_force.push_back(f);
         s->ligament_strain.push_back(e);
-        s->ligament_length.push_back(l);
       }
     }
     return qf;
   }
 
-  Vec12 muscle_forces(const std::array<Pose, 3>& poses, const Mat6x6& jt, const Mat6x6& jp, const std::vector<double>& a) const {
+  Vec12 muscle_forces(const Kinematics& k, const std::vector<double>& a) const {
     Vec12 qf = Vec12::Zero();
     for (std::size_t i = 0; i < m_.muscles.size(); ++i)
-      if (a[i] > 0) qf -= a[i] * m_.muscles[i].max_force * path_gradient(poses, jt, jp, m_.muscles[i].path);
+      if (a[i] > 0) qf -= a[i] * m_.muscles[i].max_force * path_gradient(k, m_.muscles[i].path);
     return qf;
   }
 
@@ -283,11 +289,6 @@ class Solver {
   void inner_solve(Coordinates& q, const Vec6& external_tf, ForceState& cur, FrameDiagnostics& d, int iters) {
     using V11 = Eigen::Matrix<double, 11, 1>;
     using M11 = Eigen::Matrix<double, 11, 11>;
-    auto scaled = [&](const ForceState& st) {
-      V11 r;
-      for (int i = 0; i < 11; ++i) r[i] = st.residual[i] / (is_rotation(i) ? opt_.lever : 1);
-      return r;
-    };
     auto moved = [&](const Coordinates& from, const V11& step) {
       Coordinates t = from;
       for (int i = 0; i < 11; ++i) coord(t, i) += step[i] / (is_rotation(i) ? opt_.lever : 1);
@@ -299,7 +300,7 @@ class Solver {
       M11 h;
       for (int r = 0; r < 11; ++r)
         for (int c = 0; c < 11; ++c) h(r, c) = -jac(r, c) / (is_rotation(r) ? opt_.lever : 1) / (is_rotation(c) ? opt_.lever : 1);
-      const V11 r0 = scaled(cur);
+      const V11 r0 = scaled_residual(cur);
       const double scale = h.diagonal().cwiseAbs().maxCoeff() + 1e-12;
       V11 step = V11::Zero();
       for (int tries = 0; tries < 30; ++tries) {
@@ -318,7 +319,7 @@ class Solver {
       double a_lo = 0, g_lo = g0, a_hi = 1;
       ForceState best = evaluate_state(moved(q, step), external_tf, activation_, reserve_);
       ++d.evaluations;
-      double g_hi = scaled(best).dot(step), a_best = 1;
+      double g_hi = scaled_residual(best).dot(step), a_best = 1;
       // The full Newton step is taken whenever it reduces the residual (local quadratic
       // convergence); the energy bracket only steers the steps that do not.
       const bool newton_ok = best.norm < 0.9 * cur.norm;
@@ -326,7 +327,7 @@ class Solver {
         const double a = std::clamp(a_lo + (a_hi - a_lo) * g_lo / (g_lo - g_hi), a_lo + 0.1 * (a_hi - a_lo), a_hi - 0.1 * (a_hi - a_lo));
         ForceState t = evaluate_state(moved(q, a * step), external_tf, activation_, reserve_);
         ++d.evaluations;
-        const double g = scaled(t).dot(step);
+        const double g = scaled_residual(t).dot(step);
         best = std::move(t);
         a_best = a;
         if (g > 0) {
@@ -348,11 +349,10 @@ class Solver {
     const Eigen::Matrix<double, 12, 11> jac = jacobian(q, cur, evaluations);
     const Eigen::Matrix<double, 11, 11> j11 = jac.bottomRows<11>();
     const auto qr = j11.colPivHouseholderQr();
-    const auto poses = m_.poses(q);
-    const Mat6x6 jt = joint_twists(q.tf, Vec3::Zero()), jp = joint_twists(q.pf, m_.patella_offset);
+    const Kinematics k = kinematics(m_, q);
     std::vector<double> c(m_.muscles.size());
     for (std::size_t i = 0; i < c.size(); ++i) {
-      const Vec12 g = -m_.muscles[i].max_force * path_gradient(poses, jt, jp, m_.muscles[i].path);
+      const Vec12 g = -m_.muscles[i].max_force * path_gradient(k, m_.muscles[i].path);
       const Eigen::Matrix<double, 11, 1> dy = qr.solve(Eigen::Matrix<double, 11, 1>(g.tail<11>()));
       c[i] = g[0] - jac.row(0).dot(dy);
     }
@@ -360,17 +360,15 @@ class Solver {
   }
 
   /// d(all 12 generalized forces)/d(secondary coordinates), 12 x 11, at the current state.
- public:
   Eigen::Matrix<double, 12, 11> jacobian(const Coordinates& q, const ForceState& s, int& evaluations) {
     using clock = std::chrono::steady_clock;
     Eigen::Matrix<double, 12, 11> j = Eigen::Matrix<double, 12, 11>::Zero();
-    const Mat6x6 jt = joint_twists(q.tf, Vec3::Zero()), jp = joint_twists(q.pf, m_.patella_offset);
+    const Kinematics k = kinematics(m_, q);
     auto t0 = clock::now();
     if (opt_.analytic_stiffness) {
-      const auto poses = m_.poses(q);
-      const Mat6x6 kt = raycontact::contact_stiffness(m_.tf_pair, poses[tibia], s.tf_fields).matrix;
-      const Mat6x6 kp = raycontact::contact_stiffness(m_.pf_pair, poses[patella], s.pf_fields).matrix;
-      const Mat6x6 dt = jt.transpose() * kt * jt, dp = jp.transpose() * kp * jp;
+      const Mat6x6 kt = raycontact::contact_stiffness(m_.tf_pair, k.poses[tibia], s.tf_fields).matrix;
+      const Mat6x6 kp = raycontact::contact_stiffness(m_.pf_pair, k.poses[patella], s.pf_fields).matrix;
+      const Mat6x6 dt = k.jt.transpose() * kt * k.jt, dp = k.jp.transpose() * kp * k.jp;
       j.block<6, 5>(0, 0) = dt.block<6, 5>(0, 1);
       j.block<6, 6>(6, 5) = dp;
       // The joint's twist basis turns with the coordinates: d(J^T)/dq W, W held (no contact call).
@@ -390,15 +388,12 @@ class Solver {
       for (int c = 0; c < 11; ++c) {
         Coordinates qq = q;
         coord(qq, c) += h;
-        const auto poses = m_.poses(qq);
+        const Kinematics kk = kinematics(m_, qq);
         Vec12 qc = s.q_contact;
-        if (c < 5) {
-          const auto r = raycontact::evaluate(m_.tf_pair, poses[tibia], scratch_, &tf_cache_);
-          qc.head<6>() = joint_twists(qq.tf, Vec3::Zero()).transpose() * wrench(r);
-        } else {
-          const auto r = raycontact::evaluate(m_.pf_pair, poses[patella], scratch_, &pf_cache_);
-          qc.tail<6>() = joint_twists(qq.pf, m_.patella_offset).transpose() * wrench(r);
-        }
+        if (c < 5)
+          qc.head<6>() = kk.jt.transpose() * wrench(raycontact::evaluate(m_.tf_pair, kk.poses[tibia], scratch_, &tf_cache_));
+        else
+          qc.tail<6>() = kk.jp.transpose() * wrench(raycontact::evaluate(m_.pf_pair, kk.poses[patella], scratch_, &pf_cache_));
         ++evaluations;
         j.col(c) += (qc - s.q_contact) / h;
       }
@@ -412,9 +407,8 @@ class Solver {
       coord(a, c) += h;
       coord(b, c) -= h;
       auto side = [&](const Coordinates& x) {
-        const auto p = m_.poses(x);
-        const Mat6x6 t = joint_twists(x.tf, Vec3::Zero()), u = joint_twists(x.pf, m_.patella_offset);
-        return Vec12(ligament_forces(p, t, u, nullptr, true) + muscle_forces(p, t, u, s.activation));
+        const Kinematics kx = kinematics(m_, x);
+        return Vec12(ligament_forces(kx, nullptr, true) + muscle_forces(kx, s.activation));
       };
       j.col(c) += (side(a) - side(b)) / (2 * h);
     }
@@ -422,9 +416,6 @@ class Solver {
     return j;
   }
 
-  std::vector<double>& activation() { return activation_; }
-
- private:
   const Model& m_;
   SolverOptions opt_;
   raycontact::ContactCache tf_cache_, pf_cache_;

@@ -93,9 +93,6 @@ inline Model make_synthetic_model(double density = 2.6) {
   m.pf_pair.casting_thickness = knee.patella_thickness;
   m.pf_pair.target_thickness = knee.femur_thickness;
   raycontact::validate(m.pf_pair);
-  m.femur_bone = knee.femur_bone;
-  m.tibia_bone = knee.tibia_bone;
-  m.patella_bone = knee.patella_bone;
   // Plateau outlines: the synthetic plateaus' ellipses (tibia frame).
   const raycontact::SyntheticKneeParams p;
   for (const auto& pl : {p.medial_plateau, p.lateral_plateau}) {

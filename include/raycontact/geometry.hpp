@@ -1,7 +1,8 @@
 #pragma once
-/// Layer `geometry`: device-safe vectors, rays, bounding volumes and their ray tests.
+/// Layer `geometry`: device-safe vectors, rays, bounding volumes and their ray tests; rotation_xyz (host).
 #include "geometry/aabb.hpp"
 #include "geometry/obb.hpp"
 #include "geometry/ray.hpp"
 #include "geometry/ray_triangle.hpp"
+#include "geometry/rotation.hpp"
 #include "geometry/vec3.hpp"

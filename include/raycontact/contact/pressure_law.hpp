@@ -51,6 +51,11 @@ template <class T>
 RAYCONTACT_HD RAYCONTACT_INLINE T series_overlap(T p, T hc, T kc, T ht, T kt) {
   return -hc * std::expm1(-p / kc) - ht * std::expm1(-p / kt);
 }
+/// g'(p): the series compliance at pressure p (1 / dp/dd).
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE T series_compliance(T p, T hc, T kc, T ht, T kt) {
+  return hc / kc * std::exp(-p / kc) + ht / kt * std::exp(-p / kt);
+}
 }  // namespace detail
 
 /// Two layers in series: the same pressure p compresses each layer by d_i with d_c + d_t = d.
@@ -76,16 +81,14 @@ template <class T>
   T p = dd / compliance;  // lower bound
   for (int it = 0; it < 100; ++it) {
     const T g = detail::series_overlap(p, hc, kc, ht, kt);
-    const T dg = hc / kc * std::exp(-p / kc) + ht / kt * std::exp(-p / kt);
-    const T step = (dd - g) / dg;
+    const T step = (dd - g) / detail::series_compliance(p, hc, kc, ht, kt);
     if (!(step > T(0))) break;  // converged (or rounding made the residual non-positive)
     p += step;
     if (step <= ScalarTraits<T>::newton_tol * p) break;
   }
   if (d >= ds) {
     r.extrapolated = true;
-    const T dg = hc / kc * std::exp(-p / kc) + ht / kt * std::exp(-p / kt);
-    p += (d - ds) / dg;
+    p += (d - ds) / detail::series_compliance(p, hc, kc, ht, kt);
   }
   r.pressure = p;
   return r;
@@ -109,7 +112,7 @@ template <class T>
   if (law == PressureLaw::linear) return T(1) / (hc / kc + ht / kt);
   const T ds = log_limit * (hc + ht);
   const T p = two_layer_pressure(law, d < ds ? d : ds, hc, kc, ht, kt, log_limit).pressure;
-  return T(1) / (hc / kc * std::exp(-p / kc) + ht / kt * std::exp(-p / kt));
+  return T(1) / detail::series_compliance(p, hc, kc, ht, kt);
 }
 
 }  // namespace raycontact

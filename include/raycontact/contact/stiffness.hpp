@@ -61,10 +61,7 @@ ContactStiffness<Acc> contact_stiffness(const ContactPair<T, Accel>& pair, const
       continue;
     }
     const T d = fields.depth[f];
-    const T hc = k.casting_h ? k.casting_h[f] : k.casting_h_uniform;
-    const T ht = k.target_h ? k.target_h[std::size_t(j)] : k.target_h_uniform;
-    const Acc slope = Acc(k.layers == LayerModel::lumped ? single_layer_slope(k.law, d, hc + ht, k.k_lumped, k.log_limit)
-                                                         : two_layer_slope(k.law, d, hc, k.k_casting, ht, k.k_target, k.log_limit));
+    const Acc slope = Acc(face_pressure_slope(k, d, std::uint32_t(f), j));
     const Acc a = Acc(pair.casting.areas()[f]);
     const V r = c - mp;
     const Acc t = -Acc(d);  // ray parameter of the hit: d = -t
