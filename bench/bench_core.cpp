@@ -123,6 +123,7 @@ void BM_ContactCold(benchmark::State& state) {
   state.counters["boxes/ray"] = double(stats.boxes_tested) / rays;
   state.counters["boxes_hit/ray"] = double(stats.boxes_hit) / rays;
   state.counters["tris/ray"] = double(stats.triangles_tested) / rays;
+  state.counters["exact/ray"] = double(stats.triangles_exact) / rays;
 }
 
 /// Smooth trajectory: 0.05 mm and 0.1 degree per step, back and forth over 40 steps.
@@ -197,7 +198,7 @@ BENCHMARK_TEMPLATE(BM_TreeBuild, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::
 BENCHMARK_TEMPLATE(BM_TreeBuild, WideTree<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Obb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<float>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactWarm, Obb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactWarm, Aabb<double>)->Arg(1)->Unit(benchmark::kMillisecond);

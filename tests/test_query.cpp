@@ -47,12 +47,26 @@ void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh)
         continue;
       }
       leaf_faces += n.count[i];
-      for (std::uint32_t k = n.child[i]; k < n.child[i] + n.count[i]; ++k)
-        for (std::uint32_t vi : mesh.faces()[tree.face_ids[k]])
-          for (int a = 0; a < 3; ++a) {  // the float box contains the exact vertex
-            CHECK(double(n.lo[a][i]) <= double(mesh.vertices()[vi][a]));
-            CHECK(double(n.hi[a][i]) >= double(mesh.vertices()[vi][a]));
+      // the lane's blocks hold its triangles, four per block, in consecutive slots
+      std::uint32_t in_blocks = 0;
+      for (std::uint32_t b = n.child[i]; in_blocks < n.count[i]; ++b) {
+        REQUIRE(b < tree.blocks.size());
+        const LeafBlock& blk = tree.blocks[b];
+        REQUIRE(blk.count >= 1);
+        REQUIRE(blk.count <= 4);
+        for (std::uint32_t k = blk.first; k < blk.first + blk.count; ++k) {
+          const auto& f = mesh.faces()[tree.face_ids[k]];
+          for (int a = 0; a < 3; ++a) {  // the block's float vertex is the rounded exact one
+            CHECK(blk.v0[a][k - blk.first] == float(mesh.vertices()[f[0]][a]));
+            for (std::uint32_t vi : f) {  // the float box contains the exact vertex
+              CHECK(double(n.lo[a][i]) <= double(mesh.vertices()[vi][a]));
+              CHECK(double(n.hi[a][i]) >= double(mesh.vertices()[vi][a]));
+            }
           }
+        }
+        in_blocks += blk.count;
+      }
+      CHECK(in_blocks == n.count[i]);
     }
   CHECK(leaf_faces == mesh.face_count());
 }
@@ -111,7 +125,7 @@ TEST_CASE_TEMPLATE("tree nearest hit equals brute force: random surfaces and sou
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const auto surface = test::random_surface<T>(seed);
     const auto soup = test::random_soup<T>(seed, 600);
-    for (std::uint32_t leaf : {1u, 4u}) {
+    for (std::uint32_t leaf : {1u, 4u, 7u}) {  // 7: leaves of two blocks, the second partly used
       BuildConfig cfg;
       cfg.leaf_size = leaf;
       compare_with_brute_force<Obb<T>>(surface, seed, cfg, 400);
@@ -161,6 +175,81 @@ TEST_CASE_TEMPLATE("degenerate queries: empty tree, NaN ray, empty window", T, f
   // A single-triangle mesh: the root is one leaf lane.
   const TriangleMesh<T> one({{T(-1), T(-1), T(0)}, {T(1), T(-1), T(0)}, {T(0), T(1), T(0)}}, {{0, 1, 2}});
   CHECK(nearest_hit(build_wide(seq, one).view(), ray, T(-2), T(2)).face == 0);
+}
+
+TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact test accepts", T, float, double) {
+  // Adversarial cases for the conservative float test: rays through or next to edges and vertices
+  // (barycentrics within 1e-9..1e-3 of the boundary), near-parallel rays, slivers, tiny and large
+  // triangles, and meshes far from the origin (1 mm triangles 100 m away). Whenever the exact
+  // test in T accepts, the block's lane must be kept; and the filter must still drop most misses
+  // of triangles that float resolves (offset <= 1000 sizes), else it tests nothing.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> un(-1, 1), u01(0, 1);
+  auto unit = [&] {
+    Vec3<double> v{un(rng), un(rng), un(rng)};
+    return v * (1.0 / std::sqrt(dot(v, v)));
+  };
+  long accepted = 0, kept_misses = 0, misses = 0, near_boundary = 0;
+  const double scales[] = {1e-6, 1e-3, 1.0};
+  const double offsets[] = {0.0, 0.1, 100.0};
+  for (int trial = 0; trial < 40000; ++trial) {
+    const double size = scales[trial % 3], off = offsets[(trial / 3) % 3];
+    const Vec3<double> centre = unit() * off;
+    LeafBlock blk{};
+    blk.first = 0;
+    blk.count = 1 + std::uint32_t(trial % 4);
+    TriangleEdges<T> tris[4];
+    for (std::uint32_t k = 0; k < blk.count; ++k) {
+      const Vec3<double> a = centre + unit() * size;
+      Vec3<double> b = centre + unit() * size, c = centre + unit() * size;
+      if (trial % 7 == 0) c = a + (b - a) * u01(rng) + unit() * (size * 1e-4);  // sliver
+      tris[k] = make_triangle_edges(cast<T>(a), cast<T>(b), cast<T>(c));
+      for (int ax = 0; ax < 3; ++ax) {
+        blk.v0[ax][k] = float(tris[k].v0[ax]);
+        blk.e1[ax][k] = float(tris[k].e1[ax]);
+        blk.e2[ax][k] = float(tris[k].e2[ax]);
+      }
+    }
+    // Aim at a point of triangle 0 near its boundary: (u, v) pushed to an edge or vertex.
+    const TriangleEdges<T>& t0 = tris[0];
+    double bu = u01(rng), bv = u01(rng) * (1 - bu);
+    const double nudge = std::pow(10.0, -3.0 - 6.0 * u01(rng)) * (u01(rng) < 0.5 ? -1 : 1);
+    switch (trial % 5) {
+      case 0: bu = nudge; break;
+      case 1: bv = nudge; break;
+      case 2: bv = 1 - bu + nudge; break;
+      case 3: bu = nudge, bv = -nudge; break;
+      default: break;
+    }
+    const Vec3<double> target = cast<double>(t0.v0) + cast<double>(t0.e1) * bu + cast<double>(t0.e2) * bv;
+    Vec3<double> dir = unit();
+    if (trial % 11 == 0) {  // nearly parallel to the triangle's plane
+      const Vec3<double> n = cross(cast<double>(t0.e1), cast<double>(t0.e2));
+      dir = dir - n * (dot(dir, n) / dot(n, n));
+      dir = (dir * (1.0 / std::sqrt(dot(dir, dir)))) + unit() * 1e-5;
+    }
+    const Ray<T> ray{cast<T>(target - dir * (size * 3 * u01(rng))), cast<T>(dir)};
+    const int keep = detail::block_candidates<T>(blk, detail::make_block_ray(ray, float(off + 2 * size)));
+    CHECK((keep >> blk.count) == 0);
+    for (std::uint32_t k = 0; k < blk.count; ++k) {
+      const bool hit = intersect(tris[k], ray, -infinity<T>(), infinity<T>(), 0).valid();
+      const bool kept = (keep >> k) & 1;
+      if (hit) {
+        ++accepted;
+        if (std::abs(nudge) < 1e-5 && k == 0 && trial % 5 < 4) ++near_boundary;
+        if (!kept) {
+          CHECK_MESSAGE(kept, "trial " << trial << " lane " << k << " size " << size << " offset " << off);
+        }
+      } else if (k > 0 && off <= 1e3 * size) {  // other triangles, resolvable in float
+        ++misses;
+        kept_misses += kept;
+      }
+    }
+  }
+  MESSAGE("accepted " << accepted << ", near the boundary " << near_boundary << ", misses kept " << kept_misses << " of "
+                      << misses);
+  CHECK(near_boundary > 1000);
+  CHECK(double(kept_misses) < 0.1 * double(misses));
 }
 
 TEST_CASE_TEMPLATE("parallel build is identical to the sequential build", T, float, double) {

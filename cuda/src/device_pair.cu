@@ -680,6 +680,7 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const
   if (stats) {
     const Counters& hc = *lead.h_counters.p;
     stats->boxes_tested += hc.boxes_tested, stats->boxes_hit += hc.boxes_hit, stats->triangles_tested += hc.triangles_tested;
+    stats->triangles_exact += hc.triangles_tested;  // binary tree: every tested triangle is an exact test
   }
   std::vector<ContactReport<T>> out(nj);
   for (std::uint32_t j = 0; j < nj; ++j) {

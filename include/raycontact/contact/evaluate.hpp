@@ -188,6 +188,7 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
       stats->boxes_tested += local.boxes_tested;
       stats->boxes_hit += local.boxes_hit;
       stats->triangles_tested += local.triangles_tested;
+      stats->triangles_exact += local.triangles_exact;
     }
   });
 

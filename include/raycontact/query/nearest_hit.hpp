@@ -22,6 +22,9 @@ struct QueryStats {
   std::uint64_t boxes_tested = 0;
   std::uint64_t boxes_hit = 0;
   std::uint64_t triangles_tested = 0;
+  /// Exact ray-triangle tests in T: all tested triangles on binary trees; on wide trees those
+  /// that passed the float pre-test of their leaf block.
+  std::uint64_t triangles_exact = 0;
 };
 
 namespace detail {
@@ -143,6 +146,7 @@ template <class BV>
     stats->boxes_tested += boxes_tested;
     stats->boxes_hit += boxes_hit;
     stats->triangles_tested += tris_tested;
+    stats->triangles_exact += tris_tested;
   }
   return best;
 }

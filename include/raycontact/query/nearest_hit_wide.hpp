@@ -88,6 +88,123 @@ RAYCONTACT_HD RAYCONTACT_INLINE int test_lanes(const WideNode& n, const WideRay&
 #endif
 }
 
+/// The ray in float for the leaf blocks' triangle pre-test (block_candidates), with g, a bound on
+/// how far rounding the origin and the vertices to float moves o - v0 (twice the exact bound).
+struct BlockRay {
+#if defined(RAYCONTACT_WIDE_SSE)
+  __m128 o[3], d[3];
+#else
+  float o[3], d[3];
+#endif
+  float dm;  // max |d_i|
+  float g;   // 4 u (|o|_inf + coord_bound), u = 2^-24
+};
+
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE BlockRay make_block_ray(const Ray<T>& ray, float coord_bound) {
+  BlockRay r;
+  float om = 0, dm = 0;
+  for (int k = 0; k < 3; ++k) {
+    const float o = float(ray.origin[k]), d = float(ray.dir[k]);
+    om = std::max(om, std::abs(o));
+    dm = std::max(dm, std::abs(d));
+#if defined(RAYCONTACT_WIDE_SSE)
+    r.o[k] = _mm_set1_ps(o), r.d[k] = _mm_set1_ps(d);
+#else
+    r.o[k] = o, r.d[k] = d;
+#endif
+  }
+  r.dm = dm;
+  r.g = 4.0f * 0x1p-24f * (om + coord_bound);
+  return r;
+}
+
+/// Lane mask of the block's triangles that the exact Moller-Trumbore test in T (ray_triangle.hpp)
+/// may accept for this ray: the same determinant and barycentric numerators in float, four lanes at
+/// once, and a triangle is dropped only when its float values clear the acceptance bounds by more
+/// than their worst-case rounding error. The t window is left to the exact test.
+///
+/// Error bounds (u = 2^-24; E1, E2, S: largest |component| of e1, e2, s = o - v0; dm of the
+/// direction; g as in BlockRay). Rounding the inputs to float, the cross products and the dot
+/// products, first order: |det err| <= 48 u dm E1 E2, |u-numerator err| <= 6 dm E2 (g/2 + 8 u S),
+/// |v-numerator err| <= 6 dm E1 (g/2 + 8 u S). Used: twice these (96 u, g, 16 u; plus a
+/// relative 1e-6 on |det|), which also covers a float exact test, whose own rounding is no
+/// larger. A determinant within its error of 0, or any NaN or infinity, keeps the triangle.
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock& b, const BlockRay& r) {
+  constexpr float u = 0x1p-24f;
+  constexpr float c_det = 192 * u, c_s = 32 * u, floor = 1e-30f;
+  constexpr float eps = float(ScalarTraits<T>::barycentric_eps);
+  const int lanes = (1 << b.count) - 1;
+#if defined(RAYCONTACT_WIDE_SSE)
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  auto abs4 = [&](__m128 x) { return _mm_andnot_ps(sign, x); };
+  auto mul = [](__m128 x, __m128 y) { return _mm_mul_ps(x, y); };
+  auto sub = [](__m128 x, __m128 y) { return _mm_sub_ps(x, y); };
+  auto add = [](__m128 x, __m128 y) { return _mm_add_ps(x, y); };
+  __m128 e1[3], e2[3], s[3];
+  for (int k = 0; k < 3; ++k) {
+    e1[k] = _mm_load_ps(b.e1[k]);
+    e2[k] = _mm_load_ps(b.e2[k]);
+    s[k] = sub(r.o[k], _mm_load_ps(b.v0[k]));
+  }
+  const __m128 px = sub(mul(r.d[1], e2[2]), mul(r.d[2], e2[1]));
+  const __m128 py = sub(mul(r.d[2], e2[0]), mul(r.d[0], e2[2]));
+  const __m128 pz = sub(mul(r.d[0], e2[1]), mul(r.d[1], e2[0]));
+  const __m128 det = add(add(mul(e1[0], px), mul(e1[1], py)), mul(e1[2], pz));
+  const __m128 qx = sub(mul(s[1], e1[2]), mul(s[2], e1[1]));
+  const __m128 qy = sub(mul(s[2], e1[0]), mul(s[0], e1[2]));
+  const __m128 qz = sub(mul(s[0], e1[1]), mul(s[1], e1[0]));
+  // numerators with the sign of det taken out: u = un / |det|, v = vn / |det|
+  const __m128 dsign = _mm_and_ps(det, sign);
+  const __m128 un = _mm_xor_ps(add(add(mul(s[0], px), mul(s[1], py)), mul(s[2], pz)), dsign);
+  const __m128 vn = _mm_xor_ps(add(add(mul(r.d[0], qx), mul(r.d[1], qy)), mul(r.d[2], qz)), dsign);
+  const __m128 E1 = _mm_max_ps(_mm_max_ps(abs4(e1[0]), abs4(e1[1])), abs4(e1[2]));
+  const __m128 E2 = _mm_max_ps(_mm_max_ps(abs4(e2[0]), abs4(e2[1])), abs4(e2[2]));
+  const __m128 S = _mm_max_ps(_mm_max_ps(abs4(s[0]), abs4(s[1])), abs4(s[2]));
+  const __m128 dm = _mm_set1_ps(r.dm), fl = _mm_set1_ps(floor);
+  const __m128 err_det = add(mul(_mm_set1_ps(c_det), mul(dm, mul(E1, E2))), fl);
+  const __m128 spread = mul(_mm_set1_ps(6.0f), mul(dm, add(_mm_set1_ps(r.g), mul(_mm_set1_ps(c_s), S))));
+  const __m128 err_u = add(mul(spread, E2), fl), err_v = add(mul(spread, E1), fl);
+  const __m128 D = abs4(det);
+  const __m128 hi_d = mul(add(D, err_det), _mm_set1_ps(1.0f + eps + 1e-6f));
+  const __m128 lo_slack = mul(_mm_set1_ps(eps), hi_d);
+  const __m128 out = _mm_or_ps(
+      _mm_or_ps(_mm_cmplt_ps(un, _mm_sub_ps(_mm_setzero_ps(), add(err_u, lo_slack))), _mm_cmpgt_ps(un, add(hi_d, err_u))),
+      _mm_or_ps(_mm_cmplt_ps(vn, _mm_sub_ps(_mm_setzero_ps(), add(err_v, lo_slack))),
+                _mm_cmpgt_ps(add(un, vn), add(hi_d, add(err_u, err_v)))));
+  // keep: |det| within its error of 0, or not clearly outside (NaN compares false: kept)
+  const int keep = _mm_movemask_ps(_mm_or_ps(_mm_cmple_ps(D, err_det), _mm_xor_ps(out, _mm_castsi128_ps(_mm_set1_epi32(-1)))));
+  return keep & lanes;
+#else
+  int keep = 0;
+  for (int i = 0; i < 4; ++i) {
+    float e1[3], e2[3], s[3];
+    for (int k = 0; k < 3; ++k) e1[k] = b.e1[k][i], e2[k] = b.e2[k][i], s[k] = r.o[k] - b.v0[k][i];
+    const float px = r.d[1] * e2[2] - r.d[2] * e2[1], py = r.d[2] * e2[0] - r.d[0] * e2[2],
+                pz = r.d[0] * e2[1] - r.d[1] * e2[0];
+    const float det = e1[0] * px + e1[1] * py + e1[2] * pz;
+    const float qx = s[1] * e1[2] - s[2] * e1[1], qy = s[2] * e1[0] - s[0] * e1[2], qz = s[0] * e1[1] - s[1] * e1[0];
+    const float sg = det < 0 ? -1.0f : 1.0f;
+    const float un = sg * (s[0] * px + s[1] * py + s[2] * pz), vn = sg * (r.d[0] * qx + r.d[1] * qy + r.d[2] * qz);
+    auto amax = [](const float* x) {
+      const float a = x[0] < 0 ? -x[0] : x[0], b2 = x[1] < 0 ? -x[1] : x[1], c = x[2] < 0 ? -x[2] : x[2];
+      return a > b2 ? (a > c ? a : c) : (b2 > c ? b2 : c);
+    };
+    const float E1 = amax(e1), E2 = amax(e2), S = amax(s);
+    const float err_det = c_det * (r.dm * (E1 * E2)) + floor;
+    const float spread = 6.0f * (r.dm * (r.g + c_s * S));
+    const float err_u = spread * E2 + floor, err_v = spread * E1 + floor;
+    const float D = det < 0 ? -det : det;
+    const float hi_d = (D + err_det) * (1.0f + eps + 1e-6f), lo_slack = eps * hi_d;
+    const bool out = un < -(err_u + lo_slack) || un > hi_d + err_u || vn < -(err_v + lo_slack) ||
+                     un + vn > hi_d + (err_u + err_v);
+    if (D <= err_det || !out) keep |= 1 << i;
+  }
+  return keep & lanes;
+#endif
+}
+
 }  // namespace detail
 
 namespace detail {
@@ -108,7 +225,7 @@ class WideTraversal {
     t_max_ = t_max;
     best_ = seed;
     top_ = 0;
-    nodes_ = boxes_hit_ = tris_ = 0;
+    nodes_ = boxes_hit_ = tris_ = exact_ = 0;
     if (tree.node_count == 0) return;
     if (!(is_finite(ray.origin) && is_finite(ray.dir))) return;  // NaN means no hit
     best_abs_ = best_.valid() ? (best_.t < T(0) ? -best_.t : best_.t) : infinity<T>();
@@ -123,6 +240,7 @@ class WideTraversal {
       w = std::max(std::abs(lo_), std::abs(hi_));
     }
     wr_ = make_wide_ray(ray, w);
+    br_ = make_block_ray(ray, tree.coord_bound);
     lo_f_ = float_below(lo_);
     hi_f_ = float_above(hi_);
     best_f_ = float_above(best_abs_);
@@ -140,7 +258,8 @@ class WideTraversal {
     float key[4];
     const int mask = test_lanes(n, wr_, lo_f_, hi_f_, key);
     // Hit lanes: inner nodes are pushed (the nearer of two on top); leaf triangles are tested at
-    // once, which tightens the bound before the pushed nodes pop.
+    // once (float pre-test of each block, then the exact test of its candidates), which tightens
+    // the bound before the pushed nodes pop.
     const int first_push = top_;
     for (int bits = mask; bits != 0; bits &= bits - 1) {
       const int i = ctz(unsigned(bits));
@@ -149,7 +268,12 @@ class WideTraversal {
         stack_[top_++] = {n.child[i], key[i]};
         continue;
       }
-      for (std::uint32_t s = n.child[i]; s < n.child[i] + n.count[i]; ++s) leaf_triangle(s);
+      const std::uint32_t end = n.child[i] + (n.count[i] + 3) / 4;
+      for (std::uint32_t b = n.child[i]; b < end; ++b) {
+        const LeafBlock& blk = tree_->blocks[b];
+        tris_ += blk.count;
+        for (int c = block_candidates<T>(blk, br_); c != 0; c &= c - 1) leaf_triangle(blk.first + std::uint32_t(ctz(unsigned(c))));
+      }
     }
     if (top_ - first_push == 2 && stack_[top_ - 1].key > stack_[top_ - 2].key) {
       const Entry t = stack_[top_ - 1];
@@ -163,6 +287,7 @@ class WideTraversal {
     stats->boxes_tested += 4 * nodes_;
     stats->boxes_hit += boxes_hit_;
     stats->triangles_tested += tris_;
+    stats->triangles_exact += exact_;
   }
 
  private:
@@ -178,7 +303,7 @@ class WideTraversal {
 #endif
   }
   RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(std::uint32_t s) {
-    ++tris_;
+    ++exact_;
     if (!improve(tree_->triangles[s], ray_, lo_, hi_, std::int32_t(tree_->face_ids[s]), opt_, best_)) return;
     best_abs_ = best_.t < T(0) ? -best_.t : best_.t;
     lo_ = t_min_ > -best_abs_ ? t_min_ : -best_abs_;
@@ -195,17 +320,19 @@ class WideTraversal {
   T t_min_, t_max_, lo_, hi_, best_abs_;
   RayHit<T> best_;
   WideRay wr_;
+  BlockRay br_;
   float lo_f_, hi_f_, best_f_;
   int top_ = 0;
-  std::uint32_t nodes_ = 0, boxes_hit_ = 0, tris_ = 0;
+  std::uint32_t nodes_ = 0, boxes_hit_ = 0, tris_ = 0, exact_ = 0;
   Entry stack_[4 * max_tree_depth];
 };
 
 }  // namespace detail
 
 /// Nearest hit on a 4-wide tree: same contract and same answer as nearest_hit on a binary tree
-/// (see query/nearest_hit.hpp). Boxes are tested in float, four at a time, conservatively; the
-/// triangles in T, so the result is the exact minimum of the order `nearer`.
+/// (see query/nearest_hit.hpp). Boxes are tested in float, four at a time, conservatively, and so
+/// are the triangles of a leaf block; the triangles that pass are tested in T, so the result is
+/// the exact minimum of the order `nearer`.
 template <class T>
 [[nodiscard]] RAYCONTACT_HD RayHit<T> nearest_hit(const WideTreeView<T>& tree, const Ray<T>& ray, T t_min, T t_max,
                                                  const QueryOptions& opt = {}, RayHit<T> seed = RayHit<T>::none(),

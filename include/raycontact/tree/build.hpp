@@ -16,8 +16,9 @@ namespace raycontact {
 
 /// Top-down builder settings (documented defaults).
 struct BuildConfig {
-  /// Triangles per leaf; 1 is the paper's tree (a box around every single triangle).
-  std::uint32_t leaf_size = 1;
+  /// Triangles per leaf; 0 takes the tree's default: 1 for binary trees (the paper's tree, a box
+  /// around every single triangle), 4 for wide trees (one float leaf block, measured fastest).
+  std::uint32_t leaf_size = 0;
   /// Below this depth a node is split at the mean centroid along its longest axis; deeper nodes
   /// (and nodes whose mean split puts every triangle on one side) are split at the median, which
   /// bounds the depth by max_mean_split_depth + log2(n).
@@ -105,10 +106,17 @@ class TopDownBuilder {
   const BuildConfig& cfg_;
 };
 
+/// cfg with leaf_size 0 replaced by the tree type's default.
+inline BuildConfig with_leaf_default(BuildConfig cfg, std::uint32_t leaf_size) {
+  if (cfg.leaf_size == 0) cfg.leaf_size = leaf_size;
+  return cfg;
+}
+
 template <class BV, class T>
-Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& cfg, int spawn_levels) {
+Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int spawn_levels) {
   static_assert(std::is_same_v<typename BV::Scalar, T>, "bounding volume and mesh must share the scalar type");
-  if (cfg.leaf_size < 1) throw Error("BuildConfig::leaf_size must be at least 1");
+  const BuildConfig cfg = with_leaf_default(given, 1);
+  if (cfg.leaf_size < 1) throw Error("BuildConfig::leaf_size must be at least 1 (0: the default)");
   if (mesh.face_count() >= std::size_t(UINT32_MAX)) throw Error("mesh has too many faces for a tree (>= 2^32)");
   Tree<BV> tree;
   const auto n = std::uint32_t(mesh.face_count());

@@ -17,8 +17,8 @@ namespace raycontact {
 
 /// A node of the 4-wide tree: the axis-aligned boxes of up to four children in float,
 /// structure-of-arrays ([axis][lane]) so that one SIMD instruction tests all four. Lane i is an
-/// inner node (count[i] == 0, child[i] = its node index), a leaf (count[i] > 0, triangles
-/// [child[i], child[i] + count[i]) in leaf order) or empty (count 0, child = UINT32_MAX, and
+/// inner node (count[i] == 0, child[i] = its node index), a leaf (count[i] > 0 triangles, held by
+/// the ceil(count[i] / 4) leaf blocks from child[i] on) or empty (count 0, child = UINT32_MAX, and
 /// lo = hi = +inf, a box no ray enters).
 /// Boxes are rounded outward from double, so they contain their triangles exactly.
 struct WideNode {
@@ -28,34 +28,53 @@ struct WideNode {
   std::uint32_t count[4];
 };
 
+/// Up to four triangles of one leaf in float, structure of arrays ([component][lane]), for the
+/// four-at-once conservative pre-test of the wide traversal (query/nearest_hit_wide.hpp); only
+/// the triangles that pass it are tested exactly, in T, from the tree's triangle array. Lane k
+/// is leaf slot first + k, for k < count; unused lanes are zero.
+struct LeafBlock {
+  alignas(16) float v0[3][4];
+  alignas(16) float e1[3][4];
+  alignas(16) float e2[3][4];
+  std::uint32_t first;
+  std::uint32_t count;
+};
+
 /// Non-owning, trivially copyable view of a WideTree (what traversals need).
 template <class T>
 struct WideTreeView {
   using Scalar = T;
   const WideNode* nodes;
   std::uint32_t node_count;
+  const LeafBlock* blocks;
   const TriangleEdges<T>* triangles;  // in leaf order
   const std::uint32_t* face_ids;      // leaf order -> mesh face index
   const std::uint32_t* face_slots;    // mesh face index -> leaf order
   std::uint32_t face_count;
   Aabb<T> bounds;                     // of the whole mesh, in T
+  float coord_bound;                  // no vertex coordinate exceeds it in magnitude
 };
 
-/// 4-wide tree with float child boxes, collapsed from a binary top-down tree: the faster query
-/// structure on CPUs. Queries on it return exactly what the binary tree returns (the triangle
-/// tests run in T; the float box tests are made conservative, see query/nearest_hit_wide.hpp).
+/// 4-wide tree with float child boxes and float leaf blocks, collapsed from a binary top-down
+/// tree: the faster query structure on CPUs. Queries on it return exactly what the binary tree
+/// returns (the float box and triangle pre-tests are conservative and the final triangle tests
+/// run in T, see query/nearest_hit_wide.hpp).
 template <class T>
 struct WideTree {
   using Scalar = T;
   std::vector<WideNode> nodes;
+  std::vector<LeafBlock> blocks;
   std::vector<TriangleEdges<T>> triangles;
   std::vector<std::uint32_t> face_ids;
   std::vector<std::uint32_t> face_slots;
   Aabb<T> bounds{};
 
   [[nodiscard]] WideTreeView<T> view() const {
-    return {nodes.data(), std::uint32_t(nodes.size()), triangles.data(), face_ids.data(), face_slots.data(),
-            std::uint32_t(face_ids.size()), bounds};
+    double m = 0;
+    for (int a = 0; a < 3; ++a) m = std::max(m, std::max(std::abs(double(bounds.lo[a])), std::abs(double(bounds.hi[a]))));
+    return {nodes.data(), std::uint32_t(nodes.size()), blocks.data(),    triangles.data(),
+            face_ids.data(), face_slots.data(),       std::uint32_t(face_ids.size()), bounds,
+            detail::float_above(m)};
   }
   [[nodiscard]] bool empty() const { return nodes.empty(); }
 };
@@ -144,8 +163,9 @@ class WideCollapser {
       }
       const Node<BV>& c = bin_.nodes[lanes[i]];
       if (c.is_leaf()) {
-        w.child[i] = c.index;
+        w.child[i] = std::uint32_t(out_.blocks.size());
         w.count[i] = c.count;
+        add_blocks(c.index, c.count);
       } else {
         w.child[i] = std::uint32_t(out_.nodes.size());  // the subtree starts at the next node
         w.count[i] = 0;
@@ -155,6 +175,23 @@ class WideCollapser {
   }
 
  private:
+  /// Leaf blocks of the triangles in slots [first, first + count), four per block.
+  void add_blocks(std::uint32_t first, std::uint32_t count) {
+    for (std::uint32_t b = 0; b < count; b += 4) {
+      LeafBlock blk{};
+      blk.first = first + b;
+      blk.count = std::min<std::uint32_t>(4, count - b);
+      for (std::uint32_t k = 0; k < blk.count; ++k) {
+        const TriangleEdges<T>& t = bin_.triangles[blk.first + k];
+        for (int a = 0; a < 3; ++a) {
+          blk.v0[a][k] = float(t.v0[a]);
+          blk.e1[a][k] = float(t.e1[a]);
+          blk.e2[a][k] = float(t.e2[a]);
+        }
+      }
+      out_.blocks.push_back(blk);
+    }
+  }
   struct Box {
     Vec3<double> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
     void add(const Vec3<double>& p) {
@@ -189,9 +226,11 @@ void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   using T = typename BV::Scalar;
   if (bin.nodes.empty()) return;
   out.nodes.reserve(bin.nodes.size() / 2 + 1);
+  out.blocks.reserve(bin.nodes.size() / 2 + 1);
   WideCollapser<BV> c(bin, out);
   c.collapse(0);
   out.nodes.shrink_to_fit();  // about a third of the reserved binary-node count is used
+  out.blocks.shrink_to_fit();
   const WideNode& root = out.nodes[0];
   Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()}, hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
   for (int i = 0; i < 4; ++i)
@@ -224,11 +263,13 @@ template <class BV>
   return out;
 }
 
-/// Builds the binary AABB tree with `policy` and collapses it (BuildConfig as for build()).
+/// Builds the binary AABB tree with `policy` and collapses it (BuildConfig as for build(); leaf
+/// size 0 means 4 here: one full leaf block).
 template <class Policy, class T>
 [[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
                                      const BuildConfig& cfg = {}) {
-  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, cfg));  // rvalue: arrays are moved
+  const BuildConfig c = detail::with_leaf_default(cfg, 4);
+  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, c));  // rvalue: arrays are moved
 }
 
 }  // namespace raycontact
