@@ -132,8 +132,14 @@ TEST_CASE_TEMPLATE("tree nearest hit equals brute force: random surfaces and sou
       compare_with_brute_force<Aabb<T>>(surface, seed + 10, cfg, 400);
       compare_with_brute_force<Obb<T>>(soup, seed + 20, cfg, 400);
       compare_with_brute_force<Aabb<T>>(soup, seed + 30, cfg, 400);
+      cfg.split = SplitRule::sah;  // the wide tree's default build
+      compare_with_brute_force<Aabb<T>>(surface, seed + 40, cfg, 400);
+      compare_with_brute_force<Aabb<T>>(soup, seed + 50, cfg, 400);
     }
   }
+  BuildConfig sah_obb;
+  sah_obb.split = SplitRule::sah;
+  CHECK_THROWS_WITH_AS((void)build<Obb<T>>(test::random_soup<T>(1, 10), sah_obb), "SplitRule::sah is for AABB trees only", Error);
 }
 
 TEST_CASE_TEMPLATE("axis-parallel rays through vertices and edges of an axis-aligned grid", T, float, double) {
@@ -262,10 +268,14 @@ TEST_CASE_TEMPLATE("parallel build is identical to the sequential build", T, flo
   CHECK(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(a.nodes[0])) == 0);
   CHECK(a.face_ids == b.face_ids);
   CHECK(a.depth == b.depth);
-  const auto c = build<Aabb<T>>(seq, mesh, cfg);
-  const auto d = build<Aabb<T>>(ParallelPolicy{3, 64}, mesh, cfg);
-  REQUIRE(c.nodes.size() == d.nodes.size());
-  CHECK(std::memcmp(c.nodes.data(), d.nodes.data(), c.nodes.size() * sizeof(c.nodes[0])) == 0);
+  for (SplitRule rule : {SplitRule::mean, SplitRule::sah}) {
+    cfg.split = rule;
+    const auto c = build<Aabb<T>>(seq, mesh, cfg);
+    const auto d = build<Aabb<T>>(ParallelPolicy{3, 64}, mesh, cfg);
+    REQUIRE(c.nodes.size() == d.nodes.size());
+    CHECK(std::memcmp(c.nodes.data(), d.nodes.data(), c.nodes.size() * sizeof(c.nodes[0])) == 0);
+    CHECK(c.face_ids == d.face_ids);
+  }
 }
 
 TEST_CASE("real knee: tibia casting rays against the femur tree equal brute force") {

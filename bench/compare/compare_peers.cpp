@@ -139,22 +139,28 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       for (std::size_t i = 0; i < n; ++i)
         if (hits[i].face != ref[i].face) throw Error(c.name + ": " + who + " differs from the reference on ray " + std::to_string(i));
     };
+    // The library's batch call (interleaved traversals, as evaluate() uses), then one call per ray.
     const Timing cold = time_it([&] {
-      for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
+      nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, nullptr, hits.data());
     }, repeats);
     agree("seq cold");
     rows.push_back({"raycontact seq, cold (wide tree)", b, cold, ""});
+    const Timing single = time_it([&] {
+      for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
+    }, repeats);
+    agree("seq cold, one call per ray");
+    rows.push_back({"raycontact seq, cold, one nearest_hit call per ray", b, single, ""});
+    std::vector<RayHit<double>> seeds(n);
     const Timing warm = time_it([&] {
-      for (std::size_t i = 0; i < n; ++i) {
-        const RayHit<double> seed = hits[i].valid() ? intersect_face(view, c.rays[i], -kWindow, kWindow, hits[i].face) : RayHit<double>::none();
-        hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow, QueryOptions{}, seed);
-      }
+      for (std::size_t i = 0; i < n; ++i)
+        seeds[i] = hits[i].valid() ? intersect_face(view, c.rays[i], -kWindow, kWindow, hits[i].face) : RayHit<double>::none();
+      nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, seeds.data(), hits.data());
     }, repeats);
     agree("seq warm");
     rows.push_back({"raycontact seq, warm (cached face)", b, warm, ""});
     const Timing para = time_it([&] {
       for_each_range(par, n, [&](std::size_t a, std::size_t e) {
-        for (std::size_t i = a; i < e; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
+        nearest_hits<double, 4>(view, c.rays.data() + a, e - a, -kWindow, kWindow, nullptr, hits.data() + a);
       });
     }, repeats);
     agree("par");

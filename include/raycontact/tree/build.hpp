@@ -14,17 +14,25 @@
 
 namespace raycontact {
 
+/// How a node's triangles are split in two (by their centroids).
+enum class SplitRule : std::uint8_t {
+  tree_default,  ///< mean for binary trees (the paper's rule), sah for wide trees
+  mean,          ///< at the mean centroid along the bounding volume's longest axis (the paper)
+  sah,           ///< binned surface-area heuristic, 16 bins on each axis (AABB trees only)
+};
+
 /// Top-down builder settings (documented defaults).
 struct BuildConfig {
   /// Triangles per leaf; 0 takes the tree's default: 1 for binary trees (the paper's tree, a box
   /// around every single triangle), 4 for wide trees (one float leaf block, measured fastest).
   std::uint32_t leaf_size = 0;
-  /// Below this depth a node is split at the mean centroid along its longest axis; deeper nodes
-  /// (and nodes whose mean split puts every triangle on one side) are split at the median, which
-  /// bounds the depth by max_mean_split_depth + log2(n).
+  /// Below this depth a node is split by `split`; deeper nodes (and nodes whose split puts every
+  /// triangle on one side) are split at the median along the longest axis, which bounds the depth
+  /// by max_mean_split_depth + log2(n).
   std::uint32_t max_mean_split_depth = 32;
   /// Subtrees with fewer triangles are built on the calling thread (parallel builds only).
   std::uint32_t parallel_grain = 4096;
+  SplitRule split = SplitRule::tree_default;
 };
 
 namespace detail {
@@ -85,7 +93,13 @@ class TopDownBuilder {
     auto proj = [&](std::uint32_t f) { return fm_[f].centroid.dot(axis); };
     std::uint32_t* first = prims_.data() + begin;
     std::uint32_t* last = prims_.data() + end;
-    if (depth < cfg_.max_mean_split_depth) {
+    if constexpr (std::is_same_v<FaceData, FaceBox>) {
+      if (cfg_.split == SplitRule::sah && depth < cfg_.max_mean_split_depth) {
+        const std::uint32_t m = sah_split(begin, end);
+        if (m != begin && m != end) return m;
+      }
+    }
+    if (cfg_.split == SplitRule::mean && depth < cfg_.max_mean_split_depth) {
       double mean = 0;
       for (auto* p = first; p != last; ++p) mean += proj(*p);
       mean /= double(end - begin);
@@ -101,22 +115,76 @@ class TopDownBuilder {
     return mid;
   }
 
+  /// Binned SAH (Wald 2007): 16 bins of the centroid bounds on each axis, the plane with the
+  /// least sum of child box area x triangle count; returns the partition point (begin or end when
+  /// no plane separates the centroids).
+  std::uint32_t sah_split(std::uint32_t begin, std::uint32_t end) {
+    constexpr int bins = 16;
+    std::uint32_t* first = prims_.data() + begin;
+    std::uint32_t* last = prims_.data() + end;
+    Eigen::Vector3d clo = Eigen::Vector3d::Constant(INFINITY), chi = Eigen::Vector3d::Constant(-INFINITY);
+    for (auto* p = first; p != last; ++p) clo = clo.cwiseMin(fm_[*p].centroid), chi = chi.cwiseMax(fm_[*p].centroid);
+    struct Bin {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
+      std::uint32_t n = 0;
+    };
+    auto area = [](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+      const Eigen::Vector3d e = hi - lo;
+      return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+    };
+    Bin b[3][bins];  // one pass over the faces bins all three axes
+    double scale[3];
+    for (int a = 0; a < 3; ++a) scale[a] = chi[a] > clo[a] ? bins / (chi[a] - clo[a]) : 0.0;
+    for (auto* p = first; p != last; ++p) {
+      const FaceBox& f = fm_[*p];
+      for (int a = 0; a < 3; ++a) {
+        Bin& bin = b[a][std::min(bins - 1, int((f.centroid[a] - clo[a]) * scale[a]))];
+        bin.lo = bin.lo.cwiseMin(f.lo), bin.hi = bin.hi.cwiseMax(f.hi), ++bin.n;
+      }
+    }
+    double best_cost = INFINITY;
+    int best_axis = -1, best_plane = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (scale[a] == 0.0) continue;  // all centroids in one plane across this axis
+      double right_cost[bins];  // right_cost[i]: bins i.. on the right
+      Bin acc;
+      for (int i = bins - 1; i > 0; --i) {
+        acc.lo = acc.lo.cwiseMin(b[a][i].lo), acc.hi = acc.hi.cwiseMax(b[a][i].hi), acc.n += b[a][i].n;
+        right_cost[i] = acc.n ? area(acc.lo, acc.hi) * acc.n : 0;
+      }
+      acc = Bin{};
+      for (int i = 1; i < bins; ++i) {  // plane i: bins < i on the left
+        acc.lo = acc.lo.cwiseMin(b[a][i - 1].lo), acc.hi = acc.hi.cwiseMax(b[a][i - 1].hi), acc.n += b[a][i - 1].n;
+        const double cost = (acc.n ? area(acc.lo, acc.hi) * acc.n : 0) + right_cost[i];
+        if (cost < best_cost) best_cost = cost, best_axis = a, best_plane = i;
+      }
+    }
+    if (best_axis < 0) return begin;
+    const double lo = clo[best_axis], sc = scale[best_axis];
+    auto* m = std::partition(first, last, [&](std::uint32_t f) {
+      return std::min(bins - 1, int((fm_[f].centroid[best_axis] - lo) * sc)) < best_plane;
+    });
+    return std::uint32_t(m - prims_.data());
+  }
+
   const std::vector<FaceData>& fm_;
   std::vector<std::uint32_t>& prims_;
   const BuildConfig& cfg_;
 };
 
-/// cfg with leaf_size 0 replaced by the tree type's default.
-inline BuildConfig with_leaf_default(BuildConfig cfg, std::uint32_t leaf_size) {
+/// cfg with leaf_size 0 and SplitRule::tree_default replaced by the tree type's defaults.
+inline BuildConfig with_tree_defaults(BuildConfig cfg, std::uint32_t leaf_size, SplitRule split) {
   if (cfg.leaf_size == 0) cfg.leaf_size = leaf_size;
+  if (cfg.split == SplitRule::tree_default) cfg.split = split;
   return cfg;
 }
 
 template <class BV, class T>
 Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int spawn_levels) {
   static_assert(std::is_same_v<typename BV::Scalar, T>, "bounding volume and mesh must share the scalar type");
-  const BuildConfig cfg = with_leaf_default(given, 1);
+  const BuildConfig cfg = with_tree_defaults(given, 1, SplitRule::mean);
   if (cfg.leaf_size < 1) throw Error("BuildConfig::leaf_size must be at least 1 (0: the default)");
+  if (cfg.split == SplitRule::sah && !std::is_same_v<BV, Aabb<T>>) throw Error("SplitRule::sah is for AABB trees only");
   if (mesh.face_count() >= std::size_t(UINT32_MAX)) throw Error("mesh has too many faces for a tree (>= 2^32)");
   Tree<BV> tree;
   const auto n = std::uint32_t(mesh.face_count());

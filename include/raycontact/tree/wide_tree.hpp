@@ -263,12 +263,12 @@ template <class BV>
   return out;
 }
 
-/// Builds the binary AABB tree with `policy` and collapses it (BuildConfig as for build(); leaf
-/// size 0 means 4 here: one full leaf block).
+/// Builds the binary AABB tree with `policy` and collapses it (BuildConfig as for build(); the
+/// defaults here are leaf size 4, one full leaf block, and SAH splits).
 template <class Policy, class T>
 [[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
                                      const BuildConfig& cfg = {}) {
-  const BuildConfig c = detail::with_leaf_default(cfg, 4);
+  const BuildConfig c = detail::with_tree_defaults(cfg, 4, SplitRule::sah);
   return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, c));  // rvalue: arrays are moved
 }
 
