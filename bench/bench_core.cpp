@@ -198,12 +198,12 @@ BENCHMARK_TEMPLATE(BM_TreeBuild, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::
 BENCHMARK_TEMPLATE(BM_TreeBuild, WideTree<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Obb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<float>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<float>)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactWarm, Obb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactWarm, Aabb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<double>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<float>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<double>)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<float>)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactParallel)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond)->Iterations(2);
 

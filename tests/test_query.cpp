@@ -40,6 +40,7 @@ void check_tree_invariants(const Tree<BV>& tree, const TriangleMesh<T>& mesh) {
 template <class T>
 void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh) {
   std::size_t leaf_faces = 0;
+  std::set<std::int32_t> seen;
   for (const WideNode& n : tree.nodes)
     for (int i = 0; i < 4; ++i) {
       if (n.count[i] == 0) {
@@ -47,17 +48,26 @@ void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh)
         continue;
       }
       leaf_faces += n.count[i];
-      // the lane's blocks hold its triangles, four per block, in consecutive slots
+      // the lane's blocks hold its triangles, four per block, each face once, found by face_slots
       std::uint32_t in_blocks = 0;
       for (std::uint32_t b = n.child[i]; in_blocks < n.count[i]; ++b) {
         REQUIRE(b < tree.blocks.size());
-        const LeafBlock& blk = tree.blocks[b];
+        const LeafBlock<T>& blk = tree.blocks[b];
         REQUIRE(blk.count >= 1);
         REQUIRE(blk.count <= 4);
-        for (std::uint32_t k = blk.first; k < blk.first + blk.count; ++k) {
-          const auto& f = mesh.faces()[tree.face_ids[k]];
-          for (int a = 0; a < 3; ++a) {  // the block's float vertex is the rounded exact one
-            CHECK(blk.v0[a][k - blk.first] == float(mesh.vertices()[f[0]][a]));
+        for (std::uint32_t k = 0; k < blk.count; ++k) {
+          REQUIRE(blk.face[k] >= 0);
+          REQUIRE(std::size_t(blk.face[k]) < mesh.face_count());
+          CHECK(seen.insert(blk.face[k]).second);
+          CHECK(tree.face_slots[std::size_t(blk.face[k])] == 4 * b + k);
+          const auto& f = mesh.faces()[std::size_t(blk.face[k])];
+          const TriangleEdges<T> exact = mesh.triangle(std::size_t(blk.face[k]));
+          for (int a = 0; a < 3; ++a) {
+            CHECK(blk.tri[k].v0[a] == exact.v0[a]);  // the exact test's copy
+            CHECK(blk.tri[k].e1[a] == exact.e1[a]);
+            CHECK(blk.tri[k].e2[a] == exact.e2[a]);
+            CHECK(blk.v0[a][k] == float(exact.v0[a]));  // the pre-test's float copy
+            CHECK(blk.e2[a][k] == float(exact.e2[a]));
             for (std::uint32_t vi : f) {  // the float box contains the exact vertex
               CHECK(double(n.lo[a][i]) <= double(mesh.vertices()[vi][a]));
               CHECK(double(n.hi[a][i]) >= double(mesh.vertices()[vi][a]));
@@ -201,8 +211,7 @@ TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact tes
   for (int trial = 0; trial < 40000; ++trial) {
     const double size = scales[trial % 3], off = offsets[(trial / 3) % 3];
     const Vec3<double> centre = unit() * off;
-    LeafBlock blk{};
-    blk.first = 0;
+    LeafBlock<T> blk{};
     blk.count = 1 + std::uint32_t(trial % 4);
     TriangleEdges<T> tris[4];
     for (std::uint32_t k = 0; k < blk.count; ++k) {

@@ -121,6 +121,9 @@ std::size_t check(const Case& c, const std::vector<Sample>& ref, const std::vect
   return grazing;
 }
 
+/// Simbody's queries degrade sharply with size (22 s per loop at 131,072 faces): larger targets skip it.
+constexpr std::size_t kSimbodyMaxFaces = 150000;
+
 std::vector<Row> run_case(const Case& c, int repeats) {
   std::vector<Row> rows;
   const std::size_t n = c.rays.size();
@@ -269,7 +272,10 @@ std::vector<Row> run_case(const Case& c, int repeats) {
   }
 #endif
 #if defined(RAYCONTACT_HAVE_SIMBODY)
-  {
+  if (c.target.face_count() > kSimbodyMaxFaces) {
+    rows.push_back({"Simbody ContactGeometry::TriangleMesh", {}, {},
+                    "not run above " + std::to_string(kSimbodyMaxFaces) + " target faces (22 s per loop at 131,072)"});
+  } else {
     SimTK::PolygonalMesh pm;
     for (const auto& v : c.target.vertices()) pm.addVertex(SimTK::Vec3(v.x, v.y, v.z));
     for (const auto& f : c.target.faces()) {

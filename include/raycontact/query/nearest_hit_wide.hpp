@@ -131,7 +131,7 @@ RAYCONTACT_HD RAYCONTACT_INLINE BlockRay make_block_ray(const Ray<T>& ray, float
 /// relative 1e-6 on |det|), which also covers a float exact test, whose own rounding is no
 /// larger. A determinant within its error of 0, or any NaN or infinity, keeps the triangle.
 template <class T>
-RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock& b, const BlockRay& r) {
+RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, const BlockRay& r) {
   constexpr float u = 0x1p-24f;
   constexpr float c_det = 192 * u, c_s = 32 * u, floor = 1e-30f;
   constexpr float eps = float(ScalarTraits<T>::barycentric_eps);
@@ -270,9 +270,12 @@ class WideTraversal {
       }
       const std::uint32_t end = n.child[i] + (n.count[i] + 3) / 4;
       for (std::uint32_t b = n.child[i]; b < end; ++b) {
-        const LeafBlock& blk = tree_->blocks[b];
+        const LeafBlock<T>& blk = tree_->blocks[b];
         tris_ += blk.count;
-        for (int c = block_candidates<T>(blk, br_); c != 0; c &= c - 1) leaf_triangle(blk.first + std::uint32_t(ctz(unsigned(c))));
+        for (int c = block_candidates<T>(blk, br_); c != 0; c &= c - 1) {
+          const int k = ctz(unsigned(c));
+          leaf_triangle(blk.tri[k], blk.face[k]);
+        }
       }
     }
     if (top_ - first_push == 2 && stack_[top_ - 1].key > stack_[top_ - 2].key) {
@@ -302,9 +305,9 @@ class WideTraversal {
     return __builtin_ctz(v);
 #endif
   }
-  RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(std::uint32_t s) {
+  RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(const TriangleEdges<T>& tri, std::int32_t face) {
     ++exact_;
-    if (!improve(tree_->triangles[s], ray_, lo_, hi_, std::int32_t(tree_->face_ids[s]), opt_, best_)) return;
+    if (!improve(tri, ray_, lo_, hi_, face, opt_, best_)) return;
     best_abs_ = best_.t < T(0) ? -best_.t : best_.t;
     lo_ = t_min_ > -best_abs_ ? t_min_ : -best_abs_;
     hi_ = t_max_ < best_abs_ ? t_max_ : best_abs_;

@@ -28,16 +28,18 @@ struct WideNode {
   std::uint32_t count[4];
 };
 
-/// Up to four triangles of one leaf in float, structure of arrays ([component][lane]), for the
-/// four-at-once conservative pre-test of the wide traversal (query/nearest_hit_wide.hpp); only
-/// the triangles that pass it are tested exactly, in T, from the tree's triangle array. Lane k
-/// is leaf slot first + k, for k < count; unused lanes are zero.
+/// Up to four triangles of one leaf: in float, structure of arrays ([component][lane]), for the
+/// four-at-once conservative pre-test of the wide traversal (query/nearest_hit_wide.hpp), and in T
+/// with their mesh face indices for the exact test of those that pass, so that a leaf visit reads
+/// one contiguous record. The wide tree's only copy of its triangles. Lanes >= count are zero.
+template <class T>
 struct LeafBlock {
   alignas(16) float v0[3][4];
   alignas(16) float e1[3][4];
   alignas(16) float e2[3][4];
-  std::uint32_t first;
   std::uint32_t count;
+  std::int32_t face[4];
+  TriangleEdges<T> tri[4];
 };
 
 /// Non-owning, trivially copyable view of a WideTree (what traversals need).
@@ -46,14 +48,20 @@ struct WideTreeView {
   using Scalar = T;
   const WideNode* nodes;
   std::uint32_t node_count;
-  const LeafBlock* blocks;
-  const TriangleEdges<T>* triangles;  // in leaf order
+  const LeafBlock<T>* blocks;
   const std::uint32_t* face_ids;      // leaf order -> mesh face index
-  const std::uint32_t* face_slots;    // mesh face index -> leaf order
+  const std::uint32_t* face_slots;    // mesh face index -> 4 x its block + its lane
   std::uint32_t face_count;
   Aabb<T> bounds;                     // of the whole mesh, in T
   float coord_bound;                  // no vertex coordinate exceeds it in magnitude
 };
+
+/// The triangle of mesh face `face` in a wide tree (as triangle_of for binary trees).
+template <class T>
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<T>& triangle_of(const WideTreeView<T>& tree, std::uint32_t face) {
+  const std::uint32_t code = tree.face_slots[face];
+  return tree.blocks[code >> 2].tri[code & 3u];
+}
 
 /// 4-wide tree with float child boxes and float leaf blocks, collapsed from a binary top-down
 /// tree: the faster query structure on CPUs. Queries on it return exactly what the binary tree
@@ -63,8 +71,7 @@ template <class T>
 struct WideTree {
   using Scalar = T;
   std::vector<WideNode> nodes;
-  std::vector<LeafBlock> blocks;
-  std::vector<TriangleEdges<T>> triangles;
+  std::vector<LeafBlock<T>> blocks;
   std::vector<std::uint32_t> face_ids;
   std::vector<std::uint32_t> face_slots;
   Aabb<T> bounds{};
@@ -72,9 +79,8 @@ struct WideTree {
   [[nodiscard]] WideTreeView<T> view() const {
     double m = 0;
     for (int a = 0; a < 3; ++a) m = std::max(m, std::max(std::abs(double(bounds.lo[a])), std::abs(double(bounds.hi[a]))));
-    return {nodes.data(), std::uint32_t(nodes.size()), blocks.data(),    triangles.data(),
-            face_ids.data(), face_slots.data(),       std::uint32_t(face_ids.size()), bounds,
-            detail::float_above(m)};
+    return {nodes.data(), std::uint32_t(nodes.size()), blocks.data(),  face_ids.data(),
+            face_slots.data(), std::uint32_t(face_ids.size()), bounds,        detail::float_above(m)};
   }
   [[nodiscard]] bool empty() const { return nodes.empty(); }
 };
@@ -175,14 +181,18 @@ class WideCollapser {
   }
 
  private:
-  /// Leaf blocks of the triangles in slots [first, first + count), four per block.
+  /// Leaf blocks of the triangles in slots [first, first + count), four per block; fills their
+  /// faces' face_slots entries.
   void add_blocks(std::uint32_t first, std::uint32_t count) {
     for (std::uint32_t b = 0; b < count; b += 4) {
-      LeafBlock blk{};
-      blk.first = first + b;
+      LeafBlock<T> blk{};
       blk.count = std::min<std::uint32_t>(4, count - b);
       for (std::uint32_t k = 0; k < blk.count; ++k) {
-        const TriangleEdges<T>& t = bin_.triangles[blk.first + k];
+        const TriangleEdges<T>& t = bin_.triangles[first + b + k];
+        const std::uint32_t face = bin_.face_ids[first + b + k];
+        blk.tri[k] = t;
+        blk.face[k] = std::int32_t(face);
+        out_.face_slots[face] = 4 * std::uint32_t(out_.blocks.size()) + k;
         for (int a = 0; a < 3; ++a) {
           blk.v0[a][k] = float(t.v0[a]);
           blk.e1[a][k] = float(t.e1[a]);
@@ -225,6 +235,8 @@ template <class BV>
 void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   using T = typename BV::Scalar;
   if (bin.nodes.empty()) return;
+  if (bin.face_ids.size() >= std::size_t(UINT32_MAX / 4)) throw Error("mesh has too many faces for a wide tree (>= 2^30)");
+  out.face_slots.resize(bin.face_ids.size());
   out.nodes.reserve(bin.nodes.size() / 2 + 1);
   out.blocks.reserve(bin.nodes.size() / 2 + 1);
   WideCollapser<BV> c(bin, out);
@@ -241,25 +253,12 @@ void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
 }  // namespace detail
 
 /// Collapses a binary tree (any bounding volume) into a 4-wide tree; leaves and their triangle
-/// order are kept, so both answer every query identically.
+/// order are kept (face_ids), so both answer every query identically.
 template <class BV>
 [[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(const Tree<BV>& bin) {
   WideTree<typename BV::Scalar> out;
   detail::collapse_nodes(bin, out);
-  out.triangles = bin.triangles;
   out.face_ids = bin.face_ids;
-  out.face_slots = bin.face_slots;
-  return out;
-}
-
-/// Same, taking the binary tree's triangle arrays over instead of copying them.
-template <class BV>
-[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(Tree<BV>&& bin) {
-  WideTree<typename BV::Scalar> out;
-  detail::collapse_nodes(bin, out);
-  out.triangles = std::move(bin.triangles);
-  out.face_ids = std::move(bin.face_ids);
-  out.face_slots = std::move(bin.face_slots);
   return out;
 }
 
@@ -269,7 +268,7 @@ template <class Policy, class T>
 [[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
                                      const BuildConfig& cfg = {}) {
   const BuildConfig c = detail::with_tree_defaults(cfg, 4, SplitRule::sah);
-  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, c));  // rvalue: arrays are moved
+  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, c));
 }
 
 }  // namespace raycontact
