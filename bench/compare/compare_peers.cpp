@@ -8,6 +8,7 @@
 // grazes a triangle edge (barycentric < 1e-5; counted and reported).
 // Usage: raycontact-compare [--out DIR] [--repeats N] [--max-subdivisions K] [--knee-dir DIR]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -147,7 +148,11 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, nullptr, hits.data());
     }, repeats);
     agree("seq cold");
-    rows.push_back({"raycontact seq, cold (wide tree)", b, cold, ""});
+    const double tree_mb = double(tree.nodes.size() * sizeof(WideNode) + tree.blocks.size() * sizeof(tree.blocks[0]) +
+                                  (tree.face_ids.size() + tree.face_slots.size()) * sizeof(std::uint32_t)) / 1e6;
+    char mem[64];
+    std::snprintf(mem, sizeof mem, "tree %.1f MB", tree_mb);
+    rows.push_back({"raycontact seq, cold (wide tree)", b, cold, mem});
     const Timing single = time_it([&] {
       for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
     }, repeats);
@@ -186,6 +191,9 @@ std::vector<Row> run_case(const Case& c, int repeats) {
 #if defined(RAYCONTACT_HAVE_EMBREE)
   for (int mt = 0; mt < 2; ++mt) {
     RTCDevice dev = rtcNewDevice(mt ? nullptr : "threads=1");
+    static std::atomic<long long> embree_bytes{0};  // live bytes Embree allocated (memory monitor)
+    embree_bytes = 0;
+    rtcSetDeviceMemoryMonitorFunction(dev, [](void*, ssize_t bytes, bool) { embree_bytes += bytes; return true; }, nullptr);
     std::vector<float> vb;
     for (const auto& v : c.target.vertices()) vb.insert(vb.end(), {float(v.x), float(v.y), float(v.z)});
     RTCScene scene = nullptr;
@@ -206,6 +214,9 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       rtcCommitScene(scene);
     };
     const Timing b = time_it(make, repeats);
+    char mem[96];
+    std::snprintf(mem, sizeof mem, "scene %.1f MB (with its vertex and index buffers), ", double(embree_bytes.load()) / 1e6);
+    const std::string scene_mb = mem;
     std::vector<Sample> got(n);
     auto one = [&](std::size_t i) {
       Sample best{std::nan(""), -1};
@@ -231,7 +242,7 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       else for (std::size_t i = 0; i < n; ++i) one(i);
     }, repeats);
     rows.push_back({std::string("Embree rtcIntersect1 loop, ") + (mt ? std::to_string(threads()) + " threads" : "1 thread"), b, q,
-                    std::to_string(graze) + " grazing rays"});
+                    (mt ? std::string() : scene_mb) + std::to_string(graze) + " grazing rays"});
     auto packets = [&](std::size_t a, std::size_t e) {
       for (std::size_t i0 = a; i0 < e; i0 += 16) {
         for (int s = 0; s < 2; ++s) {
