@@ -67,6 +67,7 @@ void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh)
             CHECK(blk.tri[k].e1[a] == exact.e1[a]);
             CHECK(blk.tri[k].e2[a] == exact.e2[a]);
             CHECK(blk.v0[a][k] == float(exact.v0[a]));  // the pre-test's float copy
+            CHECK(blk.e1[a][k] == float(exact.e1[a]));
             CHECK(blk.e2[a][k] == float(exact.e2[a]));
             for (std::uint32_t vi : f) {  // the float box contains the exact vertex
               CHECK(double(n.lo[a][i]) <= double(mesh.vertices()[vi][a]));

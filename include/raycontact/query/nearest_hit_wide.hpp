@@ -89,7 +89,8 @@ RAYCONTACT_HD RAYCONTACT_INLINE int test_lanes(const WideNode& n, const WideRay&
 }
 
 /// The ray in float for the leaf blocks' triangle pre-test (block_candidates), with g, a bound on
-/// how far rounding the origin and the vertices to float moves o - v0 (twice the exact bound).
+/// how far rounding the origin and the vertices to float moves o - v0 (four times the first-order
+/// bound u (|o|_inf + coord_bound), as block_candidates explains).
 struct BlockRay {
 #if defined(RAYCONTACT_WIDE_SSE)
   __m128 o[3], d[3];
@@ -126,10 +127,12 @@ RAYCONTACT_HD RAYCONTACT_INLINE BlockRay make_block_ray(const Ray<T>& ray, float
 ///
 /// Error bounds (u = 2^-24; E1, E2, S: largest |component| of e1, e2, s = o - v0; dm of the
 /// direction; g as in BlockRay). Rounding the inputs to float, the cross products and the dot
-/// products, first order: |det err| <= 48 u dm E1 E2, |u-numerator err| <= 6 dm E2 (g/2 + 8 u S),
-/// |v-numerator err| <= 6 dm E1 (g/2 + 8 u S). Used: twice these (96 u, g, 16 u; plus a
-/// relative 1e-6 on |det|), which also covers a float exact test, whose own rounding is no
-/// larger. A determinant within its error of 0, or any NaN or infinity, keeps the triangle.
+/// products, first order: |det err| <= 48 u dm E1 E2, |u-numerator err| <= 6 dm E2 (g/4 + 8 u S),
+/// |v-numerator err| <= 6 dm E1 (g/4 + 8 u S). Used: four times these (192 u, g, 32 u; plus a
+/// relative 1e-6 on |det|): twice as margin, and twice again so that a float exact test, whose own
+/// rounding is no larger, is covered too. The adversarial test in tests/test_query.cpp still passes
+/// with all of them divided by 8. A determinant within its error of 0, or any NaN or infinity,
+/// keeps the triangle.
 template <class T>
 RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, const BlockRay& r) {
   constexpr float u = 0x1p-24f;
