@@ -10,8 +10,8 @@ option(RAYCONTACT_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL
 option(RAYCONTACT_BUILD_EXAMPLES "Build the examples and the CLI" ${PROJECT_IS_TOP_LEVEL})
 option(RAYCONTACT_WERROR "Treat warnings as errors on our own targets" OFF)
 set(RAYCONTACT_CUDA "AUTO" CACHE STRING "Build the CUDA component: AUTO (if nvcc is found), ON, OFF")
-set(RAYCONTACT_KNEE_DIR "${PROJECT_SOURCE_DIR}/../shared/data/knee-lenhart2015" CACHE PATH
-    "Folder of the Lenhart 2015 knee meshes (tests and benchmarks skip when absent)")
+set(RAYCONTACT_KNEE_DIR "${PROJECT_SOURCE_DIR}/data/lenhart2015" CACHE PATH
+    "Folder of the Lenhart 2015 knee (shipped in data/lenhart2015; tests fail without it)")
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -11,7 +11,13 @@
 namespace test {
 
 inline std::string knee_dir() { return RAYCONTACT_KNEE_DIR; }
-inline bool have_knee() { return std::filesystem::exists(knee_dir() + "/lenhart2015-R-femur-cartilage.stl"); }
+inline bool have_knee() {
+  return std::filesystem::exists(knee_dir() + "/lenhart2015-R-femur-cartilage.stl") &&
+         std::filesystem::exists(knee_dir() + "/lenhart2015.osim");
+}
+/// The knee ships in data/lenhart2015: a test that needs it fails (never skips) without it.
+#define REQUIRE_KNEE() \
+  REQUIRE_MESSAGE(test::have_knee(), "the shipped knee data is missing at " << test::knee_dir())
 inline std::string tmp(const std::string& name) { return std::string(RAYCONTACT_TEST_TMP) + "/" + name; }
 
 /// A generated or remeshed mesh must be clean: no degenerate, non-manifold, inconsistently

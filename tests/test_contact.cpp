@@ -283,10 +283,7 @@ TEST_CASE("zero-area casting faces are skipped and counted") {
 }
 
 TEST_CASE("real knee at the model pose: contact found, seq == par == cached") {
-  if (!test::have_knee()) {
-    MESSAGE("skipped: knee data not found at " << test::knee_dir());
-    return;
-  }
+  REQUIRE_KNEE();
   auto tibia = read_stl<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
   auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
   ContactConfig<double> cfg;

@@ -182,10 +182,7 @@ TEST_CASE("OpenSim files: missing, truncated or malformed files fail with a mess
 }
 
 TEST_CASE("Lenhart model from the .osim: ligaments, knee muscles, frames through the fixed joints") {
-  if (!test::have_knee() || !std::filesystem::exists(test::knee_dir() + "/lenhart2015.osim")) {
-    MESSAGE("skipped: knee data not found at " << test::knee_dir());
-    return;
-  }
+  REQUIRE_KNEE();
   const OsimSoftTissue st = read_osim_soft_tissue(test::knee_dir() + "/lenhart2015.osim");
   CHECK(st.ligaments.size() == 76);
   CHECK(st.muscles.size() >= 10);

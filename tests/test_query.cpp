@@ -289,10 +289,7 @@ TEST_CASE_TEMPLATE("parallel build is identical to the sequential build", T, flo
 }
 
 TEST_CASE("real knee: tibia casting rays against the femur tree equal brute force") {
-  if (!test::have_knee()) {
-    MESSAGE("skipped: knee data not found at " << test::knee_dir());
-    return;
-  }
+  REQUIRE_KNEE();
   const auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
   const auto tibia = read_stl<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
   CHECK(femur.face_count() == 29782);

@@ -62,10 +62,7 @@ TEST_CASE("remesh: a sphere cap stays on the input surface") {
 }
 
 TEST_CASE("remesh: the real tibial cartilage to the paper's converged density") {
-  if (!test::have_knee()) {
-    MESSAGE("skipped: no knee data in " << test::knee_dir());
-    return;
-  }
+  REQUIRE_KNEE();
   const auto tibia = read_stl<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
   RemeshConfig cfg;
   cfg.density_per_mm2 = 2.6;

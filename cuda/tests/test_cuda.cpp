@@ -152,10 +152,7 @@ TEST_CASE("cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; 
 
 TEST_CASE("cuda: real knee (Lenhart 2015), tibia and patella on femur, float and double") {
   REQUIRE_GPU();
-  if (!test::have_knee()) {
-    MESSAGE("skipped: no knee data in " << test::knee_dir());
-    return;
-  }
+  REQUIRE_KNEE();
   const auto tibia = read_stl<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
   const auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
   Layer<double> l;

@@ -41,7 +41,7 @@ struct Options {
       "  (DIR/vtp/*.vtp, DIR/knee.pvd).\n"
       "  --density D          cartilage mesh density, triangles/mm^2 (default 2.6, the paper's)\n"
       "  --real-knee [DATA]   the Lenhart 2015 knee and its measured walking (meshes, lenhart2015.osim,\n"
-      "                       walking/); DATA defaults to ../shared/data/knee-lenhart2015\n"
+      "                       walking/); DATA defaults to the shipped data/lenhart2015\n"
       "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic stiffness\n"
       "  --compare-stiffness  run the cycle with both and report the speed-up\n");
   std::exit(code);

@@ -356,7 +356,7 @@ inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::Triang
   return out;
 }
 
-/// The Lenhart 2015 knee from `dir` (../shared/data/knee-lenhart2015): cartilage and bone STLs,
+/// The Lenhart 2015 knee from `dir` (data/lenhart2015): cartilage and bone STLs,
 /// lenhart2015.osim. Contact as the paper: log law, E = 5 MPa, nu = 0.45, thickness from rays to
 /// the bone. TF regions: medial z < 0 (tibia frame).
 inline Model make_lenhart_model(const std::string& dir) {

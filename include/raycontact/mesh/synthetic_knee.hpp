@@ -12,7 +12,7 @@
 namespace raycontact {
 
 /// Dimensions of the built-in synthetic right knee, in millimetres and degrees. Frames follow the
-/// Lenhart 2015 OpenSim model (../shared/data/knee-lenhart2015): x anterior, y superior, z lateral
+/// Lenhart 2015 OpenSim model (data/lenhart2015): x anterior, y superior, z lateral
 /// (right knee); the femur frame's z axis is the flexion axis; the tibia frame equals the femur
 /// frame at zero knee coordinates; the patella frame sits at `patella_origin` in the femur frame.
 /// Sources of the numbers (see README "Synthetic knee"):
