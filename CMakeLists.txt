@@ -14,6 +14,7 @@ set(RAYCONTACT_KNEE_DIR "${PROJECT_SOURCE_DIR}/data/lenhart2015" CACHE PATH
     "Folder of the Lenhart 2015 knee (shipped in data/lenhart2015; tests fail without it)")
 
 include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 

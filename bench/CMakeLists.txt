@@ -2,8 +2,10 @@
 add_executable(raycontact_harness harness/raycontact_harness.cpp)
 set_target_properties(raycontact_harness PROPERTIES OUTPUT_NAME raycontact-harness)
 target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact raycontact_warnings)
+include(RaycontactPlotPython)
 target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
-                           RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py")
+                           RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py"
+                           RAYCONTACT_PLOT_PYTHON="${RAYCONTACT_PLOT_PYTHON}")
 install(TARGETS raycontact_harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET raycontact_cuda)  # the GPU column of Figure 7
   target_link_libraries(raycontact_harness PRIVATE raycontact_cuda)
@@ -15,7 +17,6 @@ if(RAYCONTACT_BUILD_TESTS)
   set(harness_dir ${CMAKE_CURRENT_BINARY_DIR}/harness-quick)
   add_test(NAME harness_quick COMMAND raycontact_harness --quick --out ${harness_dir})
   if(Python3_FOUND)
-    set_tests_properties(harness_quick PROPERTIES ENVIRONMENT "RAYCONTACT_PYTHON=${Python3_EXECUTABLE}")
     add_test(NAME harness_quick_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.py ${harness_dir})
     set_tests_properties(harness_quick_check PROPERTIES DEPENDS harness_quick)
   endif()

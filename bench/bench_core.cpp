@@ -59,8 +59,8 @@ const std::vector<std::int32_t>& brute_force_faces() {
 }
 
 /// Checks that evaluating the pair with `policy` hits, face for face, what brute force hits.
-template <class T, class Accel, class Policy = SequentialPolicy>
-bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, Accel>& pair, const Policy& policy = {}) {
+template <class T, class TreeKind, class Policy = SequentialPolicy>
+bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, TreeKind>& pair, const Policy& policy = {}) {
   ContactFields<T> fields;
   (void)evaluate(policy, pair, Pose<T>::Identity(), fields);
   if (fields.target_face != brute_force_faces<T>()) {
@@ -71,46 +71,46 @@ bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, 
 }
 
 /// The knee pair with leaf size state.range(0), validated against brute force (nullopt: skipped).
-template <class Accel>
-std::optional<ContactPair<typename Accel::Scalar, Accel>> knee_pair(benchmark::State& state) {
-  using T = typename Accel::Scalar;
+template <class TreeKind>
+std::optional<ContactPair<typename TreeKind::Scalar, TreeKind>> knee_pair(benchmark::State& state) {
+  using T = typename TreeKind::Scalar;
   if (!knee<T>().ok) {
     state.SkipWithError(("knee data not found at " + kKnee).c_str());
     return std::nullopt;
   }
   BuildConfig bc;
   bc.leaf_size = std::uint32_t(state.range(0));
-  auto pair = make_contact_pair<Accel>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), bc);
+  auto pair = make_contact_pair<TreeKind>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), {}, bc);
   if (!validate_against_brute_force(state, pair)) return std::nullopt;
   return pair;
 }
 
-template <class Accel>
+template <class TreeKind>
 void BM_TreeBuild(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
   BuildConfig cfg;
   cfg.leaf_size = std::uint32_t(state.range(0));
   // Validate first: the tree built with this configuration answers every casting ray as brute force.
-  const auto tree = build_accel<Accel>(seq, knee().femur, cfg);
+  const auto tree = build_tree_for<TreeKind>(seq, knee().femur, cfg);
   const std::vector<std::int32_t>& reference = brute_force_faces<double>();
   for (std::size_t f = 0; f < knee().tibia.face_count(); ++f)
     if (nearest_hit(tree.view(), Ray<double>{knee().tibia.centroids()[f], knee().tibia.normals()[f]}, -0.01, 0.01).face !=
         reference[f])
       return state.SkipWithError("tree hits differ from the brute-force reference");
   for (auto _ : state) {
-    auto t = build_accel<Accel>(seq, knee().femur, cfg);
+    auto t = build_tree_for<TreeKind>(seq, knee().femur, cfg);
     benchmark::DoNotOptimize(t.nodes.data());
   }
   state.counters["triangles/s"] = benchmark::Counter(double(knee().femur.face_count()), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["nodes"] = double(tree.nodes.size());
 }
 
-template <class Accel>
+template <class TreeKind>
 void BM_ContactCold(benchmark::State& state) {
-  using T = typename Accel::Scalar;
-  std::optional<ContactPair<T, Accel>> made = knee_pair<Accel>(state);
+  using T = typename TreeKind::Scalar;
+  std::optional<ContactPair<T, TreeKind>> made = knee_pair<TreeKind>(state);
   if (!made) return;
-  const ContactPair<T, Accel>& pair = *made;
+  const ContactPair<T, TreeKind>& pair = *made;
   ContactFields<T> fields;
   QueryStats stats;
   (void)evaluate(pair, Pose<T>::Identity(), fields, nullptr, &stats);
@@ -136,12 +136,12 @@ Pose<T> trajectory_pose(long step) {
   return p.cast<T>();
 }
 
-template <class Accel>
+template <class TreeKind>
 void BM_ContactWarm(benchmark::State& state) {
-  using T = typename Accel::Scalar;
-  std::optional<ContactPair<T, Accel>> made = knee_pair<Accel>(state);
+  using T = typename TreeKind::Scalar;
+  std::optional<ContactPair<T, TreeKind>> made = knee_pair<TreeKind>(state);
   if (!made) return;
-  const ContactPair<T, Accel>& pair = *made;
+  const ContactPair<T, TreeKind>& pair = *made;
   ContactFields<T> fields, check;
   ContactCache cache;
   // Cache must not change results along the trajectory.

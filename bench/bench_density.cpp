@@ -8,7 +8,7 @@
 #include <map>
 #include <memory>
 
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/raycontact.hpp>
 
 using namespace raycontact;

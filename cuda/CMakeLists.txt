@@ -16,9 +16,13 @@ if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
   set(CMAKE_CUDA_ARCHITECTURES 90)  # H100 / H200; set -DCMAKE_CUDA_ARCHITECTURES=native elsewhere
 endif()
 enable_language(CUDA)
-add_library(raycontact_cuda STATIC src/device_pair.cu kernels_compile_check.cu)
+# src/device_pair.cu: the thin API; src/lbvh.cu: the GPU tree build; src/contact_kernels.cu: the
+# contact kernels and their cub::BlockReduce reductions.
+add_library(raycontact_cuda STATIC src/device_pair.cu src/lbvh.cu src/contact_kernels.cu kernels_compile_check.cu)
 add_library(raycontact::cuda ALIAS raycontact_cuda)
-target_include_directories(raycontact_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(raycontact_cuda PROPERTIES EXPORT_NAME cuda)
+target_include_directories(raycontact_cuda PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(raycontact_cuda PUBLIC raycontact)
 target_compile_features(raycontact_cuda PRIVATE cuda_std_17)
 set_target_properties(raycontact_cuda PROPERTIES POSITION_INDEPENDENT_CODE ON CUDA_RUNTIME_LIBRARY Static)
@@ -29,6 +33,10 @@ target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt
 target_compile_options(raycontact_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false -diag-suppress=20012>)
 find_package(CUDAToolkit REQUIRED)
 target_link_libraries(raycontact_cuda PUBLIC CUDA::cudart_static)
+# Installed and exported as raycontact::cuda: find_package(raycontact COMPONENTS cuda).
+install(DIRECTORY include/raycontact/cuda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/raycontact)
+install(TARGETS raycontact_cuda EXPORT raycontactCudaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT raycontactCudaTargets NAMESPACE raycontact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
 
 find_package(doctest QUIET)
 if(RAYCONTACT_BUILD_TESTS AND doctest_FOUND)

@@ -18,6 +18,11 @@ if(RAYCONTACT_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "\"contacting_faces\": [1-9]")
   add_test(NAME cli_mesh_info COMMAND raycontact_cli mesh-info ${demo_dir}/layer.stl --against ${demo_dir}/sphere.stl)
   set_tests_properties(cli_mesh_info PROPERTIES DEPENDS example_demo PASS_REGULAR_EXPRESSION "boundary edges 192")
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)  # pose files, flag combinations, units, --joint-zxy, --frame casting, zero contact
+    add_test(NAME cli_input_checks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli.py
+             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_checks)
+  endif()
   add_test(NAME cli_rejects_bad_poisson COMMAND raycontact_cli contact --casting ${demo_dir}/layer.stl
            --target ${demo_dir}/sphere.stl --nu 0.5)
   set_tests_properties(cli_rejects_bad_poisson PROPERTIES DEPENDS example_demo
@@ -27,8 +32,9 @@ endif()
 # The gait example (issue 7): quasi-static knee mechanics over a walking cycle.
 add_executable(gait gait/gait.cpp)
 target_link_libraries(gait PRIVATE raycontact::raycontact raycontact_warnings)
+include(RaycontactPlotPython)
 target_compile_definitions(gait PRIVATE RAYCONTACT_GAIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gait"
-                           RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}")
+                           RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_PLOT_PYTHON="${RAYCONTACT_PLOT_PYTHON}")
 # The real knee (--real-knee) reads OpenSim XML through pugixml (Debian libpugixml-dev), if found.
 find_package(pugixml QUIET)
 if(pugixml_FOUND)
@@ -39,12 +45,37 @@ else()
 endif()
 install(TARGETS gait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(RAYCONTACT_BUILD_TESTS)
+  # The example's own model tests (ligament law, joint transforms, equilibrium, the .osim reader).
+  find_package(doctest REQUIRED)
+  add_executable(gait_tests gait/test_gait.cpp)
+  target_link_libraries(gait_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
+  target_include_directories(gait_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # helpers.hpp
+  target_compile_definitions(gait_tests PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
+                             RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/gait_tests_tmp")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gait_tests_tmp)
+  if(pugixml_FOUND)
+    target_link_libraries(gait_tests PRIVATE pugixml::pugixml)
+    target_compile_definitions(gait_tests PRIVATE RAYCONTACT_GAIT_OSIM)
+  endif()
+  add_test(NAME gait_unit COMMAND gait_tests)
   # CI smoke: a few frames of the cycle with every output, then a check of the CSV and files.
   set(gait_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_smoke)
   add_test(NAME gait_smoke COMMAND gait --frames 6 --out ${gait_dir})
+  if(RAYCONTACT_PLOT_PYTHON)
+    # The plots use the Python found at configure time, not the python3 first on PATH: a python3
+    # without matplotlib (pyenv, conda, a venv) put first on PATH must not stop them.
+    set(fake_dir ${CMAKE_CURRENT_BINARY_DIR}/python-without-matplotlib)
+    file(WRITE ${fake_dir}/python3 "#!/bin/sh\necho \"ModuleNotFoundError: No module named 'matplotlib'\" >&2\nexit 1\n")
+    file(CHMOD ${fake_dir}/python3 PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+    set(path_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_path_python)
+    add_test(NAME gait_plots_ignore_path_python
+             COMMAND ${CMAKE_COMMAND} -E env "PATH=${fake_dir}:$ENV{PATH}" $<TARGET_FILE:gait> --frames 3 --quiet --out ${path_dir})
+    add_test(NAME gait_plots_ignore_path_python_check COMMAND ${RAYCONTACT_PLOT_PYTHON} -c
+             "import os, sys; sys.exit(0 if os.path.exists('${path_dir}/contact_forces.png') else 'no plot written')")
+    set_tests_properties(gait_plots_ignore_path_python_check PROPERTIES DEPENDS gait_plots_ignore_path_python)
+  endif()
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)
-    set_tests_properties(gait_smoke PROPERTIES ENVIRONMENT "RAYCONTACT_PYTHON=${Python3_EXECUTABLE}")
     add_test(NAME gait_smoke_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_dir})
     set_tests_properties(gait_smoke_check PROPERTIES DEPENDS gait_smoke)
   endif()

@@ -2,14 +2,8 @@ find_package(doctest REQUIRED)
 
 add_executable(raycontact_tests
   test_main.cpp test_execution.cpp test_geometry.cpp test_query.cpp test_io.cpp test_contact.cpp test_diagnostics.cpp
-  test_synthetic.cpp test_remesh.cpp test_bad_input.cpp test_stiffness.cpp test_gait.cpp)
+  test_synthetic.cpp test_remesh.cpp test_bad_input.cpp test_stiffness.cpp)
 target_link_libraries(raycontact_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
-target_include_directories(raycontact_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/gait)  # the gait example's model
-find_package(pugixml QUIET)
-if(pugixml_FOUND)
-  target_link_libraries(raycontact_tests PRIVATE pugixml::pugixml)
-  target_compile_definitions(raycontact_tests PRIVATE RAYCONTACT_GAIT_OSIM)
-endif()
 target_compile_definitions(raycontact_tests PRIVATE
   RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   RAYCONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

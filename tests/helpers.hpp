@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/remeshing.hpp>
+#include <raycontact/synthetic.hpp>
 
 namespace test {
 

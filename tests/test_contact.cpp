@@ -148,7 +148,7 @@ TEST_CASE("invariants: rigid motion of both meshes leaves the summary unchanged"
   // target edge may pick the neighbour; depth is C0 across it (Eq. 2), so totals agree to ~1e-9.
   CHECK(rep.total.contacting_faces == ref.total.contacting_faces);
   CHECK(rep.total.contact_area == doctest::Approx(ref.total.contact_area).epsilon(1e-9));
-  const Eigen::Vector3d F = RB.transpose() * Eigen::Vector3d(rep.total.force.x, rep.total.force.y, rep.total.force.z);
+  const Eigen::Vector3d F = RB.transpose() * to_eigen(rep.total.force);
   CHECK(F.z() == doctest::Approx(ref.total.force.z).epsilon(1e-9));
   CHECK(std::abs(F.x()) < 1e-6 * std::abs(ref.total.force.z));
   const Eigen::Vector3d cop = RB.transpose() * (Eigen::Vector3d(rep.total.center_of_pressure.x, rep.total.center_of_pressure.y,

@@ -2,9 +2,9 @@
 // boundary, orientation kept, bad input rejected; the box census against brute force.
 #include <doctest/doctest.h>
 
-#include <raycontact/mesh/quality.hpp>
-#include <raycontact/mesh/remesh.hpp>
-#include <raycontact/mesh/subdivide.hpp>
+#include <raycontact/mesh/diagnostics.hpp>
+#include <raycontact/remeshing/remesh.hpp>
+#include <raycontact/remeshing/subdivide.hpp>
 #include <raycontact/query/box_census.hpp>
 
 #include "helpers.hpp"
@@ -26,7 +26,7 @@ TEST_CASE("remesh: a flat square to coarser and finer densities keeps plane, out
     CHECK(std::abs(rep.after.density_per_mm2 / density - 1) < (density < 1 ? 0.15 : 0.08));
     CHECK(rep.after.q_p05 > 0.7);
     // The outline's corners are kept, so the area is exactly the square's.
-    CHECK(rep.after.area_mm2 == doctest::Approx(400).epsilon(1e-9));
+    CHECK(rep.after.area * 1e6 == doctest::Approx(400).epsilon(1e-9));
     for (const Vec3<double>& v : m.vertices()) {
       CHECK(v.z == 0.0);
       CHECK(std::abs(v.x) <= 0.01 + 1e-15);
@@ -51,7 +51,7 @@ TEST_CASE("remesh: a sphere cap stays on the input surface") {
   const TriangleMesh<double> m = remesh(cap, cfg, &rep);
   test::check_clean_mesh(m);
   CHECK(std::abs(rep.after.density_per_mm2 / 10.0 - 1) < 0.08);
-  CHECK(rep.after.area_mm2 == doctest::Approx(rep.before.area_mm2).epsilon(0.005));
+  CHECK(rep.after.area * 1e6 == doctest::Approx(rep.before.area * 1e6).epsilon(0.005));
   // Projected onto the input's flat faces: never farther from the sphere than their sagitta.
   for (const Vec3<double>& v : m.vertices()) {
     const double d = norm(v - Vec3<double>{0, 0, r}) - r;
@@ -70,7 +70,7 @@ TEST_CASE("remesh: the real tibial cartilage to the paper's converged density") 
   const TriangleMesh<double> m = remesh(tibia, cfg, &rep);
   test::check_clean_mesh(m);
   CHECK(std::abs(rep.after.density_per_mm2 / 2.6 - 1) < 0.05);
-  CHECK(rep.after.area_mm2 == doctest::Approx(rep.before.area_mm2).epsilon(0.01));
+  CHECK(rep.after.area * 1e6 == doctest::Approx(rep.before.area * 1e6).epsilon(0.01));
   CHECK(rep.after.q_p05 > 0.8);
   CHECK(diagnose(m).boundary_edges > 100);  // both plateaus keep their outline
 }
@@ -129,8 +129,8 @@ TEST_CASE("midpoint subdivision: 4x faces, the same surface, area and orientatio
   CHECK(s2.face_count() == 16 * cap.face_count());
   test::check_clean_mesh(s2);
   CHECK(diagnose(s2).boundary_edges == 4 * diagnose(cap).boundary_edges);
-  const MeshQuality q0 = mesh_quality(cap), q2 = mesh_quality(s2);
-  CHECK(q2.area_mm2 == doctest::Approx(q0.area_mm2).epsilon(1e-12));  // flat pieces: area unchanged
+  const MeshDiagnostics q0 = diagnose(cap), q2 = diagnose(s2);
+  CHECK(q2.area * 1e6 == doctest::Approx(q0.area * 1e6).epsilon(1e-12));  // flat pieces: area unchanged
   CHECK(q2.density_per_mm2 == doctest::Approx(16 * q0.density_per_mm2).epsilon(1e-12));
   for (std::size_t f = 0; f < s2.face_count(); ++f) CHECK(s2.normals()[f].z < 0);
   for (std::size_t i = 0; i < cap.vertex_count(); ++i) CHECK(s2.vertices()[i].x == cap.vertices()[i].x);  // input vertices first

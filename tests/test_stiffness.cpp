@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include <raycontact/contact/stiffness.hpp>
-#include <raycontact/mesh/generate.hpp>
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/synthetic/generate.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "helpers.hpp"
 
@@ -24,8 +24,8 @@ Vec6 wrench(const ContactReport<double>& r) {
 
 /// Central differences of the evaluated wrench: steps `hv` (m) for the translations, `hw` (rad)
 /// for the rotations.
-template <class Accel>
-Mat6 finite_difference_stiffness(const ContactPair<double, Accel>& pair, const Pose<double>& pose, double hv, double hw) {
+template <class TreeKind>
+Mat6 finite_difference_stiffness(const ContactPair<double, TreeKind>& pair, const Pose<double>& pose, double hv, double hw) {
   Mat6 k;
   ContactFields<double> f;
   for (int j = 0; j < 6; ++j) {
@@ -64,8 +64,8 @@ struct FdComparison {
   std::string matrices;
 };
 
-template <class Accel>
-FdComparison compare_with_fd(const ContactPair<double, Accel>& pair, const Pose<double>& pose, double hv, double hw) {
+template <class TreeKind>
+FdComparison compare_with_fd(const ContactPair<double, TreeKind>& pair, const Pose<double>& pose, double hv, double hw) {
   ContactFields<double> f;
   const auto rep = evaluate(pair, pose, f);
   const auto s = contact_stiffness(pair, pose, f);

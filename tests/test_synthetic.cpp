@@ -2,8 +2,8 @@
 // field, and contact behaviour at the model pose.
 #include <doctest/doctest.h>
 
-#include <raycontact/mesh/quality.hpp>
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/mesh/diagnostics.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "helpers.hpp"
 
@@ -13,7 +13,7 @@ namespace {
 void check_mesh(const TriangleMesh<double>& m, double density, const char* what) {
   INFO(what << " at " << density << " triangles/mm^2");
   test::check_clean_mesh(m);
-  const MeshQuality q = mesh_quality(m);
+  const MeshDiagnostics q = diagnose(m);
   // Rows are rounded to whole segments: the density reached is within a few percent of the
   // request once a patch has many rows (coarse levels: within 25 %).
   const double tol = density >= 1 ? 0.04 : 0.25;
@@ -44,9 +44,9 @@ TEST_CASE("synthetic knee: adult-knee dimensions, and surfaces on their generati
   const SyntheticKneeParams p;
   const SyntheticKnee<double> k = make_synthetic_knee<double>(2.6, p);
   // Areas in the range of the Lenhart 2015 meshes (femur 6,990, tibia 2,024, patella 1,418 mm^2).
-  CHECK(mesh_quality(k.femur_cartilage).area_mm2 == doctest::Approx(4850).epsilon(0.05));
-  CHECK(mesh_quality(k.tibia_cartilage).area_mm2 == doctest::Approx(1915).epsilon(0.05));
-  CHECK(mesh_quality(k.patella_cartilage).area_mm2 == doctest::Approx(1100).epsilon(0.05));
+  CHECK(diagnose(k.femur_cartilage).area * 1e6 == doctest::Approx(4850).epsilon(0.05));
+  CHECK(diagnose(k.tibia_cartilage).area * 1e6 == doctest::Approx(1915).epsilon(0.05));
+  CHECK(diagnose(k.patella_cartilage).area * 1e6 == doctest::Approx(1100).epsilon(0.05));
   // Every tibial vertex lies on its plateau's height field (exact up to rounding).
   std::size_t off = 0;
   for (const Vec3<double>& v : k.tibia_cartilage.vertices()) {
@@ -96,12 +96,8 @@ TEST_CASE("synthetic knee: light contact at the model pose, more load medially w
   const SyntheticKnee<double> k = make_synthetic_knee<double>(2.6);
   Layer<double> l;
   l.youngs_modulus = 5e6;
-  auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l);
-  pair.casting_region = k.tibia_region;
-  pair.region_count = 2;
-  pair.casting_thickness = k.tibia_thickness;
-  pair.target_thickness = k.femur_thickness;
-  validate(pair);
+  auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, {},
+                                {k.tibia_thickness, k.femur_thickness, k.tibia_region, 2});
   ContactFields<double> fields;
   double previous = -1;
   for (double dy : {0.0, 0.5e-3, 1.0e-3, 1.5e-3}) {

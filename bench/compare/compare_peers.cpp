@@ -18,10 +18,11 @@
 #include <thread>
 #include <vector>
 
-#include <raycontact/mesh/quality.hpp>
-#include <raycontact/mesh/subdivide.hpp>
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/mesh/diagnostics.hpp>
+#include <raycontact/remeshing/subdivide.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/synthetic.hpp>
 
 #include "../keep_freed_memory.hpp"
 
@@ -418,7 +419,7 @@ int main(int argc, char** argv) try {
   csv << "case,casting_faces,target_faces,density,method,build_ms,query_median_ms,query_min_ms,query_max_ms,ratio_to_raycontact_seq,note\n";
   md << "| case | method | build (ms) | query median [min, max] (ms) | vs raycontact seq cold | note |\n|---|---|---:|---:|---:|---|\n";
   for (const Case& c : cases) {
-    const double dens = mesh_quality(c.target).density_per_mm2;
+    const double dens = diagnose(c.target).density_per_mm2;
     std::printf("== %s: %zu rays (x2 one-sided for peers) into %zu faces (%.3g tri/mm^2)\n", c.name.c_str(), c.rays.size(),
                 c.target.face_count(), dens);
     const std::vector<Row> rows = run_case(c, repeats);

@@ -21,12 +21,13 @@
 #include <thread>
 #include <vector>
 
-#include <raycontact/mesh/quality.hpp>
-#include <raycontact/mesh/remesh.hpp>
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/mesh/diagnostics.hpp>
+#include <raycontact/remeshing/remesh.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/query/box_census.hpp>
 #include <raycontact/raycontact.hpp>
 
+#include "../../examples/common/plot_script.hpp"
 #include "../keep_freed_memory.hpp"
 #if defined(RAYCONTACT_HAVE_CUDA)
 #include <raycontact/cuda/device_pair.hpp>
@@ -167,7 +168,7 @@ struct LevelMeshes {
   TriangleMesh<double> casting, target;
   std::vector<double> casting_h, target_h;
   std::size_t thickness_missed = 0;
-  MeshQuality qc, qt;
+  MeshDiagnostics qc, qt;
   double prepare_s = 0;
 };
 
@@ -230,8 +231,8 @@ class Source {
         m.thickness_missed += h.missed;
       }
     }
-    m.qc = mesh_quality(m.casting);
-    m.qt = mesh_quality(m.target);
+    m.qc = diagnose(m.casting);
+    m.qt = diagnose(m.target);
     m.prepare_s = seconds_since(t0);
     return m;
   }
@@ -265,13 +266,10 @@ ContactConfig<double> contact_config(const Options& o) {
   return c;
 }
 
-template <class Accel>
-ContactPair<double, Accel> make_pair_for(const Options& o, const LevelMeshes& m) {
-  auto p = make_contact_pair<Accel>(seq, m.casting, m.target, layer(o), layer(o), contact_config(o));
-  p.casting_thickness = m.casting_h;
-  p.target_thickness = m.target_h;
-  validate(p);
-  return p;
+template <class TreeKind>
+ContactPair<double, TreeKind> make_pair_for(const Options& o, const LevelMeshes& m) {
+  return make_contact_pair<TreeKind>(seq, m.casting, m.target, layer(o), layer(o), contact_config(o),
+                                     {m.casting_h, m.target_h, {}, 1});
 }
 
 Pose<double> pose_at(const Options& o, const Vec3<double>& offset, double delta) {
@@ -334,20 +332,16 @@ struct Row {
 double brute_force_ms(const ContactPair<double>& pair, const Pose<double>& pose, const ContactFields<double>& reference,
                       double cap_s, std::size_t& mismatches) {
   const auto t0 = Clock::now();
-  const FaceKernelParams<double> k = face_kernel_params(pair);
-  const Eigen::Matrix3d R = pose.linear();
-  const Eigen::Vector3d tr = pose.translation();
+  const detail::FaceKernelParams<double> k = detail::face_kernel_params(pair);
+  const PoseRows<double> rows = pose_rows(pose);
   double psum = 0;
   mismatches = 0;
   for (std::size_t f = 0; f < pair.casting.face_count(); ++f) {
     if ((f & 31) == 0 && seconds_since(t0) > cap_s) return -1;
     if (!(pair.casting.areas()[f] > 0)) continue;
-    const Vec3<double>& c0 = pair.casting.centroids()[f];
-    const Vec3<double>& n0 = pair.casting.normals()[f];
-    const Eigen::Vector3d c = R * Eigen::Vector3d(c0.x, c0.y, c0.z) + tr, n = R * Eigen::Vector3d(n0.x, n0.y, n0.z);
-    const Ray<double> ray{{c.x(), c.y(), c.z()}, {n.x(), n.y(), n.z()}};
+    const Ray<double> ray{rows.point(pair.casting.centroids()[f]), rows.vector(pair.casting.normals()[f])};
     const RayHit<double> h = nearest_hit_brute_force(pair.target, ray, k.t_min, k.t_max);
-    const FaceContact<double> fc = face_contact(h, k, std::uint32_t(f), false);
+    const detail::FaceContact<double> fc = detail::face_contact(h, k, std::uint32_t(f), false);
     psum += fc.pressure;
     if (fc.target_face != reference.target_face[f]) ++mismatches;
   }
@@ -486,15 +480,11 @@ int main(int argc, char** argv) try {
     {  // census on up to census_rays casting faces, evenly spread
       const std::size_t n = m.casting.face_count();
       const std::size_t stride = std::max<std::size_t>(1, std::size_t(double(n) / std::max(1.0, o.census_rays)));
-      const FaceKernelParams<double> k = face_kernel_params(wide);
+      const detail::FaceKernelParams<double> k = detail::face_kernel_params(wide);
       BoxCensus co, ca;
-      const Eigen::Matrix3d R = pose.linear();
-      const Eigen::Vector3d tr = pose.translation();
+      const PoseRows<double> placed = pose_rows(pose);
       for (std::size_t f = 0; f < n; f += stride) {
-        const Vec3<double>& c0 = m.casting.centroids()[f];
-        const Vec3<double>& n0 = m.casting.normals()[f];
-        const Eigen::Vector3d c = R * Eigen::Vector3d(c0.x, c0.y, c0.z) + tr, nn = R * Eigen::Vector3d(n0.x, n0.y, n0.z);
-        const Ray<double> ray{{c.x(), c.y(), c.z()}, {nn.x(), nn.y(), nn.z()}};
+        const Ray<double> ray{placed.point(m.casting.centroids()[f]), placed.vector(m.casting.normals()[f])};
         co += box_census(obb.target_tree.view(), ray, k.t_min, k.t_max);
         ca += box_census(aabb.target_tree.view(), ray, k.t_min, k.t_max);
         ++row.census_rays;
@@ -641,10 +631,8 @@ int main(int argc, char** argv) try {
   // 5. Figures (Python + matplotlib).
   if (o.plots) {
     std::fflush(stdout);
-    const char* py = std::getenv("RAYCONTACT_PYTHON");
-    const std::string cmd = std::string(py ? py : "python3") + " \"" RAYCONTACT_PLOT_SCRIPT "\" \"" + o.out + "\"";
-    if (std::system(cmd.c_str()) != 0)
-      std::printf("figures not written: %s failed (needs python3-matplotlib); the CSV is complete\n", cmd.c_str());
+    const std::string problem = raycontact::apps::run_plot_script(RAYCONTACT_PLOT_SCRIPT, o.out);
+    if (!problem.empty()) std::printf("figures not written: %s\n", problem.c_str());
   }
   return 0;
 } catch (const std::exception& e) {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include <raycontact/cuda/device_pair.hpp>
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/raycontact.hpp>
 
 using namespace raycontact;
@@ -60,10 +60,8 @@ int main(int argc, char** argv) try {
   cuda::Policy policy;
   for (double d : densities) {
     const SyntheticKnee<double> k = make_synthetic_knee<double>(d);
-    auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l);
-    pair.casting_thickness = k.tibia_thickness;
-    pair.target_thickness = k.femur_thickness;
-    validate(pair);
+    const auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, {},
+                                        {k.tibia_thickness, k.femur_thickness, {}, 1});
     const int reps = d >= 100 ? 3 : 5;
     const double cpu_build_wide = median_ms([&] { (void)build_wide(seq, pair.target, BuildConfig{}); }, reps, 100);
     const double cpu_build_aabb = median_ms([&] { (void)build<Aabb<double>>(seq, pair.target, BuildConfig{}); }, reps, 100);

@@ -8,7 +8,7 @@
 #include <cstdlib>
 
 #include <raycontact/cuda/device_pair.hpp>
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "../../tests/helpers.hpp"
 
@@ -70,10 +70,8 @@ void random_pairs_case() {
     ContactConfig<T> cfg;
     cfg.law = seed % 2 ? PressureLaw::logarithmic : PressureLaw::linear;
     cfg.layers = seed % 3 ? LayerModel::lumped : LayerModel::two_layer;
-    auto pair = make_contact_pair(seq, casting, target, l, l, cfg);
-    pair.casting_region = plane_regions(pair.casting, Vec3<T>{T(0), T(0), T(0)}, Vec3<T>{T(1), T(0), T(0)});
-    pair.region_count = 2;
-    validate(pair);
+    auto regions = plane_regions(casting, Vec3<T>{T(0), T(0), T(0)}, Vec3<T>{T(1), T(0), T(0)});
+    const auto pair = make_contact_pair(seq, casting, target, l, l, cfg, {{}, {}, std::move(regions), 2});
     cuda::Policy policy;
     for (auto how : {cuda::TreeBuild::device_lbvh, cuda::TreeBuild::host_binary_aabb}) {
       cuda::DevicePair<T> dev(policy, pair, how);
@@ -113,12 +111,8 @@ TEST_CASE("cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; 
     const SyntheticKnee<double> k = make_synthetic_knee<double>(density);
     Layer<double> l;
     l.youngs_modulus = 5e6;
-    auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l);
-    pair.casting_thickness = k.tibia_thickness;
-    pair.target_thickness = k.femur_thickness;
-    pair.casting_region = k.tibia_region;
-    pair.region_count = 2;
-    validate(pair);
+    const auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, {},
+                                        {k.tibia_thickness, k.femur_thickness, k.tibia_region, 2});
     cuda::Policy policy;
     cuda::DevicePair<double> dev(policy, pair);
     std::vector<Pose<double>> poses;

@@ -17,6 +17,9 @@
 #include <vector>
 
 #include <raycontact/raycontact.hpp>
+#include <raycontact/synthetic.hpp>
+
+#include "pose_input.hpp"
 
 namespace {
 
@@ -142,7 +145,7 @@ std::string json_summary(const ContactSummary<double>& s, const std::string& ind
     << indent << "  \"force_N\": " << jvec(s.force) << ",\n"
     << indent << "  \"force_magnitude_N\": " << jnum(norm(s.force)) << ",\n"
     << indent << "  \"moment_Nm\": " << jvec(s.moment) << ",\n"
-    << indent << "  \"center_of_pressure_m\": " << jvec(s.center_of_pressure) << ",\n"
+    << indent << "  \"center_of_pressure_m\": " << (s.contacting_faces ? jvec(s.center_of_pressure) : "null") << ",\n"
     << indent << "  \"mean_pressure_area_weighted_Pa\": " << jnum(s.mean_pressure_area_weighted) << ",\n"
     << indent << "  \"mean_pressure_per_face_Pa\": " << jnum(s.mean_pressure_per_face) << ",\n"
     << indent << "  \"max_pressure_Pa\": " << jnum(s.max_pressure) << ",\n"
@@ -162,6 +165,8 @@ struct ContactOptions {
   unsigned threads = 0;
   bool json = false;
   std::string tree = "wide";  // wide | obb | aabb
+  bool casting_frame = false;  // --frame casting: force, moment, COP and moment point in the casting frame
+  std::vector<std::string> warnings;  // from parsing (suspicious units, repaired pose)
 };
 
 struct ContactRun {
@@ -174,25 +179,25 @@ struct ContactRun {
 };
 
 /// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
-template <class Accel>
+template <class TreeKind>
 ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, TriangleMesh<double> target) {
   ContactRun run;
   const ParallelPolicy policy(o.threads);
-  auto t0 = Clock::now();
-  auto pair = make_contact_pair<Accel>(policy, std::move(casting), std::move(target), o.casting_layer, o.target_layer, o.config);
-  run.build_ms = ms_since(t0);
+  require_valid(casting, "casting mesh");
+  require_valid(target, "target mesh");
   const ReadOptions ro{o.units};
+  PairFaceData<double> face_data;
   if (!o.casting_bone.empty()) {
     const auto bone = read_mesh<double>(o.casting_bone, ro);
     require_valid(bone, o.casting_bone);
-    run.casting_th = compute_thickness(policy, pair.casting, build_wide(policy, bone));
-    pair.casting_thickness = run.casting_th.thickness;
+    run.casting_th = compute_thickness(policy, casting, build_wide(policy, bone));
+    face_data.casting_thickness = run.casting_th.thickness;
   }
   if (!o.target_bone.empty()) {
     const auto bone = read_mesh<double>(o.target_bone, ro);
     require_valid(bone, o.target_bone);
-    run.target_th = compute_thickness(policy, pair.target, build_wide(policy, bone));
-    pair.target_thickness = run.target_th.thickness;
+    run.target_th = compute_thickness(policy, target, build_wide(policy, bone));
+    face_data.target_thickness = run.target_th.thickness;
   }
   if (!o.regions.empty()) {
     // plane:px,py,pz,nx,ny,nz (point in --units, casting frame)
@@ -203,14 +208,36 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
     while (std::getline(ss, item, ','))  // point: lengths in --units (or suffixed); normal: numbers
       v.push_back(v.size() < 3 ? parse_quantity("--regions", item, o.units, true) : parse_number("--regions", item));
     if (v.size() != 6) throw UsageError("--regions plane: needs 6 comma-separated numbers");
-    pair.casting_region = plane_regions(pair.casting, Vec3<double>{v[0], v[1], v[2]}, Vec3<double>{v[3], v[4], v[5]});
-    pair.region_count = 2;
+    face_data.casting_region = plane_regions(casting, Vec3<double>{v[0], v[1], v[2]}, Vec3<double>{v[3], v[4], v[5]});
+    face_data.region_count = 2;
   }
-  validate(pair);
+  ContactConfig<double> config = o.config;
+  const Eigen::Matrix3d R = o.pose.linear();
+  const Eigen::Vector3d t = o.pose.translation();
+  if (o.casting_frame) {  // the moment point was given in the casting frame: the library takes it in the target frame
+    config.moment_point = to_vec3(R * to_eigen(config.moment_point) + t);
+  }
+  auto t0 = Clock::now();
+  const auto pair = make_contact_pair<TreeKind>(policy, std::move(casting), std::move(target), o.casting_layer, o.target_layer,
+                                                config, std::move(face_data));
+  run.build_ms = ms_since(t0);
   t0 = Clock::now();
   run.report = evaluate(policy, pair, o.pose, run.fields);
   run.eval_ms = ms_since(t0);
   run.casting_faces = pair.casting.face_count();
+  run.warnings = o.warnings;
+  if (o.casting_frame) {  // force, moment (about the same physical point) and COP expressed in the casting frame
+    auto to_casting = [&](ContactSummary<double>& s) {
+      s.force = to_vec3(R.transpose() * to_eigen(s.force));
+      s.moment = to_vec3(R.transpose() * to_eigen(s.moment));
+      if (s.contacting_faces) s.center_of_pressure = to_vec3(R.transpose() * (to_eigen(s.center_of_pressure) - t));
+    };
+    to_casting(run.report.total);
+    for (auto& r : run.report.regions) to_casting(r);
+  }
+  if (run.report.total.contacting_faces == 0)
+    run.warnings.push_back("no contact: no casting face overlaps the target at this pose (" +
+                           std::to_string(run.report.faces_with_hit) + " faces hit it within the window, none in overlap); no centre of pressure");
   // Input sanity: implausible sizes (units) and normals that do not face each other.
   for (const auto& [name, mesh] : {std::pair<const char*, const TriangleMesh<double>*>{"casting", &pair.casting},
                                    {"target", &pair.target}}) {
@@ -256,7 +283,8 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
   if (o.json) {
     std::cout << "{\n  \"casting\": {\"file\": " << jstr(o.casting) << ", \"faces\": " << r.casting_faces << "},\n"
               << "  \"target\": {\"file\": " << jstr(o.target) << ", \"faces\": " << r.target_faces << "},\n"
-              << "  \"frame\": \"target mesh frame; force and moment act on the casting body\",\n"
+              << "  \"frame\": " << (o.casting_frame ? "\"casting mesh frame" : "\"target mesh frame")
+              << "; force and moment act on the casting body\",\n"
               << "  \"moment_point_m\": " << jvec(o.config.moment_point) << ",\n"
               << "  \"total\": " << json_summary(t, "  ") << ",\n  \"regions\": [";
     for (std::size_t i = 0; i < r.report.regions.size(); ++i)
@@ -275,10 +303,14 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
               r.target_faces);
   std::printf("contacting faces  %zu (of %zu with a hit)\n", t.contacting_faces, r.report.faces_with_hit);
   std::printf("contact area      %.3f mm^2\n", t.contact_area * 1e6);
-  std::printf("force on casting  (%.4g, %.4g, %.4g) N, |F| = %.4g N (target frame)\n", t.force.x, t.force.y, t.force.z,
-              norm(t.force));
-  std::printf("centre of press.  (%.4f, %.4f, %.4f) mm\n", t.center_of_pressure.x * 1e3, t.center_of_pressure.y * 1e3,
-              t.center_of_pressure.z * 1e3);
+  const char* frame = o.casting_frame ? "casting frame" : "target frame";
+  std::printf("force on casting  (%.4g, %.4g, %.4g) N, |F| = %.4g N (%s)\n", t.force.x, t.force.y, t.force.z, norm(t.force),
+              frame);
+  if (t.contacting_faces)
+    std::printf("centre of press.  (%.4f, %.4f, %.4f) mm (%s)\n", t.center_of_pressure.x * 1e3, t.center_of_pressure.y * 1e3,
+                t.center_of_pressure.z * 1e3, frame);
+  else
+    std::printf("centre of press.  none (no contact)\n");
   std::printf("pressure          mean %.4g MPa (area-weighted), %.4g MPa (per face), max %.4g MPa\n",
               t.mean_pressure_area_weighted * 1e-6, t.mean_pressure_per_face * 1e-6, t.max_pressure * 1e-6);
   if (t.faces_beyond_thickness || t.faces_extrapolated)
@@ -303,7 +335,15 @@ ContactOptions parse_contact(Args& a) {
   o.vtp = a.value("--vtp").value_or("");
   o.regions = a.value("--regions").value_or("");
   auto len = [&](const char* name, double& out) {
-    if (auto v = a.value(name)) out = parse_quantity(name, *v, o.units, true);
+    if (auto v = a.value(name)) {
+      out = parse_quantity(name, *v, o.units, true);
+      std::size_t pos = 0;
+      (void)leading_number(name, *v, pos);
+      if (pos == v->size() && o.units == 1.0 && std::abs(out) > 0.5)
+        o.warnings.push_back(std::string(name) + " " + *v + " is read as " + *v +
+                             " m (no unit suffix, --units m): a joint's cartilage lengths are millimetres; write " + *v +
+                             "mm if that was meant");
+    }
   };
   auto mod = [&](const char* name, double& out) {
     if (auto v = a.value(name)) out = parse_quantity(name, *v, 1.0, false);
@@ -345,27 +385,37 @@ ContactOptions parse_contact(Args& a) {
   }
   if (auto mp = a.values("--moment-point", 3))
     for (int k = 0; k < 3; ++k) o.config.moment_point[k] = parse_quantity("--moment-point", (*mp)[std::size_t(k)], o.units, true);
-  Eigen::Vector3d tr = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  if (auto t = a.values("--translate", 3))
-    for (int k = 0; k < 3; ++k) tr[k] = parse_quantity("--translate", (*t)[std::size_t(k)], o.units, true);
-  if (auto r = a.values("--rotate-xyz", 3))
-    R = rotation_xyz_degrees(parse_number("--rotate-xyz", (*r)[0]), parse_number("--rotate-xyz", (*r)[1]),
-                             parse_number("--rotate-xyz", (*r)[2]));
-  if (auto pf = a.value("--pose")) {
-    std::ifstream in(*pf);
-    if (!in) throw Error(*pf + ": cannot open pose file");
-    Eigen::Matrix4d m;
-    for (int i = 0; i < 16; ++i)
-      if (!(in >> m(i / 4, i % 4))) throw Error(*pf + ": expected 16 numbers (a row-major 4x4 matrix), got " + std::to_string(i));
-    if (!m.allFinite()) throw Error(*pf + ": pose has NaN or Inf entries");
-    R = m.topLeftCorner<3, 3>();
-    tr = m.topRightCorner<3, 1>() * o.units;
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
-      throw Error(*pf + ": the 3x3 block is not a rotation");
+  if (auto fr = a.value("--frame")) {
+    if (*fr != "target" && *fr != "casting") throw UsageError("--frame must be target or casting");
+    o.casting_frame = *fr == "casting";
   }
-  o.pose.linear() = R;
-  o.pose.translation() = tr;
+  const auto translate = a.values("--translate", 3), rotate = a.values("--rotate-xyz", 3), joint = a.values("--joint-zxy", 6);
+  const auto pose_file = a.value("--pose");
+  if ((pose_file ? 1 : 0) + (joint ? 1 : 0) + ((translate || rotate) ? 1 : 0) > 1)
+    throw UsageError("--pose, --joint-zxy and --translate/--rotate-xyz each give the whole pose: use one of them");
+  if (pose_file) {
+    std::ifstream in(*pose_file);
+    if (!in) throw Error(*pose_file + ": cannot open pose file");
+    std::stringstream text;
+    text << in.rdbuf();
+    o.pose = cli::parse_pose_text(text.str(), *pose_file, o.units, o.warnings);
+  } else if (joint) {
+    const double d = 3.14159265358979323846 / 180.0;
+    Eigen::Vector3d t;
+    for (int k = 0; k < 3; ++k) t[k] = parse_quantity("--joint-zxy", (*joint)[std::size_t(3 + k)], o.units, true);
+    o.pose = cli::joint_zxy_pose(parse_number("--joint-zxy", (*joint)[0]) * d, parse_number("--joint-zxy", (*joint)[1]) * d,
+                                 parse_number("--joint-zxy", (*joint)[2]) * d, t);
+  } else {
+    Eigen::Vector3d tr = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    if (translate)
+      for (int k = 0; k < 3; ++k) tr[k] = parse_quantity("--translate", (*translate)[std::size_t(k)], o.units, true);
+    if (rotate)
+      R = rotation_xyz_degrees(parse_number("--rotate-xyz", (*rotate)[0]), parse_number("--rotate-xyz", (*rotate)[1]),
+                               parse_number("--rotate-xyz", (*rotate)[2]));
+    o.pose.linear() = R;
+    o.pose.translation() = tr;
+  }
   return o;
 }
 
@@ -505,8 +555,13 @@ void usage() {
       "      --casting-bone FILE --target-bone FILE   thickness from rays to the bone (else uniform)\n"
       "      --units m|mm                 units of the files and of unsuffixed lengths (default m)\n"
       "      --translate X Y Z            casting mesh position in the target frame\n"
-      "      --rotate-xyz A B C           degrees, body-fixed X-Y-Z (OpenSim), applied before --translate\n"
-      "      --pose FILE                  4x4 row-major casting-to-target transform (translation in --units)\n"
+      "      --rotate-xyz A B C           degrees, body-fixed X-Y-Z (how OpenSim writes a frame's orientation,\n"
+      "                                   not a knee joint's coordinates: see --joint-zxy), applied before --translate\n"
+      "      --pose FILE                  4x4 row-major casting-to-target transform (translation in --units); refused\n"
+      "                                   unless the bottom row is 0 0 0 1 and the 3x3 block a rotation (det +1)\n"
+      "      --joint-zxy FLEX ADD ROT TX TY TZ   OpenSim knee_r CustomJoint coordinates (Lenhart / JAM knee):\n"
+      "                                   Rz(-FLEX) Rx(ADD) Ry(ROT) in degrees, then TX TY TZ in the target frame\n"
+      "      --frame target|casting       frame of the reported force, moment, COP and --moment-point (default target)\n"
       "      --E PA --nu V --thickness L  both layers (default 10MPa, 0.45, 3mm); --casting-E, --target-E,\n"
       "                                   --casting-nu, --target-nu, --casting-thickness, --target-thickness override one\n"
       "      --law log|linear             Eq. 1 (default) or the linear law\n"
@@ -514,7 +569,7 @@ void usage() {
       "      --min-proximity L --max-proximity L   depth window (default -10mm .. 10mm)\n"
       "      --facing-only                only target faces facing the casting face are hits\n"
       "      --regions plane:px,py,pz,nx,ny,nz     two regions split by a plane (casting frame)\n"
-      "      --moment-point X Y Z         moment reference point, target frame (default origin)\n"
+      "      --moment-point X Y Z         moment reference point, in the --frame frame (default its origin)\n"
       "      --vtp FILE                   pressure map (casting mesh in the target frame, per-face arrays)\n"
       "      --json                       print the summary as JSON\n"
       "      --threads N                  worker threads (0 = all hardware threads)\n"

@@ -1,6 +1,7 @@
 // A flat 3 mm + 3 mm cartilage layer pressed 0.5 mm into a 50 mm sphere: the README's example.
 #include <cstdio>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/synthetic.hpp>
 
 int main() {
   using namespace raycontact;

@@ -12,8 +12,9 @@
 #include <sstream>
 #include <string>
 
-#include <raycontact/mesh/quality.hpp>
+#include <raycontact/mesh/diagnostics.hpp>
 
+#include "../common/plot_script.hpp"
 #include "output.hpp"
 #include "synthetic_model.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
     const gait::Model model = gait::make_synthetic_model(o.density);
 #endif
     const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
-    const double density = raycontact::mesh_quality(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
+    const double density = raycontact::diagnose(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
     std::filesystem::create_directories(o.out);
     if (!o.quiet)
       std::printf("gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f s), %d frames\n",
@@ -152,12 +153,8 @@ int main(int argc, char** argv) {
       std::cout << in.rdbuf();
     }
     if (o.plots) {
-      const char* py = std::getenv("RAYCONTACT_PYTHON");
-      const std::string script = std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py";
-      const std::string cmd = std::string(py && *py ? py : "python3") + " \"" + script + "\" \"" + o.out + "\"";
-      if (std::system(cmd.c_str()) != 0)
-        std::fprintf(stderr, "gait: plotting failed (needs python3 with matplotlib: apt-get install python3-matplotlib); "
-                             "the CSV files are written\n");
+      const std::string problem = raycontact::apps::run_plot_script(std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", o.out);
+      if (!problem.empty()) std::fprintf(stderr, "gait: %s\n", problem.c_str());
     }
     return cycle.converged == int(cycle.frames.size()) ? 0 : 3;
   } catch (const std::exception& e) {

@@ -371,16 +371,13 @@ inline Model make_lenhart_model(const std::string& dir) {
     return raycontact::compute_thickness(raycontact::seq, c, tree).thickness;
   };
   const auto cfg = gait_contact_config();
-  m.tf_pair = raycontact::make_contact_pair(raycontact::seq, tibia_c, femur_c, gait_layer(), gait_layer(), cfg);
-  m.tf_pair.casting_thickness = thickness(tibia_c, tibia_b);
-  m.tf_pair.target_thickness = thickness(femur_c, femur_b);
-  m.tf_pair.region_count = 2;
-  for (const auto& c : m.tf_pair.casting.centroids()) m.tf_pair.casting_region.push_back(c.z < 0 ? 0 : 1);
-  raycontact::validate(m.tf_pair);
-  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, patella_c, femur_c, gait_layer(), gait_layer(), cfg);
-  m.pf_pair.casting_thickness = thickness(patella_c, patella_b);
-  m.pf_pair.target_thickness = m.tf_pair.target_thickness;
-  raycontact::validate(m.pf_pair);
+  std::vector<std::int32_t> compartment;  // 0 medial (z < 0), 1 lateral
+  for (const auto& c : tibia_c.centroids()) compartment.push_back(c.z < 0 ? 0 : 1);
+  const std::vector<double> femur_h = thickness(femur_c, femur_b);
+  m.tf_pair = raycontact::make_contact_pair(raycontact::seq, tibia_c, femur_c, gait_layer(), gait_layer(), cfg,
+                                            {thickness(tibia_c, tibia_b), femur_h, compartment, 2});
+  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, patella_c, femur_c, gait_layer(), gait_layer(), cfg,
+                                            {thickness(patella_c, patella_b), femur_h, {}, 1});
   m.plateau_outline = boundary_segments(m.tf_pair.casting);
   OsimSoftTissue st = read_osim_soft_tissue(dir + "/lenhart2015.osim");
   m.ligaments = std::move(st.ligaments);

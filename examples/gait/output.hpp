@@ -94,11 +94,8 @@ inline void write_ligament_vtp(const std::string& path, const Model& m, const st
 
 inline void write_casting_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh, const Pose& pose,
                               const raycontact::ContactFields<double>& f) {
-  raycontact::VtpCellArray p{"pressure_MPa", {}, 1}, d{"depth_mm", {}, 1};
-  for (std::size_t i = 0; i < mesh.face_count(); ++i) {
-    p.values.push_back(f.pressure[i] * 1e-6);
-    d.values.push_back(f.depth[i] * 1e3);
-  }
+  // SI like the library and the CLI's VTP: Pa and m.
+  const raycontact::VtpCellArray p{"pressure_Pa", f.pressure, 1}, d{"depth_m", f.depth, 1};
   raycontact::TriangleMesh<double> placed = mesh;  // in the femur frame
   placed.transform(pose.linear(), pose.translation());
   raycontact::write_vtp(path, placed, {p, d});

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include <raycontact/mesh/synthetic_knee.hpp>
+#include <raycontact/geometry/eigen_interop.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "model.hpp"
 
@@ -81,18 +82,12 @@ inline Model make_synthetic_model(double density = 2.6) {
   const auto knee = raycontact::make_synthetic_knee<double>(density);
   Model m;
   m.name = "synthetic knee";
-  m.patella_offset = Vec3(knee.patella_origin.x, knee.patella_origin.y, knee.patella_origin.z);
+  m.patella_offset = raycontact::to_eigen(knee.patella_origin);
   const auto cfg = gait_contact_config();
-  m.tf_pair = raycontact::make_contact_pair(raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg);
-  m.tf_pair.casting_thickness = knee.tibia_thickness;
-  m.tf_pair.target_thickness = knee.femur_thickness;
-  m.tf_pair.casting_region = knee.tibia_region;
-  m.tf_pair.region_count = 2;
-  raycontact::validate(m.tf_pair);
-  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, knee.patella_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg);
-  m.pf_pair.casting_thickness = knee.patella_thickness;
-  m.pf_pair.target_thickness = knee.femur_thickness;
-  raycontact::validate(m.pf_pair);
+  m.tf_pair = raycontact::make_contact_pair(raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
+                                            {knee.tibia_thickness, knee.femur_thickness, knee.tibia_region, 2});
+  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, knee.patella_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
+                                            {knee.patella_thickness, knee.femur_thickness, {}, 1});
   // Plateau outlines: the synthetic plateaus' ellipses (tibia frame).
   const raycontact::SyntheticKneeParams p;
   for (const auto& pl : {p.medial_plateau, p.lateral_plateau}) {

@@ -1,6 +1,8 @@
 #pragma once
-/// Layer `geometry`: device-safe vectors, rays, bounding volumes and their ray tests; rotation_xyz (host).
+/// Layer `geometry`: device-safe vectors, rays, bounding volumes and their ray tests; rotation_xyz
+/// and the Vec3 <-> Eigen converters (host).
 #include "geometry/aabb.hpp"
+#include "geometry/eigen_interop.hpp"
 #include "geometry/obb.hpp"
 #include "geometry/ray.hpp"
 #include "geometry/ray_triangle.hpp"

@@ -1,7 +1,6 @@
 #pragma once
-/// Layer `mesh`: the indexed triangle mesh, file readers and writers, diagnostics, generators.
+/// Layer `mesh`: the indexed triangle mesh, file readers and writers, diagnostics.
 #include "mesh/diagnostics.hpp"
-#include "mesh/generate.hpp"
 #include "mesh/obj.hpp"
 #include "mesh/read_mesh.hpp"
 #include "mesh/read_options.hpp"

@@ -1,5 +1,7 @@
 #pragma once
-/// Layer `query`: nearest-hit ray queries against a tree, and their brute-force reference.
+/// Layer `query`: nearest-hit ray queries against a tree, their brute-force reference, the
+/// orientation check and the unpruned box census.
+#include "query/box_census.hpp"
 #include "query/brute_force.hpp"
 #include "query/facing_check.hpp"
 #include "query/nearest_hit.hpp"

@@ -34,34 +34,34 @@ struct ContactConfig {
   Vec3<T> moment_point{T(0), T(0), T(0)};
 };
 
-/// The tree type a contact pair uses for the key Accel: a bounding volume (Obb<T> as in the paper,
+/// The tree type a contact pair uses for the key TreeKind: a bounding volume (Obb<T> as in the paper,
 /// Aabb<T>) means the binary Tree<BV>; WideTree<T> (the default: fastest on CPUs) is itself.
-template <class Accel>
+template <class TreeKind>
 struct TreeTypeFor {
-  using type = Tree<Accel>;
+  using type = Tree<TreeKind>;
 };
 template <class T>
 struct TreeTypeFor<WideTree<T>> {
   using type = WideTree<T>;
 };
 
-/// Builds the tree type of TreeTypeFor<Accel> over a mesh.
-template <class Accel, class Policy, class T>
-[[nodiscard]] typename TreeTypeFor<Accel>::type build_accel(const ExecutionPolicy<Policy>& policy,
+/// Builds the tree type of TreeTypeFor<TreeKind> over a mesh.
+template <class TreeKind, class Policy, class T>
+[[nodiscard]] typename TreeTypeFor<TreeKind>::type build_tree_for(const ExecutionPolicy<Policy>& policy,
                                                             const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
-  if constexpr (std::is_same_v<typename TreeTypeFor<Accel>::type, WideTree<T>>)
+  if constexpr (std::is_same_v<typename TreeTypeFor<TreeKind>::type, WideTree<T>>)
     return build_wide(policy, mesh, cfg);
   else
-    return build<Accel>(policy.derived(), mesh, cfg);
+    return build<TreeKind>(policy.derived(), mesh, cfg);
 }
 
 /// One casting mesh (tibia, patella) against one target mesh (femur) with its prebuilt tree,
 /// the two cartilage layers and per-face data. Everything here is immutable during evaluation;
 /// per-call state (cache, per-face results) is owned by the caller.
-template <class T, class Accel = WideTree<T>>
+template <class T, class TreeKind = WideTree<T>>
 struct ContactPair {
   using Scalar = T;
-  using TreeType = typename TreeTypeFor<Accel>::type;
+  using TreeType = typename TreeTypeFor<TreeKind>::type;
   TriangleMesh<T> casting;
   TriangleMesh<T> target;
   TreeType target_tree;
@@ -117,22 +117,37 @@ void validate(const ContactPair<T, BV>& pair) {
     throw Error("target tree was not built from the target mesh (face counts differ)");
 }
 
-/// Builds the target tree with `policy` and returns a validated pair (uniform thickness, one
-/// region). Accel: void (WideTree<T>), Obb<T>, Aabb<T> or WideTree<T>; see TreeTypeFor.
-template <class Accel = void, class Policy, class T>
+/// Optional per-face data of a pair; empty vectors mean the layer's uniform thickness and one region.
+template <class T>
+struct PairFaceData {
+  std::vector<T> casting_thickness;          // m, one per casting face (e.g. from bone rays: contact/thickness.hpp)
+  std::vector<T> target_thickness;           // m, one per target face
+  std::vector<std::int32_t> casting_region;  // one label in [0, region_count) per casting face (contact/regions.hpp)
+  std::int32_t region_count = 1;
+};
+
+/// Builds the target tree with `policy` and returns a validated pair with the given per-face
+/// thickness and regions (default: uniform thickness, one region). TreeKind: void (WideTree<T>),
+/// Obb<T>, Aabb<T> or WideTree<T>; see TreeTypeFor. Throws Error on unusable input (validate).
+template <class TreeKind = void, class Policy, class T>
 [[nodiscard]] auto make_contact_pair(const ExecutionPolicy<Policy>& policy, TriangleMesh<T> casting, TriangleMesh<T> target,
                                      const Layer<T>& casting_layer, const Layer<T>& target_layer,
-                                     const ContactConfig<T>& config = {}, const BuildConfig& build_config = {}) {
-  using A = std::conditional_t<std::is_void_v<Accel>, WideTree<T>, Accel>;
+                                     const ContactConfig<T>& config = {}, PairFaceData<T> face_data = {},
+                                     const BuildConfig& build_config = {}) {
+  using A = std::conditional_t<std::is_void_v<TreeKind>, WideTree<T>, TreeKind>;
   require_valid(casting, "casting mesh");
   require_valid(target, "target mesh");
   ContactPair<T, A> pair;
-  pair.target_tree = build_accel<A>(policy, target, build_config);
+  pair.target_tree = build_tree_for<A>(policy, target, build_config);
   pair.casting = std::move(casting);
   pair.target = std::move(target);
   pair.casting_layer = casting_layer;
   pair.target_layer = target_layer;
   pair.config = config;
+  pair.casting_thickness = std::move(face_data.casting_thickness);
+  pair.target_thickness = std::move(face_data.target_thickness);
+  pair.casting_region = std::move(face_data.casting_region);
+  pair.region_count = face_data.region_count;
   validate(pair);
   return pair;
 }

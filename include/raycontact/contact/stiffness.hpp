@@ -20,51 +20,51 @@ namespace raycontact {
 /// with the law's slope, and its force turns with the normal. Not symmetric in general: the force
 /// follows the casting normal. Faces entering or leaving contact add nothing (zero pressure at
 /// zero depth).
-template <class Acc = double>
+template <class SumScalar = double>
 struct ContactStiffness {
-  Eigen::Matrix<Acc, 6, 6> matrix = Eigen::Matrix<Acc, 6, 6>::Zero();
+  Eigen::Matrix<SumScalar, 6, 6> matrix = Eigen::Matrix<SumScalar, 6, 6>::Zero();
   std::size_t faces = 0;         // contacting faces that contributed
   std::size_t grazing_faces = 0; // contacting faces whose ray is nearly parallel to the hit plane
                                  // (|n . m| < 1e-6): left out, counted
 };
 
 /// `fields` must come from evaluate() of the same pair at the same pose.
-template <class Acc = double, class T, class Accel>
-ContactStiffness<Acc> contact_stiffness(const ContactPair<T, Accel>& pair, const Pose<T>& pose, const ContactFields<T>& fields) {
-  using V = Eigen::Matrix<Acc, 3, 1>;
-  using M3 = Eigen::Matrix<Acc, 3, 3>;
+template <class SumScalar = double, class T, class TreeKind>
+ContactStiffness<SumScalar> contact_stiffness(const ContactPair<T, TreeKind>& pair, const Pose<T>& pose, const ContactFields<T>& fields) {
+  using V = Eigen::Matrix<SumScalar, 3, 1>;
+  using M3 = Eigen::Matrix<SumScalar, 3, 3>;
   const std::size_t n = pair.casting.face_count();
   if (fields.pressure.size() != n || fields.depth.size() != n || fields.target_face.size() != n)
     throw Error("contact_stiffness: fields hold " + std::to_string(fields.pressure.size()) + " faces for a casting mesh of " +
                 std::to_string(n) + " (evaluate the pair at this pose first)");
-  const FaceKernelParams<T> k = face_kernel_params(pair);
-  const M3 R = pose.linear().template cast<Acc>();
-  const V tr = pose.translation().template cast<Acc>();
-  const V mp(Acc(pair.config.moment_point.x), Acc(pair.config.moment_point.y), Acc(pair.config.moment_point.z));
-  auto vec = [](const Vec3<T>& a) { return V(Acc(a.x), Acc(a.y), Acc(a.z)); };
+  const detail::FaceKernelParams<T> k = detail::face_kernel_params(pair);
+  const M3 R = pose.linear().template cast<SumScalar>();
+  const V tr = pose.translation().template cast<SumScalar>();
+  const V mp(SumScalar(pair.config.moment_point.x), SumScalar(pair.config.moment_point.y), SumScalar(pair.config.moment_point.z));
+  auto vec = [](const Vec3<T>& a) { return V(SumScalar(a.x), SumScalar(a.y), SumScalar(a.z)); };
   auto skew = [](const V& a) {
     M3 s;
     s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
     return s;
   };
-  ContactStiffness<Acc> out;
+  ContactStiffness<SumScalar> out;
   for (std::size_t f = 0; f < n; ++f) {
     const std::int32_t j = fields.target_face[f];
-    const Acc p = Acc(fields.pressure[f]);
-    if (j < 0 || !(p > Acc(0))) continue;
+    const SumScalar p = SumScalar(fields.pressure[f]);
+    if (j < 0 || !(p > SumScalar(0))) continue;
     const V nn = R * vec(pair.casting.normals()[f]);
     const V c = R * vec(pair.casting.centroids()[f]) + tr;
     const V m = vec(pair.target.normals()[std::size_t(j)]);
-    const Acc nm = nn.dot(m);
-    if (!(std::abs(nm) >= Acc(1e-6))) {
+    const SumScalar nm = nn.dot(m);
+    if (!(std::abs(nm) >= SumScalar(1e-6))) {
       ++out.grazing_faces;
       continue;
     }
     const T d = fields.depth[f];
-    const Acc slope = Acc(face_pressure_slope(k, d, std::uint32_t(f), j));
-    const Acc a = Acc(pair.casting.areas()[f]);
+    const SumScalar slope = SumScalar(detail::face_pressure_slope(k, d, std::uint32_t(f), j));
+    const SumScalar a = SumScalar(pair.casting.areas()[f]);
     const V r = c - mp;
-    const Acc t = -Acc(d);  // ray parameter of the hit: d = -t
+    const SumScalar t = -SumScalar(d);  // ray parameter of the hit: d = -t
     // dd = g_v . v + g_w . w (the hit held on the target plane through the hit, normal m).
     const V gv = m / nm;
     const V gw = (r.cross(m) + t * nn.cross(m)) / nm;

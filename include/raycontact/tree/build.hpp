@@ -9,7 +9,7 @@
 #include "../core/error.hpp"
 #include "../execution/policy.hpp"
 #include "../mesh/triangle_mesh.hpp"
-#include "bv_fit.hpp"
+#include "detail/bv_fit.hpp"
 #include "tree.hpp"
 
 namespace raycontact {

@@ -55,7 +55,7 @@ struct HostPairData {
   const std::vector<T>* target_thickness = nullptr;
   const std::vector<std::int32_t>* casting_region = nullptr;
   std::int32_t region_count = 1;
-  FaceKernelParams<T> params{};
+  ::raycontact::detail::FaceKernelParams<T> params{};
   Vec3<T> moment_point{T(0), T(0), T(0)};
   const Tree<Aabb<T>>* host_tree = nullptr;
 };
@@ -74,8 +74,8 @@ class DevicePair {
  public:
   /// Uploads `pair` (validated first). With TreeBuild::host_binary_aabb the tree is built on the
   /// host with build<Aabb<T>> and copied; by default it is built on the device.
-  template <class Accel>
-  DevicePair(const Policy& policy, const ContactPair<T, Accel>& pair, TreeBuild how = TreeBuild::device_lbvh) {
+  template <class TreeKind>
+  DevicePair(const Policy& policy, const ContactPair<T, TreeKind>& pair, TreeBuild how = TreeBuild::device_lbvh) {
     validate(pair);
     HostPairData<T> d;
     d.casting = &pair.casting;
@@ -84,7 +84,7 @@ class DevicePair {
     d.target_thickness = &pair.target_thickness;
     d.casting_region = &pair.casting_region;
     d.region_count = pair.region_count;
-    d.params = face_kernel_params(pair);
+    d.params = ::raycontact::detail::face_kernel_params(pair);
     d.moment_point = pair.config.moment_point;
     Tree<Aabb<T>> host;
     if (how == TreeBuild::host_binary_aabb) {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "triangle_mesh.hpp"
+#include "../mesh/triangle_mesh.hpp"
 
 namespace raycontact {
 

@@ -8,10 +8,9 @@
 
 #include "../core/error.hpp"
 #include "detail/closest_grid.hpp"
-#include "diagnostics.hpp"
-#include "quality.hpp"
+#include "../mesh/diagnostics.hpp"
 #include "subdivide.hpp"
-#include "triangle_mesh.hpp"
+#include "../mesh/triangle_mesh.hpp"
 
 namespace raycontact {
 
@@ -28,7 +27,7 @@ struct RemeshReport {
   double target_edge_mm = 0;
   int subdivisions = 0;  // 1-to-4 midpoint subdivisions done first to approach a much finer target
   std::size_t splits = 0, collapses = 0, flips = 0;
-  MeshQuality before, after;
+  MeshDiagnostics before, after;
 };
 
 namespace detail {
@@ -154,7 +153,7 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
                 " inconsistently oriented edges, " + std::to_string(dg.duplicate_faces) + " duplicate faces, " +
                 std::to_string(dg.non_finite_vertices) + " non-finite vertices)");
   RemeshReport rep;
-  rep.before = mesh_quality(input);
+  rep.before = diagnose(input);
   // Edge of an equilateral triangle of area 1/density, shortened 2 %: the split/collapse band
   // [4/5 L, 4/3 L] settles slightly above L, which would leave the density ~4 % low.
   const double L = 0.98e-3 * std::sqrt(4.0 / (std::sqrt(3.0) * cfg.density_per_mm2));  // metres
@@ -449,7 +448,7 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
     of.push_back(g);
   }
   TriangleMesh<T> out(std::move(ov), std::move(of));
-  rep.after = mesh_quality(out);
+  rep.after = diagnose(out);
   if (report) *report = rep;
   return out;
 }

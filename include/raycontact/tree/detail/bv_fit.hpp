@@ -7,12 +7,12 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
-#include "../core/scalar_traits.hpp"
-#include "../geometry/aabb.hpp"
-#include "../geometry/obb.hpp"
-#include "../mesh/triangle_mesh.hpp"
+#include "../../core/scalar_traits.hpp"
+#include "../../geometry/aabb.hpp"
+#include "../../geometry/obb.hpp"
+#include "../../mesh/triangle_mesh.hpp"
 
-namespace raycontact {
+namespace raycontact::detail {
 
 /// Per-face data the builders fit bounding volumes from, in double whatever the mesh scalar.
 struct FaceMoments {
@@ -176,4 +176,4 @@ struct BvFit<Obb<T>> {
   }
 };
 
-}  // namespace raycontact
+}  // namespace raycontact::detail

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "../core/error.hpp"
-#include "triangle_mesh.hpp"
+#include "../mesh/triangle_mesh.hpp"
 
 namespace raycontact {
 

@@ -7,7 +7,7 @@
 
 #include "../core/error.hpp"
 #include "row_mesher.hpp"
-#include "triangle_mesh.hpp"
+#include "../mesh/triangle_mesh.hpp"
 
 namespace raycontact {
 

@@ -3,7 +3,7 @@
 #include <functional>
 #include <vector>
 
-#include "triangle_mesh.hpp"
+#include "../mesh/triangle_mesh.hpp"
 
 namespace raycontact {
 
