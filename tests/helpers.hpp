@@ -1,5 +1,6 @@
 #pragma once
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <random>
@@ -12,7 +13,12 @@
 
 namespace test {
 
-inline std::string knee_dir() { return RAYCONTACT_KNEE_DIR; }
+/// The shipped knee: RAYCONTACT_KNEE_DIR from the environment (a relocated build, e.g. on a GPU
+/// machine), else the folder CMake was configured with.
+inline std::string knee_dir() {
+  const char* env = std::getenv("RAYCONTACT_KNEE_DIR");
+  return env && *env ? env : RAYCONTACT_KNEE_DIR;
+}
 inline bool have_knee() {
   return std::filesystem::exists(knee_dir() + "/lenhart2015-R-femur-cartilage.stl") &&
          std::filesystem::exists(knee_dir() + "/lenhart2015.osim");
