@@ -10,7 +10,6 @@
 
 #include <raycontact/raycontact.hpp>
 
-
 using namespace raycontact;
 
 namespace {
@@ -51,7 +50,10 @@ const std::vector<std::int32_t>& brute_force_faces() {
     std::vector<std::int32_t> out(k.tibia.face_count());
     for_each_range(par, out.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t f = b; f < e; ++f)
-        out[f] = nearest_hit_brute_force(k.femur, Ray<T>{k.tibia.centroids()[f], k.tibia.normals()[f]}, T(-0.01), T(0.01)).face;
+        out[f] =
+            nearest_hit_brute_force(k.femur, Ray<T>{k.tibia.centroids()[f], k.tibia.normals()[f]},
+                                    T(-0.01), T(0.01))
+                .face;
     });
     return out;
   }();
@@ -60,7 +62,8 @@ const std::vector<std::int32_t>& brute_force_faces() {
 
 /// Checks that evaluating the pair with `policy` hits, face for face, what brute force hits.
 template <class T, class TreeKind, class Policy = SequentialPolicy>
-bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, TreeKind>& pair, const Policy& policy = {}) {
+bool validate_against_brute_force(benchmark::State& state, const ContactPair<T, TreeKind>& pair,
+                                  const Policy& policy = {}) {
   ContactFields<T> fields;
   (void)evaluate(policy, pair, Pose<T>::Identity(), fields);
   if (fields.target_face != brute_force_faces<T>()) {
@@ -80,7 +83,8 @@ std::optional<ContactPair<typename TreeKind::Scalar, TreeKind>> knee_pair(benchm
   }
   BuildConfig bc;
   bc.leaf_size = std::uint32_t(state.range(0));
-  auto pair = make_contact_pair<TreeKind>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{}, Layer<T>{}, knee_config<T>(), {}, bc);
+  auto pair = make_contact_pair<TreeKind>(seq, knee<T>().tibia, knee<T>().femur, Layer<T>{},
+                                          Layer<T>{}, knee_config<T>(), {}, bc);
   if (!validate_against_brute_force(state, pair)) return std::nullopt;
   return pair;
 }
@@ -90,18 +94,22 @@ void BM_TreeBuild(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
   BuildConfig cfg;
   cfg.leaf_size = std::uint32_t(state.range(0));
-  // Validate first: the tree built with this configuration answers every casting ray as brute force.
+  // Validate first: the tree built with this configuration answers every casting ray as brute
+  // force.
   const auto tree = build_tree_for<TreeKind>(seq, knee().femur, cfg);
   const std::vector<std::int32_t>& reference = brute_force_faces<double>();
   for (std::size_t f = 0; f < knee().tibia.face_count(); ++f)
-    if (nearest_hit(tree.view(), Ray<double>{knee().tibia.centroids()[f], knee().tibia.normals()[f]}, -0.01, 0.01).face !=
-        reference[f])
+    if (nearest_hit(tree.view(),
+                    Ray<double>{knee().tibia.centroids()[f], knee().tibia.normals()[f]}, -0.01,
+                    0.01)
+            .face != reference[f])
       return state.SkipWithError("tree hits differ from the brute-force reference");
   for (auto _ : state) {
     auto t = build_tree_for<TreeKind>(seq, knee().femur, cfg);
     benchmark::DoNotOptimize(t.nodes.data());
   }
-  state.counters["triangles/s"] = benchmark::Counter(double(knee().femur.face_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["triangles/s"] = benchmark::Counter(double(knee().femur.face_count()),
+                                                     benchmark::Counter::kIsIterationInvariantRate);
   state.counters["nodes"] = double(tree.nodes.size());
 }
 
@@ -119,7 +127,8 @@ void BM_ContactCold(benchmark::State& state) {
     benchmark::DoNotOptimize(r.total.force);
   }
   const double rays = double(pair.casting.face_count());
-  state.counters["rays/s"] = benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["boxes/ray"] = double(stats.boxes_tested) / rays;
   state.counters["boxes_hit/ray"] = double(stats.boxes_hit) / rays;
   state.counters["tris/ray"] = double(stats.triangles_tested) / rays;
@@ -131,7 +140,8 @@ template <class T>
 Pose<T> trajectory_pose(long step) {
   const long s = step % 80 < 40 ? step % 80 : 80 - step % 80;
   Pose<double> p = Pose<double>::Identity();
-  p.translate(Eigen::Vector3d(0.00005 * double(s) * 0.6, 0.00005 * double(s) * 0.2, 0.00005 * double(s) * 0.77));
+  p.translate(Eigen::Vector3d(0.00005 * double(s) * 0.6, 0.00005 * double(s) * 0.2,
+                              0.00005 * double(s) * 0.77));
   p.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979 / 180 * double(s), Eigen::Vector3d::UnitZ()));
   return p.cast<T>();
 }
@@ -161,14 +171,16 @@ void BM_ContactWarm(benchmark::State& state) {
     benchmark::DoNotOptimize(r.total.force);
   }
   const double rays = double(pair.casting.face_count()) * double(steps);
-  state.counters["rays/s"] = benchmark::Counter(double(pair.casting.face_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] = benchmark::Counter(double(pair.casting.face_count()),
+                                                benchmark::Counter::kIsIterationInvariantRate);
   state.counters["boxes/ray"] = double(stats.boxes_tested) / rays;
   state.counters["seeded/ray"] = double(seeds) / rays;
 }
 
 void BM_ContactParallel(benchmark::State& state) {
   if (!knee().ok) return state.SkipWithError(("knee data not found at " + kKnee).c_str());
-  const auto pair = make_contact_pair(seq, knee().tibia, knee().femur, Layer<double>{}, Layer<double>{}, knee_config<double>());
+  const auto pair = make_contact_pair(seq, knee().tibia, knee().femur, Layer<double>{},
+                                      Layer<double>{}, knee_config<double>());
   ContactFields<double> fields;
   const ParallelPolicy policy(unsigned(state.range(0)), 256);
   if (!validate_against_brute_force(state, pair, policy)) return;
@@ -176,7 +188,8 @@ void BM_ContactParallel(benchmark::State& state) {
     auto r = evaluate(policy, pair, Pose<double>::Identity(), fields);
     benchmark::DoNotOptimize(r.total.force);
   }
-  state.counters["rays/s"] = benchmark::Counter(double(pair.casting.face_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] = benchmark::Counter(double(pair.casting.face_count()),
+                                                benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_BruteForce(benchmark::State& state) {
@@ -185,10 +198,13 @@ void BM_BruteForce(benchmark::State& state) {
   for (auto _ : state) {
     std::int64_t hits = 0;
     for (std::size_t f = 0; f < k.tibia.face_count(); ++f)
-      hits += nearest_hit_brute_force(k.femur, Ray<double>{k.tibia.centroids()[f], k.tibia.normals()[f]}, -0.01, 0.01).valid();
+      hits += nearest_hit_brute_force(
+                  k.femur, Ray<double>{k.tibia.centroids()[f], k.tibia.normals()[f]}, -0.01, 0.01)
+                  .valid();
     benchmark::DoNotOptimize(hits);
   }
-  state.counters["rays/s"] = benchmark::Counter(double(k.tibia.face_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] = benchmark::Counter(double(k.tibia.face_count()),
+                                                benchmark::Counter::kIsIterationInvariantRate);
 }
 
 }  // namespace
@@ -198,7 +214,11 @@ BENCHMARK_TEMPLATE(BM_TreeBuild, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::
 BENCHMARK_TEMPLATE(BM_TreeBuild, WideTree<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Obb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, Aabb<double>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<double>)
+    ->Arg(1)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactCold, WideTree<float>)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactWarm, Obb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ContactWarm, Aabb<double>)->Arg(1)->Unit(benchmark::kMillisecond);
@@ -206,4 +226,3 @@ BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<double>)->Arg(4)->Unit(benchmark::kM
 BENCHMARK_TEMPLATE(BM_ContactWarm, WideTree<float>)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactParallel)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond)->Iterations(2);
-

@@ -8,8 +8,8 @@
 #include <map>
 #include <memory>
 
-#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 using namespace raycontact;
 
@@ -38,7 +38,8 @@ Level& level(double density) {
     slot->knee = make_synthetic_knee<double>(density);
     Layer<double> l;
     l.youngs_modulus = 5e6;
-    slot->pair = make_contact_pair(seq, slot->knee.tibia_cartilage, slot->knee.femur_cartilage, l, l);
+    slot->pair =
+        make_contact_pair(seq, slot->knee.tibia_cartilage, slot->knee.femur_cartilage, l, l);
     const auto& m = slot->pair.casting;
     for (std::size_t f = 0; f < m.face_count(); ++f) {
       const Vec3<double> c = m.centroids()[f] + Vec3<double>{0, kPush, 0};
@@ -49,7 +50,8 @@ Level& level(double density) {
     const auto view = slot->pair.target_tree.view();
     for (std::size_t i = 0; i < slot->rays.size(); i += stride) {
       const RayHit<double> a = nearest_hit(view, slot->rays[i], -0.01, 0.01);
-      const RayHit<double> b = nearest_hit_brute_force(slot->pair.target, slot->rays[i], -0.01, 0.01);
+      const RayHit<double> b =
+          nearest_hit_brute_force(slot->pair.target, slot->rays[i], -0.01, 0.01);
       if (a.face != b.face || a.t != b.t) slot->ok = false;
     }
   }
@@ -77,7 +79,8 @@ void BM_BuildObb(benchmark::State& state) {
   const double d = density_of(state);
   Level& lv = level(d);
   if (!lv.ok) return state.SkipWithError("tree hits differ from brute force");
-  for (auto _ : state) benchmark::DoNotOptimize(build<Obb<double>>(seq, lv.pair.target, BuildConfig{}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(build<Obb<double>>(seq, lv.pair.target, BuildConfig{}));
   counters(state, d, lv, lv.pair.target.face_count());
 }
 
@@ -87,7 +90,8 @@ void BM_RayQueries(benchmark::State& state) {
   if (!lv.ok) return state.SkipWithError("tree hits differ from brute force");
   const auto view = lv.pair.target_tree.view();
   for (auto _ : state)
-    for (const Ray<double>& r : lv.rays) benchmark::DoNotOptimize(nearest_hit(view, r, -0.01, 0.01));
+    for (const Ray<double>& r : lv.rays)
+      benchmark::DoNotOptimize(nearest_hit(view, r, -0.01, 0.01));
   counters(state, d, lv, lv.rays.size());
 }
 
@@ -109,4 +113,3 @@ BENCHMARK(BM_RayQueries)->DENSITIES->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Contact)->DENSITIES->Unit(benchmark::kMillisecond);
 
 }  // namespace
-

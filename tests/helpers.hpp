@@ -26,7 +26,9 @@ inline bool have_knee() {
 /// The knee ships in data/lenhart2015: a test that needs it fails (never skips) without it.
 #define REQUIRE_KNEE() \
   REQUIRE_MESSAGE(test::have_knee(), "the shipped knee data is missing at " << test::knee_dir())
-inline std::string tmp(const std::string& name) { return std::string(RAYCONTACT_TEST_TMP) + "/" + name; }
+inline std::string tmp(const std::string& name) {
+  return std::string(RAYCONTACT_TEST_TMP) + "/" + name;
+}
 
 /// A generated or remeshed mesh must be clean: no degenerate, non-manifold, inconsistently
 /// oriented or duplicate faces, no unused vertices.
@@ -55,11 +57,13 @@ raycontact::TriangleMesh<T> random_surface(unsigned seed, std::size_t n = 30, T 
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   const double a1 = u(rng), a2 = u(rng), f1 = 60 + 40 * u(rng), f2 = 60 + 40 * u(rng);
-  auto mesh = raycontact::make_height_field<T>(-size / 2, size / 2, -size / 2, size / 2, n, n, [&](T x, T y) {
-    return T(0.002 * (a1 * std::sin(f1 * double(x)) + a2 * std::cos(f2 * double(y))));
-  });
-  const Eigen::Matrix<T, 3, 3> R =
-      Eigen::Quaternion<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(u(rng))).normalized().toRotationMatrix();
+  auto mesh = raycontact::make_height_field<T>(
+      -size / 2, size / 2, -size / 2, size / 2, n, n, [&](T x, T y) {
+        return T(0.002 * (a1 * std::sin(f1 * double(x)) + a2 * std::cos(f2 * double(y))));
+      });
+  const Eigen::Matrix<T, 3, 3> R = Eigen::Quaternion<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(u(rng)))
+                                       .normalized()
+                                       .toRotationMatrix();
   mesh.transform(R, Eigen::Matrix<T, 3, 1>(T(0.01 * u(rng)), T(0.01 * u(rng)), T(0.01 * u(rng))));
   return mesh;
 }

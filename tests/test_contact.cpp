@@ -16,11 +16,13 @@ constexpr double kPi = 3.14159265358979323846;
 double sphere_force_linear(double k, double h, double R, double delta) {
   return k / h * kPi * delta * delta * (R - delta / 3);
 }
-/// Same, logarithmic law: F = -2 pi K [G(h - delta) - G(h)], G(w) = -c (w ln(w/h) - w) + w^2/2 ln(w/h) - w^2/4,
-/// c = h - delta + R (substituting u = sqrt(R^2 - r^2) in F = int p 2 pi r dr).
+/// Same, logarithmic law: F = -2 pi K [G(h - delta) - G(h)], G(w) = -c (w ln(w/h) - w) + w^2/2
+/// ln(w/h) - w^2/4, c = h - delta + R (substituting u = sqrt(R^2 - r^2) in F = int p 2 pi r dr).
 double sphere_force_log(double k, double h, double R, double delta) {
   const double c = h - delta + R;
-  auto G = [&](double w) { return -c * (w * std::log(w / h) - w) + 0.5 * w * w * std::log(w / h) - 0.25 * w * w; };
+  auto G = [&](double w) {
+    return -c * (w * std::log(w / h) - w) + 0.5 * w * w * std::log(w / h) - 0.25 * w * w;
+  };
   return -2 * kPi * k * (G(h - delta) - G(h));
 }
 
@@ -32,7 +34,8 @@ template <class T>
 ContactPair<T> sphere_pair(std::size_t n, PressureLaw law, const SphereSetup& s = {}) {
   // Casting: flat layer z = 0 (normals +z). Target: the lower cap of a sphere whose bottom is
   // delta below the plane. Lumped thickness h = h/2 + h/2 with equal materials = one layer h.
-  auto plate = make_height_field<T>(T(-s.half), T(s.half), T(-s.half), T(s.half), n, n, [](T, T) { return T(0); });
+  auto plate = make_height_field<T>(T(-s.half), T(s.half), T(-s.half), T(s.half), n, n,
+                                    [](T, T) { return T(0); });
   auto cap = make_sphere_cap<T>(T(s.R), T(s.R - s.delta), T(s.half), 2 * n);
   ContactConfig<T> cfg;
   cfg.law = law;
@@ -80,24 +83,28 @@ TEST_CASE("analytic: sphere into an elastic layer, both laws, converging under r
       ContactFields<double> fields;
       const auto rep = evaluate(pair, Pose<double>::Identity(), fields);
       const double err = std::abs(-rep.total.force.z - exact) / exact;
-      MESSAGE("law " << int(law) << " n " << n << " force " << -rep.total.force.z << " exact " << exact << " rel.err " << err);
+      MESSAGE("law " << int(law) << " n " << n << " force " << -rep.total.force.z << " exact "
+                     << exact << " rel.err " << err);
       CHECK(std::abs(rep.total.force.x) < 1e-6 * exact);  // symmetric: no shear
-      if (prev_err > 0) CHECK(err < prev_err);           // converges
+      if (prev_err > 0) CHECK(err < prev_err);            // converges
       prev_err = err;
     }
     CHECK(prev_err < 2e-3);  // 0.2 % at 0.125 mm cells (midpoint rule on faces, O(cell^2) observed)
   }
 }
 
-TEST_CASE_TEMPLATE("invariants: p >= 0, seq == par, cache == no cache along a trajectory", T, float, double) {
+TEST_CASE_TEMPLATE("invariants: p >= 0, seq == par, cache == no cache along a trajectory", T, float,
+                   double) {
   auto pair = sphere_pair<T>(60, PressureLaw::logarithmic);
   pair.config.min_proximity = T(-0.002);  // both directions: gaps are hits too
   ContactFields<T> f_seq, f_par, f_cache;
   ContactCache cache;
   for (int step = 0; step < 25; ++step) {
     Pose<T> pose = Pose<T>::Identity();
-    pose.translate(Eigen::Matrix<T, 3, 1>(T(0.00005) * T(step), T(-0.00003) * T(step), T(0.00002) * T(step % 5)));
-    pose.rotate(Eigen::AngleAxis<T>(T(0.1 * kPi / 180) * T(step), Eigen::Matrix<T, 3, 1>(T(0.3), T(1), T(0.2)).normalized()));
+    pose.translate(Eigen::Matrix<T, 3, 1>(T(0.00005) * T(step), T(-0.00003) * T(step),
+                                          T(0.00002) * T(step % 5)));
+    pose.rotate(Eigen::AngleAxis<T>(T(0.1 * kPi / 180) * T(step),
+                                    Eigen::Matrix<T, 3, 1>(T(0.3), T(1), T(0.2)).normalized()));
     const auto a = evaluate(seq, pair, pose, f_seq);
     const auto b = evaluate(ParallelPolicy{3, 64}, pair, pose, f_par);
     const auto c = evaluate(seq, pair, pose, f_cache, &cache);
@@ -105,7 +112,8 @@ TEST_CASE_TEMPLATE("invariants: p >= 0, seq == par, cache == no cache along a tr
     check_same_report(a, c);
     CHECK(f_seq.target_face == f_par.target_face);
     CHECK(f_seq.target_face == f_cache.target_face);
-    CHECK(std::memcmp(f_seq.pressure.data(), f_cache.pressure.data(), f_seq.pressure.size() * sizeof(T)) == 0);
+    CHECK(std::memcmp(f_seq.pressure.data(), f_cache.pressure.data(),
+                      f_seq.pressure.size() * sizeof(T)) == 0);
     if (step > 0) CHECK(c.cache_seeds > 0);
     for (T p : f_seq.pressure) CHECK(p >= T(0));
     CHECK(a.total.contacting_faces > 100);
@@ -114,12 +122,15 @@ TEST_CASE_TEMPLATE("invariants: p >= 0, seq == par, cache == no cache along a tr
 
 TEST_CASE_TEMPLATE("the three tree types give identical contact results", T, float, double) {
   const auto wide = sphere_pair<T>(40, PressureLaw::logarithmic);
-  const auto obb = make_contact_pair<Obb<T>>(seq, wide.casting, wide.target, wide.casting_layer, wide.target_layer, wide.config);
-  const auto aabb = make_contact_pair<Aabb<T>>(seq, wide.casting, wide.target, wide.casting_layer, wide.target_layer, wide.config);
+  const auto obb = make_contact_pair<Obb<T>>(seq, wide.casting, wide.target, wide.casting_layer,
+                                             wide.target_layer, wide.config);
+  const auto aabb = make_contact_pair<Aabb<T>>(seq, wide.casting, wide.target, wide.casting_layer,
+                                               wide.target_layer, wide.config);
   ContactFields<T> fw, fo, fa;
   Pose<T> pose = Pose<T>::Identity();
   pose.rotate(Eigen::AngleAxis<T>(T(0.05), Eigen::Matrix<T, 3, 1>(T(1), T(0), T(0))));
-  const auto rw = evaluate(wide, pose, fw), ro = evaluate(obb, pose, fo), ra = evaluate(aabb, pose, fa);
+  const auto rw = evaluate(wide, pose, fw), ro = evaluate(obb, pose, fo),
+             ra = evaluate(aabb, pose, fa);
   check_same_report(rw, ro);
   check_same_report(rw, ra);
   CHECK(fw.target_face == fo.target_face);
@@ -132,14 +143,17 @@ TEST_CASE("invariants: rigid motion of both meshes leaves the summary unchanged"
   const auto ref = evaluate(base, Pose<double>::Identity(), fields);
   // Move the casting mesh by A and the target mesh by B; the pose B A^-1 restores the relative
   // placement. Force and COP come out in the (moved) target frame: rotate them back by B.
-  const Eigen::Matrix3d RA = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  const Eigen::Matrix3d RB = Eigen::AngleAxisd(-1.1, Eigen::Vector3d(-2, 1, 0.5).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d RA =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d RB =
+      Eigen::AngleAxisd(-1.1, Eigen::Vector3d(-2, 1, 0.5).normalized()).toRotationMatrix();
   const Eigen::Vector3d tA(0.3, -0.2, 0.1), tB(-0.05, 0.4, 0.2);
   auto casting = base.casting;
   casting.transform(RA, tA);
   auto target = base.target;
   target.transform(RB, tB);
-  const auto moved = make_contact_pair(seq, casting, target, base.casting_layer, base.target_layer, base.config);
+  const auto moved =
+      make_contact_pair(seq, casting, target, base.casting_layer, base.target_layer, base.config);
   Pose<double> A = Pose<double>::Identity(), B = Pose<double>::Identity();
   A.linear() = RA, A.translation() = tA;
   B.linear() = RB, B.translation() = tB;
@@ -151,8 +165,10 @@ TEST_CASE("invariants: rigid motion of both meshes leaves the summary unchanged"
   const Eigen::Vector3d F = RB.transpose() * to_eigen(rep.total.force);
   CHECK(F.z() == doctest::Approx(ref.total.force.z).epsilon(1e-9));
   CHECK(std::abs(F.x()) < 1e-6 * std::abs(ref.total.force.z));
-  const Eigen::Vector3d cop = RB.transpose() * (Eigen::Vector3d(rep.total.center_of_pressure.x, rep.total.center_of_pressure.y,
-                                                                rep.total.center_of_pressure.z) - tB);
+  const Eigen::Vector3d cop = RB.transpose() * (Eigen::Vector3d(rep.total.center_of_pressure.x,
+                                                                rep.total.center_of_pressure.y,
+                                                                rep.total.center_of_pressure.z) -
+                                                tB);
   CHECK(std::abs(cop.x() - ref.total.center_of_pressure.x) < 1e-9);
   CHECK(rep.total.max_pressure == doctest::Approx(ref.total.max_pressure).epsilon(1e-9));
 }
@@ -191,17 +207,21 @@ TEST_CASE("no contact gives zeros; deep overlap is counted and finite; regions a
   CHECK(std::isfinite(d.total.force.z));
   CHECK(std::isfinite(d.total.max_pressure));
 
-  pair.casting_region = plane_regions(pair.casting, Vec3<double>{0.001, 0, 0}, Vec3<double>{1, 0, 0});
+  pair.casting_region =
+      plane_regions(pair.casting, Vec3<double>{0.001, 0, 0}, Vec3<double>{1, 0, 0});
   pair.region_count = 2;
   validate(pair);
   const auto r = evaluate(pair, Pose<double>::Identity(), fields);
   REQUIRE(r.regions.size() == 2);
-  CHECK(r.regions[0].force.z + r.regions[1].force.z == doctest::Approx(r.total.force.z).epsilon(1e-12));
+  CHECK(r.regions[0].force.z + r.regions[1].force.z ==
+        doctest::Approx(r.total.force.z).epsilon(1e-12));
   CHECK(r.regions[0].contacting_faces + r.regions[1].contacting_faces == r.total.contacting_faces);
-  CHECK(r.regions[0].contact_area > r.regions[1].contact_area);  // the plane is off centre toward +x
+  CHECK(r.regions[0].contact_area >
+        r.regions[1].contact_area);  // the plane is off centre toward +x
 }
 
-TEST_CASE("two-layer model: equal layers equal the lumped model; stiffer target carries less overlap") {
+TEST_CASE(
+    "two-layer model: equal layers equal the lumped model; stiffer target carries less overlap") {
   auto pair = sphere_pair<double>(40, PressureLaw::logarithmic);
   ContactFields<double> fields;
   const auto lumped = evaluate(pair, Pose<double>::Identity(), fields);
@@ -212,12 +232,15 @@ TEST_CASE("two-layer model: equal layers equal the lumped model; stiffer target 
   const auto stiff = evaluate(pair, Pose<double>::Identity(), fields);
   // Casting layer alone (h/2, E): compare with the analytic force on a layer of thickness h/2.
   const double k = aggregate_modulus(10e6, 0.45);
-  CHECK(-stiff.total.force.z == doctest::Approx(sphere_force_log(k, 0.003, 0.05, 0.0006)).epsilon(0.03));
+  CHECK(-stiff.total.force.z ==
+        doctest::Approx(sphere_force_log(k, 0.003, 0.05, 0.0006)).epsilon(0.03));
 }
 
 TEST_CASE("thickness from a ray to the bone; misses use the fallback and are counted") {
-  const auto cart = make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 20, 20, [](double, double) { return 0.0; });
-  const auto bone = make_height_field<double>(-0.005, 0.005, -0.02, 0.02, 8, 8, [](double x, double) { return -0.002 - 0.05 * x * x; });
+  const auto cart = make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 20, 20,
+                                              [](double, double) { return 0.0; });
+  const auto bone = make_height_field<double>(
+      -0.005, 0.005, -0.02, 0.02, 8, 8, [](double x, double) { return -0.002 - 0.05 * x * x; });
   const auto tree = build<Obb<double>>(bone);
   ThicknessConfig<double> cfg;
   const auto th = compute_thickness(par, cart, tree, cfg);
@@ -247,26 +270,37 @@ TEST_CASE("bad parameters and inputs are rejected with a clear message") {
     change(p);
     return [p] { validate(p); };
   };
-  expect(with([](auto& p) { p.casting_layer.poissons_ratio = 0.5; }), "Poisson's ratio must be in (-1, 0.5)");
+  expect(with([](auto& p) { p.casting_layer.poissons_ratio = 0.5; }),
+         "Poisson's ratio must be in (-1, 0.5)");
   expect(with([](auto& p) { p.target_layer.poissons_ratio = -1; }), "target layer: Poisson");
-  expect(with([](auto& p) { p.casting_layer.youngs_modulus = 0; }), "Young's modulus must be a positive");
+  expect(with([](auto& p) { p.casting_layer.youngs_modulus = 0; }),
+         "Young's modulus must be a positive");
   expect(with([](auto& p) { p.casting_layer.thickness = -0.001; }), "thickness must be a positive");
   expect(with([](auto& p) { p.config.max_proximity = -0.02; }), "max_proximity");
   expect(with([](auto& p) { p.config.min_proximity = std::nan(""); }), "finite");
-  expect(with([](auto& p) { p.casting_thickness.assign(p.casting.face_count(), 0.0); }), "casting thickness of face 0");
-  expect(with([](auto& p) { p.casting_region.assign(p.casting.face_count(), 3); }), "region label 3");
+  expect(with([](auto& p) { p.casting_thickness.assign(p.casting.face_count(), 0.0); }),
+         "casting thickness of face 0");
+  expect(with([](auto& p) { p.casting_region.assign(p.casting.face_count(), 3); }),
+         "region label 3");
   ContactFields<double> fields;
   Pose<double> bad = Pose<double>::Identity();
   bad.translation().x() = std::nan("");
   expect([&] { (void)evaluate(pair, bad, fields); }, "NaN");
-  expect([&] { (void)make_contact_pair(seq, TriangleMesh<double>{}, pair.target, pair.casting_layer, pair.target_layer); },
-         "casting mesh: mesh has no faces");
+  expect(
+      [&] {
+        (void)make_contact_pair(seq, TriangleMesh<double>{}, pair.target, pair.casting_layer,
+                                pair.target_layer);
+      },
+      "casting mesh: mesh has no faces");
   auto nan_mesh = pair.target;
   std::vector<Vec3<double>> v = nan_mesh.vertices();
   v[3].y = std::nan("");
   const TriangleMesh<double> broken(v, nan_mesh.faces());
-  expect([&] { (void)make_contact_pair(seq, pair.casting, broken, pair.casting_layer, pair.target_layer); },
-         "target mesh: vertex 3 has a non-finite");
+  expect(
+      [&] {
+        (void)make_contact_pair(seq, pair.casting, broken, pair.casting_layer, pair.target_layer);
+      },
+      "target mesh: vertex 3 has a non-finite");
 }
 
 TEST_CASE("zero-area casting faces are skipped and counted") {
@@ -301,6 +335,7 @@ TEST_CASE("real knee at the model pose: contact found, seq == par == cached") {
   CHECK(c.cache_seeds > 1000);
   CHECK(a.total.contacting_faces > 200);
   CHECK(a.total.force.y < 0);  // the tibia is pushed down (-y), away from the femur
-  MESSAGE("knee: " << a.total.contacting_faces << " faces, area " << a.total.contact_area * 1e6 << " mm^2, force "
-                   << a.total.force.x << " " << a.total.force.y << " " << a.total.force.z << " N");
+  MESSAGE("knee: " << a.total.contacting_faces << " faces, area " << a.total.contact_area * 1e6
+                   << " mm^2, force " << a.total.force.x << " " << a.total.force.y << " "
+                   << a.total.force.z << " N");
 }

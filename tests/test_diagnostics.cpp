@@ -6,7 +6,8 @@ using namespace raycontact;
 
 TEST_CASE("diagnostics: counts, density, boundary, orientation, non-manifold, duplicates, units") {
   // 10 x 10 cells over 10 mm x 10 mm: 200 faces on 100 mm^2.
-  auto plate = make_height_field<double>(0, 0.01, 0, 0.01, 10, 10, [](double, double) { return 0.0; });
+  auto plate =
+      make_height_field<double>(0, 0.01, 0, 0.01, 10, 10, [](double, double) { return 0.0; });
   MeshDiagnostics d = diagnose(plate);
   CHECK(d.faces == 200);
   CHECK(d.vertices == 121);
@@ -20,10 +21,11 @@ TEST_CASE("diagnostics: counts, density, boundary, orientation, non-manifold, du
   CHECK(d.warnings.empty());
 
   auto faces = plate.faces();
-  std::swap(faces[57][1], faces[57][2]);  // one face flipped: its 3 edges now disagree with neighbours
-  faces.push_back(faces[10]);             // duplicate
+  std::swap(faces[57][1],
+            faces[57][2]);     // one face flipped: its 3 edges now disagree with neighbours
+  faces.push_back(faces[10]);  // duplicate
   faces.push_back({faces[20][0], faces[20][1], 120});  // a third face on an interior edge
-  faces.push_back({0, 0, 1});             // zero area
+  faces.push_back({0, 0, 1});                          // zero area
   const TriangleMesh<double> bad(plate.vertices(), faces);
   d = diagnose(bad);
   CHECK(d.inconsistent_edges >= 3);
@@ -43,8 +45,10 @@ TEST_CASE("diagnostics: counts, density, boundary, orientation, non-manifold, du
 TEST_CASE("facing check: opposed outward normals, and a flipped mesh detected") {
   // Casting plate at z = 0 with normals +z; target plate 1 mm above with normals -z (outward,
   // facing the casting plate), then the same target flipped.
-  const auto casting = make_height_field<double>(0, 0.01, 0, 0.01, 10, 10, [](double, double) { return 0.0; });
-  auto target = make_height_field<double>(-0.002, 0.012, -0.002, 0.012, 14, 14, [](double, double) { return 0.001; }, true);
+  const auto casting =
+      make_height_field<double>(0, 0.01, 0, 0.01, 10, 10, [](double, double) { return 0.0; });
+  auto target = make_height_field<double>(
+      -0.002, 0.012, -0.002, 0.012, 14, 14, [](double, double) { return 0.001; }, true);
   FacingReport r = check_facing(casting, build_wide(seq, target), 0.01);
   CHECK(r.faces_with_hit == casting.face_count());
   CHECK(r.opposed == casting.face_count());

@@ -19,7 +19,8 @@ TEST_CASE("parallel loops cover every index once, rethrow exceptions and allow n
   // Many back-to-back loops on the shared pool (the per-step pattern of a simulation).
   std::atomic<long> sum{0};
   for (int rep = 0; rep < 2000; ++rep)
-    for_each_range(ParallelPolicy(3, 8), 100, [&](std::size_t b, std::size_t e) { sum += long(e - b); });
+    for_each_range(ParallelPolicy(3, 8), 100,
+                   [&](std::size_t b, std::size_t e) { sum += long(e - b); });
   CHECK(sum == 2000 * 100);
   CHECK_THROWS_AS(for_each_range(ParallelPolicy(4, 16), 1000,
                                  [&](std::size_t b, std::size_t) {
@@ -28,7 +29,8 @@ TEST_CASE("parallel loops cover every index once, rethrow exceptions and allow n
                   std::runtime_error);
   std::atomic<long> inner{0};
   for_each_range(ParallelPolicy(4, 16), 256, [&](std::size_t b, std::size_t e) {
-    for_each_range(ParallelPolicy(4, 4), e - b, [&](std::size_t ib, std::size_t ie) { inner += long(ie - ib); });
+    for_each_range(ParallelPolicy(4, 4), e - b,
+                   [&](std::size_t ib, std::size_t ie) { inner += long(ie - ib); });
   });
   CHECK(inner == 256);
 }

@@ -18,7 +18,8 @@ TEST_CASE_TEMPLATE("ray-AABB slab test: hits, misses, axis-parallel rays", T, fl
   CHECK(intersect(box, Ray<T>{{T(-3), T(2), T(0)}, {T(1), T(0), T(0)}}, -inf, inf).empty());
   // Axis-parallel ray just inside a face plane: inside the slab (exactly on it is left open:
   // see detail/slab.hpp, safe because boxes are padded).
-  CHECK_FALSE(intersect(box, Ray<T>{{T(-3), T(0.999), T(0)}, {T(1), T(0), T(0)}}, -inf, inf).empty());
+  CHECK_FALSE(
+      intersect(box, Ray<T>{{T(-3), T(0.999), T(0)}, {T(1), T(0), T(0)}}, -inf, inf).empty());
   // Window clips: the box is behind the window.
   CHECK(intersect(box, Ray<T>{{T(-3), T(0), T(0)}, {T(1), T(0), T(0)}}, T(0), T(1)).empty());
   // Negative t: the box lies behind the origin.
@@ -31,11 +32,13 @@ TEST_CASE_TEMPLATE("ray-AABB slab test: hits, misses, axis-parallel rays", T, fl
   CHECK(intersect(box, Ray<T>{{T(5), T(0), T(0)}, {T(0), T(0), T(0)}}, T(-1), T(1)).empty());
 }
 
-TEST_CASE_TEMPLATE("ray-OBB equals the ray-AABB test in the box frame (random rotations)", T, float, double) {
+TEST_CASE_TEMPLATE("ray-OBB equals the ray-AABB test in the box frame (random rotations)", T, float,
+                   double) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 2000; ++trial) {
-    const Eigen::Matrix<double, 3, 3> R = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    const Eigen::Matrix<double, 3, 3> R =
+        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     Obb<T> obb;
     obb.center = {T(u(rng)), T(u(rng)), T(u(rng))};
     for (int k = 0; k < 3; ++k) obb.axis[k] = {T(R(0, k)), T(R(1, k)), T(R(2, k))};
@@ -43,8 +46,9 @@ TEST_CASE_TEMPLATE("ray-OBB equals the ray-AABB test in the box frame (random ro
     const Ray<T> ray = test::random_ray<T>(rng, T(2));
     // Same ray in box coordinates against the axis-aligned box of the same half-extents.
     const Vec3<T> p = ray.origin - obb.center;
-    const Ray<T> local{{dot(obb.axis[0], p), dot(obb.axis[1], p), dot(obb.axis[2], p)},
-                       {dot(obb.axis[0], ray.dir), dot(obb.axis[1], ray.dir), dot(obb.axis[2], ray.dir)}};
+    const Ray<T> local{
+        {dot(obb.axis[0], p), dot(obb.axis[1], p), dot(obb.axis[2], p)},
+        {dot(obb.axis[0], ray.dir), dot(obb.axis[1], ray.dir), dot(obb.axis[2], ray.dir)}};
     const Aabb<T> aabb{T(-1) * obb.half, obb.half};
     const Interval<T> a = intersect(obb, ray, T(-5), T(5));
     const Interval<T> b = intersect(aabb, local, T(-5), T(5));
@@ -59,9 +63,12 @@ TEST_CASE_TEMPLATE("ray-OBB equals the ray-AABB test in the box frame (random ro
   }
 }
 
-TEST_CASE_TEMPLATE("ray-triangle: signed t, barycentrics, parallel, window, NaN", T, float, double) {
-  const TriangleEdges<T> tri = make_triangle_edges<T>({T(0), T(0), T(0)}, {T(1), T(0), T(0)}, {T(0), T(1), T(0)});
-  RayHit<T> h = intersect(tri, Ray<T>{{T(0.25), T(0.5), T(2)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 3);
+TEST_CASE_TEMPLATE("ray-triangle: signed t, barycentrics, parallel, window, NaN", T, float,
+                   double) {
+  const TriangleEdges<T> tri =
+      make_triangle_edges<T>({T(0), T(0), T(0)}, {T(1), T(0), T(0)}, {T(0), T(1), T(0)});
+  RayHit<T> h =
+      intersect(tri, Ray<T>{{T(0.25), T(0.5), T(2)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 3);
   REQUIRE(h.valid());
   CHECK(h.face == 3);
   CHECK(h.t == doctest::Approx(2));
@@ -71,13 +78,19 @@ TEST_CASE_TEMPLATE("ray-triangle: signed t, barycentrics, parallel, window, NaN"
   h = intersect(tri, Ray<T>{{T(0.25), T(0.5), T(-2)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0);
   REQUIRE(h.valid());
   CHECK(h.t == doctest::Approx(-2));
-  CHECK_FALSE(intersect(tri, Ray<T>{{T(0.25), T(0.5), T(-2)}, {T(0), T(0), T(-1)}}, T(0), T(10), 0).valid());
-  CHECK_FALSE(intersect(tri, Ray<T>{{T(0.8), T(0.8), T(1)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0).valid());
-  CHECK_FALSE(intersect(tri, Ray<T>{{T(0.2), T(0.2), T(1)}, {T(1), T(0), T(0)}}, T(-10), T(10), 0).valid());
+  CHECK_FALSE(intersect(tri, Ray<T>{{T(0.25), T(0.5), T(-2)}, {T(0), T(0), T(-1)}}, T(0), T(10), 0)
+                  .valid());
+  CHECK_FALSE(intersect(tri, Ray<T>{{T(0.8), T(0.8), T(1)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0)
+                  .valid());
+  CHECK_FALSE(
+      intersect(tri, Ray<T>{{T(0.2), T(0.2), T(1)}, {T(1), T(0), T(0)}}, T(-10), T(10), 0).valid());
   const T nan = std::numeric_limits<T>::quiet_NaN();
-  CHECK_FALSE(intersect(tri, Ray<T>{{nan, T(0.2), T(1)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0).valid());
-  const TriangleEdges<T> flat = make_triangle_edges<T>({T(0), T(0), T(0)}, {T(1), T(0), T(0)}, {T(2), T(0), T(0)});
-  CHECK_FALSE(intersect(flat, Ray<T>{{T(0.5), T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0).valid());
+  CHECK_FALSE(
+      intersect(tri, Ray<T>{{nan, T(0.2), T(1)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0).valid());
+  const TriangleEdges<T> flat =
+      make_triangle_edges<T>({T(0), T(0), T(0)}, {T(1), T(0), T(0)}, {T(2), T(0), T(0)});
+  CHECK_FALSE(
+      intersect(flat, Ray<T>{{T(0.5), T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-10), T(10), 0).valid());
 }
 
 TEST_CASE_TEMPLATE("Eq. 2 depth equals -t for the ray's hit point", T, float, double) {
@@ -89,11 +102,13 @@ TEST_CASE_TEMPLATE("Eq. 2 depth equals -t for the ray's hit point", T, float, do
     if (std::abs(dot(nt, ray.dir)) < T(0.2)) continue;
     const T t = T(0.01) * T(i % 7 - 3);
     const Vec3<T> p = ray.origin + t * ray.dir;
-    CHECK(penetration_depth(p, ray.origin, nt, ray.dir) == doctest::Approx(double(-t)).epsilon(1e-4).scale(1));
+    CHECK(penetration_depth(p, ray.origin, nt, ray.dir) ==
+          doctest::Approx(double(-t)).epsilon(1e-4).scale(1));
   }
 }
 
-TEST_CASE_TEMPLATE("pressure laws: zero at zero depth, positive, monotone, exact values", T, float, double) {
+TEST_CASE_TEMPLATE("pressure laws: zero at zero depth, positive, monotone, exact values", T, float,
+                   double) {
   const T k = aggregate_modulus(T(10e6), T(0.45));
   CHECK(double(k) == doctest::Approx(0.55 * 10e6 / (1.45 * 0.1)).epsilon(1e-6));
   CHECK(double(aggregate_modulus(T(5e6), T(0))) == doctest::Approx(5e6).epsilon(1e-6));
@@ -101,7 +116,8 @@ TEST_CASE_TEMPLATE("pressure laws: zero at zero depth, positive, monotone, exact
   for (PressureLaw law : {PressureLaw::linear, PressureLaw::logarithmic}) {
     CHECK(single_layer_pressure(law, T(0), h, k, lim).pressure == T(0));
     CHECK(single_layer_pressure(law, T(-0.001), h, k, lim).pressure == T(0));
-    CHECK(single_layer_pressure(law, std::numeric_limits<T>::quiet_NaN(), h, k, lim).pressure == T(0));
+    CHECK(single_layer_pressure(law, std::numeric_limits<T>::quiet_NaN(), h, k, lim).pressure ==
+          T(0));
     T prev = T(0);
     for (int i = 1; i <= 200; ++i) {  // through and past d = h
       const T d = h * T(1.3) * T(i) / T(200);
@@ -116,24 +132,30 @@ TEST_CASE_TEMPLATE("pressure laws: zero at zero depth, positive, monotone, exact
     }
   }
   const T d = T(0.0012);
-  CHECK(double(single_layer_pressure(PressureLaw::linear, d, h, k, lim).pressure) == doctest::Approx(double(k * d / h)));
+  CHECK(double(single_layer_pressure(PressureLaw::linear, d, h, k, lim).pressure) ==
+        doctest::Approx(double(k * d / h)));
   CHECK(double(single_layer_pressure(PressureLaw::logarithmic, d, h, k, lim).pressure) ==
         doctest::Approx(-double(k) * std::log(1.0 - 0.2)).epsilon(1e-5));
   // The tangent continuation is continuous at d = log_limit * h.
   const T ds = lim * h;
-  const T below = single_layer_pressure(PressureLaw::logarithmic, ds * (T(1) - T(1e-4)), h, k, lim).pressure;
-  const PressureResult<T> above = single_layer_pressure(PressureLaw::logarithmic, ds * (T(1) + T(1e-4)), h, k, lim);
+  const T below =
+      single_layer_pressure(PressureLaw::logarithmic, ds * (T(1) - T(1e-4)), h, k, lim).pressure;
+  const PressureResult<T> above =
+      single_layer_pressure(PressureLaw::logarithmic, ds * (T(1) + T(1e-4)), h, k, lim);
   CHECK(above.extrapolated);
   CHECK(double(above.pressure) == doctest::Approx(double(below)).epsilon(1e-2));
 }
 
-TEST_CASE_TEMPLATE("two-layer series law: equal halves equal one layer; residual of the Newton solve", T, float, double) {
+TEST_CASE_TEMPLATE(
+    "two-layer series law: equal halves equal one layer; residual of the Newton solve", T, float,
+    double) {
   const T k = aggregate_modulus(T(10e6), T(0.45)), h = T(0.006), lim = T(0.95);
   for (PressureLaw law : {PressureLaw::linear, PressureLaw::logarithmic})
     for (T d : {T(0.0001), T(0.001), T(0.003), T(0.005)}) {
       const T one = single_layer_pressure(law, d, h, k, lim).pressure;
       const T two = two_layer_pressure(law, d, h / 2, k, h / 2, k, lim).pressure;
-      CHECK(double(two) == doctest::Approx(double(one)).epsilon(std::is_same_v<T, float> ? 1e-4 : 1e-10));
+      CHECK(double(two) ==
+            doctest::Approx(double(one)).epsilon(std::is_same_v<T, float> ? 1e-4 : 1e-10));
     }
   // Unequal layers: each layer's own law, evaluated at the solved pressure, adds up to d.
   const T hc = T(0.002), ht = T(0.004), kc = k, kt = T(3) * k;

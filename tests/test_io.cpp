@@ -43,11 +43,14 @@ const std::vector<std::int64_t> square_off = {3, 6};
 
 std::string vtp_document(const std::string& points, const std::string& conn, const std::string& off,
                          const std::string& appended = "") {
-  return "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt32\">\n<PolyData>\n<Piece NumberOfPoints=\"4\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
-         "NumberOfStrips=\"0\" NumberOfPolys=\"2\">\n<PointData></PointData><CellData></CellData>\n<Points>\n" +
-         points + "\n</Points>\n<Polys>\n" + conn + "\n" + off + "\n</Polys>\n</Piece>\n</PolyData>\n" + appended +
-         "</VTKFile>\n";
+  return "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\" "
+         "header_type=\"UInt32\">\n<PolyData>\n<Piece NumberOfPoints=\"4\" NumberOfVerts=\"0\" "
+         "NumberOfLines=\"0\" "
+         "NumberOfStrips=\"0\" "
+         "NumberOfPolys=\"2\">\n<PointData></PointData><CellData></CellData>\n<Points>\n" +
+         points + "\n</Points>\n<Polys>\n" + conn + "\n" + off +
+         "\n</Polys>\n</Piece>\n</PolyData>\n" + appended + "</VTKFile>\n";
 }
 
 void check_square(const TriangleMesh<double>& m) {
@@ -77,8 +80,10 @@ TEST_CASE("STL: binary and ASCII round trip, welding, unit scale, 'solid' header
 
   const std::string ascii =
       "solid square exported by a tool with a long name\n"
-      " facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 1 1 0\n  endloop\n endfacet\n"
-      " facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n   vertex 0 1 0e0\n  endloop\n endfacet\n"
+      " facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 1 1 0\n  "
+      "endloop\n endfacet\n"
+      " facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n   vertex 0 1 0e0\n  "
+      "endloop\n endfacet\n"
       "endsolid square\n";
   write_bytes(test::tmp("ascii.stl"), ascii);
   check_square(read_stl<double>(test::tmp("ascii.stl")));
@@ -86,65 +91,94 @@ TEST_CASE("STL: binary and ASCII round trip, welding, unit scale, 'solid' header
 
 TEST_CASE("STL: bad input gives errors that name the file and the line or count") {
   write_bytes(test::tmp("empty.stl"), "");
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("empty.stl")); }).find("empty.stl: empty file") != std::string::npos);
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("missing-file.stl")); }).find("cannot open") != std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_stl<double>(test::tmp("empty.stl"));
+        }).find("empty.stl: empty file") != std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_stl<double>(test::tmp("missing-file.stl"));
+        }).find("cannot open") != std::string::npos);
   write_bytes(test::tmp("short.stl"), std::string(60, 'x'));
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("short.stl")); }).find("too short") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("short.stl")); }).find("too short") !=
+        std::string::npos);
 
   std::string bytes = detail::read_file_bytes(test::tmp("rt.stl"));
   write_bytes(test::tmp("truncated.stl"), bytes.substr(0, bytes.size() - 17));
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("truncated.stl")); }).find("truncated or corrupt") != std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_stl<double>(test::tmp("truncated.stl"));
+        }).find("truncated or corrupt") != std::string::npos);
   std::string huge = bytes;  // a count near 2^32 must not be allocated
   const std::uint32_t count = 0xFFFFFFF0u;
   std::memcpy(huge.data() + 80, &count, 4);
   write_bytes(test::tmp("huge_count.stl"), huge);
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("huge_count.stl")); }).find("4294967280 triangles") != std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_stl<double>(test::tmp("huge_count.stl"));
+        }).find("4294967280 triangles") != std::string::npos);
 
   write_bytes(test::tmp("badnum.stl"),
-              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0.5.3 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n");
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("badnum.stl")); }).find("badnum.stl:5: ASCII STL: malformed number '0.5.3'") !=
-        std::string::npos);
+              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0.5.3 0\nvertex 1 1 "
+              "0\nendloop\nendfacet\nendsolid\n");
+  CHECK(test::error_of([] {
+          (void)read_stl<double>(test::tmp("badnum.stl"));
+        }).find("badnum.stl:5: ASCII STL: malformed number '0.5.3'") != std::string::npos);
   write_bytes(test::tmp("noendloop.stl"),
-              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendfacet\nendsolid\n");
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("noendloop.stl")); }).find(":7:") != std::string::npos);
+              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 "
+              "0\nendfacet\nendsolid\n");
+  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("noendloop.stl")); }).find(":7:") !=
+        std::string::npos);
   write_bytes(test::tmp("nan.stl"),
-              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n");
-  CHECK(test::error_of([] { (void)read_stl<double>(test::tmp("nan.stl")); }).find("triangle 0 has a non-finite") != std::string::npos);
+              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 1 1 "
+              "0\nendloop\nendfacet\nendsolid\n");
+  CHECK(test::error_of([] {
+          (void)read_stl<double>(test::tmp("nan.stl"));
+        }).find("triangle 0 has a non-finite") != std::string::npos);
   // mesh-info can still load it, to report it.
   CHECK(read_stl<double>(test::tmp("nan.stl"), ReadOptions{1.0, true}).face_count() == 1);
 }
 
 TEST_CASE("OBJ: quads and n-gons triangulated, negative indices, errors name the line") {
-  write_bytes(test::tmp("quad.obj"), "# square\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n");
+  write_bytes(test::tmp("quad.obj"),
+              "# square\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n");
   check_square(read_obj<double>(test::tmp("quad.obj")));
-  write_bytes(test::tmp("neg.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -4/1 -3/2 -2/3\nf 1 3 4\n");
+  write_bytes(test::tmp("neg.obj"),
+              "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -4/1 -3/2 -2/3\nf 1 3 4\n");
   check_square(read_mesh<double>(test::tmp("neg.obj")));
   write_bytes(test::tmp("range.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nf 1 2 9\n");
-  CHECK(test::error_of([] { (void)read_obj<double>(test::tmp("range.obj")); }).find("range.obj:5: OBJ: face index 9 out of range") !=
-        std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_obj<double>(test::tmp("range.obj"));
+        }).find("range.obj:5: OBJ: face index 9 out of range") != std::string::npos);
   write_bytes(test::tmp("zero.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 0 1 2\n");
-  CHECK(test::error_of([] { (void)read_obj<double>(test::tmp("zero.obj")); }).find(":4:") != std::string::npos);
-  CHECK(test::error_of([] { (void)read_mesh<double>(test::tmp("x.ply")); }).find("unknown mesh format") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_obj<double>(test::tmp("zero.obj")); }).find(":4:") !=
+        std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_mesh<double>(test::tmp("x.ply"));
+        }).find("unknown mesh format") != std::string::npos);
 }
 
 TEST_CASE("VTP: ascii, inline binary, appended raw and base64; the writer's output reads back") {
-  const std::string ascii_pts = "<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 1 1 0 0 1 0</DataArray>";
-  const std::string ascii_conn = "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 0 2 3</DataArray>";
-  const std::string ascii_off = "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">3 6</DataArray>";
+  const std::string ascii_pts =
+      "<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 1 1 0 0 1 "
+      "0</DataArray>";
+  const std::string ascii_conn =
+      "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 0 2 3</DataArray>";
+  const std::string ascii_off =
+      "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">3 6</DataArray>";
   write_bytes(test::tmp("ascii.vtp"), vtp_document(ascii_pts, ascii_conn, ascii_off));
   check_square(read_vtp<double>(test::tmp("ascii.vtp")));
 
   auto binary_array = [](const std::string& attrs, const std::string& payload) {
     return "<DataArray " + attrs + " format=\"binary\">\n" + base64(payload) + "\n</DataArray>";
   };
-  write_bytes(test::tmp("binary.vtp"),
-              vtp_document(binary_array("type=\"Float32\" NumberOfComponents=\"3\"", with_header(square_points)),
-                           binary_array("type=\"Int32\" Name=\"connectivity\"", with_header(square_conn)),
-                           binary_array("type=\"Int64\" Name=\"offsets\"", with_header(square_off))));
+  write_bytes(
+      test::tmp("binary.vtp"),
+      vtp_document(
+          binary_array("type=\"Float32\" NumberOfComponents=\"3\"", with_header(square_points)),
+          binary_array("type=\"Int32\" Name=\"connectivity\"", with_header(square_conn)),
+          binary_array("type=\"Int64\" Name=\"offsets\"", with_header(square_off))));
   check_square(read_vtp<double>(test::tmp("binary.vtp")));
 
   // Appended raw: offsets count bytes after '_'; header + data per array.
-  const std::string p = with_header(square_points), c = with_header(square_conn), o = with_header(square_off);
+  const std::string p = with_header(square_points), c = with_header(square_conn),
+                    o = with_header(square_off);
   auto appended = [](const std::string& attrs, std::size_t off) {
     return "<DataArray " + attrs + " format=\"appended\" offset=\"" + std::to_string(off) + "\"/>";
   };
@@ -157,32 +191,54 @@ TEST_CASE("VTP: ascii, inline binary, appended raw and base64; the writer's outp
   check_square(read_vtp<double>(test::tmp("raw.vtp")));
 
   const std::string bp = base64(p), bc = base64(c), bo = base64(o);
-  write_bytes(test::tmp("b64.vtp"),
-              vtp_document(appended("type=\"Float32\" NumberOfComponents=\"3\"", 0),
-                           appended("type=\"Int32\" Name=\"connectivity\"", bp.size()),
-                           appended("type=\"Int64\" Name=\"offsets\"", bp.size() + bc.size()),
-                           "<AppendedData encoding=\"base64\">\n_" + bp + bc + bo + "\n</AppendedData>\n"));
+  write_bytes(
+      test::tmp("b64.vtp"),
+      vtp_document(appended("type=\"Float32\" NumberOfComponents=\"3\"", 0),
+                   appended("type=\"Int32\" Name=\"connectivity\"", bp.size()),
+                   appended("type=\"Int64\" Name=\"offsets\"", bp.size() + bc.size()),
+                   "<AppendedData encoding=\"base64\">\n_" + bp + bc + bo + "\n</AppendedData>\n"));
   check_square(read_vtp<double>(test::tmp("b64.vtp")));
 
   // Bad input.
-  write_bytes(test::tmp("badoff.vtp"),
-              vtp_document(appended("type=\"Float32\" NumberOfComponents=\"3\"", 3),
-                           appended("type=\"Int32\" Name=\"connectivity\"", p.size()),
-                           appended("type=\"Int64\" Name=\"offsets\"", p.size() + c.size()),
-                           "<AppendedData encoding=\"raw\">\n_" + p + c + o + "\n</AppendedData>\n"));
-  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("badoff.vtp")); }).find("header says") != std::string::npos);
+  write_bytes(
+      test::tmp("badoff.vtp"),
+      vtp_document(appended("type=\"Float32\" NumberOfComponents=\"3\"", 3),
+                   appended("type=\"Int32\" Name=\"connectivity\"", p.size()),
+                   appended("type=\"Int64\" Name=\"offsets\"", p.size() + c.size()),
+                   "<AppendedData encoding=\"raw\">\n_" + p + c + o + "\n</AppendedData>\n"));
+  CHECK(test::error_of([] {
+          (void)read_vtp<double>(test::tmp("badoff.vtp"));
+        }).find("header says") != std::string::npos);
   write_bytes(test::tmp("trunc64.vtp"),
-              vtp_document(binary_array("type=\"Float32\" NumberOfComponents=\"3\"", with_header(square_points)).substr(0, 80) + "</DataArray>",
+              vtp_document(binary_array("type=\"Float32\" NumberOfComponents=\"3\"",
+                                        with_header(square_points))
+                                   .substr(0, 80) +
+                               "</DataArray>",
                            ascii_conn, ascii_off));
-  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("trunc64.vtp")); }).find("base64") != std::string::npos);
+  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("trunc64.vtp")); }).find("base64") !=
+        std::string::npos);
   std::string z = vtp_document(ascii_pts, ascii_conn, ascii_off);
   z.replace(z.find("header_type"), 0, "compressor=\"vtkZLibDataCompressor\" ");
   write_bytes(test::tmp("zlib.vtp"), z);
-  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("zlib.vtp")); }).find("uncompressed") != std::string::npos);
-  write_bytes(test::tmp("enc.vtp"), vtp_document(ascii_pts, ascii_conn, "<DataArray type=\"Int64\" Name=\"offsets\" format=\"uuencode\">3 6</DataArray>"));
-  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("enc.vtp")); }).find("unknown format") != std::string::npos);
-  write_bytes(test::tmp("range.vtp"), vtp_document(ascii_pts, "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 0 2 7</DataArray>", ascii_off));
-  CHECK(test::error_of([] { (void)read_vtp<double>(test::tmp("range.vtp")); }).find("references point 7") != std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_vtp<double>(test::tmp("zlib.vtp"));
+        }).find("uncompressed") != std::string::npos);
+  write_bytes(
+      test::tmp("enc.vtp"),
+      vtp_document(
+          ascii_pts, ascii_conn,
+          "<DataArray type=\"Int64\" Name=\"offsets\" format=\"uuencode\">3 6</DataArray>"));
+  CHECK(test::error_of([] {
+          (void)read_vtp<double>(test::tmp("enc.vtp"));
+        }).find("unknown format") != std::string::npos);
+  write_bytes(test::tmp("range.vtp"),
+              vtp_document(ascii_pts,
+                           "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 "
+                           "0 2 7</DataArray>",
+                           ascii_off));
+  CHECK(test::error_of([] {
+          (void)read_vtp<double>(test::tmp("range.vtp"));
+        }).find("references point 7") != std::string::npos);
 
   // Writer -> reader round trip with cell arrays.
   const auto mesh = test::random_surface<double>(2, 6);
@@ -191,5 +247,6 @@ TEST_CASE("VTP: ascii, inline binary, appended raw and base64; the writer's outp
   const auto back = read_vtp<double>(test::tmp("out.vtp"));
   CHECK(back.face_count() == mesh.face_count());
   CHECK(back.vertices()[5].x == mesh.vertices()[5].x);  // max_digits10: exact
-  CHECK(detail::read_file_bytes(test::tmp("out.vtp")).find("Name=\"pressure\"") != std::string::npos);
+  CHECK(detail::read_file_bytes(test::tmp("out.vtp")).find("Name=\"pressure\"") !=
+        std::string::npos);
 }

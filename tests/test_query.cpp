@@ -28,7 +28,8 @@ void check_tree_invariants(const Tree<BV>& tree, const TriangleMesh<T>& mesh) {
       for (std::uint32_t vi : mesh.faces()[tree.face_ids[k]]) {
         const Vec3<T>& v = mesh.vertices()[vi];
         if constexpr (std::is_same_v<BV, Obb<T>>) {
-          for (int a = 0; a < 3; ++a) CHECK(std::abs(dot(nd.bv.axis[a], v - nd.bv.center)) <= nd.bv.half[a]);
+          for (int a = 0; a < 3; ++a)
+            CHECK(std::abs(dot(nd.bv.axis[a], v - nd.bv.center)) <= nd.bv.half[a]);
         } else {
           for (int a = 0; a < 3; ++a) CHECK((v[a] >= nd.bv.lo[a] && v[a] <= nd.bv.hi[a]));
         }
@@ -83,7 +84,8 @@ void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh)
 }
 
 template <class BV, class T>
-void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const BuildConfig& cfg, int rays) {
+void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const BuildConfig& cfg,
+                              int rays) {
   const Tree<BV> tree = build<BV>(mesh, cfg);
   check_tree_invariants(tree, mesh);
   const WideTree<T> wide = collapse_to_wide(tree);
@@ -123,7 +125,8 @@ void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const 
     expected.push_back(nearest_hit_brute_force(mesh, batch.back(), T(-0.03), T(0.03)));
   }
   std::vector<RayHit<T>> got(batch.size());
-  nearest_hits<T, 4>(wide.view(), batch.data(), batch.size(), T(-0.03), T(0.03), nullptr, got.data());
+  nearest_hits<T, 4>(wide.view(), batch.data(), batch.size(), T(-0.03), T(0.03), nullptr,
+                     got.data());
   for (std::size_t i = 0; i < batch.size(); ++i) {
     REQUIRE(got[i].face == expected[i].face);
     if (got[i].valid()) CHECK(got[i].t == expected[i].t);
@@ -132,7 +135,8 @@ void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const 
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("tree nearest hit equals brute force: random surfaces and soups, OBB and AABB", T, float, double) {
+TEST_CASE_TEMPLATE("tree nearest hit equals brute force: random surfaces and soups, OBB and AABB",
+                   T, float, double) {
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const auto surface = test::random_surface<T>(seed);
     const auto soup = test::random_soup<T>(seed, 600);
@@ -150,13 +154,16 @@ TEST_CASE_TEMPLATE("tree nearest hit equals brute force: random surfaces and sou
   }
   BuildConfig sah_obb;
   sah_obb.split = SplitRule::sah;
-  CHECK_THROWS_WITH_AS((void)build<Obb<T>>(test::random_soup<T>(1, 10), sah_obb), "SplitRule::sah is for AABB trees only", Error);
+  CHECK_THROWS_WITH_AS((void)build<Obb<T>>(test::random_soup<T>(1, 10), sah_obb),
+                       "SplitRule::sah is for AABB trees only", Error);
 }
 
-TEST_CASE_TEMPLATE("axis-parallel rays through vertices and edges of an axis-aligned grid", T, float, double) {
+TEST_CASE_TEMPLATE("axis-parallel rays through vertices and edges of an axis-aligned grid", T,
+                   float, double) {
   // Rays along z exactly through grid vertices and edge midpoints hit several faces at the same
   // t: the answer must be the lowest face index, as brute force says.
-  const auto plate = make_height_field<T>(T(0), T(0.01), T(0), T(0.01), 10, 10, [](T, T) { return T(0); });
+  const auto plate =
+      make_height_field<T>(T(0), T(0.01), T(0), T(0.01), 10, 10, [](T, T) { return T(0); });
   for (const auto& tree_cfg : {BuildConfig{}, BuildConfig{3, 32, 4096}}) {
     const auto obb = build<Obb<T>>(plate, tree_cfg);
     const auto aabb = build<Aabb<T>>(plate, tree_cfg);
@@ -178,23 +185,28 @@ TEST_CASE_TEMPLATE("degenerate queries: empty tree, NaN ray, empty window", T, f
   const Ray<T> ray{{T(0), T(0), T(1)}, {T(0), T(0), T(-1)}};
   CHECK_FALSE(nearest_hit(empty.view(), ray, T(-1), T(1)).valid());
   CHECK_FALSE(nearest_hit(collapse_to_wide(empty).view(), ray, T(-1), T(1)).valid());
-  const auto plate = make_height_field<T>(T(-1), T(1), T(-1), T(1), 4, 4, [](T, T) { return T(0); });
+  const auto plate =
+      make_height_field<T>(T(-1), T(1), T(-1), T(1), 4, 4, [](T, T) { return T(0); });
   const auto tree = build<Obb<T>>(plate);
   CHECK(nearest_hit(tree.view(), ray, T(-2), T(2)).valid());
   const T nan = std::numeric_limits<T>::quiet_NaN();
-  CHECK_FALSE(nearest_hit(tree.view(), Ray<T>{{nan, T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-2), T(2)).valid());
+  CHECK_FALSE(nearest_hit(tree.view(), Ray<T>{{nan, T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-2), T(2))
+                  .valid());
   CHECK_FALSE(nearest_hit(tree.view(), ray, T(2), T(-2)).valid());
   CHECK_FALSE(nearest_hit(tree.view(), ray, T(-0.5), T(0.5)).valid());  // plane at t = 1
   const auto wide = build_wide(seq, plate);
   CHECK(nearest_hit(wide.view(), ray, T(-2), T(2)).valid());
-  CHECK_FALSE(nearest_hit(wide.view(), Ray<T>{{nan, T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-2), T(2)).valid());
+  CHECK_FALSE(nearest_hit(wide.view(), Ray<T>{{nan, T(0), T(1)}, {T(0), T(0), T(-1)}}, T(-2), T(2))
+                  .valid());
   CHECK_FALSE(nearest_hit(wide.view(), ray, T(-0.5), T(0.5)).valid());
   // A single-triangle mesh: the root is one leaf lane.
-  const TriangleMesh<T> one({{T(-1), T(-1), T(0)}, {T(1), T(-1), T(0)}, {T(0), T(1), T(0)}}, {{0, 1, 2}});
+  const TriangleMesh<T> one({{T(-1), T(-1), T(0)}, {T(1), T(-1), T(0)}, {T(0), T(1), T(0)}},
+                            {{0, 1, 2}});
   CHECK(nearest_hit(build_wide(seq, one).view(), ray, T(-2), T(2)).face == 0);
 }
 
-TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact test accepts", T, float, double) {
+TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact test accepts", T,
+                   float, double) {
   // Adversarial cases for the conservative float test: rays through or next to edges and vertices
   // (barycentrics within 1e-9..1e-3 of the boundary), near-parallel rays, slivers, tiny and large
   // triangles, and meshes far from the origin (1 mm triangles 100 m away). Whenever the exact
@@ -231,13 +243,23 @@ TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact tes
     double bu = u01(rng), bv = u01(rng) * (1 - bu);
     const double nudge = std::pow(10.0, -3.0 - 6.0 * u01(rng)) * (u01(rng) < 0.5 ? -1 : 1);
     switch (trial % 5) {
-      case 0: bu = nudge; break;
-      case 1: bv = nudge; break;
-      case 2: bv = 1 - bu + nudge; break;
-      case 3: bu = nudge, bv = -nudge; break;
-      default: break;
+      case 0:
+        bu = nudge;
+        break;
+      case 1:
+        bv = nudge;
+        break;
+      case 2:
+        bv = 1 - bu + nudge;
+        break;
+      case 3:
+        bu = nudge, bv = -nudge;
+        break;
+      default:
+        break;
     }
-    const Vec3<double> target = cast<double>(t0.v0) + cast<double>(t0.e1) * bu + cast<double>(t0.e2) * bv;
+    const Vec3<double> target =
+        cast<double>(t0.v0) + cast<double>(t0.e1) * bu + cast<double>(t0.e2) * bv;
     Vec3<double> dir = unit();
     if (trial % 11 == 0) {  // nearly parallel to the triangle's plane
       const Vec3<double> n = cross(cast<double>(t0.e1), cast<double>(t0.e2));
@@ -245,7 +267,8 @@ TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact tes
       dir = (dir * (1.0 / std::sqrt(dot(dir, dir)))) + unit() * 1e-5;
     }
     const Ray<T> ray{cast<T>(target - dir * (size * 3 * u01(rng))), cast<T>(dir)};
-    const int keep = detail::block_candidates<T>(blk, detail::make_block_ray(ray, float(off + 2 * size)));
+    const int keep =
+        detail::block_candidates<T>(blk, detail::make_block_ray(ray, float(off + 2 * size)));
     CHECK((keep >> blk.count) == 0);
     for (std::uint32_t k = 0; k < blk.count; ++k) {
       const bool hit = intersect(tris[k], ray, -infinity<T>(), infinity<T>(), 0).valid();
@@ -254,7 +277,8 @@ TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact tes
         ++accepted;
         if (std::abs(nudge) < 1e-5 && k == 0 && trial % 5 < 4) ++near_boundary;
         if (!kept) {
-          CHECK_MESSAGE(kept, "trial " << trial << " lane " << k << " size " << size << " offset " << off);
+          CHECK_MESSAGE(
+              kept, "trial " << trial << " lane " << k << " size " << size << " offset " << off);
         }
       } else if (k > 0 && off <= 1e3 * size) {  // other triangles, resolvable in float
         ++misses;
@@ -262,8 +286,8 @@ TEST_CASE_TEMPLATE("leaf-block float pre-test keeps every triangle the exact tes
       }
     }
   }
-  MESSAGE("accepted " << accepted << ", near the boundary " << near_boundary << ", misses kept " << kept_misses << " of "
-                      << misses);
+  MESSAGE("accepted " << accepted << ", near the boundary " << near_boundary << ", misses kept "
+                      << kept_misses << " of " << misses);
   CHECK(near_boundary > 1000);
   CHECK(double(kept_misses) < 0.1 * double(misses));
 }
@@ -296,7 +320,8 @@ TEST_CASE("real knee: tibia casting rays against the femur tree equal brute forc
   CHECK(tibia.face_count() == 8602);
   const auto tree = build<Obb<double>>(femur);
   const auto wide = build_wide(seq, femur);
-  const auto ftree = build<Obb<float>>(read_stl<float>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl"));
+  const auto ftree =
+      build<Obb<float>>(read_stl<float>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl"));
   int hits = 0;
   for (std::size_t f = 0; f < tibia.face_count(); f += 23) {
     const Ray<double> ray{tibia.centroids()[f], tibia.normals()[f]};
@@ -308,7 +333,8 @@ TEST_CASE("real knee: tibia casting rays against the femur tree equal brute forc
       ++hits;
       CHECK(a.t == b.t);
       // float agrees on hit/miss and distance except at rays grazing an edge (2 um tolerance).
-      const RayHit<float> c = nearest_hit(ftree.view(), Ray<float>{cast<float>(ray.origin), cast<float>(ray.dir)}, -0.01f, 0.01f);
+      const RayHit<float> c = nearest_hit(
+          ftree.view(), Ray<float>{cast<float>(ray.origin), cast<float>(ray.dir)}, -0.01f, 0.01f);
       if (c.valid()) CHECK(std::abs(double(c.t) - a.t) < 2e-6);
     }
   }

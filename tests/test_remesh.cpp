@@ -3,18 +3,19 @@
 #include <doctest/doctest.h>
 
 #include <raycontact/mesh/diagnostics.hpp>
+#include <raycontact/query/box_census.hpp>
 #include <raycontact/remeshing/remesh.hpp>
 #include <raycontact/remeshing/subdivide.hpp>
-#include <raycontact/query/box_census.hpp>
 
 #include "helpers.hpp"
 
 using namespace raycontact;
 
-
-TEST_CASE("remesh: a flat square to coarser and finer densities keeps plane, outline and orientation") {
+TEST_CASE(
+    "remesh: a flat square to coarser and finer densities keeps plane, outline and orientation") {
   // 20 x 20 mm square at ~2 triangles/mm^2 (diagonals alternate), normals +z.
-  const auto square = make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 28, 28, [](double, double) { return 0.0; });
+  const auto square = make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 28, 28,
+                                                [](double, double) { return 0.0; });
   for (double density : {0.2, 1.0, 8.0, 30.0}) {
     INFO("density " << density);
     RemeshConfig cfg;
@@ -42,7 +43,8 @@ TEST_CASE("remesh: a sphere cap stays on the input surface") {
   double sagitta = 0;
   for (const auto& f : cap.faces())
     for (int k = 0; k < 3; ++k) {
-      const double e = norm(cap.vertices()[f[std::size_t(k)]] - cap.vertices()[f[std::size_t((k + 1) % 3)]]);
+      const double e =
+          norm(cap.vertices()[f[std::size_t(k)]] - cap.vertices()[f[std::size_t((k + 1) % 3)]]);
       sagitta = std::max(sagitta, e * e / (8 * r));
     }
   RemeshConfig cfg;
@@ -58,7 +60,8 @@ TEST_CASE("remesh: a sphere cap stays on the input surface") {
     CHECK(d <= 1e-12);
     CHECK(d >= -sagitta - 1e-9);
   }
-  for (std::size_t f = 0; f < m.face_count(); ++f) CHECK(m.normals()[f].z < 0);  // outward (down), as the input
+  for (std::size_t f = 0; f < m.face_count(); ++f)
+    CHECK(m.normals()[f].z < 0);  // outward (down), as the input
 }
 
 TEST_CASE("remesh: the real tibial cartilage to the paper's converged density") {
@@ -76,25 +79,30 @@ TEST_CASE("remesh: the real tibial cartilage to the paper's converged density") 
 }
 
 TEST_CASE("remesh: bad input is rejected with a reason") {
-  const auto plate = make_height_field<double>(0, 0.01, 0, 0.01, 4, 4, [](double, double) { return 0.0; });
+  const auto plate =
+      make_height_field<double>(0, 0.01, 0, 0.01, 4, 4, [](double, double) { return 0.0; });
   RemeshConfig cfg;
   cfg.density_per_mm2 = 0;
   CHECK(test::error_of([&] { (void)remesh(plate, cfg); }).find("density") != std::string::npos);
   cfg.density_per_mm2 = std::nan("");
   CHECK(test::error_of([&] { (void)remesh(plate, cfg); }).find("density") != std::string::npos);
   cfg.density_per_mm2 = 1;
-  CHECK(test::error_of([&] { (void)remesh(TriangleMesh<double>{}, cfg); }).find("empty") != std::string::npos);
+  CHECK(test::error_of([&] { (void)remesh(TriangleMesh<double>{}, cfg); }).find("empty") !=
+        std::string::npos);
   // One face flipped: inconsistent orientation.
   auto faces = plate.faces();
   std::swap(faces[3][1], faces[3][2]);
   const TriangleMesh<double> flipped(plate.vertices(), faces);
-  CHECK(test::error_of([&] { (void)remesh(flipped, cfg); }).find("inconsistently oriented") != std::string::npos);
+  CHECK(test::error_of([&] { (void)remesh(flipped, cfg); }).find("inconsistently oriented") !=
+        std::string::npos);
   // Three faces on one edge: non-manifold.
   auto v = plate.vertices();
   auto f2 = plate.faces();
   v.push_back({0.005, 0.005, 0.004});
   f2.push_back({f2[0][0], f2[0][1], std::uint32_t(v.size() - 1)});
-  CHECK(test::error_of([&] { (void)remesh(TriangleMesh<double>(v, f2), cfg); }).find("non-manifold") != std::string::npos);
+  CHECK(test::error_of([&] {
+          (void)remesh(TriangleMesh<double>(v, f2), cfg);
+        }).find("non-manifold") != std::string::npos);
 }
 
 TEST_CASE("box census: finds every triangle hit; false positives are hit boxes with no hit below") {
@@ -108,9 +116,11 @@ TEST_CASE("box census: finds every triangle hit; false positives are hit boxes w
       std::uint64_t want = 0;  // brute force: triangles hit in the window
       for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         RayHit<double> h = RayHit<double>::none();
-        want += detail::improve(mesh.triangle(f), ray, -0.01, 0.01, std::int32_t(f), QueryOptions{}, h);
+        want +=
+            detail::improve(mesh.triangle(f), ray, -0.01, 0.01, std::int32_t(f), QueryOptions{}, h);
       }
-      for (const BoxCensus& c : {box_census(obb.view(), ray, -0.01, 0.01), box_census(aabb.view(), ray, -0.01, 0.01)}) {
+      for (const BoxCensus& c :
+           {box_census(obb.view(), ray, -0.01, 0.01), box_census(aabb.view(), ray, -0.01, 0.01)}) {
         CHECK(c.triangles_hit == want);
         CHECK(c.false_positives <= c.boxes_hit);
         if (want == 0) CHECK(c.false_positives == c.boxes_hit);
@@ -130,8 +140,10 @@ TEST_CASE("midpoint subdivision: 4x faces, the same surface, area and orientatio
   test::check_clean_mesh(s2);
   CHECK(diagnose(s2).boundary_edges == 4 * diagnose(cap).boundary_edges);
   const MeshDiagnostics q0 = diagnose(cap), q2 = diagnose(s2);
-  CHECK(q2.area * 1e6 == doctest::Approx(q0.area * 1e6).epsilon(1e-12));  // flat pieces: area unchanged
+  CHECK(q2.area * 1e6 ==
+        doctest::Approx(q0.area * 1e6).epsilon(1e-12));  // flat pieces: area unchanged
   CHECK(q2.density_per_mm2 == doctest::Approx(16 * q0.density_per_mm2).epsilon(1e-12));
   for (std::size_t f = 0; f < s2.face_count(); ++f) CHECK(s2.normals()[f].z < 0);
-  for (std::size_t i = 0; i < cap.vertex_count(); ++i) CHECK(s2.vertices()[i].x == cap.vertices()[i].x);  // input vertices first
+  for (std::size_t i = 0; i < cap.vertex_count(); ++i)
+    CHECK(s2.vertices()[i].x == cap.vertices()[i].x);  // input vertices first
 }

@@ -18,14 +18,16 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 Vec6 wrench(const ContactReport<double>& r) {
   Vec6 w;
-  w << r.total.force.x, r.total.force.y, r.total.force.z, r.total.moment.x, r.total.moment.y, r.total.moment.z;
+  w << r.total.force.x, r.total.force.y, r.total.force.z, r.total.moment.x, r.total.moment.y,
+      r.total.moment.z;
   return w;
 }
 
 /// Central differences of the evaluated wrench: steps `hv` (m) for the translations, `hw` (rad)
 /// for the rotations.
 template <class TreeKind>
-Mat6 finite_difference_stiffness(const ContactPair<double, TreeKind>& pair, const Pose<double>& pose, double hv, double hw) {
+Mat6 finite_difference_stiffness(const ContactPair<double, TreeKind>& pair,
+                                 const Pose<double>& pose, double hv, double hw) {
   Mat6 k;
   ContactFields<double> f;
   for (int j = 0; j < 6; ++j) {
@@ -33,7 +35,8 @@ Mat6 finite_difference_stiffness(const ContactPair<double, TreeKind>& pair, cons
     Vec6 e = Vec6::Zero();
     e[j] = h;
     const Vec6 plus = wrench(evaluate(pair, apply_twist(pose, e, pair.config.moment_point), f));
-    const Vec6 minus = wrench(evaluate(pair, apply_twist(pose, Vec6(-e), pair.config.moment_point), f));
+    const Vec6 minus =
+        wrench(evaluate(pair, apply_twist(pose, Vec6(-e), pair.config.moment_point), f));
     k.col(j) = (plus - minus) / (2 * h);
   }
   return k;
@@ -46,7 +49,8 @@ double block_error(const Mat6& a, const Mat6& b) {
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) {
       const double scale = b.block<3, 3>(3 * i, 3 * j).cwiseAbs().maxCoeff();
-      if (scale > 0) worst = std::max(worst, (a - b).block<3, 3>(3 * i, 3 * j).cwiseAbs().maxCoeff() / scale);
+      if (scale > 0)
+        worst = std::max(worst, (a - b).block<3, 3>(3 * i, 3 * j).cwiseAbs().maxCoeff() / scale);
     }
   return worst;
 }
@@ -65,12 +69,14 @@ struct FdComparison {
 };
 
 template <class TreeKind>
-FdComparison compare_with_fd(const ContactPair<double, TreeKind>& pair, const Pose<double>& pose, double hv, double hw) {
+FdComparison compare_with_fd(const ContactPair<double, TreeKind>& pair, const Pose<double>& pose,
+                             double hv, double hw) {
   ContactFields<double> f;
   const auto rep = evaluate(pair, pose, f);
   const auto s = contact_stiffness(pair, pose, f);
   const Mat6 fd = finite_difference_stiffness(pair, pose, hv, hw);
-  return {rep.total.contacting_faces, s.faces, block_error(s.matrix, fd), "analytic\n" + show(s.matrix) + "\nfd\n" + show(fd)};
+  return {rep.total.contacting_faces, s.faces, block_error(s.matrix, fd),
+          "analytic\n" + show(s.matrix) + "\nfd\n" + show(fd)};
 }
 
 }  // namespace
@@ -79,8 +85,10 @@ TEST_CASE("contact stiffness: flat layer on a flat layer, linear law, equals K A
   // Two parallel plates overlapping by 0.3 mm: the normal stiffness is K/h times the contact area,
   // and a tilt about the moment point (the plate centre) gives K/h times the second moment of area.
   const double half = 0.01, h = 0.004;
-  auto plate = make_height_field<double>(-half, half, -half, half, 40, 40, [](double, double) { return 0.0; });
-  auto top = make_height_field<double>(-2 * half, 2 * half, -2 * half, 2 * half, 20, 20, [](double, double) { return 0.0; });
+  auto plate = make_height_field<double>(-half, half, -half, half, 40, 40,
+                                         [](double, double) { return 0.0; });
+  auto top = make_height_field<double>(-2 * half, 2 * half, -2 * half, 2 * half, 20, 20,
+                                       [](double, double) { return 0.0; });
   top.flip_orientation();  // target normals face down, toward the casting plate
   ContactConfig<double> cfg;
   cfg.law = PressureLaw::linear;
@@ -101,20 +109,25 @@ TEST_CASE("contact stiffness: flat layer on a flat layer, linear law, equals K A
   // force turning with the normal) cancel.
   double second_moment = 0;
   for (std::size_t i = 0; i < pair.casting.face_count(); ++i)
-    second_moment += pair.casting.areas()[i] * pair.casting.centroids()[i].y * pair.casting.centroids()[i].y;
+    second_moment +=
+        pair.casting.areas()[i] * pair.casting.centroids()[i].y * pair.casting.centroids()[i].y;
   CHECK(s.matrix(3, 3) == doctest::Approx(-k * second_moment).epsilon(1e-9));
-  CHECK(s.matrix(2, 3) == doctest::Approx(0).scale(k * area * 1e-9));  // symmetric plate: no coupling
+  CHECK(s.matrix(2, 3) ==
+        doctest::Approx(0).scale(k * area * 1e-9));  // symmetric plate: no coupling
   CHECK(s.grazing_faces == 0);
 }
 
-TEST_CASE("contact stiffness equals central differences: sphere on a layer, both laws, both layer models") {
+TEST_CASE(
+    "contact stiffness equals central differences: sphere on a layer, both laws, both layer "
+    "models") {
   // A smooth target (fine sphere cap) tilted and off-centre, moment point away from the origin.
   // Measured 2e-10 to 5e-10 of each block's largest entry (steps of 0.1 um / 1 urad: almost no
   // hit crosses a target edge within a step); tolerance 1e-7, which still leaves room for
   // rounding on other compilers and catches any wrong term (those are O(1)).
   for (PressureLaw law : {PressureLaw::linear, PressureLaw::logarithmic})
     for (LayerModel layers : {LayerModel::lumped, LayerModel::two_layer}) {
-      auto plate = make_height_field<double>(-0.012, 0.012, -0.012, 0.012, 60, 60, [](double, double) { return 0.0; });
+      auto plate = make_height_field<double>(-0.012, 0.012, -0.012, 0.012, 60, 60,
+                                             [](double, double) { return 0.0; });
       auto cap = make_sphere_cap<double>(0.05, 0.05 - 0.0006, 0.012, 240);
       ContactConfig<double> cfg;
       cfg.law = law;
@@ -122,14 +135,16 @@ TEST_CASE("contact stiffness equals central differences: sphere on a layer, both
       cfg.min_proximity = 0;
       cfg.max_proximity = 0.003;
       cfg.moment_point = {0.002, -0.001, 0.01};
-      const auto pair = make_contact_pair(seq, std::move(plate), std::move(cap), Layer<double>{10e6, 0.45, 0.002},
-                                          Layer<double>{6e6, 0.4, 0.0025}, cfg);
+      const auto pair =
+          make_contact_pair(seq, std::move(plate), std::move(cap), Layer<double>{10e6, 0.45, 0.002},
+                            Layer<double>{6e6, 0.4, 0.0025}, cfg);
       Pose<double> pose = Pose<double>::Identity();
       pose.translate(Eigen::Vector3d(0.0015, -0.001, 0.0001));
       pose.rotate(Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 0.5, 0).normalized()));
       const FdComparison c = compare_with_fd(pair, pose, 1e-7, 1e-6);
       REQUIRE(c.contacting_faces > 200);
-      MESSAGE("sphere, law " << int(law) << " layers " << int(layers) << ": stiffness vs central differences " << c.error);
+      MESSAGE("sphere, law " << int(law) << " layers " << int(layers)
+                             << ": stiffness vs central differences " << c.error);
       INFO(c.matrices);
       CHECK(c.error < 1e-7);
       CHECK(c.stiffness_faces == c.contacting_faces);
@@ -145,7 +160,8 @@ TEST_CASE("contact stiffness equals central differences on the synthetic knee (t
   cfg.law = PressureLaw::logarithmic;
   cfg.min_proximity = -0.003;
   cfg.max_proximity = 0.006;
-  auto pair = make_contact_pair(seq, knee.tibia_cartilage, knee.femur_cartilage, Layer<double>{}, Layer<double>{}, cfg);
+  auto pair = make_contact_pair(seq, knee.tibia_cartilage, knee.femur_cartilage, Layer<double>{},
+                                Layer<double>{}, cfg);
   // Uniform thickness here: with per-face thickness the pressure also jumps where a hit crosses
   // onto a target face of another thickness, a derivative the analytic stiffness leaves out by
   // design (each hit stays on its triangle, thickness included); measured on this knee with the
@@ -156,27 +172,32 @@ TEST_CASE("contact stiffness equals central differences on the synthetic knee (t
   pose.rotate(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()));
   const FdComparison c = compare_with_fd(pair, pose, 2e-7, 2e-6);
   REQUIRE(c.contacting_faces > 500);
-  MESSAGE("synthetic knee 10 tri/mm^2: " << c.stiffness_faces << " faces, stiffness vs central differences " << c.error);
+  MESSAGE("synthetic knee 10 tri/mm^2: " << c.stiffness_faces
+                                         << " faces, stiffness vs central differences " << c.error);
   INFO(c.matrices);
   CHECK(c.error < 2e-3);
   ContactFields<double> f;
   evaluate(pair, pose, f);
-  CHECK(contact_stiffness(pair, pose, f).matrix(1, 1) < 0);  // pushing the tibia up (+y) into the femur pushes it back down harder
+  CHECK(contact_stiffness(pair, pose, f).matrix(1, 1) <
+        0);  // pushing the tibia up (+y) into the femur pushes it back down harder
 }
 
 TEST_CASE("contact stiffness: no contact is zero; fields from another pair are rejected") {
-  auto plate = make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 8, 8, [](double, double) { return 0.0; });
+  auto plate =
+      make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 8, 8, [](double, double) { return 0.0; });
   auto cap = make_sphere_cap<double>(0.05, 0.05 + 0.001, 0.01, 16);  // 1 mm gap
   ContactConfig<double> cfg;
   cfg.min_proximity = -0.003;
   cfg.max_proximity = 0.003;
-  const auto pair = make_contact_pair(seq, std::move(plate), std::move(cap), Layer<double>{}, Layer<double>{}, cfg);
+  const auto pair = make_contact_pair(seq, std::move(plate), std::move(cap), Layer<double>{},
+                                      Layer<double>{}, cfg);
   ContactFields<double> f;
   evaluate(pair, Pose<double>::Identity(), f);
   const auto s = contact_stiffness(pair, Pose<double>::Identity(), f);
   CHECK(s.faces == 0);
   CHECK(s.matrix.isZero(0));
   f.pressure.pop_back();
-  CHECK(test::error_of([&] { (void)contact_stiffness(pair, Pose<double>::Identity(), f); }).find("evaluate the pair") !=
-        std::string::npos);
+  CHECK(test::error_of([&] {
+          (void)contact_stiffness(pair, Pose<double>::Identity(), f);
+        }).find("evaluate the pair") != std::string::npos);
 }

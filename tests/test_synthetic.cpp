@@ -36,8 +36,10 @@ TEST_CASE("synthetic knee: valid near-uniform meshes at the requested density") 
     CHECK(k.femur_region.size() == k.femur_cartilage.face_count());
     CHECK(k.tibia_thickness.size() == k.tibia_cartilage.face_count());
   }
-  CHECK(test::error_of([] { (void)make_synthetic_knee<double>(0.0); }).find("density") != std::string::npos);
-  CHECK(test::error_of([] { (void)make_synthetic_knee<double>(std::nan("")); }).find("density") != std::string::npos);
+  CHECK(test::error_of([] { (void)make_synthetic_knee<double>(0.0); }).find("density") !=
+        std::string::npos);
+  CHECK(test::error_of([] { (void)make_synthetic_knee<double>(std::nan("")); }).find("density") !=
+        std::string::npos);
 }
 
 TEST_CASE("synthetic knee: adult-knee dimensions, and surfaces on their generating shapes") {
@@ -71,8 +73,11 @@ TEST_CASE("synthetic knee: adult-knee dimensions, and surfaces on their generati
 TEST_CASE("synthetic knee: bone rays measure the generating thickness field, 2-3 mm") {
   const SyntheticKnee<double> k = make_synthetic_knee<double>(6.0);
   const std::pair<const TriangleMesh<double>*, const TriangleMesh<double>*> pairs[] = {
-      {&k.femur_cartilage, &k.femur_bone}, {&k.tibia_cartilage, &k.tibia_bone}, {&k.patella_cartilage, &k.patella_bone}};
-  const std::vector<double>* want[] = {&k.femur_thickness, &k.tibia_thickness, &k.patella_thickness};
+      {&k.femur_cartilage, &k.femur_bone},
+      {&k.tibia_cartilage, &k.tibia_bone},
+      {&k.patella_cartilage, &k.patella_bone}};
+  const std::vector<double>* want[] = {&k.femur_thickness, &k.tibia_thickness,
+                                       &k.patella_thickness};
   for (int i = 0; i < 3; ++i) {
     const auto tree = build_wide(seq, *pairs[i].second, BuildConfig{});
     const ThicknessResult<double> th = compute_thickness(seq, *pairs[i].first, tree);
@@ -110,15 +115,17 @@ TEST_CASE("synthetic knee: light contact at the model pose, more load medially w
     } else {
       CHECK(fy > previous);
       CHECK(-r.regions[0].force.y > -r.regions[1].force.y);  // medial carries more
-      CHECK(r.regions[0].center_of_pressure.z < 0);         // medial is z < 0 (right knee)
+      CHECK(r.regions[0].center_of_pressure.z < 0);          // medial is z < 0 (right knee)
       CHECK(r.regions[1].center_of_pressure.z > 0);
     }
     previous = fy;
   }
-  // The patella seats in the trochlear groove: pushed posteriorly it takes load, centred near z = 1 mm.
+  // The patella seats in the trochlear groove: pushed posteriorly it takes load, centred near z = 1
+  // mm.
   auto pf = make_contact_pair(seq, k.patella_cartilage, k.femur_cartilage, l, l);
   Pose<double> pose = Pose<double>::Identity();
-  pose.translation() = Eigen::Vector3d(k.patella_origin.x - 1e-3, k.patella_origin.y, k.patella_origin.z);
+  pose.translation() =
+      Eigen::Vector3d(k.patella_origin.x - 1e-3, k.patella_origin.y, k.patella_origin.z);
   const ContactReport<double> r = evaluate(seq, pf, pose, fields);
   CHECK(r.total.force.x > 100);
   CHECK(std::abs(r.total.force.y) < 1e-3 * r.total.force.x);

@@ -19,10 +19,10 @@
 #include <vector>
 
 #include <raycontact/mesh/diagnostics.hpp>
-#include <raycontact/remeshing/subdivide.hpp>
-#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/remeshing/subdivide.hpp>
 #include <raycontact/synthetic.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "../keep_freed_memory.hpp"
 
@@ -91,7 +91,8 @@ std::vector<Ray<double>> rays_of(const TriangleMesh<double>& m) {
 double min_barycentric(const TriangleMesh<double>& m, std::size_t f, const Vec3<double>& p) {
   const TriangleEdges<double> t = m.triangle(f);
   const Vec3<double> w = p - t.v0;
-  const double d00 = dot(t.e1, t.e1), d01 = dot(t.e1, t.e2), d11 = dot(t.e2, t.e2), d20 = dot(w, t.e1), d21 = dot(w, t.e2);
+  const double d00 = dot(t.e1, t.e1), d01 = dot(t.e1, t.e2), d11 = dot(t.e2, t.e2),
+               d20 = dot(w, t.e1), d21 = dot(w, t.e2);
   const double den = d00 * d11 - d01 * d01;
   const double v = (d11 * d20 - d01 * d21) / den, u = (d00 * d21 - d01 * d20) / den;
   return std::min({1.0 - v - u, v, u});
@@ -104,7 +105,8 @@ struct Row {
 };
 
 /// Compares a peer's samples with raycontact's: throws on a non-grazing mismatch.
-std::size_t check(const Case& c, const std::vector<Sample>& ref, const std::vector<Sample>& got, const std::string& who, double tol) {
+std::size_t check(const Case& c, const std::vector<Sample>& ref, const std::vector<Sample>& got,
+                  const std::string& who, double tol) {
   std::size_t grazing = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     const bool hr = !std::isnan(ref[i].t), hg = !std::isnan(got[i].t);
@@ -117,13 +119,15 @@ std::size_t check(const Case& c, const std::vector<Sample>& ref, const std::vect
       ++grazing;
       continue;
     }
-    throw Error(c.name + ": " + who + " disagrees with raycontact on ray " + std::to_string(i) + " (raycontact t = " +
-                std::to_string(ref[i].t) + ", " + who + " t = " + std::to_string(got[i].t) + ")");
+    throw Error(c.name + ": " + who + " disagrees with raycontact on ray " + std::to_string(i) +
+                " (raycontact t = " + std::to_string(ref[i].t) + ", " + who +
+                " t = " + std::to_string(got[i].t) + ")");
   }
   return grazing;
 }
 
-/// Simbody's queries degrade sharply with size (22 s per loop at 131,072 faces): larger targets skip it.
+/// Simbody's queries degrade sharply with size (22 s per loop at 131,072 faces): larger targets
+/// skip it.
 constexpr std::size_t kSimbodyMaxFaces = 150000;
 
 std::vector<Row> run_case(const Case& c, int repeats) {
@@ -140,51 +144,77 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       ref[i] = {h.valid() ? h.t : std::nan(""), h.face};
     }
     std::vector<RayHit<double>> hits(n);
-    auto agree = [&](const std::string& who) {  // every timed raycontact variant returns the reference faces
-      for (std::size_t i = 0; i < n; ++i)
-        if (hits[i].face != ref[i].face) throw Error(c.name + ": " + who + " differs from the reference on ray " + std::to_string(i));
-    };
+    auto agree =
+        [&](const std::string& who) {  // every timed raycontact variant returns the reference faces
+          for (std::size_t i = 0; i < n; ++i)
+            if (hits[i].face != ref[i].face)
+              throw Error(c.name + ": " + who + " differs from the reference on ray " +
+                          std::to_string(i));
+        };
     // The library's batch call (interleaved traversals, as evaluate() uses), then one call per ray.
-    const Timing cold = time_it([&] {
-      nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, nullptr, hits.data());
-    }, repeats);
+    const Timing cold = time_it(
+        [&] {
+          nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, nullptr, hits.data());
+        },
+        repeats);
     agree("seq cold");
-    const double tree_mb = double(tree.nodes.size() * sizeof(WideNode) + tree.blocks.size() * sizeof(tree.blocks[0]) +
-                                  (tree.face_ids.size() + tree.face_slots.size()) * sizeof(std::uint32_t)) / 1e6;
+    const double tree_mb =
+        double(tree.nodes.size() * sizeof(WideNode) + tree.blocks.size() * sizeof(tree.blocks[0]) +
+               (tree.face_ids.size() + tree.face_slots.size()) * sizeof(std::uint32_t)) /
+        1e6;
     char mem[64];
     std::snprintf(mem, sizeof mem, "tree %.1f MB", tree_mb);
     rows.push_back({"raycontact seq, cold (wide tree)", b, cold, mem});
-    const Timing single = time_it([&] {
-      for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
-    }, repeats);
+    const Timing single = time_it(
+        [&] {
+          for (std::size_t i = 0; i < n; ++i)
+            hits[i] = nearest_hit(view, c.rays[i], -kWindow, kWindow);
+        },
+        repeats);
     agree("seq cold, one call per ray");
     rows.push_back({"raycontact seq, cold, one nearest_hit call per ray", b, single, ""});
     std::vector<RayHit<double>> seeds(n);
-    const Timing warm = time_it([&] {
-      for (std::size_t i = 0; i < n; ++i)
-        seeds[i] = hits[i].valid() ? intersect_face(view, c.rays[i], -kWindow, kWindow, hits[i].face) : RayHit<double>::none();
-      nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, seeds.data(), hits.data());
-    }, repeats);
+    const Timing warm = time_it(
+        [&] {
+          for (std::size_t i = 0; i < n; ++i)
+            seeds[i] = hits[i].valid()
+                           ? intersect_face(view, c.rays[i], -kWindow, kWindow, hits[i].face)
+                           : RayHit<double>::none();
+          nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, seeds.data(),
+                                  hits.data());
+        },
+        repeats);
     agree("seq warm");
     rows.push_back({"raycontact seq, warm (cached face)", b, warm, ""});
-    const Timing para = time_it([&] {
-      for_each_range(par, n, [&](std::size_t a, std::size_t e) {
-        nearest_hits<double, 4>(view, c.rays.data() + a, e - a, -kWindow, kWindow, nullptr, hits.data() + a);
-      });
-    }, repeats);
+    const Timing para = time_it(
+        [&] {
+          for_each_range(par, n, [&](std::size_t a, std::size_t e) {
+            nearest_hits<double, 4>(view, c.rays.data() + a, e - a, -kWindow, kWindow, nullptr,
+                                    hits.data() + a);
+          });
+        },
+        repeats);
     agree("par");
-    rows.push_back({"raycontact par (" + std::to_string(par.thread_count()) + " threads)", b, para, ""});
+    rows.push_back(
+        {"raycontact par (" + std::to_string(par.thread_count()) + " threads)", b, para, ""});
     const auto obb = build<Obb<double>>(seq, c.target, BuildConfig{});
-    const Timing bo = time_it([&] { (void)build<Obb<double>>(seq, c.target, BuildConfig{}); }, repeats);
-    const Timing qo = time_it([&] {
-      for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(obb.view(), c.rays[i], -kWindow, kWindow);
-    }, std::max(3, repeats / 2));
+    const Timing bo =
+        time_it([&] { (void)build<Obb<double>>(seq, c.target, BuildConfig{}); }, repeats);
+    const Timing qo = time_it(
+        [&] {
+          for (std::size_t i = 0; i < n; ++i)
+            hits[i] = nearest_hit(obb.view(), c.rays[i], -kWindow, kWindow);
+        },
+        std::max(3, repeats / 2));
     agree("OBB tree");
     rows.push_back({"raycontact seq, paper's binary OBB tree", bo, qo, ""});
     if (c.brute) {  // quadratic: measured at the base density only
-      const Timing brute = time_it([&] {
-        for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit_brute_force(c.target, c.rays[i], -kWindow, kWindow);
-      }, repeats);
+      const Timing brute = time_it(
+          [&] {
+            for (std::size_t i = 0; i < n; ++i)
+              hits[i] = nearest_hit_brute_force(c.target, c.rays[i], -kWindow, kWindow);
+          },
+          repeats);
       agree("brute force");
       rows.push_back({"brute force loop", {}, brute, ""});
     }
@@ -194,21 +224,31 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     RTCDevice dev = rtcNewDevice(mt ? nullptr : "threads=1");
     static std::atomic<long long> embree_bytes{0};  // live bytes Embree allocated (memory monitor)
     embree_bytes = 0;
-    rtcSetDeviceMemoryMonitorFunction(dev, [](void*, ssize_t bytes, bool) { embree_bytes += bytes; return true; }, nullptr);
+    rtcSetDeviceMemoryMonitorFunction(
+        dev,
+        [](void*, ssize_t bytes, bool) {
+          embree_bytes += bytes;
+          return true;
+        },
+        nullptr);
     std::vector<float> vb;
-    for (const auto& v : c.target.vertices()) vb.insert(vb.end(), {float(v.x), float(v.y), float(v.z)});
+    for (const auto& v : c.target.vertices())
+      vb.insert(vb.end(), {float(v.x), float(v.y), float(v.z)});
     RTCScene scene = nullptr;
     auto make = [&] {
       if (scene) rtcReleaseScene(scene);
       scene = rtcNewScene(dev);
       RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
-      float* vbuf = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                                c.target.vertex_count()));
+      float* vbuf = static_cast<float*>(
+          rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                  3 * sizeof(float), c.target.vertex_count()));
       std::copy(vb.begin(), vb.end(), vbuf);
-      unsigned* ibuf = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                                      c.target.face_count()));
+      unsigned* ibuf = static_cast<unsigned*>(
+          rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                  3 * sizeof(unsigned), c.target.face_count()));
       for (std::size_t f = 0; f < c.target.face_count(); ++f)
-        for (int k = 0; k < 3; ++k) ibuf[3 * f + std::size_t(k)] = c.target.faces()[f][std::size_t(k)];
+        for (int k = 0; k < 3; ++k)
+          ibuf[3 * f + std::size_t(k)] = c.target.faces()[f][std::size_t(k)];
       rtcCommitGeometry(g);
       rtcAttachGeometry(scene, g);
       rtcReleaseGeometry(g);
@@ -216,7 +256,8 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     };
     const Timing b = time_it(make, repeats);
     char mem[96];
-    std::snprintf(mem, sizeof mem, "scene %.1f MB (with its vertex and index buffers), ", double(embree_bytes.load()) / 1e6);
+    std::snprintf(mem, sizeof mem, "scene %.1f MB (with its vertex and index buffers), ",
+                  double(embree_bytes.load()) / 1e6);
     const std::string scene_mb = mem;
     std::vector<Sample> got(n);
     auto one = [&](std::size_t i) {
@@ -226,23 +267,35 @@ std::vector<Row> run_case(const Case& c, int repeats) {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         RTCRayHit rh;
-        rh.ray.org_x = float(c.rays[i].origin.x), rh.ray.org_y = float(c.rays[i].origin.y), rh.ray.org_z = float(c.rays[i].origin.z);
-        rh.ray.dir_x = float(sg * c.rays[i].dir.x), rh.ray.dir_y = float(sg * c.rays[i].dir.y), rh.ray.dir_z = float(sg * c.rays[i].dir.z);
-        rh.ray.tnear = 0.0f, rh.ray.tfar = float(kWindow), rh.ray.mask = ~0u, rh.ray.flags = 0, rh.ray.time = 0;
+        rh.ray.org_x = float(c.rays[i].origin.x), rh.ray.org_y = float(c.rays[i].origin.y),
+        rh.ray.org_z = float(c.rays[i].origin.z);
+        rh.ray.dir_x = float(sg * c.rays[i].dir.x), rh.ray.dir_y = float(sg * c.rays[i].dir.y),
+        rh.ray.dir_z = float(sg * c.rays[i].dir.z);
+        rh.ray.tnear = 0.0f, rh.ray.tfar = float(kWindow), rh.ray.mask = ~0u, rh.ray.flags = 0,
+        rh.ray.time = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(scene, &ctx, &rh);
-        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && (std::isnan(best.t) || rh.ray.tfar < std::abs(best.t)))
+        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
+            (std::isnan(best.t) || rh.ray.tfar < std::abs(best.t)))
           best = {sg * double(rh.ray.tfar), std::int64_t(rh.hit.primID)};
       }
       got[i] = best;
     };
     for (std::size_t i = 0; i < n; ++i) one(i);
     const std::size_t graze = check(c, ref, got, "Embree", 2e-6);
-    const Timing q = time_it([&] {
-      if (mt) parallel_for(n, [&](std::size_t a, std::size_t e) { for (std::size_t i = a; i < e; ++i) one(i); });
-      else for (std::size_t i = 0; i < n; ++i) one(i);
-    }, repeats);
-    rows.push_back({std::string("Embree rtcIntersect1 loop, ") + (mt ? std::to_string(threads()) + " threads" : "1 thread"), b, q,
+    const Timing q = time_it(
+        [&] {
+          if (mt)
+            parallel_for(n, [&](std::size_t a, std::size_t e) {
+              for (std::size_t i = a; i < e; ++i) one(i);
+            });
+          else
+            for (std::size_t i = 0; i < n; ++i) one(i);
+        },
+        repeats);
+    rows.push_back({std::string("Embree rtcIntersect1 loop, ") +
+                        (mt ? std::to_string(threads()) + " threads" : "1 thread"),
+                    b, q,
                     (mt ? std::string() : scene_mb) + std::to_string(graze) + " grazing rays"});
     auto packets = [&](std::size_t a, std::size_t e) {
       for (std::size_t i0 = a; i0 < e; i0 += 16) {
@@ -254,9 +307,12 @@ std::vector<Row> run_case(const Case& c, int repeats) {
             const std::size_t i = i0 + std::size_t(k);
             valid[k] = i < e ? -1 : 0;
             const Ray<double>& r = c.rays[std::min(i, e - 1)];
-            rh.ray.org_x[k] = float(r.origin.x), rh.ray.org_y[k] = float(r.origin.y), rh.ray.org_z[k] = float(r.origin.z);
-            rh.ray.dir_x[k] = sg * float(r.dir.x), rh.ray.dir_y[k] = sg * float(r.dir.y), rh.ray.dir_z[k] = sg * float(r.dir.z);
-            rh.ray.tnear[k] = 0, rh.ray.tfar[k] = float(kWindow), rh.ray.mask[k] = ~0u, rh.ray.flags[k] = 0, rh.ray.time[k] = 0;
+            rh.ray.org_x[k] = float(r.origin.x), rh.ray.org_y[k] = float(r.origin.y),
+            rh.ray.org_z[k] = float(r.origin.z);
+            rh.ray.dir_x[k] = sg * float(r.dir.x), rh.ray.dir_y[k] = sg * float(r.dir.y),
+            rh.ray.dir_z[k] = sg * float(r.dir.z);
+            rh.ray.tnear[k] = 0, rh.ray.tfar[k] = float(kWindow), rh.ray.mask[k] = ~0u,
+            rh.ray.flags[k] = 0, rh.ray.time[k] = 0;
             rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           }
           RTCIntersectContext ctx;
@@ -265,7 +321,8 @@ std::vector<Row> run_case(const Case& c, int repeats) {
           for (int k = 0; k < 16; ++k) {
             const std::size_t i = i0 + std::size_t(k);
             if (i >= e || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
-            if (s == 0 || std::isnan(got[i].t) || rh.ray.tfar[k] < std::abs(got[i].t)) got[i] = {sg * double(rh.ray.tfar[k]), rh.hit.primID[k]};
+            if (s == 0 || std::isnan(got[i].t) || rh.ray.tfar[k] < std::abs(got[i].t))
+              got[i] = {sg * double(rh.ray.tfar[k]), rh.hit.primID[k]};
           }
         }
       }
@@ -273,20 +330,28 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     std::fill(got.begin(), got.end(), Sample{std::nan(""), -1});
     packets(0, n);
     const std::size_t graze16 = check(c, ref, got, "Embree 16-ray packets", 2e-6);
-    const Timing q16 = time_it([&] {
-      if (mt) parallel_for(n, [&](std::size_t a, std::size_t e) { packets(a, e); });
-      else packets(0, n);
-    }, repeats);
-    rows.push_back({std::string("Embree rtcIntersect16 packets, ") + (mt ? std::to_string(threads()) + " threads" : "1 thread"), b, q16,
-                    std::to_string(graze16) + " grazing rays"});
+    const Timing q16 = time_it(
+        [&] {
+          if (mt)
+            parallel_for(n, [&](std::size_t a, std::size_t e) { packets(a, e); });
+          else
+            packets(0, n);
+        },
+        repeats);
+    rows.push_back({std::string("Embree rtcIntersect16 packets, ") +
+                        (mt ? std::to_string(threads()) + " threads" : "1 thread"),
+                    b, q16, std::to_string(graze16) + " grazing rays"});
     rtcReleaseScene(scene);
     rtcReleaseDevice(dev);
   }
 #endif
 #if defined(RAYCONTACT_HAVE_SIMBODY)
   if (c.target.face_count() > kSimbodyMaxFaces) {
-    rows.push_back({"Simbody ContactGeometry::TriangleMesh", {}, {},
-                    "not run above " + std::to_string(kSimbodyMaxFaces) + " target faces (22 s per loop at 131,072)"});
+    rows.push_back({"Simbody ContactGeometry::TriangleMesh",
+                    {},
+                    {},
+                    "not run above " + std::to_string(kSimbodyMaxFaces) +
+                        " target faces (22 s per loop at 131,072)"});
   } else {
     SimTK::PolygonalMesh pm;
     for (const auto& v : c.target.vertices()) pm.addVertex(SimTK::Vec3(v.x, v.y, v.z));
@@ -296,15 +361,25 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     }
     std::unique_ptr<SimTK::ContactGeometry::TriangleMesh> tm;
     std::string why;
-    const Timing b = time_it([&] {
-      try {
-        tm = std::make_unique<SimTK::ContactGeometry::TriangleMesh>(pm);
-      } catch (const std::exception& e) {
-        why = e.what();
-      }
-    }, std::max(1, repeats / 2));
+    const Timing b = time_it(
+        [&] {
+          try {
+            tm = std::make_unique<SimTK::ContactGeometry::TriangleMesh>(pm);
+          } catch (const std::exception& e) {
+            why = e.what();
+          }
+        },
+        std::max(1, repeats / 2));
     if (!tm) {
-      rows.push_back({"Simbody ContactGeometry::TriangleMesh", {}, {}, "refused the mesh: " + why.substr(std::min(why.size(), why.find("API method") == std::string::npos ? 0 : why.find("API method")), 200)});
+      rows.push_back(
+          {"Simbody ContactGeometry::TriangleMesh",
+           {},
+           {},
+           "refused the mesh: " +
+               why.substr(std::min(why.size(), why.find("API method") == std::string::npos
+                                                   ? 0
+                                                   : why.find("API method")),
+                          200)});
     } else {
       std::vector<Sample> got(n);
       auto one = [&](std::size_t i) {
@@ -315,8 +390,9 @@ std::vector<Row> run_case(const Case& c, int repeats) {
           int face;
           SimTK::Vec2 uv;
           const Ray<double>& r = c.rays[i];
-          if (tm->intersectsRay(SimTK::Vec3(r.origin.x, r.origin.y, r.origin.z), SimTK::UnitVec3(sg * r.dir.x, sg * r.dir.y, sg * r.dir.z),
-                                dist, face, uv) &&
+          if (tm->intersectsRay(SimTK::Vec3(r.origin.x, r.origin.y, r.origin.z),
+                                SimTK::UnitVec3(sg * r.dir.x, sg * r.dir.y, sg * r.dir.z), dist,
+                                face, uv) &&
               dist <= kWindow && (std::isnan(best.t) || dist < std::abs(best.t)))
             best = {sg * dist, face};
         }
@@ -324,8 +400,13 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       };
       for (std::size_t i = 0; i < n; ++i) one(i);
       const std::size_t graze = check(c, ref, got, "Simbody", 1e-9);
-      const Timing q = time_it([&] { for (std::size_t i = 0; i < n; ++i) one(i); }, std::max(3, repeats / 2));
-      rows.push_back({"Simbody ContactGeometry::TriangleMesh::intersectsRay (OBB tree)", b, q, std::to_string(graze) + " grazing rays"});
+      const Timing q = time_it(
+          [&] {
+            for (std::size_t i = 0; i < n; ++i) one(i);
+          },
+          std::max(3, repeats / 2));
+      rows.push_back({"Simbody ContactGeometry::TriangleMesh::intersectsRay (OBB tree)", b, q,
+                      std::to_string(graze) + " grazing rays"});
     }
   }
 #endif
@@ -347,12 +428,14 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     a = model(c.casting);
     fcl::CollisionObjectd oa(a), ob(b);
     std::size_t pairs = 0;
-    const Timing q = time_it([&] {
-      fcl::CollisionRequestd req(1000000, false);
-      fcl::CollisionResultd res;
-      fcl::collide(&oa, &ob, req, res);
-      pairs = res.numContacts();
-    }, std::max(3, repeats / 2));
+    const Timing q = time_it(
+        [&] {
+          fcl::CollisionRequestd req(1000000, false);
+          fcl::CollisionResultd res;
+          fcl::collide(&oa, &ob, req, res);
+          pairs = res.numContacts();
+        },
+        std::max(3, repeats / 2));
     rows.push_back({"FCL OBB BVH, mesh-mesh collide() (different quantity)", tb, q,
                     std::to_string(pairs) + " intersecting triangle pairs, no depths"});
   }
@@ -372,15 +455,22 @@ int main(int argc, char** argv) try {
       if (i + 1 >= argc) throw Error("missing value after " + a);
       return std::string(argv[++i]);
     };
-    if (a == "--out") out = next();
-    else if (a == "--repeats") repeats = std::max(5, std::stoi(next()));
-    else if (a == "--max-subdivisions") max_sub = std::stoi(next());
-    else if (a == "--knee-dir") knee = next();
-    else throw Error("unknown option " + a + " (use --out DIR, --repeats N >= 5, --max-subdivisions K, --knee-dir DIR)");
+    if (a == "--out")
+      out = next();
+    else if (a == "--repeats")
+      repeats = std::max(5, std::stoi(next()));
+    else if (a == "--max-subdivisions")
+      max_sub = std::stoi(next());
+    else if (a == "--knee-dir")
+      knee = next();
+    else
+      throw Error("unknown option " + a +
+                  " (use --out DIR, --repeats N >= 5, --max-subdivisions K, --knee-dir DIR)");
   }
   std::filesystem::create_directories(out);
   std::vector<Case> cases;
-  auto add = [&](const std::string& name, TriangleMesh<double> casting, TriangleMesh<double> target, const Vec3<double>& shift) {
+  auto add = [&](const std::string& name, TriangleMesh<double> casting, TriangleMesh<double> target,
+                 const Vec3<double>& shift) {
     for (int s = 0; s <= max_sub; ++s) {
       Case c;
       c.name = name + (s ? " x" + std::to_string(1 << (2 * s)) : "");
@@ -396,43 +486,53 @@ int main(int argc, char** argv) try {
   };
   if (std::filesystem::exists(knee + "/lenhart2015-R-femur-cartilage.stl")) {
     const auto femur = read_stl<double>(knee + "/lenhart2015-R-femur-cartilage.stl");
-    add("real knee tibia-femur", read_stl<double>(knee + "/lenhart2015-R-tibia-cartilage.stl"), femur, {0, 0, 0});
-    add("real knee patella-femur", read_stl<double>(knee + "/lenhart2015-R-patella-cartilage.stl"), femur, {0.053, 0.005, 0.004});
+    add("real knee tibia-femur", read_stl<double>(knee + "/lenhart2015-R-tibia-cartilage.stl"),
+        femur, {0, 0, 0});
+    add("real knee patella-femur", read_stl<double>(knee + "/lenhart2015-R-patella-cartilage.stl"),
+        femur, {0.053, 0.005, 0.004});
   } else {
     std::printf("raycontact-compare: no knee data in %s: real-knee cases skipped\n", knee.c_str());
   }
   {  // Simbody's TriangleMesh refuses open meshes (cartilage is open): a closed sphere for it.
-    std::vector<Vec3<double>> v{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    std::vector<TriangleMesh<double>::Face> f{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    std::vector<Vec3<double>> v{{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+    std::vector<TriangleMesh<double>::Face> f{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                              {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
     TriangleMesh<double> s(v, f);
     for (int k = 0; k < 5; ++k) s = subdivide_midpoint(s);
     std::vector<Vec3<double>> sv = s.vertices();
     for (auto& p : sv) p = 0.025 * normalized(p);
     const TriangleMesh<double> sphere(sv, s.faces());
-    const auto plate = make_height_field<double>(-0.015, 0.015, -0.015, 0.015, 60, 60, [](double, double) { return -0.024; });
+    const auto plate = make_height_field<double>(-0.015, 0.015, -0.015, 0.015, 60, 60,
+                                                 [](double, double) { return -0.024; });
     add("closed sphere on a plate", plate, sphere, {0, 0, 0});
   }
   const SyntheticKnee<double> sk = make_synthetic_knee<double>(4.25);
   add("synthetic knee tibia-femur", sk.tibia_cartilage, sk.femur_cartilage, {0, 0.0012, 0});
   std::ofstream csv(out + "/compare.csv");
   std::ofstream md(out + "/compare.md");
-  csv << "case,casting_faces,target_faces,density,method,build_ms,query_median_ms,query_min_ms,query_max_ms,ratio_to_raycontact_seq,note\n";
-  md << "| case | method | build (ms) | query median [min, max] (ms) | vs raycontact seq cold | note |\n|---|---|---:|---:|---:|---|\n";
+  csv << "case,casting_faces,target_faces,density,method,build_ms,query_median_ms,query_min_ms,"
+         "query_max_ms,ratio_to_raycontact_seq,note\n";
+  md << "| case | method | build (ms) | query median [min, max] (ms) | vs raycontact seq cold | "
+        "note |\n|---|---|---:|---:|---:|---|\n";
   for (const Case& c : cases) {
     const double dens = diagnose(c.target).density_per_mm2;
-    std::printf("== %s: %zu rays (x2 one-sided for peers) into %zu faces (%.3g tri/mm^2)\n", c.name.c_str(), c.rays.size(),
-                c.target.face_count(), dens);
+    std::printf("== %s: %zu rays (x2 one-sided for peers) into %zu faces (%.3g tri/mm^2)\n",
+                c.name.c_str(), c.rays.size(), c.target.face_count(), dens);
     const std::vector<Row> rows = run_case(c, repeats);
     const double base = rows.front().query.median;
     for (const Row& r : rows) {
       const double ratio = r.query.median > 0 ? r.query.median / base : 0;
-      std::printf("  %-64s build %9.3f ms  query %10.3f ms [%.3f, %.3f]  %7.2fx  %s\n", r.method.c_str(), r.build.median, r.query.median,
-                  r.query.min, r.query.max, ratio, r.note.c_str());
-      csv << '"' << c.name << "\"," << c.casting.face_count() << ',' << c.target.face_count() << ',' << dens << ",\"" << r.method << "\","
-          << r.build.median << ',' << r.query.median << ',' << r.query.min << ',' << r.query.max << ',' << ratio << ",\"" << r.note << "\"\n";
+      std::printf("  %-64s build %9.3f ms  query %10.3f ms [%.3f, %.3f]  %7.2fx  %s\n",
+                  r.method.c_str(), r.build.median, r.query.median, r.query.min, r.query.max, ratio,
+                  r.note.c_str());
+      csv << '"' << c.name << "\"," << c.casting.face_count() << ',' << c.target.face_count() << ','
+          << dens << ",\"" << r.method << "\"," << r.build.median << ',' << r.query.median << ','
+          << r.query.min << ',' << r.query.max << ',' << ratio << ",\"" << r.note << "\"\n";
       char b[512];
-      std::snprintf(b, sizeof b, "| %s | %s | %.3g | %.3g [%.3g, %.3g] | %.2fx | %s |\n", c.name.c_str(), r.method.c_str(), r.build.median,
-                    r.query.median, r.query.min, r.query.max, ratio, r.note.c_str());
+      std::snprintf(b, sizeof b, "| %s | %s | %.3g | %.3g [%.3g, %.3g] | %.2fx | %s |\n",
+                    c.name.c_str(), r.method.c_str(), r.build.median, r.query.median, r.query.min,
+                    r.query.max, ratio, r.note.c_str());
       md << b;
     }
     std::fflush(stdout);

@@ -22,10 +22,10 @@
 #include <vector>
 
 #include <raycontact/mesh/diagnostics.hpp>
-#include <raycontact/remeshing/remesh.hpp>
-#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/query/box_census.hpp>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/remeshing/remesh.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "../../examples/common/plot_script.hpp"
 #include "../keep_freed_memory.hpp"
@@ -38,7 +38,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 struct Options {
   std::string out = "results/harness";
@@ -63,14 +65,18 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "raycontact-harness: " << why << "\n"
-            << "usage: raycontact-harness [--quick] [--out DIR] [--pair tf|pf] [--real-knee [--knee-dir DIR]]\n"
-               "         [--casting F --target F [--casting-bone F] [--target-bone F] [--offset X,Y,Z] [--axis X,Y,Z]]\n"
-               "         [--densities A,B,..] [--levels N] [--min-density D] [--max-density D]\n"
-               "         [--body-mass KG] [--bw X] [--load N] [--E PA] [--nu V] [--law log|linear]\n"
-               "         [--brute-cap S] [--census-rays N] [--threads N] [--no-plots]\n"
-               "Densities in triangles/mm^2, lengths in metres. Defaults: the built-in synthetic knee,\n"
-               "tibia on femur, 2.5 x body weight of a 61 kg subject, E = 5 MPa, nu = 0.45, log law (the paper).\n";
+  std::cerr
+      << "raycontact-harness: " << why << "\n"
+      << "usage: raycontact-harness [--quick] [--out DIR] [--pair tf|pf] [--real-knee [--knee-dir "
+         "DIR]]\n"
+         "         [--casting F --target F [--casting-bone F] [--target-bone F] [--offset X,Y,Z] "
+         "[--axis X,Y,Z]]\n"
+         "         [--densities A,B,..] [--levels N] [--min-density D] [--max-density D]\n"
+         "         [--body-mass KG] [--bw X] [--load N] [--E PA] [--nu V] [--law log|linear]\n"
+         "         [--brute-cap S] [--census-rays N] [--threads N] [--no-plots]\n"
+         "Densities in triangles/mm^2, lengths in metres. Defaults: the built-in synthetic knee,\n"
+         "tibia on femur, 2.5 x body weight of a 61 kg subject, E = 5 MPa, nu = 0.45, log law (the "
+         "paper).\n";
   std::exit(2);
 }
 
@@ -100,7 +106,8 @@ Options parse(int argc, char** argv) {
       const std::string s = next();
       char* end = nullptr;
       const double x = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0' || !std::isfinite(x)) usage("not a number after " + a + ": " + s);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(x))
+        usage("not a number after " + a + ": " + s);
       return x;
     };
     auto vec = [&]() {
@@ -108,33 +115,60 @@ Options parse(int argc, char** argv) {
       if (v.size() != 3) usage(a + " needs X,Y,Z");
       return Vec3<double>{v[0], v[1], v[2]};
     };
-    if (a == "--quick") o.quick = true;
-    else if (a == "--out") o.out = next();
-    else if (a == "--pair") o.pair = next();
-    else if (a == "--real-knee") o.real_knee = true;
-    else if (a == "--knee-dir") o.knee_dir = next();
-    else if (a == "--casting") o.casting = next();
-    else if (a == "--target") o.target = next();
-    else if (a == "--casting-bone") o.casting_bone = next();
-    else if (a == "--target-bone") o.target_bone = next();
-    else if (a == "--densities") o.densities = parse_list(next());
-    else if (a == "--levels") o.levels = int(num()), levels_given = true;
-    else if (a == "--min-density") o.min_density = num();
-    else if (a == "--max-density") o.max_density = num(), max_given = true;
-    else if (a == "--body-mass") o.body_mass = num();
-    else if (a == "--bw") o.bw_multiple = num();
-    else if (a == "--load") o.load = num();
-    else if (a == "--E") o.youngs = num();
-    else if (a == "--nu") o.nu = num();
-    else if (a == "--law") o.law = next();
-    else if (a == "--brute-cap") o.brute_cap = num(), cap_given = true;
-    else if (a == "--census-rays") o.census_rays = num();
-    else if (a == "--threads") o.threads = unsigned(num());
-    else if (a == "--no-plots") o.plots = false;
-    else if (a == "--offset") o.offset = vec(), o.offset_given = true;
-    else if (a == "--axis") o.axis = vec(), o.axis_given = true;
-    else if (a == "--help" || a == "-h") usage("help");
-    else usage("unknown option " + a);
+    if (a == "--quick")
+      o.quick = true;
+    else if (a == "--out")
+      o.out = next();
+    else if (a == "--pair")
+      o.pair = next();
+    else if (a == "--real-knee")
+      o.real_knee = true;
+    else if (a == "--knee-dir")
+      o.knee_dir = next();
+    else if (a == "--casting")
+      o.casting = next();
+    else if (a == "--target")
+      o.target = next();
+    else if (a == "--casting-bone")
+      o.casting_bone = next();
+    else if (a == "--target-bone")
+      o.target_bone = next();
+    else if (a == "--densities")
+      o.densities = parse_list(next());
+    else if (a == "--levels")
+      o.levels = int(num()), levels_given = true;
+    else if (a == "--min-density")
+      o.min_density = num();
+    else if (a == "--max-density")
+      o.max_density = num(), max_given = true;
+    else if (a == "--body-mass")
+      o.body_mass = num();
+    else if (a == "--bw")
+      o.bw_multiple = num();
+    else if (a == "--load")
+      o.load = num();
+    else if (a == "--E")
+      o.youngs = num();
+    else if (a == "--nu")
+      o.nu = num();
+    else if (a == "--law")
+      o.law = next();
+    else if (a == "--brute-cap")
+      o.brute_cap = num(), cap_given = true;
+    else if (a == "--census-rays")
+      o.census_rays = num();
+    else if (a == "--threads")
+      o.threads = unsigned(num());
+    else if (a == "--no-plots")
+      o.plots = false;
+    else if (a == "--offset")
+      o.offset = vec(), o.offset_given = true;
+    else if (a == "--axis")
+      o.axis = vec(), o.axis_given = true;
+    else if (a == "--help" || a == "-h")
+      usage("help");
+    else
+      usage("unknown option " + a);
   }
   if (o.pair != "tf" && o.pair != "pf") usage("--pair must be tf or pf");
   if (o.law != "log" && o.law != "linear") usage("--law must be log or linear");
@@ -147,16 +181,20 @@ Options parse(int argc, char** argv) {
   }
   if (o.levels == 0) o.levels = 14;
   if (o.densities.empty()) {
-    if (o.levels < 2 || !(o.min_density > 0) || !(o.max_density > o.min_density)) usage("need --levels >= 2 and 0 < min < max density");
+    if (o.levels < 2 || !(o.min_density > 0) || !(o.max_density > o.min_density))
+      usage("need --levels >= 2 and 0 < min < max density");
     for (int k = 0; k < o.levels; ++k)
-      o.densities.push_back(o.min_density * std::pow(o.max_density / o.min_density, double(k) / (o.levels - 1)));
-    if (2.6 > o.min_density && 2.6 < o.max_density) o.densities.push_back(2.6);  // the paper's converged density
+      o.densities.push_back(o.min_density *
+                            std::pow(o.max_density / o.min_density, double(k) / (o.levels - 1)));
+    if (2.6 > o.min_density && 2.6 < o.max_density)
+      o.densities.push_back(2.6);  // the paper's converged density
   }
   std::sort(o.densities.begin(), o.densities.end());
   o.densities.erase(std::unique(o.densities.begin(), o.densities.end()), o.densities.end());
   for (double d : o.densities)
     if (!(d > 0) || d > 2000) usage("densities must be in (0, 2000] triangles/mm^2");
-  if (!(o.body_mass > 0) || !(o.bw_multiple > 0) || o.load < 0) usage("load, body mass and multiple must be positive");
+  if (!(o.body_mass > 0) || !(o.bw_multiple > 0) || o.load < 0)
+    usage("load, body mass and multiple must be positive");
   if (!o.axis_given) o.axis = o.pair == "tf" ? Vec3<double>{0, 1, 0} : Vec3<double>{-1, 0, 0};
   if (!(norm(o.axis) > 0)) usage("--axis must not be zero");
   o.axis = normalized(o.axis);
@@ -187,12 +225,15 @@ class Source {
       const std::string c = o.pair == "tf" ? "tibia" : "patella";
       if (!std::filesystem::exists(d + "femur-cartilage.stl"))
         throw Error("--real-knee: no Lenhart 2015 meshes in " + o.knee_dir + " (set --knee-dir)");
-      load(d + c + "-cartilage.stl", d + "femur-cartilage.stl", d + c + "-bone.stl", d + "femur-bone.stl");
+      load(d + c + "-cartilage.stl", d + "femur-cartilage.stl", d + c + "-bone.stl",
+           d + "femur-bone.stl");
       if (o.pair == "pf") offset_ = {0.053, 0.005, 0.004};  // pf_r default pose (the data README)
       if (o.offset_given) offset_ = o.offset;
-      name_ = std::string("real knee (Lenhart 2015), ") + (o.pair == "tf" ? "tibia" : "patella") + " on femur, remeshed";
+      name_ = std::string("real knee (Lenhart 2015), ") + (o.pair == "tf" ? "tibia" : "patella") +
+              " on femur, remeshed";
     } else {
-      name_ = std::string("synthetic knee, ") + (o.pair == "tf" ? "tibia" : "patella") + " on femur";
+      name_ =
+          std::string("synthetic knee, ") + (o.pair == "tf" ? "tibia" : "patella") + " on femur";
       if (o.pair == "pf") offset_ = make_synthetic_knee<double>(0.05).patella_origin;
       if (o.offset_given) offset_ = o.offset;
     }
@@ -238,11 +279,16 @@ class Source {
   }
 
  private:
-  void load(const std::string& c, const std::string& t, const std::string& cb, const std::string& tb) {
+  void load(const std::string& c, const std::string& t, const std::string& cb,
+            const std::string& tb) {
     casting_ = read_mesh<double>(c);
     target_ = read_mesh<double>(t);
-    if (!cb.empty()) casting_bone_tree_ = std::make_shared<WideTree<double>>(build_wide(par, read_mesh<double>(cb), BuildConfig{}));
-    if (!tb.empty()) target_bone_tree_ = std::make_shared<WideTree<double>>(build_wide(par, read_mesh<double>(tb), BuildConfig{}));
+    if (!cb.empty())
+      casting_bone_tree_ =
+          std::make_shared<WideTree<double>>(build_wide(par, read_mesh<double>(cb), BuildConfig{}));
+    if (!tb.empty())
+      target_bone_tree_ =
+          std::make_shared<WideTree<double>>(build_wide(par, read_mesh<double>(tb), BuildConfig{}));
   }
   const Options& o_;
   bool files_ = false;
@@ -268,13 +314,14 @@ ContactConfig<double> contact_config(const Options& o) {
 
 template <class TreeKind>
 ContactPair<double, TreeKind> make_pair_for(const Options& o, const LevelMeshes& m) {
-  return make_contact_pair<TreeKind>(seq, m.casting, m.target, layer(o), layer(o), contact_config(o),
-                                     {m.casting_h, m.target_h, {}, 1});
+  return make_contact_pair<TreeKind>(seq, m.casting, m.target, layer(o), layer(o),
+                                     contact_config(o), {m.casting_h, m.target_h, {}, 1});
 }
 
 Pose<double> pose_at(const Options& o, const Vec3<double>& offset, double delta) {
   Pose<double> p = Pose<double>::Identity();
-  p.translation() = Eigen::Vector3d(offset.x + delta * o.axis.x, offset.y + delta * o.axis.y, offset.z + delta * o.axis.z);
+  p.translation() = Eigen::Vector3d(offset.x + delta * o.axis.x, offset.y + delta * o.axis.y,
+                                    offset.z + delta * o.axis.z);
   return p;
 }
 
@@ -282,7 +329,8 @@ Pose<double> pose_at(const Options& o, const Vec3<double>& offset, double delta)
 double median_ms(const std::function<void()>& f, int min_reps, double min_total_ms) {
   std::vector<double> t;
   const auto start = Clock::now();
-  while (int(t.size()) < min_reps || (seconds_since(start) * 1e3 < min_total_ms && t.size() < 1000)) {
+  while (int(t.size()) < min_reps ||
+         (seconds_since(start) * 1e3 < min_total_ms && t.size() < 1000)) {
     const auto t0 = Clock::now();
     f();
     t.push_back(seconds_since(t0) * 1e3);
@@ -329,8 +377,9 @@ struct Row {
 
 /// Brute force: every casting ray against every target face, with the same pressure kernel.
 /// Stops (returns < 0) once `cap_s` is exceeded: its time is only ever measured.
-double brute_force_ms(const ContactPair<double>& pair, const Pose<double>& pose, const ContactFields<double>& reference,
-                      double cap_s, std::size_t& mismatches) {
+double brute_force_ms(const ContactPair<double>& pair, const Pose<double>& pose,
+                      const ContactFields<double>& reference, double cap_s,
+                      std::size_t& mismatches) {
   const auto t0 = Clock::now();
   const detail::FaceKernelParams<double> k = detail::face_kernel_params(pair);
   const PoseRows<double> rows = pose_rows(pose);
@@ -339,7 +388,8 @@ double brute_force_ms(const ContactPair<double>& pair, const Pose<double>& pose,
   for (std::size_t f = 0; f < pair.casting.face_count(); ++f) {
     if ((f & 31) == 0 && seconds_since(t0) > cap_s) return -1;
     if (!(pair.casting.areas()[f] > 0)) continue;
-    const Ray<double> ray{rows.point(pair.casting.centroids()[f]), rows.vector(pair.casting.normals()[f])};
+    const Ray<double> ray{rows.point(pair.casting.centroids()[f]),
+                          rows.vector(pair.casting.normals()[f])};
     const RayHit<double> h = nearest_hit_brute_force(pair.target, ray, k.t_min, k.t_max);
     const detail::FaceContact<double> fc = detail::face_contact(h, k, std::uint32_t(f), false);
     psum += fc.pressure;
@@ -379,9 +429,11 @@ int main(int argc, char** argv) try {
   const Source src(o);
   const double load = o.load > 0 ? o.load : o.bw_multiple * o.body_mass * 9.81;
   const ParallelPolicy pol(o.threads);
-  std::printf("raycontact-harness: %s, %zu densities %.3g..%.3g triangles/mm^2%s\n", src.name().c_str(), o.densities.size(),
-              o.densities.front(), o.densities.back(), o.quick ? " (quick)" : "");
-  std::printf("  machine: %s; parallel runs use %u threads\n", machine_name().c_str(), pol.thread_count());
+  std::printf("raycontact-harness: %s, %zu densities %.3g..%.3g triangles/mm^2%s\n",
+              src.name().c_str(), o.densities.size(), o.densities.front(), o.densities.back(),
+              o.quick ? " (quick)" : "");
+  std::printf("  machine: %s; parallel runs use %u threads\n", machine_name().c_str(),
+              pol.thread_count());
 
   // 1. The pose: at the finest density, push the casting body along the axis until the
   //    compressive force equals the load (bracket, then Illinois regula falsi on the force).
@@ -390,19 +442,24 @@ int main(int argc, char** argv) try {
   auto fine_pair = make_pair_for<WideTree<double>>(o, fine);
   ContactFields<double> fields;
   auto force_at = [&](double delta) {
-    return metrics(evaluate(pol, fine_pair, pose_at(o, src.offset(), delta), fields), o.axis).force - load;
+    return metrics(evaluate(pol, fine_pair, pose_at(o, src.offset(), delta), fields), o.axis)
+               .force -
+           load;
   };
   double a = 0, fa = force_at(a), b = 0, fb = fa;
   const double step = 2.5e-4;
   int guard = 0;
   if (fa < 0) {
-    do b += step, fb = force_at(b); while (fb < 0 && ++guard < 80);
+    do b += step, fb = force_at(b);
+    while (fb < 0 && ++guard < 80);
     a = b - step, fa = force_at(a);
   } else {
-    do a -= step, fa = force_at(a); while (fa > 0 && ++guard < 80);
+    do a -= step, fa = force_at(a);
+    while (fa > 0 && ++guard < 80);
     b = a + step, fb = force_at(b);
   }
-  if (fa > 0 || fb < 0) throw Error("could not bracket the target load along the compressive axis (20 mm searched)");
+  if (fa > 0 || fb < 0)
+    throw Error("could not bracket the target load along the compressive axis (20 mm searched)");
   double delta = b;
   int side = 0;
   for (int it = 0; it < 60; ++it) {
@@ -421,8 +478,11 @@ int main(int argc, char** argv) try {
   }
   const Pose<double> pose = pose_at(o, src.offset(), delta);
   const Metrics ref = metrics(evaluate(pol, fine_pair, pose, fields), o.axis);
-  std::printf("  pose: casting body moved %.4f mm along (%.3g, %.3g, %.3g): force %.1f N (target %.1f N = %.2f x %.0f kg x g)\n",
-              delta * 1e3, o.axis.x, o.axis.y, o.axis.z, ref.force, load, load / (o.body_mass * 9.81), o.body_mass);
+  std::printf(
+      "  pose: casting body moved %.4f mm along (%.3g, %.3g, %.3g): force %.1f N (target %.1f N = "
+      "%.2f x %.0f kg x g)\n",
+      delta * 1e3, o.axis.x, o.axis.y, o.axis.z, ref.force, load, load / (o.body_mass * 9.81),
+      o.body_mass);
   fine_pair = {};  // the finest level's meshes are kept for its row of the sweep
 
   // 2. The sweep, coarse to fine.
@@ -444,54 +504,68 @@ int main(int argc, char** argv) try {
     auto aabb = make_pair_for<Aabb<double>>(o, m);
     row.build_wide = build_ms([&] { (void)build_wide(seq, m.target, BuildConfig{}); }, reps);
     row.build_obb = build_ms([&] { (void)build<Obb<double>>(seq, m.target, BuildConfig{}); }, reps);
-    row.build_aabb = build_ms([&] { (void)build<Aabb<double>>(seq, m.target, BuildConfig{}); }, reps);
+    row.build_aabb =
+        build_ms([&] { (void)build<Aabb<double>>(seq, m.target, BuildConfig{}); }, reps);
 
     ContactFields<double> f_wide, f_other;
     const ContactReport<double> rep = evaluate(seq, wide, pose, f_wide);
     row.m = metrics(rep, o.axis);
     // The three trees must agree face for face (one acceptance rule, one order).
     (void)evaluate(seq, obb, pose, f_other);
-    if (f_other.target_face != f_wide.target_face) throw Error("OBB and wide trees disagree at density " + fmt(dens));
+    if (f_other.target_face != f_wide.target_face)
+      throw Error("OBB and wide trees disagree at density " + fmt(dens));
     (void)evaluate(seq, aabb, pose, f_other);
-    if (f_other.target_face != f_wide.target_face) throw Error("AABB and wide trees disagree at density " + fmt(dens));
+    if (f_other.target_face != f_wide.target_face)
+      throw Error("AABB and wide trees disagree at density " + fmt(dens));
     QueryStats sw, so, sa;
     (void)evaluate(seq, wide, pose, f_other, nullptr, &sw);
     (void)evaluate(seq, obb, pose, f_other, nullptr, &so);
     (void)evaluate(seq, aabb, pose, f_other, nullptr, &sa);
     const double nrays = double(m.casting.face_count());
-    row.wide_boxes = double(sw.boxes_tested) / nrays, row.wide_tris = double(sw.triangles_tested) / nrays;
-    row.obb_boxes = double(so.boxes_tested) / nrays, row.obb_tris = double(so.triangles_tested) / nrays;
-    row.aabb_boxes = double(sa.boxes_tested) / nrays, row.aabb_tris = double(sa.triangles_tested) / nrays;
+    row.wide_boxes = double(sw.boxes_tested) / nrays,
+    row.wide_tris = double(sw.triangles_tested) / nrays;
+    row.obb_boxes = double(so.boxes_tested) / nrays,
+    row.obb_tris = double(so.triangles_tested) / nrays;
+    row.aabb_boxes = double(sa.boxes_tested) / nrays,
+    row.aabb_tris = double(sa.triangles_tested) / nrays;
 
     row.seq_cold = median_ms([&] { (void)evaluate(seq, wide, pose, f_other); }, reps, min_ms);
     row.par_cold = median_ms([&] { (void)evaluate(pol, wide, pose, f_other); }, reps, min_ms);
-    if (f_other.target_face != f_wide.target_face) throw Error("parallel and sequential hits differ at density " + fmt(dens));
+    if (f_other.target_face != f_wide.target_face)
+      throw Error("parallel and sequential hits differ at density " + fmt(dens));
     row.obb = median_ms([&] { (void)evaluate(seq, obb, pose, f_other); }, reps, min_ms);
     row.aabb = median_ms([&] { (void)evaluate(seq, aabb, pose, f_other); }, reps, min_ms);
     {  // warm: alternate between the pose and a step of 0.05 mm / 0.1 deg, each seeded by the last
       Pose<double> p2 = pose;
       p2.translate(Eigen::Vector3d(5e-5, 0, 0));
-      p2.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979323846 / 180, Eigen::Vector3d(o.axis.x, o.axis.y, o.axis.z)));
+      p2.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979323846 / 180,
+                                  Eigen::Vector3d(o.axis.x, o.axis.y, o.axis.z)));
       ContactCache cache;
       (void)evaluate(seq, wide, pose, f_other, &cache);
       int flip = 0;
-      row.seq_warm = median_ms([&] { (void)evaluate(seq, wide, (flip++ & 1) ? pose : p2, f_other, &cache); }, reps, min_ms);
+      row.seq_warm =
+          median_ms([&] { (void)evaluate(seq, wide, (flip++ & 1) ? pose : p2, f_other, &cache); },
+                    reps, min_ms);
     }
     {  // census on up to census_rays casting faces, evenly spread
       const std::size_t n = m.casting.face_count();
-      const std::size_t stride = std::max<std::size_t>(1, std::size_t(double(n) / std::max(1.0, o.census_rays)));
+      const std::size_t stride =
+          std::max<std::size_t>(1, std::size_t(double(n) / std::max(1.0, o.census_rays)));
       const detail::FaceKernelParams<double> k = detail::face_kernel_params(wide);
       BoxCensus co, ca;
       const PoseRows<double> placed = pose_rows(pose);
       for (std::size_t f = 0; f < n; f += stride) {
-        const Ray<double> ray{placed.point(m.casting.centroids()[f]), placed.vector(m.casting.normals()[f])};
+        const Ray<double> ray{placed.point(m.casting.centroids()[f]),
+                              placed.vector(m.casting.normals()[f])};
         co += box_census(obb.target_tree.view(), ray, k.t_min, k.t_max);
         ca += box_census(aabb.target_tree.view(), ray, k.t_min, k.t_max);
         ++row.census_rays;
       }
       const double cr = double(std::max<std::size_t>(1, row.census_rays));
-      row.obb_census_hit = double(co.boxes_hit) / cr, row.obb_census_fp = double(co.false_positives) / cr;
-      row.aabb_census_hit = double(ca.boxes_hit) / cr, row.aabb_census_fp = double(ca.false_positives) / cr;
+      row.obb_census_hit = double(co.boxes_hit) / cr,
+      row.obb_census_fp = double(co.false_positives) / cr;
+      row.aabb_census_hit = double(ca.boxes_hit) / cr,
+      row.aabb_census_fp = double(ca.false_positives) / cr;
     }
 #if defined(RAYCONTACT_HAVE_CUDA)
     if (cuda::device_available()) {
@@ -501,7 +575,8 @@ int main(int argc, char** argv) try {
       row.gpu_build = dev.tree_info().build_ms;
       ContactFields<double> fg;
       (void)dev.evaluate(pose, &fg, false);
-      if (fg.target_face != f_wide.target_face) throw Error("GPU and CPU hit faces differ at density " + fmt(dens));
+      if (fg.target_face != f_wide.target_face)
+        throw Error("GPU and CPU hit faces differ at density " + fmt(dens));
       row.gpu = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 10, min_ms);
       row.gpu_status = "ok, " + cuda::device_name();
     } else {
@@ -516,7 +591,8 @@ int main(int argc, char** argv) try {
         row.brute_status = "exceeded cap of " + fmt(o.brute_cap) + " s";
         brute_over_cap = true;
       } else if (row.brute_mismatches) {
-        throw Error("brute force and tree disagree on " + std::to_string(row.brute_mismatches) + " faces at density " + fmt(dens));
+        throw Error("brute force and tree disagree on " + std::to_string(row.brute_mismatches) +
+                    " faces at density " + fmt(dens));
       } else {
         row.brute_status = "ok";
       }
@@ -530,18 +606,23 @@ int main(int argc, char** argv) try {
     work_done += dens + 0.5;
     const double el = seconds_since(t_start), sweep_el = seconds_since(t_sweep);
     const Row& r = rows.back();
-    std::printf("[%2zu/%zu] %8.3f tri/mm^2 (reached %.3f / %.3f): %7zu x %7zu faces | F %7.1f N, mean %.3f MPa, area %7.1f mm^2 "
-                "| seq %.3g ms, par %.3g, warm %.3g, OBB %.3g, AABB %.3g, brute %s | %.0f s elapsed, ~%.0f s left\n",
-                li + 1, o.densities.size(), dens, r.meshes.qc.density_per_mm2, r.meshes.qt.density_per_mm2, r.meshes.qc.faces,
-                r.meshes.qt.faces, r.m.force, r.m.mean_p * 1e-6, r.m.area * 1e6, r.seq_cold, r.par_cold, r.seq_warm, r.obb, r.aabb,
-                r.brute >= 0 ? (fmt(r.brute) + " ms").c_str() : r.brute_status.c_str(), el,
-                sweep_el * (work_total - work_done) / std::max(work_done, 1e-9));
+    std::printf(
+        "[%2zu/%zu] %8.3f tri/mm^2 (reached %.3f / %.3f): %7zu x %7zu faces | F %7.1f N, mean %.3f "
+        "MPa, area %7.1f mm^2 "
+        "| seq %.3g ms, par %.3g, warm %.3g, OBB %.3g, AABB %.3g, brute %s | %.0f s elapsed, ~%.0f "
+        "s left\n",
+        li + 1, o.densities.size(), dens, r.meshes.qc.density_per_mm2, r.meshes.qt.density_per_mm2,
+        r.meshes.qc.faces, r.meshes.qt.faces, r.m.force, r.m.mean_p * 1e-6, r.m.area * 1e6,
+        r.seq_cold, r.par_cold, r.seq_warm, r.obb, r.aabb,
+        r.brute >= 0 ? (fmt(r.brute) + " ms").c_str() : r.brute_status.c_str(), el,
+        sweep_el * (work_total - work_done) / std::max(work_done, 1e-9));
     std::fflush(stdout);
   }
 
   // 3. Errors against the finest level and the converged density.
   const Row& fin = rows.back();
-  const double patch = std::sqrt(std::max(fin.m.area, 1e-12));  // COP error relative to the patch size
+  const double patch =
+      std::sqrt(std::max(fin.m.area, 1e-12));  // COP error relative to the patch size
   for (Row& r : rows) {
     r.err_p = std::abs(r.m.mean_p - fin.m.mean_p) / std::max(fin.m.mean_p, 1e-30);
     r.err_area = std::abs(r.m.area - fin.m.area) / std::max(fin.m.area, 1e-30);
@@ -550,83 +631,120 @@ int main(int argc, char** argv) try {
   double converged = -1;
   for (std::size_t i = rows.size(); i-- > 0;) {
     const Row& r = rows[i];
-    if (std::max({r.err_p, r.err_area, r.err_cop}) <= 0.01) converged = r.requested;
-    else break;
+    if (std::max({r.err_p, r.err_area, r.err_cop}) <= 0.01)
+      converged = r.requested;
+    else
+      break;
   }
   const Row* at26 = nullptr;
   for (const Row& r : rows)
-    if (!at26 || std::abs(std::log(r.requested / 2.6)) < std::abs(std::log(at26->requested / 2.6))) at26 = &r;
+    if (!at26 || std::abs(std::log(r.requested / 2.6)) < std::abs(std::log(at26->requested / 2.6)))
+      at26 = &r;
 
   // 4. CSV and markdown.
   {
     std::ofstream csv(o.out + "/harness.csv");
-    csv << "density_requested,casting_faces,target_faces,casting_density,target_density,casting_q_p05,target_q_p05,"
-           "casting_edge_cv,target_edge_cv,thickness_missed,contacting_faces,force_N,mean_pressure_MPa,max_pressure_MPa,"
-           "contact_area_mm2,cop_x_mm,cop_y_mm,cop_z_mm,err_mean_pressure,err_area,err_cop,build_wide_ms,build_obb_ms,"
-           "build_aabb_ms,seq_cold_ms,seq_warm_ms,par_cold_ms,par_threads,obb_ms,aabb_ms,wide_boxes_per_ray,obb_boxes_per_ray,"
-           "aabb_boxes_per_ray,wide_tris_per_ray,obb_tris_per_ray,aabb_tris_per_ray,census_rays,obb_census_boxes_hit,"
-           "obb_census_false_positives,aabb_census_boxes_hit,aabb_census_false_positives,brute_ms,brute_status,gpu_ms,gpu_status,"
+    csv << "density_requested,casting_faces,target_faces,casting_density,target_density,casting_q_"
+           "p05,target_q_p05,"
+           "casting_edge_cv,target_edge_cv,thickness_missed,contacting_faces,force_N,mean_pressure_"
+           "MPa,max_pressure_MPa,"
+           "contact_area_mm2,cop_x_mm,cop_y_mm,cop_z_mm,err_mean_pressure,err_area,err_cop,build_"
+           "wide_ms,build_obb_ms,"
+           "build_aabb_ms,seq_cold_ms,seq_warm_ms,par_cold_ms,par_threads,obb_ms,aabb_ms,wide_"
+           "boxes_per_ray,obb_boxes_per_ray,"
+           "aabb_boxes_per_ray,wide_tris_per_ray,obb_tris_per_ray,aabb_tris_per_ray,census_rays,"
+           "obb_census_boxes_hit,"
+           "obb_census_false_positives,aabb_census_boxes_hit,aabb_census_false_positives,brute_ms,"
+           "brute_status,gpu_ms,gpu_status,"
            "gpu_build_ms\n";
     for (const Row& r : rows) {
-      csv << fmt(r.requested, 6) << ',' << r.meshes.qc.faces << ',' << r.meshes.qt.faces << ',' << fmt(r.meshes.qc.density_per_mm2, 6)
-          << ',' << fmt(r.meshes.qt.density_per_mm2, 6) << ',' << fmt(r.meshes.qc.q_p05) << ',' << fmt(r.meshes.qt.q_p05) << ','
-          << fmt(r.meshes.qc.edge_cv) << ',' << fmt(r.meshes.qt.edge_cv) << ',' << r.meshes.thickness_missed << ',' << r.m.faces << ','
-          << fmt(r.m.force, 7) << ',' << fmt(r.m.mean_p * 1e-6, 7) << ',' << fmt(r.m.max_p * 1e-6, 7) << ',' << fmt(r.m.area * 1e6, 7)
-          << ',' << fmt(r.m.cop.x * 1e3, 7) << ',' << fmt(r.m.cop.y * 1e3, 7) << ',' << fmt(r.m.cop.z * 1e3, 7) << ','
-          << fmt(r.err_p) << ',' << fmt(r.err_area) << ',' << fmt(r.err_cop) << ',' << fmt(r.build_wide) << ',' << fmt(r.build_obb)
-          << ',' << fmt(r.build_aabb) << ',' << fmt(r.seq_cold) << ',' << fmt(r.seq_warm) << ',' << fmt(r.par_cold) << ','
-          << pol.thread_count() << ',' << fmt(r.obb) << ',' << fmt(r.aabb) << ',' << fmt(r.wide_boxes) << ',' << fmt(r.obb_boxes)
-          << ',' << fmt(r.aabb_boxes) << ',' << fmt(r.wide_tris) << ',' << fmt(r.obb_tris) << ',' << fmt(r.aabb_tris) << ','
-          << r.census_rays << ',' << fmt(r.obb_census_hit) << ',' << fmt(r.obb_census_fp) << ',' << fmt(r.aabb_census_hit) << ','
-          << fmt(r.aabb_census_fp) << ',' << (r.brute >= 0 ? fmt(r.brute) : "") << ',' << r.brute_status << ','
-          << (r.gpu >= 0 ? fmt(r.gpu) : "") << ",\"" << r.gpu_status << "\"," << (r.gpu_build >= 0 ? fmt(r.gpu_build) : "") << '\n';
+      csv << fmt(r.requested, 6) << ',' << r.meshes.qc.faces << ',' << r.meshes.qt.faces << ','
+          << fmt(r.meshes.qc.density_per_mm2, 6) << ',' << fmt(r.meshes.qt.density_per_mm2, 6)
+          << ',' << fmt(r.meshes.qc.q_p05) << ',' << fmt(r.meshes.qt.q_p05) << ','
+          << fmt(r.meshes.qc.edge_cv) << ',' << fmt(r.meshes.qt.edge_cv) << ','
+          << r.meshes.thickness_missed << ',' << r.m.faces << ',' << fmt(r.m.force, 7) << ','
+          << fmt(r.m.mean_p * 1e-6, 7) << ',' << fmt(r.m.max_p * 1e-6, 7) << ','
+          << fmt(r.m.area * 1e6, 7) << ',' << fmt(r.m.cop.x * 1e3, 7) << ','
+          << fmt(r.m.cop.y * 1e3, 7) << ',' << fmt(r.m.cop.z * 1e3, 7) << ',' << fmt(r.err_p) << ','
+          << fmt(r.err_area) << ',' << fmt(r.err_cop) << ',' << fmt(r.build_wide) << ','
+          << fmt(r.build_obb) << ',' << fmt(r.build_aabb) << ',' << fmt(r.seq_cold) << ','
+          << fmt(r.seq_warm) << ',' << fmt(r.par_cold) << ',' << pol.thread_count() << ','
+          << fmt(r.obb) << ',' << fmt(r.aabb) << ',' << fmt(r.wide_boxes) << ',' << fmt(r.obb_boxes)
+          << ',' << fmt(r.aabb_boxes) << ',' << fmt(r.wide_tris) << ',' << fmt(r.obb_tris) << ','
+          << fmt(r.aabb_tris) << ',' << r.census_rays << ',' << fmt(r.obb_census_hit) << ','
+          << fmt(r.obb_census_fp) << ',' << fmt(r.aabb_census_hit) << ',' << fmt(r.aabb_census_fp)
+          << ',' << (r.brute >= 0 ? fmt(r.brute) : "") << ',' << r.brute_status << ','
+          << (r.gpu >= 0 ? fmt(r.gpu) : "") << ",\"" << r.gpu_status << "\","
+          << (r.gpu_build >= 0 ? fmt(r.gpu_build) : "") << '\n';
     }
   }
   {
     std::ofstream md(o.out + "/harness.md");
     md << "# Mesh-density study (raycontact-harness" << (o.quick ? " --quick" : "") << ")\n\n"
-       << "- geometry: " << src.name() << "\n- machine: " << machine_name() << "; parallel: " << pol.thread_count() << " threads\n"
-       << "- pose: casting body moved " << fmt(delta * 1e3) << " mm along the compressive axis; force " << fmt(ref.force) << " N ("
-       << fmt(load / (o.body_mass * 9.81), 3) << " x body weight of " << fmt(o.body_mass, 3) << " kg) at the finest density\n"
-       << "- contact: " << (o.law == "log" ? "logarithmic law (Eq. 1)" : "linear law") << ", E = " << fmt(o.youngs * 1e-6) << " MPa, nu = "
-       << fmt(o.nu) << ", lumped layers, thickness by bone rays, window +-10 mm\n"
-       << "- converged density (mean pressure, area and COP within 1 % of the finest level, and stay so): "
-       << (converged > 0 ? fmt(converged) + " triangles/mm^2" : std::string("not reached")) << " (paper: 2.6)\n"
-       << "- COP error: distance to the finest level's COP divided by sqrt(contact area) at the finest level ("
+       << "- geometry: " << src.name() << "\n- machine: " << machine_name()
+       << "; parallel: " << pol.thread_count() << " threads\n"
+       << "- pose: casting body moved " << fmt(delta * 1e3)
+       << " mm along the compressive axis; force " << fmt(ref.force) << " N ("
+       << fmt(load / (o.body_mass * 9.81), 3) << " x body weight of " << fmt(o.body_mass, 3)
+       << " kg) at the finest density\n"
+       << "- contact: " << (o.law == "log" ? "logarithmic law (Eq. 1)" : "linear law")
+       << ", E = " << fmt(o.youngs * 1e-6) << " MPa, nu = " << fmt(o.nu)
+       << ", lumped layers, thickness by bone rays, window +-10 mm\n"
+       << "- converged density (mean pressure, area and COP within 1 % of the finest level, and "
+          "stay so): "
+       << (converged > 0 ? fmt(converged) + " triangles/mm^2" : std::string("not reached"))
+       << " (paper: 2.6)\n"
+       << "- COP error: distance to the finest level's COP divided by sqrt(contact area) at the "
+          "finest level ("
        << fmt(patch * 1e3) << " mm)\n";
     if (at26 && at26->brute > 0)
-      md << "- at " << fmt(at26->requested) << " triangles/mm^2: brute force " << fmt(at26->brute) << " ms vs sequential wide tree "
-         << fmt(at26->seq_cold) << " ms = " << fmt(at26->brute / at26->seq_cold) << "x, vs the paper's OBB tree " << fmt(at26->obb)
-         << " ms = " << fmt(at26->brute / at26->obb) << "x (paper: > 1000x)\n";
-    md << "- GPU: " << rows.back().gpu_status << " (times per pose include the pose upload and the summaries' download); "
+      md << "- at " << fmt(at26->requested) << " triangles/mm^2: brute force " << fmt(at26->brute)
+         << " ms vs sequential wide tree " << fmt(at26->seq_cold)
+         << " ms = " << fmt(at26->brute / at26->seq_cold) << "x, vs the paper's OBB tree "
+         << fmt(at26->obb) << " ms = " << fmt(at26->brute / at26->obb) << "x (paper: > 1000x)\n";
+    md << "- GPU: " << rows.back().gpu_status
+       << " (times per pose include the pose upload and the summaries' download); "
        << "times exclude tree builds (reported separately in the CSV)\n\n"
-       << "| tri/mm^2 | casting faces | target faces | mean p (MPa) | area (mm^2) | err p | err area | err COP | seq (ms) | "
-          "par (ms) | warm (ms) | OBB (ms) | AABB (ms) | brute (ms) | brute / seq | OBB / seq | FP/ray OBB | FP/ray AABB | GPU (ms) | seq / GPU |\n"
-       << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       << "| tri/mm^2 | casting faces | target faces | mean p (MPa) | area (mm^2) | err p | err "
+          "area | err COP | seq (ms) | "
+          "par (ms) | warm (ms) | OBB (ms) | AABB (ms) | brute (ms) | brute / seq | OBB / seq | "
+          "FP/ray OBB | FP/ray AABB | GPU (ms) | seq / GPU |\n"
+       << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|--"
+          "-:|---:|---:|\n";
     for (const Row& r : rows) {
-      md << "| " << fmt(r.requested, 3) << " | " << r.meshes.qc.faces << " | " << r.meshes.qt.faces << " | " << fmt(r.m.mean_p * 1e-6)
-         << " | " << fmt(r.m.area * 1e6) << " | " << fmt(100 * r.err_p, 2) << " % | " << fmt(100 * r.err_area, 2) << " % | "
-         << fmt(100 * r.err_cop, 2) << " % | " << fmt(r.seq_cold, 3) << " | " << fmt(r.par_cold, 3) << " | " << fmt(r.seq_warm, 3)
-         << " | " << fmt(r.obb, 3) << " | " << fmt(r.aabb, 3) << " | " << (r.brute > 0 ? fmt(r.brute, 3) : r.brute_status) << " | "
-         << (r.brute > 0 ? fmt(r.brute / r.seq_cold, 3) + "x" : "") << " | " << fmt(r.obb / r.seq_cold, 3) << "x | "
-         << fmt(r.obb_census_fp, 3) << " | " << fmt(r.aabb_census_fp, 3) << " | " << (r.gpu > 0 ? fmt(r.gpu, 3) : "") << " | "
+      md << "| " << fmt(r.requested, 3) << " | " << r.meshes.qc.faces << " | " << r.meshes.qt.faces
+         << " | " << fmt(r.m.mean_p * 1e-6) << " | " << fmt(r.m.area * 1e6) << " | "
+         << fmt(100 * r.err_p, 2) << " % | " << fmt(100 * r.err_area, 2) << " % | "
+         << fmt(100 * r.err_cop, 2) << " % | " << fmt(r.seq_cold, 3) << " | " << fmt(r.par_cold, 3)
+         << " | " << fmt(r.seq_warm, 3) << " | " << fmt(r.obb, 3) << " | " << fmt(r.aabb, 3)
+         << " | " << (r.brute > 0 ? fmt(r.brute, 3) : r.brute_status) << " | "
+         << (r.brute > 0 ? fmt(r.brute / r.seq_cold, 3) + "x" : "") << " | "
+         << fmt(r.obb / r.seq_cold, 3) << "x | " << fmt(r.obb_census_fp, 3) << " | "
+         << fmt(r.aabb_census_fp, 3) << " | " << (r.gpu > 0 ? fmt(r.gpu, 3) : "") << " | "
          << (r.gpu > 0 ? fmt(r.seq_cold / r.gpu, 3) + "x" : "") << " |\n";
     }
   }
   {
     std::ofstream sm(o.out + "/summary.csv");
     sm << "key,value\n"
-       << "geometry,\"" << src.name() << "\"\nmachine,\"" << machine_name() << "\"\nmode," << (o.quick ? "quick" : "full") << "\n"
-       << "load_N," << fmt(load, 7) << "\nforce_at_finest_N," << fmt(ref.force, 7) << "\ndisplacement_mm," << fmt(delta * 1e3, 7) << "\n"
+       << "geometry,\"" << src.name() << "\"\nmachine,\"" << machine_name() << "\"\nmode,"
+       << (o.quick ? "quick" : "full") << "\n"
+       << "load_N," << fmt(load, 7) << "\nforce_at_finest_N," << fmt(ref.force, 7)
+       << "\ndisplacement_mm," << fmt(delta * 1e3, 7) << "\n"
        << "converged_density," << (converged > 0 ? fmt(converged, 6) : "") << "\n"
        << "density_near_2.6," << (at26 ? fmt(at26->requested, 6) : "") << "\n"
-       << "brute_over_seq_near_2.6," << (at26 && at26->brute > 0 ? fmt(at26->brute / at26->seq_cold) : "") << "\n"
-       << "brute_over_obb_near_2.6," << (at26 && at26->brute > 0 ? fmt(at26->brute / at26->obb) : "") << "\n"
-       << "seq_ms_at_finest," << fmt(fin.seq_cold) << "\npar_ms_at_finest," << fmt(fin.par_cold) << "\nobb_ms_at_finest," << fmt(fin.obb)
-       << "\n";
+       << "brute_over_seq_near_2.6,"
+       << (at26 && at26->brute > 0 ? fmt(at26->brute / at26->seq_cold) : "") << "\n"
+       << "brute_over_obb_near_2.6,"
+       << (at26 && at26->brute > 0 ? fmt(at26->brute / at26->obb) : "") << "\n"
+       << "seq_ms_at_finest," << fmt(fin.seq_cold) << "\npar_ms_at_finest," << fmt(fin.par_cold)
+       << "\nobb_ms_at_finest," << fmt(fin.obb) << "\n";
   }
-  std::printf("converged density: %s triangles/mm^2 (paper: 2.6); wrote %s/harness.csv and harness.md (%.0f s)\n",
-              converged > 0 ? fmt(converged).c_str() : "not reached", o.out.c_str(), seconds_since(t_start));
+  std::printf(
+      "converged density: %s triangles/mm^2 (paper: 2.6); wrote %s/harness.csv and harness.md "
+      "(%.0f s)\n",
+      converged > 0 ? fmt(converged).c_str() : "not reached", o.out.c_str(),
+      seconds_since(t_start));
 
   // 5. Figures (Python + matplotlib).
   if (o.plots) {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include <raycontact/cuda/device_pair.hpp>
-#include <raycontact/synthetic/synthetic_knee.hpp>
 #include <raycontact/raycontact.hpp>
+#include <raycontact/synthetic/synthetic_knee.hpp>
 
 using namespace raycontact;
 using Clock = std::chrono::steady_clock;
@@ -23,7 +23,9 @@ double median_ms(const std::function<void()>& f, int reps, double min_ms) {
   f();  // warm-up
   std::vector<double> t;
   const auto start = Clock::now();
-  while (int(t.size()) < reps || (std::chrono::duration<double, std::milli>(Clock::now() - start).count() < min_ms && t.size() < 2000)) {
+  while (int(t.size()) < reps ||
+         (std::chrono::duration<double, std::milli>(Clock::now() - start).count() < min_ms &&
+          t.size() < 2000)) {
     const auto t0 = Clock::now();
     f();
     t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
@@ -47,13 +49,18 @@ int main(int argc, char** argv) try {
     std::printf("bench_cuda: %s: nothing to measure\n", cuda::device_name().c_str());
     return 0;
   }
-  std::printf("bench_cuda on %s; CPU: one core of this machine, wide tree, double\n", cuda::device_name().c_str());
+  std::printf("bench_cuda on %s; CPU: one core of this machine, wide tree, double\n",
+              cuda::device_name().c_str());
   std::ofstream csv(out + "/bench_cuda.csv");
-  csv << "density,casting_faces,target_faces,cpu_build_wide_ms,cpu_build_aabb_ms,gpu_build_lbvh_ms,lbvh_depth,cpu_aabb_boxes_per_ray,"
-         "gpu_lbvh_boxes_per_ray,cpu_seq_ms,gpu_single_ms,gpu_single_cached_ms,gpu_batch16_ms_per_pose,gpu_batch64_ms_per_pose,"
-         "gpu_batch1024_ms_per_pose,speedup_single,speedup_batch64,speedup_batch1024,smallest_batch_beating_cpu,gpu_float_single_ms\n";
-  std::printf("%8s %9s %9s | %8s %8s %8s | %9s %9s %9s %9s %9s | %7s %7s %7s | %s\n", "tri/mm2", "casting", "target", "CPUbuild",
-              "GPUbuild", "box/ray", "CPU ms", "GPU 1", "GPU 16/p", "GPU 64/p", "GPU1024/p", "x1", "x64", "x1024", "min batch");
+  csv << "density,casting_faces,target_faces,cpu_build_wide_ms,cpu_build_aabb_ms,gpu_build_lbvh_ms,"
+         "lbvh_depth,cpu_aabb_boxes_per_ray,"
+         "gpu_lbvh_boxes_per_ray,cpu_seq_ms,gpu_single_ms,gpu_single_cached_ms,gpu_batch16_ms_per_"
+         "pose,gpu_batch64_ms_per_pose,"
+         "gpu_batch1024_ms_per_pose,speedup_single,speedup_batch64,speedup_batch1024,smallest_"
+         "batch_beating_cpu,gpu_float_single_ms\n";
+  std::printf("%8s %9s %9s | %8s %8s %8s | %9s %9s %9s %9s %9s | %7s %7s %7s | %s\n", "tri/mm2",
+              "casting", "target", "CPUbuild", "GPUbuild", "box/ray", "CPU ms", "GPU 1", "GPU 16/p",
+              "GPU 64/p", "GPU1024/p", "x1", "x64", "x1024", "min batch");
   Layer<double> l;
   l.youngs_modulus = 5e6;
   const Pose<double> pose = pose_at(1.4632e-3);
@@ -63,14 +70,17 @@ int main(int argc, char** argv) try {
     const auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, {},
                                         {k.tibia_thickness, k.femur_thickness, {}, 1});
     const int reps = d >= 100 ? 3 : 5;
-    const double cpu_build_wide = median_ms([&] { (void)build_wide(seq, pair.target, BuildConfig{}); }, reps, 100);
-    const double cpu_build_aabb = median_ms([&] { (void)build<Aabb<double>>(seq, pair.target, BuildConfig{}); }, reps, 100);
+    const double cpu_build_wide =
+        median_ms([&] { (void)build_wide(seq, pair.target, BuildConfig{}); }, reps, 100);
+    const double cpu_build_aabb =
+        median_ms([&] { (void)build<Aabb<double>>(seq, pair.target, BuildConfig{}); }, reps, 100);
     ContactFields<double> fields, gfields;
     const double cpu = median_ms([&] { (void)evaluate(seq, pair, pose, fields); }, reps, 100);
     // correctness first: the GPU must hit the same faces
     cuda::DevicePair<double> dev(policy, pair);
     std::vector<double> builds;
-    for (int i = 0; i < 3; ++i) builds.push_back(cuda::DevicePair<double>(policy, pair).tree_info().build_ms);
+    for (int i = 0; i < 3; ++i)
+      builds.push_back(cuda::DevicePair<double>(policy, pair).tree_info().build_ms);
     std::sort(builds.begin(), builds.end());
     (void)evaluate(seq, pair, pose, fields);
     QueryStats gs, cs;
@@ -85,7 +95,8 @@ int main(int argc, char** argv) try {
     const double single = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 20, 100);
     int flip = 0;
     const Pose<double> p2 = pose_at(1.4632e-3 + 5e-5, 0.1);
-    const double cached = median_ms([&] { (void)dev.evaluate((flip++ & 1) ? pose : p2, nullptr, true); }, 20, 100);
+    const double cached =
+        median_ms([&] { (void)dev.evaluate((flip++ & 1) ? pose : p2, nullptr, true); }, 20, 100);
     std::vector<std::pair<int, double>> per_pose;
     int smallest = -1;
     for (int b : {1, 2, 4, 16, 64, 1024}) {
@@ -109,15 +120,20 @@ int main(int argc, char** argv) try {
     cuda::DevicePair<float> devf(policy, pf);
     Pose<float> posef = pose.cast<float>();
     const double single_f = median_ms([&] { (void)devf.evaluate(posef, nullptr, false); }, 20, 100);
-    std::printf("%8.3g %9zu %9zu | %8.3g %8.3g %3.0f/%-4.0f | %9.4g %9.4g %9.4g %9.4g %9.4g | %6.1fx %6.1fx %6.1fx | %d\n", d,
-                pair.casting.face_count(), pair.target.face_count(), cpu_build_aabb, builds[1], double(cs.boxes_tested) / n,
-                double(gs.boxes_tested) / n, cpu, single, at(16), at(64), at(1024), cpu / single, cpu / at(64),
-                at(1024) > 0 ? cpu / at(1024) : 0.0, smallest);
+    std::printf(
+        "%8.3g %9zu %9zu | %8.3g %8.3g %3.0f/%-4.0f | %9.4g %9.4g %9.4g %9.4g %9.4g | %6.1fx "
+        "%6.1fx %6.1fx | %d\n",
+        d, pair.casting.face_count(), pair.target.face_count(), cpu_build_aabb, builds[1],
+        double(cs.boxes_tested) / n, double(gs.boxes_tested) / n, cpu, single, at(16), at(64),
+        at(1024), cpu / single, cpu / at(64), at(1024) > 0 ? cpu / at(1024) : 0.0, smallest);
     std::fflush(stdout);
-    csv << d << ',' << pair.casting.face_count() << ',' << pair.target.face_count() << ',' << cpu_build_wide << ',' << cpu_build_aabb
-        << ',' << builds[1] << ',' << dev.tree_info().depth << ',' << double(cs.boxes_tested) / n << ',' << double(gs.boxes_tested) / n
-        << ',' << cpu << ',' << single << ',' << cached << ',' << at(16) << ',' << at(64) << ',' << at(1024) << ',' << cpu / single
-        << ',' << cpu / at(64) << ',' << (at(1024) > 0 ? cpu / at(1024) : 0.0) << ',' << smallest << ',' << single_f << '\n';
+    csv << d << ',' << pair.casting.face_count() << ',' << pair.target.face_count() << ','
+        << cpu_build_wide << ',' << cpu_build_aabb << ',' << builds[1] << ','
+        << dev.tree_info().depth << ',' << double(cs.boxes_tested) / n << ','
+        << double(gs.boxes_tested) / n << ',' << cpu << ',' << single << ',' << cached << ','
+        << at(16) << ',' << at(64) << ',' << at(1024) << ',' << cpu / single << ',' << cpu / at(64)
+        << ',' << (at(1024) > 0 ? cpu / at(1024) : 0.0) << ',' << smallest << ',' << single_f
+        << '\n';
   }
   return 0;
 } catch (const std::exception& e) {

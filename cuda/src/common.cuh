@@ -11,7 +11,9 @@
 namespace raycontact::cuda::detail {
 
 inline void check(cudaError_t e, const char* call) {
-  if (e != cudaSuccess) throw Error(std::string("CUDA: ") + call + " failed: " + cudaGetErrorName(e) + ": " + cudaGetErrorString(e));
+  if (e != cudaSuccess)
+    throw Error(std::string("CUDA: ") + call + " failed: " + cudaGetErrorName(e) + ": " +
+                cudaGetErrorString(e));
 }
 #define RC_CUDA(call) ::raycontact::cuda::detail::check((call), #call)
 #define RC_LAUNCH(what) ::raycontact::cuda::detail::check(cudaGetLastError(), what)

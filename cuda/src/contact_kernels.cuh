@@ -30,7 +30,8 @@ struct PairView {
   const std::int32_t* region;  // nullptr: one region
   std::int32_t nreg;
   std::uint32_t n;
-  std::uint32_t blocks;  // this pair's blocks per job (a fixed function of n: results do not depend on batching)
+  std::uint32_t blocks;  // this pair's blocks per job (a fixed function of n: results do not depend
+                         // on batching)
   raycontact::detail::FaceKernelParams<T> k;
   Vec3<T> moment_point;
   std::int32_t* cache;  // n per slot
@@ -40,7 +41,8 @@ struct PairView {
   std::int32_t* f_face;
 };
 
-/// One evaluation: a pair at a pose, with a cache slot (~0u: none) and whether per-face fields are written.
+/// One evaluation: a pair at a pose, with a cache slot (~0u: none) and whether per-face fields are
+/// written.
 struct Job {
   std::uint32_t pair, pose, cache_slot, fields;
 };
@@ -52,8 +54,8 @@ struct Counters {
 /// Enqueues the contact kernel (grid blocks x jobs) and the reduction on `s`: out[job * slots +
 /// g] receives region g's sums, out[job * slots + nreg] the total (one region: slot 0 is both).
 template <class T>
-void launch_contact(const PairView<T>* pairs, const Job* jobs, std::uint32_t njobs, std::uint32_t blocks,
-                    const PoseRows<T>* poses, Sums* partials, std::int32_t slots, Counters* counters, Sums* out,
-                    cudaStream_t s);
+void launch_contact(const PairView<T>* pairs, const Job* jobs, std::uint32_t njobs,
+                    std::uint32_t blocks, const PoseRows<T>* poses, Sums* partials,
+                    std::int32_t slots, Counters* counters, Sums* out, cudaStream_t s);
 
 }  // namespace raycontact::cuda::detail

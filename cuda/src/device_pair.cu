@@ -48,7 +48,9 @@ Policy::Policy() {
 Policy::~Policy() {
   if (stream_) cudaStreamDestroy(static_cast<cudaStream_t>(stream_));
 }
-void Policy::synchronize() const { RC_CUDA(cudaStreamSynchronize(static_cast<cudaStream_t>(stream_))); }
+void Policy::synchronize() const {
+  RC_CUDA(cudaStreamSynchronize(static_cast<cudaStream_t>(stream_)));
+}
 
 template <class T>
 struct DevicePair<T>::Impl {
@@ -81,8 +83,8 @@ struct DevicePair<T>::Impl {
   PairView<T> make_view() const {
     PairView<T> v;
     std::memset(static_cast<void*>(&v), 0, sizeof v);  // padding too: the bytes are the graph's key
-    v.tree = {tree.nodes.p, std::uint32_t(tree.nodes.n), tree.tris.p, tree.face_ids.p, tree.face_slots.p,
-              std::uint32_t(tree.face_ids.n)};
+    v.tree = {tree.nodes.p,    std::uint32_t(tree.nodes.n), tree.tris.p,
+              tree.face_ids.p, tree.face_slots.p,           std::uint32_t(tree.face_ids.n)};
     v.centroid = centroid.p;
     v.normal = normal.p;
     v.area = area.p;
@@ -107,7 +109,9 @@ struct DevicePair<T>::Impl {
     bigger.resize(std::size_t(slots) * n);
     RC_CUDA(cudaMemsetAsync(bigger.p, 0xff, bigger.n * sizeof(std::int32_t), stream));  // -1
     if (cache.p)
-      RC_CUDA(cudaMemcpyAsync(bigger.p, cache.p, std::size_t(cache_slots) * n * sizeof(std::int32_t), cudaMemcpyDeviceToDevice, stream));
+      RC_CUDA(cudaMemcpyAsync(bigger.p, cache.p,
+                              std::size_t(cache_slots) * n * sizeof(std::int32_t),
+                              cudaMemcpyDeviceToDevice, stream));
     std::swap(cache.p, bigger.p);
     std::swap(cache.n, bigger.n);
     cache_slots = slots;
@@ -132,18 +136,23 @@ void DevicePair<T>::init(const Policy& policy, const HostPairData<T>& d) {
   m.stream = static_cast<cudaStream_t>(policy.native_stream());
   const cudaStream_t s = m.stream;
   const TriangleMesh<T>& c = *d.casting;
-  if (c.face_count() > 0xffffffffu / 2 || d.target->face_count() > 0x7fffffffu) throw Error("cuda: mesh too large");
+  if (c.face_count() > 0xffffffffu / 2 || d.target->face_count() > 0x7fffffffu)
+    throw Error("cuda: mesh too large");
   m.n = std::uint32_t(c.face_count());
   m.nreg = d.region_count;
-  if (m.nreg > kMaxRegions) throw Error("cuda: at most " + std::to_string(kMaxRegions) + " regions per pair");
+  if (m.nreg > kMaxRegions)
+    throw Error("cuda: at most " + std::to_string(kMaxRegions) + " regions per pair");
   m.k = d.params;
   m.moment_point = d.moment_point;
   m.centroid.upload(c.centroids().data(), c.face_count(), s);
   m.normal.upload(c.normals().data(), c.face_count(), s);
   m.area.upload(c.areas().data(), c.face_count(), s);
-  if (!d.casting_thickness->empty()) m.casting_h.upload(d.casting_thickness->data(), d.casting_thickness->size(), s);
-  if (!d.target_thickness->empty()) m.target_h.upload(d.target_thickness->data(), d.target_thickness->size(), s);
-  if (!d.casting_region->empty()) m.region.upload(d.casting_region->data(), d.casting_region->size(), s);
+  if (!d.casting_thickness->empty())
+    m.casting_h.upload(d.casting_thickness->data(), d.casting_thickness->size(), s);
+  if (!d.target_thickness->empty())
+    m.target_h.upload(d.target_thickness->data(), d.target_thickness->size(), s);
+  if (!d.casting_region->empty())
+    m.region.upload(d.casting_region->data(), d.casting_region->size(), s);
   m.f_depth.resize(m.n), m.f_pressure.resize(m.n), m.f_thickness.resize(m.n), m.f_face.resize(m.n);
 
   const TriangleMesh<T>& t = *d.target;
@@ -166,14 +175,17 @@ void DevicePair<T>::init(const Policy& policy, const HostPairData<T>& d) {
 namespace {
 /// Runs jobs over one or more pairs (all on `lead`'s stream) and returns one report per job.
 template <class T>
-std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const std::vector<typename DevicePair<T>::Impl*>& pairs,
-                                       const std::vector<Job>& jobs, const std::vector<Pose<T>>& poses, QueryStats* stats) {
+std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
+                                       const std::vector<typename DevicePair<T>::Impl*>& pairs,
+                                       const std::vector<Job>& jobs,
+                                       const std::vector<Pose<T>>& poses, QueryStats* stats) {
   const cudaStream_t s = lead.stream;
   std::int32_t slots = 1;
   std::uint32_t blocks = 1;
   std::vector<PairView<T>> views;
   for (auto* p : pairs) {
-    if (p->stream != s) throw Error("cuda evaluate_pairs: all pairs must use the same policy (stream)");
+    if (p->stream != s)
+      throw Error("cuda evaluate_pairs: all pairs must use the same policy (stream)");
     slots = std::max(slots, p->nreg + 1);
     views.push_back(p->make_view());
     blocks = std::max(blocks, views.back().blocks);
@@ -203,12 +215,16 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const
     RC_CUDA(cudaStreamSynchronize(s));  // the uploads above read pageable memory
     cudaGraph_t graph = nullptr;
     RC_CUDA(cudaStreamBeginCapture(s, cudaStreamCaptureModeThreadLocal));
-    RC_CUDA(cudaMemcpyAsync(lead.poses.p, lead.h_poses.p, poses.size() * sizeof(PoseRows<T>), cudaMemcpyHostToDevice, s));
+    RC_CUDA(cudaMemcpyAsync(lead.poses.p, lead.h_poses.p, poses.size() * sizeof(PoseRows<T>),
+                            cudaMemcpyHostToDevice, s));
     if (stats) RC_CUDA(cudaMemsetAsync(lead.counters.p, 0, sizeof(Counters), s));
-    launch_contact<T>(lead.view.p, lead.jobs.p, nj, blocks, lead.poses.p, lead.partials.p, slots, stats ? lead.counters.p : nullptr,
-                      lead.sums.p, s);
-    RC_CUDA(cudaMemcpyAsync(lead.h_sums.p, lead.sums.p, std::size_t(nj) * slots * sizeof(Sums), cudaMemcpyDeviceToHost, s));
-    if (stats) RC_CUDA(cudaMemcpyAsync(lead.h_counters.p, lead.counters.p, sizeof(Counters), cudaMemcpyDeviceToHost, s));
+    launch_contact<T>(lead.view.p, lead.jobs.p, nj, blocks, lead.poses.p, lead.partials.p, slots,
+                      stats ? lead.counters.p : nullptr, lead.sums.p, s);
+    RC_CUDA(cudaMemcpyAsync(lead.h_sums.p, lead.sums.p, std::size_t(nj) * slots * sizeof(Sums),
+                            cudaMemcpyDeviceToHost, s));
+    if (stats)
+      RC_CUDA(cudaMemcpyAsync(lead.h_counters.p, lead.counters.p, sizeof(Counters),
+                              cudaMemcpyDeviceToHost, s));
     RC_CUDA(cudaStreamEndCapture(s, &graph));
     RC_LAUNCH("contact_kernel / reduce_kernel capture");
     const cudaError_t e = cudaGraphInstantiate(&lead.graph, graph, 0);
@@ -220,8 +236,10 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const
   RC_CUDA(cudaStreamSynchronize(s));
   if (stats) {
     const Counters& hc = *lead.h_counters.p;
-    stats->boxes_tested += hc.boxes_tested, stats->boxes_hit += hc.boxes_hit, stats->triangles_tested += hc.triangles_tested;
-    stats->triangles_exact += hc.triangles_tested;  // binary tree: every tested triangle is an exact test
+    stats->boxes_tested += hc.boxes_tested, stats->boxes_hit += hc.boxes_hit,
+        stats->triangles_tested += hc.triangles_tested;
+    stats->triangles_exact +=
+        hc.triangles_tested;  // binary tree: every tested triangle is an exact test
   }
   std::vector<ContactReport<T>> out(nj);
   for (std::uint32_t j = 0; j < nj; ++j) {
@@ -230,31 +248,39 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead, const
     ContactReport<T>& r = out[j];
     r.total = tot.template summary<T>();
     tot.report_counters(r);
-    for (std::int32_t g = 0; g < p->nreg; ++g) r.regions.push_back(lead.h_sums.p[std::size_t(j) * slots + g].template summary<T>());
+    for (std::int32_t g = 0; g < p->nreg; ++g)
+      r.regions.push_back(lead.h_sums.p[std::size_t(j) * slots + g].template summary<T>());
   }
   return out;
 }
 }  // namespace
 
 template <class T>
-ContactReport<T> DevicePair<T>::evaluate(const Pose<T>& pose, ContactFields<T>* fields, bool use_cache, QueryStats* stats) {
+ContactReport<T> DevicePair<T>::evaluate(const Pose<T>& pose, ContactFields<T>* fields,
+                                         bool use_cache, QueryStats* stats) {
   Impl& m = *impl_;
   if (use_cache) m.ensure_cache(1);
   const std::vector<Job> jobs{{0u, 0u, use_cache ? 0u : ~0u, fields ? 1u : 0u}};
   auto r = run_jobs<T>(m, {&m}, jobs, {pose}, stats);
   if (fields) {
-    fields->depth.resize(m.n), fields->pressure.resize(m.n), fields->thickness.resize(m.n), fields->target_face.resize(m.n);
-    RC_CUDA(cudaMemcpyAsync(fields->depth.data(), m.f_depth.p, m.n * sizeof(T), cudaMemcpyDeviceToHost, m.stream));
-    RC_CUDA(cudaMemcpyAsync(fields->pressure.data(), m.f_pressure.p, m.n * sizeof(T), cudaMemcpyDeviceToHost, m.stream));
-    RC_CUDA(cudaMemcpyAsync(fields->thickness.data(), m.f_thickness.p, m.n * sizeof(T), cudaMemcpyDeviceToHost, m.stream));
-    RC_CUDA(cudaMemcpyAsync(fields->target_face.data(), m.f_face.p, m.n * sizeof(std::int32_t), cudaMemcpyDeviceToHost, m.stream));
+    fields->depth.resize(m.n), fields->pressure.resize(m.n), fields->thickness.resize(m.n),
+        fields->target_face.resize(m.n);
+    RC_CUDA(cudaMemcpyAsync(fields->depth.data(), m.f_depth.p, m.n * sizeof(T),
+                            cudaMemcpyDeviceToHost, m.stream));
+    RC_CUDA(cudaMemcpyAsync(fields->pressure.data(), m.f_pressure.p, m.n * sizeof(T),
+                            cudaMemcpyDeviceToHost, m.stream));
+    RC_CUDA(cudaMemcpyAsync(fields->thickness.data(), m.f_thickness.p, m.n * sizeof(T),
+                            cudaMemcpyDeviceToHost, m.stream));
+    RC_CUDA(cudaMemcpyAsync(fields->target_face.data(), m.f_face.p, m.n * sizeof(std::int32_t),
+                            cudaMemcpyDeviceToHost, m.stream));
     RC_CUDA(cudaStreamSynchronize(m.stream));
   }
   return r[0];
 }
 
 template <class T>
-std::vector<ContactReport<T>> DevicePair<T>::evaluate_batch(const std::vector<Pose<T>>& poses, bool use_cache) {
+std::vector<ContactReport<T>> DevicePair<T>::evaluate_batch(const std::vector<Pose<T>>& poses,
+                                                            bool use_cache) {
   Impl& m = *impl_;
   if (poses.empty()) return {};
   if (use_cache) m.ensure_cache(std::uint32_t(poses.size()));
@@ -266,7 +292,8 @@ std::vector<ContactReport<T>> DevicePair<T>::evaluate_batch(const std::vector<Po
 template <class T>
 void DevicePair<T>::clear_cache() {
   Impl& m = *impl_;
-  if (m.cache.p) RC_CUDA(cudaMemsetAsync(m.cache.p, 0xff, m.cache.n * sizeof(std::int32_t), m.stream));
+  if (m.cache.p)
+    RC_CUDA(cudaMemsetAsync(m.cache.p, 0xff, m.cache.n * sizeof(std::int32_t), m.stream));
 }
 
 template <class T>
@@ -279,7 +306,8 @@ std::size_t DevicePair<T>::casting_faces() const {
 }
 
 template <class T>
-std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs, const std::vector<Pose<T>>& poses, bool use_cache) {
+std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs,
+                                             const std::vector<Pose<T>>& poses, bool use_cache) {
   if (pairs.size() != poses.size()) throw Error("cuda evaluate_pairs: one pose per pair");
   if (pairs.empty()) return {};
   std::vector<typename DevicePair<T>::Impl*> impls;
@@ -294,8 +322,9 @@ std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& 
 
 template class DevicePair<float>;
 template class DevicePair<double>;
-template std::vector<ContactReport<float>> evaluate_pairs(const std::vector<DevicePair<float>*>&, const std::vector<Pose<float>>&, bool);
-template std::vector<ContactReport<double>> evaluate_pairs(const std::vector<DevicePair<double>*>&, const std::vector<Pose<double>>&,
-                                                           bool);
+template std::vector<ContactReport<float>> evaluate_pairs(const std::vector<DevicePair<float>*>&,
+                                                          const std::vector<Pose<float>>&, bool);
+template std::vector<ContactReport<double>> evaluate_pairs(const std::vector<DevicePair<double>*>&,
+                                                           const std::vector<Pose<double>>&, bool);
 
 }  // namespace raycontact::cuda

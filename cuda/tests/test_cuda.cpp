@@ -20,22 +20,25 @@ bool gpu() {
   static const bool ok = cuda::device_available();
   return ok;
 }
-#define REQUIRE_GPU()                                              \
-  if (!gpu()) {                                                    \
+#define REQUIRE_GPU()                                                   \
+  if (!gpu()) {                                                         \
     MESSAGE("skipped: no CUDA device (" << cuda::device_name() << ")"); \
-    return;                                                        \
+    return;                                                             \
   }
 
 template <class T>
 Pose<T> pose_t(T x, T y, T z, T angle_deg = T(0)) {
   Pose<T> p = Pose<T>::Identity();
   p.translation() = Eigen::Matrix<T, 3, 1>(x, y, z);
-  p.rotate(Eigen::AngleAxis<T>(angle_deg * T(3.14159265358979323846 / 180), Eigen::Matrix<T, 3, 1>(T(0.3), T(0.9), T(0.1)).normalized()));
+  p.rotate(Eigen::AngleAxis<T>(angle_deg * T(3.14159265358979323846 / 180),
+                               Eigen::Matrix<T, 3, 1>(T(0.3), T(0.9), T(0.1)).normalized()));
   return p;
 }
 
 /// Relative difference, with an absolute floor for values near zero.
-double rel(double a, double b, double floor) { return std::abs(a - b) / std::max(std::abs(b), floor); }
+double rel(double a, double b, double floor) {
+  return std::abs(a - b) / std::max(std::abs(b), floor);
+}
 
 /// The device report must equal the CPU one: the same hit faces (checked through fields when
 /// given), the same counts, sums within `tol` (float: 1e-4; double: 1e-9 relative, reduction
@@ -45,7 +48,8 @@ void compare(const ContactReport<T>& g, const ContactReport<T>& c, double tol) {
   CHECK(g.faces_with_hit == c.faces_with_hit);
   CHECK(g.degenerate_faces_skipped == c.degenerate_faces_skipped);
   REQUIRE(g.regions.size() == c.regions.size());
-  std::vector<std::pair<const ContactSummary<T>*, const ContactSummary<T>*>> s{{&g.total, &c.total}};
+  std::vector<std::pair<const ContactSummary<T>*, const ContactSummary<T>*>> s{
+      {&g.total, &c.total}};
   for (std::size_t i = 0; i < g.regions.size(); ++i) s.push_back({&g.regions[i], &c.regions[i]});
   for (auto [a, b] : s) {
     CHECK(a->contacting_faces == b->contacting_faces);
@@ -55,7 +59,8 @@ void compare(const ContactReport<T>& g, const ContactReport<T>& c, double tol) {
     CHECK(norm(cast<double>(a->force - b->force)) / fs < tol);
     CHECK(rel(a->mean_pressure_area_weighted, b->mean_pressure_area_weighted, 1.0) < tol);
     CHECK(rel(a->max_pressure, b->max_pressure, 1.0) < tol);
-    CHECK(norm(cast<double>(a->center_of_pressure - b->center_of_pressure)) < tol * 0.05);  // 0.05 m scale
+    CHECK(norm(cast<double>(a->center_of_pressure - b->center_of_pressure)) <
+          tol * 0.05);  // 0.05 m scale
   }
 }
 
@@ -71,7 +76,8 @@ void random_pairs_case() {
     cfg.law = seed % 2 ? PressureLaw::logarithmic : PressureLaw::linear;
     cfg.layers = seed % 3 ? LayerModel::lumped : LayerModel::two_layer;
     auto regions = plane_regions(casting, Vec3<T>{T(0), T(0), T(0)}, Vec3<T>{T(1), T(0), T(0)});
-    const auto pair = make_contact_pair(seq, casting, target, l, l, cfg, {{}, {}, std::move(regions), 2});
+    const auto pair =
+        make_contact_pair(seq, casting, target, l, l, cfg, {{}, {}, std::move(regions), 2});
     cuda::Policy policy;
     for (auto how : {cuda::TreeBuild::device_lbvh, cuda::TreeBuild::host_binary_aabb}) {
       cuda::DevicePair<T> dev(policy, pair, how);
@@ -89,7 +95,8 @@ void random_pairs_case() {
         std::size_t off = 0;
         for (std::size_t f = 0; f < fc.pressure.size(); ++f)
           off += sizeof(T) == 8 ? rel(fg.pressure[f], fc.pressure[f], 1.0) > 1e-9
-                                : std::abs(double(fg.pressure[f]) - double(fc.pressure[f])) > 1e-3 * pmax + 1.0;
+                                : std::abs(double(fg.pressure[f]) - double(fc.pressure[f])) >
+                                      1e-3 * pmax + 1.0;
         CHECK(off == 0);
         compare(g, c, sizeof(T) == 4 ? 1e-3 : 1e-9);
       }
@@ -105,7 +112,8 @@ TEST_CASE("cuda: random surfaces, float and double, both trees, both laws, regio
   random_pairs_case<float>();
 }
 
-TEST_CASE("cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; cache == no cache") {
+TEST_CASE(
+    "cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; cache == no cache") {
   REQUIRE_GPU();
   for (double density : {2.6, 40.0}) {
     const SyntheticKnee<double> k = make_synthetic_knee<double>(density);
@@ -116,7 +124,8 @@ TEST_CASE("cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; 
     cuda::Policy policy;
     cuda::DevicePair<double> dev(policy, pair);
     std::vector<Pose<double>> poses;
-    for (int i = 0; i < 16; ++i) poses.push_back(pose_t<double>(0.0002 * (i % 4), 0.0012 + 0.00005 * i, 0.0, 0.3 * i));
+    for (int i = 0; i < 16; ++i)
+      poses.push_back(pose_t<double>(0.0002 * (i % 4), 0.0012 + 0.00005 * i, 0.0, 0.3 * i));
     const auto batch = dev.evaluate_batch(poses, true);
     const auto batch2 = dev.evaluate_batch(poses, true);  // seeded by the first batch
     ContactFields<double> fc, fg;
@@ -135,12 +144,14 @@ TEST_CASE("cuda: synthetic knee at 2.6 and 40 triangles/mm^2; batch == singles; 
     // Both pairs of a knee in one launch.
     auto pf = make_contact_pair(seq, k.patella_cartilage, k.femur_cartilage, l, l);
     cuda::DevicePair<double> dpf(policy, pf);
-    const Pose<double> ppf = pose_t<double>(k.patella_origin.x - 0.001, k.patella_origin.y, k.patella_origin.z);
+    const Pose<double> ppf =
+        pose_t<double>(k.patella_origin.x - 0.001, k.patella_origin.y, k.patella_origin.z);
     const auto both = cuda::evaluate_pairs<double>({&dev, &dpf}, {poses[3], ppf});
     compare(both[0], evaluate(seq, pair, poses[3], fc), 1e-9);
     compare(both[1], evaluate(seq, pf, ppf, fc), 1e-9);
-    MESSAGE("synthetic knee " << density << " tri/mm^2: LBVH " << dev.tree_info().nodes << " nodes, depth "
-                              << dev.tree_info().depth << ", built in " << dev.tree_info().build_ms << " ms");
+    MESSAGE("synthetic knee " << density << " tri/mm^2: LBVH " << dev.tree_info().nodes
+                              << " nodes, depth " << dev.tree_info().depth << ", built in "
+                              << dev.tree_info().build_ms << " ms");
   }
 }
 
@@ -188,8 +199,11 @@ TEST_CASE("cuda: bad input is rejected at the host boundary") {
 }
 
 int main(int argc, char** argv) {
-  if (!cuda::device_available()) std::printf("raycontact cuda tests: %s: every GPU test is skipped\n", cuda::device_name().c_str());
-  else std::printf("raycontact cuda tests on %s\n", cuda::device_name().c_str());
+  if (!cuda::device_available())
+    std::printf("raycontact cuda tests: %s: every GPU test is skipped\n",
+                cuda::device_name().c_str());
+  else
+    std::printf("raycontact cuda tests on %s\n", cuda::device_name().c_str());
   doctest::Context ctx(argc, argv);
   return ctx.run();
 }

@@ -32,14 +32,15 @@ inline std::string number_text(double v) {
 /// Parses the text of a pose file: 16 numbers, a row-major 4x4 casting-to-target transform whose
 /// translation is in `length_scale` units (1 for metres, 1e-3 for millimetres). Refuses (Error
 /// naming `name`) anything that is not a rigid motion; appends to `warnings` what it repaired.
-inline Pose<double> parse_pose_text(const std::string& text, const std::string& name, double length_scale,
-                                    std::vector<std::string>& warnings) {
+inline Pose<double> parse_pose_text(const std::string& text, const std::string& name,
+                                    double length_scale, std::vector<std::string>& warnings) {
   std::istringstream in(text);
   Eigen::Matrix4d m;
   std::string token;
   int count = 0;
   while (in >> token) {
-    if (count == 16) throw Error(name + ": unexpected '" + token + "' after the 16 numbers of the 4x4 matrix");
+    if (count == 16)
+      throw Error(name + ": unexpected '" + token + "' after the 16 numbers of the 4x4 matrix");
     std::size_t used = 0;
     double v = 0;
     try {
@@ -47,19 +48,25 @@ inline Pose<double> parse_pose_text(const std::string& text, const std::string& 
     } catch (...) {
       used = 0;
     }
-    if (used != token.size()) throw Error(name + ": '" + token + "' is not a number (number " + std::to_string(count + 1) + " of 16)");
+    if (used != token.size())
+      throw Error(name + ": '" + token + "' is not a number (number " + std::to_string(count + 1) +
+                  " of 16)");
     m(count / 4, count % 4) = v;
     ++count;
   }
-  if (count != 16) throw Error(name + ": expected 16 numbers (a row-major 4x4 matrix), got " + std::to_string(count));
+  if (count != 16)
+    throw Error(name + ": expected 16 numbers (a row-major 4x4 matrix), got " +
+                std::to_string(count));
   if (!m.allFinite()) throw Error(name + ": pose has NaN or Inf entries");
   const Eigen::RowVector4d bottom = m.row(3);
   if (!((bottom - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() <= kBottomRowTolerance)) {
     const bool transposed = m.col(3).head<3>().cwiseAbs().maxCoeff() <= kBottomRowTolerance &&
                             std::abs(m(3, 3) - 1) <= kBottomRowTolerance;
-    throw Error(name + ": the bottom row is " + number_text(bottom[0]) + " " + number_text(bottom[1]) + " " +
-                number_text(bottom[2]) + " " + number_text(bottom[3]) + ", not 0 0 0 1" +
-                (transposed ? ": the matrix looks transposed (column-major, translation in the bottom row); write it row-major"
+    throw Error(name + ": the bottom row is " + number_text(bottom[0]) + " " +
+                number_text(bottom[1]) + " " + number_text(bottom[2]) + " " +
+                number_text(bottom[3]) + ", not 0 0 0 1" +
+                (transposed ? ": the matrix looks transposed (column-major, translation in the "
+                              "bottom row); write it row-major"
                             : ""));
   }
   Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
@@ -69,13 +76,13 @@ inline Pose<double> parse_pose_text(const std::string& text, const std::string& 
                 ": a reflection (mirror) or singular matrix, not a rotation");
   const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(err <= kRotationClose))
-    throw Error(name + ": the 3x3 block is not a rotation: max |R^T R - I| = " + number_text(err) + " (tolerance " +
-                number_text(kRotationClose) + ")");
+    throw Error(name + ": the 3x3 block is not a rotation: max |R^T R - I| = " + number_text(err) +
+                " (tolerance " + number_text(kRotationClose) + ")");
   if (err > kRotationExact) {
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
     R = svd.matrixU() * svd.matrixV().transpose();
-    warnings.push_back(name + ": rotation re-orthonormalised (max |R^T R - I| was " + number_text(err) +
-                       ", e.g. a matrix written with few decimals)");
+    warnings.push_back(name + ": rotation re-orthonormalised (max |R^T R - I| was " +
+                       number_text(err) + ", e.g. a matrix written with few decimals)");
   }
   Pose<double> pose = Pose<double>::Identity();
   pose.linear() = R;
@@ -88,7 +95,8 @@ inline Pose<double> parse_pose_text(const std::string& text, const std::string& 
 /// (body-fixed; flexion has coefficient -1 in the model), then the translation (tx, ty, tz) in the
 /// parent frame. Angles in radians, lengths in metres; no parent/child offset frames (the knee_r
 /// joint has none).
-inline Pose<double> joint_zxy_pose(double flexion, double adduction, double rotation, const Eigen::Vector3d& translation) {
+inline Pose<double> joint_zxy_pose(double flexion, double adduction, double rotation,
+                                   const Eigen::Vector3d& translation) {
   Pose<double> p = Pose<double>::Identity();
   p.translate(translation);
   p.rotate(Eigen::AngleAxisd(-flexion, Eigen::Vector3d::UnitZ()));

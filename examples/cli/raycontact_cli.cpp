@@ -1,7 +1,8 @@
 // raycontact: command-line front end of the library.
-//   raycontact contact --casting tibia.stl --target femur.stl [options]   contact summary + VTP pressure map
-//   raycontact mesh-info file.stl [--units mm] [--against other.stl]      mesh diagnostics
-//   raycontact demo --out DIR                                             sphere pressed into a layer, vs closed form
+//   raycontact contact --casting tibia.stl --target femur.stl [options]   contact summary + VTP
+//   pressure map raycontact mesh-info file.stl [--units mm] [--against other.stl]      mesh
+//   diagnostics raycontact demo --out DIR                                             sphere
+//   pressed into a layer, vs closed form
 // Lengths on the command line are in --units (default m) unless they carry a suffix (3mm, 0.003m);
 // moduli are in Pa unless suffixed (10MPa). Output is SI: m, m^2, Pa, N, N m.
 #include <chrono>
@@ -26,7 +27,9 @@ namespace {
 using namespace raycontact;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -53,17 +56,22 @@ double parse_number(const std::string& flag, const std::string& text) {
   return v;
 }
 
-/// Parses "3", "3mm", "10MPa": value times the suffix's SI factor, or times default_scale without one.
-double parse_quantity(const std::string& flag, const std::string& text, double default_scale, bool length) {
+/// Parses "3", "3mm", "10MPa": value times the suffix's SI factor, or times default_scale without
+/// one.
+double parse_quantity(const std::string& flag, const std::string& text, double default_scale,
+                      bool length) {
   std::size_t pos = 0;
   const double v = leading_number(flag, text, pos);
   const std::string suffix = text.substr(pos);
-  static const std::map<std::string, double> lengths{{"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}, {"um", 1e-6}};
-  static const std::map<std::string, double> moduli{{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"GPa", 1e9}};
+  static const std::map<std::string, double> lengths{
+      {"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}, {"um", 1e-6}};
+  static const std::map<std::string, double> moduli{
+      {"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"GPa", 1e9}};
   if (suffix.empty()) return v * default_scale;
   const auto& table = length ? lengths : moduli;
   const auto it = table.find(suffix);
-  if (it == table.end()) throw UsageError(flag + ": unknown unit '" + suffix + "' in '" + text + "'");
+  if (it == table.end())
+    throw UsageError(flag + ": unknown unit '" + suffix + "' in '" + text + "'");
   return v * it->second;
 }
 
@@ -113,7 +121,8 @@ class Args {
     return std::nullopt;
   }
   void finish() const {
-    if (!items_.empty()) throw UsageError("unknown or misplaced argument '" + items_[0] + "' (see --help)");
+    if (!items_.empty())
+      throw UsageError("unknown or misplaced argument '" + items_[0] + "' (see --help)");
   }
 
  private:
@@ -128,7 +137,9 @@ std::string jnum(double v) {
   s << v;
   return s.str();
 }
-std::string jvec(const Vec3<double>& v) { return "[" + jnum(v.x) + ", " + jnum(v.y) + ", " + jnum(v.z) + "]"; }
+std::string jvec(const Vec3<double>& v) {
+  return "[" + jnum(v.x) + ", " + jnum(v.y) + ", " + jnum(v.z) + "]";
+}
 std::string jstr(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -145,8 +156,11 @@ std::string json_summary(const ContactSummary<double>& s, const std::string& ind
     << indent << "  \"force_N\": " << jvec(s.force) << ",\n"
     << indent << "  \"force_magnitude_N\": " << jnum(norm(s.force)) << ",\n"
     << indent << "  \"moment_Nm\": " << jvec(s.moment) << ",\n"
-    << indent << "  \"center_of_pressure_m\": " << (s.contacting_faces ? jvec(s.center_of_pressure) : "null") << ",\n"
-    << indent << "  \"mean_pressure_area_weighted_Pa\": " << jnum(s.mean_pressure_area_weighted) << ",\n"
+    << indent
+    << "  \"center_of_pressure_m\": " << (s.contacting_faces ? jvec(s.center_of_pressure) : "null")
+    << ",\n"
+    << indent << "  \"mean_pressure_area_weighted_Pa\": " << jnum(s.mean_pressure_area_weighted)
+    << ",\n"
     << indent << "  \"mean_pressure_per_face_Pa\": " << jnum(s.mean_pressure_per_face) << ",\n"
     << indent << "  \"max_pressure_Pa\": " << jnum(s.max_pressure) << ",\n"
     << indent << "  \"faces_beyond_thickness\": " << s.faces_beyond_thickness << ",\n"
@@ -165,7 +179,8 @@ struct ContactOptions {
   unsigned threads = 0;
   bool json = false;
   std::string tree = "wide";  // wide | obb | aabb
-  bool casting_frame = false;  // --frame casting: force, moment, COP and moment point in the casting frame
+  bool casting_frame =
+      false;  // --frame casting: force, moment, COP and moment point in the casting frame
   std::vector<std::string> warnings;  // from parsing (suspicious units, repaired pose)
 };
 
@@ -180,7 +195,8 @@ struct ContactRun {
 
 /// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
 template <class TreeKind>
-ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, TriangleMesh<double> target) {
+ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
+                       TriangleMesh<double> target) {
   ContactRun run;
   const ParallelPolicy policy(o.threads);
   require_valid(casting, "casting mesh");
@@ -201,49 +217,60 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
   }
   if (!o.regions.empty()) {
     // plane:px,py,pz,nx,ny,nz (point in --units, casting frame)
-    if (o.regions.rfind("plane:", 0) != 0) throw UsageError("--regions: expected plane:px,py,pz,nx,ny,nz");
+    if (o.regions.rfind("plane:", 0) != 0)
+      throw UsageError("--regions: expected plane:px,py,pz,nx,ny,nz");
     std::vector<double> v;
     std::stringstream ss(o.regions.substr(6));
     std::string item;
     while (std::getline(ss, item, ','))  // point: lengths in --units (or suffixed); normal: numbers
-      v.push_back(v.size() < 3 ? parse_quantity("--regions", item, o.units, true) : parse_number("--regions", item));
+      v.push_back(v.size() < 3 ? parse_quantity("--regions", item, o.units, true)
+                               : parse_number("--regions", item));
     if (v.size() != 6) throw UsageError("--regions plane: needs 6 comma-separated numbers");
-    face_data.casting_region = plane_regions(casting, Vec3<double>{v[0], v[1], v[2]}, Vec3<double>{v[3], v[4], v[5]});
+    face_data.casting_region =
+        plane_regions(casting, Vec3<double>{v[0], v[1], v[2]}, Vec3<double>{v[3], v[4], v[5]});
     face_data.region_count = 2;
   }
   ContactConfig<double> config = o.config;
   const Eigen::Matrix3d R = o.pose.linear();
   const Eigen::Vector3d t = o.pose.translation();
-  if (o.casting_frame) {  // the moment point was given in the casting frame: the library takes it in the target frame
+  if (o.casting_frame) {  // the moment point was given in the casting frame: the library takes it
+                          // in the target frame
     config.moment_point = to_vec3(R * to_eigen(config.moment_point) + t);
   }
   auto t0 = Clock::now();
-  const auto pair = make_contact_pair<TreeKind>(policy, std::move(casting), std::move(target), o.casting_layer, o.target_layer,
-                                                config, std::move(face_data));
+  const auto pair =
+      make_contact_pair<TreeKind>(policy, std::move(casting), std::move(target), o.casting_layer,
+                                  o.target_layer, config, std::move(face_data));
   run.build_ms = ms_since(t0);
   t0 = Clock::now();
   run.report = evaluate(policy, pair, o.pose, run.fields);
   run.eval_ms = ms_since(t0);
   run.casting_faces = pair.casting.face_count();
   run.warnings = o.warnings;
-  if (o.casting_frame) {  // force, moment (about the same physical point) and COP expressed in the casting frame
+  if (o.casting_frame) {  // force, moment (about the same physical point) and COP expressed in the
+                          // casting frame
     auto to_casting = [&](ContactSummary<double>& s) {
       s.force = to_vec3(R.transpose() * to_eigen(s.force));
       s.moment = to_vec3(R.transpose() * to_eigen(s.moment));
-      if (s.contacting_faces) s.center_of_pressure = to_vec3(R.transpose() * (to_eigen(s.center_of_pressure) - t));
+      if (s.contacting_faces)
+        s.center_of_pressure = to_vec3(R.transpose() * (to_eigen(s.center_of_pressure) - t));
     };
     to_casting(run.report.total);
     for (auto& r : run.report.regions) to_casting(r);
   }
   if (run.report.total.contacting_faces == 0)
-    run.warnings.push_back("no contact: no casting face overlaps the target at this pose (" +
-                           std::to_string(run.report.faces_with_hit) + " faces hit it within the window, none in overlap); no centre of pressure");
+    run.warnings.push_back(
+        "no contact: no casting face overlaps the target at this pose (" +
+        std::to_string(run.report.faces_with_hit) +
+        " faces hit it within the window, none in overlap); no centre of pressure");
   // Input sanity: implausible sizes (units) and normals that do not face each other.
-  for (const auto& [name, mesh] : {std::pair<const char*, const TriangleMesh<double>*>{"casting", &pair.casting},
-                                   {"target", &pair.target}}) {
+  for (const auto& [name, mesh] :
+       {std::pair<const char*, const TriangleMesh<double>*>{"casting", &pair.casting},
+        {"target", &pair.target}}) {
     const MeshDiagnostics d = diagnose(*mesh);
     if (d.bbox_diagonal > 1.0 || d.bbox_diagonal < 1e-3)
-      run.warnings.push_back(std::string(name) + " mesh: bounding-box diagonal " + std::to_string(d.bbox_diagonal) +
+      run.warnings.push_back(std::string(name) + " mesh: bounding-box diagonal " +
+                             std::to_string(d.bbox_diagonal) +
                              " m is implausible for a joint: check --units");
     if (d.inconsistent_edges)
       run.warnings.push_back(std::string(name) + " mesh: " + std::to_string(d.inconsistent_edges) +
@@ -251,11 +278,14 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
   }
   auto placed = pair.casting;  // in the target frame: for the facing check and the VTP overlay
   placed.transform(o.pose.linear(), o.pose.translation());
-  const FacingReport facing = check_facing(placed, pair.target_tree, pair.config.max_proximity - pair.config.min_proximity);
+  const FacingReport facing =
+      check_facing(placed, pair.target_tree, pair.config.max_proximity - pair.config.min_proximity);
   if (facing.aligned > facing.opposed)
-    run.warnings.push_back("the normals of " + std::to_string(facing.aligned) + " of " + std::to_string(facing.faces_with_hit) +
-                           " casting faces point the same way as the target faces they hit: one mesh is probably "
-                           "flipped (both need outward normals, facing each other)");
+    run.warnings.push_back(
+        "the normals of " + std::to_string(facing.aligned) + " of " +
+        std::to_string(facing.faces_with_hit) +
+        " casting faces point the same way as the target faces they hit: one mesh is probably "
+        "flipped (both need outward normals, facing each other)");
   if (run.report.total.faces_beyond_thickness)
     run.warnings.push_back(std::to_string(run.report.total.faces_beyond_thickness) +
                            " faces overlap deeper than the layer thickness (d >= h)");
@@ -267,8 +297,11 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting, Tr
       if (!pair.casting_region.empty()) region[f] = pair.casting_region[f];
     }
     write_vtp(o.vtp, placed,
-              {{"pressure_Pa", run.fields.pressure, 1}, {"depth_m", run.fields.depth, 1},
-               {"thickness_m", run.fields.thickness, 1}, {"hit_face", face, 1}, {"region", region, 1}});
+              {{"pressure_Pa", run.fields.pressure, 1},
+               {"depth_m", run.fields.depth, 1},
+               {"thickness_m", run.fields.thickness, 1},
+               {"hit_face", face, 1},
+               {"region", region, 1}});
   }
   return run;
 }
@@ -281,9 +314,12 @@ Eigen::Matrix3d rotation_xyz_degrees(double a, double b, double c) {
 void print_contact(const ContactOptions& o, const ContactRun& r) {
   const auto& t = r.report.total;
   if (o.json) {
-    std::cout << "{\n  \"casting\": {\"file\": " << jstr(o.casting) << ", \"faces\": " << r.casting_faces << "},\n"
-              << "  \"target\": {\"file\": " << jstr(o.target) << ", \"faces\": " << r.target_faces << "},\n"
-              << "  \"frame\": " << (o.casting_frame ? "\"casting mesh frame" : "\"target mesh frame")
+    std::cout << "{\n  \"casting\": {\"file\": " << jstr(o.casting)
+              << ", \"faces\": " << r.casting_faces << "},\n"
+              << "  \"target\": {\"file\": " << jstr(o.target) << ", \"faces\": " << r.target_faces
+              << "},\n"
+              << "  \"frame\": "
+              << (o.casting_frame ? "\"casting mesh frame" : "\"target mesh frame")
               << "; force and moment act on the casting body\",\n"
               << "  \"moment_point_m\": " << jvec(o.config.moment_point) << ",\n"
               << "  \"total\": " << json_summary(t, "  ") << ",\n  \"regions\": [";
@@ -292,30 +328,37 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
     std::cout << "],\n  \"faces_with_hit\": " << r.report.faces_with_hit
               << ",\n  \"degenerate_casting_faces_skipped\": " << r.report.degenerate_faces_skipped
               << ",\n  \"thickness_rays\": {\"casting_missed\": " << r.casting_th.missed
-              << ", \"casting_clamped\": " << r.casting_th.clamped << ", \"target_missed\": " << r.target_th.missed
-              << ", \"target_clamped\": " << r.target_th.clamped << "},\n  \"time_ms\": {\"tree_build\": "
-              << jnum(r.build_ms) << ", \"evaluate\": " << jnum(r.eval_ms) << "},\n  \"warnings\": [";
-    for (std::size_t i = 0; i < r.warnings.size(); ++i) std::cout << (i ? ", " : "") << jstr(r.warnings[i]);
+              << ", \"casting_clamped\": " << r.casting_th.clamped
+              << ", \"target_missed\": " << r.target_th.missed
+              << ", \"target_clamped\": " << r.target_th.clamped
+              << "},\n  \"time_ms\": {\"tree_build\": " << jnum(r.build_ms)
+              << ", \"evaluate\": " << jnum(r.eval_ms) << "},\n  \"warnings\": [";
+    for (std::size_t i = 0; i < r.warnings.size(); ++i)
+      std::cout << (i ? ", " : "") << jstr(r.warnings[i]);
     std::cout << "]\n}\n";
     return;
   }
-  std::printf("casting %s (%zu faces) vs target %s (%zu faces)\n", o.casting.c_str(), r.casting_faces, o.target.c_str(),
-              r.target_faces);
-  std::printf("contacting faces  %zu (of %zu with a hit)\n", t.contacting_faces, r.report.faces_with_hit);
+  std::printf("casting %s (%zu faces) vs target %s (%zu faces)\n", o.casting.c_str(),
+              r.casting_faces, o.target.c_str(), r.target_faces);
+  std::printf("contacting faces  %zu (of %zu with a hit)\n", t.contacting_faces,
+              r.report.faces_with_hit);
   std::printf("contact area      %.3f mm^2\n", t.contact_area * 1e6);
   const char* frame = o.casting_frame ? "casting frame" : "target frame";
-  std::printf("force on casting  (%.4g, %.4g, %.4g) N, |F| = %.4g N (%s)\n", t.force.x, t.force.y, t.force.z, norm(t.force),
-              frame);
+  std::printf("force on casting  (%.4g, %.4g, %.4g) N, |F| = %.4g N (%s)\n", t.force.x, t.force.y,
+              t.force.z, norm(t.force), frame);
   if (t.contacting_faces)
-    std::printf("centre of press.  (%.4f, %.4f, %.4f) mm (%s)\n", t.center_of_pressure.x * 1e3, t.center_of_pressure.y * 1e3,
-                t.center_of_pressure.z * 1e3, frame);
+    std::printf("centre of press.  (%.4f, %.4f, %.4f) mm (%s)\n", t.center_of_pressure.x * 1e3,
+                t.center_of_pressure.y * 1e3, t.center_of_pressure.z * 1e3, frame);
   else
     std::printf("centre of press.  none (no contact)\n");
-  std::printf("pressure          mean %.4g MPa (area-weighted), %.4g MPa (per face), max %.4g MPa\n",
-              t.mean_pressure_area_weighted * 1e-6, t.mean_pressure_per_face * 1e-6, t.max_pressure * 1e-6);
+  std::printf(
+      "pressure          mean %.4g MPa (area-weighted), %.4g MPa (per face), max %.4g MPa\n",
+      t.mean_pressure_area_weighted * 1e-6, t.mean_pressure_per_face * 1e-6, t.max_pressure * 1e-6);
   if (t.faces_beyond_thickness || t.faces_extrapolated)
-    std::printf("warning           %zu faces overlap beyond the layer thickness; %zu on the log law's linear continuation\n",
-                t.faces_beyond_thickness, t.faces_extrapolated);
+    std::printf(
+        "warning           %zu faces overlap beyond the layer thickness; %zu on the log law's "
+        "linear continuation\n",
+        t.faces_beyond_thickness, t.faces_extrapolated);
   std::printf("time              tree %.2f ms, evaluation %.3f ms\n", r.build_ms, r.eval_ms);
   for (const auto& w : r.warnings) std::printf("warning           %s\n", w.c_str());
 }
@@ -340,9 +383,10 @@ ContactOptions parse_contact(Args& a) {
       std::size_t pos = 0;
       (void)leading_number(name, *v, pos);
       if (pos == v->size() && o.units == 1.0 && std::abs(out) > 0.5)
-        o.warnings.push_back(std::string(name) + " " + *v + " is read as " + *v +
-                             " m (no unit suffix, --units m): a joint's cartilage lengths are millimetres; write " + *v +
-                             "mm if that was meant");
+        o.warnings.push_back(
+            std::string(name) + " " + *v + " is read as " + *v +
+            " m (no unit suffix, --units m): a joint's cartilage lengths are millimetres; write " +
+            *v + "mm if that was meant");
     }
   };
   auto mod = [&](const char* name, double& out) {
@@ -351,7 +395,8 @@ ContactOptions parse_contact(Args& a) {
   auto num = [&](const char* name, double& out) {
     if (auto v = a.value(name)) out = parse_number(name, *v);
   };
-  double E = o.casting_layer.youngs_modulus, nu = o.casting_layer.poissons_ratio, h = o.casting_layer.thickness;
+  double E = o.casting_layer.youngs_modulus, nu = o.casting_layer.poissons_ratio,
+         h = o.casting_layer.thickness;
   mod("--E", E);
   num("--nu", nu);
   len("--thickness", h);
@@ -365,34 +410,44 @@ ContactOptions parse_contact(Args& a) {
   len("--max-proximity", o.config.max_proximity);
   len("--min-proximity", o.config.min_proximity);
   if (auto law = a.value("--law")) {
-    if (*law == "log") o.config.law = PressureLaw::logarithmic;
-    else if (*law == "linear") o.config.law = PressureLaw::linear;
-    else throw UsageError("--law must be log or linear");
+    if (*law == "log")
+      o.config.law = PressureLaw::logarithmic;
+    else if (*law == "linear")
+      o.config.law = PressureLaw::linear;
+    else
+      throw UsageError("--law must be log or linear");
   }
   const bool lumped = a.flag("--lumped"), two = a.flag("--two-layer");
   if (lumped && two) throw UsageError("--lumped and --two-layer exclude each other");
   o.config.layers = two ? LayerModel::two_layer : LayerModel::lumped;
   o.config.facing_only = a.flag("--facing-only");
   if (auto t = a.value("--tree")) {
-    if (*t != "wide" && *t != "obb" && *t != "aabb") throw UsageError("--tree must be wide, obb or aabb");
+    if (*t != "wide" && *t != "obb" && *t != "aabb")
+      throw UsageError("--tree must be wide, obb or aabb");
     o.tree = *t;
   }
   o.json = a.flag("--json");
   if (auto t = a.value("--threads")) {
     const double n = parse_number("--threads", *t);
-    if (!(n >= 0 && n <= 4096 && n == std::floor(n))) throw UsageError("--threads must be a whole number >= 0");
+    if (!(n >= 0 && n <= 4096 && n == std::floor(n)))
+      throw UsageError("--threads must be a whole number >= 0");
     o.threads = unsigned(n);
   }
   if (auto mp = a.values("--moment-point", 3))
-    for (int k = 0; k < 3; ++k) o.config.moment_point[k] = parse_quantity("--moment-point", (*mp)[std::size_t(k)], o.units, true);
+    for (int k = 0; k < 3; ++k)
+      o.config.moment_point[k] =
+          parse_quantity("--moment-point", (*mp)[std::size_t(k)], o.units, true);
   if (auto fr = a.value("--frame")) {
     if (*fr != "target" && *fr != "casting") throw UsageError("--frame must be target or casting");
     o.casting_frame = *fr == "casting";
   }
-  const auto translate = a.values("--translate", 3), rotate = a.values("--rotate-xyz", 3), joint = a.values("--joint-zxy", 6);
+  const auto translate = a.values("--translate", 3), rotate = a.values("--rotate-xyz", 3),
+             joint = a.values("--joint-zxy", 6);
   const auto pose_file = a.value("--pose");
   if ((pose_file ? 1 : 0) + (joint ? 1 : 0) + ((translate || rotate) ? 1 : 0) > 1)
-    throw UsageError("--pose, --joint-zxy and --translate/--rotate-xyz each give the whole pose: use one of them");
+    throw UsageError(
+        "--pose, --joint-zxy and --translate/--rotate-xyz each give the whole pose: use one of "
+        "them");
   if (pose_file) {
     std::ifstream in(*pose_file);
     if (!in) throw Error(*pose_file + ": cannot open pose file");
@@ -402,16 +457,20 @@ ContactOptions parse_contact(Args& a) {
   } else if (joint) {
     const double d = 3.14159265358979323846 / 180.0;
     Eigen::Vector3d t;
-    for (int k = 0; k < 3; ++k) t[k] = parse_quantity("--joint-zxy", (*joint)[std::size_t(3 + k)], o.units, true);
-    o.pose = cli::joint_zxy_pose(parse_number("--joint-zxy", (*joint)[0]) * d, parse_number("--joint-zxy", (*joint)[1]) * d,
+    for (int k = 0; k < 3; ++k)
+      t[k] = parse_quantity("--joint-zxy", (*joint)[std::size_t(3 + k)], o.units, true);
+    o.pose = cli::joint_zxy_pose(parse_number("--joint-zxy", (*joint)[0]) * d,
+                                 parse_number("--joint-zxy", (*joint)[1]) * d,
                                  parse_number("--joint-zxy", (*joint)[2]) * d, t);
   } else {
     Eigen::Vector3d tr = Eigen::Vector3d::Zero();
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     if (translate)
-      for (int k = 0; k < 3; ++k) tr[k] = parse_quantity("--translate", (*translate)[std::size_t(k)], o.units, true);
+      for (int k = 0; k < 3; ++k)
+        tr[k] = parse_quantity("--translate", (*translate)[std::size_t(k)], o.units, true);
     if (rotate)
-      R = rotation_xyz_degrees(parse_number("--rotate-xyz", (*rotate)[0]), parse_number("--rotate-xyz", (*rotate)[1]),
+      R = rotation_xyz_degrees(parse_number("--rotate-xyz", (*rotate)[0]),
+                               parse_number("--rotate-xyz", (*rotate)[1]),
                                parse_number("--rotate-xyz", (*rotate)[2]));
     o.pose.linear() = R;
     o.pose.translation() = tr;
@@ -425,9 +484,10 @@ int cmd_contact(Args& a) {
   const ReadOptions ro{o.units};
   auto casting = read_mesh<double>(o.casting, ro);
   auto target = read_mesh<double>(o.target, ro);
-  const ContactRun r = o.tree == "obb"    ? run_contact<Obb<double>>(o, std::move(casting), std::move(target))
-                       : o.tree == "aabb" ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
-                                          : run_contact<WideTree<double>>(o, std::move(casting), std::move(target));
+  const ContactRun r =
+      o.tree == "obb"    ? run_contact<Obb<double>>(o, std::move(casting), std::move(target))
+      : o.tree == "aabb" ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
+                         : run_contact<WideTree<double>>(o, std::move(casting), std::move(target));
   print_contact(o, r);
   return 0;
 }
@@ -450,35 +510,46 @@ int cmd_mesh_info(Args& a) {
     if (d.non_finite_vertices == 0) facing = check_facing(mesh, build_wide(par, other), 0.01);
   }
   if (json) {
-    std::cout << "{\n  \"file\": " << jstr(*file) << ",\n  \"vertices\": " << d.vertices << ",\n  \"faces\": " << d.faces
-              << ",\n  \"area_m2\": " << jnum(d.area) << ",\n  \"density_triangles_per_mm2\": " << jnum(d.density_per_mm2)
-              << ",\n  \"edge_length_m\": {\"min\": " << jnum(d.edge_min) << ", \"mean\": " << jnum(d.edge_mean)
-              << ", \"max\": " << jnum(d.edge_max) << "},\n  \"bbox_diagonal_m\": " << jnum(d.bbox_diagonal)
-              << ",\n  \"degenerate_faces\": " << d.degenerate_faces << ",\n  \"duplicate_faces\": " << d.duplicate_faces
-              << ",\n  \"non_finite_vertices\": " << d.non_finite_vertices << ",\n  \"unused_vertices\": " << d.unused_vertices
-              << ",\n  \"boundary_edges\": " << d.boundary_edges << ",\n  \"non_manifold_edges\": " << d.non_manifold_edges
+    std::cout << "{\n  \"file\": " << jstr(*file) << ",\n  \"vertices\": " << d.vertices
+              << ",\n  \"faces\": " << d.faces << ",\n  \"area_m2\": " << jnum(d.area)
+              << ",\n  \"density_triangles_per_mm2\": " << jnum(d.density_per_mm2)
+              << ",\n  \"edge_length_m\": {\"min\": " << jnum(d.edge_min)
+              << ", \"mean\": " << jnum(d.edge_mean) << ", \"max\": " << jnum(d.edge_max)
+              << "},\n  \"bbox_diagonal_m\": " << jnum(d.bbox_diagonal)
+              << ",\n  \"degenerate_faces\": " << d.degenerate_faces
+              << ",\n  \"duplicate_faces\": " << d.duplicate_faces
+              << ",\n  \"non_finite_vertices\": " << d.non_finite_vertices
+              << ",\n  \"unused_vertices\": " << d.unused_vertices
+              << ",\n  \"boundary_edges\": " << d.boundary_edges
+              << ",\n  \"non_manifold_edges\": " << d.non_manifold_edges
               << ",\n  \"inconsistently_oriented_edges\": " << d.inconsistent_edges;
     if (facing)
-      std::cout << ",\n  \"facing\": {\"against\": " << jstr(*against) << ", \"faces_with_hit\": " << facing->faces_with_hit
+      std::cout << ",\n  \"facing\": {\"against\": " << jstr(*against)
+                << ", \"faces_with_hit\": " << facing->faces_with_hit
                 << ", \"opposed\": " << facing->opposed << ", \"aligned\": " << facing->aligned
-                << ", \"hits_in_front\": " << facing->hits_in_front << ", \"hits_behind\": " << facing->hits_behind << "}";
+                << ", \"hits_in_front\": " << facing->hits_in_front
+                << ", \"hits_behind\": " << facing->hits_behind << "}";
     std::cout << ",\n  \"warnings\": [";
-    for (std::size_t i = 0; i < d.warnings.size(); ++i) std::cout << (i ? ", " : "") << jstr(d.warnings[i]);
+    for (std::size_t i = 0; i < d.warnings.size(); ++i)
+      std::cout << (i ? ", " : "") << jstr(d.warnings[i]);
     std::cout << "]\n}\n";
     return 0;
   }
-  std::printf("%s\n  vertices %zu, faces %zu, area %.2f mm^2, density %.3f triangles/mm^2\n", file->c_str(), d.vertices,
-              d.faces, d.area * 1e6, d.density_per_mm2);
-  std::printf("  edges: min %.4g mm, mean %.4g mm, max %.4g mm; bounding-box diagonal %.4g mm\n", d.edge_min * 1e3,
-              d.edge_mean * 1e3, d.edge_max * 1e3, d.bbox_diagonal * 1e3);
-  std::printf("  boundary edges %zu, non-manifold edges %zu, inconsistently oriented edges %zu\n", d.boundary_edges,
-              d.non_manifold_edges, d.inconsistent_edges);
-  std::printf("  degenerate faces %zu, duplicate faces %zu, non-finite vertices %zu, unused vertices %zu\n",
-              d.degenerate_faces, d.duplicate_faces, d.non_finite_vertices, d.unused_vertices);
+  std::printf("%s\n  vertices %zu, faces %zu, area %.2f mm^2, density %.3f triangles/mm^2\n",
+              file->c_str(), d.vertices, d.faces, d.area * 1e6, d.density_per_mm2);
+  std::printf("  edges: min %.4g mm, mean %.4g mm, max %.4g mm; bounding-box diagonal %.4g mm\n",
+              d.edge_min * 1e3, d.edge_mean * 1e3, d.edge_max * 1e3, d.bbox_diagonal * 1e3);
+  std::printf("  boundary edges %zu, non-manifold edges %zu, inconsistently oriented edges %zu\n",
+              d.boundary_edges, d.non_manifold_edges, d.inconsistent_edges);
+  std::printf(
+      "  degenerate faces %zu, duplicate faces %zu, non-finite vertices %zu, unused vertices %zu\n",
+      d.degenerate_faces, d.duplicate_faces, d.non_finite_vertices, d.unused_vertices);
   if (facing) {
-    std::printf("  against %s: %zu faces hit it within 10 mm; normals opposed %zu, aligned %zu%s\n", against->c_str(),
-                facing->faces_with_hit, facing->opposed, facing->aligned,
-                facing->aligned > facing->opposed ? "  <- normals do not face each other: flip one mesh" : "");
+    std::printf("  against %s: %zu faces hit it within 10 mm; normals opposed %zu, aligned %zu%s\n",
+                against->c_str(), facing->faces_with_hit, facing->opposed, facing->aligned,
+                facing->aligned > facing->opposed
+                    ? "  <- normals do not face each other: flip one mesh"
+                    : "");
   }
   for (const auto& w : d.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;
@@ -490,7 +561,9 @@ double sphere_force(PressureLaw law, double k, double h, double R, double delta)
   const double pi = 3.14159265358979323846;
   if (law == PressureLaw::linear) return k / h * pi * delta * delta * (R - delta / 3);
   const double c = h - delta + R;
-  auto G = [&](double w) { return -c * (w * std::log(w / h) - w) + 0.5 * w * w * std::log(w / h) - 0.25 * w * w; };
+  auto G = [&](double w) {
+    return -c * (w * std::log(w / h) - w) + 0.5 * w * w * std::log(w / h) - 0.25 * w * w;
+  };
   return -2 * pi * k * (G(h - delta) - G(h));
 }
 
@@ -503,14 +576,16 @@ int cmd_demo(Args& a) {
   // of 2 x 3 mm cartilage, E = 10 MPa, nu = 0.45.
   const double R = 0.05, half = 0.012;
   const std::size_t n = quick ? 48 : 120;
-  const auto plate = make_height_field<double>(-half, half, -half, half, n, n, [](double, double) { return 0.0; });
+  const auto plate =
+      make_height_field<double>(-half, half, -half, half, n, n, [](double, double) { return 0.0; });
   const auto sphere = make_sphere_cap<double>(R, R, half, 2 * n);  // touching at delta = 0
   write_stl(out + "/layer.stl", plate);
   write_stl(out + "/sphere.stl", sphere);
   std::ofstream csv(out + "/sphere_force.csv");
-  csv << "indentation_mm,law,force_N,force_closed_form_N,relative_error,contact_area_mm2,max_pressure_MPa\n";
-  std::printf("sphere (R = 50 mm) into a 6 mm layer: %zu casting faces, %zu target faces\n", plate.face_count(),
-              sphere.face_count());
+  csv << "indentation_mm,law,force_N,force_closed_form_N,relative_error,contact_area_mm2,max_"
+         "pressure_MPa\n";
+  std::printf("sphere (R = 50 mm) into a 6 mm layer: %zu casting faces, %zu target faces\n",
+              plate.face_count(), sphere.face_count());
   std::printf("%10s %8s %12s %12s %10s\n", "delta[mm]", "law", "F[N]", "exact[N]", "rel.err");
   double worst = 0;
   ContactRun last;
@@ -525,8 +600,10 @@ int cmd_demo(Args& a) {
       o.config.max_proximity = 0.003;
       o.pose.translation() = Eigen::Vector3d(0, 0, delta);  // raise the layer into the sphere
       if (law == PressureLaw::logarithmic && i == 8) o.vtp = out + "/pressure_map.vtp";
-      const ContactRun r = run_contact<WideTree<double>>(o, read_stl<double>(o.casting), read_stl<double>(o.target));
-      const double k = aggregate_modulus(o.casting_layer.youngs_modulus, o.casting_layer.poissons_ratio);
+      const ContactRun r =
+          run_contact<WideTree<double>>(o, read_stl<double>(o.casting), read_stl<double>(o.target));
+      const double k =
+          aggregate_modulus(o.casting_layer.youngs_modulus, o.casting_layer.poissons_ratio);
       const double exact = sphere_force(law, k, 0.006, R, delta);
       const double f = -r.report.total.force.z, err = (f - exact) / exact;
       worst = std::max(worst, std::abs(err));
@@ -536,8 +613,8 @@ int cmd_demo(Args& a) {
           << r.report.total.contact_area * 1e6 << ',' << r.report.total.max_pressure * 1e-6 << '\n';
       if (o.vtp.size()) last = r;
     }
-  std::printf("worst relative force error %.2e; wrote %s/sphere_force.csv, %s/pressure_map.vtp\n", worst, out.c_str(),
-              out.c_str());
+  std::printf("worst relative force error %.2e; wrote %s/sphere_force.csv, %s/pressure_map.vtp\n",
+              worst, out.c_str(), out.c_str());
   // Bound from the refinement study in the tests (O(cell^2)): 2.5 mm / n cells.
   const double bound = quick ? 2e-2 : 5e-3;
   if (worst > bound) {
@@ -552,29 +629,45 @@ void usage() {
       "raycontact: ray-cast OBB-tree cartilage contact (elastic foundation)\n"
       "\n"
       "  raycontact contact --casting FILE --target FILE [options]\n"
-      "      --casting-bone FILE --target-bone FILE   thickness from rays to the bone (else uniform)\n"
-      "      --units m|mm                 units of the files and of unsuffixed lengths (default m)\n"
+      "      --casting-bone FILE --target-bone FILE   thickness from rays to the bone (else "
+      "uniform)\n"
+      "      --units m|mm                 units of the files and of unsuffixed lengths (default "
+      "m)\n"
       "      --translate X Y Z            casting mesh position in the target frame\n"
-      "      --rotate-xyz A B C           degrees, body-fixed X-Y-Z (how OpenSim writes a frame's orientation,\n"
-      "                                   not a knee joint's coordinates: see --joint-zxy), applied before --translate\n"
-      "      --pose FILE                  4x4 row-major casting-to-target transform (translation in --units); refused\n"
-      "                                   unless the bottom row is 0 0 0 1 and the 3x3 block a rotation (det +1)\n"
-      "      --joint-zxy FLEX ADD ROT TX TY TZ   OpenSim knee_r CustomJoint coordinates (Lenhart / JAM knee):\n"
-      "                                   Rz(-FLEX) Rx(ADD) Ry(ROT) in degrees, then TX TY TZ in the target frame\n"
-      "      --frame target|casting       frame of the reported force, moment, COP and --moment-point (default target)\n"
-      "      --E PA --nu V --thickness L  both layers (default 10MPa, 0.45, 3mm); --casting-E, --target-E,\n"
-      "                                   --casting-nu, --target-nu, --casting-thickness, --target-thickness override one\n"
+      "      --rotate-xyz A B C           degrees, body-fixed X-Y-Z (how OpenSim writes a frame's "
+      "orientation,\n"
+      "                                   not a knee joint's coordinates: see --joint-zxy), "
+      "applied before --translate\n"
+      "      --pose FILE                  4x4 row-major casting-to-target transform (translation "
+      "in --units); refused\n"
+      "                                   unless the bottom row is 0 0 0 1 and the 3x3 block a "
+      "rotation (det +1)\n"
+      "      --joint-zxy FLEX ADD ROT TX TY TZ   OpenSim knee_r CustomJoint coordinates (Lenhart / "
+      "JAM knee):\n"
+      "                                   Rz(-FLEX) Rx(ADD) Ry(ROT) in degrees, then TX TY TZ in "
+      "the target frame\n"
+      "      --frame target|casting       frame of the reported force, moment, COP and "
+      "--moment-point (default target)\n"
+      "      --E PA --nu V --thickness L  both layers (default 10MPa, 0.45, 3mm); --casting-E, "
+      "--target-E,\n"
+      "                                   --casting-nu, --target-nu, --casting-thickness, "
+      "--target-thickness override one\n"
       "      --law log|linear             Eq. 1 (default) or the linear law\n"
-      "      --lumped | --two-layer       h = h_c + h_t with averaged E, nu (default) | springs in series\n"
+      "      --lumped | --two-layer       h = h_c + h_t with averaged E, nu (default) | springs in "
+      "series\n"
       "      --min-proximity L --max-proximity L   depth window (default -10mm .. 10mm)\n"
       "      --facing-only                only target faces facing the casting face are hits\n"
       "      --regions plane:px,py,pz,nx,ny,nz     two regions split by a plane (casting frame)\n"
-      "      --moment-point X Y Z         moment reference point, in the --frame frame (default its origin)\n"
-      "      --vtp FILE                   pressure map (casting mesh in the target frame, per-face arrays)\n"
+      "      --moment-point X Y Z         moment reference point, in the --frame frame (default "
+      "its origin)\n"
+      "      --vtp FILE                   pressure map (casting mesh in the target frame, per-face "
+      "arrays)\n"
       "      --json                       print the summary as JSON\n"
       "      --threads N                  worker threads (0 = all hardware threads)\n"
-      "      --tree wide|obb|aabb         4-wide float-box tree (default, fastest), or the paper's binary\n"
-      "                                   OBB tree, or a binary AABB tree: all give identical results\n"
+      "      --tree wide|obb|aabb         4-wide float-box tree (default, fastest), or the paper's "
+      "binary\n"
+      "                                   OBB tree, or a binary AABB tree: all give identical "
+      "results\n"
       "  raycontact mesh-info FILE [--units m|mm] [--against OTHER] [--json]\n"
       "  raycontact demo [--out DIR] [--quick]   sphere pressed into a layer vs the closed form\n"
       "\n"

@@ -16,8 +16,10 @@ inline std::string run_plot_script(const std::string& script, const std::string&
   const char* env = std::getenv("RAYCONTACT_PYTHON");
   const std::string py = env && *env ? env : RAYCONTACT_PLOT_PYTHON;
   if (py.empty())
-    return "plots not written: no Python 3 with matplotlib was found when CMake configured this build; "
-           "apt-get install python3-matplotlib and re-run cmake, or set RAYCONTACT_PYTHON=/path/to/python3 "
+    return "plots not written: no Python 3 with matplotlib was found when CMake configured this "
+           "build; "
+           "apt-get install python3-matplotlib and re-run cmake, or set "
+           "RAYCONTACT_PYTHON=/path/to/python3 "
            "(the CSV files are complete)";
   const std::string cmd = "\"" + py + "\" \"" + script + "\" \"" + out_dir + "\"";
   if (std::system(cmd.c_str()) != 0)

@@ -8,10 +8,12 @@
 
 int main() {
   using namespace raycontact;
-  auto layer = make_height_field<double>(-0.012, 0.012, -0.012, 0.012, 96, 96, [](double, double) { return 0.0; });
+  auto layer = make_height_field<double>(-0.012, 0.012, -0.012, 0.012, 96, 96,
+                                         [](double, double) { return 0.0; });
   auto sphere = make_sphere_cap<double>(0.05, 0.05, 0.012, 192);
   const Layer<double> cartilage{10e6, 0.45, 0.003};
-  const auto pair = make_contact_pair(seq, layer, sphere, cartilage, cartilage, ContactConfig<double>{});
+  const auto pair =
+      make_contact_pair(seq, layer, sphere, cartilage, cartilage, ContactConfig<double>{});
   Pose<double> pose = Pose<double>::Identity();
   pose.translate(Eigen::Vector3d(0, 0, 0.0005));
   ContactFields<double> fields;
@@ -24,6 +26,7 @@ int main() {
   cuda::Policy gpu;
   cuda::DevicePair<double> dev(gpu, pair);
   const double g = dev.evaluate(pose).total.force.z;
-  std::printf("consumer_cuda on %s: force GPU %.6f N, CPU %.6f N\n", cuda::device_name().c_str(), -g, -cpu);
+  std::printf("consumer_cuda on %s: force GPU %.6f N, CPU %.6f N\n", cuda::device_name().c_str(),
+              -g, -cpu);
   return std::abs(g - cpu) <= 1e-9 * std::abs(cpu) ? 0 : 1;
 }

@@ -37,13 +37,16 @@ struct Options {
   std::printf(
       "usage: gait [--out DIR] [--frames N] [--density D] [--real-knee [DATA]] [--fd-stiffness]\n"
       "            [--compare-stiffness] [--no-vtp] [--no-plots] [--quiet]\n"
-      "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and writes\n"
+      "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and "
+      "writes\n"
       "  DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + matplotlib) and ParaView files\n"
       "  (DIR/vtp/*.vtp, DIR/knee.pvd).\n"
       "  --density D          cartilage mesh density, triangles/mm^2 (default 2.6, the paper's)\n"
-      "  --real-knee [DATA]   the Lenhart 2015 knee and its measured walking (meshes, lenhart2015.osim,\n"
+      "  --real-knee [DATA]   the Lenhart 2015 knee and its measured walking (meshes, "
+      "lenhart2015.osim,\n"
       "                       walking/); DATA defaults to the shipped data/lenhart2015\n"
-      "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic stiffness\n"
+      "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic "
+      "stiffness\n"
       "  --compare-stiffness  run the cycle with both and report the speed-up\n");
   std::exit(code);
 }
@@ -68,16 +71,26 @@ Options parse(int argc, char** argv) {
       }
       return x;
     };
-    if (a == "--out") o.out = next();
-    else if (a == "--frames") o.frames = int(number(next()));
-    else if (a == "--density") o.density = number(next());
-    else if (a == "--real-knee") o.real_knee = (i + 1 < argc && argv[i + 1][0] != '-') ? argv[++i] : RAYCONTACT_KNEE_DIR;
-    else if (a == "--fd-stiffness") o.fd_stiffness = true;
-    else if (a == "--compare-stiffness") o.compare_stiffness = true;
-    else if (a == "--no-vtp") o.vtp = false;
-    else if (a == "--no-plots") o.plots = false;
-    else if (a == "--quiet") o.quiet = true;
-    else if (a == "-h" || a == "--help") usage(0);
+    if (a == "--out")
+      o.out = next();
+    else if (a == "--frames")
+      o.frames = int(number(next()));
+    else if (a == "--density")
+      o.density = number(next());
+    else if (a == "--real-knee")
+      o.real_knee = (i + 1 < argc && argv[i + 1][0] != '-') ? argv[++i] : RAYCONTACT_KNEE_DIR;
+    else if (a == "--fd-stiffness")
+      o.fd_stiffness = true;
+    else if (a == "--compare-stiffness")
+      o.compare_stiffness = true;
+    else if (a == "--no-vtp")
+      o.vtp = false;
+    else if (a == "--no-plots")
+      o.plots = false;
+    else if (a == "--quiet")
+      o.quiet = true;
+    else if (a == "-h" || a == "--help")
+      usage(0);
     else {
       std::fprintf(stderr, "gait: unknown option '%s'\n", a.c_str());
       usage(2);
@@ -99,23 +112,31 @@ int main(int argc, char** argv) {
     const auto t_build = clock::now();
     gait::CycleSettings settings;
 #ifdef RAYCONTACT_GAIT_OSIM
-    const gait::Model model = o.real_knee.empty() ? gait::make_synthetic_model(o.density) : gait::make_lenhart_model(o.real_knee);
+    const gait::Model model = o.real_knee.empty() ? gait::make_synthetic_model(o.density)
+                                                  : gait::make_lenhart_model(o.real_knee);
     if (!o.real_knee.empty()) {
       auto measured = std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee));
       const double mass = model.body_mass;
-      settings.source = [measured, mass](double percent) { return gait::measured_frame(*measured, percent, mass); };
+      settings.source = [measured, mass](double percent) {
+        return gait::measured_frame(*measured, percent, mass);
+      };
     }
 #else
-    if (!o.real_knee.empty()) throw raycontact::Error("--real-knee: this gait was built without pugixml (apt-get install libpugixml-dev)");
+    if (!o.real_knee.empty())
+      throw raycontact::Error(
+          "--real-knee: this gait was built without pugixml (apt-get install libpugixml-dev)");
     const gait::Model model = gait::make_synthetic_model(o.density);
 #endif
     const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
-    const double density = raycontact::diagnose(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
+    const double density =
+        raycontact::diagnose(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
     std::filesystem::create_directories(o.out);
     if (!o.quiet)
-      std::printf("gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f s), %d frames\n",
-                  model.name.c_str(), density, model.tf_pair.casting.face_count(), model.pf_pair.casting.face_count(),
-                  model.tf_pair.target.face_count(), build_s, o.frames);
+      std::printf(
+          "gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f "
+          "s), %d frames\n",
+          model.name.c_str(), density, model.tf_pair.casting.face_count(),
+          model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, o.frames);
 
     settings.frames = o.frames;
     settings.progress = !o.quiet;
@@ -134,16 +155,21 @@ int main(int argc, char** argv) {
       gait::CycleSettings quiet = settings;
       quiet.progress = false;
       quiet.vtp_dir.clear();
-      if (!o.quiet) std::printf("gait: the same cycle with the %s contact Jacobian...\n", fd.analytic_stiffness ? "analytic" : "finite-difference");
+      if (!o.quiet)
+        std::printf("gait: the same cycle with the %s contact Jacobian...\n",
+                    fd.analytic_stiffness ? "analytic" : "finite-difference");
       const gait::CycleResult other = gait::run_cycle(model, fd, quiet);
       const gait::CycleResult& an = sopt.analytic_stiffness ? cycle : other;
       const gait::CycleResult& fdr = sopt.analytic_stiffness ? other : cycle;
       std::ostringstream s;
-      s << "| contact Jacobian | cycle (s) | contact evaluations | iterations | frames converged |\n|---|---|---|---|---|\n";
+      s << "| contact Jacobian | cycle (s) | contact evaluations | iterations | frames converged "
+           "|\n|---|---|---|---|---|\n";
       for (const auto* r : {&an, &fdr})
-        s << "| " << (r == &an ? "analytic stiffness" : "forward differences") << " | " << r->seconds << " | " << r->evaluations
-          << " | " << r->iterations << " | " << r->converged << " / " << r->frames.size() << " |\n";
-      s << "\nSpeed-up of the analytic stiffness: " << fdr.seconds / an.seconds << "x on the cycle time.\n";
+        s << "| " << (r == &an ? "analytic stiffness" : "forward differences") << " | "
+          << r->seconds << " | " << r->evaluations << " | " << r->iterations << " | "
+          << r->converged << " / " << r->frames.size() << " |\n";
+      s << "\nSpeed-up of the analytic stiffness: " << fdr.seconds / an.seconds
+        << "x on the cycle time.\n";
       compare = s.str();
       if (!o.quiet) std::printf("%s", compare.c_str());
     }
@@ -153,7 +179,8 @@ int main(int argc, char** argv) {
       std::cout << in.rdbuf();
     }
     if (o.plots) {
-      const std::string problem = raycontact::apps::run_plot_script(std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", o.out);
+      const std::string problem = raycontact::apps::run_plot_script(
+          std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", o.out);
       if (!problem.empty()) std::fprintf(stderr, "gait: %s\n", problem.c_str());
     }
     return cycle.converged == int(cycle.frames.size()) ? 0 : 3;

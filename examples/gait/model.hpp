@@ -39,16 +39,17 @@ inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
 /// stretched and lengthening in the toe or linear region (c = 0.003 s in the Lenhart model; the
 /// quasi-static solve passes de/dt = 0). k in N (force per unit strain).
 struct Blankevoort {
-  double stiffness = 0;          // k, N
-  double slack_length = 0;       // m
+  double stiffness = 0;     // k, N
+  double slack_length = 0;  // m
   double transition_strain = 0.06;
-  double damping = 0.003;        // s
+  double damping = 0.003;  // s
 };
 
 inline double blankevoort_force(const Blankevoort& b, double strain, double strain_rate = 0) {
   if (!(strain > 0)) return 0;
   const double e_t = b.transition_strain;
-  const double elastic = strain < e_t ? b.stiffness * strain * strain / (2 * e_t) : b.stiffness * (strain - 0.5 * e_t);
+  const double elastic =
+      strain < e_t ? b.stiffness * strain * strain / (2 * e_t) : b.stiffness * (strain - 0.5 * e_t);
   const double damp = strain_rate > 0 ? b.damping * b.stiffness * strain_rate : 0;
   return elastic + damp;
 }
@@ -88,7 +89,7 @@ struct Coordinates {
 
 struct Model {
   std::string name;
-  double body_mass = 61;  // kg (the Lenhart subject)
+  double body_mass = 61;               // kg (the Lenhart subject)
   Vec3 patella_offset = Vec3::Zero();  // patella frame origin in the femur frame at pf = 0
   raycontact::ContactPair<double> tf_pair, pf_pair;  // casting tibia / patella, target femur
   std::vector<Ligament> ligaments;
@@ -104,11 +105,14 @@ struct Model {
   }
 };
 
-inline Vec3 world(const std::array<Pose, 3>& poses, const PathPoint& p) { return poses[p.body] * p.local; }
+inline Vec3 world(const std::array<Pose, 3>& poses, const PathPoint& p) {
+  return poses[p.body] * p.local;
+}
 
 inline double path_length(const std::array<Pose, 3>& poses, const std::vector<PathPoint>& path) {
   double l = 0;
-  for (std::size_t i = 1; i < path.size(); ++i) l += (world(poses, path[i]) - world(poses, path[i - 1])).norm();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    l += (world(poses, path[i]) - world(poses, path[i - 1])).norm();
   return l;
 }
 

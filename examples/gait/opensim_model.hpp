@@ -24,8 +24,8 @@
 #include <pugixml.hpp>
 
 #include <raycontact/contact/thickness.hpp>
-#include <raycontact/geometry/rotation.hpp>
 #include <raycontact/core/error.hpp>
+#include <raycontact/geometry/rotation.hpp>
 #include <raycontact/mesh/stl.hpp>
 #include <raycontact/tree/build.hpp>
 
@@ -74,7 +74,8 @@ inline Table read_table(const std::string& path) {
       break;
     }
   }
-  if (!header_done) throw raycontact::Error(path + ": no 'endheader' line (not an OpenSim .mot/.sto file)");
+  if (!header_done)
+    throw raycontact::Error(path + ": no 'endheader' line (not an OpenSim .mot/.sto file)");
   while (std::getline(in, line)) {
     ++lineno;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -83,7 +84,8 @@ inline Table read_table(const std::string& path) {
     while (s >> w) t.columns.push_back(w);
     break;
   }
-  if (t.columns.empty() || t.columns[0] != "time") throw raycontact::Error(path + ": the column line must start with 'time'");
+  if (t.columns.empty() || t.columns[0] != "time")
+    throw raycontact::Error(path + ": the column line must start with 'time'");
   while (std::getline(in, line)) {
     ++lineno;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -95,14 +97,18 @@ inline Table read_table(const std::string& path) {
       char* end = nullptr;
       const double v = std::strtod(p, &end);
       if (end == p || !std::isfinite(v))
-        throw raycontact::Error(path + ":" + std::to_string(lineno) + ": not a finite number near '" + std::string(p).substr(0, 16) + "'");
+        throw raycontact::Error(path + ":" + std::to_string(lineno) +
+                                ": not a finite number near '" + std::string(p).substr(0, 16) +
+                                "'");
       row.push_back(v);
       p = end;
     }
     if (row.size() != t.columns.size())
-      throw raycontact::Error(path + ":" + std::to_string(lineno) + ": " + std::to_string(row.size()) + " values for " +
+      throw raycontact::Error(path + ":" + std::to_string(lineno) + ": " +
+                              std::to_string(row.size()) + " values for " +
                               std::to_string(t.columns.size()) + " columns (truncated?)");
-    if (!t.rows.empty() && !(row[0] > t.rows.back()[0])) throw raycontact::Error(path + ":" + std::to_string(lineno) + ": time does not increase");
+    if (!t.rows.empty() && !(row[0] > t.rows.back()[0]))
+      throw raycontact::Error(path + ":" + std::to_string(lineno) + ": time does not increase");
     t.rows.push_back(std::move(row));
   }
   if (t.rows.size() < 2) throw raycontact::Error(path + ": fewer than two rows of data");
@@ -118,12 +124,14 @@ namespace detail {
 inline Vec3 vec3_of(const pugi::xml_node& n, const std::string& what, const std::string& path) {
   std::istringstream s(n.child_value());
   Vec3 v;
-  if (!(s >> v.x() >> v.y() >> v.z()) || !v.allFinite()) throw raycontact::Error(path + ": " + what + " is not three numbers");
+  if (!(s >> v.x() >> v.y() >> v.z()) || !v.allFinite())
+    throw raycontact::Error(path + ": " + what + " is not three numbers");
   return v;
 }
 
 /// An OpenSim orientation (body-fixed X-Y-Z angles) of a node.
-inline Eigen::Matrix3d orientation_of(const pugi::xml_node& n, const std::string& what, const std::string& path) {
+inline Eigen::Matrix3d orientation_of(const pugi::xml_node& n, const std::string& what,
+                                      const std::string& path) {
   const Vec3 a = vec3_of(n, what, path);
   return raycontact::rotation_xyz(a.x(), a.y(), a.z());
 }
@@ -138,7 +146,8 @@ inline std::string last_name(std::string s) {
 /// patellofemoral joints.
 struct FrameGraph {
   std::map<std::string, std::pair<std::string, Pose>> frames;  // frame -> (body, pose in body)
-  std::map<std::string, std::vector<std::pair<std::string, Pose>>> links;  // body -> (body, pose of other in this)
+  std::map<std::string, std::vector<std::pair<std::string, Pose>>>
+      links;  // body -> (body, pose of other in this)
 
   /// Pose of `frame` in `body` (one of the solved bodies), or false if not rigidly connected.
   bool pose_in(const std::string& frame, const std::string& body, Pose& out) const {
@@ -178,9 +187,11 @@ inline FrameGraph frame_graph(const pugi::xml_node& model, const std::string& pa
       g.frames[f.attribute("name").value()] = {body, p};
     }
     if (jname == "knee_r" || jname == "pf_r") continue;
-    const std::string pf = last_name(joint.child_value("socket_parent_frame")), cf = last_name(joint.child_value("socket_child_frame"));
+    const std::string pf = last_name(joint.child_value("socket_parent_frame")),
+                      cf = last_name(joint.child_value("socket_child_frame"));
     auto a = g.frames.find(pf), b = g.frames.find(cf);
-    const std::string pb = a == g.frames.end() ? pf : a->second.first, cb = b == g.frames.end() ? cf : b->second.first;
+    const std::string pb = a == g.frames.end() ? pf : a->second.first,
+                      cb = b == g.frames.end() ? cf : b->second.first;
     const Pose pp = a == g.frames.end() ? Pose::Identity() : a->second.second;
     const Pose cp = b == g.frames.end() ? Pose::Identity() : b->second.second;
     const Pose child_in_parent = pp * cp.inverse();  // the joint's transform is identity at zero
@@ -195,15 +206,16 @@ inline FrameGraph frame_graph(const pugi::xml_node& model, const std::string& pa
 /// A wrap surface (ellipsoid, or cylinder about its local z) in a solved body's frame.
 struct WrapSurface {
   Body body;
-  Pose pose;         // wrap frame in the body
-  Vec3 semi_axes;    // ellipsoid semi-axes; cylinder: (r, r, huge)
+  Pose pose;       // wrap frame in the body
+  Vec3 semi_axes;  // ellipsoid semi-axes; cylinder: (r, r, huge)
 };
 
 /// Wrapping replaced by one fixed via point: if the straight path crosses the wrap surface at
 /// the model pose, the point where the surface meets the ray from the wrap centre through the
 /// path's closest approach becomes a via point on the wrap's body. Exact at the model pose in
 /// the plane of the path, an approximation away from it (documented in the README).
-inline void add_wrap_via_point(std::vector<PathPoint>& path, const WrapSurface& w, const std::array<Pose, 3>& poses) {
+inline void add_wrap_via_point(std::vector<PathPoint>& path, const WrapSurface& w,
+                               const std::array<Pose, 3>& poses) {
   const Vec3 centre = poses[w.body] * w.pose.translation();
   const Eigen::Matrix3d r = poses[w.body].linear() * w.pose.linear();
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
@@ -238,8 +250,8 @@ inline void add_wrap_via_point(std::vector<PathPoint>& path, const WrapSurface& 
 struct OsimSoftTissue {
   std::vector<Ligament> ligaments;
   std::vector<Muscle> muscles;
-  std::size_t points_skipped = 0;    // moving / conditional path points, or frames not connected
-  std::size_t wrap_via_points = 0;   // wrap surfaces replaced by a via point
+  std::size_t points_skipped = 0;   // moving / conditional path points, or frames not connected
+  std::size_t wrap_via_points = 0;  // wrap surfaces replaced by a via point
 };
 
 /// Ligaments and knee-crossing muscles of an OpenSim JAM knee model (bodies femur_distal_r,
@@ -251,12 +263,14 @@ inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
   if (!r) {
     std::ifstream probe(path);
     if (!probe) throw raycontact::Error(path + ": cannot open (missing file?)");
-    throw raycontact::Error(path + ": XML error at byte " + std::to_string(r.offset) + ": " + r.description());
+    throw raycontact::Error(path + ": XML error at byte " + std::to_string(r.offset) + ": " +
+                            r.description());
   }
   const pugi::xml_node model = doc.child("OpenSimDocument").child("Model");
   if (!model) throw raycontact::Error(path + ": no <OpenSimDocument><Model> element");
   const detail::FrameGraph g = detail::frame_graph(model, path);
-  const std::pair<Body, std::string> solved[] = {{femur, "femur_distal_r"}, {tibia, "tibia_proximal_r"}, {patella, "patella_r"}};
+  const std::pair<Body, std::string> solved[] = {
+      {femur, "femur_distal_r"}, {tibia, "tibia_proximal_r"}, {patella, "patella_r"}};
   OsimSoftTissue out;
   // Wrap surfaces of the bodies rigidly connected to a solved body.
   std::map<std::string, WrapSurface> wraps;
@@ -269,17 +283,22 @@ inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
         if (!g.pose_in(b.attribute("name").value(), name, base)) continue;
         Pose local = Pose::Identity();
         local.translate(detail::vec3_of(w.child("translation"), "wrap translation", path));
-        local.linear() = detail::orientation_of(w.child("xyz_body_rotation"), "wrap rotation", path);
+        local.linear() =
+            detail::orientation_of(w.child("xyz_body_rotation"), "wrap rotation", path);
         Vec3 axes;
-        if (kind == "WrapEllipsoid") axes = detail::vec3_of(w.child("dimensions"), "wrap dimensions", path);
-        else axes = Vec3(std::atof(w.child_value("radius")), std::atof(w.child_value("radius")), 1e9);
+        if (kind == "WrapEllipsoid")
+          axes = detail::vec3_of(w.child("dimensions"), "wrap dimensions", path);
+        else
+          axes = Vec3(std::atof(w.child_value("radius")), std::atof(w.child_value("radius")), 1e9);
         if (axes.minCoeff() > 0) wraps[w.attribute("name").value()] = {body, base * local, axes};
         break;
       }
     }
-  const std::array<Pose, 3> model_pose{Pose::Identity(), Pose::Identity(), custom_joint(Vec6::Zero(), kLenhartPatellaOffset)};
+  const std::array<Pose, 3> model_pose{Pose::Identity(), Pose::Identity(),
+                                       custom_joint(Vec6::Zero(), kLenhartPatellaOffset)};
   auto wrap_path = [&](const pugi::xml_node& force, std::vector<PathPoint>& pts) {
-    for (const pugi::xml_node& pw : force.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
+    for (const pugi::xml_node& pw :
+         force.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
       auto w = wraps.find(pw.child_value("wrap_object"));
       if (w == wraps.end()) continue;
       const std::size_t before = pts.size();
@@ -288,13 +307,15 @@ inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
     }
   };
   auto read_path = [&](const pugi::xml_node& force, std::vector<PathPoint>& pts) {
-    for (const pugi::xml_node& p : force.child("GeometryPath").child("PathPointSet").child("objects").children()) {
+    for (const pugi::xml_node& p :
+         force.child("GeometryPath").child("PathPointSet").child("objects").children()) {
       if (std::string(p.name()) != "PathPoint") {
         ++out.points_skipped;
         continue;
       }
       const std::string frame = detail::last_name(p.child_value("socket_parent_frame"));
-      const Vec3 loc = detail::vec3_of(p.child("location"), std::string(force.attribute("name").value()) + " path point", path);
+      const Vec3 loc = detail::vec3_of(
+          p.child("location"), std::string(force.attribute("name").value()) + " path point", path);
       bool placed = false;
       for (const auto& [body, name] : solved) {
         Pose pose;
@@ -313,10 +334,13 @@ inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
     l.name = f.attribute("name").value();
     l.law.stiffness = std::atof(f.child_value("linear_stiffness"));
     l.law.slack_length = std::atof(f.child_value("slack_length"));
-    if (f.child("transition_strain")) l.law.transition_strain = std::atof(f.child_value("transition_strain"));
-    if (f.child("damping_coefficient")) l.law.damping = std::atof(f.child_value("damping_coefficient"));
+    if (f.child("transition_strain"))
+      l.law.transition_strain = std::atof(f.child_value("transition_strain"));
+    if (f.child("damping_coefficient"))
+      l.law.damping = std::atof(f.child_value("damping_coefficient"));
     if (!(l.law.stiffness > 0 && l.law.slack_length > 0 && l.law.transition_strain > 0))
-      throw raycontact::Error(path + ": ligament " + l.name + " has a non-positive stiffness, slack length or transition strain");
+      throw raycontact::Error(path + ": ligament " + l.name +
+                              " has a non-positive stiffness, slack length or transition strain");
     read_path(f, l.path);
     if (l.path.size() < 2) continue;
     wrap_path(f, l.path);
@@ -360,13 +384,18 @@ inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::Triang
 /// lenhart2015.osim. Contact as the paper: log law, E = 5 MPa, nu = 0.45, thickness from rays to
 /// the bone. TF regions: medial z < 0 (tibia frame).
 inline Model make_lenhart_model(const std::string& dir) {
-  auto stl = [&](const std::string& name) { return raycontact::read_stl<double>(dir + "/lenhart2015-R-" + name + ".stl"); };
+  auto stl = [&](const std::string& name) {
+    return raycontact::read_stl<double>(dir + "/lenhart2015-R-" + name + ".stl");
+  };
   Model m;
   m.name = "Lenhart 2015 knee";
   m.patella_offset = kLenhartPatellaOffset;
-  auto femur_c = stl("femur-cartilage"), tibia_c = stl("tibia-cartilage"), patella_c = stl("patella-cartilage");
-  const auto femur_b = stl("femur-bone"), tibia_b = stl("tibia-bone"), patella_b = stl("patella-bone");
-  auto thickness = [](const raycontact::TriangleMesh<double>& c, const raycontact::TriangleMesh<double>& bone) {
+  auto femur_c = stl("femur-cartilage"), tibia_c = stl("tibia-cartilage"),
+       patella_c = stl("patella-cartilage");
+  const auto femur_b = stl("femur-bone"), tibia_b = stl("tibia-bone"),
+             patella_b = stl("patella-bone");
+  auto thickness = [](const raycontact::TriangleMesh<double>& c,
+                      const raycontact::TriangleMesh<double>& bone) {
     const auto tree = raycontact::build<raycontact::Aabb<double>>(raycontact::seq, bone);
     return raycontact::compute_thickness(raycontact::seq, c, tree).thickness;
   };
@@ -374,10 +403,12 @@ inline Model make_lenhart_model(const std::string& dir) {
   std::vector<std::int32_t> compartment;  // 0 medial (z < 0), 1 lateral
   for (const auto& c : tibia_c.centroids()) compartment.push_back(c.z < 0 ? 0 : 1);
   const std::vector<double> femur_h = thickness(femur_c, femur_b);
-  m.tf_pair = raycontact::make_contact_pair(raycontact::seq, tibia_c, femur_c, gait_layer(), gait_layer(), cfg,
-                                            {thickness(tibia_c, tibia_b), femur_h, compartment, 2});
-  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, patella_c, femur_c, gait_layer(), gait_layer(), cfg,
-                                            {thickness(patella_c, patella_b), femur_h, {}, 1});
+  m.tf_pair =
+      raycontact::make_contact_pair(raycontact::seq, tibia_c, femur_c, gait_layer(), gait_layer(),
+                                    cfg, {thickness(tibia_c, tibia_b), femur_h, compartment, 2});
+  m.pf_pair =
+      raycontact::make_contact_pair(raycontact::seq, patella_c, femur_c, gait_layer(), gait_layer(),
+                                    cfg, {thickness(patella_c, patella_b), femur_h, {}, 1});
   m.plateau_outline = boundary_segments(m.tf_pair.casting);
   OsimSoftTissue st = read_osim_soft_tissue(dir + "/lenhart2015.osim");
   m.ligaments = std::move(st.ligaments);
@@ -404,11 +435,14 @@ struct MeasuredGait {
 };
 
 inline MeasuredGait read_measured_gait(const std::string& dir) {
-  MeasuredGait g{read_table(dir + "/walking/overground_17_ik.mot"), read_table(dir + "/walking/walking_inverse_dynamics.sto"),
+  MeasuredGait g{read_table(dir + "/walking/overground_17_ik.mot"),
+                 read_table(dir + "/walking/walking_inverse_dynamics.sto"),
                  read_table(dir + "/walking/overground_17_grf.mot")};
   (void)g.ik.column("knee_flex_r");
-  for (const char* c : {"knee_flex_r_moment", "knee_add_r_moment", "knee_rot_r_moment"}) (void)g.id.column(c);
-  for (const char* c : {"ground_force_2_vx", "ground_force_2_vy", "ground_force_2_vz"}) (void)g.grf.column(c);
+  for (const char* c : {"knee_flex_r_moment", "knee_add_r_moment", "knee_rot_r_moment"})
+    (void)g.id.column(c);
+  for (const char* c : {"ground_force_2_vx", "ground_force_2_vy", "ground_force_2_vz"})
+    (void)g.grf.column(c);
   return g;
 }
 
@@ -418,7 +452,8 @@ inline GaitFrame measured_frame(const MeasuredGait& g, double percent, double ma
   const double bw = mass * 9.81;
   GaitFrame f;
   f.percent = percent;
-  f.flexion_deg = g.ik.at(g.ik.column("knee_flex_r"), t) * (g.ik.in_degrees ? 1.0 : 180.0 / 3.14159265358979323846);
+  f.flexion_deg = g.ik.at(g.ik.column("knee_flex_r"), t) *
+                  (g.ik.in_degrees ? 1.0 : 180.0 / 3.14159265358979323846);
   f.flexion_moment = g.id.at(g.id.column("knee_flex_r_moment"), t) / mass;
   f.adduction_moment = g.id.at(g.id.column("knee_add_r_moment"), t) / mass;
   f.rotation_moment = g.id.at(g.id.column("knee_rot_r_moment"), t) / mass;

@@ -30,7 +30,8 @@ struct FrameResult {
   Coordinates q;
   ForceState state;
   FrameDiagnostics diag;
-  Vec3 cop_tibia[2];  // medial / lateral centre of pressure in the tibia frame (m); NaN without contact
+  Vec3 cop_tibia[2];  // medial / lateral centre of pressure in the tibia frame (m); NaN without
+                      // contact
   std::vector<std::string> vtp_files;  // tibia, patella, ligaments (relative to the PVD)
 };
 
@@ -41,7 +42,7 @@ struct CycleResult {
   Timers timers;
   long evaluations = 0, iterations = 0;
   int converged = 0;
-  double body_weight = 0;  // N
+  double body_weight = 0;                 // N
   std::vector<std::string> static_files;  // femur cartilage (written once)
 };
 
@@ -57,25 +58,29 @@ struct CycleSettings {
 inline Vec6 external_load(const GaitFrame& f, double mass) {
   const double bw = mass * kGravity;
   Vec6 q;
-  q << f.flexion_moment * mass, f.adduction_moment * mass, f.rotation_moment * mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw,
-      f.grf_ml_bw * bw;
+  q << f.flexion_moment * mass, f.adduction_moment * mass, f.rotation_moment * mass,
+      f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
   return q;
 }
 
-inline void write_ligament_vtp(const std::string& path, const Model& m, const std::array<Pose, 3>& poses, const ForceState& s) {
+inline void write_ligament_vtp(const std::string& path, const Model& m,
+                               const std::array<Pose, 3>& poses, const ForceState& s) {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   std::size_t points = 0;
   for (const auto& g : m.ligaments) points += g.path.size();
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n"
-      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfLines=\"" << m.ligaments.size() << "\">\n<Points>\n"
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfLines=\"" << m.ligaments.size()
+      << "\">\n<Points>\n"
       << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& g : m.ligaments)
     for (const auto& p : g.path) {
       const Vec3 x = world(poses, p);
       out << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
     }
-  out << "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  out << "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+         "format=\"ascii\">\n";
   std::size_t k = 0;
   for (const auto& g : m.ligaments) {
     for (std::size_t i = 0; i < g.path.size(); ++i) out << k++ << ' ';
@@ -84,7 +89,8 @@ inline void write_ligament_vtp(const std::string& path, const Model& m, const st
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   k = 0;
   for (const auto& g : m.ligaments) out << (k += g.path.size()) << '\n';
-  out << "</DataArray>\n</Lines>\n<CellData>\n<DataArray type=\"Float64\" Name=\"force_N\" format=\"ascii\">\n";
+  out << "</DataArray>\n</Lines>\n<CellData>\n<DataArray type=\"Float64\" Name=\"force_N\" "
+         "format=\"ascii\">\n";
   for (double f : s.ligament_force) out << f << '\n';
   out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"strain\" format=\"ascii\">\n";
   for (double e : s.ligament_strain) out << e << '\n';
@@ -92,8 +98,8 @@ inline void write_ligament_vtp(const std::string& path, const Model& m, const st
   if (!out) throw raycontact::Error(path + ": write failed");
 }
 
-inline void write_casting_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh, const Pose& pose,
-                              const raycontact::ContactFields<double>& f) {
+inline void write_casting_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh,
+                              const Pose& pose, const raycontact::ContactFields<double>& f) {
   // SI like the library and the CLI's VTP: Pa and m.
   const raycontact::VtpCellArray p{"pressure_Pa", f.pressure, 1}, d{"depth_m", f.depth, 1};
   raycontact::TriangleMesh<double> placed = mesh;  // in the femur frame
@@ -127,7 +133,8 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       q.pf = prev.pf + s * (prev.pf - prev2.pf);
     }
     q.tf[0] = flex;
-    fr.diag = solver.solve(q, external_load(fr.input, m.body_mass), fr.state, i == 0 ? cs.settle_iterations : 0);
+    fr.diag = solver.solve(q, external_load(fr.input, m.body_mass), fr.state,
+                           i == 0 ? cs.settle_iterations : 0);
     if (!fr.diag.converged && i > 0) {
       // Continuation: walk from the previous frame's solution to this frame in four substeps
       // of flexion and load (needed where frames are far apart, e.g. a coarse --frames).
@@ -137,7 +144,8 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       const GaitFrame from = out.frames.back().input;
       for (int k = 1; k <= 4; ++k) {
         const double w = k / 4.0;
-        const Vec6 load = (1 - w) * external_load(from, m.body_mass) + w * external_load(fr.input, m.body_mass);
+        const Vec6 load =
+            (1 - w) * external_load(from, m.body_mass) + w * external_load(fr.input, m.body_mass);
         r.tf[0] = ((1 - w) * from.flexion_deg + w * fr.input.flexion_deg) * kDeg;
         const FrameDiagnostics dk = solver.solve(r, load, st, cs.settle_iterations);
         d2.iterations += dk.iterations;
@@ -166,8 +174,10 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       const auto t_io = clock::now();
       char name[64];
       std::snprintf(name, sizeof name, "%04d", i);
-      write_casting_vtp(cs.vtp_dir + "/tibia_cartilage_" + name + ".vtp", m.tf_pair.casting, poses[tibia], fr.state.tf_fields);
-      write_casting_vtp(cs.vtp_dir + "/patella_cartilage_" + name + ".vtp", m.pf_pair.casting, poses[patella], fr.state.pf_fields);
+      write_casting_vtp(cs.vtp_dir + "/tibia_cartilage_" + name + ".vtp", m.tf_pair.casting,
+                        poses[tibia], fr.state.tf_fields);
+      write_casting_vtp(cs.vtp_dir + "/patella_cartilage_" + name + ".vtp", m.pf_pair.casting,
+                        poses[patella], fr.state.pf_fields);
       write_ligament_vtp(cs.vtp_dir + "/ligaments_" + name + ".vtp", m, poses, fr.state);
       for (const char* part : {"tibia_cartilage_", "patella_cartilage_", "ligaments_"})
         fr.vtp_files.push_back(std::string("vtp/") + part + name + ".vtp");
@@ -182,8 +192,9 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
     out.frames.push_back(std::move(fr));
     if (cs.progress) {
       const double el = std::chrono::duration<double>(clock::now() - t0).count();
-      std::printf("\rframe %d of %d  %5.1f %% cycle  elapsed %.1f s  remaining ~%.1f s   ", i + 1, cs.frames,
-                  out.frames.back().input.percent, el, el / (i + 1) * (cs.frames - i - 1));
+      std::printf("\rframe %d of %d  %5.1f %% cycle  elapsed %.1f s  remaining ~%.1f s   ", i + 1,
+                  cs.frames, out.frames.back().input.percent, el,
+                  el / (i + 1) * (cs.frames - i - 1));
       std::fflush(stdout);
     }
   }
@@ -193,39 +204,48 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   return out;
 }
 
-inline double magnitude(const raycontact::Vec3<double>& f) { return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z); }
+inline double magnitude(const raycontact::Vec3<double>& f) {
+  return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+}
 
 inline void write_csv(const std::string& path, const Model& m, const CycleResult& c) {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   out << std::setprecision(7);
-  out << "percent_cycle,flexion_deg,ext_force_vertical_bw,ext_flexion_moment_Nm,ext_adduction_moment_Nm,"
+  out << "percent_cycle,flexion_deg,ext_force_vertical_bw,ext_flexion_moment_Nm,ext_adduction_"
+         "moment_Nm,"
          "tf_force_N,tf_force_bw,tf_medial_N,tf_medial_bw,tf_lateral_N,tf_lateral_bw,"
-         "tf_medial_mean_MPa,tf_lateral_mean_MPa,tf_medial_max_MPa,tf_lateral_max_MPa,tf_medial_area_mm2,tf_lateral_area_mm2,"
-         "cop_medial_x_mm,cop_medial_y_mm,cop_medial_z_mm,cop_lateral_x_mm,cop_lateral_y_mm,cop_lateral_z_mm,"
+         "tf_medial_mean_MPa,tf_lateral_mean_MPa,tf_medial_max_MPa,tf_lateral_max_MPa,tf_medial_"
+         "area_mm2,tf_lateral_area_mm2,"
+         "cop_medial_x_mm,cop_medial_y_mm,cop_medial_z_mm,cop_lateral_x_mm,cop_lateral_y_mm,cop_"
+         "lateral_z_mm,"
          "pf_force_N,pf_force_bw,pf_mean_MPa,pf_max_MPa,pf_area_mm2,";
   for (const auto& g : m.ligaments) out << "lig_" << g.name << "_N,";
   for (const auto& mu : m.muscles) out << "mus_" << mu.name << "_N,";
   out << "reserve_Nm,tf_adduction_deg,tf_rotation_deg,tf_tx_mm,tf_ty_mm,tf_tz_mm,"
          "pf_flexion_deg,pf_tilt_deg,pf_rotation_deg,pf_tx_mm,pf_ty_mm,pf_tz_mm,"
-         "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_residual_N\n";
+         "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_"
+         "residual_N\n";
   const double bw = c.body_weight;
   for (const auto& f : c.frames) {
     const auto& s = f.state;
     const auto& med = s.tf.regions[0];
     const auto& lat = s.tf.regions[1];
     out << f.input.percent << ',' << f.input.flexion_deg << ',' << f.input.grf_vertical_bw << ','
-        << f.input.flexion_moment * m.body_mass << ',' << f.input.adduction_moment * m.body_mass << ',';
-    const double ft = magnitude(s.tf.total.force), fm = magnitude(med.force), fl = magnitude(lat.force);
-    out << ft << ',' << ft / bw << ',' << fm << ',' << fm / bw << ',' << fl << ',' << fl / bw << ',';
-    out << med.mean_pressure_area_weighted * 1e-6 << ',' << lat.mean_pressure_area_weighted * 1e-6 << ','
-        << med.max_pressure * 1e-6 << ',' << lat.max_pressure * 1e-6 << ',' << med.contact_area * 1e6 << ','
-        << lat.contact_area * 1e6 << ',';
+        << f.input.flexion_moment * m.body_mass << ',' << f.input.adduction_moment * m.body_mass
+        << ',';
+    const double ft = magnitude(s.tf.total.force), fm = magnitude(med.force),
+                 fl = magnitude(lat.force);
+    out << ft << ',' << ft / bw << ',' << fm << ',' << fm / bw << ',' << fl << ',' << fl / bw
+        << ',';
+    out << med.mean_pressure_area_weighted * 1e-6 << ',' << lat.mean_pressure_area_weighted * 1e-6
+        << ',' << med.max_pressure * 1e-6 << ',' << lat.max_pressure * 1e-6 << ','
+        << med.contact_area * 1e6 << ',' << lat.contact_area * 1e6 << ',';
     for (int r = 0; r < 2; ++r)
       for (int k = 0; k < 3; ++k) out << f.cop_tibia[r][k] * 1e3 << ',';
     const double fp = magnitude(s.pf.total.force);
-    out << fp << ',' << fp / bw << ',' << s.pf.total.mean_pressure_area_weighted * 1e-6 << ',' << s.pf.total.max_pressure * 1e-6
-        << ',' << s.pf.total.contact_area * 1e6 << ',';
+    out << fp << ',' << fp / bw << ',' << s.pf.total.mean_pressure_area_weighted * 1e-6 << ','
+        << s.pf.total.max_pressure * 1e-6 << ',' << s.pf.total.contact_area * 1e6 << ',';
     for (double x : s.ligament_force) out << x << ',';
     for (double x : s.muscle_force) out << x << ',';
     out << s.reserve << ',';
@@ -233,8 +253,9 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
     for (int k = 3; k < 6; ++k) out << f.q.tf[k] * 1e3 << ',';
     for (int k = 0; k < 3; ++k) out << f.q.pf[k] / kDeg << ',';
     for (int k = 3; k < 6; ++k) out << f.q.pf[k] * 1e3 << ',';
-    out << f.diag.iterations << ',' << f.diag.evaluations << ',' << f.diag.residual << ',' << (f.diag.converged ? 1 : 0) << ','
-        << s.residual.segment<3>(2).norm() << ',' << s.residual.segment<3>(8).norm() << '\n';
+    out << f.diag.iterations << ',' << f.diag.evaluations << ',' << f.diag.residual << ','
+        << (f.diag.converged ? 1 : 0) << ',' << s.residual.segment<3>(2).norm() << ','
+        << s.residual.segment<3>(8).norm() << '\n';
   }
   if (!out) throw raycontact::Error(path + ": write failed");
 }
@@ -244,7 +265,8 @@ inline void write_outline(const std::string& path, const Model& m) {
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   out << "segment,x_mm,z_mm\n";
   for (std::size_t r = 0; r < m.plateau_outline.size(); ++r)
-    for (const Vec3& p : m.plateau_outline[r]) out << r << ',' << p.x() * 1e3 << ',' << p.z() * 1e3 << '\n';
+    for (const Vec3& p : m.plateau_outline[r])
+      out << r << ',' << p.x() * 1e3 << ',' << p.z() * 1e3 << '\n';
 }
 
 inline void write_pvd(const std::string& path, const CycleResult& c) {
@@ -254,9 +276,11 @@ inline void write_pvd(const std::string& path, const CycleResult& c) {
   for (const auto& f : c.frames) {
     int part = 0;
     for (const auto& s : c.static_files)
-      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\"" << s << "\"/>\n";
+      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\""
+          << s << "\"/>\n";
     for (const auto& s : f.vtp_files)
-      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\"" << s << "\"/>\n";
+      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\""
+          << s << "\"/>\n";
   }
   out << "</Collection>\n</VTKFile>\n";
 }
@@ -284,8 +308,10 @@ inline CycleFindings findings(const CycleResult& c) {
       tot_sum += magnitude(fr.state.tf.regions[0].force) + magnitude(fr.state.tf.regions[1].force);
       if (pc < 31 && tf > f.tf_peak1_bw) f.tf_peak1_bw = tf, i1 = int(i);
       if (pc >= 31 && tf > f.tf_peak2_bw) f.tf_peak2_bw = tf, i2 = int(i);
-      if (pc < 31) f.med_p_peak1 = std::max(f.med_p_peak1, pm);
-      else f.med_p_peak2 = std::max(f.med_p_peak2, pm);
+      if (pc < 31)
+        f.med_p_peak1 = std::max(f.med_p_peak1, pm);
+      else
+        f.med_p_peak2 = std::max(f.med_p_peak2, pm);
     }
     if (pl > f.lat_p_max) f.lat_p_max = pl, f.lat_p_max_percent = pc;
     for (int r = 0; r < 2; ++r)
@@ -302,28 +328,38 @@ inline CycleFindings findings(const CycleResult& c) {
   return f;
 }
 
-inline void write_summary(const std::string& path, const Model& m, const CycleResult& c, double density, double build_s,
-                          const std::string& extra) {
+inline void write_summary(const std::string& path, const Model& m, const CycleResult& c,
+                          double density, double build_s, const std::string& extra) {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   const CycleFindings f = findings(c);
   const double n = double(c.frames.size());
   out << std::setprecision(3);
-  out << "# gait: " << m.name << ", " << c.frames.size() << " frames, " << density << " triangles/mm^2\n\n";
+  out << "# gait: " << m.name << ", " << c.frames.size() << " frames, " << density
+      << " triangles/mm^2\n\n";
   out << "| finding | this run | paper (Figure 5, Section 3.1) |\n|---|---|---|\n";
-  out << "| TF force, stance peaks (BW) | " << f.tf_peak1_bw << " / " << f.tf_peak2_bw << " | double peak (in vivo 2.2-2.6 BW, Kutzner 2010) |\n";
-  out << "| medial share of the TF force in stance | " << 100 * f.medial_share << " % | majority medial |\n";
-  out << "| medial mean pressure, stance peaks (MPa) | " << f.med_p_peak1 << " / " << f.med_p_peak2 << " | 6.7 / 6.5 |\n";
-  out << "| lateral mean pressure, peak (MPa) at % cycle | " << f.lat_p_max << " at " << f.lat_p_max_percent << " % | 5.0 near heel strike |\n";
-  out << "| medial COP AP at the 1st / 2nd TF peak (mm, + anterior) | " << f.cop_med_x_peak1 << " / " << f.cop_med_x_peak2
-      << " | posterior at the 1st, anterior at the 2nd |\n";
-  out << "| COP AP range medial / lateral (mm) | " << f.cop_med_range << " / " << f.cop_lat_range << " | 14.7 / 10.8 |\n\n";
-  out << "Cycle: " << c.seconds << " s for " << c.frames.size() << " frames (" << 1e3 * c.seconds / n << " ms per frame; model build "
-      << build_s << " s; ParaView files " << c.output_seconds << " s), " << c.converged << " of " << c.frames.size() << " frames converged, " << c.iterations << " iterations, "
-      << c.evaluations << " contact evaluations (TF + PF).\n\n";
+  out << "| TF force, stance peaks (BW) | " << f.tf_peak1_bw << " / " << f.tf_peak2_bw
+      << " | double peak (in vivo 2.2-2.6 BW, Kutzner 2010) |\n";
+  out << "| medial share of the TF force in stance | " << 100 * f.medial_share
+      << " % | majority medial |\n";
+  out << "| medial mean pressure, stance peaks (MPa) | " << f.med_p_peak1 << " / " << f.med_p_peak2
+      << " | 6.7 / 6.5 |\n";
+  out << "| lateral mean pressure, peak (MPa) at % cycle | " << f.lat_p_max << " at "
+      << f.lat_p_max_percent << " % | 5.0 near heel strike |\n";
+  out << "| medial COP AP at the 1st / 2nd TF peak (mm, + anterior) | " << f.cop_med_x_peak1
+      << " / " << f.cop_med_x_peak2 << " | posterior at the 1st, anterior at the 2nd |\n";
+  out << "| COP AP range medial / lateral (mm) | " << f.cop_med_range << " / " << f.cop_lat_range
+      << " | 14.7 / 10.8 |\n\n";
+  out << "Cycle: " << c.seconds << " s for " << c.frames.size() << " frames ("
+      << 1e3 * c.seconds / n << " ms per frame; model build " << build_s << " s; ParaView files "
+      << c.output_seconds << " s), " << c.converged << " of " << c.frames.size()
+      << " frames converged, " << c.iterations << " iterations, " << c.evaluations
+      << " contact evaluations (TF + PF).\n\n";
   out << "Per frame: contact (evaluations and stiffness) " << 1e3 * c.timers.contact / n
-      << " ms, ligaments (forces, and the ligament and muscle Jacobian) " << 1e3 * c.timers.ligaments / n << " ms, muscle forces "
-      << 1e3 * c.timers.muscles / n << " ms, solver (static optimization, linear algebra) " << 1e3 * c.timers.solver / n << " ms.\n";
+      << " ms, ligaments (forces, and the ligament and muscle Jacobian) "
+      << 1e3 * c.timers.ligaments / n << " ms, muscle forces " << 1e3 * c.timers.muscles / n
+      << " ms, solver (static optimization, linear algebra) " << 1e3 * c.timers.solver / n
+      << " ms.\n";
   if (m.points_skipped + m.wrap_via_points > 0)
     out << "\nModel file: " << m.points_skipped << " path points left out, " << m.wrap_via_points
         << " wrap surfaces replaced by one via point each.\n";

@@ -12,8 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -93,12 +93,14 @@ struct SolverOptions {
 /// Everything computed at one state.
 struct ForceState {
   raycontact::ContactReport<double> tf, pf;
-  raycontact::ContactFields<double> tf_fields, pf_fields;   // per casting face
-  Vec6 tf_wrench = Vec6::Zero(), pf_wrench = Vec6::Zero();  // on tibia / patella, femur frame, about its origin
+  raycontact::ContactFields<double> tf_fields, pf_fields;  // per casting face
+  Vec6 tf_wrench = Vec6::Zero(),
+       pf_wrench = Vec6::Zero();  // on tibia / patella, femur frame, about its origin
   std::vector<double> ligament_force, ligament_strain;
   std::vector<double> activation, muscle_force;
   double reserve = 0;  // N m on the flexion coordinate
-  Vec12 q_contact = Vec12::Zero(), q_ligament = Vec12::Zero(), q_muscle = Vec12::Zero(), q_external = Vec12::Zero();
+  Vec12 q_contact = Vec12::Zero(), q_ligament = Vec12::Zero(), q_muscle = Vec12::Zero(),
+        q_external = Vec12::Zero();
   Eigen::Matrix<double, 11, 1> residual;  // generalized-force balance of the secondary coordinates
   double flexion_residual = 0;            // N m: balance of the prescribed flexion coordinate
   double merit = 0;                       // max |scaled residual| (convergence test)
@@ -126,13 +128,16 @@ class Solver {
   /// equilibrium (a Schur complement of the current Jacobian: the quadriceps extend the knee only
   /// through the patella and its tendon), the multiplier by a bracketed root search. Inner loop:
   /// Newton with an energy line search on the 11 secondary coordinates, activations held.
-  FrameDiagnostics solve(Coordinates& q, const Vec6& external_tf, ForceState& out, int max_iterations = 0) {
+  FrameDiagnostics solve(Coordinates& q, const Vec6& external_tf, ForceState& out,
+                         int max_iterations = 0) {
     using clock = std::chrono::steady_clock;
     const auto t_start = clock::now();
-    const double contact_before = timers_.contact, lig_before = timers_.ligaments, mus_before = timers_.muscles;
+    const double contact_before = timers_.contact, lig_before = timers_.ligaments,
+                 mus_before = timers_.muscles;
     FrameDiagnostics d;
     const int iters = max_iterations > 0 ? max_iterations : opt_.max_iterations;
-    if (activation_.size() != m_.muscles.size()) activation_.assign(m_.muscles.size(), opt_.min_activation);
+    if (activation_.size() != m_.muscles.size())
+      activation_.assign(m_.muscles.size(), opt_.min_activation);
     ForceState cur = evaluate_state(q, external_tf, activation_, reserve_);
     ++d.evaluations;
     inner_solve(q, external_tf, cur, d, iters);
@@ -141,7 +146,8 @@ class Solver {
     const std::vector<double> c = effective_moment_arms(q, cur, d.evaluations);
     const double rr = opt_.reserve_weight * opt_.reserve_weight;
     auto set_lambda = [&](double lambda) {
-      for (std::size_t i = 0; i < c.size(); ++i) activation_[i] = std::clamp(lambda * c[i], opt_.min_activation, 1.0);
+      for (std::size_t i = 0; i < c.size(); ++i)
+        activation_[i] = std::clamp(lambda * c[i], opt_.min_activation, 1.0);
       reserve_ = lambda * rr;
       lambda_ = lambda;
     };
@@ -155,7 +161,8 @@ class Solver {
       set_lambda(lambda);
       cur = evaluate_state(q, external_tf, activation_, reserve_);
       ++d.evaluations;
-      inner_solve(q, external_tf, cur, d, std::min(iters, opt_.max_frame_iterations - d.iterations));
+      inner_solve(q, external_tf, cur, d,
+                  std::min(iters, opt_.max_frame_iterations - d.iterations));
       return cur.flexion_residual;
     };
     // Trust region of the multiplier's Newton steps: activations change by at most 0.1 and the
@@ -164,14 +171,18 @@ class Solver {
     double cmax = 0;
     for (double ci : c) cmax = std::max(cmax, std::abs(ci));
     const double limit = std::min(cmax > 0 ? 0.1 / cmax : 1e300, 20.0 / rr);
-    auto done = [&] { return cur.merit <= opt_.tolerance && std::abs(cur.flexion_residual) / opt_.lever <= opt_.tolerance; };
+    auto done = [&] {
+      return cur.merit <= opt_.tolerance &&
+             std::abs(cur.flexion_residual) / opt_.lever <= opt_.tolerance;
+    };
     // F(lambda), the flexion residual at equilibrium, increases with lambda: Newton steps from
     // the predicted slope until the root is bracketed, then Illinois regula falsi.
     double l0 = lambda_, f0 = flexion_balance(l0);
     double la = 0, fa = 0, lb = 0, fb = 0;
     bool bracket = false;
     int side = 0;
-    for (int outer = 0; outer < 40 && !done() && d.iterations < opt_.max_frame_iterations; ++outer) {
+    for (int outer = 0; outer < 40 && !done() && d.iterations < opt_.max_frame_iterations;
+         ++outer) {
       double l1;
       if (!bracket) {
         l1 = l0 + std::clamp(-f0 / slope(l0), -limit, limit);
@@ -197,12 +208,14 @@ class Solver {
     d.converged = d.residual <= opt_.tolerance;
     out = std::move(cur);
     const double total = std::chrono::duration<double>(clock::now() - t_start).count();
-    timers_.solver += total - (timers_.contact - contact_before) - (timers_.ligaments - lig_before) - (timers_.muscles - mus_before);
+    timers_.solver += total - (timers_.contact - contact_before) -
+                      (timers_.ligaments - lig_before) - (timers_.muscles - mus_before);
     return d;
   }
 
   /// The state at q with the given activations (contact with the temporal-coherence caches).
-  ForceState evaluate_state(const Coordinates& q, const Vec6& external_tf, const std::vector<double>& activation, double reserve) {
+  ForceState evaluate_state(const Coordinates& q, const Vec6& external_tf,
+                            const std::vector<double>& activation, double reserve) {
     using clock = std::chrono::steady_clock;
     ForceState s;
     const Kinematics k = kinematics(m_, q);
@@ -220,7 +233,8 @@ class Solver {
     s.q_external.head<6>() = external_tf;
     s.activation = activation;
     s.muscle_force.resize(activation.size());
-    for (std::size_t i = 0; i < activation.size(); ++i) s.muscle_force[i] = activation[i] * m_.muscles[i].max_force;
+    for (std::size_t i = 0; i < activation.size(); ++i)
+      s.muscle_force[i] = activation[i] * m_.muscles[i].max_force;
     s.reserve = reserve;
     s.q_muscle = muscle_forces(k, activation);
     s.q_muscle[0] += reserve;
@@ -250,19 +264,22 @@ class Solver {
  private:
   static Vec6 wrench(const raycontact::ContactReport<double>& r) {
     Vec6 w;
-    w << r.total.force.x, r.total.force.y, r.total.force.z, r.total.moment.x, r.total.moment.y, r.total.moment.z;
+    w << r.total.force.x, r.total.force.y, r.total.force.z, r.total.moment.x, r.total.moment.y,
+        r.total.moment.z;
     return w;
   }
 
   /// Generalized forces of the ligaments. For the Jacobian (`tethered`), a slack ligament
   /// (strain < 0) gets the law's slope at tether_strain as a fictitious stiffness: a slack tendon
-  /// then still tells Newton which way restores its length (without it a slack patellar tendon leaves
-  /// the patella on the convex trochlea with no restoring direction). Residuals use the true law.
+  /// then still tells Newton which way restores its length (without it a slack patellar tendon
+  /// leaves the patella on the convex trochlea with no restoring direction). Residuals use the true
+  /// law.
   Vec12 ligament_forces(const Kinematics& k, ForceState* s, bool tethered = false) const {
     Vec12 qf = Vec12::Zero();
     for (const Ligament& g : m_.ligaments) {
       const double e = ligament_strain(g, k.poses);
-      const double f = tethered && e < 0 ? blankevoort_slope(g.law, opt_.tether_strain) * e : blankevoort_force(g.law, e);
+      const double f = tethered && e < 0 ? blankevoort_slope(g.law, opt_.tether_strain) * e
+                                         : blankevoort_force(g.law, e);
       if (tethered ? f != 0 : f > 0) qf -= f * path_gradient(k, g.path);
       if (s) {
         s->ligament_force.push_back(f);
@@ -286,7 +303,8 @@ class Solver {
   /// sign of R(alpha) . step (a secant search). A slack patellar tendon then lets the quadriceps
   /// pull the patella up the trochlea instead of leaving it balanced on the convex groove, where a
   /// plain least-squares step stalls. Scaled variables: rotations x lever, moments / lever.
-  void inner_solve(Coordinates& q, const Vec6& external_tf, ForceState& cur, FrameDiagnostics& d, int iters) {
+  void inner_solve(Coordinates& q, const Vec6& external_tf, ForceState& cur, FrameDiagnostics& d,
+                   int iters) {
     using V11 = Eigen::Matrix<double, 11, 1>;
     using M11 = Eigen::Matrix<double, 11, 11>;
     auto moved = [&](const Coordinates& from, const V11& step) {
@@ -299,7 +317,9 @@ class Solver {
       const M11 jac = jacobian(q, cur, d.evaluations).bottomRows<11>();
       M11 h;
       for (int r = 0; r < 11; ++r)
-        for (int c = 0; c < 11; ++c) h(r, c) = -jac(r, c) / (is_rotation(r) ? opt_.lever : 1) / (is_rotation(c) ? opt_.lever : 1);
+        for (int c = 0; c < 11; ++c)
+          h(r, c) =
+              -jac(r, c) / (is_rotation(r) ? opt_.lever : 1) / (is_rotation(c) ? opt_.lever : 1);
       const V11 r0 = scaled_residual(cur);
       const double scale = h.diagonal().cwiseAbs().maxCoeff() + 1e-12;
       V11 step = V11::Zero();
@@ -324,7 +344,8 @@ class Solver {
       // convergence); the energy bracket only steers the steps that do not.
       const bool newton_ok = best.norm < 0.9 * cur.norm;
       for (int ls = 0; ls < 6 && !newton_ok && g_hi < -0.5 * g0; ++ls) {
-        const double a = std::clamp(a_lo + (a_hi - a_lo) * g_lo / (g_lo - g_hi), a_lo + 0.1 * (a_hi - a_lo), a_hi - 0.1 * (a_hi - a_lo));
+        const double a = std::clamp(a_lo + (a_hi - a_lo) * g_lo / (g_lo - g_hi),
+                                    a_lo + 0.1 * (a_hi - a_lo), a_hi - 0.1 * (a_hi - a_lo));
         ForceState t = evaluate_state(moved(q, a * step), external_tf, activation_, reserve_);
         ++d.evaluations;
         const double g = scaled_residual(t).dot(step);
@@ -345,7 +366,8 @@ class Solver {
   /// Each muscle's flexion generalized force at full activation with the secondary coordinates
   /// at equilibrium: g_0 - J_0 J_s^-1 g_s (a Schur complement of the Jacobian; the quadriceps
   /// extend the knee only through the patella and its tendon).
-  std::vector<double> effective_moment_arms(const Coordinates& q, const ForceState& cur, int& evaluations) {
+  std::vector<double> effective_moment_arms(const Coordinates& q, const ForceState& cur,
+                                            int& evaluations) {
     const Eigen::Matrix<double, 12, 11> jac = jacobian(q, cur, evaluations);
     const Eigen::Matrix<double, 11, 11> j11 = jac.bottomRows<11>();
     const auto qr = j11.colPivHouseholderQr();
@@ -360,14 +382,17 @@ class Solver {
   }
 
   /// d(all 12 generalized forces)/d(secondary coordinates), 12 x 11, at the current state.
-  Eigen::Matrix<double, 12, 11> jacobian(const Coordinates& q, const ForceState& s, int& evaluations) {
+  Eigen::Matrix<double, 12, 11> jacobian(const Coordinates& q, const ForceState& s,
+                                         int& evaluations) {
     using clock = std::chrono::steady_clock;
     Eigen::Matrix<double, 12, 11> j = Eigen::Matrix<double, 12, 11>::Zero();
     const Kinematics k = kinematics(m_, q);
     auto t0 = clock::now();
     if (opt_.analytic_stiffness) {
-      const Mat6x6 kt = raycontact::contact_stiffness(m_.tf_pair, k.poses[tibia], s.tf_fields).matrix;
-      const Mat6x6 kp = raycontact::contact_stiffness(m_.pf_pair, k.poses[patella], s.pf_fields).matrix;
+      const Mat6x6 kt =
+          raycontact::contact_stiffness(m_.tf_pair, k.poses[tibia], s.tf_fields).matrix;
+      const Mat6x6 kp =
+          raycontact::contact_stiffness(m_.pf_pair, k.poses[patella], s.pf_fields).matrix;
       const Mat6x6 dt = k.jt.transpose() * kt * k.jt, dp = k.jp.transpose() * kp * k.jp;
       j.block<6, 5>(0, 0) = dt.block<6, 5>(0, 1);
       j.block<6, 6>(6, 5) = dp;
@@ -378,10 +403,14 @@ class Solver {
         coord(a, c) += h;
         coord(b, c) -= h;
         if (c < 5)
-          j.block<6, 1>(0, c) += (joint_twists(a.tf, Vec3::Zero()) - joint_twists(b.tf, Vec3::Zero())).transpose() * s.tf_wrench / (2 * h);
+          j.block<6, 1>(0, c) +=
+              (joint_twists(a.tf, Vec3::Zero()) - joint_twists(b.tf, Vec3::Zero())).transpose() *
+              s.tf_wrench / (2 * h);
         else
           j.block<6, 1>(6, c) +=
-              (joint_twists(a.pf, m_.patella_offset) - joint_twists(b.pf, m_.patella_offset)).transpose() * s.pf_wrench / (2 * h);
+              (joint_twists(a.pf, m_.patella_offset) - joint_twists(b.pf, m_.patella_offset))
+                  .transpose() *
+              s.pf_wrench / (2 * h);
       }
     } else {
       const double h = 1e-6;
@@ -391,9 +420,13 @@ class Solver {
         const Kinematics kk = kinematics(m_, qq);
         Vec12 qc = s.q_contact;
         if (c < 5)
-          qc.head<6>() = kk.jt.transpose() * wrench(raycontact::evaluate(m_.tf_pair, kk.poses[tibia], scratch_, &tf_cache_));
+          qc.head<6>() =
+              kk.jt.transpose() *
+              wrench(raycontact::evaluate(m_.tf_pair, kk.poses[tibia], scratch_, &tf_cache_));
         else
-          qc.tail<6>() = kk.jp.transpose() * wrench(raycontact::evaluate(m_.pf_pair, kk.poses[patella], scratch_, &pf_cache_));
+          qc.tail<6>() =
+              kk.jp.transpose() *
+              wrench(raycontact::evaluate(m_.pf_pair, kk.poses[patella], scratch_, &pf_cache_));
         ++evaluations;
         j.col(c) += (qc - s.q_contact) / h;
       }

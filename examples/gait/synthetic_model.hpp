@@ -28,14 +28,17 @@ inline raycontact::ContactConfig<double> gait_contact_config() {
   return c;
 }
 
-inline raycontact::Layer<double> gait_layer(double thickness = 0.003) { return {5e6, 0.45, thickness}; }
+inline raycontact::Layer<double> gait_layer(double thickness = 0.003) {
+  return {5e6, 0.45, thickness};
+}
 
 /// Sets each ligament's slack length from its reference strain at the model pose (all
 /// coordinates zero): slack = length / (1 + reference strain).
 inline void set_slack_from_reference(Model& m, const std::vector<double>& reference_strain) {
   const auto poses = m.poses(Coordinates{});
   for (std::size_t i = 0; i < m.ligaments.size(); ++i)
-    m.ligaments[i].law.slack_length = path_length(poses, m.ligaments[i].path) / (1 + reference_strain[i]);
+    m.ligaments[i].law.slack_length =
+        path_length(poses, m.ligaments[i].path) / (1 + reference_strain[i]);
 }
 
 /// Ligaments and muscles of the synthetic knee (its bodies' frames as in synthetic_knee.hpp).
@@ -62,17 +65,22 @@ inline void add_synthetic_soft_tissue(Model& m) {
   lig("LPFL", mm(patella, -6, 4, 19), mm(femur, -2, 2, 36), 1000);
   // Reference strains at the model pose (full extension): cruciates, collaterals and capsule
   // slightly taut, PCL slack in extension, tendon at its slack length, retinacula slack.
-  set_slack_from_reference(m, {0.03, 0.03, -0.08, -0.06, 0.02, 0.02, 0.0, 0.02, 0.03, 0.03, 0.0, 0.0, -0.02, -0.02});
+  set_slack_from_reference(
+      m, {0.03, 0.03, -0.08, -0.06, 0.02, 0.02, 0.0, 0.02, 0.03, 0.03, 0.0, 0.0, -0.02, -0.02});
 
   // Muscles (max isometric forces of Arnold et al. 2010). Origins of the two-joint muscles are
   // fixed in the femur frame (hip and ankle held; the example balances the knee only).
-  auto mus = [&](const std::string& name, std::vector<PathPoint> path, double f0) { m.muscles.push_back({name, std::move(path), f0}); };
+  auto mus = [&](const std::string& name, std::vector<PathPoint> path, double f0) {
+    m.muscles.push_back({name, std::move(path), f0});
+  };
   mus("vasmed", {mm(femur, 12, 150, -12), mm(patella, -5, 16, -7)}, 1294);
   mus("vaslat", {mm(femur, 12, 150, 18), mm(patella, -5, 16, 7)}, 1871);
   mus("vasint", {mm(femur, 18, 150, 2), mm(patella, -5, 17, 0)}, 1365);
   mus("recfem", {mm(femur, 25, 400, 0), mm(patella, -4, 17, 0)}, 1169);
-  mus("medham", {mm(femur, -30, 400, -10), mm(tibia, -22, -25, -30), mm(tibia, -12, -45, -28)}, 1698);  // semimem + semiten
-  mus("latham", {mm(femur, -30, 400, 10), mm(tibia, -20, -30, 34), mm(tibia, -10, -48, 37)}, 1700);     // biceps long + short
+  mus("medham", {mm(femur, -30, 400, -10), mm(tibia, -22, -25, -30), mm(tibia, -12, -45, -28)},
+      1698);  // semimem + semiten
+  mus("latham", {mm(femur, -30, 400, 10), mm(tibia, -20, -30, 34), mm(tibia, -10, -48, 37)},
+      1700);  // biceps long + short
   mus("medgas", {mm(femur, -20, 12, -22), mm(tibia, -36, -60, -20), mm(tibia, -45, -400, 0)}, 1558);
   mus("latgas", {mm(femur, -20, 12, 22), mm(tibia, -36, -60, 20), mm(tibia, -45, -400, 0)}, 683);
 }
@@ -84,9 +92,11 @@ inline Model make_synthetic_model(double density = 2.6) {
   m.name = "synthetic knee";
   m.patella_offset = raycontact::to_eigen(knee.patella_origin);
   const auto cfg = gait_contact_config();
-  m.tf_pair = raycontact::make_contact_pair(raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
-                                            {knee.tibia_thickness, knee.femur_thickness, knee.tibia_region, 2});
-  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, knee.patella_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
+  m.tf_pair = raycontact::make_contact_pair(
+      raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
+      {knee.tibia_thickness, knee.femur_thickness, knee.tibia_region, 2});
+  m.pf_pair = raycontact::make_contact_pair(raycontact::seq, knee.patella_cartilage,
+                                            knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
                                             {knee.patella_thickness, knee.femur_thickness, {}, 1});
   // Plateau outlines: the synthetic plateaus' ellipses (tibia frame).
   const raycontact::SyntheticKneeParams p;

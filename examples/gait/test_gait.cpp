@@ -17,27 +17,36 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-TEST_CASE("Blankevoort law: values, zero in compression, value and slope continuous at the transition") {
+TEST_CASE(
+    "Blankevoort law: values, zero in compression, value and slope continuous at the transition") {
   const Blankevoort b{2000, 0.03, 0.06, 0.003};
   CHECK(blankevoort_force(b, -0.01) == 0);
   CHECK(blankevoort_force(b, 0) == 0);
-  CHECK(blankevoort_force(b, 0.03) == doctest::Approx(2000 * 0.03 * 0.03 / (2 * 0.06)));  // toe: k e^2 / (2 e_t)
-  CHECK(blankevoort_force(b, 0.10) == doctest::Approx(2000 * (0.10 - 0.03)));            // linear: k (e - e_t / 2)
+  CHECK(blankevoort_force(b, 0.03) ==
+        doctest::Approx(2000 * 0.03 * 0.03 / (2 * 0.06)));  // toe: k e^2 / (2 e_t)
+  CHECK(blankevoort_force(b, 0.10) ==
+        doctest::Approx(2000 * (0.10 - 0.03)));  // linear: k (e - e_t / 2)
   const double e = 1e-9;
-  CHECK(blankevoort_force(b, 0.06 - e) == doctest::Approx(blankevoort_force(b, 0.06 + e)).epsilon(1e-7));
-  CHECK(blankevoort_slope(b, 0.06 - e) == doctest::Approx(blankevoort_slope(b, 0.06 + e)).epsilon(1e-7));
+  CHECK(blankevoort_force(b, 0.06 - e) ==
+        doctest::Approx(blankevoort_force(b, 0.06 + e)).epsilon(1e-7));
+  CHECK(blankevoort_slope(b, 0.06 - e) ==
+        doctest::Approx(blankevoort_slope(b, 0.06 + e)).epsilon(1e-7));
   CHECK(blankevoort_slope(b, 0.06) == doctest::Approx(2000));
   for (double s : {0.01, 0.05, 0.08}) {  // slope = derivative of the force
     const double h = 1e-7;
-    CHECK(blankevoort_slope(b, s) == doctest::Approx((blankevoort_force(b, s + h) - blankevoort_force(b, s - h)) / (2 * h)).epsilon(1e-5));
+    CHECK(blankevoort_slope(b, s) ==
+          doctest::Approx((blankevoort_force(b, s + h) - blankevoort_force(b, s - h)) / (2 * h))
+              .epsilon(1e-5));
   }
   // Damping acts only while stretched and lengthening.
-  CHECK(blankevoort_force(b, 0.05, 0.5) == doctest::Approx(blankevoort_force(b, 0.05) + 0.003 * 2000 * 0.5));
+  CHECK(blankevoort_force(b, 0.05, 0.5) ==
+        doctest::Approx(blankevoort_force(b, 0.05) + 0.003 * 2000 * 0.5));
   CHECK(blankevoort_force(b, 0.05, -0.5) == doctest::Approx(blankevoort_force(b, 0.05)));
   CHECK(blankevoort_force(b, -0.05, 0.5) == 0);
 }
 
-TEST_CASE("custom joint: hand-computed transforms (flexion about -z, then adduction, then rotation)") {
+TEST_CASE(
+    "custom joint: hand-computed transforms (flexion about -z, then adduction, then rotation)") {
   Vec6 q = Vec6::Zero();
   q[0] = kPi / 2;  // 90 degrees of flexion: the shank (-y) points posterior (-x)
   Pose p = custom_joint(q);
@@ -45,8 +54,10 @@ TEST_CASE("custom joint: hand-computed transforms (flexion about -z, then adduct
   q = Vec6::Zero();
   q[1] = 10 * kPi / 180;  // adduction of the right knee: the distal tibia moves medially (-z)
   p = custom_joint(q);
-  CHECK((p * Vec3(0, -0.4, 0) - Vec3(0, -0.4 * std::cos(q[1]), -0.4 * std::sin(q[1]))).norm() < 1e-12);
-  q << kPi / 2, kPi / 2, 0, 0.001, 0.002, 0.003;  // R = Rz(-90) Rx(90): y -> z -> z; plus translation
+  CHECK((p * Vec3(0, -0.4, 0) - Vec3(0, -0.4 * std::cos(q[1]), -0.4 * std::sin(q[1]))).norm() <
+        1e-12);
+  q << kPi / 2, kPi / 2, 0, 0.001, 0.002,
+      0.003;  // R = Rz(-90) Rx(90): y -> z -> z; plus translation
   p = custom_joint(q, Vec3(0.05, 0, 0));
   CHECK((p * Vec3(0, 1, 0) - Vec3(0.051, 0.002, 1.003)).norm() < 1e-12);
   q << 0, 0, kPi / 2, 0, 0, 0;  // internal rotation about y: anterior (+x) turns toward -z (medial)
@@ -93,7 +104,9 @@ TEST_CASE("normative gait curves: periodic, double-humped stance load, swing unl
   CHECK(normative_frame(72).flexion_deg > 55);
 }
 
-TEST_CASE("equilibrium at a few frames: residuals below tolerance, forces on the tibia balance as vectors") {
+TEST_CASE(
+    "equilibrium at a few frames: residuals below tolerance, forces on the tibia balance as "
+    "vectors") {
   // The solver balances generalized forces; here the tibia's translational balance is rebuilt
   // independently from force vectors (contact resultant + tensions along the path segments +
   // the external force), so a wrong path gradient or joint mapping would show. Tolerance: the
@@ -117,16 +130,21 @@ TEST_CASE("equilibrium at a few frames: residuals below tolerance, forces on the
         if (path[k + 1].body == tibia) sum -= tension * u;
       }
     };
-    for (std::size_t i = 0; i < m.ligaments.size(); ++i) add_path(m.ligaments[i].path, f.state.ligament_force[i]);
-    for (std::size_t i = 0; i < m.muscles.size(); ++i) add_path(m.muscles[i].path, f.state.muscle_force[i]);
+    for (std::size_t i = 0; i < m.ligaments.size(); ++i)
+      add_path(m.ligaments[i].path, f.state.ligament_force[i]);
+    for (std::size_t i = 0; i < m.muscles.size(); ++i)
+      add_path(m.muscles[i].path, f.state.muscle_force[i]);
     sum += external_load(f.input, m.body_mass).tail<3>();
     CHECK(sum.norm() < 1.0 * std::sqrt(3.0));
     // Loads the paper's model sees: the TF contact carries the stance load.
-    if (f.input.percent > 1 && f.input.percent < 55) CHECK(magnitude(f.state.tf.total.force) > f.input.grf_vertical_bw * c.body_weight);
+    if (f.input.percent > 1 && f.input.percent < 55)
+      CHECK(magnitude(f.state.tf.total.force) > f.input.grf_vertical_bw * c.body_weight);
   }
 }
 
-TEST_CASE("the cycle is reproducible: same output twice, analytic and finite-difference Jacobians agree") {
+TEST_CASE(
+    "the cycle is reproducible: same output twice, analytic and finite-difference Jacobians "
+    "agree") {
   const Model m = make_synthetic_model(1.0);
   CycleSettings cs;
   cs.frames = 4;
@@ -141,7 +159,8 @@ TEST_CASE("the cycle is reproducible: same output twice, analytic and finite-dif
     CHECK(a.frames[i].state.tf.total.force.y == b.frames[i].state.tf.total.force.y);
     // Both Jacobians lead to the same equilibrium (to the solver tolerance: 1 N on forces of
     // ~1000 N; coordinates to 0.05 mm).
-    CHECK(std::abs(magnitude(a.frames[i].state.tf.total.force) - magnitude(c.frames[i].state.tf.total.force)) < 5.0);
+    CHECK(std::abs(magnitude(a.frames[i].state.tf.total.force) -
+                   magnitude(c.frames[i].state.tf.total.force)) < 5.0);
     CHECK((a.frames[i].q.tf.tail<3>() - c.frames[i].q.tf.tail<3>()).norm() < 5e-5);
   }
 }
@@ -160,30 +179,45 @@ std::string write_tmp(const std::string& name, const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("OpenSim files: missing, truncated or malformed files fail with a message naming the file") {
-  CHECK(test::error_of([] { (void)read_table("/nonexistent/x.sto"); }).find("/nonexistent/x.sto: cannot open") != std::string::npos);
+TEST_CASE(
+    "OpenSim files: missing, truncated or malformed files fail with a message naming the file") {
+  CHECK(test::error_of([] {
+          (void)read_table("/nonexistent/x.sto");
+        }).find("/nonexistent/x.sto: cannot open") != std::string::npos);
   const std::string head = "Coordinates\nversion=1\nendheader\ntime\ta\tb\n";
   const std::string trunc = write_tmp("trunc.sto", head + "0 1 2\n0.1 1\n");
-  CHECK(test::error_of([&] { (void)read_table(trunc); }).find("trunc.sto:6: 2 values for 3 columns (truncated?)") != std::string::npos);
+  CHECK(test::error_of([&] {
+          (void)read_table(trunc);
+        }).find("trunc.sto:6: 2 values for 3 columns (truncated?)") != std::string::npos);
   const std::string bad = write_tmp("bad.sto", head + "0 1 2\n0.1 1 nan\n");
-  CHECK(test::error_of([&] { (void)read_table(bad); }).find("bad.sto:6: not a finite number") != std::string::npos);
+  CHECK(test::error_of([&] { (void)read_table(bad); }).find("bad.sto:6: not a finite number") !=
+        std::string::npos);
   const std::string nohead = write_tmp("nohead.sto", "time a\n0 1\n");
-  CHECK(test::error_of([&] { (void)read_table(nohead); }).find("no 'endheader'") != std::string::npos);
+  CHECK(test::error_of([&] { (void)read_table(nohead); }).find("no 'endheader'") !=
+        std::string::npos);
   const std::string back = write_tmp("back.sto", head + "0.1 1 2\n0.1 1 2\n");
-  CHECK(test::error_of([&] { (void)read_table(back); }).find("time does not increase") != std::string::npos);
+  CHECK(test::error_of([&] { (void)read_table(back); }).find("time does not increase") !=
+        std::string::npos);
   const Table ok = read_table(write_tmp("ok.sto", head + "0 1 2\n1 3 6\n"));
   CHECK(ok.at(ok.column("b"), 0.5) == doctest::Approx(4));
   CHECK(test::error_of([&] { (void)ok.column("c"); }).find("no column 'c'") != std::string::npos);
 
-  CHECK(test::error_of([] { (void)read_osim_soft_tissue("/nonexistent/m.osim"); }).find("/nonexistent/m.osim: cannot open") !=
-        std::string::npos);
-  const std::string broken = write_tmp("broken.osim", "<OpenSimDocument><Model><ForceSet><objects>");
-  CHECK(test::error_of([&] { (void)read_osim_soft_tissue(broken); }).find("broken.osim: XML error") != std::string::npos);
+  CHECK(test::error_of([] {
+          (void)read_osim_soft_tissue("/nonexistent/m.osim");
+        }).find("/nonexistent/m.osim: cannot open") != std::string::npos);
+  const std::string broken =
+      write_tmp("broken.osim", "<OpenSimDocument><Model><ForceSet><objects>");
+  CHECK(test::error_of([&] {
+          (void)read_osim_soft_tissue(broken);
+        }).find("broken.osim: XML error") != std::string::npos);
   const std::string empty = write_tmp("empty.osim", "<OpenSimDocument><Model/></OpenSimDocument>");
-  CHECK(test::error_of([&] { (void)read_osim_soft_tissue(empty); }).find("no Blankevoort1991Ligament") != std::string::npos);
+  CHECK(test::error_of([&] {
+          (void)read_osim_soft_tissue(empty);
+        }).find("no Blankevoort1991Ligament") != std::string::npos);
 }
 
-TEST_CASE("Lenhart model from the .osim: ligaments, knee muscles, frames through the fixed joints") {
+TEST_CASE(
+    "Lenhart model from the .osim: ligaments, knee muscles, frames through the fixed joints") {
   REQUIRE_KNEE();
   const OsimSoftTissue st = read_osim_soft_tissue(test::knee_dir() + "/lenhart2015.osim");
   CHECK(st.ligaments.size() == 76);
@@ -204,7 +238,8 @@ TEST_CASE("Lenhart model from the .osim: ligaments, knee muscles, frames through
     INFO(mu.name << " dL/dflex " << dl);
     if (mu.name.rfind("vas", 0) == 0) CHECK(dl == 0);  // vasti end on the patella
     if (mu.name.rfind("sem", 0) == 0 || mu.name.rfind("bf", 0) == 0 || mu.name.rfind("gas", 0) == 0)
-      CHECK(dl < -0.005);  // knee flexors: > 5 mm moment arm (the gastrocnemii through their condylar wrap)
+      CHECK(dl < -0.005);  // knee flexors: > 5 mm moment arm (the gastrocnemii through their
+                           // condylar wrap)
   }
 }
 #endif

@@ -17,7 +17,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   try {
-    const raycontact::TriangleMesh<double> m = raycontact::RAYCONTACT_CAT(parse_, RAYCONTACT_FUZZ_FORMAT)<double>(bytes, "fuzz");
+    const raycontact::TriangleMesh<double> m =
+        raycontact::RAYCONTACT_CAT(parse_, RAYCONTACT_FUZZ_FORMAT)<double>(bytes, "fuzz");
     (void)raycontact::diagnose(m);
   } catch (const raycontact::Error&) {
   }

@@ -17,7 +17,8 @@ struct ContactAccumulator {
   std::uint64_t contacting_faces = 0, beyond_thickness = 0, extrapolated = 0;
   std::uint64_t faces_with_hit = 0, cache_seeds = 0, degenerate = 0;  // report counters
   Acc area = Acc(0), pa = Acc(0), p = Acc(0), pmax = Acc(0);
-  Vec3<Acc> force{Acc(0), Acc(0), Acc(0)}, moment{Acc(0), Acc(0), Acc(0)}, pac{Acc(0), Acc(0), Acc(0)};
+  Vec3<Acc> force{Acc(0), Acc(0), Acc(0)}, moment{Acc(0), Acc(0), Acc(0)},
+      pac{Acc(0), Acc(0), Acc(0)};
 
   /// Counters of every casting face that cast a ray (whether or not it is in contact).
   RAYCONTACT_HD RAYCONTACT_INLINE void add_face(bool hit, bool seeded) {
@@ -28,7 +29,8 @@ struct ContactAccumulator {
   RAYCONTACT_HD RAYCONTACT_INLINE void add_degenerate() { ++degenerate; }
   /// A face in contact: pressure p > 0 (Pa) on area a (m^2) at centroid c with unit normal n
   /// (target frame); its force -p a n acts on the casting body, its moment is about mp.
-  RAYCONTACT_HD RAYCONTACT_INLINE void add_contact(Acc a, Acc pr, const Vec3<Acc>& c, const Vec3<Acc>& n, const Vec3<Acc>& mp,
+  RAYCONTACT_HD RAYCONTACT_INLINE void add_contact(Acc a, Acc pr, const Vec3<Acc>& c,
+                                                   const Vec3<Acc>& n, const Vec3<Acc>& mp,
                                                    bool beyond, bool extrap) {
     const Acc pa_f = pr * a;
     const Vec3<Acc> f{-pr * a * n.x, -pr * a * n.y, -pr * a * n.z};
@@ -41,12 +43,14 @@ struct ContactAccumulator {
     p += pr;
     pmax = pmax > pr ? pmax : pr;
     force.x += f.x, force.y += f.y, force.z += f.z;
-    moment.x += r.y * f.z - r.z * f.y, moment.y += r.z * f.x - r.x * f.z, moment.z += r.x * f.y - r.y * f.x;
+    moment.x += r.y * f.z - r.z * f.y, moment.y += r.z * f.x - r.x * f.z,
+        moment.z += r.x * f.y - r.y * f.x;
     pac.x += pa_f * c.x, pac.y += pa_f * c.y, pac.z += pa_f * c.z;
   }
   /// Adds another accumulator's sums (associative up to rounding; callers fix the order).
   RAYCONTACT_HD RAYCONTACT_INLINE void merge(const ContactAccumulator& o) {
-    contacting_faces += o.contacting_faces, beyond_thickness += o.beyond_thickness, extrapolated += o.extrapolated;
+    contacting_faces += o.contacting_faces, beyond_thickness += o.beyond_thickness,
+        extrapolated += o.extrapolated;
     faces_with_hit += o.faces_with_hit, cache_seeds += o.cache_seeds, degenerate += o.degenerate;
     area += o.area, pa += o.pa, p += o.p;
     pmax = pmax > o.pmax ? pmax : o.pmax;

@@ -34,8 +34,8 @@ struct ContactConfig {
   Vec3<T> moment_point{T(0), T(0), T(0)};
 };
 
-/// The tree type a contact pair uses for the key TreeKind: a bounding volume (Obb<T> as in the paper,
-/// Aabb<T>) means the binary Tree<BV>; WideTree<T> (the default: fastest on CPUs) is itself.
+/// The tree type a contact pair uses for the key TreeKind: a bounding volume (Obb<T> as in the
+/// paper, Aabb<T>) means the binary Tree<BV>; WideTree<T> (the default: fastest on CPUs) is itself.
 template <class TreeKind>
 struct TreeTypeFor {
   using type = Tree<TreeKind>;
@@ -47,8 +47,9 @@ struct TreeTypeFor<WideTree<T>> {
 
 /// Builds the tree type of TreeTypeFor<TreeKind> over a mesh.
 template <class TreeKind, class Policy, class T>
-[[nodiscard]] typename TreeTypeFor<TreeKind>::type build_tree_for(const ExecutionPolicy<Policy>& policy,
-                                                            const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+[[nodiscard]] typename TreeTypeFor<TreeKind>::type build_tree_for(
+    const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
+    const BuildConfig& cfg = {}) {
   if constexpr (std::is_same_v<typename TreeTypeFor<TreeKind>::type, WideTree<T>>)
     return build_wide(policy, mesh, cfg);
   else
@@ -75,8 +76,12 @@ struct ContactPair {
   std::int32_t region_count = 1;
   ContactConfig<T> config;
 
-  [[nodiscard]] T casting_h(std::size_t f) const { return casting_thickness.empty() ? casting_layer.thickness : casting_thickness[f]; }
-  [[nodiscard]] T target_h(std::size_t f) const { return target_thickness.empty() ? target_layer.thickness : target_thickness[f]; }
+  [[nodiscard]] T casting_h(std::size_t f) const {
+    return casting_thickness.empty() ? casting_layer.thickness : casting_thickness[f];
+  }
+  [[nodiscard]] T target_h(std::size_t f) const {
+    return target_thickness.empty() ? target_layer.thickness : target_thickness[f];
+  }
 };
 
 /// Throws Error when the configuration or a per-face array is unusable (max < min proximity, NaN,
@@ -91,14 +96,15 @@ void validate(const ContactPair<T, BV>& pair) {
   if (!(std::isfinite(c.min_proximity) && std::isfinite(c.max_proximity)))
     throw Error("contact window: min_proximity and max_proximity must be finite");
   if (!(c.max_proximity >= c.min_proximity))
-    throw Error("contact window: max_proximity (" + std::to_string(double(c.max_proximity)) + ") < min_proximity (" +
-                std::to_string(double(c.min_proximity)) + ")");
+    throw Error("contact window: max_proximity (" + std::to_string(double(c.max_proximity)) +
+                ") < min_proximity (" + std::to_string(double(c.min_proximity)) + ")");
   if (!(c.log_limit > T(0) && c.log_limit < T(1))) throw Error("log_limit must be in (0, 1)");
   if (!is_finite(c.moment_point)) throw Error("moment_point must be finite");
   auto check_h = [](const std::vector<T>& h, std::size_t n, const std::string& what) {
     if (h.empty()) return;
     if (h.size() != n)
-      throw Error(what + " thickness has " + std::to_string(h.size()) + " values for " + std::to_string(n) + " faces");
+      throw Error(what + " thickness has " + std::to_string(h.size()) + " values for " +
+                  std::to_string(n) + " faces");
     for (std::size_t i = 0; i < h.size(); ++i)
       if (!(std::isfinite(h[i]) && h[i] > T(0)))
         throw Error(what + " thickness of face " + std::to_string(i) + " is not a positive length");
@@ -107,22 +113,27 @@ void validate(const ContactPair<T, BV>& pair) {
   check_h(pair.target_thickness, pair.target.face_count(), "target");
   if (pair.region_count < 1) throw Error("region_count must be at least 1");
   if (!pair.casting_region.empty()) {
-    if (pair.casting_region.size() != pair.casting.face_count()) throw Error("casting_region size differs from the casting face count");
+    if (pair.casting_region.size() != pair.casting.face_count())
+      throw Error("casting_region size differs from the casting face count");
     for (std::size_t i = 0; i < pair.casting_region.size(); ++i)
       if (pair.casting_region[i] < 0 || pair.casting_region[i] >= pair.region_count)
-        throw Error("casting face " + std::to_string(i) + " has region label " + std::to_string(pair.casting_region[i]) +
-                    " outside [0, " + std::to_string(pair.region_count) + ")");
+        throw Error("casting face " + std::to_string(i) + " has region label " +
+                    std::to_string(pair.casting_region[i]) + " outside [0, " +
+                    std::to_string(pair.region_count) + ")");
   }
   if (pair.target_tree.face_ids.size() != pair.target.face_count())
     throw Error("target tree was not built from the target mesh (face counts differ)");
 }
 
-/// Optional per-face data of a pair; empty vectors mean the layer's uniform thickness and one region.
+/// Optional per-face data of a pair; empty vectors mean the layer's uniform thickness and one
+/// region.
 template <class T>
 struct PairFaceData {
-  std::vector<T> casting_thickness;          // m, one per casting face (e.g. from bone rays: contact/thickness.hpp)
-  std::vector<T> target_thickness;           // m, one per target face
-  std::vector<std::int32_t> casting_region;  // one label in [0, region_count) per casting face (contact/regions.hpp)
+  std::vector<T>
+      casting_thickness;  // m, one per casting face (e.g. from bone rays: contact/thickness.hpp)
+  std::vector<T> target_thickness;  // m, one per target face
+  std::vector<std::int32_t>
+      casting_region;  // one label in [0, region_count) per casting face (contact/regions.hpp)
   std::int32_t region_count = 1;
 };
 
@@ -130,9 +141,11 @@ struct PairFaceData {
 /// thickness and regions (default: uniform thickness, one region). TreeKind: void (WideTree<T>),
 /// Obb<T>, Aabb<T> or WideTree<T>; see TreeTypeFor. Throws Error on unusable input (validate).
 template <class TreeKind = void, class Policy, class T>
-[[nodiscard]] auto make_contact_pair(const ExecutionPolicy<Policy>& policy, TriangleMesh<T> casting, TriangleMesh<T> target,
-                                     const Layer<T>& casting_layer, const Layer<T>& target_layer,
-                                     const ContactConfig<T>& config = {}, PairFaceData<T> face_data = {},
+[[nodiscard]] auto make_contact_pair(const ExecutionPolicy<Policy>& policy, TriangleMesh<T> casting,
+                                     TriangleMesh<T> target, const Layer<T>& casting_layer,
+                                     const Layer<T>& target_layer,
+                                     const ContactConfig<T>& config = {},
+                                     PairFaceData<T> face_data = {},
                                      const BuildConfig& build_config = {}) {
   using A = std::conditional_t<std::is_void_v<TreeKind>, WideTree<T>, TreeKind>;
   require_valid(casting, "casting mesh");

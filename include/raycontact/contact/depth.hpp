@@ -13,9 +13,10 @@ namespace raycontact {
 /// is how the evaluation computes it; this form, with P held on its target triangle, is what a
 /// pose derivative differentiates. Parallel planes (n_c . n_t = 0) give +-inf or NaN.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T penetration_depth(const Vec3<T>& hit_point, const Vec3<T>& casting_center,
-                                                                 const Vec3<T>& target_normal,
-                                                                 const Vec3<T>& casting_normal) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T penetration_depth(const Vec3<T>& hit_point,
+                                                                  const Vec3<T>& casting_center,
+                                                                  const Vec3<T>& target_normal,
+                                                                  const Vec3<T>& casting_normal) {
   return -dot(hit_point - casting_center, target_normal) / dot(casting_normal, target_normal);
 }
 

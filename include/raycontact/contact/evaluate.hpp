@@ -18,15 +18,18 @@ namespace raycontact {
 namespace detail {
 /// Nearest hits of a block of rays: interleaved traversal on wide trees, one by one otherwise.
 template <class T>
-void block_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n, T t_min, T t_max, const RayHit<T>* seeds,
-                RayHit<T>* hits, const QueryOptions& opt, QueryStats* stats) {
+void block_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n, T t_min, T t_max,
+                const RayHit<T>* seeds, RayHit<T>* hits, const QueryOptions& opt,
+                QueryStats* stats) {
   nearest_hits<T, 4>(tree, rays, n, t_min, t_max, seeds, hits, opt, stats);
 }
 template <class BV>
-void block_hits(const TreeView<BV>& tree, const Ray<typename BV::Scalar>* rays, std::size_t n, typename BV::Scalar t_min,
-                typename BV::Scalar t_max, const RayHit<typename BV::Scalar>* seeds, RayHit<typename BV::Scalar>* hits,
+void block_hits(const TreeView<BV>& tree, const Ray<typename BV::Scalar>* rays, std::size_t n,
+                typename BV::Scalar t_min, typename BV::Scalar t_max,
+                const RayHit<typename BV::Scalar>* seeds, RayHit<typename BV::Scalar>* hits,
                 const QueryOptions& opt, QueryStats* stats) {
-  for (std::size_t i = 0; i < n; ++i) hits[i] = nearest_hit(tree, rays[i], t_min, t_max, opt, seeds[i], stats);
+  for (std::size_t i = 0; i < n; ++i)
+    hits[i] = nearest_hit(tree, rays[i], t_min, t_max, opt, seeds[i], stats);
 }
 }  // namespace detail
 
@@ -35,8 +38,10 @@ void block_hits(const TreeView<BV>& tree, const Ray<typename BV::Scalar>* rays, 
 /// with and without the cache and for every policy: faces are independent and the totals are
 /// summed afterwards in face order, in SumScalar precision, on the calling thread.
 template <class SumScalar = double, class Policy, class T, class TreeKind>
-ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPair<T, TreeKind>& pair, const Pose<T>& pose,
-                          ContactFields<T>& fields, ContactCache* cache = nullptr, QueryStats* stats = nullptr) {
+ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
+                          const ContactPair<T, TreeKind>& pair, const Pose<T>& pose,
+                          ContactFields<T>& fields, ContactCache* cache = nullptr,
+                          QueryStats* stats = nullptr) {
   check_pose(pose, "evaluate");
   const PoseRows<T> rows = pose_rows(pose);
   const std::size_t n = pair.casting.face_count();
@@ -67,12 +72,15 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
           if (cache) cache->previous_face[f] = -1;
           continue;
         }
-        rays[m] = Ray<T>{rows.point(pair.casting.centroids()[f]), rows.vector(pair.casting.normals()[f])};
+        rays[m] =
+            Ray<T>{rows.point(pair.casting.centroids()[f]), rows.vector(pair.casting.normals()[f])};
         const std::int32_t cached = cache ? cache->previous_face[f] : -1;
-        seeds[m] = cached >= 0 ? intersect_face(tree, rays[m], k.t_min, k.t_max, cached, opt) : RayHit<T>::none();
+        seeds[m] = cached >= 0 ? intersect_face(tree, rays[m], k.t_min, k.t_max, cached, opt)
+                               : RayHit<T>::none();
         faces[m++] = std::uint32_t(f);
       }
-      detail::block_hits(tree, rays, m, k.t_min, k.t_max, seeds, hits, opt, stats ? &local : nullptr);
+      detail::block_hits(tree, rays, m, k.t_min, k.t_max, seeds, hits, opt,
+                         stats ? &local : nullptr);
       for (std::size_t i = 0; i < m; ++i) {
         const std::uint32_t f = faces[i];
         const detail::FaceContact<T> r = detail::face_contact(hits[i], k, f, seeds[i].valid());
@@ -80,7 +88,8 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
         fields.pressure[f] = r.pressure;
         fields.thickness[f] = r.thickness;
         fields.target_face[f] = r.target_face;
-        flags[f] = char((r.beyond_thickness ? beyond : 0) | (r.extrapolated ? extrapolated : 0) | (r.seeded ? seeded : 0));
+        flags[f] = char((r.beyond_thickness ? beyond : 0) | (r.extrapolated ? extrapolated : 0) |
+                        (r.seeded ? seeded : 0));
         if (cache) cache->previous_face[f] = r.target_face;
       }
     }
@@ -112,19 +121,22 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy, const ContactPa
     const SumScalar a = SumScalar(pair.casting.areas()[f]);
     const std::int32_t label = pair.casting_region.empty() ? 0 : pair.casting_region[f];
     for (Acc* s : {&acc[std::size_t(label)], &total})
-      s->add_contact(a, SumScalar(p), c, nn, mp, (flags[f] & beyond) != 0, (flags[f] & extrapolated) != 0);
+      s->add_contact(a, SumScalar(p), c, nn, mp, (flags[f] & beyond) != 0,
+                     (flags[f] & extrapolated) != 0);
   }
   ContactReport<T> report;
   report.total = total.template summary<T>();
   total.report_counters(report);
-  for (std::int32_t i = 0; i < nreg; ++i) report.regions.push_back(acc[std::size_t(i)].template summary<T>());
+  for (std::int32_t i = 0; i < nreg; ++i)
+    report.regions.push_back(acc[std::size_t(i)].template summary<T>());
   return report;
 }
 
 /// Sequential evaluation (no policy given).
 template <class SumScalar = double, class T, class TreeKind>
-ContactReport<T> evaluate(const ContactPair<T, TreeKind>& pair, const Pose<T>& pose, ContactFields<T>& fields,
-                          ContactCache* cache = nullptr, QueryStats* stats = nullptr) {
+ContactReport<T> evaluate(const ContactPair<T, TreeKind>& pair, const Pose<T>& pose,
+                          ContactFields<T>& fields, ContactCache* cache = nullptr,
+                          QueryStats* stats = nullptr) {
   return evaluate<SumScalar>(seq, pair, pose, fields, cache, stats);
 }
 

@@ -25,17 +25,19 @@ constexpr T pose_orthonormality_tolerance() {
 /// the one check every back end runs before evaluating.
 template <class T>
 void check_pose(const Pose<T>& pose, const char* who) {
-  if (!pose.matrix().allFinite()) throw Error(std::string(who) + ": the pose has NaN or Inf entries");
+  if (!pose.matrix().allFinite())
+    throw Error(std::string(who) + ": the pose has NaN or Inf entries");
   const Eigen::Matrix<T, 3, 3> R = pose.linear();
   const T err = (R.transpose() * R - Eigen::Matrix<T, 3, 3>::Identity()).cwiseAbs().maxCoeff();
   if (!(err < pose_orthonormality_tolerance<T>()))
-    throw Error(std::string(who) + ": the pose's rotation part is not orthonormal (max |R^T R - I| = " +
+    throw Error(std::string(who) +
+                ": the pose's rotation part is not orthonormal (max |R^T R - I| = " +
                 std::to_string(double(err)) + ")");
 }
 
 /// A pose as 12 plain numbers (row-major rotation, then translation) that the host and the device
-/// apply with the same association, so both round alike: rows x and y as ((r0 a + r1 b) + r2 c) + t,
-/// row z as (r0 a + (r1 b + r2 c)) + t. That is the order of Eigen 3.4's vectorised (SSE2) 3x3
+/// apply with the same association, so both round alike: rows x and y as ((r0 a + r1 b) + r2 c) +
+/// t, row z as (r0 a + (r1 b + r2 c)) + t. That is the order of Eigen 3.4's vectorised (SSE2) 3x3
 /// product on x86-64, which this library used before PoseRows existed: results are bit-identical
 /// to those versions (the gait example converges through the same iterates).
 template <class T>
@@ -43,7 +45,8 @@ struct PoseRows {
   T m[12];
   /// R x + t.
   [[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE Vec3<T> point(const Vec3<T>& x) const {
-    return {m[0] * x.x + m[1] * x.y + m[2] * x.z + m[9], m[3] * x.x + m[4] * x.y + m[5] * x.z + m[10],
+    return {m[0] * x.x + m[1] * x.y + m[2] * x.z + m[9],
+            m[3] * x.x + m[4] * x.y + m[5] * x.z + m[10],
             m[6] * x.x + (m[7] * x.y + m[8] * x.z) + m[11]};
   }
   /// R x.

@@ -6,8 +6,8 @@
 
 namespace raycontact {
 
-/// Elastic-foundation laws: p = K d / h (linear) or p = -K ln(1 - d / h) (Eq. 1, Bei & Fregly 2004),
-/// K the aggregate modulus, d the overlap depth (> 0 in contact), h the layer thickness.
+/// Elastic-foundation laws: p = K d / h (linear) or p = -K ln(1 - d / h) (Eq. 1, Bei & Fregly
+/// 2004), K the aggregate modulus, d the overlap depth (> 0 in contact), h the layer thickness.
 enum class PressureLaw : int { linear = 0, logarithmic = 1 };
 
 /// How two cartilage layers share an overlap: lumped (one layer of h = h_c + h_t with averaged E
@@ -26,8 +26,8 @@ struct PressureResult {
 /// d* = log_limit * h it is continued by its tangent at d* (finite, monotone, C1), and the face is
 /// flagged. d <= 0 (no overlap) or NaN gives 0.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE PressureResult<T> single_layer_pressure(PressureLaw law, T d, T h, T k,
-                                                                                   T log_limit) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE PressureResult<T> single_layer_pressure(
+    PressureLaw law, T d, T h, T k, T log_limit) {
   PressureResult<T> r{T(0), false, false};
   if (!(d > T(0))) return r;
   r.beyond_thickness = d >= h;
@@ -65,8 +65,8 @@ RAYCONTACT_HD RAYCONTACT_INLINE T series_compliance(T p, T hc, T kc, T ht, T kt)
 /// (guarded by an iteration cap). Beyond d* = log_limit (h_c + h_t) the tangent continuation of
 /// the single-layer law is used, as there.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD PressureResult<T> two_layer_pressure(PressureLaw law, T d, T hc, T kc, T ht, T kt,
-                                                               T log_limit) {
+[[nodiscard]] RAYCONTACT_HD PressureResult<T> two_layer_pressure(PressureLaw law, T d, T hc, T kc,
+                                                                 T ht, T kt, T log_limit) {
   PressureResult<T> r{T(0), false, false};
   if (!(d > T(0))) return r;
   const T h = hc + ht;
@@ -97,7 +97,8 @@ template <class T>
 /// dp/dd of single_layer_pressure at d (the same branches: 0 out of contact, K/h linear,
 /// K/(h - d) on the log law, K/(h - d*) on its tangent continuation).
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T single_layer_slope(PressureLaw law, T d, T h, T k, T log_limit) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T single_layer_slope(PressureLaw law, T d, T h, T k,
+                                                                   T log_limit) {
   if (!(d > T(0))) return T(0);
   if (law == PressureLaw::linear) return k / h;
   const T ds = log_limit * h;
@@ -107,7 +108,8 @@ template <class T>
 /// dp/dd of two_layer_pressure at d: 1 / (sum h_i / K_i) linear; 1 / g'(p) on the log law, g the
 /// series overlap, p the pressure at min(d, d*) (constant beyond d*, the tangent continuation).
 template <class T>
-[[nodiscard]] RAYCONTACT_HD T two_layer_slope(PressureLaw law, T d, T hc, T kc, T ht, T kt, T log_limit) {
+[[nodiscard]] RAYCONTACT_HD T two_layer_slope(PressureLaw law, T d, T hc, T kc, T ht, T kt,
+                                              T log_limit) {
   if (!(d > T(0))) return T(0);
   if (law == PressureLaw::linear) return T(1) / (hc / kc + ht / kt);
   const T ds = log_limit * (hc + ht);

@@ -11,9 +11,11 @@ namespace raycontact {
 /// centre lies on the negative side get 0, the others 1. E.g. a sagittal plane between the
 /// plateaus splits a tibia into medial and lateral (which label is medial depends on the side).
 template <class T>
-std::vector<std::int32_t> plane_regions(const TriangleMesh<T>& mesh, const Vec3<T>& point, const Vec3<T>& normal) {
+std::vector<std::int32_t> plane_regions(const TriangleMesh<T>& mesh, const Vec3<T>& point,
+                                        const Vec3<T>& normal) {
   std::vector<std::int32_t> r(mesh.face_count());
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) r[f] = dot(mesh.centroids()[f] - point, normal) < T(0) ? 0 : 1;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    r[f] = dot(mesh.centroids()[f] - point, normal) < T(0) ? 0 : 1;
   return r;
 }
 

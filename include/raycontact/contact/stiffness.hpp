@@ -23,24 +23,27 @@ namespace raycontact {
 template <class SumScalar = double>
 struct ContactStiffness {
   Eigen::Matrix<SumScalar, 6, 6> matrix = Eigen::Matrix<SumScalar, 6, 6>::Zero();
-  std::size_t faces = 0;         // contacting faces that contributed
-  std::size_t grazing_faces = 0; // contacting faces whose ray is nearly parallel to the hit plane
-                                 // (|n . m| < 1e-6): left out, counted
+  std::size_t faces = 0;          // contacting faces that contributed
+  std::size_t grazing_faces = 0;  // contacting faces whose ray is nearly parallel to the hit plane
+                                  // (|n . m| < 1e-6): left out, counted
 };
 
 /// `fields` must come from evaluate() of the same pair at the same pose.
 template <class SumScalar = double, class T, class TreeKind>
-ContactStiffness<SumScalar> contact_stiffness(const ContactPair<T, TreeKind>& pair, const Pose<T>& pose, const ContactFields<T>& fields) {
+ContactStiffness<SumScalar> contact_stiffness(const ContactPair<T, TreeKind>& pair,
+                                              const Pose<T>& pose, const ContactFields<T>& fields) {
   using V = Eigen::Matrix<SumScalar, 3, 1>;
   using M3 = Eigen::Matrix<SumScalar, 3, 3>;
   const std::size_t n = pair.casting.face_count();
   if (fields.pressure.size() != n || fields.depth.size() != n || fields.target_face.size() != n)
-    throw Error("contact_stiffness: fields hold " + std::to_string(fields.pressure.size()) + " faces for a casting mesh of " +
-                std::to_string(n) + " (evaluate the pair at this pose first)");
+    throw Error("contact_stiffness: fields hold " + std::to_string(fields.pressure.size()) +
+                " faces for a casting mesh of " + std::to_string(n) +
+                " (evaluate the pair at this pose first)");
   const detail::FaceKernelParams<T> k = detail::face_kernel_params(pair);
   const M3 R = pose.linear().template cast<SumScalar>();
   const V tr = pose.translation().template cast<SumScalar>();
-  const V mp(SumScalar(pair.config.moment_point.x), SumScalar(pair.config.moment_point.y), SumScalar(pair.config.moment_point.z));
+  const V mp(SumScalar(pair.config.moment_point.x), SumScalar(pair.config.moment_point.y),
+             SumScalar(pair.config.moment_point.z));
   auto vec = [](const Vec3<T>& a) { return V(SumScalar(a.x), SumScalar(a.y), SumScalar(a.z)); };
   auto skew = [](const V& a) {
     M3 s;
@@ -85,10 +88,13 @@ ContactStiffness<SumScalar> contact_stiffness(const ContactPair<T, TreeKind>& pa
 }
 
 /// The pose after the twist (v, w) of contact_stiffness: a rotation by |w| about w through the
-/// moment point, then the translation v, applied to `pose` (first order: x -> x + v + w x (x - mp)).
+/// moment point, then the translation v, applied to `pose` (first order: x -> x + v + w x (x -
+/// mp)).
 template <class T>
-[[nodiscard]] Pose<T> apply_twist(const Pose<T>& pose, const Eigen::Matrix<T, 6, 1>& twist, const Vec3<T>& moment_point) {
-  const Eigen::Matrix<T, 3, 1> mp(moment_point.x, moment_point.y, moment_point.z), w = twist.template tail<3>();
+[[nodiscard]] Pose<T> apply_twist(const Pose<T>& pose, const Eigen::Matrix<T, 6, 1>& twist,
+                                  const Vec3<T>& moment_point) {
+  const Eigen::Matrix<T, 3, 1> mp(moment_point.x, moment_point.y, moment_point.z),
+      w = twist.template tail<3>();
   Pose<T> delta = Pose<T>::Identity();
   const T angle = w.norm();
   if (angle > T(0)) delta.linear() = Eigen::AngleAxis<T>(angle, w / angle).toRotationMatrix();

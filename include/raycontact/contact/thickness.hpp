@@ -17,7 +17,7 @@ struct ThicknessConfig {
   T max_distance = T(0.01);  // search the bone up to this far below the surface, metres
   T min_thickness = T(0.0005);
   T max_thickness = T(0.008);
-  T fallback = T(0.003);     // used where no bone is found within max_distance
+  T fallback = T(0.003);  // used where no bone is found within max_distance
 };
 
 template <class T>
@@ -30,10 +30,9 @@ struct ThicknessResult {
 /// Local thickness of each cartilage face: distance from its centre along its inward normal
 /// (-n, toward the bone) to the nearest bone face of `bone_tree` (bone in the cartilage's frame).
 template <class Policy, class TreeT>
-ThicknessResult<typename TreeT::Scalar> compute_thickness(const ExecutionPolicy<Policy>& policy,
-                                                          const TriangleMesh<typename TreeT::Scalar>& cartilage,
-                                                          const TreeT& bone_tree,
-                                                          const ThicknessConfig<typename TreeT::Scalar>& cfg = {}) {
+ThicknessResult<typename TreeT::Scalar> compute_thickness(
+    const ExecutionPolicy<Policy>& policy, const TriangleMesh<typename TreeT::Scalar>& cartilage,
+    const TreeT& bone_tree, const ThicknessConfig<typename TreeT::Scalar>& cfg = {}) {
   using T = typename TreeT::Scalar;
   ThicknessResult<T> out;
   const std::size_t n = cartilage.face_count();

@@ -30,8 +30,8 @@ namespace raycontact::detail {
   } while (0)
 #else
 /// Programmer-error check kept in release builds (tier 1 of STYLE.md's error tiers).
-#define RAYCONTACT_VERIFY(cond) \
-  do {                          \
+#define RAYCONTACT_VERIFY(cond)                                                     \
+  do {                                                                              \
     if (!(cond)) ::raycontact::detail::assertion_failed(#cond, __FILE__, __LINE__); \
   } while (0)
 #endif

@@ -22,7 +22,8 @@ struct SequentialPolicy : ExecutionPolicy<SequentialPolicy> {};
 /// per-thread reductions: see contact/evaluate.hpp).
 struct ParallelPolicy : ExecutionPolicy<ParallelPolicy> {
   constexpr ParallelPolicy() = default;
-  constexpr explicit ParallelPolicy(unsigned thread_count_, std::size_t grain_ = 512) : threads(thread_count_), grain(grain_) {}
+  constexpr explicit ParallelPolicy(unsigned thread_count_, std::size_t grain_ = 512)
+      : threads(thread_count_), grain(grain_) {}
   /// Threads to use, the caller included; 0 = std::thread::hardware_concurrency().
   unsigned threads = 0;
   /// Minimum items per chunk: shorter loops run on the calling thread.

@@ -17,7 +17,8 @@ template <class T>
 /// Eigen 3-vector (or any 3x1 expression) -> Vec3.
 template <class Derived>
 [[nodiscard]] Vec3<typename Derived::Scalar> to_vec3(const Eigen::MatrixBase<Derived>& e) {
-  static_assert(Derived::RowsAtCompileTime == 3 && Derived::ColsAtCompileTime == 1, "to_vec3 takes a 3-vector");
+  static_assert(Derived::RowsAtCompileTime == 3 && Derived::ColsAtCompileTime == 1,
+                "to_vec3 takes a 3-vector");
   return {e.x(), e.y(), e.z()};
 }
 

@@ -24,7 +24,7 @@ struct RayHit {
 /// results independent of traversal order and of the temporal-coherence cache.
 template <class T>
 [[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE bool nearer(T t_a, std::int32_t face_a, T t_b,
-                                                         std::int32_t face_b) {
+                                                          std::int32_t face_b) {
   const T a = t_a < T(0) ? -t_a : t_a;
   const T b = t_b < T(0) ? -t_b : t_b;
   return a < b || (a == b && face_a < face_b);
@@ -37,9 +37,8 @@ struct TriangleEdges {
 };
 
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE TriangleEdges<T> make_triangle_edges(const Vec3<T>& a,
-                                                                                  const Vec3<T>& b,
-                                                                                  const Vec3<T>& c) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE TriangleEdges<T> make_triangle_edges(
+    const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& c) {
   return {a, b - a, c - a};
 }
 
@@ -48,8 +47,9 @@ template <class T>
 /// input is NaN (every acceptance test is written so that NaN fails it). Barycentrics get a
 /// slack of ScalarTraits<T>::barycentric_eps so that a ray through a shared edge hits both faces.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE RayHit<T> intersect(const TriangleEdges<T>& tri, const Ray<T>& ray,
-                                                                 T t_min, T t_max, std::int32_t face) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE RayHit<T> intersect(const TriangleEdges<T>& tri,
+                                                                  const Ray<T>& ray, T t_min,
+                                                                  T t_max, std::int32_t face) {
   constexpr T eps = ScalarTraits<T>::barycentric_eps;
   const Vec3<T> p = cross(ray.dir, tri.e2);
   const T det = dot(tri.e1, p);

@@ -8,7 +8,8 @@ namespace raycontact {
 template <class T>
 [[nodiscard]] Eigen::Matrix<T, 3, 3> rotation_xyz(T a, T b, T c) {
   using V = Eigen::Matrix<T, 3, 1>;
-  return (Eigen::AngleAxis<T>(a, V::UnitX()) * Eigen::AngleAxis<T>(b, V::UnitY()) * Eigen::AngleAxis<T>(c, V::UnitZ()))
+  return (Eigen::AngleAxis<T>(a, V::UnitX()) * Eigen::AngleAxis<T>(b, V::UnitY()) *
+          Eigen::AngleAxis<T>(c, V::UnitZ()))
       .toRotationMatrix();
 }
 

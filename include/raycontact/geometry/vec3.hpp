@@ -5,13 +5,16 @@
 
 namespace raycontact {
 
-/// Plain 3-vector used inside kernels (trivially copyable, device-safe); Eigen is used at API edges.
+/// Plain 3-vector used inside kernels (trivially copyable, device-safe); Eigen is used at API
+/// edges.
 template <class T>
 struct Vec3 {
   T x, y, z;
 
   RAYCONTACT_HD RAYCONTACT_INLINE T& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-  RAYCONTACT_HD RAYCONTACT_INLINE const T& operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+  RAYCONTACT_HD RAYCONTACT_INLINE const T& operator[](int i) const {
+    return i == 0 ? x : (i == 1 ? y : z);
+  }
 };
 
 template <class T>

@@ -15,15 +15,16 @@ namespace raycontact {
 /// triangles are). Lengths in mesh units; density assumes the mesh is in metres.
 struct MeshDiagnostics {
   std::size_t vertices = 0, faces = 0;
-  double area = 0;                     // sum of face areas
-  double density_per_mm2 = 0;          // faces / (area in mm^2), metres assumed
+  double area = 0;                                   // sum of face areas
+  double density_per_mm2 = 0;                        // faces / (area in mm^2), metres assumed
   double edge_min = 0, edge_mean = 0, edge_max = 0;  // over the three edges of every face
-  double edge_cv = 0;                  // standard deviation / mean of those edge lengths
-  /// Radius ratio q = 2 r_in / r_circ (1 equilateral, 0 degenerate): minimum, 5th percentile, median.
+  double edge_cv = 0;  // standard deviation / mean of those edge lengths
+  /// Radius ratio q = 2 r_in / r_circ (1 equilateral, 0 degenerate): minimum, 5th percentile,
+  /// median.
   double q_min = 0, q_p05 = 0, q_median = 0;
-  double min_angle_deg = 0;            // smallest angle over all triangles
+  double min_angle_deg = 0;  // smallest angle over all triangles
   double bbox_diagonal = 0;
-  std::size_t degenerate_faces = 0;    // zero area, or area < 1e-12 * (longest edge)^2 (slivers)
+  std::size_t degenerate_faces = 0;  // zero area, or area < 1e-12 * (longest edge)^2 (slivers)
   std::size_t non_finite_vertices = 0;
   std::size_t unused_vertices = 0;
   std::size_t boundary_edges = 0;      // used by one face
@@ -46,10 +47,14 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
       ++d.non_finite_vertices;
       continue;
     }
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], double(v[k])), hi[k] = std::max(hi[k], double(v[k]));
+    for (int k = 0; k < 3; ++k)
+      lo[k] = std::min(lo[k], double(v[k])), hi[k] = std::max(hi[k], double(v[k]));
   }
   if (d.vertices > d.non_finite_vertices) d.bbox_diagonal = norm(hi - lo);
-  struct EdgeUse { std::uint32_t count = 0; std::int32_t forward = 0; };
+  struct EdgeUse {
+    std::uint32_t count = 0;
+    std::int32_t forward = 0;
+  };
   std::unordered_map<std::uint64_t, EdgeUse> use;
   use.reserve(3 * mesh.face_count());
   std::unordered_map<std::uint64_t, std::uint32_t> seen_faces;
@@ -79,13 +84,16 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
     const double area = double(mesh.areas()[f]);
     d.area += area;
     if (!(area > 1e-12 * longest * longest)) ++d.degenerate_faces;
-    // Shape: q = 8 A^2 / (s la lb lc) (r_in = A / s, r_circ = la lb lc / 4A); angles by the cosine law.
+    // Shape: q = 8 A^2 / (s la lb lc) (r_in = A / s, r_circ = la lb lc / 4A); angles by the cosine
+    // law.
     const double la = len3[1], lb = len3[2], lc = len3[0];  // opposite vertices 0, 1, 2
     const double half = 0.5 * (la + lb + lc);
-    const double qf = area > 0 && la > 0 && lb > 0 && lc > 0 ? 8.0 * area * area / (half * la * lb * lc) : 0.0;
+    const double qf =
+        area > 0 && la > 0 && lb > 0 && lc > 0 ? 8.0 * area * area / (half * la * lb * lc) : 0.0;
     q.push_back(std::isfinite(qf) ? qf : 0.0);
     auto angle = [](double opp, double x, double y) {
-      const double cosine = std::max(-1.0, std::min(1.0, (x * x + y * y - opp * opp) / (2 * x * y)));
+      const double cosine =
+          std::max(-1.0, std::min(1.0, (x * x + y * y - opp * opp) / (2 * x * y)));
       return std::acos(cosine) * 180.0 / 3.14159265358979323846;
     };
     if (la > 0 && lb > 0 && lc > 0 && std::isfinite(half))
@@ -94,7 +102,8 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
       min_angle = 0;
     std::array<std::uint32_t, 3> s = fc;
     std::sort(s.begin(), s.end());
-    const std::uint64_t fkey = (std::uint64_t(s[0]) * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t(s[1]) << 21) ^ s[2];
+    const std::uint64_t fkey =
+        (std::uint64_t(s[0]) * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t(s[1]) << 21) ^ s[2];
     if (!seen_faces.emplace(fkey, std::uint32_t(f)).second) {
       const auto& o = mesh.faces()[seen_faces[fkey]];
       std::array<std::uint32_t, 3> so = o;
@@ -103,9 +112,12 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
     }
   }
   for (const auto& [key, u] : use) {
-    if (u.count == 1) ++d.boundary_edges;
-    else if (u.count == 2 && u.forward != 0) ++d.inconsistent_edges;
-    else if (u.count > 2) ++d.non_manifold_edges;
+    if (u.count == 1)
+      ++d.boundary_edges;
+    else if (u.count == 2 && u.forward != 0)
+      ++d.inconsistent_edges;
+    else if (u.count > 2)
+      ++d.non_manifold_edges;
   }
   for (char c : used) d.unused_vertices += c ? 0 : 1;
   d.edge_mean = ecount ? esum / double(ecount) : 0;
@@ -125,14 +137,20 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
   if (d.faces == 0) d.warnings.push_back("mesh has no faces");
   if (d.bbox_diagonal > 1.0)
     d.warnings.push_back("bounding box diagonal " + std::to_string(d.bbox_diagonal) +
-                         " is over 1 m: a millimetre file read as metres? (use --units mm / ReadOptions::scale = 1e-3)");
+                         " is over 1 m: a millimetre file read as metres? (use --units mm / "
+                         "ReadOptions::scale = 1e-3)");
   if (d.bbox_diagonal > 0 && d.bbox_diagonal < 1e-3)
     d.warnings.push_back("bounding box diagonal " + std::to_string(d.bbox_diagonal) +
                          " is under 1 mm: a metre file scaled as millimetres?");
-  if (d.non_finite_vertices) d.warnings.push_back(std::to_string(d.non_finite_vertices) + " vertices have NaN/Inf coordinates");
+  if (d.non_finite_vertices)
+    d.warnings.push_back(std::to_string(d.non_finite_vertices) +
+                         " vertices have NaN/Inf coordinates");
   if (d.inconsistent_edges)
-    d.warnings.push_back(std::to_string(d.inconsistent_edges) + " edges join faces of opposite orientation");
-  if (d.degenerate_faces) d.warnings.push_back(std::to_string(d.degenerate_faces) + " degenerate (zero-area or sliver) faces");
+    d.warnings.push_back(std::to_string(d.inconsistent_edges) +
+                         " edges join faces of opposite orientation");
+  if (d.degenerate_faces)
+    d.warnings.push_back(std::to_string(d.degenerate_faces) +
+                         " degenerate (zero-area or sliver) faces");
   return d;
 }
 
@@ -143,7 +161,8 @@ void require_valid(const TriangleMesh<T>& mesh, const std::string& what) {
   if (mesh.empty()) throw Error(what + ": mesh has no faces");
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
     if (!is_finite(mesh.vertices()[i]))
-      throw Error(what + ": vertex " + std::to_string(i) + " has a non-finite (NaN or Inf) coordinate");
+      throw Error(what + ": vertex " + std::to_string(i) +
+                  " has a non-finite (NaN or Inf) coordinate");
 }
 
 }  // namespace raycontact

@@ -15,7 +15,8 @@ namespace raycontact {
 /// negative indices are relative to the last vertex). Polygons are fan-triangulated; other
 /// records (vt, vn, g, o, s, usemtl, mtllib, l, comments) are ignored.
 template <class T>
-TriangleMesh<T> parse_obj(const std::string& bytes, const std::string& path, const ReadOptions& opt = {}) {
+TriangleMesh<T> parse_obj(const std::string& bytes, const std::string& path,
+                          const ReadOptions& opt = {}) {
   std::vector<std::array<double, 3>> points;
   std::vector<typename TriangleMesh<T>::Face> faces;
   std::size_t pos = 0;
@@ -60,7 +61,8 @@ TriangleMesh<T> parse_obj(const std::string& bytes, const std::string& path, con
       }
       if (poly.size() < 3) throw fail("face with " + std::to_string(poly.size()) + " vertices");
       for (std::size_t k = 1; k + 1 < poly.size(); ++k)
-        faces.push_back({std::uint32_t(poly[0]), std::uint32_t(poly[k]), std::uint32_t(poly[k + 1])});
+        faces.push_back(
+            {std::uint32_t(poly[0]), std::uint32_t(poly[k]), std::uint32_t(poly[k + 1])});
     }
   }
   return detail::indexed_mesh<T>(points, std::move(faces), opt, path);

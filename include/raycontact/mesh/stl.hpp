@@ -1,8 +1,8 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,11 +18,14 @@ namespace detail {
 
 inline bool starts_with_solid(const std::string& bytes) {
   std::size_t i = 0;
-  while (i < bytes.size() && (bytes[i] == ' ' || bytes[i] == '\t' || bytes[i] == '\r' || bytes[i] == '\n')) ++i;
+  while (i < bytes.size() &&
+         (bytes[i] == ' ' || bytes[i] == '\t' || bytes[i] == '\r' || bytes[i] == '\n'))
+    ++i;
   return bytes.compare(i, 5, "solid") == 0;
 }
 
-inline std::vector<std::array<double, 3>> parse_stl_binary(const std::string& bytes, const std::string& path) {
+inline std::vector<std::array<double, 3>> parse_stl_binary(const std::string& bytes,
+                                                           const std::string& path) {
   std::uint32_t count = 0;
   std::memcpy(&count, bytes.data() + 80, 4);
   std::vector<std::array<double, 3>> soup;
@@ -39,7 +42,8 @@ inline std::vector<std::array<double, 3>> parse_stl_binary(const std::string& by
   return soup;
 }
 
-inline std::vector<std::array<double, 3>> parse_stl_ascii(const std::string& bytes, const std::string& path) {
+inline std::vector<std::array<double, 3>> parse_stl_ascii(const std::string& bytes,
+                                                          const std::string& path) {
   Tokenizer tok(bytes.data(), bytes.data() + bytes.size());
   const char* a;
   const char* b;
@@ -72,15 +76,19 @@ inline std::vector<std::array<double, 3>> parse_stl_ascii(const std::string& byt
     } else if (word == "facet") {
       if (!in_solid) throw fail("'facet' outside a solid");
       token("normal");
-      for (int k = 0; k < 3; ++k) (void)number();  // the stored normal is ignored: winding defines it
+      for (int k = 0; k < 3; ++k)
+        (void)number();  // the stored normal is ignored: winding defines it
       token("outer");
       token("loop");
       std::vector<std::array<double, 3>> poly;
       for (;;) {
-        if (!tok.next(a, b)) throw fail("unexpected end of file inside a facet (missing 'endloop')");
+        if (!tok.next(a, b))
+          throw fail("unexpected end of file inside a facet (missing 'endloop')");
         const std::string_view w(a, std::size_t(b - a));
         if (w == "endloop") break;
-        if (w != "vertex") throw fail("expected 'vertex' or 'endloop', found '" + std::string(w.substr(0, 40)) + "'");
+        if (w != "vertex")
+          throw fail("expected 'vertex' or 'endloop', found '" + std::string(w.substr(0, 40)) +
+                     "'");
         const double x = number(), y = number(), z = number();
         poly.push_back({x, y, z});
       }
@@ -104,16 +112,19 @@ inline std::vector<std::array<double, 3>> parse_stl_ascii(const std::string& byt
 /// Reads a binary or ASCII STL (auto-detected: a file is binary when its size is exactly
 /// 84 + 50 * count, even if its 80-byte header starts with "solid"). Vertices are welded.
 template <class T>
-TriangleMesh<T> parse_stl(const std::string& bytes, const std::string& path, const ReadOptions& opt = {}) {
+TriangleMesh<T> parse_stl(const std::string& bytes, const std::string& path,
+                          const ReadOptions& opt = {}) {
   if (bytes.empty()) throw Error(path + ": empty file");
   if (bytes.size() >= 84) {
     std::uint32_t count = 0;
     std::memcpy(&count, bytes.data() + 80, 4);
     const std::uint64_t need = 84ull + 50ull * count;
-    if (need == bytes.size()) return detail::weld_soup<T>(detail::parse_stl_binary(bytes, path), opt, path);
+    if (need == bytes.size())
+      return detail::weld_soup<T>(detail::parse_stl_binary(bytes, path), opt, path);
     if (!detail::starts_with_solid(bytes))
-      throw Error(path + ": binary STL declares " + std::to_string(count) + " triangles (" + std::to_string(need) +
-                  " bytes) but the file has " + std::to_string(bytes.size()) + " bytes: truncated or corrupt");
+      throw Error(path + ": binary STL declares " + std::to_string(count) + " triangles (" +
+                  std::to_string(need) + " bytes) but the file has " +
+                  std::to_string(bytes.size()) + " bytes: truncated or corrupt");
   } else if (!detail::starts_with_solid(bytes)) {
     throw Error(path + ": " + std::to_string(bytes.size()) +
                 " bytes: too short for a binary STL (84-byte minimum) and not ASCII STL");

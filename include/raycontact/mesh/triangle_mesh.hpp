@@ -29,20 +29,24 @@ class TriangleMesh {
     for (std::size_t f = 0; f < faces_.size(); ++f)
       for (int k = 0; k < 3; ++k)
         if (faces_[f][k] >= vertices_.size())
-          throw Error("triangle " + std::to_string(f) + " references vertex " + std::to_string(faces_[f][k]) +
-                      " but the mesh has " + std::to_string(vertices_.size()) + " vertices");
+          throw Error("triangle " + std::to_string(f) + " references vertex " +
+                      std::to_string(faces_[f][k]) + " but the mesh has " +
+                      std::to_string(vertices_.size()) + " vertices");
     update_face_data();
   }
 
-  /// From an N x 3 vertex matrix and an M x 3 face-index matrix (as libigl and most codes hold them).
+  /// From an N x 3 vertex matrix and an M x 3 face-index matrix (as libigl and most codes hold
+  /// them).
   template <class DV, class DF>
   static TriangleMesh from_eigen(const Eigen::MatrixBase<DV>& V, const Eigen::MatrixBase<DF>& F) {
     std::vector<Vec3<T>> v(static_cast<std::size_t>(V.rows()));
-    for (Eigen::Index i = 0; i < V.rows(); ++i) v[std::size_t(i)] = {T(V(i, 0)), T(V(i, 1)), T(V(i, 2))};
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      v[std::size_t(i)] = {T(V(i, 0)), T(V(i, 1)), T(V(i, 2))};
     std::vector<Face> f(static_cast<std::size_t>(F.rows()));
     for (Eigen::Index i = 0; i < F.rows(); ++i)
       for (int k = 0; k < 3; ++k) {
-        if (F(i, k) < 0) throw Error("triangle " + std::to_string(i) + " has a negative vertex index");
+        if (F(i, k) < 0)
+          throw Error("triangle " + std::to_string(i) + " has a negative vertex index");
         f[std::size_t(i)][std::size_t(k)] = static_cast<std::uint32_t>(F(i, k));
       }
     return TriangleMesh(std::move(v), std::move(f));

@@ -71,13 +71,16 @@ class VtkXmlScanner {
         std::string key;
         while (p < s_.size() && s_[p] != '=' && !is_space(s_[p]) && s_[p] != '>') key += s_[p++];
         while (p < s_.size() && is_space(s_[p])) ++p;
-        if (p >= s_.size() || s_[p] != '=') throw Error(path_ + ": VTP: malformed attribute '" + key + "'");
+        if (p >= s_.size() || s_[p] != '=')
+          throw Error(path_ + ": VTP: malformed attribute '" + key + "'");
         ++p;
         while (p < s_.size() && is_space(s_[p])) ++p;
-        if (p >= s_.size() || (s_[p] != '"' && s_[p] != '\'')) throw Error(path_ + ": VTP: unquoted attribute '" + key + "'");
+        if (p >= s_.size() || (s_[p] != '"' && s_[p] != '\''))
+          throw Error(path_ + ": VTP: unquoted attribute '" + key + "'");
         const char q = s_[p++];
         const std::size_t e = s_.find(q, p);
-        if (e == std::string::npos) throw Error(path_ + ": VTP: unterminated attribute '" + key + "'");
+        if (e == std::string::npos)
+          throw Error(path_ + ": VTP: unterminated attribute '" + key + "'");
         tag.attr[key] = s_.substr(p, e - p);
         p = e + 1;
       }
@@ -115,15 +118,51 @@ inline double vtk_value(const char* p, const std::string& type, bool swap) {
   const std::size_t size = vtk_type_size(type, std::string());
   std::memcpy(b, p, size);
   if (swap) std::reverse(b, b + size);
-  if (type == "Float32") { float v; std::memcpy(&v, b, 4); return double(v); }
-  if (type == "Float64") { double v; std::memcpy(&v, b, 8); return v; }
-  if (type == "Int8") { std::int8_t v; std::memcpy(&v, b, 1); return double(v); }
-  if (type == "UInt8") { std::uint8_t v; std::memcpy(&v, b, 1); return double(v); }
-  if (type == "Int16") { std::int16_t v; std::memcpy(&v, b, 2); return double(v); }
-  if (type == "UInt16") { std::uint16_t v; std::memcpy(&v, b, 2); return double(v); }
-  if (type == "Int32") { std::int32_t v; std::memcpy(&v, b, 4); return double(v); }
-  if (type == "UInt32") { std::uint32_t v; std::memcpy(&v, b, 4); return double(v); }
-  if (type == "Int64") { std::int64_t v; std::memcpy(&v, b, 8); return double(v); }
+  if (type == "Float32") {
+    float v;
+    std::memcpy(&v, b, 4);
+    return double(v);
+  }
+  if (type == "Float64") {
+    double v;
+    std::memcpy(&v, b, 8);
+    return v;
+  }
+  if (type == "Int8") {
+    std::int8_t v;
+    std::memcpy(&v, b, 1);
+    return double(v);
+  }
+  if (type == "UInt8") {
+    std::uint8_t v;
+    std::memcpy(&v, b, 1);
+    return double(v);
+  }
+  if (type == "Int16") {
+    std::int16_t v;
+    std::memcpy(&v, b, 2);
+    return double(v);
+  }
+  if (type == "UInt16") {
+    std::uint16_t v;
+    std::memcpy(&v, b, 2);
+    return double(v);
+  }
+  if (type == "Int32") {
+    std::int32_t v;
+    std::memcpy(&v, b, 4);
+    return double(v);
+  }
+  if (type == "UInt32") {
+    std::uint32_t v;
+    std::memcpy(&v, b, 4);
+    return double(v);
+  }
+  if (type == "Int64") {
+    std::int64_t v;
+    std::memcpy(&v, b, 8);
+    return double(v);
+  }
   std::uint64_t v;
   std::memcpy(&v, b, 8);
   return double(v);
@@ -136,7 +175,8 @@ inline double vtk_value(const char* p, const std::string& type, bool swap) {
 /// Polygons are fan-triangulated; triangle strips are unpacked; verts and lines are ignored.
 /// zlib/lz4-compressed files are rejected with an error saying how to re-save them.
 template <class T>
-TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, const ReadOptions& opt = {}) {
+TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path,
+                          const ReadOptions& opt = {}) {
   using detail::VtkArrayRef;
   if (text.empty()) throw Error(path + ": empty file");
   detail::VtkXmlScanner scan(text, path);
@@ -159,9 +199,10 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
       swap = tag.attr["byte_order"] == "BigEndian";
       header64 = tag.attr["header_type"] == "UInt64";
       if (!tag.attr["compressor"].empty())
-        throw Error(path + ": VTP: compressed data (" + tag.attr["compressor"] +
-                    ") is not supported; re-save it uncompressed (ParaView: Save Data, Data Mode Binary, "
-                    "Compressor Type None) or as STL");
+        throw Error(
+            path + ": VTP: compressed data (" + tag.attr["compressor"] +
+            ") is not supported; re-save it uncompressed (ParaView: Save Data, Data Mode Binary, "
+            "Compressor Type None) or as STL");
     } else if (tag.name == "Piece") {
       Piece p;
       auto count = [&](const char* key) -> std::size_t {
@@ -176,8 +217,9 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
       p.n_polys = count("NumberOfPolys");
       p.n_strips = count("NumberOfStrips");
       pieces.push_back(p);
-    } else if (tag.name == "Points" || tag.name == "Polys" || tag.name == "Strips" || tag.name == "Verts" ||
-               tag.name == "Lines" || tag.name == "PointData" || tag.name == "CellData" || tag.name == "FieldData") {
+    } else if (tag.name == "Points" || tag.name == "Polys" || tag.name == "Strips" ||
+               tag.name == "Verts" || tag.name == "Lines" || tag.name == "PointData" ||
+               tag.name == "CellData" || tag.name == "FieldData") {
       section = tag.self_closing ? "" : tag.name;
     } else if (!tag.name.empty() && tag.name[0] == '/' && tag.name != "/DataArray") {
       section.clear();
@@ -204,20 +246,27 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
         if (!tag.self_closing) {
           a.content_begin = tag.content_begin;
           const std::size_t e = text.find("</DataArray>", tag.content_begin);
-          if (e == std::string::npos) throw Error(path + ": VTP: DataArray '" + a.name + "' is not closed");
+          if (e == std::string::npos)
+            throw Error(path + ": VTP: DataArray '" + a.name + "' is not closed");
           a.content_end = e;
         } else {
           a.content_begin = a.content_end = tag.content_begin;
         }
       } else {
-        throw Error(path + ": VTP: DataArray '" + a.name + "' has unknown format '" + a.format + "'");
+        throw Error(path + ": VTP: DataArray '" + a.name + "' has unknown format '" + a.format +
+                    "'");
       }
       Piece& p = pieces.back();
-      if (section == "Points") p.points = a, p.has_points = true;
-      else if (section == "Polys" && a.name == "connectivity") p.poly_conn = a;
-      else if (section == "Polys" && a.name == "offsets") p.poly_off = a;
-      else if (section == "Strips" && a.name == "connectivity") p.strip_conn = a;
-      else if (section == "Strips" && a.name == "offsets") p.strip_off = a;
+      if (section == "Points")
+        p.points = a, p.has_points = true;
+      else if (section == "Polys" && a.name == "connectivity")
+        p.poly_conn = a;
+      else if (section == "Polys" && a.name == "offsets")
+        p.poly_off = a;
+      else if (section == "Strips" && a.name == "connectivity")
+        p.strip_conn = a;
+      else if (section == "Strips" && a.name == "offsets")
+        p.strip_off = a;
     } else if (tag.name == "AppendedData") {
       appended_encoding = tag.attr["encoding"];
       const std::size_t us = text.find('_', tag.content_begin);
@@ -232,7 +281,8 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
   const std::size_t hsize = header64 ? 8 : 4;
   auto decode = [&](const VtkArrayRef& a, std::size_t expect) -> std::vector<double> {
     std::vector<double> values;
-    const std::string where = path + ": VTP: DataArray '" + (a.name.empty() ? a.type : a.name) + "'";
+    const std::string where =
+        path + ": VTP: DataArray '" + (a.name.empty() ? a.type : a.name) + "'";
     if (a.format == "ascii") {
       detail::Tokenizer tok(text.data() + a.content_begin, text.data() + a.content_end);
       const char* f;
@@ -267,25 +317,34 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
       auto check_size = [&](std::uint64_t n) {
         if (n != std::uint64_t(expect) * tsize)
           throw Error(where + ": header says " + std::to_string(n) + " bytes, expected " +
-                      std::to_string(std::uint64_t(expect) * tsize) + " (wrong offset or corrupt data)");
+                      std::to_string(std::uint64_t(expect) * tsize) +
+                      " (wrong offset or corrupt data)");
         return std::size_t(n);
       };
       if (a.format == "appended" && appended_encoding == "raw") {
-        if (appended_begin == std::string::npos) throw Error(where + ": appended format but no <AppendedData>");
+        if (appended_begin == std::string::npos)
+          throw Error(where + ": appended format but no <AppendedData>");
         const std::size_t at = appended_begin + a.offset;
-        if (at + hsize > text.size()) throw Error(where + ": offset " + std::to_string(a.offset) + " is past the end of the file");
+        if (at + hsize > text.size())
+          throw Error(where + ": offset " + std::to_string(a.offset) +
+                      " is past the end of the file");
         nbytes = check_size(read_header(text.data() + at));
-        if (at + hsize + nbytes > text.size()) throw Error(where + ": data runs past the end of the file (truncated)");
+        if (at + hsize + nbytes > text.size())
+          throw Error(where + ": data runs past the end of the file (truncated)");
         bytes.assign(text.data() + at + hsize, nbytes);
         data_begin = 0;
       } else {
         std::size_t pos, end;
         if (a.format == "appended") {
-          if (appended_begin == std::string::npos) throw Error(where + ": appended format but no <AppendedData>");
-          if (appended_encoding != "base64") throw Error(where + ": unknown AppendedData encoding '" + appended_encoding + "'");
+          if (appended_begin == std::string::npos)
+            throw Error(where + ": appended format but no <AppendedData>");
+          if (appended_encoding != "base64")
+            throw Error(where + ": unknown AppendedData encoding '" + appended_encoding + "'");
           pos = appended_begin + a.offset;
           end = text.size();
-          if (pos > end) throw Error(where + ": offset " + std::to_string(a.offset) + " is past the end of the file");
+          if (pos > end)
+            throw Error(where + ": offset " + std::to_string(a.offset) +
+                        " is past the end of the file");
         } else {
           pos = a.content_begin;
           end = a.content_end;
@@ -302,7 +361,8 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
         values[i] = detail::vtk_value(bytes.data() + data_begin + i * tsize, a.type, swap);
     }
     if (values.size() != expect)
-      throw Error(where + ": has " + std::to_string(values.size()) + " values, expected " + std::to_string(expect));
+      throw Error(where + ": has " + std::to_string(values.size()) + " values, expected " +
+                  std::to_string(expect));
     return values;
   };
 
@@ -312,15 +372,19 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
     const Piece& p = pieces[pi];
     const std::size_t base = points.size();
     if (p.n_points > 0) {
-      if (!p.has_points) throw Error(path + ": VTP: piece " + std::to_string(pi) + " has no <Points> array");
+      if (!p.has_points)
+        throw Error(path + ": VTP: piece " + std::to_string(pi) + " has no <Points> array");
       if (p.points.components != 3) throw Error(path + ": VTP: Points must have 3 components");
       const std::vector<double> xyz = decode(p.points, 3 * p.n_points);
-      for (std::size_t i = 0; i < p.n_points; ++i) points.push_back({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+      for (std::size_t i = 0; i < p.n_points; ++i)
+        points.push_back({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
     }
-    auto cells = [&](const VtkArrayRef& conn_ref, const VtkArrayRef& off_ref, std::size_t n, bool strips) {
+    auto cells = [&](const VtkArrayRef& conn_ref, const VtkArrayRef& off_ref, std::size_t n,
+                     bool strips) {
       if (n == 0) return;
       if (off_ref.type.empty() || conn_ref.type.empty())
-        throw Error(path + ": VTP: piece " + std::to_string(pi) + " lacks connectivity/offsets arrays");
+        throw Error(path + ": VTP: piece " + std::to_string(pi) +
+                    " lacks connectivity/offsets arrays");
       std::vector<double> off;
       // VTK writes n offsets (ends of cells); accept a leading 0 (n + 1 values) too.
       try {
@@ -330,7 +394,8 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
         off.erase(off.begin());
       }
       const double total = off.empty() ? 0.0 : off.back();
-      if (!(total >= 0 && total < 4e9)) throw Error(path + ": VTP: implausible offsets (last = " + std::to_string(total) + ")");
+      if (!(total >= 0 && total < 4e9))
+        throw Error(path + ": VTP: implausible offsets (last = " + std::to_string(total) + ")");
       const std::vector<double> conn = decode(conn_ref, std::size_t(total));
       std::size_t begin = 0;
       for (std::size_t c = 0; c < n; ++c) {
@@ -342,8 +407,9 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path, cons
         for (std::size_t k = begin; k < end; ++k) {
           const double id = conn[k];
           if (!(id >= 0 && id < double(p.n_points)))
-            throw Error(path + ": VTP: cell " + std::to_string(c) + " references point " + detail::number_text(id) +
-                        " but the piece has " + std::to_string(p.n_points) + " points");
+            throw Error(path + ": VTP: cell " + std::to_string(c) + " references point " +
+                        detail::number_text(id) + " but the piece has " +
+                        std::to_string(p.n_points) + " points");
           v.push_back(std::uint32_t(base + std::size_t(id)));
         }
         if (strips) {
@@ -378,27 +444,33 @@ struct VtpCellArray {
 /// Writes the mesh as ASCII VTK XML PolyData with per-face (CellData) arrays, e.g. pressure in Pa,
 /// depth in m, hit face index, region label: open it in ParaView and colour by the array.
 template <class T>
-void write_vtp(const std::string& path, const TriangleMesh<T>& mesh, const std::vector<VtpCellArray>& cell_arrays = {}) {
+void write_vtp(const std::string& path, const TriangleMesh<T>& mesh,
+               const std::vector<VtpCellArray>& cell_arrays = {}) {
   for (const auto& a : cell_arrays)
     if (a.values.size() != mesh.face_count() * std::size_t(a.components))
-      throw Error(path + ": cell array '" + a.name + "' has " + std::to_string(a.values.size()) + " values for " +
-                  std::to_string(mesh.face_count()) + " faces");
+      throw Error(path + ": cell array '" + a.name + "' has " + std::to_string(a.values.size()) +
+                  " values for " + std::to_string(mesh.face_count()) + " faces");
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
   out << std::setprecision(std::numeric_limits<double>::max_digits10);
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-      << "<PolyData>\n<Piece NumberOfPoints=\"" << mesh.vertex_count() << "\" NumberOfPolys=\"" << mesh.face_count()
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\">\n"
+      << "<PolyData>\n<Piece NumberOfPoints=\"" << mesh.vertex_count() << "\" NumberOfPolys=\""
+      << mesh.face_count()
       << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& v : mesh.vertices()) out << double(v.x) << ' ' << double(v.y) << ' ' << double(v.z) << '\n';
-  out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (const auto& v : mesh.vertices())
+    out << double(v.x) << ' ' << double(v.y) << ' ' << double(v.z) << '\n';
+  out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+         "format=\"ascii\">\n";
   for (const auto& f : mesh.faces()) out << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < mesh.face_count(); ++i) out << 3 * (i + 1) << '\n';
   out << "</DataArray>\n</Polys>\n<CellData>\n";
   for (const auto& a : cell_arrays) {
-    out << "<DataArray type=\"Float64\" Name=\"" << a.name << "\" NumberOfComponents=\"" << a.components
-        << "\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < a.values.size(); ++i) out << a.values[i] << ((i + 1) % std::size_t(a.components) ? ' ' : '\n');
+    out << "<DataArray type=\"Float64\" Name=\"" << a.name << "\" NumberOfComponents=\""
+        << a.components << "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < a.values.size(); ++i)
+      out << a.values[i] << ((i + 1) % std::size_t(a.components) ? ' ' : '\n');
     out << "</DataArray>\n";
   }
   out << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";

@@ -23,8 +23,9 @@ struct BoxCensus {
 
 namespace detail {
 template <class BV, class Tester>
-bool census_node(const TreeView<BV>& tree, const Tester& test, const Ray<typename BV::Scalar>& ray, typename BV::Scalar t_min,
-                 typename BV::Scalar t_max, const QueryOptions& opt, std::uint32_t node, BoxCensus& out) {
+bool census_node(const TreeView<BV>& tree, const Tester& test, const Ray<typename BV::Scalar>& ray,
+                 typename BV::Scalar t_min, typename BV::Scalar t_max, const QueryOptions& opt,
+                 std::uint32_t node, BoxCensus& out) {
   using T = typename BV::Scalar;
   const Node<BV>& nd = tree.nodes[node];
   if (test(nd.bv, t_min, t_max).empty()) return false;
@@ -33,7 +34,8 @@ bool census_node(const TreeView<BV>& tree, const Tester& test, const Ray<typenam
   if (nd.is_leaf()) {
     for (std::uint32_t i = nd.index; i < nd.index + nd.count; ++i) {
       RayHit<T> h = RayHit<T>::none();
-      if (improve(tree.triangles[i], ray, t_min, t_max, std::int32_t(tree.face_ids[i]), opt, h)) any = true, ++out.triangles_hit;
+      if (improve(tree.triangles[i], ray, t_min, t_max, std::int32_t(tree.face_ids[i]), opt, h))
+        any = true, ++out.triangles_hit;
     }
   } else {
     const bool l = census_node(tree, test, ray, t_min, t_max, opt, node + 1, out);
@@ -47,8 +49,9 @@ bool census_node(const TreeView<BV>& tree, const Tester& test, const Ray<typenam
 
 /// Census of one ray over [t_min, t_max] (recursion depth <= max_tree_depth).
 template <class BV>
-BoxCensus box_census(const TreeView<BV>& tree, const Ray<typename BV::Scalar>& ray, typename BV::Scalar t_min,
-                     typename BV::Scalar t_max, const QueryOptions& opt = {}) {
+BoxCensus box_census(const TreeView<BV>& tree, const Ray<typename BV::Scalar>& ray,
+                     typename BV::Scalar t_min, typename BV::Scalar t_max,
+                     const QueryOptions& opt = {}) {
   BoxCensus out;
   if (tree.node_count == 0 || !(is_finite(ray.origin) && is_finite(ray.dir))) return out;
   const typename detail::BoxTesterOf<BV>::type test(ray);

@@ -48,8 +48,9 @@ RAYCONTACT_HD RAYCONTACT_INLINE bool facing(const TriangleEdges<T>& tri, const R
 /// The one acceptance rule of every query: replaces `best` by the hit of `tri` (face `face`) if
 /// that hit lies in [lo, hi], passes the facing filter and comes first in the order `nearer`.
 template <class T>
-RAYCONTACT_HD RAYCONTACT_INLINE bool improve(const TriangleEdges<T>& tri, const Ray<T>& ray, T lo, T hi,
-                                             std::int32_t face, const QueryOptions& opt, RayHit<T>& best) {
+RAYCONTACT_HD RAYCONTACT_INLINE bool improve(const TriangleEdges<T>& tri, const Ray<T>& ray, T lo,
+                                             T hi, std::int32_t face, const QueryOptions& opt,
+                                             RayHit<T>& best) {
   const RayHit<T> h = intersect(tri, ray, lo, hi, face);
   if (!h.valid() || !nearer(h.t, h.face, best.t, best.face)) return false;
   if (opt.facing_only && !facing(tri, ray, h.t)) return false;
@@ -61,8 +62,8 @@ RAYCONTACT_HD RAYCONTACT_INLINE bool improve(const TriangleEdges<T>& tri, const 
 /// The triangle of mesh face `face` as a tree stores it (the wide tree's overload is in
 /// tree/wide_tree.hpp).
 template <class BV>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<typename BV::Scalar>& triangle_of(const TreeView<BV>& tree,
-                                                                                                   std::uint32_t face) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<typename BV::Scalar>& triangle_of(
+    const TreeView<BV>& tree, std::uint32_t face) {
   return tree.triangles[tree.face_slots[face]];
 }
 
@@ -86,14 +87,11 @@ template <class View>
 /// first, and a node is skipped when its interval, clipped to the window and to |t| <= best |t|,
 /// is empty. Returns face = -1 when nothing is hit; NaN rays hit nothing.
 template <class BV>
-[[nodiscard]] RAYCONTACT_HD RayHit<typename BV::Scalar> nearest_hit(const TreeView<BV>& tree,
-                                                                   const Ray<typename BV::Scalar>& ray,
-                                                                   typename BV::Scalar t_min,
-                                                                   typename BV::Scalar t_max,
-                                                                   const QueryOptions& opt = {},
-                                                                   RayHit<typename BV::Scalar> seed =
-                                                                       RayHit<typename BV::Scalar>::none(),
-                                                                   QueryStats* stats = nullptr) {
+[[nodiscard]] RAYCONTACT_HD RayHit<typename BV::Scalar> nearest_hit(
+    const TreeView<BV>& tree, const Ray<typename BV::Scalar>& ray, typename BV::Scalar t_min,
+    typename BV::Scalar t_max, const QueryOptions& opt = {},
+    RayHit<typename BV::Scalar> seed = RayHit<typename BV::Scalar>::none(),
+    QueryStats* stats = nullptr) {
   using T = typename BV::Scalar;
   RayHit<T> best = seed;
   if (tree.node_count == 0) return best;
@@ -121,7 +119,9 @@ template <class BV>
     if (nd.is_leaf()) {
       for (std::uint32_t i = nd.index; i < nd.index + nd.count; ++i) {
         ++tris_tested;
-        if (!detail::improve(tree.triangles[i], ray, lo, hi, std::int32_t(tree.face_ids[i]), opt, best)) continue;
+        if (!detail::improve(tree.triangles[i], ray, lo, hi, std::int32_t(tree.face_ids[i]), opt,
+                             best))
+          continue;
         best_abs = best.t < T(0) ? -best.t : best.t;
         lo = t_min > -best_abs ? t_min : -best_abs;
         hi = t_max < best_abs ? t_max : best_abs;

@@ -35,7 +35,8 @@ struct WideRay {
 template <class T>
 RAYCONTACT_HD RAYCONTACT_INLINE WideRay make_wide_ray(const Ray<T>& ray, T w) {
   WideRay r;
-  const double big = double(std::max(std::abs(ray.origin.x), std::max(std::abs(ray.origin.y), std::abs(ray.origin.z))));
+  const double big = double(
+      std::max(std::abs(ray.origin.x), std::max(std::abs(ray.origin.y), std::abs(ray.origin.z))));
   const double e = 4.0 * double(std::numeric_limits<float>::epsilon()) * (big + double(w)) + 1e-30;
   for (int k = 0; k < 3; ++k) {
     // Converting to float moves these by at most half an ulp of |o| < e: padding 2e keeps >= e.
@@ -53,7 +54,8 @@ RAYCONTACT_HD RAYCONTACT_INLINE WideRay make_wide_ray(const Ray<T>& ray, T w) {
 
 /// Intervals of the ray in the four lanes' (padded) boxes, clipped to [lo, hi]; returns the lane
 /// mask of non-empty intervals and their smallest |t| in key[].
-RAYCONTACT_HD RAYCONTACT_INLINE int test_lanes(const WideNode& n, const WideRay& r, float lo, float hi, float key[4]) {
+RAYCONTACT_HD RAYCONTACT_INLINE int test_lanes(const WideNode& n, const WideRay& r, float lo,
+                                               float hi, float key[4]) {
 #if defined(RAYCONTACT_WIDE_SSE)
   __m128 t0 = _mm_set1_ps(lo), t1 = _mm_set1_ps(hi);
   for (int k = 0; k < 3; ++k) {
@@ -167,17 +169,20 @@ RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, cons
   const __m128 S = _mm_max_ps(_mm_max_ps(abs4(s[0]), abs4(s[1])), abs4(s[2]));
   const __m128 dm = _mm_set1_ps(r.dm), fl = _mm_set1_ps(floor);
   const __m128 err_det = add(mul(_mm_set1_ps(c_det), mul(dm, mul(E1, E2))), fl);
-  const __m128 spread = mul(_mm_set1_ps(6.0f), mul(dm, add(_mm_set1_ps(r.g), mul(_mm_set1_ps(c_s), S))));
+  const __m128 spread =
+      mul(_mm_set1_ps(6.0f), mul(dm, add(_mm_set1_ps(r.g), mul(_mm_set1_ps(c_s), S))));
   const __m128 err_u = add(mul(spread, E2), fl), err_v = add(mul(spread, E1), fl);
   const __m128 D = abs4(det);
   const __m128 hi_d = mul(add(D, err_det), _mm_set1_ps(1.0f + eps + 1e-6f));
   const __m128 lo_slack = mul(_mm_set1_ps(eps), hi_d);
-  const __m128 out = _mm_or_ps(
-      _mm_or_ps(_mm_cmplt_ps(un, _mm_sub_ps(_mm_setzero_ps(), add(err_u, lo_slack))), _mm_cmpgt_ps(un, add(hi_d, err_u))),
-      _mm_or_ps(_mm_cmplt_ps(vn, _mm_sub_ps(_mm_setzero_ps(), add(err_v, lo_slack))),
-                _mm_cmpgt_ps(add(un, vn), add(hi_d, add(err_u, err_v)))));
+  const __m128 out =
+      _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(un, _mm_sub_ps(_mm_setzero_ps(), add(err_u, lo_slack))),
+                          _mm_cmpgt_ps(un, add(hi_d, err_u))),
+                _mm_or_ps(_mm_cmplt_ps(vn, _mm_sub_ps(_mm_setzero_ps(), add(err_v, lo_slack))),
+                          _mm_cmpgt_ps(add(un, vn), add(hi_d, add(err_u, err_v)))));
   // keep: |det| within its error of 0, or not clearly outside (NaN compares false: kept)
-  const int keep = _mm_movemask_ps(_mm_or_ps(_mm_cmple_ps(D, err_det), _mm_xor_ps(out, _mm_castsi128_ps(_mm_set1_epi32(-1)))));
+  const int keep = _mm_movemask_ps(
+      _mm_or_ps(_mm_cmple_ps(D, err_det), _mm_xor_ps(out, _mm_castsi128_ps(_mm_set1_epi32(-1)))));
   return keep & lanes;
 #else
   int keep = 0;
@@ -187,11 +192,14 @@ RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, cons
     const float px = r.d[1] * e2[2] - r.d[2] * e2[1], py = r.d[2] * e2[0] - r.d[0] * e2[2],
                 pz = r.d[0] * e2[1] - r.d[1] * e2[0];
     const float det = e1[0] * px + e1[1] * py + e1[2] * pz;
-    const float qx = s[1] * e1[2] - s[2] * e1[1], qy = s[2] * e1[0] - s[0] * e1[2], qz = s[0] * e1[1] - s[1] * e1[0];
+    const float qx = s[1] * e1[2] - s[2] * e1[1], qy = s[2] * e1[0] - s[0] * e1[2],
+                qz = s[0] * e1[1] - s[1] * e1[0];
     const float sg = det < 0 ? -1.0f : 1.0f;
-    const float un = sg * (s[0] * px + s[1] * py + s[2] * pz), vn = sg * (r.d[0] * qx + r.d[1] * qy + r.d[2] * qz);
+    const float un = sg * (s[0] * px + s[1] * py + s[2] * pz),
+                vn = sg * (r.d[0] * qx + r.d[1] * qy + r.d[2] * qz);
     auto amax = [](const float* x) {
-      const float a = x[0] < 0 ? -x[0] : x[0], b2 = x[1] < 0 ? -x[1] : x[1], c = x[2] < 0 ? -x[2] : x[2];
+      const float a = x[0] < 0 ? -x[0] : x[0], b2 = x[1] < 0 ? -x[1] : x[1],
+                  c = x[2] < 0 ? -x[2] : x[2];
       return a > b2 ? (a > c ? a : c) : (b2 > c ? b2 : c);
     };
     const float E1 = amax(e1), E2 = amax(e2), S = amax(s);
@@ -219,8 +227,8 @@ template <class T>
 class WideTraversal {
  public:
   RAYCONTACT_HD WideTraversal() {}
-  RAYCONTACT_HD void start(const WideTreeView<T>& tree, const Ray<T>& ray, T t_min, T t_max, const QueryOptions& opt,
-                           RayHit<T> seed) {
+  RAYCONTACT_HD void start(const WideTreeView<T>& tree, const Ray<T>& ray, T t_min, T t_max,
+                           const QueryOptions& opt, RayHit<T> seed) {
     tree_ = &tree;
     ray_ = ray;
     opt_ = opt;
@@ -308,7 +316,8 @@ class WideTraversal {
     return __builtin_ctz(v);
 #endif
   }
-  RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(const TriangleEdges<T>& tri, std::int32_t face) {
+  RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(const TriangleEdges<T>& tri,
+                                                     std::int32_t face) {
     ++exact_;
     if (!improve(tri, ray_, lo_, hi_, face, opt_, best_)) return;
     best_abs_ = best_.t < T(0) ? -best_.t : best_.t;
@@ -340,9 +349,10 @@ class WideTraversal {
 /// are the triangles of a leaf block; the triangles that pass are tested in T, so the result is
 /// the exact minimum of the order `nearer`.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RayHit<T> nearest_hit(const WideTreeView<T>& tree, const Ray<T>& ray, T t_min, T t_max,
-                                                 const QueryOptions& opt = {}, RayHit<T> seed = RayHit<T>::none(),
-                                                 QueryStats* stats = nullptr) {
+[[nodiscard]] RAYCONTACT_HD RayHit<T> nearest_hit(const WideTreeView<T>& tree, const Ray<T>& ray,
+                                                  T t_min, T t_max, const QueryOptions& opt = {},
+                                                  RayHit<T> seed = RayHit<T>::none(),
+                                                  QueryStats* stats = nullptr) {
   detail::WideTraversal<T> tr;
   tr.start(tree, ray, t_min, t_max, opt, seed);
   while (!tr.done()) tr.step();
@@ -353,9 +363,9 @@ template <class T>
 /// Nearest hits of n rays (as nearest_hit, one by one), traversed `lanes` at a time in
 /// interleaved steps; hits[i] gets ray i's answer. seeds may be nullptr.
 template <class T, int Lanes = 4>
-RAYCONTACT_HD void nearest_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n, T t_min, T t_max,
-                                const RayHit<T>* seeds, RayHit<T>* hits, const QueryOptions& opt = {},
-                                QueryStats* stats = nullptr) {
+RAYCONTACT_HD void nearest_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n,
+                                T t_min, T t_max, const RayHit<T>* seeds, RayHit<T>* hits,
+                                const QueryOptions& opt = {}, QueryStats* stats = nullptr) {
   detail::WideTraversal<T> tr[Lanes];
   std::size_t slot_ray[Lanes];
   std::size_t next = 0;

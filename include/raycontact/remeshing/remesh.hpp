@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "../core/error.hpp"
-#include "detail/closest_grid.hpp"
 #include "../mesh/diagnostics.hpp"
-#include "subdivide.hpp"
 #include "../mesh/triangle_mesh.hpp"
+#include "detail/closest_grid.hpp"
+#include "subdivide.hpp"
 
 namespace raycontact {
 
@@ -45,7 +45,9 @@ struct RemeshWork {
   /// Live faces around v (drops stale entries and duplicates).
   const std::vector<std::uint32_t>& faces_of(std::uint32_t v) {
     auto& l = vf[v];
-    l.erase(std::remove_if(l.begin(), l.end(), [&](std::uint32_t x) { return face_dead[x] || !has(f[x], v); }), l.end());
+    l.erase(std::remove_if(l.begin(), l.end(),
+                           [&](std::uint32_t x) { return face_dead[x] || !has(f[x], v); }),
+            l.end());
     std::sort(l.begin(), l.end());
     l.erase(std::unique(l.begin(), l.end()), l.end());
     return l;
@@ -141,16 +143,21 @@ struct RemeshWork {
 /// vertices stay on the input boundary and outline corners stay fixed; orientation is kept.
 /// Throws Error for an empty, non-manifold or inconsistently oriented input or a bad density.
 template <class T>
-TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, RemeshReport* report = nullptr) {
-  if (!(cfg.density_per_mm2 > 0) || !std::isfinite(cfg.density_per_mm2) || cfg.density_per_mm2 > 5000)
+TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg,
+                       RemeshReport* report = nullptr) {
+  if (!(cfg.density_per_mm2 > 0) || !std::isfinite(cfg.density_per_mm2) ||
+      cfg.density_per_mm2 > 5000)
     throw Error("remesh: density must be in (0, 5000] triangles/mm^2");
-  if (cfg.iterations < 0 || cfg.iterations > 100) throw Error("remesh: iterations must be in [0, 100]");
+  if (cfg.iterations < 0 || cfg.iterations > 100)
+    throw Error("remesh: iterations must be in [0, 100]");
   const MeshDiagnostics dg = diagnose(input);
   if (input.empty()) throw Error("remesh: the mesh is empty");
-  if (dg.non_finite_vertices || dg.non_manifold_edges || dg.inconsistent_edges || dg.duplicate_faces)
+  if (dg.non_finite_vertices || dg.non_manifold_edges || dg.inconsistent_edges ||
+      dg.duplicate_faces)
     throw Error("remesh: the mesh must be a consistently oriented manifold with finite vertices (" +
-                std::to_string(dg.non_manifold_edges) + " non-manifold edges, " + std::to_string(dg.inconsistent_edges) +
-                " inconsistently oriented edges, " + std::to_string(dg.duplicate_faces) + " duplicate faces, " +
+                std::to_string(dg.non_manifold_edges) + " non-manifold edges, " +
+                std::to_string(dg.inconsistent_edges) + " inconsistently oriented edges, " +
+                std::to_string(dg.duplicate_faces) + " duplicate faces, " +
                 std::to_string(dg.non_finite_vertices) + " non-finite vertices)");
   RemeshReport rep;
   rep.before = diagnose(input);
@@ -168,7 +175,8 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
     if (input.areas()[i] > T(0)) rf.push_back(input.faces()[i]);
   detail::RemeshWork w;
   w.reset(rp, std::vector<detail::RemeshWork::Face>(input.faces().begin(), input.faces().end()));
-  const std::vector<std::array<std::uint32_t, 2>> rb = w.boundary_edges();  // boundary segments of the input
+  const std::vector<std::array<std::uint32_t, 2>> rb =
+      w.boundary_edges();  // boundary segments of the input
   {
     std::vector<std::vector<std::uint32_t>> bn(w.p.size());
     for (const auto& e : rb) bn[e[0]].push_back(e[1]), bn[e[1]].push_back(e[0]);
@@ -178,7 +186,8 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
         if (!bn[v].empty()) w.corner[v] = 1;  // a vertex where boundaries meet
         continue;
       }
-      const Vec3<double> d0 = normalized(w.p[v] - w.p[bn[v][0]]), d1 = normalized(w.p[bn[v][1]] - w.p[v]);
+      const Vec3<double> d0 = normalized(w.p[v] - w.p[bn[v][0]]),
+                         d1 = normalized(w.p[bn[v][1]] - w.p[v]);
       if (dot(d0, d1) < cos_corner) w.corner[v] = 1;
     }
   }
@@ -186,14 +195,23 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
   for (const auto& g : rf) ref_edge += norm(rp[g[1]] - rp[g[0]]);
   ref_edge = rf.empty() ? L : ref_edge / double(rf.size());
   detail::ClosestGrid surface_grid, boundary_grid;
-  surface_grid.build(rf.size(), [&](std::size_t i, Vec3<double>& a, Vec3<double>& b) {
-    a = b = rp[rf[i][0]];
-    for (std::uint32_t v : rf[i])
-      for (int k = 0; k < 3; ++k) a[k] = std::min(a[k], rp[v][k]), b[k] = std::max(b[k], rp[v][k]);
-  }, 2 * ref_edge);
-  boundary_grid.build(rb.size(), [&](std::size_t i, Vec3<double>& a, Vec3<double>& b) {
-    for (int k = 0; k < 3; ++k) a[k] = std::min(rp[rb[i][0]][k], rp[rb[i][1]][k]), b[k] = std::max(rp[rb[i][0]][k], rp[rb[i][1]][k]);
-  }, 2 * ref_edge);
+  surface_grid.build(
+      rf.size(),
+      [&](std::size_t i, Vec3<double>& a, Vec3<double>& b) {
+        a = b = rp[rf[i][0]];
+        for (std::uint32_t v : rf[i])
+          for (int k = 0; k < 3; ++k)
+            a[k] = std::min(a[k], rp[v][k]), b[k] = std::max(b[k], rp[v][k]);
+      },
+      2 * ref_edge);
+  boundary_grid.build(
+      rb.size(),
+      [&](std::size_t i, Vec3<double>& a, Vec3<double>& b) {
+        for (int k = 0; k < 3; ++k)
+          a[k] = std::min(rp[rb[i][0]][k], rp[rb[i][1]][k]),
+          b[k] = std::max(rp[rb[i][0]][k], rp[rb[i][1]][k]);
+      },
+      2 * ref_edge);
   auto project_surface = [&](const Vec3<double>& x) {
     return surface_grid.query(x, [&](std::uint32_t i, const Vec3<double>& q) {
       return detail::closest_on_triangle(q, rp[rf[i][0]], rp[rf[i][1]], rp[rf[i][2]]);
@@ -215,17 +233,21 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
     if (mean > 3.0 * L) {
       TriangleMesh<double> cur(w.p, w.f);
       while (mean > 3.0 * L && cur.face_count() < (std::size_t(1) << 25)) {
-        cur = subdivide_midpoint(cur);  // input vertices keep their indices (corner flags stay valid)
+        cur =
+            subdivide_midpoint(cur);  // input vertices keep their indices (corner flags stay valid)
         mean *= 0.5;
         ++rep.subdivisions;
       }
-      w.reset(cur.vertices(), std::vector<detail::RemeshWork::Face>(cur.faces().begin(), cur.faces().end()));
+      w.reset(cur.vertices(),
+              std::vector<detail::RemeshWork::Face>(cur.faces().begin(), cur.faces().end()));
     }
   }
 
   std::vector<std::uint32_t> ef, na, nb;
   auto valence_target = [&](std::uint32_t v) { return w.boundary[v] ? 4 : 6; };
-  auto valence = [&](std::uint32_t v) { return int(w.faces_of(v).size()) + (w.boundary[v] ? 1 : 0); };
+  auto valence = [&](std::uint32_t v) {
+    return int(w.faces_of(v).size()) + (w.boundary[v] ? 1 : 0);
+  };
 
   auto split_pass = [&] {
     std::size_t count = 0;
@@ -238,8 +260,11 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
       for (std::uint32_t x : std::vector<std::uint32_t>(ef)) {
         auto g = w.f[x];
         int i = 0;
-        while (!((g[std::size_t(i)] == a && g[std::size_t((i + 1) % 3)] == b) || (g[std::size_t(i)] == b && g[std::size_t((i + 1) % 3)] == a))) ++i;
-        const std::uint32_t s = g[std::size_t(i)], t = g[std::size_t((i + 1) % 3)], c = g[std::size_t((i + 2) % 3)];
+        while (!((g[std::size_t(i)] == a && g[std::size_t((i + 1) % 3)] == b) ||
+                 (g[std::size_t(i)] == b && g[std::size_t((i + 1) % 3)] == a)))
+          ++i;
+        const std::uint32_t s = g[std::size_t(i)], t = g[std::size_t((i + 1) % 3)],
+                            c = g[std::size_t((i + 2) % 3)];
         w.f[x] = {s, m, c};
         w.vf[m].push_back(x);
         w.add_face({m, t, c});
@@ -281,7 +306,8 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
         const Vec3<double> n1 = cross(q[1] - q[0], q[2] - q[0]);
         const double l0 = norm(n0), l1 = norm(n1);
         if (!(l1 > 0) || dot(n0, n1) < 0.5 * l0 * l1) return false;
-        const double e2 = std::max({dot(q[1] - q[0], q[1] - q[0]), dot(q[2] - q[1], q[2] - q[1]), dot(q[0] - q[2], q[0] - q[2])});
+        const double e2 = std::max({dot(q[1] - q[0], q[1] - q[0]), dot(q[2] - q[1], q[2] - q[1]),
+                                    dot(q[0] - q[2], q[0] - q[2])});
         if (l1 < 0.05 * e2) return false;  // a sliver (area / longest edge^2 tiny)
       }
     return true;
@@ -340,21 +366,24 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
       };
       if (!traverses(x1, a, b)) std::swap(x1, x2);
       if (!traverses(x1, a, b) || !traverses(x2, b, a)) continue;
-      const std::uint32_t c = detail::RemeshWork::third(w.f[x1], a, b), d = detail::RemeshWork::third(w.f[x2], a, b);
+      const std::uint32_t c = detail::RemeshWork::third(w.f[x1], a, b),
+                          d = detail::RemeshWork::third(w.f[x2], a, b);
       if (c == d) continue;
       w.neighbours(c, na);
       if (std::binary_search(na.begin(), na.end(), d)) continue;  // c-d already an edge
       const int va = valence(a), vb = valence(b), vc = valence(c), vd = valence(d);
       auto dev = [](int v, int t) { return (v - t) * (v - t); };
-      const int before = dev(va, valence_target(a)) + dev(vb, valence_target(b)) + dev(vc, valence_target(c)) + dev(vd, valence_target(d));
-      const int after = dev(va - 1, valence_target(a)) + dev(vb - 1, valence_target(b)) + dev(vc + 1, valence_target(c)) +
-                        dev(vd + 1, valence_target(d));
+      const int before = dev(va, valence_target(a)) + dev(vb, valence_target(b)) +
+                         dev(vc, valence_target(c)) + dev(vd, valence_target(d));
+      const int after = dev(va - 1, valence_target(a)) + dev(vb - 1, valence_target(b)) +
+                        dev(vc + 1, valence_target(c)) + dev(vd + 1, valence_target(d));
       if (after >= before || va <= 3 || vb <= 3) continue;
       const detail::RemeshWork::Face g1{c, a, d}, g2{d, b, c};
       const Vec3<double> n_old = w.normal(w.f[x1]) + w.normal(w.f[x2]);
       const Vec3<double> n1 = w.normal(g1), n2 = w.normal(g2);
       const double lo_ = norm(n_old);
-      if (!(dot(n1, n_old) > 0.5 * norm(n1) * lo_ && dot(n2, n_old) > 0.5 * norm(n2) * lo_)) continue;
+      if (!(dot(n1, n_old) > 0.5 * norm(n1) * lo_ && dot(n2, n_old) > 0.5 * norm(n2) * lo_))
+        continue;
       w.f[x1] = g1;
       w.f[x2] = g2;
       w.vf[c].push_back(x2);
@@ -402,7 +431,8 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg, Re
     }
     // Keep a move only if no face around the vertex flips (checked against the old positions).
     for (std::uint32_t v = 0; v < nv; ++v) {
-      if (w.vert_dead[v] || (q[v].x == w.p[v].x && q[v].y == w.p[v].y && q[v].z == w.p[v].z)) continue;
+      if (w.vert_dead[v] || (q[v].x == w.p[v].x && q[v].y == w.p[v].y && q[v].z == w.p[v].z))
+        continue;
       bool ok = true;
       for (std::uint32_t x : w.faces_of(v)) {
         const auto& g = w.f[x];

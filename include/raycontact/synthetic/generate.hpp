@@ -29,11 +29,15 @@ TriangleMesh<T> make_height_field(T x0, T x1, T y0, T y1, std::size_t nx, std::s
       const bool alt = (i + j) % 2 == 0;
       const std::uint32_t a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
       if (alt) {
-        f.push_back(flip ? typename TriangleMesh<T>::Face{a, c, b} : typename TriangleMesh<T>::Face{a, b, c});
-        f.push_back(flip ? typename TriangleMesh<T>::Face{a, d, c} : typename TriangleMesh<T>::Face{a, c, d});
+        f.push_back(flip ? typename TriangleMesh<T>::Face{a, c, b}
+                         : typename TriangleMesh<T>::Face{a, b, c});
+        f.push_back(flip ? typename TriangleMesh<T>::Face{a, d, c}
+                         : typename TriangleMesh<T>::Face{a, c, d});
       } else {
-        f.push_back(flip ? typename TriangleMesh<T>::Face{a, d, b} : typename TriangleMesh<T>::Face{a, b, d});
-        f.push_back(flip ? typename TriangleMesh<T>::Face{b, d, c} : typename TriangleMesh<T>::Face{b, c, d});
+        f.push_back(flip ? typename TriangleMesh<T>::Face{a, d, b}
+                         : typename TriangleMesh<T>::Face{a, b, d});
+        f.push_back(flip ? typename TriangleMesh<T>::Face{b, d, c}
+                         : typename TriangleMesh<T>::Face{b, c, d});
       }
     }
   return TriangleMesh<T>(std::move(v), std::move(f));
@@ -43,8 +47,9 @@ TriangleMesh<T> make_height_field(T x0, T x1, T y0, T y1, std::size_t nx, std::s
 /// (half_width < r), with outward normals (pointing down and away from the centre).
 template <class T>
 TriangleMesh<T> make_sphere_cap(T r, T zc, T half_width, std::size_t n) {
-  return make_height_field<T>(-half_width, half_width, -half_width, half_width, n, n,
-                              [=](T x, T y) { return zc - std::sqrt(std::max(T(0), r * r - x * x - y * y)); }, true);
+  return make_height_field<T>(
+      -half_width, half_width, -half_width, half_width, n, n,
+      [=](T x, T y) { return zc - std::sqrt(std::max(T(0), r * r - x * x - y * y)); }, true);
 }
 
 }  // namespace raycontact

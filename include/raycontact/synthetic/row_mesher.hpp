@@ -26,7 +26,8 @@ struct RowPatch {
 /// that their normal is d/du x d/dv; `flip` reverses them.
 template <class PointFn>
 RowPatch mesh_rows(const PointFn& point, double edge, bool flip = false) {
-  if (!(edge > 0) || !std::isfinite(edge)) throw Error("mesh_rows: edge length must be positive and finite");
+  if (!(edge > 0) || !std::isfinite(edge))
+    throw Error("mesh_rows: edge length must be positive and finite");
   RowPatch out;
   // Arc length along v at u = 1/2, sampled finely, to place the rows.
   constexpr int kv = 2048;
@@ -39,8 +40,10 @@ RowPatch mesh_rows(const PointFn& point, double edge, bool flip = false) {
   }
   const double row_step = edge * std::sqrt(3.0) / 2.0;
   const int gaps = std::max(1, int(std::lround(sv[kv] / row_step)));
-  if (gaps > 1000000) throw Error("mesh_rows: more than 10^6 rows requested (edge too small for the patch)");
-  auto invert = [](const std::vector<double>& s, double target) {  // parameter in [0,1] where arc length = target
+  if (gaps > 1000000)
+    throw Error("mesh_rows: more than 10^6 rows requested (edge too small for the patch)");
+  auto invert = [](const std::vector<double>& s,
+                   double target) {  // parameter in [0,1] where arc length = target
     const auto it = std::lower_bound(s.begin(), s.end(), target);
     if (it == s.begin()) return 0.0;
     if (it == s.end()) return 1.0;
@@ -86,10 +89,13 @@ RowPatch mesh_rows(const PointFn& point, double edge, bool flip = false) {
     std::uint32_t i = 0, k = 0;
     while (i < n || k < m) {
       bool advance_a;
-      if (i == n) advance_a = false;
-      else if (k == m) advance_a = true;
+      if (i == n)
+        advance_a = false;
+      else if (k == m)
+        advance_a = true;
       else
-        advance_a = norm(out.vertices[a0 + i + 1] - out.vertices[b0 + k]) <= norm(out.vertices[a0 + i] - out.vertices[b0 + k + 1]);
+        advance_a = norm(out.vertices[a0 + i + 1] - out.vertices[b0 + k]) <=
+                    norm(out.vertices[a0 + i] - out.vertices[b0 + k + 1]);
       if (advance_a) {  // (a_i, a_i+1, b_k): counter-clockwise in (u, v)
         emit(a0 + i, a0 + i + 1, b0 + k);
         ++i;

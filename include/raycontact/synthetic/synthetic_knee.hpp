@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "../core/error.hpp"
-#include "row_mesher.hpp"
 #include "../mesh/triangle_mesh.hpp"
+#include "row_mesher.hpp"
 
 namespace raycontact {
 
@@ -31,7 +31,8 @@ struct SyntheticKneeParams {
   Condyle lateral_condyle{21.0, 21.0, 19.0, 24.0, -35.0, 115.0};
   // Trochlea: surface of revolution about an axis parallel to z through (x, y), radius
   // R0 + (z - z_groove)^2 / (2 rho) (a groove), over angles [psi0, psi1] from +x toward +y.
-  double trochlea_x = 12.0, trochlea_y = 8.0, trochlea_R0 = 27.0, trochlea_rho = 30.0, trochlea_z = 1.0;
+  double trochlea_x = 12.0, trochlea_y = 8.0, trochlea_R0 = 27.0, trochlea_rho = 30.0,
+         trochlea_z = 1.0;
   double trochlea_half_width = 21.0, trochlea_psi0 = -55.0, trochlea_psi1 = 45.0;
   // Tibial plateaus: height fields y = y0 + k_ap dx^2 / 2 + k_ml dz^2 / 2 over ellipses with
   // their AP tips cut (positive curvature: concave, dished; negative: convex).
@@ -71,8 +72,8 @@ namespace detail {
 
 struct KneePatch {
   std::function<Vec3<double>(double u, double v, double grow)> point;  // mm
-  std::function<double(const Vec3<double>&)> thickness;                // mm, at a surface point (mm)
-  std::function<Vec3<double>(const Vec3<double>&)> away;               // a direction away from the bone
+  std::function<double(const Vec3<double>&)> thickness;   // mm, at a surface point (mm)
+  std::function<Vec3<double>(const Vec3<double>&)> away;  // a direction away from the bone
   std::int32_t region;
 };
 
@@ -85,8 +86,10 @@ inline double deg(double a) { return a * 3.14159265358979323846 / 180.0; }
 /// Unit normal of the patch at (u, v), pointing away from the bone.
 inline Vec3<double> patch_normal(const KneePatch& p, double u, double v) {
   const double e = 1e-5;
-  const double u0 = std::max(0.0, u - e), u1 = std::min(1.0, u + e), v0 = std::max(0.0, v - e), v1 = std::min(1.0, v + e);
-  Vec3<double> n = cross(p.point(u1, v, 0) - p.point(u0, v, 0), p.point(u, v1, 0) - p.point(u, v0, 0));
+  const double u0 = std::max(0.0, u - e), u1 = std::min(1.0, u + e), v0 = std::max(0.0, v - e),
+               v1 = std::min(1.0, v + e);
+  Vec3<double> n =
+      cross(p.point(u1, v, 0) - p.point(u0, v, 0), p.point(u, v1, 0) - p.point(u, v0, 0));
   const double l = norm(n);
   if (!(l > 0)) return p.away(p.point(u, v, 0));
   n = (1.0 / l) * n;
@@ -96,8 +99,8 @@ inline Vec3<double> patch_normal(const KneePatch& p, double u, double v) {
 /// Appends one patch (cartilage or its bone) to vertex/face arrays, oriented away from the bone.
 template <class T>
 void append_patch(const KneePatch& patch, double edge_mm, bool bone, std::vector<Vec3<T>>& verts,
-                  std::vector<typename TriangleMesh<T>::Face>& faces, std::vector<T>* face_h, std::vector<std::int32_t>* face_region,
-                  double margin) {
+                  std::vector<typename TriangleMesh<T>::Face>& faces, std::vector<T>* face_h,
+                  std::vector<std::int32_t>* face_region, double margin) {
   const double grow = bone ? margin : 0.0;
   auto surface = [&](double u, double v) {
     Vec3<double> p = patch.point(u, v, grow);
@@ -127,7 +130,8 @@ void append_patch(const KneePatch& patch, double edge_mm, bool bone, std::vector
     if (flip) std::swap(g[1], g[2]);
     faces.push_back(g);
     if (face_h) {
-      const Vec3<double> c = (1.0 / 3.0) * (rp.vertices[f[0]] + rp.vertices[f[1]] + rp.vertices[f[2]]);
+      const Vec3<double> c =
+          (1.0 / 3.0) * (rp.vertices[f[0]] + rp.vertices[f[1]] + rp.vertices[f[2]]);
       face_h->push_back(T(1e-3 * patch.thickness(c)));
     }
     if (face_region) face_region->push_back(patch.region);
@@ -135,7 +139,9 @@ void append_patch(const KneePatch& patch, double edge_mm, bool bone, std::vector
 }
 
 /// Thickness that falls from `centre` at s = 0 to `rim` at |s| = 1 (s: normalised position).
-inline double dome(double rim, double centre, double s2) { return rim + (centre - rim) * std::max(0.0, 1.0 - s2); }
+inline double dome(double rim, double centre, double s2) {
+  return rim + (centre - rim) * std::max(0.0, 1.0 - s2);
+}
 
 }  // namespace detail
 
@@ -144,7 +150,8 @@ inline double dome(double rim, double centre, double s2) { return rim + (centre 
 template <class T = double>
 SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKneeParams& k = {}) {
   if (!(triangles_per_mm2 > 0) || !std::isfinite(triangles_per_mm2) || triangles_per_mm2 > 2000)
-    throw Error("synthetic knee: density must be in (0, 2000] triangles/mm^2, got " + std::to_string(triangles_per_mm2));
+    throw Error("synthetic knee: density must be in (0, 2000] triangles/mm^2, got " +
+                std::to_string(triangles_per_mm2));
   using detail::deg;
   using detail::KneePatch;
   const double edge = std::sqrt(4.0 / (std::sqrt(3.0) * triangles_per_mm2));
@@ -157,10 +164,12 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
     p.point = [=](double u, double v, double grow) {
       const double pm = phi_max + grow / c.r;
       const double phi = -pm + 2 * pm * v, s = phi / phi_max;
-      const double t0 = deg(c.theta0) + deg(15.0) * s * s - grow / c.R, t1 = deg(c.theta1) - deg(20.0) * s * s + grow / c.R;
+      const double t0 = deg(c.theta0) + deg(15.0) * s * s - grow / c.R,
+                   t1 = deg(c.theta1) - deg(20.0) * s * s + grow / c.R;
       const double theta = t0 + (t1 - t0) * u;
       const double rho = (c.R - c.r) + c.r * std::cos(phi);
-      return Vec3<double>{-rho * std::sin(theta), -rho * std::cos(theta), c.z + c.r * std::sin(phi)};
+      return Vec3<double>{-rho * std::sin(theta), -rho * std::cos(theta),
+                          c.z + c.r * std::sin(phi)};
     };
     p.thickness = [=](const Vec3<double>& q) {
       const double s = std::asin(std::max(-1.0, std::min(1.0, (q.z - c.z) / c.r))) / phi_max;
@@ -178,7 +187,8 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
 
   KneePatch trochlea;
   {
-    const double zx = k.trochlea_x, zy = k.trochlea_y, R0 = k.trochlea_R0, rho = k.trochlea_rho, zg = k.trochlea_z;
+    const double zx = k.trochlea_x, zy = k.trochlea_y, R0 = k.trochlea_R0, rho = k.trochlea_rho,
+                 zg = k.trochlea_z;
     const double hw = k.trochlea_half_width, p0 = deg(k.trochlea_psi0), p1 = deg(k.trochlea_psi1);
     trochlea.point = [=](double u, double v, double grow) {
       const double w = hw + grow;
@@ -189,7 +199,8 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
       return Vec3<double>{zx + R * std::cos(psi), zy + R * std::sin(psi), z};
     };
     trochlea.thickness = [=](const Vec3<double>& q) {
-      const double s = (q.z - zg) / hw, a = (std::atan2(q.y - zy, q.x - zx) - 0.5 * (p0 + p1)) / (0.5 * (p1 - p0));
+      const double s = (q.z - zg) / hw,
+                   a = (std::atan2(q.y - zy, q.x - zx) - 0.5 * (p0 + p1)) / (0.5 * (p1 - p0));
       return detail::dome(hr, hc, s * s + 0.5 * a * a);
     };
     trochlea.away = [=](const Vec3<double>& q) { return Vec3<double>{q.x - zx, q.y - zy, 0.0}; };
@@ -204,7 +215,8 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
       const double dx = ax * detail::tip_cut * (-1 + 2 * v);
       const double w = az * std::sqrt(std::max(0.0, 1 - (dx / ax) * (dx / ax)));
       const double dz = -w + 2 * w * u;
-      return Vec3<double>{pl.x + dx, pl.y0 + 0.5 * pl.k_ap * dx * dx + 0.5 * pl.k_ml * dz * dz, pl.z + dz};
+      return Vec3<double>{pl.x + dx, pl.y0 + 0.5 * pl.k_ap * dx * dx + 0.5 * pl.k_ml * dz * dz,
+                          pl.z + dz};
     };
     p.thickness = [=](const Vec3<double>& q) {
       const double sx = (q.x - pl.x) / pl.half_ap, sz = (q.z - pl.z) / pl.half_ml;
@@ -217,7 +229,8 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
 
   KneePatch patella;
   {
-    const double apex = k.patella_apex, rsi = k.patella_R_si, rml = k.patella_R_ml, zr = k.patella_z_ridge;
+    const double apex = k.patella_apex, rsi = k.patella_R_si, rml = k.patella_R_ml,
+                 zr = k.patella_z_ridge;
     const double hs = k.patella_half_si, hm = k.patella_half_ml;
     patella.point = [=](double u, double v, double grow) {
       const double as = hs + grow, am = hm + grow;
@@ -236,9 +249,10 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
 
   SyntheticKnee<T> out;
   out.requested_density = triangles_per_mm2;
-  out.patella_origin = {T(1e-3 * k.patella_origin.x), T(1e-3 * k.patella_origin.y), T(1e-3 * k.patella_origin.z)};
-  auto build = [&](const std::vector<KneePatch>& patches, TriangleMesh<T>& cart, TriangleMesh<T>& bone, std::vector<T>& h,
-                   std::vector<std::int32_t>* region) {
+  out.patella_origin = {T(1e-3 * k.patella_origin.x), T(1e-3 * k.patella_origin.y),
+                        T(1e-3 * k.patella_origin.z)};
+  auto build = [&](const std::vector<KneePatch>& patches, TriangleMesh<T>& cart,
+                   TriangleMesh<T>& bone, std::vector<T>& h, std::vector<std::int32_t>* region) {
     std::vector<Vec3<T>> cv, bv;
     std::vector<typename TriangleMesh<T>::Face> cf, bf;
     for (const KneePatch& p : patches) {
@@ -248,10 +262,10 @@ SyntheticKnee<T> make_synthetic_knee(double triangles_per_mm2, const SyntheticKn
     cart = TriangleMesh<T>(std::move(cv), std::move(cf));
     bone = TriangleMesh<T>(std::move(bv), std::move(bf));
   };
-  build({condyle(k.medial_condyle, 0), condyle(k.lateral_condyle, 1), trochlea}, out.femur_cartilage, out.femur_bone,
-        out.femur_thickness, &out.femur_region);
-  build({plateau(k.medial_plateau, 0), plateau(k.lateral_plateau, 1)}, out.tibia_cartilage, out.tibia_bone, out.tibia_thickness,
-        &out.tibia_region);
+  build({condyle(k.medial_condyle, 0), condyle(k.lateral_condyle, 1), trochlea},
+        out.femur_cartilage, out.femur_bone, out.femur_thickness, &out.femur_region);
+  build({plateau(k.medial_plateau, 0), plateau(k.lateral_plateau, 1)}, out.tibia_cartilage,
+        out.tibia_bone, out.tibia_thickness, &out.tibia_region);
   build({patella}, out.patella_cartilage, out.patella_bone, out.patella_thickness, nullptr);
   return out;
 }

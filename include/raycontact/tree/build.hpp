@@ -41,14 +41,15 @@ template <class BV>
 class TopDownBuilder {
  public:
   using FaceData = typename BvFit<BV>::FaceData;
-  TopDownBuilder(const std::vector<FaceData>& fm, std::vector<std::uint32_t>& prims, const BuildConfig& cfg)
+  TopDownBuilder(const std::vector<FaceData>& fm, std::vector<std::uint32_t>& prims,
+                 const BuildConfig& cfg)
       : fm_(fm), prims_(prims), cfg_(cfg) {}
 
   /// Appends the subtree over prims_[begin, end) to `out` in pre-order (indices relative to
   /// out.size() at entry + base); returns its depth. `spawn_levels` > 0 builds the left child on
   /// a new thread; the layout is the same as the sequential one by construction.
-  std::uint32_t build(std::vector<Node<BV>>& out, std::uint32_t base, std::uint32_t begin, std::uint32_t end,
-                      std::uint32_t depth, int spawn_levels) {
+  std::uint32_t build(std::vector<Node<BV>>& out, std::uint32_t base, std::uint32_t begin,
+                      std::uint32_t end, std::uint32_t depth, int spawn_levels) {
     const std::uint32_t n = end - begin;
     Eigen::Matrix3d axes;
     const BV bv = BvFit<BV>::fit(fm_, prims_.data() + begin, n, axes);
@@ -76,15 +77,16 @@ class TopDownBuilder {
   }
 
  private:
-  static void append(std::vector<Node<BV>>& out, const std::vector<Node<BV>>& sub, std::uint32_t offset) {
+  static void append(std::vector<Node<BV>>& out, const std::vector<Node<BV>>& sub,
+                     std::uint32_t offset) {
     for (Node<BV> nd : sub) {
       if (!nd.is_leaf()) nd.index += offset;
       out.push_back(nd);
     }
   }
 
-  std::uint32_t split(const BV& bv, const Eigen::Matrix3d& axes, std::uint32_t begin, std::uint32_t end,
-                      std::uint32_t depth) {
+  std::uint32_t split(const BV& bv, const Eigen::Matrix3d& axes, std::uint32_t begin,
+                      std::uint32_t end, std::uint32_t depth) {
     const Eigen::Vector3d ext = BvFit<BV>::extents(bv);
     int k = 0;
     if (ext[1] > ext[k]) k = 1;
@@ -122,10 +124,13 @@ class TopDownBuilder {
     constexpr int bins = 16;
     std::uint32_t* first = prims_.data() + begin;
     std::uint32_t* last = prims_.data() + end;
-    Eigen::Vector3d clo = Eigen::Vector3d::Constant(INFINITY), chi = Eigen::Vector3d::Constant(-INFINITY);
-    for (auto* p = first; p != last; ++p) clo = clo.cwiseMin(fm_[*p].centroid), chi = chi.cwiseMax(fm_[*p].centroid);
+    Eigen::Vector3d clo = Eigen::Vector3d::Constant(INFINITY),
+                    chi = Eigen::Vector3d::Constant(-INFINITY);
+    for (auto* p = first; p != last; ++p)
+      clo = clo.cwiseMin(fm_[*p].centroid), chi = chi.cwiseMax(fm_[*p].centroid);
     struct Bin {
-      Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY),
+                      hi = Eigen::Vector3d::Constant(-INFINITY);
       std::uint32_t n = 0;
     };
     auto area = [](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
@@ -146,15 +151,17 @@ class TopDownBuilder {
     int best_axis = -1, best_plane = 0;
     for (int a = 0; a < 3; ++a) {
       if (scale[a] == 0.0) continue;  // all centroids in one plane across this axis
-      double right_cost[bins];  // right_cost[i]: bins i.. on the right
+      double right_cost[bins];        // right_cost[i]: bins i.. on the right
       Bin acc;
       for (int i = bins - 1; i > 0; --i) {
-        acc.lo = acc.lo.cwiseMin(b[a][i].lo), acc.hi = acc.hi.cwiseMax(b[a][i].hi), acc.n += b[a][i].n;
+        acc.lo = acc.lo.cwiseMin(b[a][i].lo), acc.hi = acc.hi.cwiseMax(b[a][i].hi),
+        acc.n += b[a][i].n;
         right_cost[i] = acc.n ? area(acc.lo, acc.hi) * acc.n : 0;
       }
       acc = Bin{};
       for (int i = 1; i < bins; ++i) {  // plane i: bins < i on the left
-        acc.lo = acc.lo.cwiseMin(b[a][i - 1].lo), acc.hi = acc.hi.cwiseMax(b[a][i - 1].hi), acc.n += b[a][i - 1].n;
+        acc.lo = acc.lo.cwiseMin(b[a][i - 1].lo), acc.hi = acc.hi.cwiseMax(b[a][i - 1].hi),
+        acc.n += b[a][i - 1].n;
         const double cost = (acc.n ? area(acc.lo, acc.hi) * acc.n : 0) + right_cost[i];
         if (cost < best_cost) best_cost = cost, best_axis = a, best_plane = i;
       }
@@ -181,11 +188,14 @@ inline BuildConfig with_tree_defaults(BuildConfig cfg, std::uint32_t leaf_size, 
 
 template <class BV, class T>
 Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int spawn_levels) {
-  static_assert(std::is_same_v<typename BV::Scalar, T>, "bounding volume and mesh must share the scalar type");
+  static_assert(std::is_same_v<typename BV::Scalar, T>,
+                "bounding volume and mesh must share the scalar type");
   const BuildConfig cfg = with_tree_defaults(given, 1, SplitRule::mean);
   if (cfg.leaf_size < 1) throw Error("BuildConfig::leaf_size must be at least 1 (0: the default)");
-  if (cfg.split == SplitRule::sah && !std::is_same_v<BV, Aabb<T>>) throw Error("SplitRule::sah is for AABB trees only");
-  if (mesh.face_count() >= std::size_t(UINT32_MAX)) throw Error("mesh has too many faces for a tree (>= 2^32)");
+  if (cfg.split == SplitRule::sah && !std::is_same_v<BV, Aabb<T>>)
+    throw Error("SplitRule::sah is for AABB trees only");
+  if (mesh.face_count() >= std::size_t(UINT32_MAX))
+    throw Error("mesh has too many faces for a tree (>= 2^32)");
   Tree<BV> tree;
   const auto n = std::uint32_t(mesh.face_count());
   if (n == 0) return tree;
@@ -210,14 +220,16 @@ Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int s
 /// Builds a top-down tree of bounding volumes BV (Obb<T> or Aabb<T>) over the mesh's faces, on
 /// the calling thread. Empty meshes give an empty tree (every query misses).
 template <class BV, class T>
-[[nodiscard]] Tree<BV> build(const SequentialPolicy&, const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+[[nodiscard]] Tree<BV> build(const SequentialPolicy&, const TriangleMesh<T>& mesh,
+                             const BuildConfig& cfg = {}) {
   return detail::build_tree<BV>(mesh, cfg, 0);
 }
 
 /// Parallel build: the top levels' subtrees are built on separate threads; the result is
 /// identical, node for node, to the sequential build.
 template <class BV, class T>
-[[nodiscard]] Tree<BV> build(const ParallelPolicy& policy, const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
+[[nodiscard]] Tree<BV> build(const ParallelPolicy& policy, const TriangleMesh<T>& mesh,
+                             const BuildConfig& cfg = {}) {
   int levels = 0;
   while ((1u << levels) < policy.thread_count()) ++levels;
   return detail::build_tree<BV>(mesh, cfg, levels);

@@ -45,8 +45,8 @@ struct Tree {
   std::uint32_t depth = 0;  // number of levels (1 for a single leaf, 0 for an empty tree)
 
   [[nodiscard]] TreeView<BV> view() const {
-    return {nodes.data(), std::uint32_t(nodes.size()), triangles.data(), face_ids.data(), face_slots.data(),
-            std::uint32_t(face_ids.size())};
+    return {nodes.data(),    std::uint32_t(nodes.size()), triangles.data(),
+            face_ids.data(), face_slots.data(),           std::uint32_t(face_ids.size())};
   }
   [[nodiscard]] bool empty() const { return nodes.empty(); }
 };

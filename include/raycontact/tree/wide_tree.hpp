@@ -49,16 +49,17 @@ struct WideTreeView {
   const WideNode* nodes;
   std::uint32_t node_count;
   const LeafBlock<T>* blocks;
-  const std::uint32_t* face_ids;      // leaf order -> mesh face index
-  const std::uint32_t* face_slots;    // mesh face index -> 4 x its block + its lane
+  const std::uint32_t* face_ids;    // leaf order -> mesh face index
+  const std::uint32_t* face_slots;  // mesh face index -> 4 x its block + its lane
   std::uint32_t face_count;
-  Aabb<T> bounds;                     // of the whole mesh, in T
-  float coord_bound;                  // no vertex coordinate exceeds it in magnitude
+  Aabb<T> bounds;     // of the whole mesh, in T
+  float coord_bound;  // no vertex coordinate exceeds it in magnitude
 };
 
 /// The triangle of mesh face `face` in a wide tree (as triangle_of for binary trees).
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<T>& triangle_of(const WideTreeView<T>& tree, std::uint32_t face) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<T>& triangle_of(
+    const WideTreeView<T>& tree, std::uint32_t face) {
   const std::uint32_t code = tree.face_slots[face];
   return tree.blocks[code >> 2].tri[code & 3u];
 }
@@ -78,9 +79,11 @@ struct WideTree {
 
   [[nodiscard]] WideTreeView<T> view() const {
     double m = 0;
-    for (int a = 0; a < 3; ++a) m = std::max(m, std::max(std::abs(double(bounds.lo[a])), std::abs(double(bounds.hi[a]))));
-    return {nodes.data(), std::uint32_t(nodes.size()), blocks.data(),  face_ids.data(),
-            face_slots.data(), std::uint32_t(face_ids.size()), bounds,        detail::float_above(m)};
+    for (int a = 0; a < 3; ++a)
+      m = std::max(m, std::max(std::abs(double(bounds.lo[a])), std::abs(double(bounds.hi[a]))));
+    return {nodes.data(),    std::uint32_t(nodes.size()), blocks.data(),
+            face_ids.data(), face_slots.data(),           std::uint32_t(face_ids.size()),
+            bounds,          detail::float_above(m)};
   }
   [[nodiscard]] bool empty() const { return nodes.empty(); }
 };
@@ -114,8 +117,9 @@ class WideCollapser {
         }
         // Cover the ray-triangle test's barycentric slack (as BvFit does for the binary tree).
         const Vec3<double> ext = b.hi - b.lo;
-        const double pad = double(ScalarTraits<T>::box_padding) * std::max(ext.x, std::max(ext.y, ext.z)) +
-                           double(ScalarTraits<T>::box_padding_abs);
+        const double pad =
+            double(ScalarTraits<T>::box_padding) * std::max(ext.x, std::max(ext.y, ext.z)) +
+            double(ScalarTraits<T>::box_padding_abs);
         b.lo = b.lo - Vec3<double>{pad, pad, pad};
         b.hi = b.hi + Vec3<double>{pad, pad, pad};
       } else {
@@ -157,7 +161,8 @@ class WideCollapser {
       WideNode& w = out_.nodes[self];
       if (i >= n) {
         // lo = hi = +inf: every slab interval of this box is empty, whatever the ray's direction
-        for (int a = 0; a < 3; ++a) w.lo[a][i] = w.hi[a][i] = std::numeric_limits<float>::infinity();
+        for (int a = 0; a < 3; ++a)
+          w.lo[a][i] = w.hi[a][i] = std::numeric_limits<float>::infinity();
         w.child[i] = UINT32_MAX;
         w.count[i] = 0;
         continue;
@@ -235,7 +240,8 @@ template <class BV>
 void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   using T = typename BV::Scalar;
   if (bin.nodes.empty()) return;
-  if (bin.face_ids.size() >= std::size_t(UINT32_MAX / 4)) throw Error("mesh has too many faces for a wide tree (>= 2^30)");
+  if (bin.face_ids.size() >= std::size_t(UINT32_MAX / 4))
+    throw Error("mesh has too many faces for a wide tree (>= 2^30)");
   out.face_slots.resize(bin.face_ids.size());
   out.nodes.reserve(bin.nodes.size() / 2 + 1);
   out.blocks.reserve(bin.nodes.size() / 2 + 1);
@@ -244,10 +250,12 @@ void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
   out.nodes.shrink_to_fit();  // about a third of the reserved binary-node count is used
   out.blocks.shrink_to_fit();
   const WideNode& root = out.nodes[0];
-  Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()}, hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
+  Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()},
+      hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
   for (int i = 0; i < 4; ++i)
     for (int a = 0; a < 3; ++a)
-      if (root.child[i] != UINT32_MAX) lo[a] = std::min(lo[a], T(root.lo[a][i])), hi[a] = std::max(hi[a], T(root.hi[a][i]));
+      if (root.child[i] != UINT32_MAX)
+        lo[a] = std::min(lo[a], T(root.lo[a][i])), hi[a] = std::max(hi[a], T(root.hi[a][i]));
   out.bounds = {lo, hi};
 }
 }  // namespace detail
@@ -265,8 +273,8 @@ template <class BV>
 /// Builds the binary AABB tree with `policy` and collapses it (BuildConfig as for build(); the
 /// defaults here are leaf size 4, one full leaf block, and SAH splits).
 template <class Policy, class T>
-[[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy, const TriangleMesh<T>& mesh,
-                                     const BuildConfig& cfg = {}) {
+[[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy,
+                                     const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
   const BuildConfig c = detail::with_tree_defaults(cfg, 4, SplitRule::sah);
   return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, c));
 }

@@ -21,7 +21,8 @@ bool device_available();
 std::string device_name();
 
 /// The cuda execution policy: a CUDA stream owned by this object. Every DevicePair made with a
-/// policy enqueues its work on that stream. CUDA errors surface as raycontact::Error naming the call.
+/// policy enqueues its work on that stream. CUDA errors surface as raycontact::Error naming the
+/// call.
 class Policy {
  public:
   Policy();
@@ -66,7 +67,8 @@ class DevicePair;
 /// Several pairs (e.g. tibiofemoral and patellofemoral, all on one policy's stream), pair i at
 /// pose i, in one launch; each pair uses its cache slot 0 when use_cache.
 template <class T>
-std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs, const std::vector<Pose<T>>& poses,
+std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs,
+                                             const std::vector<Pose<T>>& poses,
                                              bool use_cache = true);
 
 template <class T>
@@ -75,7 +77,8 @@ class DevicePair {
   /// Uploads `pair` (validated first). With TreeBuild::host_binary_aabb the tree is built on the
   /// host with build<Aabb<T>> and copied; by default it is built on the device.
   template <class TreeKind>
-  DevicePair(const Policy& policy, const ContactPair<T, TreeKind>& pair, TreeBuild how = TreeBuild::device_lbvh) {
+  DevicePair(const Policy& policy, const ContactPair<T, TreeKind>& pair,
+             TreeBuild how = TreeBuild::device_lbvh) {
     validate(pair);
     HostPairData<T> d;
     d.casting = &pair.casting;
@@ -99,10 +102,11 @@ class DevicePair {
 
   /// One pose, cache slot 0 (when use_cache). Per-face results are copied back only when
   /// `fields` is given; `stats` (nullable) receives the traversal counters.
-  ContactReport<T> evaluate(const Pose<T>& pose, ContactFields<T>* fields = nullptr, bool use_cache = true,
-                            QueryStats* stats = nullptr);
+  ContactReport<T> evaluate(const Pose<T>& pose, ContactFields<T>* fields = nullptr,
+                            bool use_cache = true, QueryStats* stats = nullptr);
   /// Many poses in one launch; pose i uses cache slot i when use_cache (independent trajectories).
-  std::vector<ContactReport<T>> evaluate_batch(const std::vector<Pose<T>>& poses, bool use_cache = false);
+  std::vector<ContactReport<T>> evaluate_batch(const std::vector<Pose<T>>& poses,
+                                               bool use_cache = false);
   /// Forgets every cached face (all slots).
   void clear_cache();
 
@@ -117,7 +121,8 @@ class DevicePair {
  private:
   void init(const Policy& policy, const HostPairData<T>& data);
   std::unique_ptr<Impl, ImplDeleter> impl_;
-  friend std::vector<ContactReport<T>> evaluate_pairs<T>(const std::vector<DevicePair<T>*>&, const std::vector<Pose<T>>&, bool);
+  friend std::vector<ContactReport<T>> evaluate_pairs<T>(const std::vector<DevicePair<T>*>&,
+                                                         const std::vector<Pose<T>>&, bool);
 };
 
 }  // namespace raycontact::cuda

@@ -22,7 +22,7 @@ struct FaceKernelParams {
   T k_casting, k_target, k_lumped;  // aggregate moduli, Pa
   const T* casting_h;               // per casting face, or nullptr: casting_h_uniform
   T casting_h_uniform;
-  const T* target_h;                // per target face, or nullptr: target_h_uniform
+  const T* target_h;  // per target face, or nullptr: target_h_uniform
   T target_h_uniform;
 };
 
@@ -58,7 +58,8 @@ FaceKernelParams<T> face_kernel_params(const ContactPair<T, TreeKind>& pair) {
 
 /// Thicknesses of casting face `casting_face` and target face `target_face` (per face or uniform).
 template <class T>
-RAYCONTACT_HD RAYCONTACT_INLINE void face_thicknesses(const FaceKernelParams<T>& k, std::uint32_t casting_face,
+RAYCONTACT_HD RAYCONTACT_INLINE void face_thicknesses(const FaceKernelParams<T>& k,
+                                                      std::uint32_t casting_face,
                                                       std::int32_t target_face, T& hc, T& ht) {
   hc = k.casting_h ? k.casting_h[casting_face] : k.casting_h_uniform;
   ht = k.target_h ? k.target_h[target_face] : k.target_h_uniform;
@@ -67,20 +68,22 @@ RAYCONTACT_HD RAYCONTACT_INLINE void face_thicknesses(const FaceKernelParams<T>&
 /// dp/dd of the pair's law at depth d for a casting face and its hit target face (lumped or two
 /// layers, as face_contact).
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T face_pressure_slope(const FaceKernelParams<T>& k, T d, std::uint32_t casting_face,
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE T face_pressure_slope(const FaceKernelParams<T>& k,
+                                                                    T d, std::uint32_t casting_face,
                                                                     std::int32_t target_face) {
   T hc, ht;
   face_thicknesses(k, casting_face, target_face, hc, ht);
-  return k.layers == LayerModel::lumped ? single_layer_slope(k.law, d, hc + ht, k.k_lumped, k.log_limit)
-                                        : two_layer_slope(k.law, d, hc, k.k_casting, ht, k.k_target, k.log_limit);
+  return k.layers == LayerModel::lumped
+             ? single_layer_slope(k.law, d, hc + ht, k.k_lumped, k.log_limit)
+             : two_layer_slope(k.law, d, hc, k.k_casting, ht, k.k_target, k.log_limit);
 }
 
 /// Depth, thickness and pressure of casting face `casting_face` given its nearest hit (Eq. 2 with
 /// the sign convention of contact/depth.hpp: d = -t along the outward casting normal). Plain
 /// data in and out: the per-face kernel a device back end shares.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE FaceContact<T> face_contact(const RayHit<T>& hit, const FaceKernelParams<T>& k,
-                                                                         std::uint32_t casting_face, bool seeded) {
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE FaceContact<T> face_contact(
+    const RayHit<T>& hit, const FaceKernelParams<T>& k, std::uint32_t casting_face, bool seeded) {
   FaceContact<T> r{T(0), T(0), T(0), -1, false, false, seeded};
   if (!hit.valid()) return r;
   r.target_face = hit.face;
@@ -88,9 +91,10 @@ template <class T>
   T hc, ht;
   face_thicknesses(k, casting_face, hit.face, hc, ht);
   r.thickness = hc + ht;
-  const PressureResult<T> p = k.layers == LayerModel::lumped
-                                  ? single_layer_pressure(k.law, r.depth, hc + ht, k.k_lumped, k.log_limit)
-                                  : two_layer_pressure(k.law, r.depth, hc, k.k_casting, ht, k.k_target, k.log_limit);
+  const PressureResult<T> p =
+      k.layers == LayerModel::lumped
+          ? single_layer_pressure(k.law, r.depth, hc + ht, k.k_lumped, k.log_limit)
+          : two_layer_pressure(k.law, r.depth, hc, k.k_casting, ht, k.k_target, k.log_limit);
   r.pressure = p.pressure;
   r.beyond_thickness = p.beyond_thickness;
   r.extrapolated = p.extrapolated;

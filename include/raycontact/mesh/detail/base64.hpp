@@ -7,7 +7,8 @@ namespace raycontact::detail {
 /// Decodes base64 from text[pos...] group by group until `want` bytes are produced or the text
 /// ends. Padding may occur mid-stream (VTK sometimes encodes a header and its data separately);
 /// whitespace is skipped. Returns false on an invalid character or when the text ends early.
-inline bool base64_decode(const char* text, std::size_t size, std::size_t& pos, std::size_t want, std::string& out) {
+inline bool base64_decode(const char* text, std::size_t size, std::size_t& pos, std::size_t want,
+                          std::string& out) {
   auto value = [](char c) -> int {
     if (c >= 'A' && c <= 'Z') return c - 'A';
     if (c >= 'a' && c <= 'z') return c - 'a' + 26;

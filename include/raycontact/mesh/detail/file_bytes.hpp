@@ -15,7 +15,8 @@ namespace raycontact::detail {
 /// A number read from a file, for an error message: integral values as integers, anything
 /// else (huge, fractional, NaN) as printed by %g, never through an out-of-range cast.
 inline std::string number_text(double x) {
-  if (std::isfinite(x) && std::abs(x) < 9e15 && x == std::floor(x)) return std::to_string(static_cast<long long>(x));
+  if (std::isfinite(x) && std::abs(x) < 9e15 && x == std::floor(x))
+    return std::to_string(static_cast<long long>(x));
   char b[32];
   std::snprintf(b, sizeof b, "%g", x);
   return b;
@@ -27,8 +28,10 @@ inline std::string quote_token(const char* first, const char* last) {
   std::string out;
   for (const char* p = first; p < last && p < first + 40; ++p) {
     const unsigned char c = static_cast<unsigned char>(*p);
-    if (c >= 32 && c < 127) out += char(c);
-    else out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+    if (c >= 32 && c < 127)
+      out += char(c);
+    else
+      out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
   }
   return out;
 }
@@ -52,7 +55,8 @@ inline std::string read_file_bytes(const std::string& path) {
 inline bool parse_double(const char* first, const char* last, double& out) {
   if (first != last && *first == '+') ++first;
   const auto r = std::from_chars(first, last, out);
-  if (r.ec == std::errc::result_out_of_range) {  // over/underflow: keep the sign, let callers see inf/0
+  if (r.ec ==
+      std::errc::result_out_of_range) {  // over/underflow: keep the sign, let callers see inf/0
     out = std::strtod(std::string(first, last).c_str(), nullptr);
     return r.ptr == last;
   }
@@ -88,7 +92,9 @@ class Tokenizer {
   [[nodiscard]] long line() const { return line_; }
 
  private:
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+  static bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+  }
   const char* p_;
   const char* end_;
   long line_ = 1;

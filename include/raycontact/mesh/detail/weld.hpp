@@ -37,8 +37,10 @@ TriangleMesh<T> weld_soup(const std::vector<std::array<double, 3>>& soup, const 
   for (std::size_t i = 0; i < soup.size(); ++i) {
     std::array<double, 3> p{double(T(soup[i][0] * opt.scale)), double(T(soup[i][1] * opt.scale)),
                             double(T(soup[i][2] * opt.scale))};
-    if (!opt.allow_non_finite && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
-      throw Error(path + ": triangle " + std::to_string(i / 3) + " has a non-finite (NaN or Inf) coordinate");
+    if (!opt.allow_non_finite &&
+        !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+      throw Error(path + ": triangle " + std::to_string(i / 3) +
+                  " has a non-finite (NaN or Inf) coordinate");
     auto [it, inserted] = index.try_emplace(p, static_cast<std::uint32_t>(vertices.size()));
     if (inserted) vertices.push_back({T(p[0]), T(p[1]), T(p[2])});
     faces[i / 3][i % 3] = it->second;
@@ -49,13 +51,15 @@ TriangleMesh<T> weld_soup(const std::vector<std::array<double, 3>>& soup, const 
 /// Indexed input (OBJ, VTP): scales, converts and checks coordinates; indices already checked.
 template <class T>
 TriangleMesh<T> indexed_mesh(const std::vector<std::array<double, 3>>& points,
-                             std::vector<typename TriangleMesh<T>::Face> faces, const ReadOptions& opt,
-                             const std::string& path) {
+                             std::vector<typename TriangleMesh<T>::Face> faces,
+                             const ReadOptions& opt, const std::string& path) {
   std::vector<Vec3<T>> vertices(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    vertices[i] = {T(points[i][0] * opt.scale), T(points[i][1] * opt.scale), T(points[i][2] * opt.scale)};
+    vertices[i] = {T(points[i][0] * opt.scale), T(points[i][1] * opt.scale),
+                   T(points[i][2] * opt.scale)};
     if (!opt.allow_non_finite && !is_finite(vertices[i]))
-      throw Error(path + ": vertex " + std::to_string(i) + " has a non-finite (NaN or Inf) coordinate");
+      throw Error(path + ": vertex " + std::to_string(i) +
+                  " has a non-finite (NaN or Inf) coordinate");
   }
   return TriangleMesh<T>(std::move(vertices), std::move(faces));
 }

@@ -9,8 +9,8 @@
 namespace raycontact::detail {
 
 /// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
-inline Vec3<double> closest_on_triangle(const Vec3<double>& p, const Vec3<double>& a, const Vec3<double>& b,
-                                        const Vec3<double>& c) {
+inline Vec3<double> closest_on_triangle(const Vec3<double>& p, const Vec3<double>& a,
+                                        const Vec3<double>& b, const Vec3<double>& c) {
   const Vec3<double> ab = b - a, ac = c - a, ap = p - a;
   const double d1 = dot(ab, ap), d2 = dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -25,12 +25,14 @@ inline Vec3<double> closest_on_triangle(const Vec3<double>& p, const Vec3<double
   const double vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   const double denom = 1.0 / (va + vb + vc);
   return a + (vb * denom) * ab + (vc * denom) * ac;
 }
 
-inline Vec3<double> closest_on_segment(const Vec3<double>& p, const Vec3<double>& a, const Vec3<double>& b) {
+inline Vec3<double> closest_on_segment(const Vec3<double>& p, const Vec3<double>& a,
+                                       const Vec3<double>& b) {
   const Vec3<double> ab = b - a;
   const double l2 = dot(ab, ab);
   const double t = l2 > 0 ? std::max(0.0, std::min(1.0, dot(p - a, ab) / l2)) : 0.0;
@@ -75,14 +77,16 @@ class ClosestGrid {
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     items_.resize(start_.back());
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < count; ++i) each_cell(i, [&](std::size_t c) { items_[fill[c]++] = std::uint32_t(i); });
+    for (std::size_t i = 0; i < count; ++i)
+      each_cell(i, [&](std::size_t c) { items_[fill[c]++] = std::uint32_t(i); });
     stamp_.assign(count, 0);
   }
 
   /// Nearest primitive to p: `closest(i, p)` returns the closest point of primitive i. Returns the
   /// point (and the primitive in *which), or p itself when the grid is empty.
   template <class Closest>
-  Vec3<double> query(const Vec3<double>& p, const Closest& closest, std::uint32_t* which = nullptr) {
+  Vec3<double> query(const Vec3<double>& p, const Closest& closest,
+                     std::uint32_t* which = nullptr) {
     if (stamp_.empty()) return p;
     if (++tick_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), tick_ = 1;
     int c[3];
@@ -118,8 +122,12 @@ class ClosestGrid {
   }
 
  private:
-  int index(double v, int k) const { return std::max(0, std::min(n_[k] - 1, int(std::floor((v - lo_[k]) / cell_)))); }
-  std::size_t flat(int x, int y, int z) const { return (std::size_t(z) * n_[1] + std::size_t(y)) * n_[0] + std::size_t(x); }
+  int index(double v, int k) const {
+    return std::max(0, std::min(n_[k] - 1, int(std::floor((v - lo_[k]) / cell_))));
+  }
+  std::size_t flat(int x, int y, int z) const {
+    return (std::size_t(z) * n_[1] + std::size_t(y)) * n_[0] + std::size_t(x);
+  }
   Vec3<double> lo_{0, 0, 0};
   double cell_ = 1;
   int n_[3] = {1, 1, 1};

@@ -16,10 +16,10 @@ namespace raycontact::detail {
 
 /// Per-face data the builders fit bounding volumes from, in double whatever the mesh scalar.
 struct FaceMoments {
-  Eigen::Vector3d p[3];       // vertices
+  Eigen::Vector3d p[3];  // vertices
   Eigen::Vector3d centroid;
   double area;
-  Eigen::Matrix3d second;     // area/12 * (9 m m^T + p p^T + q q^T + r r^T) (Gottschalk et al. 1996)
+  Eigen::Matrix3d second;  // area/12 * (9 m m^T + p p^T + q q^T + r r^T) (Gottschalk et al. 1996)
 };
 
 template <class T>
@@ -34,8 +34,9 @@ std::vector<FaceMoments> face_moments(const TriangleMesh<T>& mesh) {
     m.centroid = (m.p[0] + m.p[1] + m.p[2]) / 3.0;
     m.area = 0.5 * (m.p[1] - m.p[0]).cross(m.p[2] - m.p[0]).norm();
     if (!(m.area > 0)) m.area = 0;
-    m.second = (m.area / 12.0) * (9.0 * m.centroid * m.centroid.transpose() + m.p[0] * m.p[0].transpose() +
-                                  m.p[1] * m.p[1].transpose() + m.p[2] * m.p[2].transpose());
+    m.second =
+        (m.area / 12.0) * (9.0 * m.centroid * m.centroid.transpose() + m.p[0] * m.p[0].transpose() +
+                           m.p[1] * m.p[1].transpose() + m.p[2] * m.p[2].transpose());
   }
   return out;
 }
@@ -44,7 +45,8 @@ std::vector<FaceMoments> face_moments(const TriangleMesh<T>& mesh) {
 template <class BV>
 struct BvFit;
 
-/// Per-face data of AABB builds: the face's box and centroid (72 bytes: a build streams it per level).
+/// Per-face data of AABB builds: the face's box and centroid (72 bytes: a build streams it per
+/// level).
 struct FaceBox {
   Eigen::Vector3d lo, hi, centroid;
 };
@@ -60,18 +62,21 @@ struct BvFit<Aabb<T>> {
         const auto& v = mesh.vertices()[mesh.faces()[f][std::size_t(k)]];
         p[k] = Eigen::Vector3d(double(v.x), double(v.y), double(v.z));
       }
-      out[f] = {p[0].cwiseMin(p[1]).cwiseMin(p[2]), p[0].cwiseMax(p[1]).cwiseMax(p[2]), (p[0] + p[1] + p[2]) / 3.0};
+      out[f] = {p[0].cwiseMin(p[1]).cwiseMin(p[2]), p[0].cwiseMax(p[1]).cwiseMax(p[2]),
+                (p[0] + p[1] + p[2]) / 3.0};
     }
     return out;
   }
   /// Tight box around the vertices, padded by ScalarTraits<T>::box_padding.
   static Aabb<T> fit(const std::vector<FaceBox>& fb, const std::uint32_t* prims, std::size_t n,
                      Eigen::Matrix3d& split_axes) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
-    for (std::size_t i = 0; i < n; ++i) lo = lo.cwiseMin(fb[prims[i]].lo), hi = hi.cwiseMax(fb[prims[i]].hi);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY),
+                    hi = Eigen::Vector3d::Constant(-INFINITY);
+    for (std::size_t i = 0; i < n; ++i)
+      lo = lo.cwiseMin(fb[prims[i]].lo), hi = hi.cwiseMax(fb[prims[i]].hi);
     split_axes = Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() +
-                                                          ScalarTraits<T>::box_padding_abs);
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(
+        ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() + ScalarTraits<T>::box_padding_abs);
     lo -= pad, hi += pad;
     // Converting to T rounds by at most half an ulp; the padding (>= 1e-5 relative for float)
     // is far larger, so the T box still contains the triangles.
@@ -83,30 +88,36 @@ struct BvFit<Aabb<T>> {
     return box;
   }
   static Eigen::Vector3d extents(const Aabb<T>& b) {
-    return Eigen::Vector3d(double(b.hi.x - b.lo.x), double(b.hi.y - b.lo.y), double(b.hi.z - b.lo.z));
+    return Eigen::Vector3d(double(b.hi.x - b.lo.x), double(b.hi.y - b.lo.y),
+                           double(b.hi.z - b.lo.z));
   }
 };
 
 template <class T>
 struct BvFit<Obb<T>> {
   using FaceData = FaceMoments;
-  static std::vector<FaceMoments> face_data(const TriangleMesh<T>& mesh) { return face_moments(mesh); }
+  static std::vector<FaceMoments> face_data(const TriangleMesh<T>& mesh) {
+    return face_moments(mesh);
+  }
   /// Axes: eigenvectors of the area-weighted covariance of the triangles (Gottschalk et al. 1996,
   /// as PQP fits them; a single triangle uses its own frame); extents: from the vertices
   /// projected on those axes; padded.
   static Obb<T> fit(const std::vector<FaceMoments>& fm, const std::uint32_t* prims, std::size_t n,
                     Eigen::Matrix3d& split_axes) {
     const Eigen::Matrix3d axes = principal_axes(fm, prims, n);  // columns
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY),
+                    hi = Eigen::Vector3d::Constant(-INFINITY);
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& p : fm[prims[i]].p) {
         const Eigen::Vector3d q = axes.transpose() * p;
         lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
       }
     const Eigen::Vector3d center = axes * (0.5 * (lo + hi));
-    const double pad = ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() + ScalarTraits<T>::box_padding_abs;
+    const double pad =
+        ScalarTraits<T>::box_padding * (hi - lo).maxCoeff() + ScalarTraits<T>::box_padding_abs;
     // Padding also covers the rounding of centre and axes to T (relative error ~ epsilon(T)).
-    const double rounding = 8.0 * double(std::numeric_limits<T>::epsilon()) * ((hi - lo).norm() + center.norm());
+    const double rounding =
+        8.0 * double(std::numeric_limits<T>::epsilon()) * ((hi - lo).norm() + center.norm());
     Obb<T> box;
     for (int k = 0; k < 3; ++k) {
       box.center[k] = T(center[k]);
@@ -118,7 +129,8 @@ struct BvFit<Obb<T>> {
   }
   /// Box axes for faces prims[0, n): a single triangle's own frame, else the covariance's
   /// eigenvectors (largest variance first), else (degenerate input) the coordinate axes.
-  static Eigen::Matrix3d principal_axes(const std::vector<FaceMoments>& fm, const std::uint32_t* prims, std::size_t n) {
+  static Eigen::Matrix3d principal_axes(const std::vector<FaceMoments>& fm,
+                                        const std::uint32_t* prims, std::size_t n) {
     Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns
     if (n == 1 && fm[prims[0]].area > 0) {
       // One triangle (every leaf of the paper's tree): its longest edge, the in-plane
