@@ -339,3 +339,52 @@ TEST_CASE("real knee at the model pose: contact found, seq == par == cached") {
                    << " mm^2, force " << a.total.force.x << " " << a.total.force.y << " "
                    << a.total.force.z << " N");
 }
+
+TEST_CASE("the report equals a direct sum over the per-face fields (every ContactSummary field)") {
+  REQUIRE_KNEE();
+  auto tibia = read_stl<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
+  auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
+  ContactConfig<double> cfg;
+  cfg.moment_point = {0.001, -0.02, 0.003};
+  auto regions = plane_regions(tibia, Vec3<double>{0, 0, 0}, Vec3<double>{0, 0, 1});
+  const auto pair = make_contact_pair(seq, tibia, femur, Layer<double>{}, Layer<double>{}, cfg,
+                                      {{}, {}, regions, 2});
+  Pose<double> pose = Pose<double>::Identity();
+  pose.translate(Eigen::Vector3d(0.0003, 0.0015, -0.0002));
+  pose.rotate(Eigen::AngleAxisd(0.03, Eigen::Vector3d(0.2, 0.3, 1).normalized()));
+  ContactFields<double> f;
+  const ContactReport<double> r = evaluate(seq, pair, pose, f);
+  // Reference: plain loops over the faces with Eigen, in the order of the definitions in summary.hpp.
+  for (int g = -1; g < 2; ++g) {
+    const ContactSummary<double>& s = g < 0 ? r.total : r.regions[std::size_t(g)];
+    double area = 0, pa = 0, psum = 0, pmax = 0, dmax = 0;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero(),
+                    pac = Eigen::Vector3d::Zero();
+    std::size_t faces = 0;
+    for (std::size_t i = 0; i < f.pressure.size(); ++i) {
+      if (!(f.pressure[i] > 0) || (g >= 0 && regions[i] != g)) continue;
+      const Eigen::Vector3d c = pose * to_eigen(pair.casting.centroids()[i]);
+      const Eigen::Vector3d n = pose.linear() * to_eigen(pair.casting.normals()[i]);
+      const double a = pair.casting.areas()[i], p = f.pressure[i];
+      ++faces, area += a, pa += p * a, psum += p;
+      pmax = std::max(pmax, p), dmax = std::max(dmax, f.depth[i]);
+      force += -p * a * n;
+      moment += (c - to_eigen(cfg.moment_point)).cross(-p * a * n);
+      pac += p * a * c;
+    }
+    REQUIRE(faces > 50);
+    CHECK(s.contacting_faces == faces);
+    CHECK(s.contact_area == doctest::Approx(area).epsilon(1e-12));
+    CHECK((to_eigen(s.force) - force).norm() <= 1e-9 * force.norm());
+    CHECK((to_eigen(s.moment) - moment).norm() <= 1e-9 * moment.norm());
+    CHECK((to_eigen(s.center_of_pressure) - pac / pa).norm() <= 1e-12);
+    CHECK(s.mean_pressure_area_weighted == doctest::Approx(pa / area).epsilon(1e-12));
+    CHECK(s.mean_pressure_per_face == doctest::Approx(psum / double(faces)).epsilon(1e-12));
+    CHECK(s.max_pressure == pmax);
+    CHECK(s.max_depth == dmax);
+    CHECK(s.max_depth > 0);
+  }
+  std::size_t hits = 0;
+  for (auto t : f.target_face) hits += t >= 0 ? 1 : 0;
+  CHECK(r.faces_with_hit == hits);
+}

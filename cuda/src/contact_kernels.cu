@@ -62,11 +62,11 @@ __global__ void __launch_bounds__(kThreads)
       P.f_face[f] = r.target_face;
     tot.add_face(r.target_face >= 0, r.seeded);
     if (!(r.pressure > T(0))) continue;
-    const double a = double(P.area[f]), p = double(r.pressure);
-    tot.add_contact(a, p, cast<double>(c), cast<double>(nn), mp, r.beyond_thickness,
+    const double a = double(P.area[f]), p = double(r.pressure), d = double(r.depth);
+    tot.add_contact(a, p, d, cast<double>(c), cast<double>(nn), mp, r.beyond_thickness,
                     r.extrapolated);
     if (nreg > 1)
-      racc[P.region ? P.region[f] : 0].add_contact(a, p, cast<double>(c), cast<double>(nn), mp,
+      racc[P.region ? P.region[f] : 0].add_contact(a, p, d, cast<double>(c), cast<double>(nn), mp,
                                                    r.beyond_thickness, r.extrapolated);
   }
   if (counters) {

@@ -59,6 +59,7 @@ void compare(const ContactReport<T>& g, const ContactReport<T>& c, double tol) {
     CHECK(norm(cast<double>(a->force - b->force)) / fs < tol);
     CHECK(rel(a->mean_pressure_area_weighted, b->mean_pressure_area_weighted, 1.0) < tol);
     CHECK(rel(a->max_pressure, b->max_pressure, 1.0) < tol);
+    CHECK(std::abs(double(a->max_depth) - double(b->max_depth)) < tol * 0.01);  // 10 mm scale
     CHECK(norm(cast<double>(a->center_of_pressure - b->center_of_pressure)) <
           tol * 0.05);  // 0.05 m scale
   }

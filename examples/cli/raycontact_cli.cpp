@@ -163,6 +163,7 @@ std::string json_summary(const ContactSummary<double>& s, const std::string& ind
     << ",\n"
     << indent << "  \"mean_pressure_per_face_Pa\": " << jnum(s.mean_pressure_per_face) << ",\n"
     << indent << "  \"max_pressure_Pa\": " << jnum(s.max_pressure) << ",\n"
+    << indent << "  \"max_depth_m\": " << jnum(s.max_depth) << ",\n"
     << indent << "  \"faces_beyond_thickness\": " << s.faces_beyond_thickness << ",\n"
     << indent << "  \"faces_log_law_extrapolated\": " << s.faces_extrapolated << "\n"
     << indent << "}";

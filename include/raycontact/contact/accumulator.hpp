@@ -16,7 +16,7 @@ template <class Acc>
 struct ContactAccumulator {
   std::uint64_t contacting_faces = 0, beyond_thickness = 0, extrapolated = 0;
   std::uint64_t faces_with_hit = 0, cache_seeds = 0, degenerate = 0;  // report counters
-  Acc area = Acc(0), pa = Acc(0), p = Acc(0), pmax = Acc(0);
+  Acc area = Acc(0), pa = Acc(0), p = Acc(0), pmax = Acc(0), dmax = Acc(0);
   Vec3<Acc> force{Acc(0), Acc(0), Acc(0)}, moment{Acc(0), Acc(0), Acc(0)},
       pac{Acc(0), Acc(0), Acc(0)};
 
@@ -27,9 +27,10 @@ struct ContactAccumulator {
   }
   /// A zero-area casting face: no ray was cast.
   RAYCONTACT_HD RAYCONTACT_INLINE void add_degenerate() { ++degenerate; }
-  /// A face in contact: pressure p > 0 (Pa) on area a (m^2) at centroid c with unit normal n
-  /// (target frame); its force -p a n acts on the casting body, its moment is about mp.
-  RAYCONTACT_HD RAYCONTACT_INLINE void add_contact(Acc a, Acc pr, const Vec3<Acc>& c,
+  /// A face in contact: pressure p > 0 (Pa) at overlap depth d (m) on area a (m^2) at centroid c
+  /// with unit normal n (target frame); its force -p a n acts on the casting body, its moment is
+  /// about mp.
+  RAYCONTACT_HD RAYCONTACT_INLINE void add_contact(Acc a, Acc pr, Acc d, const Vec3<Acc>& c,
                                                    const Vec3<Acc>& n, const Vec3<Acc>& mp,
                                                    bool beyond, bool extrap) {
     const Acc pa_f = pr * a;
@@ -42,6 +43,7 @@ struct ContactAccumulator {
     pa += pa_f;
     p += pr;
     pmax = pmax > pr ? pmax : pr;
+    dmax = dmax > d ? dmax : d;
     force.x += f.x, force.y += f.y, force.z += f.z;
     moment.x += r.y * f.z - r.z * f.y, moment.y += r.z * f.x - r.x * f.z,
         moment.z += r.x * f.y - r.y * f.x;
@@ -54,6 +56,7 @@ struct ContactAccumulator {
     faces_with_hit += o.faces_with_hit, cache_seeds += o.cache_seeds, degenerate += o.degenerate;
     area += o.area, pa += o.pa, p += o.p;
     pmax = pmax > o.pmax ? pmax : o.pmax;
+    dmax = dmax > o.dmax ? dmax : o.dmax;
     force.x += o.force.x, force.y += o.force.y, force.z += o.force.z;
     moment.x += o.moment.x, moment.y += o.moment.y, moment.z += o.moment.z;
     pac.x += o.pac.x, pac.y += o.pac.y, pac.z += o.pac.z;
@@ -70,6 +73,7 @@ struct ContactAccumulator {
     if (area > Acc(0)) out.mean_pressure_area_weighted = T(pa / area);
     if (contacting_faces > 0) out.mean_pressure_per_face = T(p / Acc(contacting_faces));
     out.max_pressure = T(pmax);
+    out.max_depth = T(dmax);
     out.faces_beyond_thickness = std::size_t(beyond_thickness);
     out.faces_extrapolated = std::size_t(extrapolated);
     return out;

@@ -121,8 +121,8 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
     const SumScalar a = SumScalar(pair.casting.areas()[f]);
     const std::int32_t label = pair.casting_region.empty() ? 0 : pair.casting_region[f];
     for (Acc* s : {&acc[std::size_t(label)], &total})
-      s->add_contact(a, SumScalar(p), c, nn, mp, (flags[f] & beyond) != 0,
-                     (flags[f] & extrapolated) != 0);
+      s->add_contact(a, SumScalar(p), SumScalar(fields.depth[f]), c, nn, mp,
+                     (flags[f] & beyond) != 0, (flags[f] & extrapolated) != 0);
   }
   ContactReport<T> report;
   report.total = total.template summary<T>();

@@ -19,6 +19,7 @@ struct ContactSummary {
   T mean_pressure_area_weighted = T(0);          // sum(p A) / sum(A) = |sum p A| / area
   T mean_pressure_per_face = T(0);               // arithmetic mean of p over contacting faces
   T max_pressure = T(0);
+  T max_depth = T(0);  // deepest overlap d among the contacting faces (m)
   std::size_t faces_beyond_thickness = 0;  // d >= h (total h for the lumped/two-layer pair)
   std::size_t faces_extrapolated = 0;  // log law continued along its tangent (see pressure_law.hpp)
 };
