@@ -1,0 +1,185 @@
+"""raycontact: cartilage contact for musculoskeletal simulation, from Python.
+
+Numpy in, numpy out, SI units (metres, Pa, N, N m). The contact method: for each triangle of the
+*casting* mesh (tibial or patellar cartilage) a ray is cast along its normal, both ways, into a
+bounding-volume tree of the *target* mesh (femoral cartilage); the nearest hit in the proximity
+window gives the overlap depth, and an elastic-foundation law (logarithmic or linear) turns depth
+and cartilage thickness into pressure. Poses are (4, 4) arrays mapping casting-mesh coordinates
+into the target frame; forces and moments act on the casting body, in the target frame.
+
+    import numpy as np, raycontact as rc
+    tibia = rc.Mesh.read("tibia-cartilage.stl")
+    femur = rc.Mesh.read("femur-cartilage.stl")
+    pair = rc.ContactPair(tibia, femur, rc.Layer(thickness=3e-3), rc.Layer(thickness=3e-3),
+                          rc.ContactConfig(law="linear", min_proximity=0, max_proximity=0.02))
+    pose = np.eye(4); pose[1, 3] = 1e-3
+    report = pair.evaluate(pose)
+    report.total.force, report.total.contact_area, report.pressure  # N, m^2, Pa per face
+
+Errors from the library raise raycontact.Error with its message. The GIL is released while the
+C++ code runs, so Python threads keep running.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, asdict
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from ._core import Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cuda_status
+from . import _core
+
+__all__ = ["Mesh", "Layer", "ContactConfig", "ContactPair", "Cache", "Report", "Summary", "Error",
+           "read_mesh", "write_vtp", "synthetic_knee", "diagnose", "SyntheticKnee", "cuda_available",
+           "cuda_status"]
+
+
+def read_mesh(path: str, *, units: str = "m") -> Mesh:
+    """Reads an STL (binary or ASCII), OBJ or VTP file; units='mm' scales a millimetre file to metres."""
+    scales = {"m": 1.0, "mm": 1e-3}
+    if units not in scales:
+        raise Error(f"units must be 'm' or 'mm', not {units!r}")
+    return Mesh.read(path, scales[units])
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Totals of one evaluation or one region: SI units, target frame, on the casting body."""
+    contacting_faces: int
+    contact_area: float                      # m^2
+    force: np.ndarray                        # N, (3,)
+    moment: np.ndarray                       # N m about config.moment_point, (3,)
+    center_of_pressure: Optional[np.ndarray]  # m, (3,); None without contact
+    mean_pressure_area_weighted: float       # Pa
+    mean_pressure_per_face: float            # Pa
+    max_pressure: float                      # Pa
+    max_depth: float                         # m
+    faces_beyond_thickness: int
+    faces_extrapolated: int
+
+    def to_dict(self) -> Dict[str, Any]:
+        d = asdict(self)
+        for k in ("force", "moment", "center_of_pressure"):
+            if d[k] is not None:
+                d[k] = d[k].tolist()
+        return d
+
+
+class Report:
+    """One evaluation: `total` and `regions` (Summary), counters, and per-casting-face arrays
+    `depth` (m), `pressure` (Pa), `thickness` (m), `target_face` (-1: no hit), read-only views of
+    the C++ results (no copy; present when evaluated with fields=True)."""
+
+    __slots__ = ("_r", "total", "regions")
+
+    def __init__(self, r: "_core._Report"):
+        self._r = r
+        self.total = Summary(**r._total)
+        self.regions = [Summary(**s) for s in r._regions]
+
+    faces_with_hit = property(lambda self: self._r.faces_with_hit)
+    degenerate_faces_skipped = property(lambda self: self._r.degenerate_faces_skipped)
+    cache_seeds = property(lambda self: self._r.cache_seeds)
+
+    def _field(self, name: str) -> np.ndarray:
+        if not self._r.has_fields:
+            raise Error(f"this report has no per-face arrays (evaluated with fields=False): no {name}")
+        return getattr(self._r, name)
+
+    depth = property(lambda self: self._field("depth"))
+    pressure = property(lambda self: self._field("pressure"))
+    thickness = property(lambda self: self._field("thickness"))
+    target_face = property(lambda self: self._field("target_face"))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The summaries and counters as plain Python values (JSON-ready); no per-face arrays."""
+        return {"total": self.total.to_dict(), "regions": [s.to_dict() for s in self.regions],
+                "faces_with_hit": self.faces_with_hit,
+                "degenerate_faces_skipped": self.degenerate_faces_skipped,
+                "cache_seeds": self.cache_seeds}
+
+    def __repr__(self) -> str:
+        t = self.total
+        return (f"<raycontact.Report {t.contacting_faces} faces in contact, "
+                f"area {t.contact_area * 1e6:.1f} mm^2, |F| {float(np.linalg.norm(t.force)):.1f} N>")
+
+
+class ContactPair:
+    """A casting mesh against a target mesh with its prebuilt tree, the two cartilage layers and
+    optional per-face data. Thickness comes from, in this order: per-face arrays, rays to a bone
+    mesh (same frame as its cartilage), or the layer's uniform thickness. `regions` labels each
+    casting face (e.g. 0 medial, 1 lateral); `threads` is for building (0: all cores)."""
+
+    def __init__(self, casting: Mesh, target: Mesh, casting_layer: Optional[Layer] = None,
+                 target_layer: Optional[Layer] = None, config: Optional[ContactConfig] = None,
+                 casting_bone: Optional[Mesh] = None, target_bone: Optional[Mesh] = None, *,
+                 casting_thickness=None, target_thickness=None, regions=None,
+                 region_count: int = 0, threads: int = 0):
+        self._p = _core._ContactPair(casting, target, casting_layer or Layer(),
+                                     target_layer or Layer(), config or ContactConfig(),
+                                     casting_bone, target_bone, casting_thickness, target_thickness,
+                                     regions, region_count, threads)
+
+    casting = property(lambda self: self._p.casting)
+    target = property(lambda self: self._p.target)
+    region_count = property(lambda self: self._p.region_count)
+    casting_thickness = property(lambda self: self._p.casting_thickness)
+    target_thickness = property(lambda self: self._p.target_thickness)
+    thickness_rays = property(lambda self: self._p.thickness_rays)
+
+    def evaluate(self, pose, cache: Optional[Cache] = None, *, threads: int = 1,
+                 fields: bool = True) -> Report:
+        """Contact at `pose` ((4, 4) casting-to-target). `cache` (a Cache, one per trajectory)
+        seeds each face's search with its previous hit; results are the same without it.
+        threads=0 uses all cores; results are identical for every thread count."""
+        return Report(self._p._evaluate(pose, cache, threads, fields))
+
+    def evaluate_many(self, poses, *, threads: int = 0, fields: bool = False,
+                      device: str = "cpu") -> List[Report]:
+        """Contact at each pose of an (N, 4, 4) array, poses spread over `threads` (0: all cores),
+        each evaluated exactly as evaluate() does (no cache). device='cuda' evaluates all poses
+        in one GPU launch (summaries only; the pair is uploaded on the first call; needs a module
+        built with the CUDA back end and a device: see cuda_available())."""
+        return [Report(r) for r in self._p._evaluate_many(poses, threads, fields, device)]
+
+    def stiffness(self, pose) -> np.ndarray:
+        """(6, 6) derivative of the wrench on the casting body (force; moment about
+        config.moment_point) with respect to a rigid twist (v, w) of the casting body, target frame
+        (the analytic contact stiffness of contact/stiffness.hpp). Units N/m, N, N m/m, N m/rad."""
+        return self._p._stiffness(pose)
+
+
+def write_vtp(path: str, mesh: Mesh, pose=None, cell_arrays: Optional[Dict[str, Any]] = None) -> None:
+    """Writes `mesh` (placed by `pose` when given) as VTK PolyData XML with per-face arrays, e.g.
+    {"pressure_Pa": report.pressure}; open in ParaView. Arrays of shape (faces,) or (faces, k)."""
+    _core._write_vtp(path, mesh, pose, dict(cell_arrays or {}))
+
+
+@dataclass(frozen=True)
+class SyntheticKnee:
+    """The built-in synthetic right knee (metres; Lenhart 2015 frames: x anterior, y superior,
+    z lateral). Thickness arrays are per cartilage face (m); tibia_region 0 medial / 1 lateral."""
+    femur_cartilage: Mesh
+    femur_bone: Mesh
+    tibia_cartilage: Mesh
+    tibia_bone: Mesh
+    patella_cartilage: Mesh
+    patella_bone: Mesh
+    femur_thickness: np.ndarray
+    tibia_thickness: np.ndarray
+    patella_thickness: np.ndarray
+    tibia_region: np.ndarray
+    femur_region: np.ndarray
+    patella_origin: np.ndarray
+
+
+def synthetic_knee(density: float = 2.6) -> SyntheticKnee:
+    """Generates the synthetic knee at `density` triangles/mm^2."""
+    return SyntheticKnee(**_core._synthetic_knee(density))
+
+
+def diagnose(mesh: Mesh) -> Dict[str, Any]:
+    """Mesh diagnostics: counts of broken things (degenerate, duplicate, non-finite, boundary,
+    non-manifold, inconsistently oriented) and quality (density per mm^2, edge spread, radius
+    ratios), with warnings (e.g. a millimetre file read as metres)."""
+    return _core._diagnose(mesh)

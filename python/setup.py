@@ -1,0 +1,35 @@
+"""pip route to the raycontact Python module, offline with Debian's python3, setuptools and
+pybind11 (python3-pybind11, python3-numpy, python3-dev, libeigen3-dev):
+
+    python3 -m venv --system-site-packages .venv
+    .venv/bin/pip install --no-build-isolation ./python
+
+(--no-build-isolation: pip would otherwise try to download setuptools and pybind11.) The CMake
+route (`cmake --install build`) installs the same package.
+"""
+import os
+
+from pybind11.setup_helpers import Pybind11Extension, build_ext
+from setuptools import setup
+
+here = os.path.dirname(os.path.abspath(__file__))
+include = os.path.join(here, "..", "include")
+eigen = next((d for d in ("/usr/include/eigen3", "/usr/local/include/eigen3") if os.path.isdir(d)), None)
+if not os.path.isdir(include) or eigen is None:
+    raise SystemExit("raycontact: needs the repository's include/ beside python/ and Eigen 3 (apt-get install libeigen3-dev)")
+
+setup(
+    name="raycontact",
+    version="0.1.0",
+    description="Ray-cast collision detection and elastic-foundation cartilage contact (numpy in, numpy out)",
+    license="MIT",
+    packages=["raycontact"],
+    package_data={"raycontact": ["_core.pyi", "py.typed"]},
+    ext_modules=[Pybind11Extension("raycontact._core", ["src/raycontact_python.cpp"],
+                                   include_dirs=[include, eigen], cxx_std=17,
+                                   extra_compile_args=["-O3"], extra_link_args=["-pthread"])],
+    cmdclass={"build_ext": build_ext},
+    install_requires=["numpy"],
+    python_requires=">=3.8",
+    zip_safe=False,
+)

@@ -1,0 +1,251 @@
+"""pytest suite of the raycontact Python module (ctest python_pytest; PYTHONPATH = the build's
+python/ folder). Real knee from RAYCONTACT_KNEE_DIR; CLI from RAYCONTACT_CLI."""
+import json
+import math
+import os
+import re
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import raycontact as rc
+
+KNEE = os.environ.get("RAYCONTACT_KNEE_DIR", os.path.join(os.path.dirname(__file__), "../../data/lenhart2015"))
+
+
+def knee_file(name):
+    return os.path.join(KNEE, f"lenhart2015-R-{name}.stl")
+
+
+@pytest.fixture(scope="module")
+def knee():
+    tibia = rc.read_mesh(knee_file("tibia-cartilage"))
+    femur = rc.read_mesh(knee_file("femur-cartilage"))
+    cfg = rc.ContactConfig(law="linear", min_proximity=0.0, max_proximity=0.02)
+    layer = rc.Layer(youngs_modulus=10e6, poissons_ratio=0.45, thickness=0.003)
+    return tibia, femur, rc.ContactPair(tibia, femur, layer, layer, cfg)
+
+
+def lift(dy, angle=0.0):
+    """Tibia raised by dy (m) and turned by `angle` (rad) about the femur's z axis."""
+    c, s = math.cos(angle), math.sin(angle)
+    p = np.eye(4)
+    p[:2, :2] = [[c, -s], [s, c]]
+    p[1, 3] = dy
+    return p
+
+
+def test_python_equals_cli_on_the_real_knee(knee):
+    cli = os.environ.get("RAYCONTACT_CLI")
+    if not cli:
+        pytest.fail("RAYCONTACT_CLI is not set (ctest sets it)")
+    _, _, pair = knee
+    out = subprocess.run([cli, "contact", "--casting", knee_file("tibia-cartilage"), "--target", knee_file("femur-cartilage"),
+                          "--E", "10MPa", "--nu", "0.45", "--thickness", "3mm", "--law", "linear", "--min-proximity", "0",
+                          "--max-proximity", "20mm", "--translate", "0", "1mm", "0", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    c = json.loads(out)["total"]
+    p = pair.evaluate(lift(1e-3)).total
+    assert p.contacting_faces == c["contacting_faces"] > 1000
+    # The CLI prints 10 significant digits: agreement to 1e-9 relative is all the text carries.
+    assert np.allclose(p.force, c["force_N"], rtol=1e-9, atol=1e-9 * np.linalg.norm(p.force))
+    assert p.contact_area == pytest.approx(c["contact_area_m2"], rel=1e-9)
+    assert p.max_pressure == pytest.approx(c["max_pressure_Pa"], rel=1e-9)
+    assert np.allclose(p.center_of_pressure, c["center_of_pressure_m"], rtol=0, atol=1e-11)
+
+
+def test_numpy_round_trip(knee):
+    tibia, femur, pair = knee
+    v, f = tibia.vertices.copy(), tibia.faces
+    assert v.shape == (tibia.vertex_count, 3) and f.shape == (tibia.face_count, 3)
+    again = rc.Mesh(v, f)
+    assert np.array_equal(again.vertices, v) and np.array_equal(again.faces, f)
+    assert np.array_equal(again.areas, tibia.areas) and np.array_equal(again.normals, tibia.normals)
+    # Views are read-only and keep their mesh alive.
+    with pytest.raises(ValueError):
+        tibia.vertices[0, 0] = 1.0
+    view = rc.Mesh(v, f).vertices
+    assert view.shape == v.shape and np.array_equal(view, v)
+    # A pair built from the numpy copy gives the same contact, bit for bit.
+    cfg = rc.ContactConfig(law="linear", min_proximity=0.0, max_proximity=0.02)
+    layer = rc.Layer(thickness=0.003)
+    other = rc.ContactPair(again, rc.Mesh(femur.vertices, femur.faces), layer, layer, cfg)
+    a, b = pair.evaluate(lift(1e-3)), other.evaluate(lift(1e-3))
+    assert np.array_equal(a.pressure, b.pressure) and np.array_equal(a.total.force, b.total.force)
+
+
+def test_per_face_arrays_are_views_that_outlive_the_report(knee):
+    _, _, pair = knee
+    pressure = pair.evaluate(lift(1e-3)).pressure  # the report itself is gone
+    assert pressure.shape == (pair.casting.face_count,) and not pressure.flags.writeable
+    assert pressure.max() > 1e6 and pressure.min() == 0.0
+
+
+def test_batch_equals_a_loop_of_singles(knee):
+    _, _, pair = knee
+    poses = np.stack([lift(0.4e-3 + 0.1e-3 * i, 0.01 * i) for i in range(12)])
+    batch = pair.evaluate_many(poses, threads=2, fields=True)
+    for pose, b in zip(poses, batch):
+        s = pair.evaluate(pose)
+        assert b.total.contacting_faces == s.total.contacting_faces
+        assert np.array_equal(b.total.force, s.total.force) and np.array_equal(b.total.moment, s.total.moment)
+        assert np.array_equal(b.pressure, s.pressure) and np.array_equal(b.target_face, s.target_face)
+    assert not pair.evaluate_many(poses[:2])[0]._r.has_fields  # default: summaries only
+    with pytest.raises(rc.Error, match="no per-face arrays"):
+        _ = pair.evaluate_many(poses[:1])[0].pressure
+
+
+def test_threads_and_cache_do_not_change_results(knee):
+    _, _, pair = knee
+    cache = rc.Cache()
+    ref = pair.evaluate(lift(1e-3))
+    for threads in (0, 2):
+        r = pair.evaluate(lift(1e-3), cache, threads=threads)
+        assert np.array_equal(r.pressure, ref.pressure) and np.array_equal(r.total.force, ref.total.force)
+    assert pair.evaluate(lift(1e-3), cache).cache_seeds > 1000
+
+
+def test_regions_sum_to_the_total():
+    k = rc.synthetic_knee(2.6)
+    assert k.tibia_region.shape == (k.tibia_cartilage.face_count,)
+    layer = rc.Layer(youngs_modulus=5e6, thickness=0.003)
+    pair = rc.ContactPair(k.tibia_cartilage, k.femur_cartilage, layer, layer, rc.ContactConfig(),
+                          casting_thickness=k.tibia_thickness, target_thickness=k.femur_thickness,
+                          regions=k.tibia_region)
+    assert pair.region_count == 2
+    r = pair.evaluate(lift(1e-3))
+    assert len(r.regions) == 2
+    assert r.regions[0].contacting_faces + r.regions[1].contacting_faces == r.total.contacting_faces > 100
+    assert np.allclose(r.regions[0].force + r.regions[1].force, r.total.force, rtol=1e-12)
+    assert -r.regions[0].force[1] > -r.regions[1].force[1]  # medial (0) carries more
+    d = r.to_dict()
+    json.dumps(d)  # plain values
+    assert d["total"]["contacting_faces"] == r.total.contacting_faces
+
+
+def test_bone_thickness_matches_the_generating_field():
+    k = rc.synthetic_knee(2.6)
+    pair = rc.ContactPair(k.tibia_cartilage, k.femur_cartilage, casting_bone=k.tibia_bone,
+                          target_bone=k.femur_bone)
+    # Bone rays measure the generating thickness to 0.04 mm (the C++ test's tolerance).
+    assert np.max(np.abs(pair.casting_thickness - k.tibia_thickness)) < 4e-5
+    assert pair.thickness_rays["casting_missed"] == 0
+
+
+def test_stiffness_matches_central_differences(knee):
+    _, _, pair = knee
+    pose = lift(1e-3)
+    K = pair.stiffness(pose)
+    assert K.shape == (6, 6)
+    h = 1e-7
+    up, down = pair.evaluate(lift(1e-3 + h)).total.force, pair.evaluate(lift(1e-3 - h)).total.force
+    fd = (up - down) / (2 * h)  # column of a translation along y
+    assert np.linalg.norm(K[:3, 1] - fd) <= 2e-3 * np.linalg.norm(fd)
+
+
+def test_no_contact_reports_no_centre_of_pressure(knee):
+    _, _, pair = knee
+    r = pair.evaluate(lift(-0.03))
+    assert r.total.contacting_faces == 0 and r.total.center_of_pressure is None
+    assert np.array_equal(r.total.force, np.zeros(3))
+
+
+def test_bad_input_raises_with_the_message(knee, tmp_path):
+    tibia, femur, pair = knee
+    with pytest.raises(rc.Error, match=r"Poisson's ratio must be in \(-1, 0.5\)"):
+        rc.Layer(poissons_ratio=0.5)
+    with pytest.raises(rc.Error, match="cannot open"):
+        rc.read_mesh(str(tmp_path / "missing.stl"))
+    trunc = tmp_path / "trunc.stl"
+    trunc.write_bytes(open(knee_file("tibia-cartilage"), "rb").read()[:1000])
+    with pytest.raises(rc.Error, match="trunc.stl"):
+        rc.read_mesh(str(trunc))
+    v = tibia.vertices.copy()
+    v[5, 1] = np.nan
+    with pytest.raises(rc.Error, match="vertex 5 has a non-finite"):
+        rc.ContactPair(rc.Mesh(v, tibia.faces), femur)
+    with pytest.raises(rc.Error, match="references vertex"):
+        rc.Mesh(v[:10], tibia.faces)
+    with pytest.raises(rc.Error, match=r"expected a \(4, 4\) array"):
+        pair.evaluate(np.eye(3))
+    with pytest.raises(rc.Error, match="not orthonormal"):
+        pair.evaluate(np.diag([1.1, 1.0, 1.0, 1.0]))
+    with pytest.raises(rc.Error, match="NaN"):
+        pair.evaluate(np.full((4, 4), np.nan))
+    with pytest.raises(rc.Error, match="law must be 'log' or 'linear'"):
+        rc.ContactConfig(law="quadratic")
+    with pytest.raises(rc.Error, match="max_proximity"):
+        rc.ContactPair(tibia, femur, config=rc.ContactConfig(min_proximity=0.01, max_proximity=0.0))
+    with pytest.raises(rc.Error, match="regions: expected one label per casting face"):
+        rc.ContactPair(tibia, femur, regions=np.zeros(3, dtype=int))
+    with pytest.raises(rc.Error, match="units must be"):
+        rc.read_mesh(knee_file("tibia-cartilage"), units="inch")
+
+
+def test_write_vtp_and_read_it_back(knee, tmp_path):
+    tibia, _, pair = knee
+    r = pair.evaluate(lift(1e-3))
+    path = tmp_path / "tibia.vtp"
+    rc.write_vtp(str(path), tibia, lift(1e-3), {"pressure_Pa": r.pressure, "depth_m": r.depth})
+    text = path.read_text(errors="replace")
+    assert 'Name="pressure_Pa"' in text and 'Name="depth_m"' in text
+    back = rc.read_mesh(str(path))
+    assert back.face_count == tibia.face_count
+    assert np.allclose(back.vertices[:, 1], tibia.vertices[:, 1] + 1e-3, atol=1e-12)
+    with pytest.raises(rc.Error, match="cell array 'short'"):
+        rc.write_vtp(str(path), tibia, None, {"short": np.zeros(3)})
+
+
+def test_diagnose_reports_quality_and_unit_warnings(knee):
+    tibia, _, _ = knee
+    d = rc.diagnose(tibia)
+    assert d["faces"] == 8602 and d["boundary_edges"] == 300 and d["inconsistent_edges"] == 0
+    assert 3.5 < d["density_per_mm2"] < 5.0 and 0 < d["q_min"] <= d["q_p05"] <= d["q_median"] <= 1
+    mm_as_m = rc.Mesh(tibia.vertices * 1000.0, tibia.faces)
+    assert any("millimetre file read as metres" in w for w in rc.diagnose(mm_as_m)["warnings"])
+
+
+def test_the_gil_is_released_during_a_long_evaluation(knee):
+    _, _, pair = knee
+    poses = np.stack([lift(1e-3)] * 400)
+    ticks, stop = [0], threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks[0] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.05)
+    before = ticks[0]
+    t0 = time.perf_counter()
+    pair.evaluate_many(poses, threads=1)
+    elapsed = time.perf_counter() - t0
+    during = ticks[0] - before
+    stop.set()
+    t.join()
+    assert elapsed > 0.1  # long enough to tell
+    # With the GIL held the counter could not move at all during the call; released, it counts
+    # at Python speed (millions per second; 10,000 leaves a wide margin on a loaded machine).
+    assert during > 10000, f"{during} ticks in {elapsed:.2f} s"
+
+
+def test_gpu_batch_equals_the_cpu_or_says_why_not(knee):
+    _, _, pair = knee
+    poses = np.stack([lift(0.5e-3 + 0.1e-3 * i) for i in range(8)])
+    if not rc.cuda_available():
+        # No device (CI) or no CUDA back end: a clear error naming the reason, never a silent CPU run.
+        with pytest.raises(rc.Error, match=re.escape("device='cuda': " + rc.cuda_status())):
+            pair.evaluate_many(poses, device="cuda")
+        return
+    gpu, cpu = pair.evaluate_many(poses, device="cuda"), pair.evaluate_many(poses)
+    for g, c in zip(gpu, cpu):
+        assert g.total.contacting_faces == c.total.contacting_faces
+        assert np.allclose(g.total.force, c.total.force, rtol=1e-9, atol=1e-9 * np.linalg.norm(c.total.force))
+    with pytest.raises(rc.Error, match="summaries only"):
+        pair.evaluate_many(poses, device="cuda", fields=True)
+    with pytest.raises(rc.Error, match="device must be"):
+        pair.evaluate_many(poses, device="tpu")
