@@ -22,7 +22,7 @@ using BlockReduce = cub::BlockReduce<Sums, kThreads, cub::BLOCK_REDUCE_WARP_REDU
 /// One block covers faces blockIdx.x*256 + tid + k*blocks*256 of job blockIdx.y. Each thread
 /// sums its faces, then the block reduces; partials[(job*gridDim.x + block)*slots + region].
 template <class T>
-__global__ void __launch_bounds__(kThreads)
+__global__ void __launch_bounds__(kThreads, 2)  // 2 blocks per SM: at most 128 registers
     contact_kernel(const PairView<T>* pairs, const Job* jobs, const PoseRows<T>* poses,
                    Sums* partials, std::int32_t slots, Counters* counters) {
   __shared__ typename BlockReduce::TempStorage temp;
@@ -32,22 +32,29 @@ __global__ void __launch_bounds__(kThreads)
   const QueryOptions opt{P.k.facing_only};
   std::int32_t* cache =
       job.cache_slot != ~0u ? P.cache + std::size_t(job.cache_slot) * P.n : nullptr;
-  // Per-thread sums: the total, and per region only when there are several.
-  const std::int32_t nreg = P.nreg;
-  Sums tot, racc[kMaxRegions];
-  const Vec3<double> mp = cast<double>(P.moment_point);
+  // Phase 1, the rays: each thread's (at most kFacesPerThread) faces, keeping only what the sums
+  // need. Phase 2 sums them. Keeping the accumulators out of the traversal's live range keeps
+  // the kernel at 128 registers (2 blocks per SM); summing inside the loop took 182.
+  struct FaceResult {
+    std::uint32_t face;
+    T pressure, depth;
+    bool degenerate, hit, seeded, beyond, extrapolated;
+  };
+  FaceResult res[kFacesPerThread];
+  int count = 0;
   QueryStats qs;
   const std::uint32_t stride = P.blocks * kThreads;
-  for (std::uint32_t f = blockIdx.x * kThreads + threadIdx.x; blockIdx.x < P.blocks && f < P.n;
-       f += stride) {
+  for (std::uint32_t f = blockIdx.x * kThreads + threadIdx.x;
+       blockIdx.x < P.blocks && f < P.n && count < kFacesPerThread; f += stride) {
+    FaceResult& fr = res[count++];
+    fr = {f, T(0), T(0), false, false, false, false, false};
     if (!(P.area[f] > T(0))) {
-      tot.add_degenerate();
+      fr.degenerate = true;
       if (cache) cache[f] = -1;
       if (job.fields) P.f_depth[f] = P.f_pressure[f] = P.f_thickness[f] = T(0), P.f_face[f] = -1;
       continue;
     }
-    const Vec3<T> c = rows.point(P.centroid[f]), nn = rows.vector(P.normal[f]);
-    const Ray<T> ray{c, nn};
+    const Ray<T> ray{rows.point(P.centroid[f]), rows.vector(P.normal[f])};
     const std::int32_t cached = cache ? cache[f] : -1;
     const RayHit<T> seed = cached >= 0
                                ? intersect_face(P.tree, ray, P.k.t_min, P.k.t_max, cached, opt)
@@ -60,14 +67,28 @@ __global__ void __launch_bounds__(kThreads)
     if (job.fields)
       P.f_depth[f] = r.depth, P.f_pressure[f] = r.pressure, P.f_thickness[f] = r.thickness,
       P.f_face[f] = r.target_face;
-    tot.add_face(r.target_face >= 0, r.seeded);
-    if (!(r.pressure > T(0))) continue;
-    const double a = double(P.area[f]), p = double(r.pressure), d = double(r.depth);
-    tot.add_contact(a, p, d, cast<double>(c), cast<double>(nn), mp, r.beyond_thickness,
-                    r.extrapolated);
+    fr.pressure = r.pressure, fr.depth = r.depth, fr.hit = r.target_face >= 0, fr.seeded = r.seeded;
+    fr.beyond = r.beyond_thickness, fr.extrapolated = r.extrapolated;
+  }
+  // Phase 2: per-thread sums in face order, the total and, with several regions, each region.
+  const std::int32_t nreg = P.nreg;
+  Sums tot, racc[kMaxRegions];
+  const Vec3<double> mp = cast<double>(P.moment_point);
+  for (int i = 0; i < count; ++i) {
+    const FaceResult& fr = res[i];
+    if (fr.degenerate) {
+      tot.add_degenerate();
+      continue;
+    }
+    tot.add_face(fr.hit, fr.seeded);
+    if (!(fr.pressure > T(0))) continue;
+    const Vec3<double> c = cast<double>(rows.point(P.centroid[fr.face]));
+    const Vec3<double> nn = cast<double>(rows.vector(P.normal[fr.face]));
+    const double a = double(P.area[fr.face]), p = double(fr.pressure), d = double(fr.depth);
+    tot.add_contact(a, p, d, c, nn, mp, fr.beyond, fr.extrapolated);
     if (nreg > 1)
-      racc[P.region ? P.region[f] : 0].add_contact(a, p, d, cast<double>(c), cast<double>(nn), mp,
-                                                   r.beyond_thickness, r.extrapolated);
+      racc[P.region ? P.region[fr.face] : 0].add_contact(a, p, d, c, nn, mp, fr.beyond,
+                                                         fr.extrapolated);
   }
   if (counters) {
     atomicAdd(&counters->boxes_tested, (unsigned long long)qs.boxes_tested);
@@ -78,7 +99,9 @@ __global__ void __launch_bounds__(kThreads)
   Sums* out = partials + (std::size_t(blockIdx.y) * gridDim.x + blockIdx.x) * slots;
   for (int g = 0; g <= nreg; ++g) {
     const bool total = g == nreg || nreg == 1;
-    const Sums block_sum = BlockReduce(temp).Reduce(total ? tot : racc[g], MergeSums{});
+    Sums mine = tot;  // a copy, not `total ? tot : racc[g]`: that takes tot's address and
+    if (!total) mine = racc[g];  // moves it from registers to the stack
+    const Sums block_sum = BlockReduce(temp).Reduce(mine, MergeSums{});
     if (threadIdx.x == 0) out[g] = block_sum;
     __syncthreads();  // temp is reused
   }

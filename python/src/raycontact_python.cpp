@@ -75,7 +75,8 @@ Mesh mesh_from_numpy(const py::handle& vertices, const py::handle& faces) {
   const Array v = Array::ensure(vertices);
   const IndexArray f = IndexArray::ensure(faces);
   if (!v || v.ndim() != 2 || v.shape(1) != 3) throw Error("vertices: expected an (n, 3) array");
-  if (!f || f.ndim() != 2 || f.shape(1) != 3) throw Error("faces: expected an (m, 3) integer array");
+  if (!f || f.ndim() != 2 || f.shape(1) != 3)
+    throw Error("faces: expected an (m, 3) integer array");
   std::vector<Vec3<double>> vs(std::size_t(v.shape(0)));
   auto rv = v.unchecked<2>();
   for (py::ssize_t i = 0; i < v.shape(0); ++i) vs[std::size_t(i)] = {rv(i, 0), rv(i, 1), rv(i, 2)};
@@ -221,9 +222,11 @@ std::vector<PyReport> evaluate_poses(const PyPair& p, const std::vector<Pose<dou
                                      int threads, bool fields) {
   std::vector<PyReport> out(poses.size());
   const ParallelPolicy pol = threads_policy(threads);
-  for_each_range(ParallelPolicy(pol.thread_count(), 1), poses.size(), [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) out[i] = evaluate_one(p, poses[i], nullptr, 1, fields);
-  });
+  for_each_range(ParallelPolicy(pol.thread_count(), 1), poses.size(),
+                 [&](std::size_t b, std::size_t e) {
+                   for (std::size_t i = b; i < e; ++i)
+                     out[i] = evaluate_one(p, poses[i], nullptr, 1, fields);
+                 });
   return out;
 }
 
@@ -235,7 +238,8 @@ double median_seconds(std::vector<double> t) {
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "raycontact: ray-cast OBB/BVH collision detection and elastic-foundation cartilage contact";
+  m.doc() =
+      "raycontact: ray-cast OBB/BVH collision detection and elastic-foundation cartilage contact";
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -256,29 +260,35 @@ PYBIND11_MODULE(_core, m) {
           },
           py::arg("path"), py::arg("scale") = 1.0,
           "Reads STL (binary or ASCII), OBJ or VTP; scale=1e-3 for files in millimetres.")
-      .def_property_readonly("vertices", [](py::object self) {
-        const Mesh& me = self.cast<const Mesh&>();
-        return view(&me.vertices().data()->x, me.vertex_count(), 3, self);
-      })
-      .def_property_readonly("faces", [](const Mesh& me) {
-        py::array_t<std::int64_t> f({py::ssize_t(me.face_count()), py::ssize_t(3)});
-        auto w = f.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < me.face_count(); ++i)
-          for (int k = 0; k < 3; ++k) w(py::ssize_t(i), k) = me.faces()[i][std::size_t(k)];
-        return f;
-      })
-      .def_property_readonly("centroids", [](py::object self) {
-        const Mesh& me = self.cast<const Mesh&>();
-        return view(&me.centroids().data()->x, me.face_count(), 3, self);
-      })
-      .def_property_readonly("normals", [](py::object self) {
-        const Mesh& me = self.cast<const Mesh&>();
-        return view(&me.normals().data()->x, me.face_count(), 3, self);
-      })
-      .def_property_readonly("areas", [](py::object self) {
-        const Mesh& me = self.cast<const Mesh&>();
-        return view(me.areas().data(), me.face_count(), 1, self);
-      })
+      .def_property_readonly("vertices",
+                             [](py::object self) {
+                               const Mesh& me = self.cast<const Mesh&>();
+                               return view(&me.vertices().data()->x, me.vertex_count(), 3, self);
+                             })
+      .def_property_readonly(
+          "faces",
+          [](const Mesh& me) {
+            py::array_t<std::int64_t> f({py::ssize_t(me.face_count()), py::ssize_t(3)});
+            auto w = f.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < me.face_count(); ++i)
+              for (int k = 0; k < 3; ++k) w(py::ssize_t(i), k) = me.faces()[i][std::size_t(k)];
+            return f;
+          })
+      .def_property_readonly("centroids",
+                             [](py::object self) {
+                               const Mesh& me = self.cast<const Mesh&>();
+                               return view(&me.centroids().data()->x, me.face_count(), 3, self);
+                             })
+      .def_property_readonly("normals",
+                             [](py::object self) {
+                               const Mesh& me = self.cast<const Mesh&>();
+                               return view(&me.normals().data()->x, me.face_count(), 3, self);
+                             })
+      .def_property_readonly("areas",
+                             [](py::object self) {
+                               const Mesh& me = self.cast<const Mesh&>();
+                               return view(me.areas().data(), me.face_count(), 1, self);
+                             })
       .def_property_readonly("face_count", &Mesh::face_count)
       .def_property_readonly("vertex_count", &Mesh::vertex_count)
       .def("__repr__", [](const Mesh& me) {
@@ -286,7 +296,8 @@ PYBIND11_MODULE(_core, m) {
                std::to_string(me.face_count()) + " faces>";
       });
 
-  py::class_<Layer<double>>(m, "Layer", "A cartilage layer: E (Pa), Poisson's ratio, thickness (m).")
+  py::class_<Layer<double>>(m, "Layer",
+                            "A cartilage layer: E (Pa), Poisson's ratio, thickness (m).")
       .def(py::init([](double E, double nu, double h) {
              Layer<double> l{E, nu, h};
              validate(l, "layer");
@@ -316,12 +327,14 @@ PYBIND11_MODULE(_core, m) {
            py::arg("min_proximity") = -0.01, py::arg("max_proximity") = 0.01,
            py::arg("log_limit") = 0.95, py::arg("facing_only") = false,
            py::arg("moment_point") = py::make_tuple(0.0, 0.0, 0.0))
-      .def_property_readonly("law", [](const ContactConfig<double>& c) {
-        return c.law == PressureLaw::linear ? "linear" : "log";
-      })
-      .def_property_readonly("layers", [](const ContactConfig<double>& c) {
-        return c.layers == LayerModel::lumped ? "lumped" : "two_layer";
-      })
+      .def_property_readonly("law",
+                             [](const ContactConfig<double>& c) {
+                               return c.law == PressureLaw::linear ? "linear" : "log";
+                             })
+      .def_property_readonly("layers",
+                             [](const ContactConfig<double>& c) {
+                               return c.layers == LayerModel::lumped ? "lumped" : "two_layer";
+                             })
       .def_readonly("min_proximity", &ContactConfig<double>::min_proximity)
       .def_readonly("max_proximity", &ContactConfig<double>::max_proximity)
       .def_readonly("log_limit", &ContactConfig<double>::log_limit)
@@ -335,30 +348,37 @@ PYBIND11_MODULE(_core, m) {
       .def("clear", [](PyCache& c) { c.cache.clear(); });
 
   py::class_<PyReport>(m, "_Report")
-      .def_property_readonly("_total", [](const PyReport& r) { return summary_dict(r.report.total); })
+      .def_property_readonly("_total",
+                             [](const PyReport& r) { return summary_dict(r.report.total); })
       .def_property_readonly("_regions",
                              [](const PyReport& r) {
                                py::list l;
                                for (const auto& s : r.report.regions) l.append(summary_dict(s));
                                return l;
                              })
-      .def_property_readonly("faces_with_hit", [](const PyReport& r) { return r.report.faces_with_hit; })
+      .def_property_readonly("faces_with_hit",
+                             [](const PyReport& r) { return r.report.faces_with_hit; })
       .def_property_readonly("degenerate_faces_skipped",
                              [](const PyReport& r) { return r.report.degenerate_faces_skipped; })
       .def_property_readonly("cache_seeds", [](const PyReport& r) { return r.report.cache_seeds; })
       .def_property_readonly("has_fields", [](const PyReport& r) { return r.has_fields; })
-      .def_property_readonly("depth", [](py::object self) {
-        const PyReport& r = self.cast<const PyReport&>();
-        return view(r.fields.depth.data(), r.fields.depth.size(), 1, self);
-      })
-      .def_property_readonly("pressure", [](py::object self) {
-        const PyReport& r = self.cast<const PyReport&>();
-        return view(r.fields.pressure.data(), r.fields.pressure.size(), 1, self);
-      })
-      .def_property_readonly("thickness", [](py::object self) {
-        const PyReport& r = self.cast<const PyReport&>();
-        return view(r.fields.thickness.data(), r.fields.thickness.size(), 1, self);
-      })
+      .def_property_readonly("depth",
+                             [](py::object self) {
+                               const PyReport& r = self.cast<const PyReport&>();
+                               return view(r.fields.depth.data(), r.fields.depth.size(), 1, self);
+                             })
+      .def_property_readonly("pressure",
+                             [](py::object self) {
+                               const PyReport& r = self.cast<const PyReport&>();
+                               return view(r.fields.pressure.data(), r.fields.pressure.size(), 1,
+                                           self);
+                             })
+      .def_property_readonly("thickness",
+                             [](py::object self) {
+                               const PyReport& r = self.cast<const PyReport&>();
+                               return view(r.fields.thickness.data(), r.fields.thickness.size(), 1,
+                                           self);
+                             })
       .def_property_readonly("target_face", [](py::object self) {
         const PyReport& r = self.cast<const PyReport&>();
         return view(r.fields.target_face.data(), r.fields.target_face.size(), 1, self);
@@ -371,17 +391,20 @@ PYBIND11_MODULE(_core, m) {
                        py::object casting_thickness, py::object target_thickness,
                        py::object regions, int region_count, int threads) {
              PairFaceData<double> fd;
-             fd.casting_thickness = per_face(casting_thickness, casting.face_count(), "casting_thickness");
-             fd.target_thickness = per_face(target_thickness, target.face_count(), "target_thickness");
+             fd.casting_thickness =
+                 per_face(casting_thickness, casting.face_count(), "casting_thickness");
+             fd.target_thickness =
+                 per_face(target_thickness, target.face_count(), "target_thickness");
              if (!regions.is_none()) {
                const IndexArray a = IndexArray::ensure(regions);
                if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != casting.face_count())
                  throw Error("regions: expected one label per casting face (" +
                              std::to_string(casting.face_count()) + ")");
-               for (py::ssize_t i = 0; i < a.shape(0); ++i) fd.casting_region.push_back(std::int32_t(a.data()[i]));
-               fd.region_count = region_count > 0
-                                     ? region_count
-                                     : 1 + *std::max_element(fd.casting_region.begin(), fd.casting_region.end());
+               for (py::ssize_t i = 0; i < a.shape(0); ++i)
+                 fd.casting_region.push_back(std::int32_t(a.data()[i]));
+               fd.region_count = region_count > 0 ? region_count
+                                                  : 1 + *std::max_element(fd.casting_region.begin(),
+                                                                          fd.casting_region.end());
              }
              auto p = std::make_unique<PyPair>();
              {
@@ -390,13 +413,15 @@ PYBIND11_MODULE(_core, m) {
                require_valid(casting, "casting mesh");
                require_valid(target, "target mesh");
                if (casting_bone) {
-                 if (!fd.casting_thickness.empty()) throw Error("give casting_bone or casting_thickness, not both");
+                 if (!fd.casting_thickness.empty())
+                   throw Error("give casting_bone or casting_thickness, not both");
                  require_valid(*casting_bone, "casting bone");
                  p->casting_th = compute_thickness(pol, casting, build_wide(pol, *casting_bone));
                  fd.casting_thickness = p->casting_th.thickness;
                }
                if (target_bone) {
-                 if (!fd.target_thickness.empty()) throw Error("give target_bone or target_thickness, not both");
+                 if (!fd.target_thickness.empty())
+                   throw Error("give target_bone or target_thickness, not both");
                  require_valid(*target_bone, "target bone");
                  p->target_th = compute_thickness(pol, target, build_wide(pol, *target_bone));
                  fd.target_thickness = p->target_th.thickness;
@@ -426,7 +451,8 @@ PYBIND11_MODULE(_core, m) {
             if (device == "cuda" && fields)
               throw Error("device='cuda' returns summaries only (fields=False)");
             py::gil_scoped_release nogil;
-            return device == "cuda" ? evaluate_poses_gpu(p, ps) : evaluate_poses(p, ps, threads, fields);
+            return device == "cuda" ? evaluate_poses_gpu(p, ps)
+                                    : evaluate_poses(p, ps, threads, fields);
           },
           py::arg("poses"), py::arg("threads"), py::arg("fields"), py::arg("device"))
       .def(
@@ -450,20 +476,26 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("casting", [](const PyPair& p) { return p.pair.casting; })
       .def_property_readonly("target", [](const PyPair& p) { return p.pair.target; })
       .def_property_readonly("region_count", [](const PyPair& p) { return p.pair.region_count; })
-      .def_property_readonly("casting_thickness", [](py::object self) {
-        const PyPair& p = self.cast<const PyPair&>();
-        return view(p.pair.casting_thickness.data(), p.pair.casting_thickness.size(), 1, self);
-      })
-      .def_property_readonly("target_thickness", [](py::object self) {
-        const PyPair& p = self.cast<const PyPair&>();
-        return view(p.pair.target_thickness.data(), p.pair.target_thickness.size(), 1, self);
-      })
-      .def_property_readonly("thickness_rays", [](const PyPair& p) {
-        py::dict d;
-        d["casting_missed"] = p.casting_th.missed, d["casting_clamped"] = p.casting_th.clamped;
-        d["target_missed"] = p.target_th.missed, d["target_clamped"] = p.target_th.clamped;
-        return d;
-      })
+      .def_property_readonly("casting_thickness",
+                             [](py::object self) {
+                               const PyPair& p = self.cast<const PyPair&>();
+                               return view(p.pair.casting_thickness.data(),
+                                           p.pair.casting_thickness.size(), 1, self);
+                             })
+      .def_property_readonly("target_thickness",
+                             [](py::object self) {
+                               const PyPair& p = self.cast<const PyPair&>();
+                               return view(p.pair.target_thickness.data(),
+                                           p.pair.target_thickness.size(), 1, self);
+                             })
+      .def_property_readonly(
+          "thickness_rays",
+          [](const PyPair& p) {
+            py::dict d;
+            d["casting_missed"] = p.casting_th.missed, d["casting_clamped"] = p.casting_th.clamped;
+            d["target_missed"] = p.target_th.missed, d["target_clamped"] = p.target_th.clamped;
+            return d;
+          })
       // Timings for the overhead benchmark (python/bench_overhead.py): the same work timed in C++.
       .def("_cpp_evaluate_seconds",
            [](const PyPair& p, py::object pose, int repeats) {
@@ -474,7 +506,8 @@ PYBIND11_MODULE(_core, m) {
              for (int i = 0; i < std::max(1, repeats); ++i) {
                const auto t0 = std::chrono::steady_clock::now();
                (void)evaluate(seq, p.pair, ps, f);
-               t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+               t.push_back(
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
              }
              return median_seconds(t);
            })
@@ -500,7 +533,9 @@ PYBIND11_MODULE(_core, m) {
         std::vector<VtpCellArray> cells;
         for (auto item : arrays) {
           const Array a = Array::ensure(item.second);
-          if (!a) throw Error("write_vtp: array '" + py::str(item.first).cast<std::string>() + "' is not numeric");
+          if (!a)
+            throw Error("write_vtp: array '" + py::str(item.first).cast<std::string>() +
+                        "' is not numeric");
           const int comps = a.ndim() == 2 ? int(a.shape(1)) : 1;
           cells.push_back({py::str(item.first).cast<std::string>(),
                            std::vector<double>(a.data(), a.data() + a.size()), comps});
@@ -523,7 +558,8 @@ PYBIND11_MODULE(_core, m) {
         d["femur_cartilage"] = k.femur_cartilage, d["femur_bone"] = k.femur_bone;
         d["tibia_cartilage"] = k.tibia_cartilage, d["tibia_bone"] = k.tibia_bone;
         d["patella_cartilage"] = k.patella_cartilage, d["patella_bone"] = k.patella_bone;
-        d["femur_thickness"] = arr(k.femur_thickness), d["tibia_thickness"] = arr(k.tibia_thickness);
+        d["femur_thickness"] = arr(k.femur_thickness),
+        d["tibia_thickness"] = arr(k.tibia_thickness);
         d["patella_thickness"] = arr(k.patella_thickness);
         d["tibia_region"] = arr(k.tibia_region), d["femur_region"] = arr(k.femur_region);
         d["patella_origin"] = vec(k.patella_origin);
@@ -539,11 +575,14 @@ PYBIND11_MODULE(_core, m) {
         o["vertices"] = d.vertices, o["faces"] = d.faces, o["area"] = d.area;
         o["density_per_mm2"] = d.density_per_mm2;
         o["edge_min"] = d.edge_min, o["edge_mean"] = d.edge_mean, o["edge_max"] = d.edge_max;
-        o["edge_cv"] = d.edge_cv, o["q_min"] = d.q_min, o["q_p05"] = d.q_p05, o["q_median"] = d.q_median;
+        o["edge_cv"] = d.edge_cv, o["q_min"] = d.q_min, o["q_p05"] = d.q_p05,
+        o["q_median"] = d.q_median;
         o["min_angle_deg"] = d.min_angle_deg, o["bbox_diagonal"] = d.bbox_diagonal;
-        o["degenerate_faces"] = d.degenerate_faces, o["non_finite_vertices"] = d.non_finite_vertices;
+        o["degenerate_faces"] = d.degenerate_faces,
+        o["non_finite_vertices"] = d.non_finite_vertices;
         o["unused_vertices"] = d.unused_vertices, o["boundary_edges"] = d.boundary_edges;
-        o["non_manifold_edges"] = d.non_manifold_edges, o["inconsistent_edges"] = d.inconsistent_edges;
+        o["non_manifold_edges"] = d.non_manifold_edges,
+        o["inconsistent_edges"] = d.inconsistent_edges;
         o["duplicate_faces"] = d.duplicate_faces, o["warnings"] = d.warnings;
         return o;
       },
