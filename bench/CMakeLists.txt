@@ -2,7 +2,7 @@
 add_executable(raycontact_harness harness/raycontact_harness.cpp)
 set_target_properties(raycontact_harness PROPERTIES OUTPUT_NAME raycontact-harness)
 target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact raycontact_warnings)
-include(RaycontactPlotPython)
+include(RaycontactPython)
 target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
                            RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py"
                            RAYCONTACT_PLOT_PYTHON="${RAYCONTACT_PLOT_PYTHON}")

@@ -32,7 +32,7 @@ endif()
 # The gait example (issue 7): quasi-static knee mechanics over a walking cycle.
 add_executable(gait gait/gait.cpp)
 target_link_libraries(gait PRIVATE raycontact::raycontact raycontact_warnings)
-include(RaycontactPlotPython)
+include(RaycontactPython)
 target_compile_definitions(gait PRIVATE RAYCONTACT_GAIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gait"
                            RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_PLOT_PYTHON="${RAYCONTACT_PLOT_PYTHON}")
 # The real knee (--real-knee) reads OpenSim XML through pugixml (Debian libpugixml-dev), if found.

@@ -3,22 +3,9 @@
 # the interpreter's site-packages under CMAKE_INSTALL_PREFIX by `cmake --install`.
 # The interpreter: the first of Python_EXECUTABLE (set it to override), FindPython3 and
 # /usr/bin/python3 that can import numpy (a pyenv/conda python3 first on PATH may lack it).
+include(RaycontactPython)  # raycontact_python_that_imports
 if(NOT Python_EXECUTABLE)
-  find_package(Python3 COMPONENTS Interpreter QUIET)
-  set(candidates)
-  if(Python3_FOUND)
-    list(APPEND candidates "${Python3_EXECUTABLE}")
-  endif()
-  list(APPEND candidates /usr/bin/python3)
-  foreach(py IN LISTS candidates)
-    if(EXISTS "${py}")
-      execute_process(COMMAND "${py}" -c "import numpy, pybind11" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-      if(rc EQUAL 0)
-        set(Python_EXECUTABLE "${py}")
-        break()
-      endif()
-    endif()
-  endforeach()
+  raycontact_python_that_imports(Python_EXECUTABLE "numpy, pybind11")
 endif()
 if(NOT Python_EXECUTABLE)
   message(STATUS "raycontact: no Python 3 with numpy and pybind11: the Python module is not built "

@@ -1,6 +1,6 @@
 #pragma once
 // Runs a plotting script of the gait example or the harness with the Python found at configure
-// time (cmake/RaycontactPlotPython.cmake), or RAYCONTACT_PYTHON when set; says exactly what to do
+// time (cmake/RaycontactPython.cmake), or RAYCONTACT_PYTHON when set; says exactly what to do
 // when there is none or the script fails. The programs' CSV output never depends on it.
 #include <cstdlib>
 #include <string>
