@@ -35,6 +35,13 @@ rng = np.random.default_rng(1)
 poses = np.repeat(pose[None], a.poses, axis=0)
 poses[:, 1, 3] += rng.uniform(-2e-4, 2e-4, a.poses)
 
+# Check before timing: contact is found, and the batch the timing calls is the loop of singles.
+ref = pair.evaluate(pose)
+assert ref.total.contacting_faces > 1000, ref
+for p, b in zip(poses[:16], pair.evaluate_many(poses[:16], threads=a.threads, fields=True)):
+    s = pair.evaluate(p)
+    assert np.array_equal(b.pressure, s.pressure) and np.array_equal(b.total.force, s.total.force)
+
 py_one, cpp_one, py_many, cpp_many = [], [], [], []
 for _ in range(a.rounds):
     t = []

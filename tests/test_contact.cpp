@@ -256,6 +256,30 @@ TEST_CASE("thickness from a ray to the bone; misses use the fallback and are cou
   CHECK(inside > 0);
   CHECK(th.missed > 0);
   CHECK(th.missed + inside <= cart.face_count());
+  // bone_ray_thickness (the bone mesh itself, wide tree) gives the OBB tree's values exactly.
+  const auto by_mesh = bone_ray_thickness(par, cart, bone, "bone", cfg);
+  CHECK(by_mesh.thickness == th.thickness);
+  CHECK(by_mesh.missed == th.missed);
+  CHECK(by_mesh.clamped == th.clamped);
+  auto broken = bone;
+  std::vector<Vec3<double>> v = broken.vertices();
+  v[2].y = std::nan("");
+  CHECK(test::error_of([&] {
+          (void)bone_ray_thickness(seq, cart, TriangleMesh<double>(v, bone.faces()), "tibia bone");
+        }).find("tibia bone: vertex 2 has a non-finite") != std::string::npos);
+}
+
+TEST_CASE("TriangleMesh::from_eigen refuses vertex indices outside 0 .. 2^32 - 1") {
+  Eigen::Matrix<double, 3, 3> V = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<std::int64_t, 1, 3> F;
+  F << 0, 1, 2;
+  CHECK(TriangleMesh<double>::from_eigen(V, F).face_count() == 1);
+  F << 0, 1, (std::int64_t(1) << 32) + 2;  // would wrap to vertex 2 as a 32-bit index
+  CHECK(test::error_of([&] { (void)TriangleMesh<double>::from_eigen(V, F); })
+            .find("triangle 0 has vertex index 4294967298") != std::string::npos);
+  F << 0, -1, 2;
+  CHECK(test::error_of([&] { (void)TriangleMesh<double>::from_eigen(V, F); })
+            .find("vertex index -1") != std::string::npos);
 }
 
 TEST_CASE("bad parameters and inputs are rejected with a clear message") {

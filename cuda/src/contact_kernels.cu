@@ -99,9 +99,7 @@ __global__ void __launch_bounds__(kThreads, 2)  // 2 blocks per SM: at most 128 
   Sums* out = partials + (std::size_t(blockIdx.y) * gridDim.x + blockIdx.x) * slots;
   for (int g = 0; g <= nreg; ++g) {
     const bool total = g == nreg || nreg == 1;
-    Sums mine = tot;  // a copy, not `total ? tot : racc[g]`: that takes tot's address and
-    if (!total) mine = racc[g];  // moves it from registers to the stack
-    const Sums block_sum = BlockReduce(temp).Reduce(mine, MergeSums{});
+    const Sums block_sum = BlockReduce(temp).Reduce(total ? tot : racc[g], MergeSums{});
     if (threadIdx.x == 0) out[g] = block_sum;
     __syncthreads();  // temp is reused
   }

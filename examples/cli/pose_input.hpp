@@ -1,6 +1,6 @@
 #pragma once
 // Pose input of the `raycontact contact` command: 4x4 pose files, checked and refused with the
-// reason, and OpenSim CustomJoint coordinates of a knee (Z-X-Y, flexion with coefficient -1).
+// reason (--joint-zxy uses examples/common/knee_joint.hpp).
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -88,21 +88,6 @@ inline Pose<double> parse_pose_text(const std::string& text, const std::string& 
   pose.linear() = R;
   pose.translation() = m.topRightCorner<3, 1>() * length_scale;
   return pose;
-}
-
-/// The pose of an OpenSim CustomJoint child frame in its parent frame with the knee_r spatial
-/// transform of the Lenhart / OpenSim JAM knee: rotation Rz(-flexion) Rx(adduction) Ry(rotation)
-/// (body-fixed; flexion has coefficient -1 in the model), then the translation (tx, ty, tz) in the
-/// parent frame. Angles in radians, lengths in metres; no parent/child offset frames (the knee_r
-/// joint has none).
-inline Pose<double> joint_zxy_pose(double flexion, double adduction, double rotation,
-                                   const Eigen::Vector3d& translation) {
-  Pose<double> p = Pose<double>::Identity();
-  p.translate(translation);
-  p.rotate(Eigen::AngleAxisd(-flexion, Eigen::Vector3d::UnitZ()));
-  p.rotate(Eigen::AngleAxisd(adduction, Eigen::Vector3d::UnitX()));
-  p.rotate(Eigen::AngleAxisd(rotation, Eigen::Vector3d::UnitY()));
-  return p;
 }
 
 }  // namespace raycontact::cli

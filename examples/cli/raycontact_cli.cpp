@@ -20,6 +20,7 @@
 #include <raycontact/raycontact.hpp>
 #include <raycontact/synthetic.hpp>
 
+#include "../common/knee_joint.hpp"
 #include "pose_input.hpp"
 
 namespace {
@@ -205,15 +206,13 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
   const ReadOptions ro{o.units};
   PairFaceData<double> face_data;
   if (!o.casting_bone.empty()) {
-    const auto bone = read_mesh<double>(o.casting_bone, ro);
-    require_valid(bone, o.casting_bone);
-    run.casting_th = compute_thickness(policy, casting, build_wide(policy, bone));
+    run.casting_th =
+        bone_ray_thickness(policy, casting, read_mesh<double>(o.casting_bone, ro), o.casting_bone);
     face_data.casting_thickness = run.casting_th.thickness;
   }
   if (!o.target_bone.empty()) {
-    const auto bone = read_mesh<double>(o.target_bone, ro);
-    require_valid(bone, o.target_bone);
-    run.target_th = compute_thickness(policy, target, build_wide(policy, bone));
+    run.target_th =
+        bone_ray_thickness(policy, target, read_mesh<double>(o.target_bone, ro), o.target_bone);
     face_data.target_thickness = run.target_th.thickness;
   }
   if (!o.regions.empty()) {
@@ -460,9 +459,9 @@ ContactOptions parse_contact(Args& a) {
     Eigen::Vector3d t;
     for (int k = 0; k < 3; ++k)
       t[k] = parse_quantity("--joint-zxy", (*joint)[std::size_t(3 + k)], o.units, true);
-    o.pose = cli::joint_zxy_pose(parse_number("--joint-zxy", (*joint)[0]) * d,
-                                 parse_number("--joint-zxy", (*joint)[1]) * d,
-                                 parse_number("--joint-zxy", (*joint)[2]) * d, t);
+    o.pose = apps::knee_joint_pose(parse_number("--joint-zxy", (*joint)[0]) * d,
+                                   parse_number("--joint-zxy", (*joint)[1]) * d,
+                                   parse_number("--joint-zxy", (*joint)[2]) * d, t);
   } else {
     Eigen::Vector3d tr = Eigen::Vector3d::Zero();
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();

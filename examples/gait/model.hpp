@@ -12,6 +12,8 @@
 
 #include <raycontact/contact.hpp>
 
+#include "../common/knee_joint.hpp"
+
 namespace gait {
 
 using Vec3 = Eigen::Vector3d;
@@ -25,12 +27,7 @@ enum Body : int { femur = 0, tibia = 1, patella = 2 };
 /// then internal rotation about the new y, body-fixed) and translated by offset + (q3, q4, q5) in
 /// the parent frame. q: flexion, adduction, rotation (rad), tx, ty, tz (m).
 inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
-  Pose p = Pose::Identity();
-  p.translate(offset + q.tail<3>());
-  p.rotate(Eigen::AngleAxisd(-q[0], Vec3::UnitZ()));
-  p.rotate(Eigen::AngleAxisd(q[1], Vec3::UnitX()));
-  p.rotate(Eigen::AngleAxisd(q[2], Vec3::UnitY()));
-  return p;
+  return raycontact::apps::knee_joint_pose(q[0], q[1], q[2], offset + q.tail<3>());
 }
 
 /// Blankevoort & Huiskes (1991) ligament law, as OpenSim JAM's Blankevoort1991Ligament: zero in

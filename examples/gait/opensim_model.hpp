@@ -396,8 +396,7 @@ inline Model make_lenhart_model(const std::string& dir) {
              patella_b = stl("patella-bone");
   auto thickness = [](const raycontact::TriangleMesh<double>& c,
                       const raycontact::TriangleMesh<double>& bone) {
-    const auto tree = raycontact::build<raycontact::Aabb<double>>(raycontact::seq, bone);
-    return raycontact::compute_thickness(raycontact::seq, c, tree).thickness;
+    return raycontact::bone_ray_thickness(raycontact::seq, c, bone).thickness;
   };
   const auto cfg = gait_contact_config();
   std::vector<std::int32_t> compartment;  // 0 medial (z < 0), 1 lateral

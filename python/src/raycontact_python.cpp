@@ -7,13 +7,11 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <raycontact/raycontact.hpp>
@@ -32,22 +30,37 @@ using Pair = ContactPair<double>;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
 
-/// A (4,4) numpy array as a pose; refuses other shapes (the library checks rigidity).
+/// 16 row-major numbers as a pose: finite, bottom row 0 0 0 1 (evaluate checks the rotation).
+Pose<double> pose_from_rows(const double* m, const std::string& who) {
+  Pose<double> p;
+  p.matrix() = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(m);
+  if (!p.matrix().allFinite()) throw Error(who + ": the pose has NaN or Inf entries");
+  if (!((p.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().sum() <= 1e-9))
+    throw Error(who + ": the bottom row must be 0 0 0 1");
+  return p;
+}
+
+/// A (4,4) numpy array as a pose.
 Pose<double> to_pose(const py::handle& obj) {
   const Array a = Array::ensure(obj);
   if (!a || a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
     throw Error("pose: expected a (4, 4) array (row-major casting-to-target transform)");
-  Pose<double> p;
-  auto r = a.unchecked<2>();
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) p.matrix()(i, j) = r(i, j);
-  if (!p.matrix().allFinite()) throw Error("pose: the pose has NaN or Inf entries");
-  if (!(std::abs(r(3, 0)) + std::abs(r(3, 1)) + std::abs(r(3, 2)) + std::abs(r(3, 3) - 1) <= 1e-9))
-    throw Error("pose: the bottom row must be 0 0 0 1");
-  return p;
+  return pose_from_rows(a.data(), "pose");
 }
 
-Vec3<double> to_vec3(const py::handle& obj, const char* what) {
+/// An (N,4,4) numpy array as N poses.
+std::vector<Pose<double>> poses_from(const py::handle& obj) {
+  const Array a = Array::ensure(obj);
+  if (!a || a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
+    throw Error("poses: expected an (N, 4, 4) array");
+  std::vector<Pose<double>> out;
+  out.reserve(std::size_t(a.shape(0)));
+  for (py::ssize_t n = 0; n < a.shape(0); ++n)
+    out.push_back(pose_from_rows(a.data() + 16 * n, "poses[" + std::to_string(n) + "]"));
+  return out;
+}
+
+Vec3<double> vec3_from(const py::handle& obj, const char* what) {
   const Array a = Array::ensure(obj);
   if (!a || a.size() != 3) throw Error(std::string(what) + ": expected 3 numbers");
   const double* d = a.data();
@@ -71,25 +84,17 @@ py::array view(const X* data, std::size_t n, std::size_t cols, py::handle owner)
   return a;
 }
 
+/// From (n, 3) vertices and (m, 3) integer faces, through TriangleMesh::from_eigen (index checks).
 Mesh mesh_from_numpy(const py::handle& vertices, const py::handle& faces) {
+  using RowsD = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  using RowsI = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const Array v = Array::ensure(vertices);
   const IndexArray f = IndexArray::ensure(faces);
   if (!v || v.ndim() != 2 || v.shape(1) != 3) throw Error("vertices: expected an (n, 3) array");
   if (!f || f.ndim() != 2 || f.shape(1) != 3)
     throw Error("faces: expected an (m, 3) integer array");
-  std::vector<Vec3<double>> vs(std::size_t(v.shape(0)));
-  auto rv = v.unchecked<2>();
-  for (py::ssize_t i = 0; i < v.shape(0); ++i) vs[std::size_t(i)] = {rv(i, 0), rv(i, 1), rv(i, 2)};
-  std::vector<Mesh::Face> fs(std::size_t(f.shape(0)));
-  auto rf = f.unchecked<2>();
-  for (py::ssize_t i = 0; i < f.shape(0); ++i)
-    for (int k = 0; k < 3; ++k) {
-      if (rf(i, k) < 0 || rf(i, k) > 0xffffffffll)
-        throw Error("faces: triangle " + std::to_string(i) + " has vertex index " +
-                    std::to_string(rf(i, k)));
-      fs[std::size_t(i)][std::size_t(k)] = std::uint32_t(rf(i, k));
-    }
-  return Mesh(std::move(vs), std::move(fs));
+  return Mesh::from_eigen(Eigen::Map<const RowsD>(v.data(), v.shape(0), 3),
+                          Eigen::Map<const RowsI>(f.data(), f.shape(0), 3));
 }
 
 std::vector<double> per_face(const py::handle& obj, std::size_t n, const char* what) {
@@ -187,33 +192,11 @@ ParallelPolicy threads_policy(int threads) {
 
 PyReport evaluate_one(const PyPair& p, const Pose<double>& pose, ContactCache* cache, int threads,
                       bool fields) {
-  PyReport r;
-  if (threads == 1)
-    r.report = evaluate(seq, p.pair, pose, r.fields, cache);
-  else
-    r.report = evaluate(threads_policy(threads), p.pair, pose, r.fields, cache);
+  PyReport r;  // one thread: the policy runs on the calling thread, as seq
+  r.report = evaluate(threads_policy(threads), p.pair, pose, r.fields, cache);
   r.has_fields = fields;
   if (!fields) r.fields = {};
   return r;
-}
-
-std::vector<Pose<double>> poses_from(const py::handle& obj) {
-  const Array a = Array::ensure(obj);
-  if (!a || a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
-    throw Error("poses: expected an (N, 4, 4) array");
-  std::vector<Pose<double>> out(std::size_t(a.shape(0)));
-  auto r = a.unchecked<3>();
-  for (py::ssize_t n = 0; n < a.shape(0); ++n) {
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) out[std::size_t(n)].matrix()(i, j) = r(n, i, j);
-    if (!out[std::size_t(n)].matrix().allFinite())
-      throw Error("poses[" + std::to_string(n) + "]: the pose has NaN or Inf entries");
-    if (!(std::abs(r(n, 3, 0)) + std::abs(r(n, 3, 1)) + std::abs(r(n, 3, 2)) +
-              std::abs(r(n, 3, 3) - 1) <=
-          1e-9))
-      throw Error("poses[" + std::to_string(n) + "]: the bottom row must be 0 0 0 1");
-  }
-  return out;
 }
 
 /// Poses spread over `threads` host threads (each pose evaluated sequentially, in its own fields);
@@ -320,7 +303,7 @@ PYBIND11_MODULE(_core, m) {
              c.max_proximity = max_proximity;
              c.log_limit = log_limit;
              c.facing_only = facing_only;
-             c.moment_point = to_vec3(moment_point, "moment_point");
+             c.moment_point = vec3_from(moment_point, "moment_point");
              return c;
            }),
            py::kw_only(), py::arg("law") = "log", py::arg("layers") = "lumped",
@@ -415,15 +398,13 @@ PYBIND11_MODULE(_core, m) {
                if (casting_bone) {
                  if (!fd.casting_thickness.empty())
                    throw Error("give casting_bone or casting_thickness, not both");
-                 require_valid(*casting_bone, "casting bone");
-                 p->casting_th = compute_thickness(pol, casting, build_wide(pol, *casting_bone));
+                 p->casting_th = bone_ray_thickness(pol, casting, *casting_bone, "casting bone");
                  fd.casting_thickness = p->casting_th.thickness;
                }
                if (target_bone) {
                  if (!fd.target_thickness.empty())
                    throw Error("give target_bone or target_thickness, not both");
-                 require_valid(*target_bone, "target bone");
-                 p->target_th = compute_thickness(pol, target, build_wide(pol, *target_bone));
+                 p->target_th = bone_ray_thickness(pol, target, *target_bone, "target bone");
                  fd.target_thickness = p->target_th.thickness;
                }
                p->pair = make_contact_pair(pol, casting, target, cl, tl, cfg, std::move(fd));
@@ -588,7 +569,6 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("mesh"));
 
-  m.def("_hardware_threads", [] { return std::max(1u, std::thread::hardware_concurrency()); });
   m.def("cuda_available", &cuda_available,
         "True when this module has the CUDA back end and the CUDA runtime finds a device.");
   m.def("cuda_status", &cuda_status, "The device's name, or why there is none.");

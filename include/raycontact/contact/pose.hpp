@@ -6,6 +6,7 @@
 
 #include "../core/config.hpp"
 #include "../core/error.hpp"
+#include "../core/scalar_traits.hpp"
 #include "../geometry/vec3.hpp"
 
 namespace raycontact {
@@ -13,13 +14,6 @@ namespace raycontact {
 /// Rigid pose of the casting mesh in the target frame: x_target = pose * x_casting.
 template <class T>
 using Pose = Eigen::Transform<T, 3, Eigen::Isometry>;
-
-/// Tolerance of check_pose on |R^T R - I| (max entry): loose enough for poses written with a few
-/// decimals, tight enough to refuse a scaled or sheared matrix.
-template <class T>
-constexpr T pose_orthonormality_tolerance() {
-  return T(1e-3);
-}
 
 /// Throws Error (prefixed by `who`) unless `pose` is finite with an orthonormal rotation part:
 /// the one check every back end runs before evaluating.
@@ -29,7 +23,7 @@ void check_pose(const Pose<T>& pose, const char* who) {
     throw Error(std::string(who) + ": the pose has NaN or Inf entries");
   const Eigen::Matrix<T, 3, 3> R = pose.linear();
   const T err = (R.transpose() * R - Eigen::Matrix<T, 3, 3>::Identity()).cwiseAbs().maxCoeff();
-  if (!(err < pose_orthonormality_tolerance<T>()))
+  if (!(err < ScalarTraits<T>::pose_orthonormality))
     throw Error(std::string(who) +
                 ": the pose's rotation part is not orthonormal (max |R^T R - I| = " +
                 std::to_string(double(err)) + ")");

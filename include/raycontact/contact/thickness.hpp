@@ -1,8 +1,10 @@
 #pragma once
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "../execution/policy.hpp"
+#include "../mesh/diagnostics.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "../query/nearest_hit.hpp"
 #include "../query/nearest_hit_wide.hpp"
@@ -55,6 +57,18 @@ ThicknessResult<typename TreeT::Scalar> compute_thickness(
   });
   for (char s : status) out.missed += s == 1, out.clamped += s == 2;
   return out;
+}
+
+/// compute_thickness against a bone mesh (in the cartilage's frame): checks the bone (Error naming
+/// `what`), builds its tree with `policy`, casts the rays. Every tree returns the same nearest hit,
+/// so the result does not depend on the tree kind; the wide tree is the fastest.
+template <class Policy, class T>
+ThicknessResult<T> bone_ray_thickness(const ExecutionPolicy<Policy>& policy,
+                                      const TriangleMesh<T>& cartilage, const TriangleMesh<T>& bone,
+                                      const std::string& what = "bone mesh",
+                                      const ThicknessConfig<T>& cfg = {}) {
+  require_valid(bone, what);
+  return compute_thickness(policy, cartilage, build_wide(policy, bone), cfg);
 }
 
 }  // namespace raycontact

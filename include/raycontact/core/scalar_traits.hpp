@@ -20,6 +20,9 @@ struct ScalarTraits<float> {
   static constexpr float barycentric_eps = 1e-6f;
   /// Relative tolerance of the two-layer log-law Newton solve.
   static constexpr float newton_tol = 1e-6f;
+  /// max |R^T R - I| a pose's rotation may have (check_pose): loose enough for poses written with
+  /// a few decimals, tight enough to refuse a scaled or sheared matrix.
+  static constexpr float pose_orthonormality = 1e-3f;
 };
 
 template <>
@@ -28,6 +31,7 @@ struct ScalarTraits<double> {
   static constexpr double box_padding_abs = 1e-15;
   static constexpr double barycentric_eps = 1e-12;
   static constexpr double newton_tol = 1e-13;
+  static constexpr double pose_orthonormality = 1e-3;
 };
 
 template <class T>

@@ -45,8 +45,10 @@ class TriangleMesh {
     std::vector<Face> f(static_cast<std::size_t>(F.rows()));
     for (Eigen::Index i = 0; i < F.rows(); ++i)
       for (int k = 0; k < 3; ++k) {
-        if (F(i, k) < 0)
-          throw Error("triangle " + std::to_string(i) + " has a negative vertex index");
+        if (F(i, k) < 0 || static_cast<std::uint64_t>(F(i, k)) > 0xffffffffull)
+          throw Error("triangle " + std::to_string(i) + " has vertex index " +
+                      std::to_string(static_cast<long long>(F(i, k))) +
+                      " (indices are 0 to 2^32 - 1)");
         f[std::size_t(i)][std::size_t(k)] = static_cast<std::uint32_t>(F(i, k));
       }
     return TriangleMesh(std::move(v), std::move(f));
