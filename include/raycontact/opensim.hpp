@@ -1,0 +1,8 @@
+#pragma once
+/// Module `opensim` (opt-in, beside the core; needs pugixml): OpenSim models (.osim) and tables
+/// (.mot/.sto), forward kinematics, and muscle and ligament path wrapping over the models'
+/// cylinders and ellipsoids. The core never includes it.
+#include "opensim/kinematics.hpp"
+#include "opensim/model.hpp"
+#include "opensim/table.hpp"
+#include "opensim/wrap.hpp"

@@ -1,0 +1,206 @@
+#pragma once
+/// Path wrapping over OpenSim's wrap surfaces, in the surface's own frame: the shortest path from
+/// p to s that stays outside the surface is straight to a tangent point t1, along the surface to
+/// a tangent point t2, straight to s.
+///
+/// - Cylinder (axis z, radius r, finite length): exact. The two tangent planes and the cylinder
+///   unroll into one plane, where the path is straight: the run around the axis is
+///   sqrt(|p_xy|^2 - r^2) + r dtheta + sqrt(|s_xy|^2 - r^2) and the rise is shared in proportion
+///   (a helix on the surface), as OpenSim's WrapCylinder converges to.
+/// - Ellipsoid: the path in the plane through p, s and the centre (exact for a sphere; for an
+///   ellipsoid the true geodesic leaves that plane, which the tests measure).
+///
+/// When to wrap follows OpenSim: never if p or s lies inside; unconstrained (quadrant "all"):
+/// when the straight segment p-s passes through the surface; constrained to a side (quadrant
+/// "x", "-y", ...): when the segment passes through the surface and one end is on that side,
+/// when the ends are on opposite sides and the segment's closest approach is on the wrong side,
+/// or when neither end is on that side. Of the two ways around, a constrained wrap takes the one
+/// whose arc midpoint is on its side, an unconstrained one the shorter.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace raycontact::opensim {
+
+struct WrapPath {
+  bool wrapped = false;
+  Eigen::Vector3d t1 = Eigen::Vector3d::Zero(), t2 = Eigen::Vector3d::Zero();  // surface frame
+  double arc = 0;  // length on the surface from t1 to t2
+  [[nodiscard]] double length(const Eigen::Vector3d& p, const Eigen::Vector3d& s) const {
+    return wrapped ? (t1 - p).norm() + arc + (s - t2).norm() : (s - p).norm();
+  }
+};
+
+namespace detail {
+
+constexpr double kTwoPi = 6.283185307179586476925;
+
+inline double wrap_angle(double a) {  // into [0, 2 pi)
+  a = std::fmod(a, kTwoPi);
+  return a < 0 ? a + kTwoPi : a;
+}
+
+/// Sign of x as OpenSim's DSIGN (0 counts as positive).
+inline int side_sign(double x) { return x >= 0 ? 1 : -1; }
+
+/// OpenSim's decision whether to wrap: `through` (segment passes through the surface), `near`
+/// (closest approach point of the segment, surface frame).
+inline bool should_wrap(const Eigen::Vector3d& p, const Eigen::Vector3d& s, bool through,
+                        const Eigen::Vector3d& nearest, int axis, int sign) {
+  if (axis < 0) return through;
+  const int sp = side_sign(p[axis]), ss = side_sign(s[axis]);
+  if (sp == sign || ss == sign) {
+    if (through) return true;
+    return sp != ss && side_sign(nearest[axis]) != sign;
+  }
+  return true;
+}
+
+/// Point of segment p-s closest to the origin in the metric diag(w)^2 (w = 1/semi-axes), and
+/// whether that point is inside the unit ball of the metric.
+inline bool segment_through(const Eigen::Vector3d& p, const Eigen::Vector3d& s,
+                            const Eigen::Vector3d& w, Eigen::Vector3d& nearest) {
+  const Eigen::Vector3d a = p.cwiseProduct(w), d = (s - p).cwiseProduct(w);
+  const double dd = d.squaredNorm();
+  const double t = dd > 0 ? std::clamp(-a.dot(d) / dd, 0.0, 1.0) : 0.0;
+  nearest = p + t * (s - p);
+  return (a + t * d).squaredNorm() < 1 && t > 0 && t < 1;
+}
+
+/// Length of the ellipse (A cos th, B sin th) from th0 over dth >= 0 (Gauss-Legendre, 8 nodes
+/// per eighth of a turn: exact to ~1e-12 relative for the axis ratios of wrap surfaces).
+inline double ellipse_arc(double a, double b, double th0, double dth) {
+  static const double x[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                              0.9602898564975363};
+  static const double w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                              0.1012285362903763};
+  const int n = std::max(1, int(std::ceil(dth / (kTwoPi / 8))));
+  const double h = dth / n;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double c = th0 + (i + 0.5) * h;
+    for (int k = 0; k < 4; ++k)
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        const double th = c + sgn * x[k] * h / 2;
+        sum += w[k] * h / 2 * std::hypot(a * std::sin(th), b * std::cos(th));
+      }
+  }
+  return sum;
+}
+
+/// Tangent-arc-tangent around the ellipse X^2/A^2 + Y^2/B^2 = 1 from 2D points p to s (outside),
+/// both ways: ccw (dir 0) and cw (dir 1). Returns the parameters th1, dth (signed) of each way.
+struct PlanarWays {
+  double th1[2], dth[2];
+};
+
+inline PlanarWays planar_ways(double a, double b, const Eigen::Vector2d& p,
+                              const Eigen::Vector2d& s) {
+  const double rp = std::hypot(p.x() / a, p.y() / b), rs = std::hypot(s.x() / a, s.y() / b);
+  const double fp = std::atan2(p.y() / b, p.x() / a), fs = std::atan2(s.y() / b, s.x() / a);
+  const double ap = std::acos(std::min(1.0, 1 / rp)), as = std::acos(std::min(1.0, 1 / rs));
+  PlanarWays w{};
+  // Counter-clockwise: enter at fp + ap, leave at fs - as; clockwise: enter at fp - ap, leave at
+  // fs + as (tangency is affine-invariant, so the unit circle's rule holds on the ellipse).
+  w.th1[0] = fp + ap;
+  w.dth[0] = wrap_angle(fs - as - w.th1[0]);
+  w.th1[1] = fp - ap;
+  w.dth[1] = -wrap_angle(w.th1[1] - (fs + as));
+  return w;
+}
+
+}  // namespace detail
+
+/// Wrap of segment p-s over the cylinder of `radius` about z, |z| <= length / 2 (surface frame).
+inline WrapPath wrap_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& s, double radius,
+                              double length, int quadrant_axis = -1, int quadrant_sign = 1) {
+  WrapPath out;
+  const Eigen::Vector2d p2 = p.head<2>(), s2 = s.head<2>();
+  if (!(p2.norm() > radius) || !(s2.norm() > radius)) return out;  // an end inside: no wrap
+  Eigen::Vector3d nearest;
+  const bool through =
+      detail::segment_through(p, s, Eigen::Vector3d(1 / radius, 1 / radius, 0), nearest);
+  if (!detail::should_wrap(p, s, through, nearest, quadrant_axis, quadrant_sign)) return out;
+  const detail::PlanarWays w = detail::planar_ways(radius, radius, p2, s2);
+  const double lp = std::sqrt(p2.squaredNorm() - radius * radius),
+               ls = std::sqrt(s2.squaredNorm() - radius * radius);
+  int pick = std::abs(w.dth[0]) <= std::abs(w.dth[1]) ? 0 : 1;
+  if (quadrant_axis == 0 || quadrant_axis == 1) {
+    int ok[2];
+    for (int k = 0; k < 2; ++k) {
+      const double mid = w.th1[k] + w.dth[k] / 2;
+      ok[k] = detail::side_sign(quadrant_axis == 0 ? std::cos(mid) : std::sin(mid)) ==
+              quadrant_sign;
+    }
+    if (ok[0] != ok[1]) pick = ok[0] ? 0 : 1;
+  }
+  const double th1 = w.th1[pick], dth = w.dth[pick];
+  const double run = lp + radius * std::abs(dth) + ls, rise = s.z() - p.z();
+  const double z1 = p.z() + rise * lp / run, z2 = p.z() + rise * (lp + radius * std::abs(dth)) / run;
+  if (std::abs(z1) > length / 2 && std::abs(z2) > length / 2) return out;
+  out.wrapped = true;
+  out.t1 = Eigen::Vector3d(radius * std::cos(th1), radius * std::sin(th1), z1);
+  out.t2 = Eigen::Vector3d(radius * std::cos(th1 + dth), radius * std::sin(th1 + dth), z2);
+  out.arc = std::hypot(radius * dth, z2 - z1);
+  return out;
+}
+
+/// Wrap of segment p-s over the ellipsoid with semi-axes `semi` (surface frame, centred).
+inline WrapPath wrap_ellipsoid(const Eigen::Vector3d& p, const Eigen::Vector3d& s,
+                               const Eigen::Vector3d& semi, int quadrant_axis = -1,
+                               int quadrant_sign = 1) {
+  WrapPath out;
+  const Eigen::Vector3d w = semi.cwiseInverse();
+  if (!(p.cwiseProduct(w).norm() > 1) || !(s.cwiseProduct(w).norm() > 1)) return out;
+  Eigen::Vector3d nearest;
+  const bool through = detail::segment_through(p, s, w, nearest);
+  if (!detail::should_wrap(p, s, through, nearest, quadrant_axis, quadrant_sign)) return out;
+  // The plane through p, s and the centre; if they are collinear, the one that also holds the
+  // surface's shortest axis.
+  const Eigen::Vector3d u = p.normalized();
+  Eigen::Vector3d n = p.cross(s);
+  if (!(n.norm() > 1e-12 * p.norm() * s.norm())) {
+    Eigen::Index k = 0;
+    semi.minCoeff(&k);
+    n = u.cross(Eigen::Vector3d::Unit(k));
+    if (!(n.norm() > 1e-9)) n = u.unitOrthogonal();
+  }
+  const Eigen::Vector3d v = n.normalized().cross(u);
+  const Eigen::DiagonalMatrix<double, 3> d(w.cwiseAbs2());
+  Eigen::Matrix2d q;
+  q << u.dot(d * u), u.dot(d * v), v.dot(d * u), v.dot(d * v);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(q);
+  Eigen::Matrix2d e = es.eigenvectors();
+  if (e.determinant() < 0) e.col(1) = -e.col(1);  // keep the plane's orientation
+  const double a = 1 / std::sqrt(es.eigenvalues()[0]), b = 1 / std::sqrt(es.eigenvalues()[1]);
+  auto to2 = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector2d(e.transpose() * Eigen::Vector2d(x.dot(u), x.dot(v)));
+  };
+  auto to3 = [&](double th) {
+    const Eigen::Vector2d c = e * Eigen::Vector2d(a * std::cos(th), b * std::sin(th));
+    return Eigen::Vector3d(c.x() * u + c.y() * v);
+  };
+  const Eigen::Vector2d p2 = to2(p), s2 = to2(s);
+  const detail::PlanarWays ways = detail::planar_ways(a, b, p2, s2);
+  double len[2], arc[2];
+  for (int k = 0; k < 2; ++k) {
+    const double lo = ways.dth[k] >= 0 ? ways.th1[k] : ways.th1[k] + ways.dth[k];
+    arc[k] = detail::ellipse_arc(a, b, lo, std::abs(ways.dth[k]));
+    len[k] = (to3(ways.th1[k]) - p).norm() + arc[k] + (s - to3(ways.th1[k] + ways.dth[k])).norm();
+  }
+  int pick = len[0] <= len[1] ? 0 : 1;
+  if (quadrant_axis >= 0) {
+    int ok[2];
+    for (int k = 0; k < 2; ++k)
+      ok[k] = detail::side_sign(to3(ways.th1[k] + ways.dth[k] / 2)[quadrant_axis]) == quadrant_sign;
+    if (ok[0] != ok[1]) pick = ok[0] ? 0 : 1;
+  }
+  out.wrapped = true;
+  out.t1 = to3(ways.th1[pick]);
+  out.t2 = to3(ways.th1[pick] + ways.dth[pick]);
+  out.arc = arc[pick];
+  return out;
+}
+
+}  // namespace raycontact::opensim

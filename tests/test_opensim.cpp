@@ -1,0 +1,239 @@
+// Module opensim: the .osim reader, forward kinematics and path wrapping.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <doctest/doctest.h>
+
+#include <raycontact/opensim.hpp>
+
+#include "helpers.hpp"
+
+namespace os = raycontact::opensim;
+using V3 = Eigen::Vector3d;
+
+namespace {
+
+const std::string& lenhart_osim() {
+  static const std::string p = std::string(RAYCONTACT_KNEE_DIR) + "/lenhart2015.osim";
+  return p;
+}
+
+/// Shortest path from p to s outside a convex surface, by brute force: a polyline of k interior
+/// points relaxed towards its neighbours' midpoints (the gradient flow of the path's energy) and
+/// pushed back out of the surface (`outside` moves a point onto it), started on the side `bias`.
+template <class Outside>
+double relaxed_path(const V3& p, const V3& s, const V3& bias, Outside outside, int k = 60) {
+  std::vector<V3> x(std::size_t(k + 2));
+  for (int i = 0; i <= k + 1; ++i) {
+    const double t = double(i) / (k + 1);
+    x[std::size_t(i)] = (1 - t) * p + t * s + 4 * t * (1 - t) * bias;
+    x[std::size_t(i)] = outside(x[std::size_t(i)]);
+  }
+  x.front() = p;
+  x.back() = s;
+  for (int it = 0; it < 40000; ++it)
+    for (int i = 1; i <= k; ++i)
+      x[std::size_t(i)] = outside(0.5 * (x[std::size_t(i - 1)] + x[std::size_t(i + 1)]));
+  double l = 0;
+  for (int i = 1; i <= k + 1; ++i) l += (x[std::size_t(i)] - x[std::size_t(i - 1)]).norm();
+  return l;
+}
+
+}  // namespace
+
+TEST_CASE("opensim: the Lenhart model is read whole, and what is not understood is named") {
+  REQUIRE_KNEE();
+  const os::Model m = os::read_model(lenhart_osim());
+  CHECK(m.bodies.size() == 26);  // ground + 25
+  CHECK(m.muscles.size() == 44);
+  CHECK(m.ligaments.size() == 76);
+  CHECK(m.springs.size() == 12);
+  REQUIRE(m.contact_forces.size() == 2);
+  CHECK(m.contact_meshes.size() == 3);
+  const os::ContactForce& tf = m.contact_forces[std::size_t(m.contact_force("tf_contact"))];
+  CHECK(m.contact_meshes[std::size_t(tf.casting)].name == "tibia_cartilage");
+  CHECK(m.contact_meshes[std::size_t(tf.target)].name == "femur_cartilage");
+  CHECK(tf.linear);
+  CHECK(tf.max_proximity == doctest::Approx(0.02));
+  CHECK(m.contact_meshes[std::size_t(tf.casting)].elastic_modulus == doctest::Approx(1e7));
+  CHECK(m.resolve_file(m.contact_meshes[0].mesh_file).find(".stl") != std::string::npos);
+  // The model's whole mass (the subject's), and the wraps with their quadrants.
+  CHECK(m.total_mass() == doctest::Approx(62.0).epsilon(0.02));
+  const auto wrap = [&](const std::string& n) {
+    for (const auto& w : m.wraps)
+      if (w.name == n) return w;
+    FAIL("no wrap " << n);
+    return os::WrapObject{};
+  };
+  CHECK(wrap("KnExt_at_fem_r").quadrant_axis == 0);
+  CHECK(wrap("KnExt_at_fem_r").quadrant_sign == 1);
+  CHECK(wrap("Gastroc_at_Shank_r").quadrant_axis == 1);
+  CHECK(wrap("Gastroc_at_Shank_r").quadrant_sign == -1);
+  CHECK(wrap("Capsule_r").quadrant_axis == -1);
+  CHECK(m.unsupported.empty());  // every element of this model is understood
+}
+
+TEST_CASE("opensim: forward kinematics at the default pose equals the chain composed by hand") {
+  REQUIRE_KNEE();
+  const os::Model m = os::read_model(lenhart_osim());
+  std::vector<double> q = m.default_coordinates();
+  auto at = [&](const char* b) { return os::body_poses(m, q)[std::size_t(m.body(b))]; };
+  // ground -> pelvis (pelvis_ty 0.969) -> hip offset -> femur_r -> weld offset -> femur_distal_r
+  // -> knee at zero -> tibia_proximal_r -> weld offset (0.006, 0, 0) -> tibia_r.
+  const V3 hip(-0.06729784863619219, -0.083241463212077774, 0.092391637387735592);
+  const V3 femur_distal = V3(0, 0.969, 0) + hip +
+                          V3(-0.0055513564376633642, -0.37418143637169787, -0.0011706232813375212);
+  CHECK((at("femur_r").translation() - (V3(0, 0.969, 0) + hip)).norm() < 1e-12);
+  CHECK((at("femur_distal_r").translation() - femur_distal).norm() < 1e-12);
+  CHECK((at("tibia_r").translation() - (femur_distal + V3(0.006, 0, 0))).norm() < 1e-12);
+  CHECK((at("patella_r").translation() - (femur_distal + V3(0.053, 0.005, 0.004))).norm() < 1e-12);
+  // The ankle offset is in tibia_r: talus at tibia_r + (-0.01008, -0.40331, 0) at zero angles.
+  CHECK((at("talus_r").translation() - at("tibia_r").translation() -
+         V3(-0.010082668143607483, -0.40330672574429932, 0))
+            .norm() < 1e-12);
+
+  // The knee's spatial transform: R = Rz(-flex) Rx(add) Ry(rot), translation in the parent.
+  const double flex = 0.7, add = 0.05, rot = -0.1;
+  q[std::size_t(m.coordinate("knee_flex_r"))] = flex;
+  q[std::size_t(m.coordinate("knee_add_r"))] = add;
+  q[std::size_t(m.coordinate("knee_rot_r"))] = rot;
+  q[std::size_t(m.coordinate("knee_tx_r"))] = 0.004;
+  q[std::size_t(m.coordinate("knee_ty_r"))] = -0.002;
+  const os::Pose rel = at("femur_distal_r").inverse() * at("tibia_proximal_r");
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(-flex, V3::UnitZ()) *
+                             Eigen::AngleAxisd(add, V3::UnitX()) * Eigen::AngleAxisd(rot, V3::UnitY()))
+                                .toRotationMatrix();
+  CHECK((rel.linear() - r).norm() < 1e-12);
+  CHECK((rel.translation() - V3(0.004, -0.002, 0)).norm() < 1e-12);
+  // Hip flexion turns the femur about the pelvis' z through the hip centre.
+  q = m.default_coordinates();
+  q[std::size_t(m.coordinate("hip_flex_r"))] = 0.5;
+  const V3 d = at("femur_distal_r").translation() - at("femur_r").translation();
+  const V3 d0 = femur_distal - (V3(0, 0.969, 0) + hip);
+  CHECK((d - Eigen::AngleAxisd(0.5, V3::UnitZ()) * d0).norm() < 1e-12);
+}
+
+TEST_CASE("opensim: functions (natural spline exact on a line; derivative equals differences)") {
+  os::Function f;
+  f.kind = os::Function::spline;
+  f.x = {0, 0.5, 1.2, 2};
+  f.y = {1, 2, 3.4, 5};  // y = 2x + 1
+  f.m.assign(4, 0.0);
+  for (double x : {-0.5, 0.0, 0.3, 1.0, 1.9, 2.5}) CHECK(f.value(x) == doctest::Approx(2 * x + 1));
+  // A curved spline through the knots, C1, and its derivative.
+  pugi::xml_document doc;
+  doc.load_string("<SimmSpline><x>0 1 2 3</x><y>0 1 0 2</y></SimmSpline>");
+  const std::string owner = "test";
+  const os::Function g = os::detail::Reader{owner}.function(doc.first_child(), owner);
+  for (int i = 0; i < 4; ++i) CHECK(g.value(g.x[std::size_t(i)]) == doctest::Approx(g.y[std::size_t(i)]));
+  for (double x : {0.3, 1.0 - 1e-9, 1.0 + 1e-9, 2.7}) {
+    const double h = 1e-6;
+    CHECK(g.derivative(x) == doctest::Approx((g.value(x + h) - g.value(x - h)) / (2 * h)).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("opensim: bad models are refused with the file and the reason") {
+  const std::string dir = RAYCONTACT_TEST_TMP;
+  CHECK_THROWS_WITH(os::read_model(dir + "/no-such.osim"), doctest::Contains("cannot open"));
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  CHECK_THROWS_WITH(os::read_model(write("trunc.osim", "<OpenSimDocument><Model><BodySet>")),
+                    doctest::Contains("XML error"));
+  CHECK_THROWS_WITH(os::read_model(write("nomodel.osim", "<OpenSimDocument/>")),
+                    doctest::Contains("no <OpenSimDocument><Model>"));
+  const std::string head =
+      "<OpenSimDocument><Model><BodySet><objects><Body name=\"a\"><mass>1</mass></Body></objects>"
+      "</BodySet><JointSet><objects>";
+  const std::string tail = "</objects></JointSet></Model></OpenSimDocument>";
+  CHECK_THROWS_WITH(
+      os::read_model(write("frame.osim", head +
+                                             "<WeldJoint name=\"j\"><socket_parent_frame>/bodyset/zz"
+                                             "</socket_parent_frame><socket_child_frame>/bodyset/a"
+                                             "</socket_child_frame></WeldJoint>" +
+                                             tail)),
+      doctest::Contains("frame '/bodyset/zz' does not exist"));
+  CHECK_THROWS_WITH(
+      os::read_model(write("nan.osim",
+                           "<OpenSimDocument><Model><BodySet><objects><Body name=\"a\"><mass>nan"
+                           "</mass></Body></objects></BodySet></Model></OpenSimDocument>")),
+      doctest::Contains("not a finite number"));
+  const os::Model ok = os::read_model(
+      write("ok.osim", head +
+                           "<FreeJoint name=\"j\"><socket_parent_frame>/ground</socket_parent_frame>"
+                           "<socket_child_frame>/bodyset/a</socket_child_frame></FreeJoint>" +
+                           tail));
+  REQUIRE(ok.unsupported.size() == 1);
+  CHECK(ok.unsupported[0].find("FreeJoint j") != std::string::npos);
+}
+
+TEST_CASE("opensim: cylinder wrap equals the unrolled (helical) shortest path and brute force") {
+  const double r = 0.02, d = 0.05;
+  const double alpha = std::acos(r / d), tangent = std::sqrt(d * d - r * r);
+  for (double beta : {2.6, 3.0}) {
+    for (double h : {0.0, 0.03}) {
+      const V3 p(d, 0, -h / 2), s(d * std::cos(beta), d * std::sin(beta), h / 2);
+      const os::WrapPath w = os::wrap_cylinder(p, s, r, 1.0);
+      REQUIRE(w.wrapped);
+      const double run = 2 * tangent + r * (beta - 2 * alpha);
+      CHECK(w.length(p, s) == doctest::Approx(std::hypot(run, h)).epsilon(1e-12));
+      CHECK(std::hypot(w.t1.x(), w.t1.y()) == doctest::Approx(r));
+      CHECK((w.t1 - p).dot(w.t1 - V3(0, 0, w.t1.z())) == doctest::Approx(0).scale(1e-3));  // tangent
+      const double brute = relaxed_path(
+          p, s, V3(0, 0, 0), [&](V3 x) {
+            const double n = std::hypot(x.x(), x.y());
+            if (n < r) x.head<2>() *= r / std::max(n, 1e-12);
+            return x;
+          });
+      // The polyline's chords cut inside the surface: brute force is shorter by O(dtheta^2).
+      CHECK(w.length(p, s) == doctest::Approx(brute).epsilon(2e-4));
+    }
+  }
+  // A segment that misses the cylinder does not wrap; an end inside does not either.
+  CHECK_FALSE(os::wrap_cylinder(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), r, 1.0).wrapped);
+  CHECK_FALSE(os::wrap_cylinder(V3(0.01, 0, 0), V3(-0.05, 0.001, 0), r, 1.0).wrapped);
+  // Beyond the cylinder's length: no wrap.
+  CHECK_FALSE(os::wrap_cylinder(V3(0.05, 0, 2), V3(-0.05, 0.001, 2), r, 1.0).wrapped);
+  // Quadrant +y forces the path around the +y side even when -y is shorter, and wraps a segment
+  // that misses the cylinder on the forbidden side.
+  const V3 p(0.05, -0.001, 0), s(-0.05, -0.001, 0);
+  const os::WrapPath free = os::wrap_cylinder(p, s, r, 1.0);
+  const os::WrapPath plus = os::wrap_cylinder(p, s, r, 1.0, 1, 1);
+  REQUIRE(free.wrapped);
+  REQUIRE(plus.wrapped);
+  CHECK(free.t1.y() < 0);
+  CHECK(plus.t1.y() > 0);
+  CHECK(plus.length(p, s) > free.length(p, s));
+  CHECK(os::wrap_cylinder(V3(0.05, -0.03, 0), V3(-0.05, -0.03, 0), r, 1.0, 1, 1).wrapped);
+  CHECK_FALSE(os::wrap_cylinder(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), r, 1.0, 1, 1).wrapped);
+}
+
+TEST_CASE("opensim: ellipsoid wrap: exact on a sphere, near brute force on an ellipsoid") {
+  // Sphere: tangent lengths plus the great-circle arc.
+  const double r = 0.02, d = 0.05, beta = 2.8;
+  const V3 p(d, 0, 0), s(d * std::cos(beta), d * std::sin(beta), 0);
+  const os::WrapPath w = os::wrap_ellipsoid(p, s, V3(r, r, r));
+  REQUIRE(w.wrapped);
+  const double alpha = std::acos(r / d);
+  CHECK(w.length(p, s) ==
+        doctest::Approx(2 * std::sqrt(d * d - r * r) + r * (beta - 2 * alpha)).epsilon(1e-10));
+  // Ellipsoids like the model's (condyles, 2:1 and 5:1): the planar path is within 1 % of the
+  // brute-force shortest path and never shorter than it (beyond the polyline's chord error).
+  for (const V3& semi : {V3(0.03, 0.018, 0.012), V3(0.0278, 0.0231, 0.1388)}) {
+    const V3 a(0.06, 0.01, 0.02), b(-0.05, 0.015, -0.01);
+    const os::WrapPath e = os::wrap_ellipsoid(a, b, semi);
+    REQUIRE(e.wrapped);
+    const double brute = relaxed_path(a, b, V3(0, 0.01, 0), [&](V3 x) {
+      const double n = x.cwiseQuotient(semi).norm();
+      return n < 1 ? V3(x / n) : x;
+    });
+    MESSAGE("ellipsoid " << semi.transpose() << ": planar " << e.length(a, b) << " brute " << brute);
+    CHECK(e.length(a, b) >= brute * (1 - 2e-4));
+    CHECK(e.length(a, b) <= brute * 1.01);
+    CHECK(e.t1.cwiseQuotient(semi).norm() == doctest::Approx(1));
+    CHECK(e.t2.cwiseQuotient(semi).norm() == doctest::Approx(1));
+  }
+  CHECK_FALSE(os::wrap_ellipsoid(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), V3(r, r, r)).wrapped);
+}
