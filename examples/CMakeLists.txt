@@ -77,5 +77,13 @@ if(RAYCONTACT_BUILD_TESTS)
   if(Python3_FOUND)
     add_test(NAME gait_smoke_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_dir})
     set_tests_properties(gait_smoke_check PROPERTIES DEPENDS gait_smoke)
+    # The real knee's walking cycle against the targets of issue 14 (a check of the printed
+    # results, not a timed test).
+    if(TARGET raycontact_opensim)
+      set(gait_real_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_real)
+      add_test(NAME gait_real COMMAND gait --real-knee ${RAYCONTACT_KNEE_DIR} --no-vtp --quiet --out ${gait_real_dir})
+      add_test(NAME gait_real_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_real_dir} --targets real)
+      set_tests_properties(gait_real_targets PROPERTIES DEPENDS gait_real)
+    endif()
   endif()
 endif()

@@ -101,9 +101,10 @@ TEST_CASE("opensim: forward kinematics at the default pose equals the chain comp
   q[std::size_t(m.coordinate("knee_tx_r"))] = 0.004;
   q[std::size_t(m.coordinate("knee_ty_r"))] = -0.002;
   const os::Pose rel = at("femur_distal_r").inverse() * at("tibia_proximal_r");
-  const Eigen::Matrix3d r = (Eigen::AngleAxisd(-flex, V3::UnitZ()) *
-                             Eigen::AngleAxisd(add, V3::UnitX()) * Eigen::AngleAxisd(rot, V3::UnitY()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(-flex, V3::UnitZ()) * Eigen::AngleAxisd(add, V3::UnitX()) *
+       Eigen::AngleAxisd(rot, V3::UnitY()))
+          .toRotationMatrix();
   CHECK((rel.linear() - r).norm() < 1e-12);
   CHECK((rel.translation() - V3(0.004, -0.002, 0)).norm() < 1e-12);
   // Hip flexion turns the femur about the pelvis' z through the hip centre.
@@ -126,10 +127,12 @@ TEST_CASE("opensim: functions (natural spline exact on a line; derivative equals
   doc.load_string("<SimmSpline><x>0 1 2 3</x><y>0 1 0 2</y></SimmSpline>");
   const std::string owner = "test";
   const os::Function g = os::detail::Reader{owner}.function(doc.first_child(), owner);
-  for (int i = 0; i < 4; ++i) CHECK(g.value(g.x[std::size_t(i)]) == doctest::Approx(g.y[std::size_t(i)]));
+  for (int i = 0; i < 4; ++i)
+    CHECK(g.value(g.x[std::size_t(i)]) == doctest::Approx(g.y[std::size_t(i)]));
   for (double x : {0.3, 1.0 - 1e-9, 1.0 + 1e-9, 2.7}) {
     const double h = 1e-6;
-    CHECK(g.derivative(x) == doctest::Approx((g.value(x + h) - g.value(x - h)) / (2 * h)).epsilon(1e-5));
+    CHECK(g.derivative(x) ==
+          doctest::Approx((g.value(x + h) - g.value(x - h)) / (2 * h)).epsilon(1e-5));
   }
 }
 
@@ -148,23 +151,23 @@ TEST_CASE("opensim: bad models are refused with the file and the reason") {
       "<OpenSimDocument><Model><BodySet><objects><Body name=\"a\"><mass>1</mass></Body></objects>"
       "</BodySet><JointSet><objects>";
   const std::string tail = "</objects></JointSet></Model></OpenSimDocument>";
-  CHECK_THROWS_WITH(
-      os::read_model(write("frame.osim", head +
-                                             "<WeldJoint name=\"j\"><socket_parent_frame>/bodyset/zz"
-                                             "</socket_parent_frame><socket_child_frame>/bodyset/a"
-                                             "</socket_child_frame></WeldJoint>" +
-                                             tail)),
-      doctest::Contains("frame '/bodyset/zz' does not exist"));
+  CHECK_THROWS_WITH(os::read_model(write(
+                        "frame.osim", head +
+                                          "<WeldJoint name=\"j\"><socket_parent_frame>/bodyset/zz"
+                                          "</socket_parent_frame><socket_child_frame>/bodyset/a"
+                                          "</socket_child_frame></WeldJoint>" +
+                                          tail)),
+                    doctest::Contains("frame '/bodyset/zz' does not exist"));
   CHECK_THROWS_WITH(
       os::read_model(write("nan.osim",
                            "<OpenSimDocument><Model><BodySet><objects><Body name=\"a\"><mass>nan"
                            "</mass></Body></objects></BodySet></Model></OpenSimDocument>")),
       doctest::Contains("not a finite number"));
-  const os::Model ok = os::read_model(
-      write("ok.osim", head +
-                           "<FreeJoint name=\"j\"><socket_parent_frame>/ground</socket_parent_frame>"
-                           "<socket_child_frame>/bodyset/a</socket_child_frame></FreeJoint>" +
-                           tail));
+  const os::Model ok = os::read_model(write(
+      "ok.osim", head +
+                     "<FreeJoint name=\"j\"><socket_parent_frame>/ground</socket_parent_frame>"
+                     "<socket_child_frame>/bodyset/a</socket_child_frame></FreeJoint>" +
+                     tail));
   REQUIRE(ok.unsupported.size() == 1);
   CHECK(ok.unsupported[0].find("FreeJoint j") != std::string::npos);
 }
@@ -180,13 +183,13 @@ TEST_CASE("opensim: cylinder wrap equals the unrolled (helical) shortest path an
       const double run = 2 * tangent + r * (beta - 2 * alpha);
       CHECK(w.length(p, s) == doctest::Approx(std::hypot(run, h)).epsilon(1e-12));
       CHECK(std::hypot(w.t1.x(), w.t1.y()) == doctest::Approx(r));
-      CHECK((w.t1 - p).dot(w.t1 - V3(0, 0, w.t1.z())) == doctest::Approx(0).scale(1e-3));  // tangent
-      const double brute = relaxed_path(
-          p, s, V3(0, 0, 0), [&](V3 x) {
-            const double n = std::hypot(x.x(), x.y());
-            if (n < r) x.head<2>() *= r / std::max(n, 1e-12);
-            return x;
-          });
+      CHECK((w.t1 - p).dot(w.t1 - V3(0, 0, w.t1.z())) ==
+            doctest::Approx(0).scale(1e-3));  // tangent
+      const double brute = relaxed_path(p, s, V3(0, 0, 0), [&](V3 x) {
+        const double n = std::hypot(x.x(), x.y());
+        if (n < r) x.head<2>() *= r / std::max(n, 1e-12);
+        return x;
+      });
       // The polyline's chords cut inside the surface: brute force is shorter by O(dtheta^2).
       CHECK(w.length(p, s) == doctest::Approx(brute).epsilon(2e-4));
     }
@@ -225,11 +228,20 @@ TEST_CASE("opensim: ellipsoid wrap: exact on a sphere, near brute force on an el
     const V3 a(0.06, 0.01, 0.02), b(-0.05, 0.015, -0.01);
     const os::WrapPath e = os::wrap_ellipsoid(a, b, semi);
     REQUIRE(e.wrapped);
-    const double brute = relaxed_path(a, b, V3(0, 0.01, 0), [&](V3 x) {
-      const double n = x.cwiseQuotient(semi).norm();
-      return n < 1 ? V3(x / n) : x;
-    });
-    MESSAGE("ellipsoid " << semi.transpose() << ": planar " << e.length(a, b) << " brute " << brute);
+    double brute = 1e300;  // the shortest of the relaxed paths started on four sides
+    for (const V3& bias : {V3(0, 0.02, 0), V3(0, -0.02, 0), V3(0, 0, 0.02), V3(0, 0, -0.02)})
+      brute =
+          std::min(brute, relaxed_path(a, b, bias, [&](V3 x) {
+                     // Onto the surface along its normal (Newton on |x / semi|^2 = 1): a
+                     // radial push would bias the path on elongated surfaces.
+                     for (int it = 0; it < 6 && x.cwiseQuotient(semi).squaredNorm() < 1; ++it) {
+                       const V3 g = 2 * x.cwiseQuotient(semi.cwiseAbs2());
+                       x -= (x.cwiseQuotient(semi).squaredNorm() - 1 - 1e-12) / g.squaredNorm() * g;
+                     }
+                     return x;
+                   }));
+    MESSAGE("ellipsoid " << semi.transpose() << ": planar " << e.length(a, b) << " brute "
+                         << brute);
     CHECK(e.length(a, b) >= brute * (1 - 2e-4));
     CHECK(e.length(a, b) <= brute * 1.01);
     CHECK(e.t1.cwiseQuotient(semi).norm() == doctest::Approx(1));

@@ -1,11 +1,17 @@
 #!/usr/bin/env python3
-"""Sanity check of a gait run (CI smoke): check_gait.py DIR.
+"""Sanity check of a gait run (CI smoke): check_gait.py DIR [--targets real].
 
 Fails (exit 1) unless: gait.csv has >= 2 frames and the columns the README lists; every value is
 finite except a compartment's centre of pressure in frames where it has no contact (written as
 nan); every frame converged with the tibia's and patella's force residuals below 1 N; the
 tibiofemoral force is positive in stance; knee.pvd names only files that exist; the PNGs exist
-when matplotlib is installed."""
+when matplotlib is installed.
+
+--targets real: also the real knee's walking targets of issue 14 (stance from the CSV's stance
+column): two tibiofemoral peaks, the second larger, both 2.5-5 BW; medial share of the stance
+force 60-75 %; no stance frame with a compartment at zero force; the walking EMG pattern
+(quadriceps on at 10-20 %, hamstrings at heel strike, gastrocnemius rising to push-off); the
+patellofemoral force with a peak in early stance and one in late stance / early swing."""
 import csv
 import importlib.util
 import math
@@ -24,7 +30,7 @@ def main(out):
     if len(rows) < 2:
         fail(f"{len(rows)} frames")
     need = ["percent_cycle", "tf_force_bw", "tf_medial_N", "tf_lateral_N", "tf_medial_mean_MPa", "tf_lateral_area_mm2",
-            "cop_medial_x_mm", "pf_force_N", "lig_PTm_N", "mus_vasint_N", "reserve_Nm", "tf_tx_mm", "pf_flexion_deg",
+            "cop_medial_x_mm", "pf_force_N", "reserve_Nm", "knee_tx_r_mm", "pf_flex_r_deg", "pf_tilt_r_deg", "stance",
             "iterations", "residual", "converged", "tibia_force_residual_N", "patella_force_residual_N"]
     for k in need:
         if k not in rows[0]:
@@ -58,7 +64,52 @@ def main(out):
     print(f"check_gait.py: ok ({len(rows)} frames)")
 
 
+def check_real_targets(out):
+    rows = list(csv.DictReader(open(os.path.join(out, "gait.csv"), newline="")))
+    pc = [float(r["percent_cycle"]) for r in rows]
+    col = lambda k: [float(r[k]) for r in rows]
+    group = lambda prefixes: [sum(float(v) for k, v in r.items() if any(k.startswith("mus_" + p) for p in prefixes))
+                              for r in rows]
+    stance = [i for i, r in enumerate(rows) if r["stance"] == "1"]
+    if len(stance) < 10:
+        fail(f"only {len(stance)} stance frames")
+    tf, med, lat, pf = col("tf_force_bw"), col("tf_medial_N"), col("tf_lateral_N"), col("pf_force_bw")
+    half = (pc[stance[0]] + pc[stance[-1]]) / 2
+    first = max((tf[i], pc[i]) for i in stance if pc[i] < half)
+    second = max((tf[i], pc[i]) for i in stance if pc[i] >= half)
+    msg = [f"TF peaks {first[0]:.2f} BW at {first[1]:.0f} % / {second[0]:.2f} BW at {second[1]:.0f} %"]
+    if not second[0] > first[0]:
+        fail(msg[0] + ": the second (push-off) peak is not the larger")
+    for p in (first, second):
+        if not 2.5 <= p[0] <= 5.0:
+            fail(msg[0] + ": outside 2.5-5 BW")
+    share = sum(med[i] for i in stance) / sum(med[i] + lat[i] for i in stance)
+    msg.append(f"medial share {100 * share:.1f} %")
+    if not 0.60 <= share <= 0.75:
+        fail(msg[-1] + ": outside 60-75 %")
+    zero = [pc[i] for i in stance if med[i] <= 0 or lat[i] <= 0]
+    if zero:
+        fail(f"a compartment carries no force in stance at {zero} %")
+    window = lambda v, a, b: [v[i] for i in range(len(rows)) if a <= pc[i] <= b]
+    vas, ham, gas = group(["vas"]), group(["semimem", "semiten", "bflh", "bfsh"]), group(["gas"])
+    floor_vas = min(vas)
+    if not max(window(vas, 10, 20)) > 3 * floor_vas:
+        fail(f"quadriceps not on at 10-20 % (peak {max(window(vas, 10, 20)):.0f} N, floor {floor_vas:.0f} N)")
+    if not max(window(ham, 0, 8)) > 2 * sum(window(ham, 20, 40)) / len(window(ham, 20, 40)):
+        fail("hamstrings not active at heel strike")
+    mean = lambda v: sum(v) / len(v)
+    if not mean(window(gas, 40, 55)) > 2 * mean(window(gas, 10, 25)):
+        fail("gastrocnemius does not rise to push-off")
+    early, late, mid = max(window(pf, 5, 25)), max(window(pf, 55, 75)), mean(window(pf, 30, 45))
+    if not (early > 2 * mid and late > 2 * mid):
+        fail(f"patellofemoral force lacks its peaks (early {early:.2f}, late {late:.2f}, mid-stance {mid:.2f} BW)")
+    msg.append(f"PF peaks {early:.2f} / {late:.2f} BW")
+    print("check_gait.py: real-knee targets ok (" + "; ".join(msg) + ")")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: check_gait.py DIR")
+    if len(sys.argv) not in (2, 4) or (len(sys.argv) == 4 and sys.argv[2:] != ["--targets", "real"]):
+        sys.exit("usage: check_gait.py DIR [--targets real]")
     main(sys.argv[1])
+    if len(sys.argv) == 4:
+        check_real_targets(sys.argv[1])

@@ -30,6 +30,7 @@ struct Options {
   bool vtp = true, plots = true, quiet = false;
   bool fd_stiffness = false;
   bool compare_stiffness = false;
+  bool paper_contact = false;
   std::string real_knee;  // data folder; empty: the built-in knee
 };
 
@@ -47,7 +48,9 @@ struct Options {
       "                       walking/); DATA defaults to the shipped data/lenhart2015\n"
       "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic "
       "stiffness\n"
-      "  --compare-stiffness  run the cycle with both and report the speed-up\n");
+      "  --compare-stiffness  run the cycle with both and report the speed-up\n"
+      "  --paper-contact      real knee: the paper's contact settings (log law, 5 MPa, thickness\n"
+      "                       from bone rays) instead of the model's Smith2018 definitions\n");
   std::exit(code);
 }
 
@@ -83,6 +86,8 @@ Options parse(int argc, char** argv) {
       o.fd_stiffness = true;
     else if (a == "--compare-stiffness")
       o.compare_stiffness = true;
+    else if (a == "--paper-contact")
+      o.paper_contact = true;
     else if (a == "--no-vtp")
       o.vtp = false;
     else if (a == "--no-plots")
@@ -112,17 +117,27 @@ int main(int argc, char** argv) {
     const auto t_build = clock::now();
     gait::CycleSettings settings;
 #ifdef RAYCONTACT_GAIT_OSIM
-    const gait::Model model = o.real_knee.empty() ? gait::make_synthetic_model(o.density)
-                                                  : gait::make_lenhart_model(o.real_knee);
-    if (!o.real_knee.empty()) {
-      auto measured = std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee));
-      const double mass = model.body_mass;
-      settings.source = [measured, mass](double percent) {
-        return gait::measured_frame(*measured, percent, mass);
+    std::shared_ptr<const gait::Leg> leg;
+    if (!o.real_knee.empty())
+      leg = std::make_shared<const gait::Leg>(o.real_knee + "/lenhart2015.osim");
+    auto model_ptr = std::make_shared<const gait::Model>(
+        leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
+                                                             : gait::ContactDefinition::model)
+            : gait::make_synthetic_model(o.density));
+    const gait::Model& model = *model_ptr;
+    if (leg) {
+      auto measured =
+          std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee, leg));
+      settings.source = [measured, model_ptr](double percent) {
+        return gait::measured_frame(*measured, *model_ptr, percent);
       };
+      settings.mass_note = "mass " + std::to_string(measured->mass).substr(0, 5) +
+                           " kg (the model's bodies; the ground reaction implies " +
+                           std::to_string(measured->grf_mass).substr(0, 5) + " kg); toe-off at " +
+                           std::to_string(measured->toe_off).substr(0, 4) + " % (plate 2)";
     }
 #else
-    if (!o.real_knee.empty())
+    if (!o.real_knee.empty() || o.paper_contact)
       throw raycontact::Error(
           "--real-knee: this gait was built without pugixml (apt-get install libpugixml-dev)");
     const gait::Model model = gait::make_synthetic_model(o.density);
@@ -173,7 +188,8 @@ int main(int argc, char** argv) {
       compare = s.str();
       if (!o.quiet) std::printf("%s", compare.c_str());
     }
-    gait::write_summary(o.out + "/summary.md", model, cycle, density, build_s, compare);
+    gait::write_summary(o.out + "/summary.md", model, cycle, density, build_s, compare,
+                        settings.mass_note);
     if (!o.quiet) {
       std::ifstream in(o.out + "/summary.md");
       std::cout << in.rdbuf();

@@ -1,6 +1,7 @@
 #pragma once
 /// The knee model of the gait example: bodies, joints (OpenSim CustomJoint convention), ligaments
-/// (Blankevoort 1991 springs), muscles (straight lines through via points), two contact pairs.
+/// (Blankevoort 1991 springs), muscles (lines through via points, wrapped over cylinders and
+/// ellipsoids), two contact pairs, and the leg's other segments carried in each frame's posture.
 /// Units: metres, newtons, radians. Frames: the femur frame (x anterior, y superior, z lateral,
 /// right knee) is the ground of the quasi-static problem.
 #include <array>
@@ -57,24 +58,49 @@ inline double blankevoort_slope(const Blankevoort& b, double strain) {
   return strain < b.transition_strain ? b.stiffness * strain / b.transition_strain : b.stiffness;
 }
 
-/// A point fixed in a body.
+/// A point fixed in a solved body (femur, tibia, patella): what forces and gradients use.
 struct PathPoint {
   Body body;
   Vec3 local;
 };
 
-/// A ligament bundle: a path of straight segments (origin, via points, insertion).
+/// A point fixed in a segment of the model (a body of the leg: pelvis, femur, tibia, foot, ...).
+/// Each segment rides on one solved body; where it sits on it depends on the frame's posture
+/// (hip, ankle and subtalar angles), see Posture.
+struct SegmentPoint {
+  int segment;
+  Vec3 local;
+};
+
+/// A wrap surface fixed in a segment (see raycontact/opensim/wrap.hpp).
+struct WrapSurface {
+  std::string name;
+  int segment = 0;
+  Pose pose = Pose::Identity();  // surface frame in the segment
+  bool cylinder = false;
+  Vec3 semi_axes = Vec3::Zero();  // ellipsoid
+  double radius = 0, length = 0;  // cylinder (about the surface's z)
+  int quadrant_axis = -1, quadrant_sign = 1;
+};
+
+/// A line of action: points in order, wrapped over the surfaces in `wraps` (Model::wraps).
+struct LinePath {
+  std::vector<SegmentPoint> points;
+  std::vector<int> wraps;
+};
+
+/// A ligament bundle.
 struct Ligament {
   std::string name;
-  std::vector<PathPoint> path;
+  LinePath path;
   Blankevoort law;
 };
 
-/// A muscle: a path of straight segments; force = activation x max isometric force (no
-/// force-length-velocity or tendon: a documented simplification of the example).
+/// A muscle: force = activation x max isometric force (no force-length-velocity or tendon: a
+/// documented simplification of the example).
 struct Muscle {
   std::string name;
-  std::vector<PathPoint> path;
+  LinePath path;
   double max_force = 0;  // N
 };
 
@@ -84,37 +110,60 @@ struct Coordinates {
   Vec6 pf = Vec6::Zero();
 };
 
+/// Where each segment sits on its solved body at one frame.
+struct Posture {
+  std::vector<Pose> segment;  // pose of segment s in body Model::segments[s].body
+};
+
+struct Segment {
+  std::string name;
+  Body body;
+};
+
 struct Model {
   std::string name;
-  double body_mass = 61;               // kg (the Lenhart subject)
+  double body_mass = 0;                // kg
   Vec3 patella_offset = Vec3::Zero();  // patella frame origin in the femur frame at pf = 0
   raycontact::ContactPair<double> tf_pair, pf_pair;  // casting tibia / patella, target femur
+  std::string contact_source;     // how the contact pairs were set up (for the summary)
+  std::vector<Segment> segments;  // [0..2]: femur, tibia, patella themselves
+  Posture default_posture;        // the model pose
+  std::vector<WrapSurface> wraps;
   std::vector<Ligament> ligaments;
   std::vector<Muscle> muscles;
+  /// Primary coordinates besides knee flexion whose moments the muscles must balance (hip,
+  /// ankle), in the order of GaitFrame::demand.
+  std::vector<std::string> primary;
   /// Tibial plateau outline (tibia frame, m) for the COP plot: polylines.
   std::vector<std::vector<Vec3>> plateau_outline;
-  /// Counted simplifications of a model read from a file (see opensim_model.hpp).
-  std::size_t points_skipped = 0;   // path points left out (moving, conditional, unconnected)
-  std::size_t wrap_via_points = 0;  // wrap surfaces replaced by one via point
+  /// Names of the 12 solved coordinates (the model's: knee_flex_r ... pf_tz_r).
+  std::array<std::string, 12> coordinate_names{
+      "knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r",
+      "pf_flex_r",   "pf_rot_r",   "pf_tilt_r",  "pf_tx_r",   "pf_ty_r",   "pf_tz_r"};
+  std::vector<std::string> notes;  // simplifications of a model read from a file, for the summary
 
   [[nodiscard]] std::array<Pose, 3> poses(const Coordinates& q) const {
     return {Pose::Identity(), custom_joint(q.tf), custom_joint(q.pf, patella_offset)};
   }
+  /// Adds the three solved bodies as segments 0-2 (identity in themselves).
+  void add_solved_segments() {
+    segments = {{"femur", femur}, {"tibia", tibia}, {"patella", patella}};
+    default_posture.segment.assign(3, Pose::Identity());
+  }
+};
+
+/// What a frame prescribes besides flexion.
+struct FrameLoad {
+  Vec6 generalized = Vec6::Zero();  // on the tibiofemoral coordinates directly (N m; N)
+  Vec6 wrench = Vec6::Zero();  // on the tibia: force, moment about the femur origin (femur frame)
+  Posture posture;             // empty: the model's default
+  std::vector<Posture> plus, minus;  // posture with primary coordinate j at +-h
+  double h = 1e-4;
+  std::vector<double> demand;  // N m the muscles must provide at Model::primary
 };
 
 inline Vec3 world(const std::array<Pose, 3>& poses, const PathPoint& p) {
   return poses[p.body] * p.local;
-}
-
-inline double path_length(const std::array<Pose, 3>& poses, const std::vector<PathPoint>& path) {
-  double l = 0;
-  for (std::size_t i = 1; i < path.size(); ++i)
-    l += (world(poses, path[i]) - world(poses, path[i - 1])).norm();
-  return l;
-}
-
-inline double ligament_strain(const Ligament& g, const std::array<Pose, 3>& poses) {
-  return path_length(poses, g.path) / g.law.slack_length - 1;
 }
 
 }  // namespace gait

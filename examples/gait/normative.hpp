@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "model.hpp"
+
 namespace gait {
 
 /// Periodic Catmull-Rom spline through (x, y) knots on [0, 100), x increasing.
@@ -50,13 +52,15 @@ class PeriodicCurve {
 struct GaitFrame {
   double percent = 0;
   double flexion_deg = 0;
+  bool stance = false;                                       // the foot on the ground
   double grf_vertical_bw = 0, grf_ap_bw = 0, grf_ml_bw = 0;  // on the foot, body weights
   double flexion_moment = 0;    // external flexion moment (N m/kg) = internal extensor moment
   double adduction_moment = 0;  // external adduction moment (N m/kg)
   double rotation_moment = 0;   // external internal-rotation moment (N m/kg)
+  FrameLoad load;               // what the solver is given
 };
 
-inline GaitFrame normative_frame(double percent) {
+inline GaitFrame normative_frame(double percent, const Model& m) {
   static const PeriodicCurve flexion({{0, 5},   {5, 10},  {10, 16}, {15, 19}, {20, 17}, {25, 13},
                                       {30, 9},  {35, 6},  {40, 5},  {45, 7},  {50, 12}, {55, 22},
                                       {60, 35}, {65, 50}, {70, 60}, {73, 62}, {76, 61}, {80, 55},
@@ -137,11 +141,19 @@ inline GaitFrame normative_frame(double percent) {
   f.percent = percent;
   f.flexion_deg = flexion(percent);
   const bool stance = std::fmod(percent + 100.0, 100.0) < 62.0;
+  f.stance = percent >= 0 && percent < 62.0;  // this cycle's stance (100 % is the next heel strike)
   f.grf_vertical_bw = stance ? std::max(0.0, vertical(percent)) : 0.0;
   f.grf_ap_bw = stance ? ap(percent) : 0.0;
   f.grf_ml_bw = stance ? ml(percent) : 0.0;
   f.flexion_moment = moment(percent);
   f.adduction_moment = stance ? std::max(0.0, adduction(percent)) : 0.0;
+  // External generalized forces on the tibiofemoral coordinates.
+  const double bw = m.body_mass * 9.81;
+  f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
+      f.rotation_moment * m.body_mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
+  f.load.plus.assign(m.primary.size(), m.default_posture);
+  f.load.minus.assign(m.primary.size(), m.default_posture);
+  f.load.demand.assign(m.primary.size(), 0.0);
   return f;
 }
 

@@ -1,365 +1,122 @@
 #pragma once
-/// The real knee: Lenhart 2015 meshes, ligaments and muscles read from an OpenSim JAM model
-/// (.osim, XML through pugixml), walking data from .mot/.sto files. What is read:
-/// - every Blankevoort1991Ligament (linear_stiffness, slack_length, transition_strain,
-///   damping_coefficient, path points);
-/// - every Millard2012EquilibriumMuscle whose path crosses the knee (points on the thigh side and
-///   on the shank or patella), with max_isometric_force and its fixed path points;
-/// - the joints' offset frames, to carry points on pelvis, femur_r, tibia_r, talus_r, calcn_r
-///   into the three solved bodies with the other joints at zero (hip, ankle, subtalar held).
-/// Simplified: a wrap surface a path crosses at the model pose becomes one fixed via point (see
-/// add_wrap_via_point). Not read: moving and conditional path points (skipped, counted), muscle
-/// force-length-velocity (force = activation x max force).
+/// The real knee: the Lenhart 2015 model (lenhart2015.osim through raycontact::opensim) and its
+/// measured walking trial. What the gait takes from the model:
+/// - the right leg's chain (ground, pelvis, femur, tibia, talus, calcaneus, toes) with the
+///   model's joints, driven every frame by the inverse-kinematics coordinates, so that every
+///   path point and wrap surface sits in its body's real posture (Posture);
+/// - every Blankevoort1991Ligament and every muscle (44, hip to toes), with their wrap surfaces
+///   (cylinders and ellipsoids with quadrants, shortest paths at every evaluation);
+/// - the contact definitions (Smith2018ArticularContactForce / Smith2018ContactMesh: meshes,
+///   elastic modulus, Poisson's ratio, thickness or variable thickness from the back mesh,
+///   proximity window, linear or nonlinear law, lumped or not), unless overridden;
+/// - the mass (the bodies' sum).
+/// The external load on the tibia comes from the measured ground reaction and the shank's and
+/// foot's weights and linear inertia (measured_frame); the hip and ankle moments the muscles must
+/// provide from the inverse-dynamics file's hip and ankle columns (no knee tissue lies between
+/// pelvis and femur or across the ankle, so those columns are clean; its knee columns are not
+/// used: they were computed on a solved knee with ligaments and contact applied).
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <map>
-#include <set>
-#include <sstream>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include <pugixml.hpp>
-
 #include <raycontact/contact/thickness.hpp>
 #include <raycontact/core/error.hpp>
-#include <raycontact/geometry/rotation.hpp>
 #include <raycontact/mesh/stl.hpp>
-#include <raycontact/tree/build.hpp>
+#include <raycontact/opensim.hpp>
 
 #include "normative.hpp"
+#include "paths.hpp"
+#include "solver.hpp"
 #include "synthetic_model.hpp"
 
 namespace gait {
 
-/// A numeric table from an OpenSim .mot/.sto file: header up to "endheader", a line of column
-/// names, rows of numbers. Angles stay as written (see in_degrees).
-struct Table {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  bool in_degrees = false;
-  std::string path;
+namespace os = raycontact::opensim;
 
-  [[nodiscard]] std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < columns.size(); ++i)
-      if (columns[i] == name) return i;
-    throw raycontact::Error(path + ": no column '" + name + "'");
+/// The leg of an OpenSim knee model: which bodies ride on femur_distal_r, tibia_proximal_r and
+/// patella_r, and the posture of each at a set of coordinates.
+struct Leg {
+  os::Model model;
+  int femur_body = 0, tibia_body = 0, patella_body = 0;
+  std::vector<char> on_tibia, on_patella;  // subtrees of knee_r and pf_r
+  std::vector<int> segment_of;             // osim body -> gait segment (-1: none)
+  std::vector<int> segment_body;           // gait segment -> osim body
+
+  explicit Leg(const std::string& osim) : model(os::read_model(osim)) {
+    auto need = [&](const char* name) {
+      const int b = model.body(name);
+      if (b < 0) throw raycontact::Error(model.path + ": no body " + name);
+      return b;
+    };
+    femur_body = need("femur_distal_r");
+    tibia_body = need("tibia_proximal_r");
+    patella_body = need("patella_r");
+    for (const char* j : {"knee_r", "pf_r"})
+      if (model.joint(j) < 0) throw raycontact::Error(model.path + ": no joint " + j);
+    on_tibia = os::subtree(model, model.joint("knee_r"));
+    on_patella = os::subtree(model, model.joint("pf_r"));
+    // Segments: the three solved bodies first, then the right leg's other bodies.
+    segment_body = {femur_body, tibia_body, patella_body};
+    for (const char* b : {"pelvis", "femur_r", "tibia_r", "talus_r", "calcn_r", "toes_r"})
+      segment_body.push_back(need(b));
+    segment_of.assign(model.bodies.size(), -1);
+    for (std::size_t s = 0; s < segment_body.size(); ++s)
+      segment_of[std::size_t(segment_body[s])] = int(s);
   }
-  /// Linear interpolation of column `c` at time `t` (column 0), clamped to the table's range.
-  [[nodiscard]] double at(std::size_t c, double t) const {
-    if (t <= rows.front()[0]) return rows.front()[c];
-    if (t >= rows.back()[0]) return rows.back()[c];
-    std::size_t i = 1;
-    while (rows[i][0] < t) ++i;
-    const double w = (t - rows[i - 1][0]) / (rows[i][0] - rows[i - 1][0]);
-    return (1 - w) * rows[i - 1][c] + w * rows[i][c];
+  [[nodiscard]] Body solved_body(int osim_body) const {
+    return on_patella[std::size_t(osim_body)] ? patella
+           : on_tibia[std::size_t(osim_body)] ? tibia
+                                              : femur;
+  }
+  [[nodiscard]] int solved_osim_body(Body b) const {
+    return b == femur ? femur_body : b == tibia ? tibia_body : patella_body;
+  }
+  /// Each segment's pose in its solved body at coordinates q (relative poses within a side do
+  /// not depend on the knee's or the patella's coordinates).
+  [[nodiscard]] Posture posture(const std::vector<double>& q) const {
+    const std::vector<os::Pose> x = os::body_poses(model, q);
+    Posture p;
+    for (int b : segment_body)
+      p.segment.push_back(x[std::size_t(solved_osim_body(solved_body(b)))].inverse() *
+                          x[std::size_t(b)]);
+    return p;
+  }
+  /// The model's coordinates from one row of an inverse-kinematics table at time t (columns
+  /// named by coordinate; degrees per the header; coordinates not in the table at defaults).
+  [[nodiscard]] std::vector<double> coordinates(const os::Table& ik, double t) const {
+    std::vector<double> q = model.default_coordinates();
+    for (std::size_t c = 0; c < model.coordinates.size(); ++c) {
+      const std::size_t col = ik.find(model.coordinates[c].name);
+      if (col == os::Table::npos) continue;
+      const double v = ik.at(col, t);
+      q[c] =
+          ik.in_degrees && model.coordinates[c].rotational ? v * 3.14159265358979323846 / 180 : v;
+    }
+    return q;
   }
 };
 
-inline Table read_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw raycontact::Error(path + ": cannot open (missing file?)");
-  Table t;
-  t.path = path;
-  std::string line;
-  int lineno = 0;
-  bool header_done = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.rfind("inDegrees=yes", 0) == 0) t.in_degrees = true;
-    if (line.rfind("endheader", 0) == 0) {
-      header_done = true;
-      break;
-    }
-  }
-  if (!header_done)
-    throw raycontact::Error(path + ": no 'endheader' line (not an OpenSim .mot/.sto file)");
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream s(line);
-    std::string w;
-    while (s >> w) t.columns.push_back(w);
-    break;
-  }
-  if (t.columns.empty() || t.columns[0] != "time")
-    throw raycontact::Error(path + ": the column line must start with 'time'");
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::vector<double> row;
-    const char* p = line.c_str();
-    for (;;) {
-      while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
-      if (!*p) break;
-      char* end = nullptr;
-      const double v = std::strtod(p, &end);
-      if (end == p || !std::isfinite(v))
-        throw raycontact::Error(path + ":" + std::to_string(lineno) +
-                                ": not a finite number near '" + std::string(p).substr(0, 16) +
-                                "'");
-      row.push_back(v);
-      p = end;
-    }
-    if (row.size() != t.columns.size())
-      throw raycontact::Error(path + ":" + std::to_string(lineno) + ": " +
-                              std::to_string(row.size()) + " values for " +
-                              std::to_string(t.columns.size()) + " columns (truncated?)");
-    if (!t.rows.empty() && !(row[0] > t.rows.back()[0]))
-      throw raycontact::Error(path + ":" + std::to_string(lineno) + ": time does not increase");
-    t.rows.push_back(std::move(row));
-  }
-  if (t.rows.size() < 2) throw raycontact::Error(path + ": fewer than two rows of data");
-  return t;
+/// A wrap object of the model as a gait wrap surface on `segment`.
+inline WrapSurface wrap_surface(const os::WrapObject& w, int segment) {
+  WrapSurface s;
+  s.name = w.name;
+  s.segment = segment;
+  s.pose = w.pose;
+  s.cylinder = w.type == "WrapCylinder";
+  s.semi_axes = w.dimensions;
+  s.radius = w.radius;
+  s.length = w.length;
+  s.quadrant_axis = w.quadrant_axis;
+  s.quadrant_sign = w.quadrant_sign;
+  return s;
 }
 
-/// The patella frame in the femur frame at the Lenhart model's default pf_r coordinates (data
-/// README): translating the patella meshes by it gives their model pose.
-inline const Vec3 kLenhartPatellaOffset(0.053, 0.005, 0.004);
-
-namespace detail {
-
-inline Vec3 vec3_of(const pugi::xml_node& n, const std::string& what, const std::string& path) {
-  std::istringstream s(n.child_value());
-  Vec3 v;
-  if (!(s >> v.x() >> v.y() >> v.z()) || !v.allFinite())
-    throw raycontact::Error(path + ": " + what + " is not three numbers");
-  return v;
-}
-
-/// An OpenSim orientation (body-fixed X-Y-Z angles) of a node.
-inline Eigen::Matrix3d orientation_of(const pugi::xml_node& n, const std::string& what,
-                                      const std::string& path) {
-  const Vec3 a = vec3_of(n, what, path);
-  return raycontact::rotation_xyz(a.x(), a.y(), a.z());
-}
-
-inline std::string last_name(std::string s) {
-  const auto k = s.find_last_of('/');
-  return k == std::string::npos ? s : s.substr(k + 1);
-}
-
-/// Frames of an .osim: each body, and each joint offset frame as (base body, pose in it).
-/// Rigid links between bodies from every joint at zero coordinates, except the solved knee and
-/// patellofemoral joints.
-struct FrameGraph {
-  std::map<std::string, std::pair<std::string, Pose>> frames;  // frame -> (body, pose in body)
-  std::map<std::string, std::vector<std::pair<std::string, Pose>>>
-      links;  // body -> (body, pose of other in this)
-
-  /// Pose of `frame` in `body` (one of the solved bodies), or false if not rigidly connected.
-  bool pose_in(const std::string& frame, const std::string& body, Pose& out) const {
-    auto f = frames.find(frame);
-    const std::string start = f == frames.end() ? frame : f->second.first;
-    const Pose local = f == frames.end() ? Pose::Identity() : f->second.second;
-    std::map<std::string, Pose> seen{{body, Pose::Identity()}};
-    std::vector<std::string> todo{body};
-    while (!todo.empty()) {
-      const std::string b = todo.back();
-      todo.pop_back();
-      if (b == start) {
-        out = seen[b] * local;
-        return true;
-      }
-      auto l = links.find(b);
-      if (l == links.end()) continue;
-      for (const auto& [other, pose] : l->second)
-        if (!seen.count(other)) {
-          seen[other] = seen[b] * pose;
-          todo.push_back(other);
-        }
-    }
-    return false;
-  }
-};
-
-inline FrameGraph frame_graph(const pugi::xml_node& model, const std::string& path) {
-  FrameGraph g;
-  for (const pugi::xml_node& joint : model.child("JointSet").child("objects").children()) {
-    const std::string jname = joint.attribute("name").value();
-    for (const pugi::xml_node& f : joint.child("frames").children("PhysicalOffsetFrame")) {
-      const std::string body = last_name(f.child_value("socket_parent"));
-      Pose p = Pose::Identity();
-      p.translate(vec3_of(f.child("translation"), jname + " frame translation", path));
-      p.linear() = orientation_of(f.child("orientation"), jname + " frame orientation", path);
-      g.frames[f.attribute("name").value()] = {body, p};
-    }
-    if (jname == "knee_r" || jname == "pf_r") continue;
-    const std::string pf = last_name(joint.child_value("socket_parent_frame")),
-                      cf = last_name(joint.child_value("socket_child_frame"));
-    auto a = g.frames.find(pf), b = g.frames.find(cf);
-    const std::string pb = a == g.frames.end() ? pf : a->second.first,
-                      cb = b == g.frames.end() ? cf : b->second.first;
-    const Pose pp = a == g.frames.end() ? Pose::Identity() : a->second.second;
-    const Pose cp = b == g.frames.end() ? Pose::Identity() : b->second.second;
-    const Pose child_in_parent = pp * cp.inverse();  // the joint's transform is identity at zero
-    g.links[pb].push_back({cb, child_in_parent});
-    g.links[cb].push_back({pb, child_in_parent.inverse()});
-  }
-  return g;
-}
-
-}  // namespace detail
-
-/// A wrap surface (ellipsoid, or cylinder about its local z) in a solved body's frame.
-struct WrapSurface {
-  Body body;
-  Pose pose;       // wrap frame in the body
-  Vec3 semi_axes;  // ellipsoid semi-axes; cylinder: (r, r, huge)
-};
-
-/// Wrapping replaced by one fixed via point: if the straight path crosses the wrap surface at
-/// the model pose, the point where the surface meets the ray from the wrap centre through the
-/// path's closest approach becomes a via point on the wrap's body. Exact at the model pose in
-/// the plane of the path, an approximation away from it (documented in the README).
-inline void add_wrap_via_point(std::vector<PathPoint>& path, const WrapSurface& w,
-                               const std::array<Pose, 3>& poses) {
-  const Vec3 centre = poses[w.body] * w.pose.translation();
-  const Eigen::Matrix3d r = poses[w.body].linear() * w.pose.linear();
-  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    const Vec3 a = world(poses, path[k]), b = world(poses, path[k + 1]);
-    const Vec3 ab = b - a;
-    const double t = std::clamp((centre - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const Vec3 local = r.transpose() * (a + t * ab - centre);  // closest approach, wrap frame
-    const Vec3 scaled = local.cwiseQuotient(w.semi_axes);
-    if (!(scaled.norm() < 1) || !(local.norm() > 0)) continue;
-    // A cylinder, or an ellipsoid much longer along one axis (as the condylar ones): go out
-    // radially, keeping the closest approach's position along that axis.
-    int axis = -1;
-    Eigen::Index longest = 0;
-    const double big = w.semi_axes.maxCoeff(&longest);
-    Vec3 others = w.semi_axes;
-    others[longest] = 0;
-    if (big > 2 * others.maxCoeff()) axis = int(longest);
-    Vec3 dir = local, along = Vec3::Zero();
-    if (axis >= 0) {
-      along[axis] = local[axis];
-      dir[axis] = 0;
-    }
-    if (!(dir.norm() > 0)) continue;
-    dir.normalize();
-    const Vec3 on = dir / dir.cwiseQuotient(w.semi_axes).norm() + along;  // surface point along dir
-    const Vec3 x = centre + r * on;
-    path.insert(path.begin() + long(k) + 1, PathPoint{w.body, poses[w.body].inverse() * x});
-    return;
-  }
-}
-
-struct OsimSoftTissue {
-  std::vector<Ligament> ligaments;
-  std::vector<Muscle> muscles;
-  std::size_t points_skipped = 0;   // moving / conditional path points, or frames not connected
-  std::size_t wrap_via_points = 0;  // wrap surfaces replaced by a via point
-};
-
-/// Ligaments and knee-crossing muscles of an OpenSim JAM knee model (bodies femur_distal_r,
-/// tibia_proximal_r, patella_r as femur, tibia, patella). Throws naming the file on a missing or
-/// malformed file.
-inline OsimSoftTissue read_osim_soft_tissue(const std::string& path) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result r = doc.load_file(path.c_str());
-  if (!r) {
-    std::ifstream probe(path);
-    if (!probe) throw raycontact::Error(path + ": cannot open (missing file?)");
-    throw raycontact::Error(path + ": XML error at byte " + std::to_string(r.offset) + ": " +
-                            r.description());
-  }
-  const pugi::xml_node model = doc.child("OpenSimDocument").child("Model");
-  if (!model) throw raycontact::Error(path + ": no <OpenSimDocument><Model> element");
-  const detail::FrameGraph g = detail::frame_graph(model, path);
-  const std::pair<Body, std::string> solved[] = {
-      {femur, "femur_distal_r"}, {tibia, "tibia_proximal_r"}, {patella, "patella_r"}};
-  OsimSoftTissue out;
-  // Wrap surfaces of the bodies rigidly connected to a solved body.
-  std::map<std::string, WrapSurface> wraps;
-  for (const pugi::xml_node& b : model.child("BodySet").child("objects").children("Body"))
-    for (const pugi::xml_node& w : b.child("WrapObjectSet").child("objects").children()) {
-      const std::string kind = w.name();
-      if (kind != "WrapEllipsoid" && kind != "WrapCylinder") continue;
-      for (const auto& [body, name] : solved) {
-        Pose base;
-        if (!g.pose_in(b.attribute("name").value(), name, base)) continue;
-        Pose local = Pose::Identity();
-        local.translate(detail::vec3_of(w.child("translation"), "wrap translation", path));
-        local.linear() =
-            detail::orientation_of(w.child("xyz_body_rotation"), "wrap rotation", path);
-        Vec3 axes;
-        if (kind == "WrapEllipsoid")
-          axes = detail::vec3_of(w.child("dimensions"), "wrap dimensions", path);
-        else
-          axes = Vec3(std::atof(w.child_value("radius")), std::atof(w.child_value("radius")), 1e9);
-        if (axes.minCoeff() > 0) wraps[w.attribute("name").value()] = {body, base * local, axes};
-        break;
-      }
-    }
-  const std::array<Pose, 3> model_pose{Pose::Identity(), Pose::Identity(),
-                                       custom_joint(Vec6::Zero(), kLenhartPatellaOffset)};
-  auto wrap_path = [&](const pugi::xml_node& force, std::vector<PathPoint>& pts) {
-    for (const pugi::xml_node& pw :
-         force.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
-      auto w = wraps.find(pw.child_value("wrap_object"));
-      if (w == wraps.end()) continue;
-      const std::size_t before = pts.size();
-      add_wrap_via_point(pts, w->second, model_pose);
-      out.wrap_via_points += pts.size() - before;
-    }
-  };
-  auto read_path = [&](const pugi::xml_node& force, std::vector<PathPoint>& pts) {
-    for (const pugi::xml_node& p :
-         force.child("GeometryPath").child("PathPointSet").child("objects").children()) {
-      if (std::string(p.name()) != "PathPoint") {
-        ++out.points_skipped;
-        continue;
-      }
-      const std::string frame = detail::last_name(p.child_value("socket_parent_frame"));
-      const Vec3 loc = detail::vec3_of(
-          p.child("location"), std::string(force.attribute("name").value()) + " path point", path);
-      bool placed = false;
-      for (const auto& [body, name] : solved) {
-        Pose pose;
-        if (g.pose_in(frame, name, pose)) {
-          pts.push_back({body, pose * loc});
-          placed = true;
-          break;
-        }
-      }
-      if (!placed) ++out.points_skipped;
-    }
-  };
-  const pugi::xml_node forces = model.child("ForceSet").child("objects");
-  for (const pugi::xml_node& f : forces.children("Blankevoort1991Ligament")) {
-    Ligament l;
-    l.name = f.attribute("name").value();
-    l.law.stiffness = std::atof(f.child_value("linear_stiffness"));
-    l.law.slack_length = std::atof(f.child_value("slack_length"));
-    if (f.child("transition_strain"))
-      l.law.transition_strain = std::atof(f.child_value("transition_strain"));
-    if (f.child("damping_coefficient"))
-      l.law.damping = std::atof(f.child_value("damping_coefficient"));
-    if (!(l.law.stiffness > 0 && l.law.slack_length > 0 && l.law.transition_strain > 0))
-      throw raycontact::Error(path + ": ligament " + l.name +
-                              " has a non-positive stiffness, slack length or transition strain");
-    read_path(f, l.path);
-    if (l.path.size() < 2) continue;
-    wrap_path(f, l.path);
-    out.ligaments.push_back(std::move(l));
-  }
-  for (const pugi::xml_node& f : forces.children("Millard2012EquilibriumMuscle")) {
-    Muscle m;
-    m.name = f.attribute("name").value();
-    m.max_force = std::atof(f.child_value("max_isometric_force"));
-    read_path(f, m.path);
-    bool thigh = false, shank = false;
-    for (const auto& p : m.path) (p.body == femur ? thigh : shank) = true;
-    if (!(thigh && shank && m.max_force > 0)) continue;
-    wrap_path(f, m.path);
-    out.muscles.push_back(std::move(m));
-  }
-  if (out.ligaments.empty()) throw raycontact::Error(path + ": no Blankevoort1991Ligament found");
-  return out;
-}
+/// How the real knee's contact is set up: the model's Smith2018 definitions, or the paper's.
+enum class ContactDefinition { model, paper };
 
 /// Boundary edges of a mesh, as segments (tibia frame), for the COP plot's outline.
 inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::TriangleMesh<double>& m) {
@@ -380,85 +137,309 @@ inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::Triang
   return out;
 }
 
-/// The Lenhart 2015 knee from `dir` (data/lenhart2015): cartilage and bone STLs,
-/// lenhart2015.osim. Contact as the paper: log law, E = 5 MPa, nu = 0.45, thickness from rays to
-/// the bone. TF regions: medial z < 0 (tibia frame).
-inline Model make_lenhart_model(const std::string& dir) {
-  auto stl = [&](const std::string& name) {
-    return raycontact::read_stl<double>(dir + "/lenhart2015-R-" + name + ".stl");
+/// The contact pair of a Smith2018ArticularContactForce (ContactDefinition::model), or the paper's
+/// settings on the same meshes (log law, E = 5 MPa, nu = 0.45, thickness from rays to the bone,
+/// window -2..8 mm). Meshes are in their bodies' frames (location and orientation applied).
+inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std::string& force,
+                                                       ContactDefinition def,
+                                                       const std::vector<std::int32_t>* region,
+                                                       std::string& description) {
+  const os::Model& om = leg.model;
+  const int fi = om.contact_force(force);
+  if (fi < 0) throw raycontact::Error(om.path + ": no Smith2018ArticularContactForce " + force);
+  const os::ContactForce& cf = om.contact_forces[std::size_t(fi)];
+  auto load = [&](const os::ContactMesh& cm, const std::string& file) {
+    auto mesh = raycontact::read_stl<double>(om.resolve_file(file));
+    mesh.transform(cm.pose.linear(), cm.pose.translation());
+    return mesh;
   };
+  const os::ContactMesh& cc = om.contact_meshes[std::size_t(cf.casting)];
+  const os::ContactMesh& tc = om.contact_meshes[std::size_t(cf.target)];
+  const auto casting = load(cc, cc.mesh_file), target = load(tc, tc.mesh_file);
+  auto thickness = [&](const os::ContactMesh& cm, const raycontact::TriangleMesh<double>& mesh,
+                       bool variable) {
+    if (!variable) return std::vector<double>(mesh.face_count(), cm.thickness);
+    if (cm.mesh_back_file.empty())
+      throw raycontact::Error(om.path + ": " + cm.name +
+                              " uses variable thickness without a mesh_back_file");
+    auto t = raycontact::bone_ray_thickness(raycontact::seq, mesh, load(cm, cm.mesh_back_file))
+                 .thickness;
+    if (def == ContactDefinition::model)
+      for (double& h : t) h = std::clamp(h, cm.min_thickness, cm.max_thickness);
+    return t;
+  };
+  raycontact::ContactConfig<double> cfg;
+  raycontact::Layer<double> lc, lt;
+  const bool model = def == ContactDefinition::model;
+  if (model) {
+    cfg.law = cf.linear ? raycontact::PressureLaw::linear : raycontact::PressureLaw::logarithmic;
+    cfg.layers = cf.lumped ? raycontact::LayerModel::lumped : raycontact::LayerModel::two_layer;
+    cfg.min_proximity = cf.min_proximity;
+    cfg.max_proximity = cf.max_proximity;
+    lc = {cc.elastic_modulus, cc.poissons_ratio, cc.thickness};
+    lt = {tc.elastic_modulus, tc.poissons_ratio, tc.thickness};
+  } else {
+    cfg = gait_contact_config();
+    lc = lt = gait_layer();
+  }
+  const bool var_c = model ? cc.use_variable_thickness : true;
+  const bool var_t = model ? tc.use_variable_thickness : true;
+  char buf[256];
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: %s law, %s, E = %.3g / %.3g MPa, nu = %.3g, thickness %s, window %.3g..%.3g mm",
+      force.c_str(), cfg.law == raycontact::PressureLaw::linear ? "linear" : "logarithmic",
+      cfg.layers == raycontact::LayerModel::lumped ? "lumped" : "two layers",
+      lc.youngs_modulus * 1e-6, lt.youngs_modulus * 1e-6, lc.poissons_ratio,
+      var_c ? "from rays to the bone"
+            : (std::to_string(lc.thickness * 1e3).substr(0, 4) + " mm").c_str(),
+      cfg.min_proximity * 1e3, cfg.max_proximity * 1e3);
+  description = buf;
+  raycontact::PairFaceData<double> data{thickness(cc, casting, var_c), thickness(tc, target, var_t),
+                                        region ? *region : std::vector<std::int32_t>{},
+                                        region ? 2 : 1};
+  return raycontact::make_contact_pair(raycontact::seq, casting, target, lc, lt, cfg,
+                                       std::move(data));
+}
+
+/// The Lenhart 2015 knee from `dir` (data/lenhart2015). TF regions: medial z < 0 (tibia frame).
+inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactDefinition::model) {
+  const os::Model& om = leg.model;
   Model m;
   m.name = "Lenhart 2015 knee";
-  m.patella_offset = kLenhartPatellaOffset;
-  auto femur_c = stl("femur-cartilage"), tibia_c = stl("tibia-cartilage"),
-       patella_c = stl("patella-cartilage");
-  const auto femur_b = stl("femur-bone"), tibia_b = stl("tibia-bone"),
-             patella_b = stl("patella-bone");
-  auto thickness = [](const raycontact::TriangleMesh<double>& c,
-                      const raycontact::TriangleMesh<double>& bone) {
-    return raycontact::bone_ray_thickness(raycontact::seq, c, bone).thickness;
-  };
-  const auto cfg = gait_contact_config();
-  std::vector<std::int32_t> compartment;  // 0 medial (z < 0), 1 lateral
-  for (const auto& c : tibia_c.centroids()) compartment.push_back(c.z < 0 ? 0 : 1);
-  const std::vector<double> femur_h = thickness(femur_c, femur_b);
-  m.tf_pair =
-      raycontact::make_contact_pair(raycontact::seq, tibia_c, femur_c, gait_layer(), gait_layer(),
-                                    cfg, {thickness(tibia_c, tibia_b), femur_h, compartment, 2});
-  m.pf_pair =
-      raycontact::make_contact_pair(raycontact::seq, patella_c, femur_c, gait_layer(), gait_layer(),
-                                    cfg, {thickness(patella_c, patella_b), femur_h, {}, 1});
+  m.body_mass = om.total_mass();
+  const std::vector<double> q0 = om.default_coordinates();
+  m.patella_offset =
+      Vec3(q0[std::size_t(om.coordinate("pf_tx_r"))], q0[std::size_t(om.coordinate("pf_ty_r"))],
+           q0[std::size_t(om.coordinate("pf_tz_r"))]);
+  for (int b : leg.segment_body)
+    m.segments.push_back({om.bodies[std::size_t(b)].name, leg.solved_body(b)});
+  m.default_posture = leg.posture(q0);
+  // The tibial cartilage's compartments from its mesh (medial z < 0).
+  {
+    const int fi = om.contact_force("tf_contact");
+    if (fi < 0) throw raycontact::Error(om.path + ": no Smith2018ArticularContactForce tf_contact");
+    std::vector<std::int32_t> compartment;
+    const os::ContactMesh& cc =
+        om.contact_meshes[std::size_t(om.contact_forces[std::size_t(fi)].casting)];
+    auto tib = raycontact::read_stl<double>(om.resolve_file(cc.mesh_file));
+    tib.transform(cc.pose.linear(), cc.pose.translation());
+    for (const auto& c : tib.centroids()) compartment.push_back(c.z < 0 ? 0 : 1);
+    std::string d1, d2;
+    m.tf_pair = contact_pair_of(leg, "tf_contact", def, &compartment, d1);
+    m.pf_pair = contact_pair_of(leg, "pf_contact", def, nullptr, d2);
+    m.contact_source = (def == ContactDefinition::model ? "the model's (lenhart2015.osim): "
+                                                        : "the paper's (--paper-contact): ") +
+                       d1 + "; " + d2;
+  }
   m.plateau_outline = boundary_segments(m.tf_pair.casting);
-  OsimSoftTissue st = read_osim_soft_tissue(dir + "/lenhart2015.osim");
-  m.ligaments = std::move(st.ligaments);
-  m.muscles = std::move(st.muscles);
-  m.points_skipped = st.points_skipped;
-  m.wrap_via_points = st.wrap_via_points;
+  // Wraps on the leg's segments.
+  std::map<int, int> wrap_index;
+  for (std::size_t w = 0; w < om.wraps.size(); ++w) {
+    const int seg = leg.segment_of[std::size_t(om.wraps[w].body)];
+    if (seg < 0 || !om.wraps[w].active) continue;
+    wrap_index[int(w)] = int(m.wraps.size());
+    m.wraps.push_back(wrap_surface(om.wraps[w], seg));
+  }
+  std::size_t off_leg = 0;
+  auto line = [&](const os::GeometryPath& gp, LinePath& out) {
+    for (const os::PathPoint& p : gp.points) {
+      const os::Frame& f = om.frames[std::size_t(p.frame)];
+      const int seg = leg.segment_of[std::size_t(f.body)];
+      if (seg < 0) return false;
+      out.points.push_back({seg, f.pose * p.location});
+    }
+    for (int w : gp.wraps) {
+      auto it = wrap_index.find(w);
+      if (it != wrap_index.end()) out.wraps.push_back(it->second);
+    }
+    return true;
+  };
+  for (const os::Ligament& l : om.ligaments) {
+    Ligament g;
+    g.name = l.name;
+    g.law = {l.linear_stiffness, l.slack_length, l.transition_strain, l.damping};
+    if (line(l.path, g.path))
+      m.ligaments.push_back(std::move(g));
+    else
+      ++off_leg;
+  }
+  for (const os::Muscle& mu : om.muscles) {
+    Muscle g;
+    g.name = mu.name;
+    g.max_force = mu.max_isometric_force;
+    if (line(mu.path, g.path))
+      m.muscles.push_back(std::move(g));
+    else
+      ++off_leg;
+  }
+  if (m.ligaments.empty())
+    throw raycontact::Error(om.path + ": no Blankevoort1991Ligament on the right leg");
+  for (const char* c : {"hip_flex_r", "hip_add_r", "hip_rot_r", "ankle_flex_r", "subt_angle_r"})
+    if (om.coordinate(c) >= 0) m.primary.push_back(c);
+  if (off_leg)
+    m.notes.push_back(std::to_string(off_leg) + " ligaments or muscles off the right leg left out");
+  for (const auto& u : om.unsupported) m.notes.push_back("not used: " + u);
+  m.notes.push_back("muscle force = activation x max isometric force (no force-length-velocity)");
+  m.notes.push_back("mtp_r held (its moment is not balanced; the inverse dynamics gives < 1 N m)");
   return m;
 }
 
-/// The measured walking cycle of the Lenhart data over the ID file's time range (one right-leg
-/// cycle, 1.26-2.32 s): flexion from inverse kinematics; the external force on the tibia from the
-/// right foot's ground reaction (plate 2), its ground-frame components taken as femur-frame
-/// components (x anterior, y up, z right; as for the built-in curves); the external knee
-/// moments from the inverse-dynamics file. Its sign convention, checked against the physiology:
-/// knee_flex_r_moment is positive (+24 N m) in loading response, where the knee needs an
-/// internal extensor moment, and knee_add_r_moment positive in stance, where it needs an internal
-/// abduction moment, so the file holds the loads the joint must resist in the coordinates'
-/// directions: they are used as they are. Its translational forces are not used: they disagree
-/// with the ground reaction (983 N at heel strike, where the plate reads 0).
+/// The measured walking cycle of the Lenhart data over the inverse-dynamics file's time range
+/// (one right-leg cycle, 1.26-2.32 s).
 struct MeasuredGait {
-  Table ik, id, grf;
+  os::Table ik, id, grf;
+  std::shared_ptr<const Leg> leg;
+  double mass = 0;      // kg, the model's
+  double grf_mass = 0;  // kg implied by the ground reaction (mean vertical force / g)
+  double toe_off = 0;   // % of the cycle where plate 2 unloads
   [[nodiscard]] double t0() const { return id.rows.front()[0]; }
   [[nodiscard]] double t1() const { return id.rows.back()[0]; }
 };
 
-inline MeasuredGait read_measured_gait(const std::string& dir) {
-  MeasuredGait g{read_table(dir + "/walking/overground_17_ik.mot"),
-                 read_table(dir + "/walking/walking_inverse_dynamics.sto"),
-                 read_table(dir + "/walking/overground_17_grf.mot")};
+inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg) {
+  MeasuredGait g{os::read_table(dir + "/walking/overground_17_ik.mot"),
+                 os::read_table(dir + "/walking/walking_inverse_dynamics.sto"),
+                 os::read_table(dir + "/walking/overground_17_grf.mot"), std::move(leg)};
   (void)g.ik.column("knee_flex_r");
-  for (const char* c : {"knee_flex_r_moment", "knee_add_r_moment", "knee_rot_r_moment"})
+  for (const char* c : {"hip_flex_r_moment", "hip_add_r_moment", "hip_rot_r_moment",
+                        "ankle_flex_r_moment", "subt_angle_r_moment"})
     (void)g.id.column(c);
-  for (const char* c : {"ground_force_2_vx", "ground_force_2_vy", "ground_force_2_vz"})
+  for (const char* c : {"ground_force_2_vx", "ground_force_2_vy", "ground_force_2_vz",
+                        "ground_force_2_px", "ground_force_2_py", "ground_force_2_pz",
+                        "ground_torque_2_x", "ground_torque_2_y", "ground_torque_2_z"})
     (void)g.grf.column(c);
+  g.mass = g.leg->model.total_mass();
+  // GRF-implied mass: mean total vertical force of the three plates over the cycle / g.
+  double sum = 0;
+  int n = 0;
+  for (double t = g.t0(); t <= g.t1(); t += 0.001, ++n)
+    for (const char* c : {"ground_force_1_vy", "ground_force_2_vy", "ground_force_3_vy"})
+      if (g.grf.find(c) != os::Table::npos) sum += g.grf.at(g.grf.column(c), t);
+  g.grf_mass = sum / n / g.leg->model.gravity.norm();
+  // Toe-off: plate 2's vertical force falls below 20 N after mid-stance.
+  const std::size_t fy = g.grf.column("ground_force_2_vy");
+  g.toe_off = 100;
+  for (double pc = 30; pc <= 100; pc += 0.1)
+    if (g.grf.at(fy, g.t0() + (g.t1() - g.t0()) * pc / 100) < 20) {
+      g.toe_off = pc;
+      break;
+    }
   return g;
 }
 
-/// One frame of the measured cycle at `percent` (0-100 % of the ID file's time range).
-inline GaitFrame measured_frame(const MeasuredGait& g, double percent, double mass) {
+/// Time step of the central differences that give the centres of mass' accelerations (s): 3
+/// samples of the 100 Hz kinematics, a low-pass of about 15 Hz (the hip-moment check against the
+/// inverse dynamics is closest from 0.03 to 0.05 s; 0.01 s doubles its error at heel strike).
+constexpr double kAccelerationStep = 0.03;
+
+/// Loads applied to the leg at one instant, in ground: the plate's force at its centre of
+/// pressure with its free moment (on calcn_r), and for each body on the tibia side its weight
+/// and linear inertia (m g - m a) at its centre of mass.
+struct LegLoads {
+  struct Point {
+    int body;
+    Vec3 local;  // in the body
+    Vec3 force;  // ground frame
+  };
+  std::vector<Point> points;
+  Vec3 torque = Vec3::Zero();  // free moment on calcn_r (ground frame)
+  int torque_body = 0;
+};
+
+inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<char>& bodies,
+                          double dt = kAccelerationStep) {
+  const Leg& leg = *g.leg;
+  const os::Model& om = leg.model;
+  LegLoads l;
+  auto col = [&](const char* c) { return g.grf.at(g.grf.column(c), t); };
+  const Vec3 f(col("ground_force_2_vx"), col("ground_force_2_vy"), col("ground_force_2_vz"));
+  const Vec3 cop(col("ground_force_2_px"), col("ground_force_2_py"), col("ground_force_2_pz"));
+  const int calcn = om.body("calcn_r");
+  const std::vector<os::Pose> x = os::body_poses(om, leg.coordinates(g.ik, t));
+  const std::vector<os::Pose> xp = os::body_poses(om, leg.coordinates(g.ik, t + dt));
+  const std::vector<os::Pose> xm = os::body_poses(om, leg.coordinates(g.ik, t - dt));
+  if (f.norm() > 1e-9) l.points.push_back({calcn, x[std::size_t(calcn)].inverse() * cop, f});
+  l.torque = Vec3(col("ground_torque_2_x"), col("ground_torque_2_y"), col("ground_torque_2_z"));
+  l.torque_body = calcn;
+  for (std::size_t b = 1; b < om.bodies.size(); ++b) {
+    if (!bodies[b] || !(om.bodies[b].mass > 0)) continue;
+    const Vec3 c = om.bodies[b].mass_center;
+    const Vec3 a = (xp[b] * c - 2 * (x[b] * c) + xm[b] * c) / (dt * dt);
+    l.points.push_back({int(b), c, om.bodies[b].mass * (om.gravity - a)});
+  }
+  return l;
+}
+
+/// The resultant of leg loads on body side `bodies`, about the origin of body `frame`, in its
+/// frame: (force; moment).
+inline Vec6 leg_wrench(const Leg& leg, const std::vector<double>& q, const LegLoads& l, int frame) {
+  const std::vector<os::Pose> x = os::body_poses(leg.model, q);
+  const os::Pose& xf = x[std::size_t(frame)];
+  Vec3 f = Vec3::Zero(), mo = l.torque;
+  for (const auto& p : l.points) {
+    f += p.force;
+    mo += (x[std::size_t(p.body)] * p.local - xf.translation()).cross(p.force);
+  }
+  Vec6 w;
+  w << xf.linear().transpose() * f, xf.linear().transpose() * mo;
+  return w;
+}
+
+/// Generalized force of leg loads on coordinate c by virtual work (central differences of the
+/// forward kinematics, all in ground): the reference the wrench mapping is tested against.
+inline double virtual_work(const Leg& leg, std::vector<double> q, const LegLoads& l, int c,
+                           double h = 1e-6) {
+  const double q0 = q[std::size_t(c)];
+  q[std::size_t(c)] = q0 + h;
+  const auto xp = os::body_poses(leg.model, q);
+  q[std::size_t(c)] = q0 - h;
+  const auto xm = os::body_poses(leg.model, q);
+  double w = 0;
+  for (const auto& p : l.points)
+    w += p.force.dot(xp[std::size_t(p.body)] * p.local - xm[std::size_t(p.body)] * p.local) /
+         (2 * h);
+  const Eigen::AngleAxisd rot(xp[std::size_t(l.torque_body)].linear() *
+                              xm[std::size_t(l.torque_body)].linear().transpose());
+  w += l.torque.dot(rot.angle() * rot.axis()) / (2 * h);
+  return w;
+}
+
+/// One frame of the measured cycle at `percent` of the ID file's time range.
+inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double percent) {
+  const Leg& leg = *g.leg;
+  const os::Model& om = leg.model;
   const double t = g.t0() + (g.t1() - g.t0()) * percent / 100.0;
-  const double bw = mass * 9.81;
+  const double bw = g.mass * om.gravity.norm();
+  const std::vector<double> q = leg.coordinates(g.ik, t);
   GaitFrame f;
   f.percent = percent;
-  f.flexion_deg = g.ik.at(g.ik.column("knee_flex_r"), t) *
-                  (g.ik.in_degrees ? 1.0 : 180.0 / 3.14159265358979323846);
-  f.flexion_moment = g.id.at(g.id.column("knee_flex_r_moment"), t) / mass;
-  f.adduction_moment = g.id.at(g.id.column("knee_add_r_moment"), t) / mass;
-  f.rotation_moment = g.id.at(g.id.column("knee_rot_r_moment"), t) / mass;
+  f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / 3.14159265358979323846;
+  f.stance = g.grf.at(g.grf.column("ground_force_2_vy"), t) > 20;
   f.grf_ap_bw = g.grf.at(g.grf.column("ground_force_2_vx"), t) / bw;
   f.grf_vertical_bw = g.grf.at(g.grf.column("ground_force_2_vy"), t) / bw;
   f.grf_ml_bw = g.grf.at(g.grf.column("ground_force_2_vz"), t) / bw;
+  // The load on the tibia side of the knee, in the femur frame about its origin.
+  const LegLoads loads = leg_loads(g, t, leg.on_tibia);
+  f.load.wrench = leg_wrench(leg, q, loads, leg.femur_body);
+  // For display: its generalized forces at the measured knee coordinates.
+  Vec6 qk;
+  for (int k = 0; k < 6; ++k)
+    qk[k] = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];
+  qk[0] = f.flexion_deg * 3.14159265358979323846 / 180;
+  const Vec6 gen = joint_twists(qk, Vec3::Zero()).transpose() * f.load.wrench;
+  f.flexion_moment = gen[0] / g.mass;
+  f.adduction_moment = gen[1] / g.mass;
+  f.rotation_moment = gen[2] / g.mass;
+  f.load.posture = leg.posture(q);
+  for (const std::string& c : m.primary) {
+    std::vector<double> qp = q, qm = q;
+    qp[std::size_t(om.coordinate(c))] += f.load.h;
+    qm[std::size_t(om.coordinate(c))] -= f.load.h;
+    f.load.plus.push_back(leg.posture(qp));
+    f.load.minus.push_back(leg.posture(qm));
+    f.load.demand.push_back(g.id.at(g.id.column(c + "_moment"), t));
+  }
   return f;
 }
 

@@ -51,44 +51,44 @@ struct CycleSettings {
   bool progress = true;
   std::string vtp_dir;  // empty: no ParaView output
   int settle_iterations = 300;
-  std::function<GaitFrame(double percent)> source = normative_frame;  // prescribed flexion and load
+  std::function<GaitFrame(double percent)> source;  // empty: the built-in normative gait
+  std::string mass_note;  // where the body mass and the stance phase come from (summary)
 };
 
-/// External generalized forces on the tibiofemoral coordinates at a frame (see normative.hpp).
-inline Vec6 external_load(const GaitFrame& f, double mass) {
-  const double bw = mass * kGravity;
-  Vec6 q;
-  q << f.flexion_moment * mass, f.adduction_moment * mass, f.rotation_moment * mass,
-      f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
-  return q;
+/// A load between two frames (continuation substeps): loads and demands blended, the target
+/// frame's postures.
+inline FrameLoad blend(const FrameLoad& a, const FrameLoad& b, double w) {
+  FrameLoad out = b;
+  out.generalized = (1 - w) * a.generalized + w * b.generalized;
+  out.wrench = (1 - w) * a.wrench + w * b.wrench;
+  for (std::size_t j = 0; j < out.demand.size() && j < a.demand.size(); ++j)
+    out.demand[j] = (1 - w) * a.demand[j] + w * b.demand[j];
+  return out;
 }
 
-inline void write_ligament_vtp(const std::string& path, const Model& m,
-                               const std::array<Pose, 3>& poses, const ForceState& s) {
+inline void write_ligament_vtp(const std::string& path, const std::vector<std::vector<Vec3>>& lines,
+                               const ForceState& s) {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   std::size_t points = 0;
-  for (const auto& g : m.ligaments) points += g.path.size();
+  for (const auto& g : lines) points += g.size();
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
          "byte_order=\"LittleEndian\">\n<PolyData>\n"
-      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfLines=\"" << m.ligaments.size()
+      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfLines=\"" << lines.size()
       << "\">\n<Points>\n"
       << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& g : m.ligaments)
-    for (const auto& p : g.path) {
-      const Vec3 x = world(poses, p);
-      out << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
-    }
+  for (const auto& g : lines)
+    for (const Vec3& x : g) out << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
   out << "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
          "format=\"ascii\">\n";
   std::size_t k = 0;
-  for (const auto& g : m.ligaments) {
-    for (std::size_t i = 0; i < g.path.size(); ++i) out << k++ << ' ';
+  for (const auto& g : lines) {
+    for (std::size_t i = 0; i < g.size(); ++i) out << k++ << ' ';
     out << '\n';
   }
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   k = 0;
-  for (const auto& g : m.ligaments) out << (k += g.path.size()) << '\n';
+  for (const auto& g : lines) out << (k += g.size()) << '\n';
   out << "</DataArray>\n</Lines>\n<CellData>\n<DataArray type=\"Float64\" Name=\"force_N\" "
          "format=\"ascii\">\n";
   for (double f : s.ligament_force) out << f << '\n';
@@ -123,7 +123,8 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   Coordinates q, prev, prev2;
   for (int i = 0; i < cs.frames; ++i) {
     FrameResult fr;
-    fr.input = cs.source(100.0 * i / (cs.frames - 1));
+    const double pc = 100.0 * i / (cs.frames - 1);
+    fr.input = cs.source ? cs.source(pc) : normative_frame(pc, m);
     // Predictor: the secondary coordinates follow flexion (the patellar tendon is nearly
     // inextensible), so extrapolate along the secant in flexion, which also turns with it.
     const double flex = fr.input.flexion_deg * kDeg, dflex = prev.tf[0] - prev2.tf[0];
@@ -133,8 +134,7 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       q.pf = prev.pf + s * (prev.pf - prev2.pf);
     }
     q.tf[0] = flex;
-    fr.diag = solver.solve(q, external_load(fr.input, m.body_mass), fr.state,
-                           i == 0 ? cs.settle_iterations : 0);
+    fr.diag = solver.solve(q, fr.input.load, fr.state, i == 0 ? cs.settle_iterations : 0);
     if (!fr.diag.converged && i > 0) {
       // Continuation: walk from the previous frame's solution to this frame in four substeps
       // of flexion and load (needed where frames are far apart, e.g. a coarse --frames).
@@ -144,8 +144,7 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       const GaitFrame from = out.frames.back().input;
       for (int k = 1; k <= 4; ++k) {
         const double w = k / 4.0;
-        const Vec6 load =
-            (1 - w) * external_load(from, m.body_mass) + w * external_load(fr.input, m.body_mass);
+        const FrameLoad load = blend(from.load, fr.input.load, w);
         r.tf[0] = ((1 - w) * from.flexion_deg + w * fr.input.flexion_deg) * kDeg;
         const FrameDiagnostics dk = solver.solve(r, load, st, cs.settle_iterations);
         d2.iterations += dk.iterations;
@@ -178,7 +177,8 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
                         poses[tibia], fr.state.tf_fields);
       write_casting_vtp(cs.vtp_dir + "/patella_cartilage_" + name + ".vtp", m.pf_pair.casting,
                         poses[patella], fr.state.pf_fields);
-      write_ligament_vtp(cs.vtp_dir + "/ligaments_" + name + ".vtp", m, poses, fr.state);
+      write_ligament_vtp(cs.vtp_dir + "/ligaments_" + name + ".vtp", solver.ligament_lines(q),
+                         fr.state);
       for (const char* part : {"tibia_cartilage_", "patella_cartilage_", "ligaments_"})
         fr.vtp_files.push_back(std::string("vtp/") + part + name + ".vtp");
       out.output_seconds += std::chrono::duration<double>(clock::now() - t_io).count();
@@ -212,8 +212,8 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   out << std::setprecision(7);
-  out << "percent_cycle,flexion_deg,ext_force_vertical_bw,ext_flexion_moment_Nm,ext_adduction_"
-         "moment_Nm,"
+  out << "percent_cycle,stance,flexion_deg,ext_force_vertical_bw,ext_force_ap_bw,ext_force_ml_bw,"
+         "ext_flexion_moment_Nm,ext_adduction_moment_Nm,ext_rotation_moment_Nm,"
          "tf_force_N,tf_force_bw,tf_medial_N,tf_medial_bw,tf_lateral_N,tf_lateral_bw,"
          "tf_medial_mean_MPa,tf_lateral_mean_MPa,tf_medial_max_MPa,tf_lateral_max_MPa,tf_medial_"
          "area_mm2,tf_lateral_area_mm2,"
@@ -222,18 +222,22 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
          "pf_force_N,pf_force_bw,pf_mean_MPa,pf_max_MPa,pf_area_mm2,";
   for (const auto& g : m.ligaments) out << "lig_" << g.name << "_N,";
   for (const auto& mu : m.muscles) out << "mus_" << mu.name << "_N,";
-  out << "reserve_Nm,tf_adduction_deg,tf_rotation_deg,tf_tx_mm,tf_ty_mm,tf_tz_mm,"
-         "pf_flexion_deg,pf_tilt_deg,pf_rotation_deg,pf_tx_mm,pf_ty_mm,pf_tz_mm,"
-         "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_"
+  out << "reserve_Nm,";
+  for (const auto& p : m.primary) out << "reserve_" << p << "_Nm,";
+  // The solved coordinates by the model's names (pf translations absolute, as the model's).
+  for (int k = 1; k < 12; ++k)
+    out << m.coordinate_names[std::size_t(k)] << ((k % 6) < 3 ? "_deg," : "_mm,");
+  out << "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_"
          "residual_N\n";
   const double bw = c.body_weight;
   for (const auto& f : c.frames) {
     const auto& s = f.state;
     const auto& med = s.tf.regions[0];
     const auto& lat = s.tf.regions[1];
-    out << f.input.percent << ',' << f.input.flexion_deg << ',' << f.input.grf_vertical_bw << ','
+    out << f.input.percent << ',' << (f.input.stance ? 1 : 0) << ',' << f.input.flexion_deg << ','
+        << f.input.grf_vertical_bw << ',' << f.input.grf_ap_bw << ',' << f.input.grf_ml_bw << ','
         << f.input.flexion_moment * m.body_mass << ',' << f.input.adduction_moment * m.body_mass
-        << ',';
+        << ',' << f.input.rotation_moment * m.body_mass << ',';
     const double ft = magnitude(s.tf.total.force), fm = magnitude(med.force),
                  fl = magnitude(lat.force);
     out << ft << ',' << ft / bw << ',' << fm << ',' << fm / bw << ',' << fl << ',' << fl / bw
@@ -249,10 +253,12 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
     for (double x : s.ligament_force) out << x << ',';
     for (double x : s.muscle_force) out << x << ',';
     out << s.reserve << ',';
+    for (std::size_t j = 0; j < m.primary.size(); ++j)
+      out << (j < s.primary_reserve.size() ? s.primary_reserve[j] : 0.0) << ',';
     for (int k = 1; k < 3; ++k) out << f.q.tf[k] / kDeg << ',';
     for (int k = 3; k < 6; ++k) out << f.q.tf[k] * 1e3 << ',';
     for (int k = 0; k < 3; ++k) out << f.q.pf[k] / kDeg << ',';
-    for (int k = 3; k < 6; ++k) out << f.q.pf[k] * 1e3 << ',';
+    for (int k = 3; k < 6; ++k) out << (f.q.pf[k] + m.patella_offset[k - 3]) * 1e3 << ',';
     out << f.diag.iterations << ',' << f.diag.evaluations << ',' << f.diag.residual << ','
         << (f.diag.converged ? 1 : 0) << ',' << s.residual.segment<3>(2).norm() << ','
         << s.residual.segment<3>(8).norm() << '\n';
@@ -285,11 +291,16 @@ inline void write_pvd(const std::string& path, const CycleResult& c) {
   out << "</Collection>\n</VTKFile>\n";
 }
 
-/// Peaks and ranges the paper reports, from the cycle (stance: 0-62 %).
+/// Peaks and ranges the paper reports, over stance (the frames with the foot on the ground; the
+/// first peak in its first half, the second in its second half).
 struct CycleFindings {
   double tf_peak1_bw = 0, tf_peak2_bw = 0, medial_share = 0;
+  double tf_peak1_percent = 0, tf_peak2_percent = 0;
+  double pf_peak_bw = 0, pf_peak_percent = 0;
   double med_p_peak1 = 0, med_p_peak2 = 0, lat_p_max = 0, lat_p_max_percent = 0;
   double cop_med_range = 0, cop_lat_range = 0, cop_med_x_peak1 = 0, cop_med_x_peak2 = 0;
+  double stance_end = 0;                            // % cycle of the last stance frame
+  std::vector<double> empty_medial, empty_lateral;  // stance frames (% cycle) without contact
 };
 
 inline CycleFindings findings(const CycleResult& c) {
@@ -297,27 +308,38 @@ inline CycleFindings findings(const CycleResult& c) {
   double med_sum = 0, tot_sum = 0;
   double mn[2] = {1e9, 1e9}, mx[2] = {-1e9, -1e9};
   int i1 = -1, i2 = -1;
+  double first = -1, last = -1;
+  for (const auto& fr : c.frames)
+    if (fr.input.stance) {
+      if (first < 0) first = fr.input.percent;
+      last = fr.input.percent;
+    }
+  f.stance_end = last;
+  const double split = 0.5 * (first + last);
   for (std::size_t i = 0; i < c.frames.size(); ++i) {
     const auto& fr = c.frames[i];
     const double pc = fr.input.percent;
+    const double pf = magnitude(fr.state.pf.total.force) / c.body_weight;
+    if (pf > f.pf_peak_bw) f.pf_peak_bw = pf, f.pf_peak_percent = pc;
+    if (!fr.input.stance) continue;
     const double tf = magnitude(fr.state.tf.total.force) / c.body_weight;
     const double pm = fr.state.tf.regions[0].mean_pressure_area_weighted * 1e-6;
     const double pl = fr.state.tf.regions[1].mean_pressure_area_weighted * 1e-6;
-    if (pc <= 62) {
-      med_sum += magnitude(fr.state.tf.regions[0].force);
-      tot_sum += magnitude(fr.state.tf.regions[0].force) + magnitude(fr.state.tf.regions[1].force);
-      if (pc < 31 && tf > f.tf_peak1_bw) f.tf_peak1_bw = tf, i1 = int(i);
-      if (pc >= 31 && tf > f.tf_peak2_bw) f.tf_peak2_bw = tf, i2 = int(i);
-      if (pc < 31)
-        f.med_p_peak1 = std::max(f.med_p_peak1, pm);
-      else
-        f.med_p_peak2 = std::max(f.med_p_peak2, pm);
-    }
+    med_sum += magnitude(fr.state.tf.regions[0].force);
+    tot_sum += magnitude(fr.state.tf.regions[0].force) + magnitude(fr.state.tf.regions[1].force);
+    if (pc < split && tf > f.tf_peak1_bw) f.tf_peak1_bw = tf, i1 = int(i), f.tf_peak1_percent = pc;
+    if (pc >= split && tf > f.tf_peak2_bw) f.tf_peak2_bw = tf, i2 = int(i), f.tf_peak2_percent = pc;
+    if (pc < split)
+      f.med_p_peak1 = std::max(f.med_p_peak1, pm);
+    else
+      f.med_p_peak2 = std::max(f.med_p_peak2, pm);
     if (pl > f.lat_p_max) f.lat_p_max = pl, f.lat_p_max_percent = pc;
     for (int r = 0; r < 2; ++r)
       if (std::isfinite(fr.cop_tibia[r].x())) {
         mn[r] = std::min(mn[r], fr.cop_tibia[r].x());
         mx[r] = std::max(mx[r], fr.cop_tibia[r].x());
+      } else {
+        (r == 0 ? f.empty_medial : f.empty_lateral).push_back(pc);
       }
   }
   f.medial_share = tot_sum > 0 ? med_sum / tot_sum : 0;
@@ -328,8 +350,16 @@ inline CycleFindings findings(const CycleResult& c) {
   return f;
 }
 
+inline std::string percent_list(const std::vector<double>& v) {
+  if (v.empty()) return "none";
+  std::ostringstream s;
+  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
+  return s.str() + " %";
+}
+
 inline void write_summary(const std::string& path, const Model& m, const CycleResult& c,
-                          double density, double build_s, const std::string& extra) {
+                          double density, double build_s, const std::string& extra,
+                          const std::string& mass_note = "") {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");
   const CycleFindings f = findings(c);
@@ -338,8 +368,11 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
   out << "# gait: " << m.name << ", " << c.frames.size() << " frames, " << density
       << " triangles/mm^2\n\n";
   out << "| finding | this run | paper (Figure 5, Section 3.1) |\n|---|---|---|\n";
-  out << "| TF force, stance peaks (BW) | " << f.tf_peak1_bw << " / " << f.tf_peak2_bw
-      << " | double peak (in vivo 2.2-2.6 BW, Kutzner 2010) |\n";
+  out << "| TF force, stance peaks (BW) at % cycle | " << f.tf_peak1_bw << " at "
+      << f.tf_peak1_percent << " % / " << f.tf_peak2_bw << " at " << f.tf_peak2_percent
+      << " % | double peak (in vivo 2.2-2.6 BW, Kutzner 2010; models 2.5-5 BW) |\n";
+  out << "| PF force, peak (BW) at % cycle | " << f.pf_peak_bw << " at " << f.pf_peak_percent
+      << " % | early stance and late stance / early swing |\n";
   out << "| medial share of the TF force in stance | " << 100 * f.medial_share
       << " % | majority medial |\n";
   out << "| medial mean pressure, stance peaks (MPa) | " << f.med_p_peak1 << " / " << f.med_p_peak2
@@ -350,6 +383,14 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
       << " / " << f.cop_med_x_peak2 << " | posterior at the 1st, anterior at the 2nd |\n";
   out << "| COP AP range medial / lateral (mm) | " << f.cop_med_range << " / " << f.cop_lat_range
       << " | 14.7 / 10.8 |\n\n";
+  out << "Stance: the frames with the foot loaded (to " << f.stance_end
+      << " % of the cycle); ranges and peaks above are over stance. Stance frames without medial "
+         "contact: "
+      << percent_list(f.empty_medial)
+      << "; without lateral contact: " << percent_list(f.empty_lateral) << ".\n\n";
+  out << "Body weight " << c.body_weight << " N (" << m.body_mass << " kg"
+      << (mass_note.empty() ? "" : "; " + mass_note) << ").\n\n";
+  out << "Contact: " << m.contact_source << ".\n\n";
   out << "Cycle: " << c.seconds << " s for " << c.frames.size() << " frames ("
       << 1e3 * c.seconds / n << " ms per frame; model build " << build_s << " s; ParaView files "
       << c.output_seconds << " s), " << c.converged << " of " << c.frames.size()
@@ -360,9 +401,8 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
       << 1e3 * c.timers.ligaments / n << " ms, muscle forces " << 1e3 * c.timers.muscles / n
       << " ms, solver (static optimization, linear algebra) " << 1e3 * c.timers.solver / n
       << " ms.\n";
-  if (m.points_skipped + m.wrap_via_points > 0)
-    out << "\nModel file: " << m.points_skipped << " path points left out, " << m.wrap_via_points
-        << " wrap surfaces replaced by one via point each.\n";
+  for (const auto& note : m.notes) out << "\nModel: " << note << ".";
+  if (!m.notes.empty()) out << "\n";
   if (!extra.empty()) out << "\n" << extra;
 }
 

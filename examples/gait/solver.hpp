@@ -1,14 +1,18 @@
 #pragma once
 /// Quasi-static knee equilibrium at one frame: flexion prescribed; the 11 secondary coordinates
 /// (tibiofemoral adduction, rotation, 3 translations; 6 patellofemoral) solved so that contact,
-/// ligaments, muscles and the external load balance; muscle activations by static optimization of
-/// the flexion-moment balance: minimize sum a_i^2 + (r / R)^2 subject to the flexion balance,
-/// a_min <= a_i <= 1, r a reserve actuator of weight R. KKT: a_i = clamp(lambda c_i, a_min, 1),
-/// r = lambda R^2, c_i muscle i's effective flexion generalized force; the multiplier lambda is
-/// found by a bracketed root search on the true flexion residual at equilibrium. The secondary
-/// coordinates by a Newton method with an energy line search (see inner_solve); contact
-/// Jacobian from the library's analytic 6x6 contact stiffness (or finite differences, to
-/// compare), ligament and muscle Jacobian by central differences (cheap: no contact).
+/// ligaments, muscles and the external load balance; muscle activations by static optimization
+/// over the whole leg, as COMAK: minimize sum a_i^2 + sum (r_j)^2 subject to the moment balance
+/// of every primary coordinate (hip flexion, adduction, rotation, knee flexion, ankle, subtalar:
+/// A a + R r = tau, static_optimization.hpp), a_min <= a_i <= 1. The hip and ankle rows use
+/// each muscle's moment arm there (from the frame's posture) and the demanded moments; the knee
+/// row uses each muscle's effective flexion generalized force with the secondary coordinates
+/// following at equilibrium (a Schur complement of the Jacobian: the quadriceps extend the knee
+/// only through the patella and its tendon), and its target s is found by a bracketed root
+/// search on the true flexion residual at equilibrium. The secondary coordinates by a Newton
+/// method with an energy line search (see inner_solve); contact Jacobian from the library's
+/// analytic 6x6 contact stiffness (or finite differences, to compare), ligament and muscle
+/// Jacobian by central differences (cheap: no contact).
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -22,6 +26,8 @@
 #include <raycontact/contact/stiffness.hpp>
 
 #include "model.hpp"
+#include "paths.hpp"
+#include "static_optimization.hpp"
 
 namespace gait {
 
@@ -55,8 +61,11 @@ inline Kinematics kinematics(const Model& m, const Coordinates& q) {
   return {m.poses(q), joint_twists(q.tf, Vec3::Zero()), joint_twists(q.pf, m.patella_offset)};
 }
 
-/// Derivative of a path's length with respect to the 12 coordinates.
-inline Vec12 path_gradient(const Kinematics& k, const std::vector<PathPoint>& path) {
+/// Derivative of a path's length with respect to the 12 coordinates: the straight segments' unit
+/// vectors against their end points' velocities. Over a wrap surface the tangent points are held
+/// in the surface's body: the path is the shortest, so sliding them changes its length only to
+/// second order, and the arc turns rigidly with its surface.
+inline Vec12 path_gradient(const Kinematics& k, const PathShape& path) {
   Vec12 g = Vec12::Zero();
   auto add = [&](const PathPoint& p, const Vec3& u, double sign) {
     if (p.body == femur) return;
@@ -67,13 +76,14 @@ inline Vec12 path_gradient(const Kinematics& k, const std::vector<PathPoint>& pa
       g[(p.body == tibia ? 0 : 6) + i] += sign * u.dot(dx);
     }
   };
-  for (std::size_t n = 1; n < path.size(); ++n) {
-    const Vec3 d = world(k.poses, path[n]) - world(k.poses, path[n - 1]);
+  for (std::size_t n = 1; n < path.nodes.size(); ++n) {
+    if (path.arc[n - 1] > 0) continue;
+    const Vec3 d = world(k.poses, path.nodes[n]) - world(k.poses, path.nodes[n - 1]);
     const double l = d.norm();
     if (!(l > 0)) continue;
     const Vec3 u = d / l;
-    add(path[n], u, 1);
-    add(path[n - 1], u, -1);
+    add(path.nodes[n], u, 1);
+    add(path.nodes[n - 1], u, -1);
   }
   return g;
 }
@@ -85,6 +95,7 @@ struct SolverOptions {
   double lever = 0.05;             // m: scales rotations (rad) and moments (N m) to m and N
   double max_step = 1e-3;          // m (scaled): largest change of a coordinate per iterate
   double reserve_weight = 10.0;    // N m: reserve generalized force per unit "activation"
+  double step_limit = 15.0;        // N m: largest change of the knee row's target per step
   double min_activation = 0.01;    // muscle tone: keeps the quadriceps-patella-tendon chain taut
   double tether_strain = 0.005;    // see Solver::ligament_forces
   bool analytic_stiffness = true;  // false: contact Jacobian by forward differences
@@ -98,7 +109,8 @@ struct ForceState {
        pf_wrench = Vec6::Zero();  // on tibia / patella, femur frame, about its origin
   std::vector<double> ligament_force, ligament_strain;
   std::vector<double> activation, muscle_force;
-  double reserve = 0;  // N m on the flexion coordinate
+  double reserve = 0;                   // N m on the flexion coordinate
+  std::vector<double> primary_reserve;  // N m at Model::primary
   Vec12 q_contact = Vec12::Zero(), q_ligament = Vec12::Zero(), q_muscle = Vec12::Zero(),
         q_external = Vec12::Zero();
   Eigen::Matrix<double, 11, 1> residual;  // generalized-force balance of the secondary coordinates
@@ -123,12 +135,11 @@ class Solver {
   explicit Solver(const Model& model, SolverOptions opt = {}) : m_(model), opt_(opt) {}
 
   /// Solves one frame in place (q.tf[0] is the prescribed flexion; the rest is the initial guess).
-  /// Outer loop: static optimization of the flexion balance with each muscle's effective
-  /// generalized force on the flexion coordinate, the secondary coordinates following at
-  /// equilibrium (a Schur complement of the current Jacobian: the quadriceps extend the knee only
-  /// through the patella and its tendon), the multiplier by a bracketed root search. Inner loop:
-  /// Newton with an energy line search on the 11 secondary coordinates, activations held.
-  FrameDiagnostics solve(Coordinates& q, const Vec6& external_tf, ForceState& out,
+  /// Outer loop: the activation QP over all primary rows, the knee row's target s found by a
+  /// root search on the flexion residual at equilibrium (Newton steps from the predicted slope,
+  /// about 1, until bracketed, then Illinois regula falsi). Inner loop: Newton with an energy
+  /// line search on the 11 secondary coordinates, activations held.
+  FrameDiagnostics solve(Coordinates& q, const FrameLoad& load, ForceState& out,
                          int max_iterations = 0) {
     using clock = std::chrono::steady_clock;
     const auto t_start = clock::now();
@@ -136,59 +147,62 @@ class Solver {
                  mus_before = timers_.muscles;
     FrameDiagnostics d;
     const int iters = max_iterations > 0 ? max_iterations : opt_.max_iterations;
-    if (activation_.size() != m_.muscles.size())
-      activation_.assign(m_.muscles.size(), opt_.min_activation);
-    ForceState cur = evaluate_state(q, external_tf, activation_, reserve_);
+    const std::size_t nm = m_.muscles.size(), np = m_.primary.size();
+    if (activation_.size() != nm) activation_.assign(nm, opt_.min_activation);
+    if (load.demand.size() != np || load.plus.size() != np || load.minus.size() != np)
+      throw raycontact::Error(
+          "gait: a frame must give a demand and two postures per primary coordinate");
+    set_posture(load.posture.segment.empty() ? m_.default_posture : load.posture);
+    ForceState cur = evaluate_state(q, load, activation_, reserve_);
     ++d.evaluations;
-    inner_solve(q, external_tf, cur, d, iters);
-    // Effective flexion generalized force of each muscle at full activation, the secondary
-    // coordinates following at equilibrium (held for the frame).
+    inner_solve(q, load, cur, d, iters);
+    // The QP's rows: hip and ankle moment arms from the postures (knee state held), then the
+    // knee row: effective flexion generalized forces with the secondary coordinates following.
+    Eigen::MatrixXd A(np + 1, nm);
+    const auto poses = m_.poses(q);
+    for (std::size_t j = 0; j < np; ++j) {
+      const std::vector<PlacedPath> hi = place_all(load.plus[j]), lo = place_all(load.minus[j]);
+      for (std::size_t i = 0; i < nm; ++i)
+        A(Eigen::Index(j), Eigen::Index(i)) =
+            -m_.muscles[i].max_force * (shape(poses, hi[i]).length - shape(poses, lo[i]).length) /
+            (2 * load.h);
+    }
     const std::vector<double> c = effective_moment_arms(q, cur, d.evaluations);
-    const double rr = opt_.reserve_weight * opt_.reserve_weight;
-    auto set_lambda = [&](double lambda) {
-      for (std::size_t i = 0; i < c.size(); ++i)
-        activation_[i] = std::clamp(lambda * c[i], opt_.min_activation, 1.0);
-      reserve_ = lambda * rr;
-      lambda_ = lambda;
-    };
-    auto slope = [&](double lambda) {  // dF/dlambda predicted by the linearization
-      double sum = rr;
-      for (double ci : c)
-        if (lambda * ci > opt_.min_activation && lambda * ci < 1) sum += ci * ci;
+    for (std::size_t i = 0; i < nm; ++i) A(Eigen::Index(np), Eigen::Index(i)) = c[i];
+    Eigen::VectorXd tau(np + 1),
+        R = Eigen::VectorXd::Constant(Eigen::Index(np + 1), opt_.reserve_weight);
+    for (std::size_t j = 0; j < np; ++j) tau[Eigen::Index(j)] = load.demand[j];
+    auto knee_row = [&] {  // the muscles' and the reserve's effective knee generalized force
+      double sum = reserve_;
+      for (std::size_t i = 0; i < nm; ++i) sum += c[i] * activation_[i];
       return sum;
     };
-    auto flexion_balance = [&](double lambda) {
-      set_lambda(lambda);
-      cur = evaluate_state(q, external_tf, activation_, reserve_);
+    Eigen::VectorXd lambda = lambda_.size() == Eigen::Index(np + 1) ? lambda_ : Eigen::VectorXd();
+    auto flexion_balance = [&](double target) {
+      tau[Eigen::Index(np)] = target;
+      const ActivationSolution so = solve_activations(A, tau, R, opt_.min_activation, 1.0, lambda);
+      lambda = so.lambda;
+      for (std::size_t i = 0; i < nm; ++i) activation_[i] = so.a[Eigen::Index(i)];
+      reserve_ = so.r[Eigen::Index(np)];
+      primary_reserve_.assign(so.r.data(), so.r.data() + np);
+      cur = evaluate_state(q, load, activation_, reserve_);
       ++d.evaluations;
-      inner_solve(q, external_tf, cur, d,
-                  std::min(iters, opt_.max_frame_iterations - d.iterations));
+      inner_solve(q, load, cur, d, std::min(iters, opt_.max_frame_iterations - d.iterations));
       return cur.flexion_residual;
     };
-    // Trust region of the multiplier's Newton steps: activations change by at most 0.1 and the
-    // reserve by 20 N m per step (a far jump can pull the patella off the trochlea into another
-    // equilibrium).
-    double cmax = 0;
-    for (double ci : c) cmax = std::max(cmax, std::abs(ci));
-    const double limit = std::min(cmax > 0 ? 0.1 / cmax : 1e300, 20.0 / rr);
     auto done = [&] {
       return cur.merit <= opt_.tolerance &&
              std::abs(cur.flexion_residual) / opt_.lever <= opt_.tolerance;
     };
-    // F(lambda), the flexion residual at equilibrium, increases with lambda: Newton steps from
-    // the predicted slope until the root is bracketed, then Illinois regula falsi.
-    double l0 = lambda_, f0 = flexion_balance(l0);
+    // F(s), the flexion residual at equilibrium, increases with s with a slope near 1.
+    double l0 = knee_row() - cur.flexion_residual, f0 = flexion_balance(l0);
     double la = 0, fa = 0, lb = 0, fb = 0;
     bool bracket = false;
     int side = 0;
     for (int outer = 0; outer < 40 && !done() && d.iterations < opt_.max_frame_iterations;
          ++outer) {
-      double l1;
-      if (!bracket) {
-        l1 = l0 + std::clamp(-f0 / slope(l0), -limit, limit);
-      } else {
-        l1 = (la * fb - lb * fa) / (fb - fa);
-      }
+      const double l1 = bracket ? (la * fb - lb * fa) / (fb - fa)
+                                : l0 + std::clamp(-f0, -opt_.step_limit, opt_.step_limit);
       const double f1 = flexion_balance(l1);
       if (!bracket && f1 * f0 < 0) {
         bracket = true;
@@ -204,8 +218,10 @@ class Solver {
       }
       l0 = l1, f0 = f1;
     }
+    lambda_ = lambda;
     d.residual = std::max(cur.merit, std::abs(cur.flexion_residual) / opt_.lever);
     d.converged = d.residual <= opt_.tolerance;
+    cur.primary_reserve = primary_reserve_;
     out = std::move(cur);
     const double total = std::chrono::duration<double>(clock::now() - t_start).count();
     timers_.solver += total - (timers_.contact - contact_before) -
@@ -213,9 +229,28 @@ class Solver {
     return d;
   }
 
+  /// Each ligament's line (its path's nodes, tangent points included) in the femur frame.
+  [[nodiscard]] std::vector<std::vector<Vec3>> ligament_lines(const Coordinates& q) const {
+    const auto poses = m_.poses(q);
+    std::vector<std::vector<Vec3>> out;
+    for (const PlacedPath& p : ligaments_) {
+      out.emplace_back();
+      for (const PathPoint& n : shape(poses, p).nodes) out.back().push_back(world(poses, n));
+    }
+    return out;
+  }
+
+  /// Places every ligament and muscle by a posture (see paths.hpp); solve() does it per frame.
+  void set_posture(const Posture& p) {
+    ligaments_.clear();
+    for (const Ligament& g : m_.ligaments) ligaments_.push_back(place(m_, p, g.path));
+    muscles_ = place_all(p);
+  }
+
   /// The state at q with the given activations (contact with the temporal-coherence caches).
-  ForceState evaluate_state(const Coordinates& q, const Vec6& external_tf,
+  ForceState evaluate_state(const Coordinates& q, const FrameLoad& load,
                             const std::vector<double>& activation, double reserve) {
+    if (ligaments_.size() != m_.ligaments.size()) set_posture(m_.default_posture);
     using clock = std::chrono::steady_clock;
     ForceState s;
     const Kinematics k = kinematics(m_, q);
@@ -230,7 +265,7 @@ class Solver {
     s.q_ligament = ligament_forces(k, &s);
     auto t2 = clock::now();
     timers_.ligaments += std::chrono::duration<double>(t2 - t1).count();
-    s.q_external.head<6>() = external_tf;
+    s.q_external.head<6>() = load.generalized + k.jt.transpose() * load.wrench;
     s.activation = activation;
     s.muscle_force.resize(activation.size());
     for (std::size_t i = 0; i < activation.size(); ++i)
@@ -276,11 +311,13 @@ class Solver {
   /// law.
   Vec12 ligament_forces(const Kinematics& k, ForceState* s, bool tethered = false) const {
     Vec12 qf = Vec12::Zero();
-    for (const Ligament& g : m_.ligaments) {
-      const double e = ligament_strain(g, k.poses);
-      const double f = tethered && e < 0 ? blankevoort_slope(g.law, opt_.tether_strain) * e
-                                         : blankevoort_force(g.law, e);
-      if (tethered ? f != 0 : f > 0) qf -= f * path_gradient(k, g.path);
+    for (std::size_t i = 0; i < m_.ligaments.size(); ++i) {
+      const Blankevoort& law = m_.ligaments[i].law;
+      const PathShape ps = shape(k.poses, ligaments_[i]);
+      const double e = ps.length / law.slack_length - 1;
+      const double f = tethered && e < 0 ? blankevoort_slope(law, opt_.tether_strain) * e
+                                         : blankevoort_force(law, e);
+      if (tethered ? f != 0 : f > 0) qf -= f * path_gradient(k, ps);
       if (s) {
         s->ligament_force.push_back(f);
         s->ligament_strain.push_back(e);
@@ -292,7 +329,8 @@ class Solver {
   Vec12 muscle_forces(const Kinematics& k, const std::vector<double>& a) const {
     Vec12 qf = Vec12::Zero();
     for (std::size_t i = 0; i < m_.muscles.size(); ++i)
-      if (a[i] > 0) qf -= a[i] * m_.muscles[i].max_force * path_gradient(k, m_.muscles[i].path);
+      if (a[i] > 0 && muscles_[i].crosses_knee)
+        qf -= a[i] * m_.muscles[i].max_force * path_gradient(k, shape(k.poses, muscles_[i]));
     return qf;
   }
 
@@ -303,7 +341,7 @@ class Solver {
   /// sign of R(alpha) . step (a secant search). A slack patellar tendon then lets the quadriceps
   /// pull the patella up the trochlea instead of leaving it balanced on the convex groove, where a
   /// plain least-squares step stalls. Scaled variables: rotations x lever, moments / lever.
-  void inner_solve(Coordinates& q, const Vec6& external_tf, ForceState& cur, FrameDiagnostics& d,
+  void inner_solve(Coordinates& q, const FrameLoad& load, ForceState& cur, FrameDiagnostics& d,
                    int iters) {
     using V11 = Eigen::Matrix<double, 11, 1>;
     using M11 = Eigen::Matrix<double, 11, 11>;
@@ -337,7 +375,7 @@ class Solver {
       // alpha = 1 while the energy still falls (g(1) > 0).
       const double g0 = r0.dot(step);
       double a_lo = 0, g_lo = g0, a_hi = 1;
-      ForceState best = evaluate_state(moved(q, step), external_tf, activation_, reserve_);
+      ForceState best = evaluate_state(moved(q, step), load, activation_, reserve_);
       ++d.evaluations;
       double g_hi = scaled_residual(best).dot(step), a_best = 1;
       // The full Newton step is taken whenever it reduces the residual (local quadratic
@@ -346,7 +384,7 @@ class Solver {
       for (int ls = 0; ls < 6 && !newton_ok && g_hi < -0.5 * g0; ++ls) {
         const double a = std::clamp(a_lo + (a_hi - a_lo) * g_lo / (g_lo - g_hi),
                                     a_lo + 0.1 * (a_hi - a_lo), a_hi - 0.1 * (a_hi - a_lo));
-        ForceState t = evaluate_state(moved(q, a * step), external_tf, activation_, reserve_);
+        ForceState t = evaluate_state(moved(q, a * step), load, activation_, reserve_);
         ++d.evaluations;
         const double g = scaled_residual(t).dot(step);
         best = std::move(t);
@@ -372,9 +410,10 @@ class Solver {
     const Eigen::Matrix<double, 11, 11> j11 = jac.bottomRows<11>();
     const auto qr = j11.colPivHouseholderQr();
     const Kinematics k = kinematics(m_, q);
-    std::vector<double> c(m_.muscles.size());
+    std::vector<double> c(m_.muscles.size(), 0.0);
     for (std::size_t i = 0; i < c.size(); ++i) {
-      const Vec12 g = -m_.muscles[i].max_force * path_gradient(k, m_.muscles[i].path);
+      if (!muscles_[i].crosses_knee) continue;
+      const Vec12 g = -m_.muscles[i].max_force * path_gradient(k, shape(k.poses, muscles_[i]));
       const Eigen::Matrix<double, 11, 1> dy = qr.solve(Eigen::Matrix<double, 11, 1>(g.tail<11>()));
       c[i] = g[0] - jac.row(0).dot(dy);
     }
@@ -453,9 +492,17 @@ class Solver {
   SolverOptions opt_;
   raycontact::ContactCache tf_cache_, pf_cache_;
   raycontact::ContactFields<double> scratch_;
-  std::vector<double> activation_;  // warm start: the previous frame's
+  std::vector<PlacedPath> place_all(const Posture& p) const {
+    std::vector<PlacedPath> out;
+    for (const Muscle& mu : m_.muscles) out.push_back(place(m_, p, mu.path));
+    return out;
+  }
+
+  std::vector<PlacedPath> ligaments_, muscles_;  // placed by the frame's posture
+  std::vector<double> activation_;               // warm start: the previous frame's
   double reserve_ = 0;
-  double lambda_ = 0;  // static-optimization multiplier of the previous frame
+  std::vector<double> primary_reserve_;
+  Eigen::VectorXd lambda_;  // the QP's multipliers at the previous frame (warm start)
   Timers timers_;
 };
 

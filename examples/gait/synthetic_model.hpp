@@ -10,11 +10,14 @@
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
 #include "model.hpp"
+#include "paths.hpp"
 
 namespace gait {
 
 namespace detail {
-inline PathPoint mm(Body b, double x, double y, double z) { return {b, Vec3(x, y, z) * 1e-3}; }
+inline SegmentPoint mm(int segment, double x, double y, double z) {
+  return {segment, Vec3(x, y, z) * 1e-3};
+}
 }  // namespace detail
 
 /// Contact settings of the example: the paper's log law with E = 5 MPa, nu = 0.45 for both layers
@@ -32,20 +35,11 @@ inline raycontact::Layer<double> gait_layer(double thickness = 0.003) {
   return {5e6, 0.45, thickness};
 }
 
-/// Sets each ligament's slack length from its reference strain at the model pose (all
-/// coordinates zero): slack = length / (1 + reference strain).
-inline void set_slack_from_reference(Model& m, const std::vector<double>& reference_strain) {
-  const auto poses = m.poses(Coordinates{});
-  for (std::size_t i = 0; i < m.ligaments.size(); ++i)
-    m.ligaments[i].law.slack_length =
-        path_length(poses, m.ligaments[i].path) / (1 + reference_strain[i]);
-}
-
 /// Ligaments and muscles of the synthetic knee (its bodies' frames as in synthetic_knee.hpp).
 inline void add_synthetic_soft_tissue(Model& m) {
   using detail::mm;
-  auto lig = [&](const std::string& name, PathPoint a, PathPoint b, double k) {
-    m.ligaments.push_back({name, {a, b}, Blankevoort{k, 0, 0.06, 0.003}});
+  auto lig = [&](const std::string& name, SegmentPoint a, SegmentPoint b, double k) {
+    m.ligaments.push_back({name, LinePath{{a, b}, {}}, Blankevoort{k, 0, 0.06, 0.003}});
   };
   // Cruciates in the notch (z in (-8, 9)), collaterals on the epicondyles (near the flexion axis,
   // so nearly isometric), posterior capsule, patellar tendon, patellar retinacula.
@@ -70,8 +64,8 @@ inline void add_synthetic_soft_tissue(Model& m) {
 
   // Muscles (max isometric forces of Arnold et al. 2010). Origins of the two-joint muscles are
   // fixed in the femur frame (hip and ankle held; the example balances the knee only).
-  auto mus = [&](const std::string& name, std::vector<PathPoint> path, double f0) {
-    m.muscles.push_back({name, std::move(path), f0});
+  auto mus = [&](const std::string& name, std::vector<SegmentPoint> path, double f0) {
+    m.muscles.push_back({name, LinePath{std::move(path), {}}, f0});
   };
   mus("vasmed", {mm(femur, 12, 150, -12), mm(patella, -5, 16, -7)}, 1294);
   mus("vaslat", {mm(femur, 12, 150, 18), mm(patella, -5, 16, 7)}, 1871);
@@ -90,6 +84,10 @@ inline Model make_synthetic_model(double density = 2.6) {
   const auto knee = raycontact::make_synthetic_knee<double>(density);
   Model m;
   m.name = "synthetic knee";
+  m.body_mass = 61;  // kg: the built-in subject
+  m.add_solved_segments();
+  m.contact_source =
+      "the example's: log law, E = 5 MPa, nu = 0.45, generated thickness, window -2..8 mm";
   m.patella_offset = raycontact::to_eigen(knee.patella_origin);
   const auto cfg = gait_contact_config();
   m.tf_pair = raycontact::make_contact_pair(

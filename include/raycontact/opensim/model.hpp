@@ -31,10 +31,10 @@ using Pose = Eigen::Isometry3d;
 /// as a natural cubic spline through its points) and MultiplierFunction (scale x inner).
 struct Function {
   enum Kind { constant, linear, spline } kind = constant;
-  double scale = 1;           // MultiplierFunction's factor (products of nested ones)
-  double a = 0, b = 0;        // constant: a; linear: a x + b
-  std::vector<double> x, y;   // spline knots
-  std::vector<double> m;      // spline second derivatives at the knots (natural ends)
+  double scale = 1;          // MultiplierFunction's factor (products of nested ones)
+  double a = 0, b = 0;       // constant: a; linear: a x + b
+  std::vector<double> x, y;  // spline knots
+  std::vector<double> m;     // spline second derivatives at the knots (natural ends)
 
   [[nodiscard]] double value(double q) const { return scale * raw(q, false); }
   [[nodiscard]] double derivative(double q) const { return scale * raw(q, true); }
@@ -56,7 +56,8 @@ struct Function {
     const double h = x[i + 1] - x[i], t = (q - x[i]) / h, u = 1 - t;
     if (d)
       return (y[i + 1] - y[i]) / h + h * (-(3 * u * u - 1) * m[i] + (3 * t * t - 1) * m[i + 1]) / 6;
-    return u * y[i] + t * y[i + 1] + h * h * ((u * u * u - u) * m[i] + (t * t * t - t) * m[i + 1]) / 6;
+    return u * y[i] + t * y[i + 1] +
+           h * h * ((u * u * u - u) * m[i] + (t * t * t - t) * m[i + 1]) / 6;
   }
 };
 
@@ -178,7 +179,7 @@ struct ContactForce {
 struct Model {
   std::string path, directory, name;
   Vec3 gravity = Vec3(0, -9.80665, 0);
-  std::vector<Body> bodies;  // bodies[0] is ground
+  std::vector<Body> bodies;   // bodies[0] is ground
   std::vector<Frame> frames;  // frames[i] for i < bodies.size() is body i itself
   std::vector<Joint> joints;
   std::vector<Coordinate> coordinates;
@@ -236,7 +237,8 @@ struct Reader {
 
   [[noreturn]] void fail(const std::string& what) const { throw Error(path + ": " + what); }
 
-  [[nodiscard]] std::vector<double> numbers(const pugi::xml_node& n, const std::string& what) const {
+  [[nodiscard]] std::vector<double> numbers(const pugi::xml_node& n,
+                                            const std::string& what) const {
     std::istringstream s(n.child_value());
     std::vector<double> v;
     std::string w;
@@ -256,8 +258,8 @@ struct Reader {
     if (v.size() != 1) fail(owner + " " + child + ": expected one number");
     return v[0];
   }
-  [[nodiscard]] Vec3 vec3(const pugi::xml_node& parent, const char* child,
-                          const std::string& owner, Vec3 fallback = Vec3::Zero()) const {
+  [[nodiscard]] Vec3 vec3(const pugi::xml_node& parent, const char* child, const std::string& owner,
+                          Vec3 fallback = Vec3::Zero()) const {
     const pugi::xml_node n = parent.child(child);
     if (!n) return fallback;
     const std::vector<double> v = numbers(n, owner + " " + child);
@@ -354,7 +356,8 @@ inline Model read_model(const std::string& path) {
   m.bodies.push_back(Body{"ground", 0, Vec3::Zero(), Eigen::Matrix<double, 6, 1>::Zero(), -1});
   for (const pugi::xml_node& b : xm.child("BodySet").child("objects").children()) {
     if (std::string(b.name()) != "Body") {
-      m.unsupported.push_back(std::string("BodySet/") + b.name() + " " + b.attribute("name").value());
+      m.unsupported.push_back(std::string("BodySet/") + b.name() + " " +
+                              b.attribute("name").value());
       continue;
     }
     Body body;
@@ -362,14 +365,16 @@ inline Model read_model(const std::string& path) {
     body.mass = rd.number(b, "mass", 0, "body " + body.name);
     body.mass_center = rd.vec3(b, "mass_center", "body " + body.name);
     if (b.child("inertia")) {
-      const std::vector<double> in = rd.numbers(b.child("inertia"), "body " + body.name + " inertia");
+      const std::vector<double> in =
+          rd.numbers(b.child("inertia"), "body " + body.name + " inertia");
       if (in.size() != 6) rd.fail("body " + body.name + " inertia: expected six numbers");
       for (int k = 0; k < 6; ++k) body.inertia[k] = in[std::size_t(k)];
     }
     if (!(body.mass >= 0)) rd.fail("body " + body.name + " has a negative mass");
     m.bodies.push_back(body);
   }
-  for (const Body& b : m.bodies) m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose::Identity()});
+  for (const Body& b : m.bodies)
+    m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose::Identity()});
 
   // A frame named by a socket: a joint's own offset frame, a body, or ground.
   auto frame_of = [&](const std::string& socket, const std::string& owner) {
@@ -385,9 +390,11 @@ inline Model read_model(const std::string& path) {
     for (const pugi::xml_node& f : j.child("frames").children("PhysicalOffsetFrame")) {
       Frame fr;
       fr.name = f.attribute("name").value();
-      const int base = frame_of(f.child_value("socket_parent"), "joint " + jname + " frame " + fr.name);
+      const int base =
+          frame_of(f.child_value("socket_parent"), "joint " + jname + " frame " + fr.name);
       fr.body = m.frames[std::size_t(base)].body;
-      fr.pose = m.frames[std::size_t(base)].pose * rd.pose(f, "joint " + jname + " frame " + fr.name);
+      fr.pose =
+          m.frames[std::size_t(base)].pose * rd.pose(f, "joint " + jname + " frame " + fr.name);
       m.frames.push_back(fr);
     }
   }
@@ -411,7 +418,8 @@ inline Model read_model(const std::string& path) {
       co.joint = int(m.joints.size());
       co.default_value = rd.number(c, "default_value", 0, "coordinate " + co.name);
       if (c.child("range")) {
-        const std::vector<double> r = rd.numbers(c.child("range"), "coordinate " + co.name + " range");
+        const std::vector<double> r =
+            rd.numbers(c.child("range"), "coordinate " + co.name + " range");
         if (r.size() != 2 || !(r[0] <= r[1])) rd.fail("coordinate " + co.name + ": bad range");
         co.min = r[0];
         co.max = r[1];
@@ -421,7 +429,7 @@ inline Model read_model(const std::string& path) {
       m.coordinates.push_back(co);
     }
     if (jt.type == "CustomJoint") {
-      const char* names[6] = {"rotation1", "rotation2", "rotation3",
+      const char* names[6] = {"rotation1",    "rotation2",    "rotation3",
                               "translation1", "translation2", "translation3"};
       for (const pugi::xml_node& ta : j.child("SpatialTransform").children("TransformAxis")) {
         const std::string an = ta.attribute("name").value();
@@ -435,9 +443,11 @@ inline Model read_model(const std::string& path) {
         std::string cname;
         if (cs >> cname) {
           auto it = local.find(cname);
-          if (it == local.end()) rd.fail(owner + " " + an + ": coordinate " + cname + " is not the joint's");
+          if (it == local.end())
+            rd.fail(owner + " " + an + ": coordinate " + cname + " is not the joint's");
           axis.coordinate = it->second;
-          if (cs >> cname) rd.fail(owner + " " + an + ": functions of several coordinates are not supported");
+          if (cs >> cname)
+            rd.fail(owner + " " + an + ": functions of several coordinates are not supported");
           m.coordinates[std::size_t(it->second)].rotational = k < 3;
         }
         pugi::xml_node fn;
@@ -445,15 +455,18 @@ inline Model read_model(const std::string& path) {
           if (c.type() == pugi::node_element && std::string(c.name()) != "coordinates" &&
               std::string(c.name()) != "axis")
             fn = c;
-        if (fn) axis.function = rd.function(fn, owner + " " + an);
-        else axis.function.kind = axis.coordinate >= 0 ? Function::linear : Function::constant,
-             axis.function.a = axis.coordinate >= 0 ? 1 : 0;
+        if (fn)
+          axis.function = rd.function(fn, owner + " " + an);
+        else
+          axis.function.kind = axis.coordinate >= 0 ? Function::linear : Function::constant,
+          axis.function.a = axis.coordinate >= 0 ? 1 : 0;
       }
     } else if (jt.type == "PinJoint") {
       jt.axes[0] = {Vec3::UnitZ(), jt.coordinates.empty() ? -1 : jt.coordinates[0], {}};
       jt.axes[0].function.kind = Function::linear;
       jt.axes[0].function.a = 1;
-      for (int k = 1; k < 6; ++k) jt.axes[k].axis = k % 3 == 1 ? Vec3::UnitX() : k % 3 == 2 ? Vec3::UnitY() : Vec3::UnitZ();
+      for (int k = 1; k < 6; ++k)
+        jt.axes[k].axis = k % 3 == 1 ? Vec3::UnitX() : k % 3 == 2 ? Vec3::UnitY() : Vec3::UnitZ();
     } else if (jt.type != "WeldJoint") {
       m.unsupported.push_back("JointSet/" + jt.type + " " + jt.name + " (held at identity)");
     }
@@ -501,7 +514,8 @@ inline Model read_model(const std::string& path) {
 
   auto read_path = [&](const pugi::xml_node& f, const std::string& owner) {
     GeometryPath gp;
-    for (const pugi::xml_node& p : f.child("GeometryPath").child("PathPointSet").child("objects").children()) {
+    for (const pugi::xml_node& p :
+         f.child("GeometryPath").child("PathPointSet").child("objects").children()) {
       if (std::string(p.name()) != "PathPoint") {
         m.unsupported.push_back(owner + " " + p.name() + " " + p.attribute("name").value() +
                                 " (left out of the path)");
@@ -510,14 +524,16 @@ inline Model read_model(const std::string& path) {
       gp.points.push_back({frame_of(p.child_value("socket_parent_frame"), owner),
                            rd.vec3(p, "location", owner + " path point")});
     }
-    for (const pugi::xml_node& pw : f.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
+    for (const pugi::xml_node& pw :
+         f.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
       const std::string wn = pw.child_value("wrap_object");
       int w = -1;
       for (std::size_t i = 0; i < m.wraps.size(); ++i)
         if (m.wraps[i].name == wn) w = int(i);
       if (w < 0) rd.fail(owner + ": wrap object '" + wn + "' does not exist");
-      const std::vector<double> range = pw.child("range") ? rd.numbers(pw.child("range"), owner + " range")
-                                                          : std::vector<double>{};
+      const std::vector<double> range = pw.child("range")
+                                            ? rd.numbers(pw.child("range"), owner + " range")
+                                            : std::vector<double>{};
       if (range.size() == 2 && !(range[0] == -1 && range[1] == -1))
         m.unsupported.push_back(owner + " PathWrap " + wn + " range (wrapped over the whole path)");
       gp.wraps.push_back(w);
@@ -598,9 +614,11 @@ inline Model read_model(const std::string& path) {
       c.min_proximity = rd.number(f, "min_proximity", 0, owner);
       c.max_proximity = rd.number(f, "max_proximity", 0.01, owner);
       std::string law = f.child_value("elastic_foundation_formulation");
-      law.erase(std::remove_if(law.begin(), law.end(), [](char ch) { return std::isspace(ch); }), law.end());
+      law.erase(std::remove_if(law.begin(), law.end(), [](char ch) { return std::isspace(ch); }),
+                law.end());
       if (law != "linear" && law != "nonlinear")
-        rd.fail(owner + ": elastic_foundation_formulation '" + law + "' is not linear or nonlinear");
+        rd.fail(owner + ": elastic_foundation_formulation '" + law +
+                "' is not linear or nonlinear");
       c.linear = law == "linear";
       c.lumped = detail::Reader::flag(f, "use_lumped_contact_model", true);
       if (!(c.max_proximity > c.min_proximity)) rd.fail(owner + ": max_proximity <= min_proximity");
@@ -611,7 +629,8 @@ inline Model read_model(const std::string& path) {
   }
   for (const char* set : {"ConstraintSet", "ControllerSet"})
     for (const pugi::xml_node& c : xm.child(set).child("objects").children())
-      m.unsupported.push_back(std::string(set) + "/" + c.name() + " " + c.attribute("name").value());
+      m.unsupported.push_back(std::string(set) + "/" + c.name() + " " +
+                              c.attribute("name").value());
   return m;
 }
 

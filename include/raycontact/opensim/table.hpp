@@ -64,8 +64,7 @@ inline Table read_table(const std::string& path) {
       break;
     }
   }
-  if (!header_done)
-    throw Error(path + ": no 'endheader' line (not an OpenSim .mot/.sto file)");
+  if (!header_done) throw Error(path + ": no 'endheader' line (not an OpenSim .mot/.sto file)");
   while (std::getline(in, line)) {
     ++lineno;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -87,16 +86,14 @@ inline Table read_table(const std::string& path) {
       char* end = nullptr;
       const double v = std::strtod(p, &end);
       if (end == p || !std::isfinite(v))
-        throw Error(path + ":" + std::to_string(lineno) +
-                                ": not a finite number near '" + std::string(p).substr(0, 16) +
-                                "'");
+        throw Error(path + ":" + std::to_string(lineno) + ": not a finite number near '" +
+                    std::string(p).substr(0, 16) + "'");
       row.push_back(v);
       p = end;
     }
     if (row.size() != t.columns.size())
-      throw Error(path + ":" + std::to_string(lineno) + ": " +
-                              std::to_string(row.size()) + " values for " +
-                              std::to_string(t.columns.size()) + " columns (truncated?)");
+      throw Error(path + ":" + std::to_string(lineno) + ": " + std::to_string(row.size()) +
+                  " values for " + std::to_string(t.columns.size()) + " columns (truncated?)");
     if (!t.rows.empty() && !(row[0] > t.rows.back()[0]))
       throw Error(path + ":" + std::to_string(lineno) + ": time does not increase");
     t.rows.push_back(std::move(row));

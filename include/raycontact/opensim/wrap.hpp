@@ -7,8 +7,10 @@
 ///   unroll into one plane, where the path is straight: the run around the axis is
 ///   sqrt(|p_xy|^2 - r^2) + r dtheta + sqrt(|s_xy|^2 - r^2) and the rise is shared in proportion
 ///   (a helix on the surface), as OpenSim's WrapCylinder converges to.
-/// - Ellipsoid: the path in the plane through p, s and the centre (exact for a sphere; for an
-///   ellipsoid the true geodesic leaves that plane, which the tests measure).
+/// - Ellipsoid: the path in one plane through p and s: the one through the centre (exact for a
+///   sphere), or for an elongated ellipsoid the one through the point of its long axis nearest
+///   the segment (as OpenSim's cylinder picks its plane); the true geodesic leaves that plane,
+///   which the tests measure against brute force.
 ///
 /// When to wrap follows OpenSim: never if p or s lies inside; unconstrained (quadrant "all"):
 /// when the straight segment p-s passes through the surface; constrained to a side (quadrant
@@ -130,14 +132,15 @@ inline WrapPath wrap_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& s
     int ok[2];
     for (int k = 0; k < 2; ++k) {
       const double mid = w.th1[k] + w.dth[k] / 2;
-      ok[k] = detail::side_sign(quadrant_axis == 0 ? std::cos(mid) : std::sin(mid)) ==
-              quadrant_sign;
+      ok[k] =
+          detail::side_sign(quadrant_axis == 0 ? std::cos(mid) : std::sin(mid)) == quadrant_sign;
     }
     if (ok[0] != ok[1]) pick = ok[0] ? 0 : 1;
   }
   const double th1 = w.th1[pick], dth = w.dth[pick];
   const double run = lp + radius * std::abs(dth) + ls, rise = s.z() - p.z();
-  const double z1 = p.z() + rise * lp / run, z2 = p.z() + rise * (lp + radius * std::abs(dth)) / run;
+  const double z1 = p.z() + rise * lp / run,
+               z2 = p.z() + rise * (lp + radius * std::abs(dth)) / run;
   if (std::abs(z1) > length / 2 && std::abs(z2) > length / 2) return out;
   out.wrapped = true;
   out.t1 = Eigen::Vector3d(radius * std::cos(th1), radius * std::sin(th1), z1);
@@ -156,30 +159,51 @@ inline WrapPath wrap_ellipsoid(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   Eigen::Vector3d nearest;
   const bool through = detail::segment_through(p, s, w, nearest);
   if (!detail::should_wrap(p, s, through, nearest, quadrant_axis, quadrant_sign)) return out;
-  // The plane through p, s and the centre; if they are collinear, the one that also holds the
-  // surface's shortest axis.
-  const Eigen::Vector3d u = p.normalized();
-  Eigen::Vector3d n = p.cross(s);
-  if (!(n.norm() > 1e-12 * p.norm() * s.norm())) {
-    Eigen::Index k = 0;
-    semi.minCoeff(&k);
-    n = u.cross(Eigen::Vector3d::Unit(k));
-    if (!(n.norm() > 1e-9)) n = u.unitOrthogonal();
+  // The plane through p and s and an anchor: the centre, or for an elongated surface (one axis
+  // over 1.05 times the others, as the condylar wraps) the point of its long axis nearest the
+  // segment, so that the path goes over the surface rather than along it. If p, s and the
+  // anchor are collinear, the plane that also holds the surface's shortest axis.
+  Eigen::Index longest = 0, shortest = 0;
+  const double big = semi.maxCoeff(&longest);
+  semi.minCoeff(&shortest);
+  Eigen::Vector3d others = semi;
+  others[longest] = 0;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d d = (s - p).normalized();
+  if (big > 1.05 * others.maxCoeff()) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(longest);
+    const double de = d.dot(e), denom = 1 - de * de;  // closest points of line p + t d and axis
+    if (denom > 1e-12) {
+      const double z = (e.dot(p) - de * d.dot(p)) / denom;
+      anchor = std::clamp(z, -big, big) * e;
+    }
   }
-  const Eigen::Vector3d v = n.normalized().cross(u);
-  const Eigen::DiagonalMatrix<double, 3> d(w.cwiseAbs2());
+  Eigen::Vector3d v = (anchor - p) - (anchor - p).dot(d) * d;
+  if (!(v.norm() > 1e-9 * (1 + p.norm()))) {
+    v = Eigen::Vector3d::Unit(shortest) - Eigen::Vector3d::Unit(shortest).dot(d) * d;
+    if (!(v.norm() > 1e-9)) v = d.unitOrthogonal();
+  }
+  v.normalize();
+  const Eigen::Vector3d u = d;
+  // The section: x = p + a u + b v on the surface, (a, b) on the conic
+  // [a b] Q [a b]^T + l . (a, b) + (p D p - 1) = 0, centred at c0 = -Q^-1 l / 2.
+  const Eigen::DiagonalMatrix<double, 3> dm(w.cwiseAbs2());
   Eigen::Matrix2d q;
-  q << u.dot(d * u), u.dot(d * v), v.dot(d * u), v.dot(d * v);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(q);
+  q << u.dot(dm * u), u.dot(dm * v), v.dot(dm * u), v.dot(dm * v);
+  const Eigen::Vector2d l(2 * p.dot(dm * u), 2 * p.dot(dm * v));
+  const Eigen::Vector2d c0 = -q.inverse() * l / 2;
+  const double kc = p.dot(dm * p) - 1 - c0.dot(q * c0);  // conic: (y-c0)^T Q (y-c0) = -kc
+  if (!(kc < 0)) return out;  // the plane misses the surface (cannot happen when p-s cuts it)
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(q / -kc);
   Eigen::Matrix2d e = es.eigenvectors();
   if (e.determinant() < 0) e.col(1) = -e.col(1);  // keep the plane's orientation
   const double a = 1 / std::sqrt(es.eigenvalues()[0]), b = 1 / std::sqrt(es.eigenvalues()[1]);
   auto to2 = [&](const Eigen::Vector3d& x) {
-    return Eigen::Vector2d(e.transpose() * Eigen::Vector2d(x.dot(u), x.dot(v)));
+    return Eigen::Vector2d(e.transpose() * (Eigen::Vector2d((x - p).dot(u), (x - p).dot(v)) - c0));
   };
   auto to3 = [&](double th) {
-    const Eigen::Vector2d c = e * Eigen::Vector2d(a * std::cos(th), b * std::sin(th));
-    return Eigen::Vector3d(c.x() * u + c.y() * v);
+    const Eigen::Vector2d c = c0 + e * Eigen::Vector2d(a * std::cos(th), b * std::sin(th));
+    return Eigen::Vector3d(p + c.x() * u + c.y() * v);
   };
   const Eigen::Vector2d p2 = to2(p), s2 = to2(s);
   const detail::PlanarWays ways = detail::planar_ways(a, b, p2, s2);
