@@ -24,9 +24,13 @@ def read(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
+STANCE_END = 62.0  # % cycle; replaced by the CSV's stance column (the force plate) when read
+
+
 def stance(ax):
-    ax.axvspan(0, 62, color="0.93", zorder=0)
-    ax.text(31, 1.0, "stance", transform=ax.get_xaxis_transform(), ha="center", va="top", color="0.5")
+    ax.axvspan(0, STANCE_END, color="0.93", zorder=0)
+    ax.text(STANCE_END / 2, 1.0, "stance", transform=ax.get_xaxis_transform(), ha="center", va="top",
+            color="0.5")
     ax.set_xlim(0, 100)
     ax.set_xlabel("% gait cycle")
 
@@ -42,6 +46,9 @@ def main():
         sys.exit("usage: plot_gait.py DIR")
     out = sys.argv[1]
     d = read(os.path.join(out, "gait.csv"))
+    global STANCE_END
+    if "stance" in d and any(d["stance"]):
+        STANCE_END = max(p for p, s in zip(d["percent_cycle"], d["stance"]) if s)
     pc = d["percent_cycle"]
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
@@ -58,7 +65,7 @@ def main():
     save(fig, out, "fig5_pressure_area.png")
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.axhspan(2.2, 2.6, xmin=0, xmax=0.62, color="tab:green", alpha=0.2,
+    ax.axhspan(2.2, 2.6, xmin=0, xmax=STANCE_END / 100, color="tab:green", alpha=0.2,
                label="in-vivo peak, walking (2.2-2.6 BW, Kutzner 2010)")
     ax.plot(pc, d["tf_force_bw"], "k", label="TF total")
     ax.plot(pc, d["tf_medial_bw"], label="TF medial")
