@@ -93,6 +93,11 @@ TEST_CASE("opensim: forward kinematics at the default pose equals the chain comp
          V3(-0.010082668143607483, -0.40330672574429932, 0))
             .norm() < 1e-12);
 
+  // Joints reuse frame names: hip_l's pelvis_offset is its own (z < 0), not hip_r's.
+  CHECK((at("femur_l").translation() - V3(0, 0.969, 0) - V3(hip.x(), hip.y(), -hip.z())).norm() <
+        1e-12);
+  CHECK(m.frame("hip_l/pelvis_offset") >= 0);
+  CHECK(m.frame("pelvis_torso/pelvis_offset") >= 0);
   // The knee's spatial transform: R = Rz(-flex) Rx(add) Ry(rot), translation in the parent.
   const double flex = 0.7, add = 0.05, rot = -0.1;
   q[std::size_t(m.coordinate("knee_flex_r"))] = flex;

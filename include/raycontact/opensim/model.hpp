@@ -376,10 +376,20 @@ inline Model read_model(const std::string& path) {
   for (const Body& b : m.bodies)
     m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose::Identity()});
 
-  // A frame named by a socket: a joint's own offset frame, a body, or ground.
-  auto frame_of = [&](const std::string& socket, const std::string& owner) {
-    const std::string n = detail::last_name(socket);
-    const int f = m.frame(n);
+  // A frame named by a socket: a joint's offset frame ("/jointset/J/F", or "F" relative to its
+  // own joint J: joints may reuse a name, as hip_l and pelvis_torso both have a pelvis_offset),
+  // a body ("/bodyset/B") or ground. Offset frames are stored as "J/F".
+  auto frame_of = [&](const std::string& socket, const std::string& owner,
+                      const std::string& joint = "") {
+    static const std::string js = "/jointset/";
+    int f = -1;
+    if (socket.rfind(js, 0) == 0) {
+      f = m.frame(socket.substr(js.size()));
+    } else {
+      if (!joint.empty() && socket.find('/') == std::string::npos)
+        f = m.frame(joint + "/" + socket);
+      if (f < 0) f = m.frame(detail::last_name(socket));
+    }
     if (f < 0) rd.fail(owner + ": frame '" + socket + "' does not exist");
     return f;
   };
@@ -389,9 +399,9 @@ inline Model read_model(const std::string& path) {
     const std::string jname = j.attribute("name").value();
     for (const pugi::xml_node& f : j.child("frames").children("PhysicalOffsetFrame")) {
       Frame fr;
-      fr.name = f.attribute("name").value();
+      fr.name = jname + "/" + f.attribute("name").value();
       const int base =
-          frame_of(f.child_value("socket_parent"), "joint " + jname + " frame " + fr.name);
+          frame_of(f.child_value("socket_parent"), "joint " + jname + " frame " + fr.name, jname);
       fr.body = m.frames[std::size_t(base)].body;
       fr.pose =
           m.frames[std::size_t(base)].pose * rd.pose(f, "joint " + jname + " frame " + fr.name);
@@ -403,8 +413,8 @@ inline Model read_model(const std::string& path) {
     jt.name = j.attribute("name").value();
     jt.type = j.name();
     const std::string owner = "joint " + jt.name;
-    jt.parent_frame = frame_of(j.child_value("socket_parent_frame"), owner);
-    jt.child_frame = frame_of(j.child_value("socket_child_frame"), owner);
+    jt.parent_frame = frame_of(j.child_value("socket_parent_frame"), owner, jt.name);
+    jt.child_frame = frame_of(j.child_value("socket_child_frame"), owner, jt.name);
     jt.parent_body = m.frames[std::size_t(jt.parent_frame)].body;
     jt.child_body = m.frames[std::size_t(jt.child_frame)].body;
     if (jt.child_body == 0) rd.fail(owner + ": ground cannot be a child");
