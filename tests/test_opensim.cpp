@@ -120,25 +120,29 @@ TEST_CASE("opensim: forward kinematics at the default pose equals the chain comp
   CHECK((d - Eigen::AngleAxisd(0.5, V3::UnitZ()) * d0).norm() < 1e-12);
 }
 
-TEST_CASE("opensim: functions (natural spline exact on a line; derivative equals differences)") {
+TEST_CASE("opensim: functions (natural spline exact on a line, C1 at its knots, natural ends)") {
   os::Function f;
   f.kind = os::Function::spline;
   f.x = {0, 0.5, 1.2, 2};
   f.y = {1, 2, 3.4, 5};  // y = 2x + 1
   f.m.assign(4, 0.0);
   for (double x : {-0.5, 0.0, 0.3, 1.0, 1.9, 2.5}) CHECK(f.value(x) == doctest::Approx(2 * x + 1));
-  // A curved spline through the knots, C1, and its derivative.
+  // A curved spline through the knots: C1 (equal slopes either side of a knot) and natural
+  // (no curvature at the ends).
   pugi::xml_document doc;
   doc.load_string("<SimmSpline><x>0 1 2 3</x><y>0 1 0 2</y></SimmSpline>");
   const std::string owner = "test";
   const os::Function g = os::detail::Reader{owner}.function(doc.first_child(), owner);
   for (int i = 0; i < 4; ++i)
     CHECK(g.value(g.x[std::size_t(i)]) == doctest::Approx(g.y[std::size_t(i)]));
-  for (double x : {0.3, 1.0 - 1e-9, 1.0 + 1e-9, 2.7}) {
-    const double h = 1e-6;
-    CHECK(g.derivative(x) ==
-          doctest::Approx((g.value(x + h) - g.value(x - h)) / (2 * h)).epsilon(1e-5));
+  const double h = 1e-5;
+  for (double x : {1.0, 2.0}) {
+    const double left = (g.value(x) - g.value(x - h)) / h,
+                 right = (g.value(x + h) - g.value(x)) / h;
+    CHECK(left == doctest::Approx(right).epsilon(1e-3));
   }
+  for (double x : {0.0, 3.0})
+    CHECK(std::abs(g.value(x + h) - 2 * g.value(x) + g.value(x - h)) / (h * h) < 1e-3);
 }
 
 TEST_CASE("opensim: bad models are refused with the file and the reason") {

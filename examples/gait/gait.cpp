@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
     using clock = std::chrono::steady_clock;
     const auto t_build = clock::now();
     gait::CycleSettings settings;
+    std::string mass_note;  // where the body mass and the stance phase come from (summary)
 #ifdef RAYCONTACT_GAIT_OSIM
     std::shared_ptr<const gait::Leg> leg;
     if (!o.real_knee.empty())
@@ -131,10 +132,12 @@ int main(int argc, char** argv) {
       settings.source = [measured, model_ptr](double percent) {
         return gait::measured_frame(*measured, *model_ptr, percent);
       };
-      settings.mass_note = "mass " + std::to_string(measured->mass).substr(0, 5) +
-                           " kg (the model's bodies; the ground reaction implies " +
-                           std::to_string(measured->grf_mass).substr(0, 5) + " kg); toe-off at " +
-                           std::to_string(measured->toe_off).substr(0, 4) + " % (plate 2)";
+      char note[160];
+      std::snprintf(note, sizeof note,
+                    "mass %.2f kg (the model's bodies; the ground reaction implies %.2f kg); "
+                    "toe-off at %.1f %% (plate 2)",
+                    measured->mass, measured->grf_mass, measured->toe_off);
+      mass_note = note;
     }
 #else
     if (!o.real_knee.empty() || o.paper_contact)
@@ -188,8 +191,7 @@ int main(int argc, char** argv) {
       compare = s.str();
       if (!o.quiet) std::printf("%s", compare.c_str());
     }
-    gait::write_summary(o.out + "/summary.md", model, cycle, density, build_s, compare,
-                        settings.mass_note);
+    gait::write_summary(o.out + "/summary.md", model, cycle, density, build_s, compare, mass_note);
     if (!o.quiet) {
       std::ifstream in(o.out + "/summary.md");
       std::cout << in.rdbuf();

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <raycontact/contact.hpp>
+#include <raycontact/opensim/wrap.hpp>
 
 #include "../common/knee_joint.hpp"
 
@@ -72,15 +73,10 @@ struct SegmentPoint {
   Vec3 local;
 };
 
-/// A wrap surface fixed in a segment (see raycontact/opensim/wrap.hpp).
+/// A wrap surface fixed in a segment (its pose in the segment: surface.pose).
 struct WrapSurface {
-  std::string name;
   int segment = 0;
-  Pose pose = Pose::Identity();  // surface frame in the segment
-  bool cylinder = false;
-  Vec3 semi_axes = Vec3::Zero();  // ellipsoid
-  double radius = 0, length = 0;  // cylinder (about the surface's z)
-  int quadrant_axis = -1, quadrant_sign = 1;
+  raycontact::opensim::WrapObject surface;
 };
 
 /// A line of action: points in order, wrapped over the surfaces in `wraps` (Model::wraps).

@@ -140,8 +140,8 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
   GaitFrame f;
   f.percent = percent;
   f.flexion_deg = flexion(percent);
-  const bool stance = std::fmod(percent + 100.0, 100.0) < 62.0;
-  f.stance = percent >= 0 && percent < 62.0;  // this cycle's stance (100 % is the next heel strike)
+  const bool stance = std::fmod(percent + 100.0, 100.0) < 62.0;  // loads (periodic)
+  f.stance = stance && percent < 100;  // this cycle's stance (100 % is the next heel strike)
   f.grf_vertical_bw = stance ? std::max(0.0, vertical(percent)) : 0.0;
   f.grf_ap_bw = stance ? ap(percent) : 0.0;
   f.grf_ml_bw = stance ? ml(percent) : 0.0;

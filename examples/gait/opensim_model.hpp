@@ -100,21 +100,6 @@ struct Leg {
   }
 };
 
-/// A wrap object of the model as a gait wrap surface on `segment`.
-inline WrapSurface wrap_surface(const os::WrapObject& w, int segment) {
-  WrapSurface s;
-  s.name = w.name;
-  s.segment = segment;
-  s.pose = w.pose;
-  s.cylinder = w.type == "WrapCylinder";
-  s.semi_axes = w.dimensions;
-  s.radius = w.radius;
-  s.length = w.length;
-  s.quadrant_axis = w.quadrant_axis;
-  s.quadrant_sign = w.quadrant_sign;
-  return s;
-}
-
 /// How the real knee's contact is set up: the model's Smith2018 definitions, or the paper's.
 enum class ContactDefinition { model, paper };
 
@@ -140,9 +125,9 @@ inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::Triang
 /// The contact pair of a Smith2018ArticularContactForce (ContactDefinition::model), or the paper's
 /// settings on the same meshes (log law, E = 5 MPa, nu = 0.45, thickness from rays to the bone,
 /// window -2..8 mm). Meshes are in their bodies' frames (location and orientation applied).
+/// `compartments`: two regions, medial z < 0 and lateral (casting frame), else one.
 inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std::string& force,
-                                                       ContactDefinition def,
-                                                       const std::vector<std::int32_t>* region,
+                                                       ContactDefinition def, bool compartments,
                                                        std::string& description) {
   const os::Model& om = leg.model;
   const int fi = om.contact_force(force);
@@ -184,25 +169,27 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
   }
   const bool var_c = model ? cc.use_variable_thickness : true;
   const bool var_t = model ? tc.use_variable_thickness : true;
-  char buf[256];
+  char th[32], buf[256];
+  std::snprintf(th, sizeof th, "%.3g mm", lc.thickness * 1e3);
   std::snprintf(
       buf, sizeof buf,
       "%s: %s law, %s, E = %.3g / %.3g MPa, nu = %.3g, thickness %s, window %.3g..%.3g mm",
       force.c_str(), cfg.law == raycontact::PressureLaw::linear ? "linear" : "logarithmic",
       cfg.layers == raycontact::LayerModel::lumped ? "lumped" : "two layers",
       lc.youngs_modulus * 1e-6, lt.youngs_modulus * 1e-6, lc.poissons_ratio,
-      var_c ? "from rays to the bone"
-            : (std::to_string(lc.thickness * 1e3).substr(0, 4) + " mm").c_str(),
-      cfg.min_proximity * 1e3, cfg.max_proximity * 1e3);
+      var_c ? "from rays to the bone" : th, cfg.min_proximity * 1e3, cfg.max_proximity * 1e3);
   description = buf;
+  std::vector<std::int32_t> region;
+  if (compartments)
+    for (const auto& c : casting.centroids()) region.push_back(c.z < 0 ? 0 : 1);
   raycontact::PairFaceData<double> data{thickness(cc, casting, var_c), thickness(tc, target, var_t),
-                                        region ? *region : std::vector<std::int32_t>{},
-                                        region ? 2 : 1};
+                                        std::move(region), compartments ? 2 : 1};
   return raycontact::make_contact_pair(raycontact::seq, casting, target, lc, lt, cfg,
                                        std::move(data));
 }
 
-/// The Lenhart 2015 knee from `dir` (data/lenhart2015). TF regions: medial z < 0 (tibia frame).
+/// The Lenhart 2015 knee of a Leg (data/lenhart2015/lenhart2015.osim). TF regions: medial z < 0
+/// (tibia frame).
 inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactDefinition::model) {
   const os::Model& om = leg.model;
   Model m;
@@ -215,23 +202,12 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
   for (int b : leg.segment_body)
     m.segments.push_back({om.bodies[std::size_t(b)].name, leg.solved_body(b)});
   m.default_posture = leg.posture(q0);
-  // The tibial cartilage's compartments from its mesh (medial z < 0).
-  {
-    const int fi = om.contact_force("tf_contact");
-    if (fi < 0) throw raycontact::Error(om.path + ": no Smith2018ArticularContactForce tf_contact");
-    std::vector<std::int32_t> compartment;
-    const os::ContactMesh& cc =
-        om.contact_meshes[std::size_t(om.contact_forces[std::size_t(fi)].casting)];
-    auto tib = raycontact::read_stl<double>(om.resolve_file(cc.mesh_file));
-    tib.transform(cc.pose.linear(), cc.pose.translation());
-    for (const auto& c : tib.centroids()) compartment.push_back(c.z < 0 ? 0 : 1);
-    std::string d1, d2;
-    m.tf_pair = contact_pair_of(leg, "tf_contact", def, &compartment, d1);
-    m.pf_pair = contact_pair_of(leg, "pf_contact", def, nullptr, d2);
-    m.contact_source = (def == ContactDefinition::model ? "the model's (lenhart2015.osim): "
-                                                        : "the paper's (--paper-contact): ") +
-                       d1 + "; " + d2;
-  }
+  std::string d1, d2;
+  m.tf_pair = contact_pair_of(leg, "tf_contact", def, true, d1);
+  m.pf_pair = contact_pair_of(leg, "pf_contact", def, false, d2);
+  m.contact_source = (def == ContactDefinition::model ? "the model's (lenhart2015.osim): "
+                                                      : "the paper's (--paper-contact): ") +
+                     d1 + "; " + d2;
   m.plateau_outline = boundary_segments(m.tf_pair.casting);
   // Wraps on the leg's segments.
   std::map<int, int> wrap_index;
@@ -239,7 +215,7 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
     const int seg = leg.segment_of[std::size_t(om.wraps[w].body)];
     if (seg < 0 || !om.wraps[w].active) continue;
     wrap_index[int(w)] = int(m.wraps.size());
-    m.wraps.push_back(wrap_surface(om.wraps[w], seg));
+    m.wraps.push_back({seg, om.wraps[w]});
   }
   std::size_t off_leg = 0;
   auto line = [&](const os::GeometryPath& gp, LinePath& out) {
@@ -293,9 +269,13 @@ struct MeasuredGait {
   double mass = 0;      // kg, the model's
   double grf_mass = 0;  // kg implied by the ground reaction (mean vertical force / g)
   double toe_off = 0;   // % of the cycle where plate 2 unloads
-  [[nodiscard]] double t0() const { return id.rows.front()[0]; }
-  [[nodiscard]] double t1() const { return id.rows.back()[0]; }
+  [[nodiscard]] double time(double percent) const {
+    return id.t0() + (id.t1() - id.t0()) * percent / 100;
+  }
 };
+
+/// Plate 2's vertical force above which the right foot is on the ground (N).
+constexpr double kStanceForce = 20;
 
 inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg) {
   MeasuredGait g{os::read_table(dir + "/walking/overground_17_ik.mot"),
@@ -313,15 +293,15 @@ inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<c
   // GRF-implied mass: mean total vertical force of the three plates over the cycle / g.
   double sum = 0;
   int n = 0;
-  for (double t = g.t0(); t <= g.t1(); t += 0.001, ++n)
+  for (double t = g.id.t0(); t <= g.id.t1(); t += 0.001, ++n)
     for (const char* c : {"ground_force_1_vy", "ground_force_2_vy", "ground_force_3_vy"})
       if (g.grf.find(c) != os::Table::npos) sum += g.grf.at(g.grf.column(c), t);
   g.grf_mass = sum / n / g.leg->model.gravity.norm();
-  // Toe-off: plate 2's vertical force falls below 20 N after mid-stance.
+  // Toe-off: plate 2's vertical force falls below the stance threshold after mid-stance.
   const std::size_t fy = g.grf.column("ground_force_2_vy");
   g.toe_off = 100;
   for (double pc = 30; pc <= 100; pc += 0.1)
-    if (g.grf.at(fy, g.t0() + (g.t1() - g.t0()) * pc / 100) < 20) {
+    if (g.grf.at(fy, g.time(pc)) < kStanceForce) {
       g.toe_off = pc;
       break;
     }
@@ -334,7 +314,7 @@ inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<c
 constexpr double kAccelerationStep = 0.03;
 
 /// Loads applied to the leg at one instant, in ground: the plate's force at its centre of
-/// pressure with its free moment (on calcn_r), and for each body on the tibia side its weight
+/// pressure with its free moment (on calcn_r), and for each body in `bodies` (a mask) its weight
 /// and linear inertia (m g - m a) at its centre of mass.
 struct LegLoads {
   struct Point {
@@ -345,6 +325,7 @@ struct LegLoads {
   std::vector<Point> points;
   Vec3 torque = Vec3::Zero();  // free moment on calcn_r (ground frame)
   int torque_body = 0;
+  std::vector<os::Pose> poses;  // every body in ground at that instant
 };
 
 inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<char>& bodies,
@@ -356,7 +337,8 @@ inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<cha
   const Vec3 f(col("ground_force_2_vx"), col("ground_force_2_vy"), col("ground_force_2_vz"));
   const Vec3 cop(col("ground_force_2_px"), col("ground_force_2_py"), col("ground_force_2_pz"));
   const int calcn = om.body("calcn_r");
-  const std::vector<os::Pose> x = os::body_poses(om, leg.coordinates(g.ik, t));
+  l.poses = os::body_poses(om, leg.coordinates(g.ik, t));
+  const std::vector<os::Pose>& x = l.poses;
   const std::vector<os::Pose> xp = os::body_poses(om, leg.coordinates(g.ik, t + dt));
   const std::vector<os::Pose> xm = os::body_poses(om, leg.coordinates(g.ik, t - dt));
   if (f.norm() > 1e-9) l.points.push_back({calcn, x[std::size_t(calcn)].inverse() * cop, f});
@@ -371,10 +353,9 @@ inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<cha
   return l;
 }
 
-/// The resultant of leg loads on body side `bodies`, about the origin of body `frame`, in its
-/// frame: (force; moment).
-inline Vec6 leg_wrench(const Leg& leg, const std::vector<double>& q, const LegLoads& l, int frame) {
-  const std::vector<os::Pose> x = os::body_poses(leg.model, q);
+/// The resultant of leg loads about the origin of body `frame`, in its frame: (force; moment).
+inline Vec6 leg_wrench(const LegLoads& l, int frame) {
+  const std::vector<os::Pose>& x = l.poses;
   const os::Pose& xf = x[std::size_t(frame)];
   Vec3 f = Vec3::Zero(), mo = l.torque;
   for (const auto& p : l.points) {
@@ -409,24 +390,23 @@ inline double virtual_work(const Leg& leg, std::vector<double> q, const LegLoads
 inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double percent) {
   const Leg& leg = *g.leg;
   const os::Model& om = leg.model;
-  const double t = g.t0() + (g.t1() - g.t0()) * percent / 100.0;
-  const double bw = g.mass * om.gravity.norm();
+  const double t = g.time(percent);
+  const double bw = g.mass * om.gravity.norm();  // as the loads' weights
   const std::vector<double> q = leg.coordinates(g.ik, t);
   GaitFrame f;
   f.percent = percent;
   f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / 3.14159265358979323846;
-  f.stance = g.grf.at(g.grf.column("ground_force_2_vy"), t) > 20;
+  f.stance = g.grf.at(g.grf.column("ground_force_2_vy"), t) > kStanceForce;
   f.grf_ap_bw = g.grf.at(g.grf.column("ground_force_2_vx"), t) / bw;
   f.grf_vertical_bw = g.grf.at(g.grf.column("ground_force_2_vy"), t) / bw;
   f.grf_ml_bw = g.grf.at(g.grf.column("ground_force_2_vz"), t) / bw;
   // The load on the tibia side of the knee, in the femur frame about its origin.
   const LegLoads loads = leg_loads(g, t, leg.on_tibia);
-  f.load.wrench = leg_wrench(leg, q, loads, leg.femur_body);
+  f.load.wrench = leg_wrench(loads, leg.femur_body);
   // For display: its generalized forces at the measured knee coordinates.
   Vec6 qk;
   for (int k = 0; k < 6; ++k)
     qk[k] = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];
-  qk[0] = f.flexion_deg * 3.14159265358979323846 / 180;
   const Vec6 gen = joint_twists(qk, Vec3::Zero()).transpose() * f.load.wrench;
   f.flexion_moment = gen[0] / g.mass;
   f.adduction_moment = gen[1] / g.mass;

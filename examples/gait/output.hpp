@@ -52,7 +52,6 @@ struct CycleSettings {
   std::string vtp_dir;  // empty: no ParaView output
   int settle_iterations = 300;
   std::function<GaitFrame(double percent)> source;  // empty: the built-in normative gait
-  std::string mass_note;  // where the body mass and the stance phase come from (summary)
 };
 
 /// A load between two frames (continuation substeps): loads and demands blended, the target
@@ -253,8 +252,7 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
     for (double x : s.ligament_force) out << x << ',';
     for (double x : s.muscle_force) out << x << ',';
     out << s.reserve << ',';
-    for (std::size_t j = 0; j < m.primary.size(); ++j)
-      out << (j < s.primary_reserve.size() ? s.primary_reserve[j] : 0.0) << ',';
+    for (double r : s.primary_reserve) out << r << ',';
     for (int k = 1; k < 3; ++k) out << f.q.tf[k] / kDeg << ',';
     for (int k = 3; k < 6; ++k) out << f.q.tf[k] * 1e3 << ',';
     for (int k = 0; k < 3; ++k) out << f.q.pf[k] / kDeg << ',';

@@ -1,12 +1,10 @@
 #pragma once
 /// Lines of action at one frame: each ligament's and muscle's points and wrap surfaces placed on
-/// the solved bodies by the frame's posture (resolve), then the path at a set of body poses:
+/// the solved bodies by the frame's posture (place), then the path at a set of body poses:
 /// straight segments, and over each wrap surface the shortest way round (raycontact/opensim/
 /// wrap.hpp), recomputed at every evaluation (shape).
 #include <array>
 #include <vector>
-
-#include <raycontact/opensim/wrap.hpp>
 
 #include "model.hpp"
 
@@ -15,7 +13,7 @@ namespace gait {
 struct PlacedWrap {
   Body body;
   Pose pose;  // surface frame in the body
-  const WrapSurface* surface;
+  const raycontact::opensim::WrapObject* surface;
 };
 
 struct PlacedPath {
@@ -34,7 +32,7 @@ inline PlacedPath place(const Model& m, const Posture& posture, const LinePath& 
   for (int w : path.wraps) {
     const WrapSurface& ws = m.wraps[std::size_t(w)];
     const auto s = std::size_t(ws.segment);
-    out.wraps.push_back({m.segments[s].body, posture.segment[s] * ws.pose, &ws});
+    out.wraps.push_back({m.segments[s].body, posture.segment[s] * ws.surface.pose, &ws.surface});
   }
   for (const PathPoint& p : out.points)
     if (p.body != out.points.front().body) out.crosses_knee = true;
@@ -60,16 +58,10 @@ inline PathShape shape(const std::array<Pose, 3>& poses, const PlacedPath& p) {
     for (std::size_t k = 0; k + 1 < s.nodes.size(); ++k) {
       if (s.arc[k] > 0) continue;
       const Vec3 a = xi * world(poses, s.nodes[k]), b = xi * world(poses, s.nodes[k + 1]);
-      const WrapSurface& ws = *w.surface;
-      const raycontact::opensim::WrapPath r =
-          ws.cylinder ? raycontact::opensim::wrap_cylinder(a, b, ws.radius, ws.length,
-                                                           ws.quadrant_axis, ws.quadrant_sign)
-                      : raycontact::opensim::wrap_ellipsoid(a, b, ws.semi_axes, ws.quadrant_axis,
-                                                            ws.quadrant_sign);
+      const raycontact::opensim::WrapPath r = raycontact::opensim::wrap(*w.surface, a, b);
       if (!r.wrapped) continue;
-      const Pose to_body = poses[w.body].inverse() * x;
       s.nodes.insert(s.nodes.begin() + long(k) + 1,
-                     {PathPoint{w.body, to_body * r.t1}, PathPoint{w.body, to_body * r.t2}});
+                     {PathPoint{w.body, w.pose * r.t1}, PathPoint{w.body, w.pose * r.t2}});
       s.arc.insert(s.arc.begin() + long(k) + 1, {std::max(r.arc, 1e-300), 0.0});
       break;
     }

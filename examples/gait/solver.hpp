@@ -132,7 +132,9 @@ struct Timers {
 
 class Solver {
  public:
-  explicit Solver(const Model& model, SolverOptions opt = {}) : m_(model), opt_(opt) {}
+  explicit Solver(const Model& model, SolverOptions opt = {}) : m_(model), opt_(opt) {
+    set_posture(m_.default_posture);
+  }
 
   /// Solves one frame in place (q.tf[0] is the prescribed flexion; the rest is the initial guess).
   /// Outer loop: the activation QP over all primary rows, the knee row's target s found by a
@@ -161,7 +163,8 @@ class Solver {
     Eigen::MatrixXd A(np + 1, nm);
     const auto poses = m_.poses(q);
     for (std::size_t j = 0; j < np; ++j) {
-      const std::vector<PlacedPath> hi = place_all(load.plus[j]), lo = place_all(load.minus[j]);
+      const std::vector<PlacedPath> hi = place_all(m_.muscles, load.plus[j]),
+                                    lo = place_all(m_.muscles, load.minus[j]);
       for (std::size_t i = 0; i < nm; ++i)
         A(Eigen::Index(j), Eigen::Index(i)) =
             -m_.muscles[i].max_force * (shape(poses, hi[i]).length - shape(poses, lo[i]).length) /
@@ -178,13 +181,14 @@ class Solver {
       return sum;
     };
     Eigen::VectorXd lambda = lambda_.size() == Eigen::Index(np + 1) ? lambda_ : Eigen::VectorXd();
+    std::vector<double> primary_reserve;  // of the last QP (inner_solve replaces cur)
     auto flexion_balance = [&](double target) {
       tau[Eigen::Index(np)] = target;
       const ActivationSolution so = solve_activations(A, tau, R, opt_.min_activation, 1.0, lambda);
       lambda = so.lambda;
       for (std::size_t i = 0; i < nm; ++i) activation_[i] = so.a[Eigen::Index(i)];
       reserve_ = so.r[Eigen::Index(np)];
-      primary_reserve_.assign(so.r.data(), so.r.data() + np);
+      primary_reserve.assign(so.r.data(), so.r.data() + np);
       cur = evaluate_state(q, load, activation_, reserve_);
       ++d.evaluations;
       inner_solve(q, load, cur, d, std::min(iters, opt_.max_frame_iterations - d.iterations));
@@ -221,7 +225,7 @@ class Solver {
     lambda_ = lambda;
     d.residual = std::max(cur.merit, std::abs(cur.flexion_residual) / opt_.lever);
     d.converged = d.residual <= opt_.tolerance;
-    cur.primary_reserve = primary_reserve_;
+    cur.primary_reserve = std::move(primary_reserve);
     out = std::move(cur);
     const double total = std::chrono::duration<double>(clock::now() - t_start).count();
     timers_.solver += total - (timers_.contact - contact_before) -
@@ -242,15 +246,13 @@ class Solver {
 
   /// Places every ligament and muscle by a posture (see paths.hpp); solve() does it per frame.
   void set_posture(const Posture& p) {
-    ligaments_.clear();
-    for (const Ligament& g : m_.ligaments) ligaments_.push_back(place(m_, p, g.path));
-    muscles_ = place_all(p);
+    ligaments_ = place_all(m_.ligaments, p);
+    muscles_ = place_all(m_.muscles, p);
   }
 
   /// The state at q with the given activations (contact with the temporal-coherence caches).
   ForceState evaluate_state(const Coordinates& q, const FrameLoad& load,
                             const std::vector<double>& activation, double reserve) {
-    if (ligaments_.size() != m_.ligaments.size()) set_posture(m_.default_posture);
     using clock = std::chrono::steady_clock;
     ForceState s;
     const Kinematics k = kinematics(m_, q);
@@ -492,16 +494,16 @@ class Solver {
   SolverOptions opt_;
   raycontact::ContactCache tf_cache_, pf_cache_;
   raycontact::ContactFields<double> scratch_;
-  std::vector<PlacedPath> place_all(const Posture& p) const {
+  template <class Line>  // Ligament or Muscle
+  std::vector<PlacedPath> place_all(const std::vector<Line>& lines, const Posture& p) const {
     std::vector<PlacedPath> out;
-    for (const Muscle& mu : m_.muscles) out.push_back(place(m_, p, mu.path));
+    for (const Line& l : lines) out.push_back(place(m_, p, l.path));
     return out;
   }
 
   std::vector<PlacedPath> ligaments_, muscles_;  // placed by the frame's posture
   std::vector<double> activation_;               // warm start: the previous frame's
   double reserve_ = 0;
-  std::vector<double> primary_reserve_;
   Eigen::VectorXd lambda_;  // the QP's multipliers at the previous frame (warm start)
   Timers timers_;
 };

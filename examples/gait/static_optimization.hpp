@@ -7,17 +7,12 @@
 /// gradient g(lambda) = A a(lambda) + R^2 lambda - tau is piecewise linear and monotone, and a
 /// semismooth Newton method (Jacobian A_F A_F^T + R^2 over the free activations, backtracking on
 /// |g|) finds its root in a few steps. R > 0 keeps the problem feasible and the Jacobian regular.
-#include <algorithm>
-#include <cmath>
-#include <vector>
-
 #include <Eigen/Dense>
 
 namespace gait {
 
 struct ActivationSolution {
   Eigen::VectorXd a, r, lambda;
-  int iterations = 0;
   double residual = 0;  // max |A a + R r - tau|
 };
 
@@ -36,7 +31,7 @@ inline ActivationSolution solve_activations(const Eigen::MatrixXd& A, const Eige
   ActivationSolution s;
   Eigen::VectorXd a = act(lambda), g = grad(lambda, a);
   const double tol = 1e-10 * (1 + tau.cwiseAbs().maxCoeff());
-  for (; s.iterations < 100 && g.cwiseAbs().maxCoeff() > tol; ++s.iterations) {
+  for (int it = 0; it < 100 && g.cwiseAbs().maxCoeff() > tol; ++it) {
     const Eigen::VectorXd z = A.transpose() * lambda;
     Eigen::MatrixXd h = r2.asDiagonal();
     for (Eigen::Index i = 0; i < n; ++i)

@@ -338,7 +338,7 @@ TEST_CASE(
   const std::vector<char> below_hip = raycontact::opensim::subtree(om, om.joint("hip_r"));
   double worst[3] = {0, 0, 0};
   for (double pc = 8; pc <= 60; pc += 2) {
-    const double t = g.t0() + (g.t1() - g.t0()) * pc / 100;
+    const double t = g.time(pc);
     const std::vector<double> q = leg->coordinates(g.ik, t);
     const LegLoads l = leg_loads(g, t, below_hip);
     const char* names[3] = {"hip_flex_r", "hip_add_r", "hip_rot_r"};
@@ -358,10 +358,10 @@ TEST_CASE(
   // Frame invariance: J^T W (femur frame, the gait's twists) equals the virtual work in ground.
   const Model m = make_lenhart_model(*leg);
   for (double pc : {5.0, 15.0, 45.0, 75.0}) {
-    const double t = g.t0() + (g.t1() - g.t0()) * pc / 100;
+    const double t = g.time(pc);
     const std::vector<double> q = leg->coordinates(g.ik, t);
     const LegLoads l = leg_loads(g, t, leg->on_tibia);
-    const Vec6 w = leg_wrench(*leg, q, l, leg->femur_body);
+    const Vec6 w = leg_wrench(l, leg->femur_body);
     Vec6 qk;
     for (int k = 0; k < 6; ++k)
       qk[k] = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];

@@ -39,12 +39,6 @@ inline std::vector<Pose> body_poses(const Model& m, const std::vector<double>& q
   return x;
 }
 
-/// Pose of frame f in ground, from body poses.
-inline Pose frame_pose(const Model& m, const std::vector<Pose>& bodies, int f) {
-  const Frame& fr = m.frames[std::size_t(f)];
-  return bodies[std::size_t(fr.body)] * fr.pose;
-}
-
 /// The bodies on the child side of joint `j` (the subtree it carries), as a mask.
 inline std::vector<char> subtree(const Model& m, int j) {
   std::vector<char> in(m.bodies.size(), 0);

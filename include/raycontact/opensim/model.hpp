@@ -1,7 +1,7 @@
 #pragma once
 /// An OpenSim model (.osim, OpenSim 4 XML) read with pugixml into plain structs: bodies with their
-/// inertial properties, offset frames, joints with their spatial transforms, coordinates, the
-/// forces a knee model needs (Blankevoort1991Ligament, Millard2012EquilibriumMuscle paths and
+/// masses and centres of mass, offset frames, joints with their spatial transforms, coordinates,
+/// the forces a knee model needs (Blankevoort1991Ligament, Millard2012EquilibriumMuscle paths and
 /// strengths, SpringGeneralizedForce, Smith2018ArticularContactForce), wrap surfaces and
 /// Smith2018ContactMesh entries. Everything else is listed by name in Model::unsupported, never
 /// silently dropped. Units as in the file (metres, kilograms, newtons, radians).
@@ -21,6 +21,7 @@
 
 #include "../core/error.hpp"
 #include "../geometry/rotation.hpp"
+#include "wrap.hpp"
 
 namespace raycontact::opensim {
 
@@ -36,13 +37,12 @@ struct Function {
   std::vector<double> x, y;  // spline knots
   std::vector<double> m;     // spline second derivatives at the knots (natural ends)
 
-  [[nodiscard]] double value(double q) const { return scale * raw(q, false); }
-  [[nodiscard]] double derivative(double q) const { return scale * raw(q, true); }
+  [[nodiscard]] double value(double q) const { return scale * raw(q); }
 
  private:
-  [[nodiscard]] double raw(double q, bool d) const {
-    if (kind == constant) return d ? 0 : a;
-    if (kind == linear) return d ? a : a * q + b;
+  [[nodiscard]] double raw(double q) const {
+    if (kind == constant) return a;
+    if (kind == linear) return a * q + b;
     const std::size_t n = x.size();
     if (q <= x.front() || q >= x.back()) {  // linear beyond the ends, with the end slopes
       const bool lo = q <= x.front();
@@ -50,12 +50,10 @@ struct Function {
       const double h = x[i + 1] - x[i];
       const double slope = lo ? (y[1] - y[0]) / h - h * (2 * m[0] + m[1]) / 6
                               : (y[n - 1] - y[n - 2]) / h + h * (m[n - 2] + 2 * m[n - 1]) / 6;
-      return d ? slope : (lo ? y[0] : y[n - 1]) + slope * (q - (lo ? x[0] : x[n - 1]));
+      return (lo ? y[0] : y[n - 1]) + slope * (q - (lo ? x[0] : x[n - 1]));
     }
     std::size_t i = std::size_t(std::upper_bound(x.begin(), x.end(), q) - x.begin()) - 1;
     const double h = x[i + 1] - x[i], t = (q - x[i]) / h, u = 1 - t;
-    if (d)
-      return (y[i + 1] - y[i]) / h + h * (-(3 * u * u - 1) * m[i] + (3 * t * t - 1) * m[i + 1]) / 6;
     return u * y[i] + t * y[i + 1] +
            h * h * ((u * u * u - u) * m[i] + (t * t * t - t) * m[i + 1]) / 6;
   }
@@ -114,25 +112,12 @@ struct Body {
   std::string name;
   double mass = 0;
   Vec3 mass_center = Vec3::Zero();
-  Eigen::Matrix<double, 6, 1> inertia = Eigen::Matrix<double, 6, 1>::Zero();  // xx yy zz xy xz yz
   int parent_joint = -1;
 };
 
 struct PathPoint {
   int frame = 0;
   Vec3 location = Vec3::Zero();
-};
-
-/// A wrap surface: ellipsoid (semi-axes) or cylinder (radius, length along its z), in its body.
-/// quadrant: axis 0-2 and sign +-1 the path must stay on (OpenSim "x", "-y", ...), axis -1: all.
-struct WrapObject {
-  std::string name, type;  // WrapEllipsoid, WrapCylinder
-  int body = 0;
-  Pose pose = Pose::Identity();
-  Vec3 dimensions = Vec3::Zero();  // ellipsoid semi-axes
-  double radius = 0, length = 0;   // cylinder
-  int quadrant_axis = -1, quadrant_sign = 1;
-  bool active = true;
 };
 
 struct GeometryPath {
@@ -149,8 +134,7 @@ struct Ligament {
 struct Muscle {
   std::string name;
   GeometryPath path;
-  double max_isometric_force = 0, optimal_fiber_length = 0, tendon_slack_length = 0;
-  double pennation = 0;
+  double max_isometric_force = 0;
 };
 
 /// SpringGeneralizedForce: generalized force -stiffness (q - rest_length) - viscosity qdot.
@@ -353,7 +337,7 @@ inline Model read_model(const std::string& path) {
   m.name = xm.attribute("name").value();
   if (xm.child("gravity")) m.gravity = rd.vec3(xm, "gravity", "model");
 
-  m.bodies.push_back(Body{"ground", 0, Vec3::Zero(), Eigen::Matrix<double, 6, 1>::Zero(), -1});
+  m.bodies.push_back(Body{"ground", 0, Vec3::Zero(), -1});
   for (const pugi::xml_node& b : xm.child("BodySet").child("objects").children()) {
     if (std::string(b.name()) != "Body") {
       m.unsupported.push_back(std::string("BodySet/") + b.name() + " " +
@@ -364,12 +348,6 @@ inline Model read_model(const std::string& path) {
     body.name = b.attribute("name").value();
     body.mass = rd.number(b, "mass", 0, "body " + body.name);
     body.mass_center = rd.vec3(b, "mass_center", "body " + body.name);
-    if (b.child("inertia")) {
-      const std::vector<double> in =
-          rd.numbers(b.child("inertia"), "body " + body.name + " inertia");
-      if (in.size() != 6) rd.fail("body " + body.name + " inertia: expected six numbers");
-      for (int k = 0; k < 6; ++k) body.inertia[k] = in[std::size_t(k)];
-    }
     if (!(body.mass >= 0)) rd.fail("body " + body.name + " has a negative mass");
     m.bodies.push_back(body);
   }
@@ -492,16 +470,17 @@ inline Model read_model(const std::string& path) {
     for (const pugi::xml_node& w : b.child("WrapObjectSet").child("objects").children()) {
       WrapObject wo;
       wo.name = w.attribute("name").value();
-      wo.type = w.name();
+      const std::string type = w.name();
       wo.body = int(bi);
       const std::string owner = "wrap " + wo.name;
-      if (wo.type != "WrapEllipsoid" && wo.type != "WrapCylinder") {
-        m.unsupported.push_back("WrapObjectSet/" + wo.type + " " + wo.name + " (not wrapped)");
+      if (type != "WrapEllipsoid" && type != "WrapCylinder") {
+        m.unsupported.push_back("WrapObjectSet/" + type + " " + wo.name + " (not wrapped)");
         continue;
       }
+      wo.cylinder = type == "WrapCylinder";
       wo.pose = rd.pose(w, owner, "translation", "xyz_body_rotation");
       wo.active = detail::Reader::flag(w, "active", true);
-      if (wo.type == "WrapEllipsoid") {
+      if (!wo.cylinder) {
         wo.dimensions = rd.vec3(w, "dimensions", owner);
         if (!(wo.dimensions.minCoeff() > 0)) rd.fail(owner + ": non-positive dimensions");
       } else {
@@ -600,9 +579,6 @@ inline Model read_model(const std::string& path) {
       Muscle mu;
       mu.name = name;
       mu.max_isometric_force = rd.number(f, "max_isometric_force", 0, owner);
-      mu.optimal_fiber_length = rd.number(f, "optimal_fiber_length", 0, owner);
-      mu.tendon_slack_length = rd.number(f, "tendon_slack_length", 0, owner);
-      mu.pennation = rd.number(f, "pennation_angle_at_optimal", 0, owner);
       if (!(mu.max_isometric_force > 0)) rd.fail(owner + ": non-positive max_isometric_force");
       mu.path = read_path(f, owner);
       m.muscles.push_back(std::move(mu));

@@ -4,6 +4,7 @@
 /// names starting with "time", rows of numbers. Throws raycontact::Error naming the file and line
 /// on a missing file, a missing header, a short row, a non-finite value or a time that does not
 /// increase.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -41,8 +42,10 @@ struct Table {
   [[nodiscard]] double at(std::size_t c, double t) const {
     if (t <= rows.front()[0]) return rows.front()[c];
     if (t >= rows.back()[0]) return rows.back()[c];
-    std::size_t i = 1;
-    while (rows[i][0] < t) ++i;
+    const auto it =
+        std::lower_bound(rows.begin(), rows.end(), t,
+                         [](const std::vector<double>& r, double x) { return r[0] < x; });
+    const auto i = std::size_t(it - rows.begin());  // first row with time >= t, i >= 1
     const double w = (t - rows[i - 1][0]) / (rows[i][0] - rows[i - 1][0]);
     return (1 - w) * rows[i - 1][c] + w * rows[i][c];
   }

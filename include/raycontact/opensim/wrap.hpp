@@ -21,9 +21,25 @@
 #include <algorithm>
 #include <cmath>
 
+#include <string>
+
 #include <Eigen/Dense>
 
 namespace raycontact::opensim {
+
+/// A wrap surface of a model: ellipsoid (semi-axes) or cylinder (radius, length along its z), in
+/// its body. quadrant: axis 0-2 and sign +-1 the path must stay on (OpenSim "x", "-y", ...),
+/// axis -1: all.
+struct WrapObject {
+  std::string name;
+  bool cylinder = false;  // else ellipsoid
+  int body = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d dimensions = Eigen::Vector3d::Zero();  // ellipsoid semi-axes
+  double radius = 0, length = 0;                         // cylinder
+  int quadrant_axis = -1, quadrant_sign = 1;
+  bool active = true;
+};
 
 struct WrapPath {
   bool wrapped = false;
@@ -112,6 +128,17 @@ inline PlanarWays planar_ways(double a, double b, const Eigen::Vector2d& p,
   return w;
 }
 
+/// Which way round (0 or 1): the shorter, unless a quadrant constraint holds at exactly one of
+/// the two ways' arc midpoints.
+inline int pick_way(bool first_shorter, int axis, int sign, const Eigen::Vector3d& mid0,
+                    const Eigen::Vector3d& mid1) {
+  if (axis >= 0) {
+    const bool ok0 = side_sign(mid0[axis]) == sign, ok1 = side_sign(mid1[axis]) == sign;
+    if (ok0 != ok1) return ok0 ? 0 : 1;
+  }
+  return first_shorter ? 0 : 1;
+}
+
 }  // namespace detail
 
 /// Wrap of segment p-s over the cylinder of `radius` about z, |z| <= length / 2 (surface frame).
@@ -127,16 +154,12 @@ inline WrapPath wrap_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& s
   const detail::PlanarWays w = detail::planar_ways(radius, radius, p2, s2);
   const double lp = std::sqrt(p2.squaredNorm() - radius * radius),
                ls = std::sqrt(s2.squaredNorm() - radius * radius);
-  int pick = std::abs(w.dth[0]) <= std::abs(w.dth[1]) ? 0 : 1;
-  if (quadrant_axis == 0 || quadrant_axis == 1) {
-    int ok[2];
-    for (int k = 0; k < 2; ++k) {
-      const double mid = w.th1[k] + w.dth[k] / 2;
-      ok[k] =
-          detail::side_sign(quadrant_axis == 0 ? std::cos(mid) : std::sin(mid)) == quadrant_sign;
-    }
-    if (ok[0] != ok[1]) pick = ok[0] ? 0 : 1;
-  }
+  auto mid = [&](int k) {  // arc midpoint of way k (its height does not matter)
+    const double th = w.th1[k] + w.dth[k] / 2;
+    return Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+  };
+  const int pick = detail::pick_way(std::abs(w.dth[0]) <= std::abs(w.dth[1]), quadrant_axis,
+                                    quadrant_sign, mid(0), mid(1));
   const double th1 = w.th1[pick], dth = w.dth[pick];
   const double run = lp + radius * std::abs(dth) + ls, rise = s.z() - p.z();
   const double z1 = p.z() + rise * lp / run,
@@ -213,18 +236,20 @@ inline WrapPath wrap_ellipsoid(const Eigen::Vector3d& p, const Eigen::Vector3d& 
     arc[k] = detail::ellipse_arc(a, b, lo, std::abs(ways.dth[k]));
     len[k] = (to3(ways.th1[k]) - p).norm() + arc[k] + (s - to3(ways.th1[k] + ways.dth[k])).norm();
   }
-  int pick = len[0] <= len[1] ? 0 : 1;
-  if (quadrant_axis >= 0) {
-    int ok[2];
-    for (int k = 0; k < 2; ++k)
-      ok[k] = detail::side_sign(to3(ways.th1[k] + ways.dth[k] / 2)[quadrant_axis]) == quadrant_sign;
-    if (ok[0] != ok[1]) pick = ok[0] ? 0 : 1;
-  }
+  const int pick =
+      detail::pick_way(len[0] <= len[1], quadrant_axis, quadrant_sign,
+                       to3(ways.th1[0] + ways.dth[0] / 2), to3(ways.th1[1] + ways.dth[1] / 2));
   out.wrapped = true;
   out.t1 = to3(ways.th1[pick]);
   out.t2 = to3(ways.th1[pick] + ways.dth[pick]);
   out.arc = arc[pick];
   return out;
+}
+
+/// Wrap of segment p-s (in the surface's frame) over a model's wrap surface.
+inline WrapPath wrap(const WrapObject& w, const Eigen::Vector3d& p, const Eigen::Vector3d& s) {
+  return w.cylinder ? wrap_cylinder(p, s, w.radius, w.length, w.quadrant_axis, w.quadrant_sign)
+                    : wrap_ellipsoid(p, s, w.dimensions, w.quadrant_axis, w.quadrant_sign);
 }
 
 }  // namespace raycontact::opensim
