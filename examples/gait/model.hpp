@@ -119,6 +119,7 @@ struct Segment {
 struct Model {
   std::string name;
   double body_mass = 0;                // kg
+  double gravity = 9.81;               // m/s^2: body weight = body_mass x gravity
   Vec3 patella_offset = Vec3::Zero();  // patella frame origin in the femur frame at pf = 0
   raycontact::ContactPair<double> tf_pair, pf_pair;  // casting tibia / patella, target femur
   std::string contact_source;     // how the contact pairs were set up (for the summary)

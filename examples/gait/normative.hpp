@@ -148,7 +148,7 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
   f.flexion_moment = moment(percent);
   f.adduction_moment = stance ? std::max(0.0, adduction(percent)) : 0.0;
   // External generalized forces on the tibiofemoral coordinates.
-  const double bw = m.body_mass * 9.81;
+  const double bw = m.body_mass * m.gravity;
   f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
       f.rotation_moment * m.body_mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
   f.load.plus.assign(m.primary.size(), m.default_posture);

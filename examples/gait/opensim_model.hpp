@@ -195,6 +195,7 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
   Model m;
   m.name = "Lenhart 2015 knee";
   m.body_mass = om.total_mass();
+  m.gravity = om.gravity.norm();  // as the loads' weights
   const std::vector<double> q0 = om.default_coordinates();
   m.patella_offset =
       Vec3(q0[std::size_t(om.coordinate("pf_tx_r"))], q0[std::size_t(om.coordinate("pf_ty_r"))],
@@ -391,7 +392,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   const Leg& leg = *g.leg;
   const os::Model& om = leg.model;
   const double t = g.time(percent);
-  const double bw = g.mass * om.gravity.norm();  // as the loads' weights
+  const double bw = m.body_mass * m.gravity;
   const std::vector<double> q = leg.coordinates(g.ik, t);
   GaitFrame f;
   f.percent = percent;

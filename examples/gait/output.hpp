@@ -22,7 +22,6 @@
 
 namespace gait {
 
-constexpr double kGravity = 9.81;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct FrameResult {
@@ -111,7 +110,7 @@ inline void write_casting_vtp(const std::string& path, const raycontact::Triangl
 inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const CycleSettings& cs) {
   using clock = std::chrono::steady_clock;
   CycleResult out;
-  out.body_weight = m.body_mass * kGravity;
+  out.body_weight = m.body_mass * m.gravity;
   Solver solver(m, sopt);
   if (!cs.vtp_dir.empty()) {
     std::filesystem::create_directories(cs.vtp_dir);
