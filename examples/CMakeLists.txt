@@ -77,6 +77,11 @@ if(RAYCONTACT_BUILD_TESTS)
   if(Python3_FOUND)
     add_test(NAME gait_smoke_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_dir})
     set_tests_properties(gait_smoke_check PROPERTIES DEPENDS gait_smoke)
+    # The built-in knee's whole cycle against its targets (issue 14 item 7).
+    set(gait_synthetic_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_synthetic)
+    add_test(NAME gait_synthetic COMMAND gait --no-vtp --no-plots --quiet --out ${gait_synthetic_dir})
+    add_test(NAME gait_synthetic_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_synthetic_dir} --targets synthetic)
+    set_tests_properties(gait_synthetic_targets PROPERTIES DEPENDS gait_synthetic)
     # The real knee's walking cycle against the targets of issue 14 (a check of the printed
     # results, not a timed test).
     if(TARGET raycontact_opensim)

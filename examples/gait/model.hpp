@@ -156,7 +156,9 @@ struct FrameLoad {
   Posture posture;             // empty: the model's default
   std::vector<Posture> plus, minus;  // posture with primary coordinate j at +-h
   double h = 1e-4;
-  std::vector<double> demand;  // N m the muscles must provide at Model::primary
+  /// Net internal moment at Model::primary (N m): what the muscles and the ligaments spanning
+  /// those joints provide together (the solver gives the muscles what the ligaments do not).
+  std::vector<double> demand;
 };
 
 inline Vec3 world(const std::array<Pose, 3>& poses, const PathPoint& p) {

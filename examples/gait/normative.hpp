@@ -6,7 +6,10 @@
 ///   and appendix (normal cadence);
 /// - knee adduction moment: two stance peaks of about 0.4 N m/kg (Hurwitz DE et al. 1998,
 ///   J Biomech 31:423-430; Kutzner I et al. 2013, J Biomech 46:1354-1360);
-/// - mediolateral ground reaction force: small, medially directed (Winter 2009).
+/// - mediolateral ground reaction force: small, medially directed (Winter 2009);
+/// - hip flexion and ankle angles, net hip flexion and ankle moments: Winter 2009 as above; hip
+///   adduction angle and net hip abduction moment: Kadaba MP et al. (1990) J Orthop Res 8:383-392
+///   (two stance peaks of about 0.9 N m/kg; Winter 2009 gives the same shape).
 /// Stance 0-62 % of the cycle, swing 62-100 %.
 #include <algorithm>
 #include <cmath>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "model.hpp"
+#include "synthetic_model.hpp"
 
 namespace gait {
 
@@ -48,7 +52,8 @@ class PeriodicCurve {
 
 /// One frame of the built-in gait: prescribed flexion and the external load on the tibia as
 /// generalized forces of the tibiofemoral coordinates (what inverse dynamics reports, sign
-/// flipped: the load the knee's tissues must balance).
+/// flipped: the load the knee's tissues must balance); hip and ankle angles place the synthetic
+/// leg's pelvis and foot, and their net moments are what the muscles must provide there.
 struct GaitFrame {
   double percent = 0;
   double flexion_deg = 0;
@@ -57,7 +62,10 @@ struct GaitFrame {
   double flexion_moment = 0;    // external flexion moment (N m/kg) = internal extensor moment
   double adduction_moment = 0;  // external adduction moment (N m/kg)
   double rotation_moment = 0;   // external internal-rotation moment (N m/kg)
-  FrameLoad load;               // what the solver is given
+  double hip_flexion_deg = 0, hip_adduction_deg = 0, ankle_dorsiflexion_deg = 0;
+  double hip_flexion_demand = 0, hip_adduction_demand = 0,
+         ankle_demand = 0;  // net (internal) moments, N m/kg, positive along the coordinate
+  FrameLoad load;           // what the solver is given
 };
 
 inline GaitFrame normative_frame(double percent, const Model& m) {
@@ -137,6 +145,83 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
                                         {62, 0.0},
                                         {70, 0.0},
                                         {90, 0.0}});
+  // Hip and ankle (Winter 2009; Kadaba et al. 1990). Net moments in the coordinates' sense: hip
+  // extensor (negative flexion) moment at loading, flexor before toe-off; abductor (negative
+  // adduction) moment through stance; plantarflexor (negative dorsiflexion) moment to push-off.
+  static const PeriodicCurve hip_flexion({{0, 30},
+                                          {10, 27},
+                                          {20, 19},
+                                          {30, 10},
+                                          {40, 1},
+                                          {50, -8},
+                                          {55, -10},
+                                          {60, -6},
+                                          {65, 2},
+                                          {70, 12},
+                                          {75, 20},
+                                          {80, 26},
+                                          {88, 30},
+                                          {95, 30}});
+  static const PeriodicCurve hip_adduction({{0, 1},
+                                            {10, 6},
+                                            {20, 7},
+                                            {30, 5},
+                                            {40, 4},
+                                            {50, 3},
+                                            {57, 0},
+                                            {63, -5},
+                                            {70, -6},
+                                            {80, -3},
+                                            {90, 0}});
+  static const PeriodicCurve ankle({{0, 0},
+                                    {7, -6},
+                                    {15, -1},
+                                    {30, 6},
+                                    {45, 10},
+                                    {52, 6},
+                                    {58, -5},
+                                    {63, -16},
+                                    {70, -14},
+                                    {80, -4},
+                                    {90, 0}});
+  static const PeriodicCurve hip_moment({{0, -0.2},
+                                         {5, -0.8},
+                                         {10, -0.7},
+                                         {20, -0.4},
+                                         {30, -0.1},
+                                         {40, 0.3},
+                                         {50, 0.7},
+                                         {55, 0.75},
+                                         {60, 0.5},
+                                         {70, 0.3},
+                                         {80, 0.0},
+                                         {90, -0.35},
+                                         {95, -0.3}});
+  static const PeriodicCurve abduction({{0, 0.0},
+                                        {5, -0.5},
+                                        {12, -0.9},
+                                        {20, -0.85},
+                                        {30, -0.65},
+                                        {40, -0.7},
+                                        {48, -0.9},
+                                        {55, -0.6},
+                                        {60, -0.15},
+                                        {64, 0.0},
+                                        {70, 0.0},
+                                        {90, 0.0}});
+  static const PeriodicCurve ankle_moment({{0, 0.0},
+                                           {3, 0.1},
+                                           {8, -0.05},
+                                           {15, -0.3},
+                                           {25, -0.55},
+                                           {35, -0.8},
+                                           {45, -1.25},
+                                           {50, -1.5},
+                                           {55, -1.3},
+                                           {60, -0.5},
+                                           {64, 0.0},
+                                           {70, 0.0},
+                                           {90, 0.0}});
   GaitFrame f;
   f.percent = percent;
   f.flexion_deg = flexion(percent);
@@ -147,13 +232,34 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
   f.grf_ml_bw = stance ? ml(percent) : 0.0;
   f.flexion_moment = moment(percent);
   f.adduction_moment = stance ? std::max(0.0, adduction(percent)) : 0.0;
+  f.hip_flexion_deg = hip_flexion(percent);
+  f.hip_adduction_deg = hip_adduction(percent);
+  f.ankle_dorsiflexion_deg = ankle(percent);
+  f.hip_flexion_demand = hip_moment(percent);
+  f.hip_adduction_demand = abduction(percent);
+  f.ankle_demand = ankle_moment(percent);
   // External generalized forces on the tibiofemoral coordinates.
   const double bw = m.body_mass * m.gravity;
   f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
       f.rotation_moment * m.body_mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
-  f.load.plus.assign(m.primary.size(), m.default_posture);
-  f.load.minus.assign(m.primary.size(), m.default_posture);
-  f.load.demand.assign(m.primary.size(), 0.0);
+  // The leg's posture, and the demands at the model's primary coordinates (kSyntheticPrimary).
+  constexpr double deg = 3.14159265358979323846 / 180;
+  const std::vector<double> angle{f.hip_flexion_deg * deg, f.hip_adduction_deg * deg,
+                                  f.ankle_dorsiflexion_deg * deg};
+  const double demand[3] = {f.hip_flexion_demand, f.hip_adduction_demand, f.ankle_demand};
+  f.load.posture = synthetic_posture(angle);
+  for (const std::string& c : m.primary) {
+    const auto it = std::find(kSyntheticPrimary.begin(), kSyntheticPrimary.end(), c);
+    if (it == kSyntheticPrimary.end())
+      throw raycontact::Error("gait: the normative gait has no curve for coordinate " + c);
+    const auto j = std::size_t(it - kSyntheticPrimary.begin());
+    std::vector<double> plus = angle, minus = angle;
+    plus[j] += f.load.h;
+    minus[j] -= f.load.h;
+    f.load.plus.push_back(synthetic_posture(plus));
+    f.load.minus.push_back(synthetic_posture(minus));
+    f.load.demand.push_back(demand[j] * m.body_mass);
+  }
   return f;
 }
 

@@ -387,7 +387,22 @@ inline double virtual_work(const Leg& leg, std::vector<double> q, const LegLoads
   return w;
 }
 
-/// One frame of the measured cycle at `percent` of the ID file's time range.
+/// The 12 solved knee coordinates of a model coordinate vector q (patella translations relative
+/// to the model's default patella offset, as Coordinates holds them).
+inline Coordinates knee_coordinates(const Model& m, const os::Model& om,
+                                    const std::vector<double>& q) {
+  Coordinates c;
+  for (int k = 0; k < 12; ++k) {
+    const double v = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];
+    (k < 6 ? c.tf[k] : c.pf[k - 6]) = v;
+  }
+  c.pf.tail<3>() -= m.patella_offset;
+  return c;
+}
+
+/// One frame of the measured cycle at `percent` of the ID file's time range. The demands are the
+/// inverse dynamics' hip and ankle columns plus the moments its ligaments applied there (the file
+/// was computed with them: the ITB spans the hip), at the measured coordinates: net moments.
 inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double percent) {
   const Leg& leg = *g.leg;
   const os::Model& om = leg.model;
@@ -405,10 +420,8 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   const LegLoads loads = leg_loads(g, t, leg.on_tibia);
   f.load.wrench = leg_wrench(loads, leg.femur_body);
   // For display: its generalized forces at the measured knee coordinates.
-  Vec6 qk;
-  for (int k = 0; k < 6; ++k)
-    qk[k] = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];
-  const Vec6 gen = joint_twists(qk, Vec3::Zero()).transpose() * f.load.wrench;
+  const Coordinates qk = knee_coordinates(m, om, q);
+  const Vec6 gen = joint_twists(qk.tf, Vec3::Zero()).transpose() * f.load.wrench;
   f.flexion_moment = gen[0] / g.mass;
   f.adduction_moment = gen[1] / g.mass;
   f.rotation_moment = gen[2] / g.mass;
@@ -421,6 +434,8 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
     f.load.minus.push_back(leg.posture(qm));
     f.load.demand.push_back(g.id.at(g.id.column(c + "_moment"), t));
   }
+  const std::vector<double> lig = primary_ligament_forces(m, qk, f.load);
+  for (std::size_t j = 0; j < lig.size(); ++j) f.load.demand[j] += lig[j];
   return f;
 }
 

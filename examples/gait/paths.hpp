@@ -87,4 +87,23 @@ inline void set_slack_from_reference(Model& m, const std::vector<double>& refere
         (1 + reference_strain[i]);
 }
 
+/// The ligaments' generalized forces at the primary coordinates of a frame (hip, ankle: the load's
+/// postures at +-h), at knee coordinates q: -f dL/dq_j summed over the ligaments, elastic part.
+/// Only ligaments spanning those joints count (the Lenhart ITB at the hip); the rest have dL = 0.
+inline std::vector<double> primary_ligament_forces(const Model& m, const Coordinates& q,
+                                                   const FrameLoad& load) {
+  const Posture& at = load.posture.segment.empty() ? m.default_posture : load.posture;
+  std::vector<double> out(load.plus.size(), 0.0);
+  for (const Ligament& l : m.ligaments) {
+    const double f =
+        blankevoort_force(l.law, line_length(m, at, q, l.path) / l.law.slack_length - 1);
+    if (!(f > 0)) continue;
+    for (std::size_t j = 0; j < out.size(); ++j)
+      out[j] -=
+          f * (line_length(m, load.plus[j], q, l.path) - line_length(m, load.minus[j], q, l.path)) /
+          (2 * load.h);
+  }
+  return out;
+}
+
 }  // namespace gait

@@ -101,11 +101,10 @@ def main():
     save(fig, out, "cop_paths.png")
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for k in d:
-        if k.startswith("lig_"):
-            ax[0].plot(pc, d[k], label=k[4:-2])
-        if k.startswith("mus_"):
-            ax[1].plot(pc, d[k], label=k[4:-2])
+    styles = ["-", "--", ":", "-."]  # a new line style after each round of the 10 colours
+    for row, prefix in enumerate(("lig_", "mus_")):
+        for n, k in enumerate(k for k in d if k.startswith(prefix)):
+            ax[row].plot(pc, d[k], styles[(n // 10) % 4], color=f"C{n % 10}", label=k[4:-2])
     ax[0].set_ylabel("ligament force (N)")
     ax[1].set_ylabel("muscle force (N)")
     for a in ax:

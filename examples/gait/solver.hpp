@@ -5,7 +5,8 @@
 /// over the whole leg, as COMAK: minimize sum a_i^2 + sum (r_j)^2 subject to the moment balance
 /// of every primary coordinate (hip flexion, adduction, rotation, knee flexion, ankle, subtalar:
 /// A a + R r = tau, static_optimization.hpp), a_min <= a_i <= 1. The hip and ankle rows use
-/// each muscle's moment arm there (from the frame's posture) and the demanded moments; the knee
+/// each muscle's moment arm there (from the frame's posture) and the demanded net moments less
+/// what the ligaments spanning those joints provide (paths.hpp: primary_ligament_forces); the knee
 /// row uses each muscle's effective flexion generalized force with the secondary coordinates
 /// following at equilibrium (a Schur complement of the Jacobian: the quadriceps extend the knee
 /// only through the patella and its tendon), and its target s is found by a bracketed root
@@ -174,7 +175,8 @@ class Solver {
     for (std::size_t i = 0; i < nm; ++i) A(Eigen::Index(np), Eigen::Index(i)) = c[i];
     Eigen::VectorXd tau(np + 1),
         R = Eigen::VectorXd::Constant(Eigen::Index(np + 1), opt_.reserve_weight);
-    for (std::size_t j = 0; j < np; ++j) tau[Eigen::Index(j)] = load.demand[j];
+    const std::vector<double> lig = primary_ligament_forces(m_, q, load);
+    for (std::size_t j = 0; j < np; ++j) tau[Eigen::Index(j)] = load.demand[j] - lig[j];
     auto knee_row = [&] {  // the muscles' and the reserve's effective knee generalized force
       double sum = reserve_;
       for (std::size_t i = 0; i < nm; ++i) sum += c[i] * activation_[i];

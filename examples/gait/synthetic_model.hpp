@@ -35,48 +35,105 @@ inline raycontact::Layer<double> gait_layer(double thickness = 0.003) {
   return {5e6, 0.45, thickness};
 }
 
-/// Ligaments and muscles of the synthetic knee (its bodies' frames as in synthetic_knee.hpp).
+/// The synthetic leg around the knee: a pelvis on the femur at the hip centre and a foot on the
+/// tibia at the ankle centre (the Lenhart model's distances, rounded), posed by the hip and ankle
+/// angles of each frame (OpenSim's conventions for the right leg: hip flexion about z, then
+/// adduction about x, then rotation about y, the femur in the pelvis; ankle dorsiflexion about
+/// the tibia's z). Segment frames: the pelvis at the hip centre, the foot at the ankle centre,
+/// both parallel to the femur and tibia frames at zero angles.
+enum SyntheticSegment : int { pelvis = 3, foot = 4 };
+inline const Vec3 kHipCentre{0.006, 0.374, 0.001};  // femur frame (m)
+inline const Vec3 kAnkleCentre{-0.004, -0.403, 0};  // tibia frame (m)
+
+/// The primary coordinates the synthetic leg's muscles balance besides knee flexion.
+inline const std::vector<std::string> kSyntheticPrimary{"hip_flex_r", "hip_add_r", "ankle_flex_r"};
+
+/// Segment poses in their solved bodies at hip flexion, hip adduction and ankle dorsiflexion
+/// (rad), in the order of kSyntheticPrimary.
+inline Posture synthetic_posture(const std::vector<double>& angle) {
+  const Eigen::Matrix3d hip = (Eigen::AngleAxisd(angle.at(0), Vec3::UnitZ()) *
+                               Eigen::AngleAxisd(angle.at(1), Vec3::UnitX()))
+                                  .toRotationMatrix();
+  Posture p;
+  p.segment.assign(5, Pose::Identity());
+  // A point x_p of the pelvis is x_f = hip centre + R^T x_p in the femur (R: femur in pelvis).
+  p.segment[pelvis].linear() = hip.transpose();
+  p.segment[pelvis].translation() = kHipCentre;
+  p.segment[foot].linear() = Eigen::AngleAxisd(angle.at(2), Vec3::UnitZ()).toRotationMatrix();
+  p.segment[foot].translation() = kAnkleCentre;
+  return p;
+}
+
+/// Ligaments and muscles of the synthetic knee and leg (its bodies' frames as in
+/// synthetic_knee.hpp).
 inline void add_synthetic_soft_tissue(Model& m) {
   using detail::mm;
-  auto lig = [&](const std::string& name, SegmentPoint a, SegmentPoint b, double k) {
-    m.ligaments.push_back({name, LinePath{{a, b}, {}}, Blankevoort{k, 0, 0.06, 0.003}});
+  auto lig = [&](const std::string& name, std::vector<SegmentPoint> path, double k) {
+    m.ligaments.push_back({name, LinePath{std::move(path), {}}, Blankevoort{k, 0, 0.06, 0.003}});
   };
   // Cruciates in the notch (z in (-8, 9)), collaterals on the epicondyles (near the flexion axis,
   // so nearly isometric), posterior capsule, patellar tendon, patellar retinacula.
-  lig("aACL", mm(femur, -3, -4, 8), mm(tibia, 11, -23, -3), 5000);
-  lig("pACL", mm(femur, -6, -5, 8), mm(tibia, 6, -23, 1), 5000);
-  lig("aPCL", mm(femur, 4, -5, -6), mm(tibia, -17, -27, -1), 9000);
-  lig("pPCL", mm(femur, 1, -7, -6), mm(tibia, -20, -28, 1), 9000);
-  lig("sMCLa", mm(femur, 2, 2, -38), mm(tibia, 10, -65, -28), 2750);
-  lig("sMCLp", mm(femur, -5, 2, -38), mm(tibia, 2, -65, -29), 2750);
-  lig("dMCL", mm(femur, -2, -6, -37), mm(tibia, -2, -30, -35), 2000);
-  lig("LCL", mm(femur, -4, 2, 36), mm(tibia, -12, -50, 38), 2000);
-  lig("PCAPm", mm(femur, -27, 0, -20), mm(tibia, -24, -30, -20), 1000);
-  lig("PCAPl", mm(femur, -27, 0, 20), mm(tibia, -22, -30, 20), 1000);
-  lig("PTm", mm(patella, -4, -17, -6), mm(tibia, 30, -52, -4), 60000);
-  lig("PTl", mm(patella, -4, -17, 6), mm(tibia, 30, -52, 6), 60000);
-  lig("MPFL", mm(patella, -6, 4, -19), mm(femur, 0, 2, -38), 1000);
-  lig("LPFL", mm(patella, -6, 4, 19), mm(femur, -2, 2, 36), 1000);
-  // Reference strains at the model pose (full extension): cruciates, collaterals and capsule
-  // slightly taut, PCL slack in extension, tendon at its slack length, retinacula slack.
-  set_slack_from_reference(
-      m, {0.03, 0.03, -0.08, -0.06, 0.02, 0.02, 0.0, 0.02, 0.03, 0.03, 0.0, 0.0, -0.02, -0.02});
+  lig("aACL", {mm(femur, -3, -4, 8), mm(tibia, 11, -23, -3)}, 5000);
+  lig("pACL", {mm(femur, -6, -5, 8), mm(tibia, 6, -23, 1)}, 5000);
+  lig("aPCL", {mm(femur, 4, -5, -6), mm(tibia, -17, -27, -1)}, 9000);
+  lig("pPCL", {mm(femur, 1, -7, -6), mm(tibia, -20, -28, 1)}, 9000);
+  lig("sMCLa", {mm(femur, 2, 2, -38), mm(tibia, 10, -65, -28)}, 2750);
+  lig("sMCLp", {mm(femur, -5, 2, -38), mm(tibia, 2, -65, -29)}, 2750);
+  lig("dMCL", {mm(femur, -2, -6, -37), mm(tibia, -2, -30, -35)}, 2000);
+  lig("PCAPm", {mm(femur, -27, 0, -20), mm(tibia, -24, -30, -20)}, 1000);
+  lig("PCAPl", {mm(femur, -27, 0, 20), mm(tibia, -22, -30, 20)}, 1000);
+  lig("PTm", {mm(patella, -4, -17, -6), mm(tibia, 30, -52, -4)}, 60000);
+  lig("PTl", {mm(patella, -4, -17, 6), mm(tibia, 30, -52, 6)}, 60000);
+  lig("MPFL", {mm(patella, -6, 4, -19), mm(femur, 0, 2, -38)}, 1000);
+  lig("LPFL", {mm(patella, -6, 4, 19), mm(femur, -2, 2, 36)}, 1000);
+  // Lateral soft tissue as the Lenhart model's: four LCL bundles from the lateral epicondyle to
+  // the fibular head (600 N each, 6 % reference strain) and the iliotibial band from the iliac
+  // crest over the greater trochanter to Gerdy's tubercle (10,000 N, 2 % reference strain).
+  lig("LCL1", {mm(femur, -4, 2, 35), mm(tibia, -11, -48, 38)}, 600);
+  lig("LCL2", {mm(femur, -4, 5, 36), mm(tibia, -14, -51, 39)}, 600);
+  lig("LCL3", {mm(femur, -2, 3, 37), mm(tibia, -11, -51, 39)}, 600);
+  lig("LCL4", {mm(femur, -2, 6, 36), mm(tibia, -11, -53, 39)}, 600);
+  lig("ITB", {mm(pelvis, -17, 136, 27), mm(femur, -4, 370, 57), mm(tibia, 17, -40, 33)}, 10000);
+  // Reference strains at the model pose (full extension, hip and ankle at zero): cruciates,
+  // medial collaterals and capsule slightly taut, PCL slack in extension, tendon at its slack
+  // length, retinacula slack; LCL and ITB as in Lenhart.
+  set_slack_from_reference(m, {0.03, 0.03, -0.08, -0.06, 0.02, 0.02, 0.0, 0.03, 0.03, 0.0, 0.0,
+                               -0.02, -0.02, 0.06, 0.06, 0.06, 0.06, 0.02});
 
-  // Muscles (max isometric forces of Arnold et al. 2010). Origins of the two-joint muscles are
-  // fixed in the femur frame (hip and ankle held; the example balances the knee only).
+  // Muscles. Knee: the team's attachments near the knee, max isometric forces of Arnold et al.
+  // 2010. Hip and ankle: origins and insertions away from the knee from the Lenhart model at its
+  // model pose (relative to its hip and ankle centres, rounded to 1 mm), with its max isometric
+  // forces; muscles it splits into bundles are one line each here (forces summed), and no wrap
+  // surfaces (via points only).
   auto mus = [&](const std::string& name, std::vector<SegmentPoint> path, double f0) {
     m.muscles.push_back({name, LinePath{std::move(path), {}}, f0});
   };
   mus("vasmed", {mm(femur, 12, 150, -12), mm(patella, -5, 16, -7)}, 1294);
   mus("vaslat", {mm(femur, 12, 150, 18), mm(patella, -5, 16, 7)}, 1871);
   mus("vasint", {mm(femur, 18, 150, 2), mm(patella, -5, 17, 0)}, 1365);
-  mus("recfem", {mm(femur, 25, 400, 0), mm(patella, -4, 17, 0)}, 1169);
-  mus("medham", {mm(femur, -30, 400, -10), mm(tibia, -22, -25, -30), mm(tibia, -12, -45, -28)},
+  mus("recfem", {mm(pelvis, 38, 42, 19), mm(femur, 30, 150, 0), mm(patella, -4, 17, 0)}, 1169);
+  mus("medham", {mm(pelvis, -51, -37, -19), mm(tibia, -22, -25, -30), mm(tibia, -12, -45, -28)},
       1698);  // semimem + semiten
-  mus("latham", {mm(femur, -30, 400, 10), mm(tibia, -20, -30, 34), mm(tibia, -10, -48, 37)},
-      1700);  // biceps long + short
-  mus("medgas", {mm(femur, -20, 12, -22), mm(tibia, -36, -60, -20), mm(tibia, -45, -400, 0)}, 1558);
-  mus("latgas", {mm(femur, -20, 12, 22), mm(tibia, -36, -60, 20), mm(tibia, -45, -400, 0)}, 683);
+  mus("bflh", {mm(pelvis, -58, -43, -22), mm(tibia, -20, -30, 34), mm(tibia, -10, -48, 37)}, 705);
+  mus("bfsh", {mm(femur, 10, 180, 23), mm(tibia, -20, -30, 34), mm(tibia, -10, -48, 37)}, 632);
+  mus("medgas", {mm(femur, -20, 12, -22), mm(tibia, -36, -60, -20), mm(foot, -45, -11, 3)}, 1558);
+  mus("latgas", {mm(femur, -20, 12, 22), mm(tibia, -36, -60, 20), mm(foot, -45, -11, 3)}, 683);
+  // Hip.
+  mus("glmax",
+      {mm(pelvis, -91, 93, -37), mm(pelvis, -94, 19, 5), mm(femur, -36, 320, 24),
+       mm(femur, -9, 280, 40)},
+      3711);                                                                  // glmax1-3
+  mus("glmed_a", {mm(pelvis, 14, 109, 48), mm(femur, -15, 363, 53)}, 3242);   // glmed1, glmin1-2
+  mus("glmed_p", {mm(pelvis, -53, 96, -21), mm(femur, -21, 370, 50)}, 3297);  // glmed2-3, glmin3
+  mus("iliopsoas",
+      {mm(pelvis, -3, 133, -17), mm(pelvis, 51, 20, -6), mm(femur, 3, 322, 14),
+       mm(femur, -6, 315, 19)},
+      4404);                                                                  // iliacus, psoas
+  mus("adductors", {mm(pelvis, 33, -20, -71), mm(femur, 6, 210, 24)}, 2000);  // addbrev, long, mag
+  // Ankle.
+  mus("soleus", {mm(tibia, -2, -92, 10), mm(foot, -45, -11, 3)}, 3586);
+  mus("tibant", {mm(tibia, 22, -132, 16), mm(tibia, 29, -369, -13), mm(foot, 68, -25, -23)}, 674);
+  m.primary = kSyntheticPrimary;
 }
 
 /// The built-in model at `density` triangles/mm^2.
@@ -86,6 +143,9 @@ inline Model make_synthetic_model(double density = 2.6) {
   m.name = "synthetic knee";
   m.body_mass = 61;  // kg: the built-in subject
   m.add_solved_segments();
+  m.segments.push_back({"pelvis", femur});
+  m.segments.push_back({"foot", tibia});
+  m.default_posture = synthetic_posture({0, 0, 0});
   m.contact_source =
       "the example's: log law, E = 5 MPa, nu = 0.45, generated thickness, window -2..8 mm";
   m.patella_offset = raycontact::to_eigen(knee.patella_origin);

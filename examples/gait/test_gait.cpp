@@ -4,6 +4,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "normative.hpp"
@@ -117,6 +118,48 @@ TEST_CASE("normative gait curves: periodic, double-humped stance load, swing unl
 }
 
 TEST_CASE(
+    "synthetic leg: OpenSim's hip and ankle conventions; ligament hip moments are minus the "
+    "derivative of their elastic energy") {
+  const Model m = make_synthetic_model(0.3);
+  REQUIRE(m.primary == kSyntheticPrimary);
+  const double deg = kPi / 180;
+  // The knee centre (femur origin) seen from the pelvis: hip flexion moves it anterior (+x),
+  // adduction medial (-z); ankle dorsiflexion lifts the toes.
+  const Vec3 knee_flexed =
+      synthetic_posture({20 * deg, 0, 0}).segment[pelvis].inverse() * Vec3::Zero();
+  const Vec3 knee_adducted =
+      synthetic_posture({0, 10 * deg, 0}).segment[pelvis].inverse() * Vec3::Zero();
+  CHECK(knee_flexed.x() == doctest::Approx(kHipCentre.norm() * std::sin(20 * deg)).epsilon(0.02));
+  CHECK(knee_adducted.z() < -0.06);  // 0.374 m x sin(10 deg)
+  const Vec3 toes = synthetic_posture({0, 0, 10 * deg}).segment[foot] * Vec3(0.1, 0, 0);
+  CHECK(toes.y() > kAnkleCentre.y() + 0.015);
+  // Elastic energy of the Blankevoort law: k L0 e^3 / (6 e_t) in the toe, then linear.
+  auto energy = [&](const Posture& p) {
+    double e_sum = 0;
+    for (const Ligament& l : m.ligaments) {
+      const double e = line_length(m, p, Coordinates{}, l.path) / l.law.slack_length - 1,
+                   et = l.law.transition_strain, k = l.law.stiffness * l.law.slack_length;
+      if (e <= 0) continue;
+      e_sum += e < et ? k * e * e * e / (6 * et)
+                      : k * (et * et / 6 + (e * e - et * et) / 2 - et / 2 * (e - et));
+    }
+    return e_sum;
+  };
+  for (double pc : {15.0, 45.0}) {
+    const GaitFrame f = normative_frame(pc, m);
+    const std::vector<double> q = primary_ligament_forces(m, Coordinates{}, f.load);
+    REQUIRE(q.size() == 3);
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double fd = -(energy(f.load.plus[j]) - energy(f.load.minus[j])) / (2 * f.load.h);
+      INFO(m.primary[j] << " at " << pc << " %");
+      CHECK(q[j] == doctest::Approx(fd).epsilon(1e-4).scale(1e-3));
+    }
+    CHECK(q[1] < -1.0);            // the ITB, lateral of the hip, abducts it (> 1 N m)
+    CHECK(std::abs(q[2]) < 1e-9);  // no ligament spans the ankle
+  }
+}
+
+TEST_CASE(
     "equilibrium at a few frames: residuals below tolerance, forces on the tibia balance as "
     "vectors") {
   // The solver balances generalized forces; here the tibia's translational balance is rebuilt
@@ -136,7 +179,7 @@ TEST_CASE(
     const auto poses = m.poses(f.q);
     Vec3 sum(f.state.tf.total.force.x, f.state.tf.total.force.y, f.state.tf.total.force.z);
     auto add_path = [&](const LinePath& line, double tension) {
-      const std::vector<PathPoint> path = shape(poses, place(m, m.default_posture, line)).nodes;
+      const std::vector<PathPoint> path = shape(poses, place(m, f.input.load.posture, line)).nodes;
       for (std::size_t k = 0; k + 1 < path.size(); ++k) {
         const Vec3 u = (world(poses, path[k + 1]) - world(poses, path[k])).normalized();
         if (path[k].body == tibia) sum += tension * u;
@@ -336,27 +379,37 @@ TEST_CASE(
   const MeasuredGait g = read_measured_gait(test::knee_dir(), leg);
   const auto& om = leg->model;
   const std::vector<char> below_hip = raycontact::opensim::subtree(om, om.joint("hip_r"));
+  const Model m = make_lenhart_model(*leg);
+  const char* names[3] = {"hip_flex_r", "hip_add_r", "hip_rot_r"};
   double worst[3] = {0, 0, 0};
   for (double pc = 8; pc <= 60; pc += 2) {
     const double t = g.time(pc);
     const std::vector<double> q = leg->coordinates(g.ik, t);
     const LegLoads l = leg_loads(g, t, below_hip);
-    const char* names[3] = {"hip_flex_r", "hip_add_r", "hip_rot_r"};
+    // The inverse dynamics was computed with the ligaments applied, so its hip columns are net of
+    // the ITB's moment there; the frame's demands add it back (measured_frame).
+    const GaitFrame f = measured_frame(g, m, pc);
     for (int k = 0; k < 3; ++k) {
-      // Internal generalized force = -(external + inertial) generalized force.
+      // Net internal generalized force = -(external + inertial) generalized force.
       const double tau = -virtual_work(*leg, q, l, om.coordinate(names[k]));
+      const auto j =
+          std::size_t(std::find(m.primary.begin(), m.primary.end(), names[k]) - m.primary.begin());
+      REQUIRE(j < m.primary.size());
+      const double net = f.load.demand[j];
       const double id = g.id.at(g.id.column(std::string(names[k]) + "_moment"), t);
-      INFO(names[k] << " at " << pc << " %: chain " << tau << " N m, inverse dynamics " << id);
-      // Flexion and rotation within 10 N m; adduction within 15 N m: the chain's is 5-12 N m
-      // more adducting than the file's through mid-stance (not explained yet; see the README).
-      CHECK(std::abs(tau - id) < (k == 1 ? 15.0 : 10.0));
-      worst[k] = std::max(worst[k], std::abs(tau - id));
+      INFO(names[k] << " at " << pc << " %: chain " << tau << " N m, inverse dynamics " << id
+                    << " + ligaments " << net - id);
+      // Within 10 N m (the issue's bound): the chain has no rotational inertia and its own
+      // accelerations (central differences over 0.03 s).
+      CHECK(std::abs(tau - net) < 10.0);
+      worst[k] = std::max(worst[k], std::abs(tau - net));
+      if (k == 1 && pc >= 10 && pc <= 50)
+        CHECK(net - id < -2.0);  // the ITB abducts: 3-6 N m through stance
     }
   }
   MESSAGE("largest hip-moment differences, 8-60 % (flexion, adduction, rotation): "
           << worst[0] << ", " << worst[1] << ", " << worst[2] << " N m");
   // Frame invariance: J^T W (femur frame, the gait's twists) equals the virtual work in ground.
-  const Model m = make_lenhart_model(*leg);
   for (double pc : {5.0, 15.0, 45.0, 75.0}) {
     const double t = g.time(pc);
     const std::vector<double> q = leg->coordinates(g.ik, t);
