@@ -42,6 +42,14 @@ if(TARGET raycontact_opensim)
 else()
   message(STATUS "pugixml not found: the gait example is built without --real-knee")
 endif()
+# Studies (gait study ...): manifests in TOML through toml++ (Debian libtomlplusplus-dev), if found.
+find_package(tomlplusplus QUIET)
+if(TARGET tomlplusplus::tomlplusplus)
+  target_link_libraries(gait PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_definitions(gait PRIVATE RAYCONTACT_GAIT_STUDY)
+else()
+  message(STATUS "toml++ not found: the gait example is built without studies (gait study)")
+endif()
 install(TARGETS gait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(RAYCONTACT_BUILD_TESTS)
   # The example's own model tests (ligament law, joint transforms, equilibrium, the .osim reader).
@@ -57,6 +65,13 @@ if(RAYCONTACT_BUILD_TESTS)
     target_compile_definitions(gait_tests PRIVATE RAYCONTACT_GAIT_OSIM)
   endif()
   add_test(NAME gait_unit COMMAND gait_tests)
+  if(TARGET tomlplusplus::tomlplusplus)
+    add_executable(gait_study_tests gait/study/test_study.cpp)
+    target_link_libraries(gait_study_tests PRIVATE raycontact::raycontact doctest::doctest tomlplusplus::tomlplusplus
+                          raycontact_warnings)
+    target_compile_definitions(gait_study_tests PRIVATE RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/gait_study_tmp")
+    add_test(NAME gait_study_unit COMMAND gait_study_tests)
+  endif()
   # CI smoke: a few frames of the cycle with every output, then a check of the CSV and files.
   set(gait_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_smoke)
   add_test(NAME gait_smoke COMMAND gait --frames 6 --out ${gait_dir})
@@ -82,6 +97,16 @@ if(RAYCONTACT_BUILD_TESTS)
     add_test(NAME gait_synthetic COMMAND gait --no-vtp --no-plots --quiet --out ${gait_synthetic_dir})
     add_test(NAME gait_synthetic_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_synthetic_dir} --targets synthetic)
     set_tests_properties(gait_synthetic_targets PROPERTIES DEPENDS gait_synthetic)
+    # Studies end to end: locally (plan, run, status, collect; --all equals chunked tasks), and on
+    # a Slurm cluster when .ci/slurm.sh has started one (RAYCONTACT_SLURM=1; else skipped).
+    if(TARGET tomlplusplus::tomlplusplus)
+      foreach(mode local slurm)
+        add_test(NAME gait_study_${mode} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/study/study_ci.py
+                 ${mode} $<TARGET_FILE:gait> ${CMAKE_CURRENT_SOURCE_DIR}/gait/study/example.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/gait_study_${mode})
+        set_tests_properties(gait_study_${mode} PROPERTIES SKIP_RETURN_CODE 77)
+      endforeach()
+    endif()
     # The real knee's walking cycle against the targets of issue 14 (a check of the printed
     # results, not a timed test).
     if(TARGET raycontact_opensim)

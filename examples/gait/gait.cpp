@@ -20,6 +20,9 @@
 #ifdef RAYCONTACT_GAIT_OSIM
 #include "opensim_model.hpp"
 #endif
+#ifdef RAYCONTACT_GAIT_STUDY
+#include "study/cli.hpp"
+#endif
 
 namespace {
 
@@ -38,6 +41,7 @@ struct Options {
   std::printf(
       "usage: gait [--out DIR] [--frames N] [--density D] [--real-knee [DATA]] [--fd-stiffness]\n"
       "            [--compare-stiffness] [--no-vtp] [--no-plots] [--quiet]\n"
+      "       gait study plan|run|status|collect ...   (studies: gait study --help)\n"
       "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and "
       "writes\n"
       "  DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + matplotlib) and ParaView files\n"
@@ -111,6 +115,18 @@ Options parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "study") {
+#ifdef RAYCONTACT_GAIT_STUDY
+    std::error_code ec;  // the scripts plan writes name this executable by its absolute path
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return gait::study::study_main(argc - 1, argv + 1, ec ? std::string(argv[0]) : self.string());
+#else
+    std::fprintf(stderr,
+                 "gait study: this gait was built without toml++ (apt-get install "
+                 "libtomlplusplus-dev, then re-run cmake)\n");
+    return 1;
+#endif
+  }
   const Options o = parse(argc, argv);
   try {
     using clock = std::chrono::steady_clock;

@@ -1,0 +1,275 @@
+// Tests of gait studies (examples/gait/study): the portable sampler against stored values and
+// its distributions, manifest errors with their lines, parameters applied to the model, and a
+// variant's run: atomic, and bit-identical alone or in a chunk. Target gait_study_tests.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "study.hpp"
+
+using namespace gait;
+using namespace gait::study;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tmp_path(const std::string& name) {
+  fs::create_directories(RAYCONTACT_TEST_TMP);
+  return std::string(RAYCONTACT_TEST_TMP) + "/" + name;
+}
+
+std::string write_manifest(const std::string& name, const std::string& text) {
+  const std::string p = tmp_path(name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kHead =
+    "model = \"synthetic\"\ndensity = 0.5\nframes = 3\nsamples = 2\nseed = 5\n";  // lines 1-5
+const std::string kParam =
+    "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\nmatch = \"*MCL*\"\n"
+    "property = \"stiffness_scale\"\ndistribution = \"uniform\"\nmin = 0.9\nmax = 1.1\n";
+
+}  // namespace
+
+TEST_CASE("sampler: stored values (the same on every machine and compiler)") {
+  // SplitMix64-based draws and the Monte Carlo / Latin hypercube samples of seed 7, as computed
+  // when the sampler was written (g++ 12 -O2 and clang 14 -O0 gave the same bits). Uniforms are
+  // integer arithmetic (exact); the normal quantile uses only +, *, /, sqrt and log, so any
+  // IEEE-754 machine gives these to the last bit or, with another libm's log, within 1e-15.
+  CHECK(draw(42, 0, 0) == 7138415436909018950ull);
+  CHECK(draw(42, 3, 7) == 12335244430711630163ull);
+  std::vector<Distribution> d(3);
+  d[0].kind = Distribution::uniform, d[0].min = 0, d[0].max = 1;
+  d[1].kind = Distribution::normal, d[1].mean = 1, d[1].sd = 0.1, d[1].min = 0.8, d[1].max = 1.2;
+  d[2].kind = Distribution::lognormal, d[2].mean = 0, d[2].sd = 0.25;
+  const double mc[4][3] = {{0.60939452456817511, 0.98505217188145977, 1.004355584986562},
+                           {0.96335172259224677, 1.0761788372324024, 0.94779261962473094},
+                           {0.29264333067933485, 0.87634687784162235, 1.0375151969959138},
+                           {0.10007888633345136, 1.0850373068624406, 1.1147307097179391}};
+  const double lhs[4][3] = {{0.65234863114204378, 0.96570939333628758, 0.92448577753637684},
+                            {0.49083793064806169, 1.0491713849967352, 1.3010700246697551},
+                            {0.82316083266983375, 0.82949789027279708, 1.0934893877580567},
+                            {0.025019721583362839, 1.150274573715129, 0.78543532618803558}};
+  const auto a = sample(d, 4, 7, Sampling::monte_carlo);
+  const auto b = sample(d, 4, 7, Sampling::latin_hypercube);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) {
+      CHECK(a[std::size_t(i)][std::size_t(j)] == doctest::Approx(mc[i][j]).epsilon(1e-15));
+      CHECK(b[std::size_t(i)][std::size_t(j)] == doctest::Approx(lhs[i][j]).epsilon(1e-15));
+    }
+  // Variant i does not depend on how many were drawn (Monte Carlo): the first 4 of 100 agree.
+  const auto c = sample(d, 100, 7, Sampling::monte_carlo);
+  for (int i = 0; i < 4; ++i) CHECK(c[std::size_t(i)] == a[std::size_t(i)]);
+}
+
+TEST_CASE("sampler: quantiles, distributions, Latin hypercube strata") {
+  // The quantile inverts the CDF (Acklam: relative error < 1.2e-9), including the tails.
+  for (double u : {1e-10, 1e-4, 0.02, 0.024, 0.03, 0.3, 0.5, 0.7, 0.976, 0.999, 1 - 1e-10})
+    CHECK(normal_cdf(normal_quantile(u)) == doctest::Approx(u).epsilon(1e-8));
+  CHECK(normal_quantile(0.975) == doctest::Approx(1.959963985).epsilon(1e-9));
+  std::vector<Distribution> d(3);
+  d[0].kind = Distribution::uniform, d[0].min = 2, d[0].max = 4;
+  d[1].kind = Distribution::normal, d[1].mean = 1, d[1].sd = 0.1, d[1].min = 0.95, d[1].max = 1.3;
+  d[2].kind = Distribution::lognormal, d[2].mean = std::log(2.0), d[2].sd = 0.3;
+  const int n = 20000;
+  const auto v = sample(d, n, 11, Sampling::monte_carlo);
+  double mean0 = 0, above_median = 0;
+  for (const auto& r : v) {
+    mean0 += r[0] / n;
+    CHECK(r[0] > 2);
+    CHECK(r[0] < 4);
+    CHECK(r[1] >= 0.95);  // truncated
+    CHECK(r[1] <= 1.3);
+    above_median += r[2] > 2.0 ? 1.0 / n : 0.0;
+  }
+  // Tolerances: 4 standard errors of the mean (uniform sd 0.577 / sqrt(n); proportion 0.5).
+  CHECK(std::abs(mean0 - 3) < 4 * 0.577 / std::sqrt(double(n)));
+  CHECK(std::abs(above_median - 0.5) < 4 * 0.5 / std::sqrt(double(n)));  // lognormal median 2
+  // Latin hypercube: each of the N strata of every parameter's probability holds one sample.
+  const int m = 50;
+  std::vector<Distribution> u(4);
+  for (auto& x : u) x.kind = Distribution::uniform, x.min = 0, x.max = 1;
+  const auto h = sample(u, m, 3, Sampling::latin_hypercube);
+  for (std::size_t j = 0; j < 4; ++j) {
+    std::vector<int> count(m, 0);
+    for (const auto& r : h) ++count[std::size_t(r[j] * m)];
+    CHECK(std::all_of(count.begin(), count.end(), [](int c) { return c == 1; }));
+  }
+  // ... and the columns are not the same permutation.
+  int same = 0;
+  for (const auto& r : h) same += int(r[0] * m) == int(r[1] * m) ? 1 : 0;
+  CHECK(same < m / 2);
+}
+
+TEST_CASE("manifest: bad manifests are refused before any run, with the line and the reason") {
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {kHead + "samples2 = [\n", ":6:"},  // TOML syntax error on line 6
+      {kHead + "colour = 3\n" + kParam, ":6: unknown key 'colour'"},
+      {"model = \"synthetic\"\nsamples = 0\n" + kParam, ":2: samples must be in [1, 10^7], not 0"},
+      {"model = \"synthetic\"\nsamples = -3\n" + kParam, ":2: samples must be in"},
+      {"model = \"knee\"\nsamples = 2\n" + kParam, ":1: model must be"},
+      {kHead, "no [[parameter]] to vary"},
+      {kHead + "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\nproperty = \"stifness\"\n",
+       ":9: unknown property 'stifness'"},
+      {kHead + "[[parameter]]\nname = \"k\"\ntarget = \"muscle\"\nproperty = \"stiffness_scale\"\n"
+               "distribution = \"uniform\"\nmin = 0\nmax = 1\n",
+       ":8: property stiffness_scale needs target = \"ligament\""},
+      {kHead +
+           "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\nproperty = \"stiffness_scale\"\n"
+           "distribution = \"normal\"\nmean = 1\nsd = 0\n",
+       ":12: sd must be > 0"},
+      {kHead +
+           "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\nproperty = \"stiffness_scale\"\n"
+           "distribution = \"uniform\"\nmin = 2\nmax = 1\n",
+       ":12: max must be > min"},
+      {kHead +
+           "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\nproperty = \"stiffness_scale\"\n"
+           "distribution = \"normal\"\nmean = 1\nsd = 0.01\nmin = 5\nmax = 6\n",
+       ":13: the truncation [min, max] keeps no probability"},
+      {kHead +
+           "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\nproperty = \"stiffness_scale\"\n"
+           "distribution = \"beta\"\n",
+       ":10: distribution must be uniform, normal or lognormal"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::string p = write_manifest("bad" + std::to_string(k++) + ".toml", c.text);
+    const std::string e = error_of([&] { (void)read_manifest(p); });
+    INFO("manifest:\n" << c.text << "\nerror: " << e);
+    CHECK(e.find(p) == 0);  // the message starts with the file
+    CHECK(e.find(c.expect) != std::string::npos);
+  }
+  // Names checked against the model: a pattern matching nothing, a sample with a negative
+  // stiffness (normal scale with sd 1 goes below 0 in 16 % of draws).
+  const Model model = make_synthetic_model(0.5);
+  const std::string none =
+      write_manifest("none.toml", kHead +
+                                      "[[parameter]]\nname = \"k\"\ntarget = \"ligament\"\n"
+                                      "match = \"MPFL*x\"\nproperty = \"stiffness_scale\"\n"
+                                      "distribution = \"uniform\"\nmin = 0.9\nmax = 1.1\n");
+  const Manifest mn = read_manifest(none);
+  CHECK(error_of([&] {
+          check_against_model(mn, model, {{1.0}, {1.0}});
+        }).find(":6: match 'MPFL*x' matches no ligament of the synthetic knee") !=
+        std::string::npos);
+  const std::string neg =
+      write_manifest("neg.toml",
+                     "model = \"synthetic\"\nsamples = 40\n[[parameter]]\nname = \"k\"\n"
+                     "target = \"ligament\"\nproperty = \"stiffness_scale\"\n"
+                     "distribution = \"normal\"\nmean = 1\nsd = 1\n");
+  const Manifest mneg = read_manifest(neg);
+  const auto values = sample({mneg.parameters[0].distribution}, 40, mneg.seed, mneg.sampling);
+  CHECK(error_of([&] { check_against_model(mneg, model, values); }).find(":3: variant ") !=
+        std::string::npos);
+  CHECK(error_of([&] {
+          (void)plan(neg, tmp_path("neg_study"), "gait");
+        }).find("would make a stiffness") != std::string::npos);
+  CHECK_FALSE(fs::exists(tmp_path("neg_study") + "/variants.csv"));  // refused before writing
+}
+
+TEST_CASE("parameters applied to the model: only what they match, by the amount sampled") {
+  const Model base = make_synthetic_model(0.5);
+  const std::string p = write_manifest(
+      "apply.toml",
+      kHead + kParam +
+          "[[parameter]]\nname = \"acl\"\ntarget = \"ligament\"\nmatch = \"?ACL\"\n"
+          "property = \"reference_strain_offset\"\ndistribution = \"uniform\"\nmin = -1\nmax = 1\n"
+          "[[parameter]]\nname = \"E\"\ntarget = \"cartilage\"\nmatch = \"tf\"\n"
+          "property = \"modulus_scale\"\ndistribution = \"uniform\"\nmin = 0\nmax = 2\n"
+          "[[parameter]]\nname = \"h\"\ntarget = \"cartilage\"\nmatch = \"*\"\n"
+          "property = \"thickness_scale\"\ndistribution = \"uniform\"\nmin = 0\nmax = 2\n"
+          "[[parameter]]\nname = \"vas\"\ntarget = \"muscle\"\nmatch = \"vas*\"\n"
+          "property = \"max_force_scale\"\ndistribution = \"uniform\"\nmin = 0\nmax = 2\n"
+          "[[parameter]]\nname = \"w\"\ntarget = \"load\"\nproperty = \"load_scale\"\n"
+          "distribution = \"uniform\"\nmin = 0\nmax = 2\n");
+  const Manifest m = read_manifest(p);
+  double load = 0;
+  const Model v = apply(base, m, {1.5, 0.02, 1.2, 0.8, 0.5, 1.1}, load);
+  CHECK(load == 1.1);
+  for (std::size_t i = 0; i < base.ligaments.size(); ++i) {
+    const std::string& n = base.ligaments[i].name;
+    INFO(n);
+    const bool mcl = n.find("MCL") != std::string::npos, acl = n == "aACL" || n == "pACL";
+    CHECK(v.ligaments[i].law.stiffness == base.ligaments[i].law.stiffness * (mcl ? 1.5 : 1.0));
+    const double e0 = reference_strain(base, i), e1 = reference_strain(v, i);
+    CHECK(e1 == doctest::Approx(e0 + (acl ? 0.02 : 0.0)).epsilon(1e-12).scale(1e-12));
+  }
+  for (std::size_t i = 0; i < base.muscles.size(); ++i)
+    CHECK(v.muscles[i].max_force ==
+          base.muscles[i].max_force * (base.muscles[i].name.rfind("vas", 0) == 0 ? 0.5 : 1.0));
+  CHECK(v.tf_pair.casting_layer.youngs_modulus == base.tf_pair.casting_layer.youngs_modulus * 1.2);
+  CHECK(v.pf_pair.casting_layer.youngs_modulus == base.pf_pair.casting_layer.youngs_modulus);
+  CHECK(v.pf_pair.target_thickness[7] == doctest::Approx(base.pf_pair.target_thickness[7] * 0.8));
+  CHECK(v.tf_pair.casting_thickness[3] == doctest::Approx(base.tf_pair.casting_thickness[3] * 0.8));
+}
+
+TEST_CASE("a variant's run: atomic, bit-identical alone and in a chunk, statuses, Spearman") {
+  const std::string manifest = write_manifest("run.toml", kHead + kParam);
+  const std::string d1 = tmp_path("study1"), d2 = tmp_path("study2");
+  fs::remove_all(d1);
+  fs::remove_all(d2);
+  (void)plan(manifest, d1, "gait");
+  (void)plan(manifest, d2, "gait");
+  CHECK(slurp(d1 + "/variants.csv") == slurp(d2 + "/variants.csv"));  // plans are reproducible
+  const Study s1 = open_study(d1), s2 = open_study(d2);
+  CHECK(s1.variants.values == s2.variants.values);  // %.17g reads back exactly
+  CHECK(state_of(s1, 1) == State::missing);
+  fs::create_directories(d1 + "/runs/.tmp-1-999-1");  // a killed task's leftovers
+  CHECK(state_of(s1, 1) == State::missing);
+  CHECK(run_many(s1, {0, 1}, 2, false) == 0);  // both, two threads
+  CHECK(run_many(s2, {1}, 1, false) == 0);     // variant 1 alone, another process state
+  CHECK(state_of(s1, 0) == State::done);
+  CHECK(state_of(s1, 1) == State::done);
+  for (const char* f : {"gait.csv", "curve.csv", "result.csv"})
+    CHECK(slurp(d1 + "/runs/1/" + f) == slurp(d2 + "/runs/1/" + f));
+  int leftovers = 0;  // the runs' own temporary folders are gone: only the planted one is left
+  for (const auto& e : fs::directory_iterator(d1 + "/runs"))
+    leftovers += e.path().filename().string().rfind(".tmp-", 0) == 0 ? 1 : 0;
+  CHECK(leftovers == 1);
+  CHECK(collect(s1).empty());
+  CHECK(collect(s2) == std::vector<std::size_t>{0});
+  // The collected table: a header and one row per variant, inputs as sampled.
+  std::ifstream t(d1 + "/table.csv");
+  std::string h, r0, r1, extra;
+  std::getline(t, h), std::getline(t, r0), std::getline(t, r1);
+  CHECK_FALSE(std::getline(t, extra));
+  CHECK(split_csv(r1)[2] == format17(s1.variants.values[1][0]));
+  // An error is recorded as a failed variant with its reason.
+  fs::create_directories(d1 + "/runs/0");
+  std::ofstream(d1 + "/runs/0/error.txt") << "something broke\n";
+  std::string why;
+  CHECK(state_of(s1, 0, &why) == State::failed);
+  CHECK(why == "error: something broke");
+  // Spearman's rho: monotone 1, reversed -1, ties ranked by their average (hand-computed 0.8).
+  CHECK(spearman({1, 2, 3, 4}, {10, 20, 35, 90}) == doctest::Approx(1));
+  CHECK(spearman({1, 2, 3, 4}, {4, 3, 2, 1}) == doctest::Approx(-1));
+  CHECK(spearman({1, 2, 3, 4}, {1, 3, 2, 4}) == doctest::Approx(0.8));
+  CHECK(std::isnan(spearman({1, 2, 3}, {5, 5, 5})));
+}
