@@ -50,6 +50,11 @@ if(TARGET tomlplusplus::tomlplusplus)
 else()
   message(STATUS "toml++ not found: the gait example is built without studies (gait study)")
 endif()
+# Studies on the GPU (gait study run --gpu): the CUDA component, where it is built.
+if(TARGET raycontact_cuda)
+  target_link_libraries(gait PRIVATE raycontact::cuda)
+  target_compile_definitions(gait PRIVATE RAYCONTACT_GAIT_CUDA)
+endif()
 install(TARGETS gait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(RAYCONTACT_BUILD_TESTS)
   # The example's own model tests (ligament law, joint transforms, equilibrium, the .osim reader).

@@ -9,9 +9,11 @@ namespace raycontact::cuda::detail {
 
 namespace {
 
-struct MergeSums {
-  __device__ Sums operator()(const Sums& a, const Sums& b) const {
-    Sums r = a;
+/// a + b for cub::BlockReduce, with the sums' own merge (Sums, StiffnessSums).
+template <class S>
+struct Merge {
+  __device__ S operator()(const S& a, const S& b) const {
+    S r = a;
     r.merge(b);
     return r;
   }
@@ -99,7 +101,7 @@ __global__ void __launch_bounds__(kThreads, 2)  // 2 blocks per SM: at most 128 
   Sums* out = partials + (std::size_t(blockIdx.y) * gridDim.x + blockIdx.x) * slots;
   for (int g = 0; g <= nreg; ++g) {
     const bool total = g == nreg || nreg == 1;
-    const Sums block_sum = BlockReduce(temp).Reduce(total ? tot : racc[g], MergeSums{});
+    const Sums block_sum = BlockReduce(temp).Reduce(total ? tot : racc[g], Merge<Sums>{});
     if (threadIdx.x == 0) out[g] = block_sum;
     __syncthreads();  // temp is reused
   }
@@ -116,13 +118,118 @@ __global__ void __launch_bounds__(kThreads)
     Sums v;
     for (std::uint32_t b = threadIdx.x; b < blocks; b += kThreads)
       v.merge(partials[(std::size_t(job) * blocks + b) * slots + s]);
-    const Sums total = BlockReduce(temp).Reduce(v, MergeSums{});
+    const Sums total = BlockReduce(temp).Reduce(v, Merge<Sums>{});
     if (threadIdx.x == 0) out[std::size_t(job) * slots + s] = total;
     __syncthreads();
   }
 }
 
+using StiffnessReduce = cub::BlockReduce<StiffnessSums, kThreads, cub::BLOCK_REDUCE_WARP_REDUCTIONS>;
+
+/// d(wrench)/d(twist) of one contacting face, added to `acc` (contact/stiffness.hpp's formulas,
+/// row-major: rows force, moment; columns v, w).
+template <class T>
+__device__ void add_face_stiffness(const PairView<T>& P, const PoseRows<T>& rows, std::uint32_t f,
+                                   StiffnessSums& acc) {
+  const std::int32_t j = P.f_face[f];
+  const double p = double(P.f_pressure[f]);
+  if (j < 0 || !(p > 0)) return;
+  const Vec3<double> nn = cast<double>(rows.vector(P.normal[f]));
+  const Vec3<double> c = cast<double>(rows.point(P.centroid[f]));
+  const Vec3<double> m = cast<double>(P.target_normal[j]);
+  const double nm = dot(nn, m);
+  if (!(fabs(nm) >= 1e-6)) {
+    ++acc.grazing;
+    return;
+  }
+  const T d = P.f_depth[f];
+  const double slope = double(raycontact::detail::face_pressure_slope(P.k, d, f, j));
+  const double a = double(P.area[f]);
+  const Vec3<double> r = c - cast<double>(P.moment_point);
+  const double t = -double(d);
+  const Vec3<double> gv = m * (1.0 / nm);
+  const Vec3<double> gw = (cross(r, m) + cross(nn, m) * t) * (1.0 / nm);
+  const Vec3<double> F = nn * (-p * a);
+  const double n3[3] = {nn.x, nn.y, nn.z}, v3[3] = {gv.x, gv.y, gv.z}, w3[3] = {gw.x, gw.y, gw.z};
+  const double r3[3] = {r.x, r.y, r.z}, F3[3] = {F.x, F.y, F.z};
+  // skew(x) y = x cross y; S(x)[i][k]
+  auto S = [](const double* x, int i, int k) {
+    const double s[3][3] = {{0, -x[2], x[1]}, {x[2], 0, -x[0]}, {-x[1], x[0], 0}};
+    return s[i][k];
+  };
+  double dFv[3][3], dFw[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      dFv[i][k] = -a * slope * n3[i] * v3[k];
+      dFw[i][k] = -a * slope * n3[i] * w3[k] + a * p * S(n3, i, k);
+    }
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      double mv = -S(F3, i, k), mw = 0;
+      for (int l = 0; l < 3; ++l) {
+        mv += S(r3, i, l) * dFv[l][k];
+        mw += S(F3, i, l) * S(r3, l, k) + S(r3, i, l) * dFw[l][k];
+      }
+      acc.m[i * 6 + k] += dFv[i][k];
+      acc.m[i * 6 + 3 + k] += dFw[i][k];
+      acc.m[(3 + i) * 6 + k] += mv;
+      acc.m[(3 + i) * 6 + 3 + k] += mw;
+    }
+  ++acc.faces;
+}
+
+/// Each thread its faces (the contact kernel's assignment), then a block reduction;
+/// partials[job * gridDim.x + block].
+template <class T>
+__global__ void __launch_bounds__(kThreads)
+    stiffness_kernel(const PairView<T>* pairs, const Job* jobs, const PoseRows<T>* poses,
+                     StiffnessSums* partials) {
+  __shared__ typename StiffnessReduce::TempStorage temp;
+  const Job job = jobs[blockIdx.y];
+  const PairView<T>& P = pairs[job.pair];
+  const PoseRows<T> rows = poses[job.pose];
+  StiffnessSums acc;
+  acc.clear();
+  const std::uint32_t stride = P.blocks * kThreads;
+  int count = 0;
+  for (std::uint32_t f = blockIdx.x * kThreads + threadIdx.x;
+       job.fields && blockIdx.x < P.blocks && f < P.n && count < kFacesPerThread;
+       f += stride, ++count)
+    add_face_stiffness(P, rows, f, acc);
+  const StiffnessSums block_sum = StiffnessReduce(temp).Reduce(acc, Merge<StiffnessSums>{});
+  if (threadIdx.x == 0) partials[std::size_t(blockIdx.y) * gridDim.x + blockIdx.x] = block_sum;
+}
+
+__global__ void __launch_bounds__(kThreads)
+    reduce_stiffness_kernel(const StiffnessSums* partials, std::uint32_t blocks,
+                            StiffnessSums* out) {
+  __shared__ typename StiffnessReduce::TempStorage temp;
+  StiffnessSums v;
+  v.clear();
+  for (std::uint32_t b = threadIdx.x; b < blocks; b += kThreads)
+    v.merge(partials[std::size_t(blockIdx.x) * blocks + b]);
+  const StiffnessSums total = StiffnessReduce(temp).Reduce(v, Merge<StiffnessSums>{});
+  if (threadIdx.x == 0) out[blockIdx.x] = total;
+}
+
 }  // namespace
+
+template <class T>
+void launch_stiffness(const PairView<T>* pairs, const Job* jobs, std::uint32_t njobs,
+                      std::uint32_t blocks, const PoseRows<T>* poses, StiffnessSums* partials,
+                      StiffnessSums* out, cudaStream_t s) {
+  stiffness_kernel<T><<<dim3(blocks, njobs), kThreads, 0, s>>>(pairs, jobs, poses, partials);
+  RC_LAUNCH("stiffness_kernel");
+  reduce_stiffness_kernel<<<njobs, kThreads, 0, s>>>(partials, blocks, out);
+  RC_LAUNCH("reduce_stiffness_kernel");
+}
+
+template void launch_stiffness<float>(const PairView<float>*, const Job*, std::uint32_t,
+                                      std::uint32_t, const PoseRows<float>*, StiffnessSums*,
+                                      StiffnessSums*, cudaStream_t);
+template void launch_stiffness<double>(const PairView<double>*, const Job*, std::uint32_t,
+                                       std::uint32_t, const PoseRows<double>*, StiffnessSums*,
+                                       StiffnessSums*, cudaStream_t);
 
 template <class T>
 void launch_contact(const PairView<T>* pairs, const Job* jobs, std::uint32_t njobs,

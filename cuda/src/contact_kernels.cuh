@@ -34,6 +34,7 @@ struct PairView {
                          // on batching)
   raycontact::detail::FaceKernelParams<T> k;
   Vec3<T> moment_point;
+  const Vec3<T>* target_normal;  // per target face (the stiffness)
   std::int32_t* cache;  // n per slot
   T* f_depth;           // per-face outputs (job.fields)
   T* f_pressure;
@@ -57,5 +58,28 @@ template <class T>
 void launch_contact(const PairView<T>* pairs, const Job* jobs, std::uint32_t njobs,
                     std::uint32_t blocks, const PoseRows<T>* poses, Sums* partials,
                     std::int32_t slots, Counters* counters, Sums* out, cudaStream_t s);
+
+/// The 6x6 contact stiffness's sums (row-major, contact/stiffness.hpp's terms per face, double)
+/// and its face counts.
+struct StiffnessSums {
+  double m[36];
+  unsigned long long faces, grazing;
+  __host__ __device__ void clear() {
+    for (double& x : m) x = 0;
+    faces = grazing = 0;
+  }
+  __host__ __device__ void merge(const StiffnessSums& o) {
+    for (int i = 0; i < 36; ++i) m[i] += o.m[i];
+    faces += o.faces, grazing += o.grazing;
+  }
+};
+
+/// Enqueues the stiffness of each job from the per-face fields its contact pass wrote (jobs with
+/// fields = 1): a kernel over faces (the same blocks as the contact's) and a fixed-order
+/// reduction of the block partials into out[job].
+template <class T>
+void launch_stiffness(const PairView<T>* pairs, const Job* jobs, std::uint32_t njobs,
+                      std::uint32_t blocks, const PoseRows<T>* poses, StiffnessSums* partials,
+                      StiffnessSums* out, cudaStream_t s);
 
 }  // namespace raycontact::cuda::detail

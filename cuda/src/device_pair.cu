@@ -58,7 +58,7 @@ struct DevicePair<T>::Impl {
   std::uint32_t n = 0;
   std::int32_t nreg = 1;
   DeviceTreeInfo info;
-  Buffer<Vec3<T>> centroid, normal;
+  Buffer<Vec3<T>> centroid, normal, target_normal;
   Buffer<T> area, casting_h, target_h, f_depth, f_pressure, f_thickness;
   Buffer<std::int32_t> region, cache, f_face;
   std::uint32_t cache_slots = 0;
@@ -71,6 +71,8 @@ struct DevicePair<T>::Impl {
   Buffer<PoseRows<T>> poses;
   Buffer<Sums> partials, sums;
   Buffer<Counters> counters;
+  Buffer<StiffnessSums> stiff_partials, stiff_sums;
+  Pinned<StiffnessSums> h_stiff;
   Pinned<PoseRows<T>> h_poses;
   Pinned<Sums> h_sums;
   Pinned<Counters> h_counters;
@@ -101,6 +103,7 @@ struct DevicePair<T>::Impl {
     v.f_pressure = f_pressure.p;
     v.f_thickness = f_thickness.p;
     v.f_face = f_face.p;
+    v.target_normal = target_normal.p;
     return v;
   }
   void ensure_cache(std::uint32_t slots) {
@@ -158,6 +161,7 @@ void DevicePair<T>::init(const Policy& policy, const HostPairData<T>& d) {
   const TriangleMesh<T>& t = *d.target;
   const std::uint32_t nt = std::uint32_t(t.face_count());
   if (nt == 0 || m.n == 0) throw Error("cuda: empty casting or target mesh");
+  m.target_normal.upload(t.normals().data(), nt, s);
   if (d.host_tree) {  // copy the host's binary AABB tree
     const auto t0 = std::chrono::steady_clock::now();
     const Tree<Aabb<T>>& h = *d.host_tree;
@@ -178,7 +182,8 @@ template <class T>
 std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
                                        const std::vector<typename DevicePair<T>::Impl*>& pairs,
                                        const std::vector<Job>& jobs,
-                                       const std::vector<Pose<T>>& poses, QueryStats* stats) {
+                                       const std::vector<Pose<T>>& poses, QueryStats* stats,
+                                       std::vector<ContactStiffness<double>>* stiffness = nullptr) {
   const cudaStream_t s = lead.stream;
   std::int32_t slots = 1;
   std::uint32_t blocks = 1;
@@ -195,7 +200,7 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
   // when what it reads changes (pairs' device pointers, jobs, sizes): a replay costs one launch.
   std::string key(reinterpret_cast<const char*>(views.data()), views.size() * sizeof(PairView<T>));
   key.append(reinterpret_cast<const char*>(jobs.data()), jobs.size() * sizeof(Job));
-  key += std::to_string(poses.size()) + (stats ? "s" : "-");
+  key += std::to_string(poses.size()) + (stats ? "s" : "-") + (stiffness ? "k" : "-");
   lead.h_poses.reserve(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
     check_pose(poses[i], "cuda evaluate");
@@ -212,6 +217,11 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
     lead.h_sums.reserve(std::size_t(nj) * slots);
     lead.counters.resize(1);
     lead.h_counters.reserve(1);
+    if (stiffness) {
+      lead.stiff_partials.resize(std::size_t(nj) * blocks);
+      lead.stiff_sums.resize(nj);
+      lead.h_stiff.reserve(nj);
+    }
     RC_CUDA(cudaStreamSynchronize(s));  // the uploads above read pageable memory
     cudaGraph_t graph = nullptr;
     RC_CUDA(cudaStreamBeginCapture(s, cudaStreamCaptureModeThreadLocal));
@@ -222,6 +232,12 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
                       stats ? lead.counters.p : nullptr, lead.sums.p, s);
     RC_CUDA(cudaMemcpyAsync(lead.h_sums.p, lead.sums.p, std::size_t(nj) * slots * sizeof(Sums),
                             cudaMemcpyDeviceToHost, s));
+    if (stiffness) {
+      launch_stiffness<T>(lead.view.p, lead.jobs.p, nj, blocks, lead.poses.p,
+                          lead.stiff_partials.p, lead.stiff_sums.p, s);
+      RC_CUDA(cudaMemcpyAsync(lead.h_stiff.p, lead.stiff_sums.p, nj * sizeof(StiffnessSums),
+                              cudaMemcpyDeviceToHost, s));
+    }
     if (stats)
       RC_CUDA(cudaMemcpyAsync(lead.h_counters.p, lead.counters.p, sizeof(Counters),
                               cudaMemcpyDeviceToHost, s));
@@ -240,6 +256,17 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
         stats->triangles_tested += hc.triangles_tested;
     stats->triangles_exact +=
         hc.triangles_tested;  // binary tree: every tested triangle is an exact test
+  }
+  if (stiffness) {
+    stiffness->assign(nj, ContactStiffness<double>{});
+    for (std::uint32_t j = 0; j < nj; ++j) {
+      const StiffnessSums& k = lead.h_stiff.p[j];
+      ContactStiffness<double>& o = (*stiffness)[j];
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 6; ++c) o.matrix(r, c) = k.m[r * 6 + c];
+      o.faces = std::size_t(k.faces);
+      o.grazing_faces = std::size_t(k.grazing);
+    }
   }
   std::vector<ContactReport<T>> out(nj);
   for (std::uint32_t j = 0; j < nj; ++j) {
@@ -307,24 +334,30 @@ std::size_t DevicePair<T>::casting_faces() const {
 
 template <class T>
 std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs,
-                                             const std::vector<Pose<T>>& poses, bool use_cache) {
+                                             const std::vector<Pose<T>>& poses, bool use_cache,
+                                             std::vector<ContactStiffness<double>>* stiffness) {
   if (pairs.size() != poses.size()) throw Error("cuda evaluate_pairs: one pose per pair");
   if (pairs.empty()) return {};
   std::vector<typename DevicePair<T>::Impl*> impls;
   std::vector<Job> jobs;
   for (std::uint32_t i = 0; i < pairs.size(); ++i) {
     impls.push_back(pairs[i]->impl_.get());
+    for (std::uint32_t k = 0; k < i && stiffness; ++k)
+      if (pairs[k] == pairs[i])
+        throw Error("cuda evaluate_pairs: with the stiffness, each pair at most once per call");
     if (use_cache) impls.back()->ensure_cache(1);
-    jobs.push_back({i, i, use_cache ? 0u : ~0u, 0u});
+    jobs.push_back({i, i, use_cache ? 0u : ~0u, stiffness ? 1u : 0u});
   }
-  return run_jobs<T>(*impls[0], impls, jobs, poses, nullptr);
+  return run_jobs<T>(*impls[0], impls, jobs, poses, nullptr, stiffness);
 }
 
 template class DevicePair<float>;
 template class DevicePair<double>;
 template std::vector<ContactReport<float>> evaluate_pairs(const std::vector<DevicePair<float>*>&,
-                                                          const std::vector<Pose<float>>&, bool);
+                                                          const std::vector<Pose<float>>&, bool,
+                                                          std::vector<ContactStiffness<double>>*);
 template std::vector<ContactReport<double>> evaluate_pairs(const std::vector<DevicePair<double>*>&,
-                                                           const std::vector<Pose<double>>&, bool);
+                                                           const std::vector<Pose<double>>&, bool,
+                                                           std::vector<ContactStiffness<double>>*);
 
 }  // namespace raycontact::cuda

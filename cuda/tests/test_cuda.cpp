@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <raycontact/contact/stiffness.hpp>
 #include <raycontact/cuda/device_pair.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
@@ -153,6 +154,50 @@ TEST_CASE(
     MESSAGE("synthetic knee " << density << " tri/mm^2: LBVH " << dev.tree_info().nodes
                               << " nodes, depth " << dev.tree_info().depth << ", built in "
                               << dev.tree_info().build_ms << " ms");
+  }
+}
+
+TEST_CASE("cuda: contact stiffness on the device equals contact_stiffness (both knee pairs)") {
+  // Same per-face terms as contact/stiffness.hpp, summed in double in a fixed tree order instead
+  // of face order: within 1e-9 of the matrix's largest entry (the sums' rounding, ~1e-15 per
+  // term over ~10^4 faces, with cancellation between faces), bit-identical run to run.
+  REQUIRE_GPU();
+  const SyntheticKnee<double> k = make_synthetic_knee<double>(2.6);
+  Layer<double> l;
+  l.youngs_modulus = 5e6;
+  ContactConfig<double> log_law;
+  log_law.law = PressureLaw::logarithmic;
+  log_law.min_proximity = -0.002;
+  const auto tf = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, log_law,
+                                    {k.tibia_thickness, k.femur_thickness, k.tibia_region, 2});
+  const auto pf = make_contact_pair(seq, k.patella_cartilage, k.femur_cartilage, l, l, {},
+                                    {k.patella_thickness, k.femur_thickness, {}, 1});
+  cuda::Policy policy;
+  cuda::DevicePair<double> dtf(policy, tf), dpf(policy, pf);
+  for (int i = 0; i < 6; ++i) {
+    const Pose<double> ptf = pose_t<double>(0.0003 * (i % 3), 0.0012 + 0.0002 * i, 0.0, 0.4 * i);
+    const Pose<double> ppf = pose_t<double>(k.patella_origin.x - 0.0008 - 0.0001 * i,
+                                            k.patella_origin.y, k.patella_origin.z, 0.3 * i);
+    std::vector<ContactStiffness<double>> ks, ks2;
+    const auto g = cuda::evaluate_pairs<double>({&dtf, &dpf}, {ptf, ppf}, true, &ks);
+    (void)cuda::evaluate_pairs<double>({&dtf, &dpf}, {ptf, ppf}, true, &ks2);
+    ContactFields<double> f1, f2;
+    const ContactReport<double> c1 = evaluate(seq, tf, ptf, f1), c2 = evaluate(seq, pf, ppf, f2);
+    compare(g[0], c1, 1e-9);
+    compare(g[1], c2, 1e-9);
+    const ContactStiffness<double> r1 = contact_stiffness(tf, ptf, f1),
+                                   r2 = contact_stiffness(pf, ppf, f2);
+    REQUIRE(ks.size() == 2);
+    for (auto [dev, cpu] : {std::pair{&ks[0], &r1}, std::pair{&ks[1], &r2}}) {
+      INFO("pose " << i);
+      CHECK(dev->faces == cpu->faces);
+      CHECK(dev->grazing_faces == cpu->grazing_faces);
+      REQUIRE(cpu->faces > 0);
+      const double scale = cpu->matrix.cwiseAbs().maxCoeff();
+      CHECK((dev->matrix - cpu->matrix).cwiseAbs().maxCoeff() <= 1e-9 * scale);
+    }
+    CHECK(ks2[0].matrix == ks[0].matrix);  // deterministic
+    CHECK(ks2[1].matrix == ks[1].matrix);
   }
 }
 

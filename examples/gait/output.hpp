@@ -51,6 +51,7 @@ struct CycleSettings {
   std::string vtp_dir;  // empty: no ParaView output
   int settle_iterations = 300;
   std::function<GaitFrame(double percent)> source;  // empty: the built-in normative gait
+  ContactBackend* backend = nullptr;                // empty: the model's own pairs, on this thread
 };
 
 /// A load between two frames (continuation substeps): loads and demands blended, the target
@@ -111,7 +112,9 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   using clock = std::chrono::steady_clock;
   CycleResult out;
   out.body_weight = m.body_mass * m.gravity;
-  Solver solver(m, sopt);
+  if (cs.backend && !cs.vtp_dir.empty())
+    throw raycontact::Error("gait: no ParaView output with a contact backend (no per-face fields)");
+  Solver solver(m, sopt, cs.backend);
   if (!cs.vtp_dir.empty()) {
     std::filesystem::create_directories(cs.vtp_dir);
     raycontact::write_vtp(cs.vtp_dir + "/femur_cartilage.vtp", m.tf_pair.target);

@@ -108,6 +108,10 @@ struct ForceState {
   raycontact::ContactFields<double> tf_fields, pf_fields;  // per casting face
   Vec6 tf_wrench = Vec6::Zero(),
        pf_wrench = Vec6::Zero();  // on tibia / patella, femur frame, about its origin
+  /// The contact stiffness at this state when the evaluation computed it (a ContactBackend, e.g.
+  /// the GPU's); else the Jacobian computes it from the per-face fields.
+  bool has_stiffness = false;
+  Mat6x6 tf_stiffness = Mat6x6::Zero(), pf_stiffness = Mat6x6::Zero();
   std::vector<double> ligament_force, ligament_strain;
   std::vector<double> activation, muscle_force;
   double reserve = 0;                   // N m on the flexion coordinate
@@ -131,9 +135,20 @@ struct Timers {
   double contact = 0, ligaments = 0, muscles = 0, solver = 0;
 };
 
+/// Where a Solver's contact evaluations go instead of its own pairs: e.g. a batch of variants
+/// evaluated together (study/lockstep.hpp). Fills s.tf, s.pf (regions and totals) and, with
+/// has_stiffness, both pairs' 6x6 contact stiffness (contact_stiffness's) at the poses.
+struct ContactBackend {
+  virtual ~ContactBackend() = default;
+  virtual void evaluate(const Pose& tibia, const Pose& patella, ForceState& s) = 0;
+};
+
 class Solver {
  public:
-  explicit Solver(const Model& model, SolverOptions opt = {}) : m_(model), opt_(opt) {
+  explicit Solver(const Model& model, SolverOptions opt = {}, ContactBackend* backend = nullptr)
+      : m_(model), opt_(opt), backend_(backend) {
+    if (backend_ && !opt_.analytic_stiffness)
+      throw raycontact::Error("gait: a contact backend needs the analytic stiffness");
     set_posture(m_.default_posture);
   }
 
@@ -259,8 +274,12 @@ class Solver {
     ForceState s;
     const Kinematics k = kinematics(m_, q);
     auto t0 = clock::now();
-    s.tf = raycontact::evaluate(m_.tf_pair, k.poses[tibia], s.tf_fields, &tf_cache_);
-    s.pf = raycontact::evaluate(m_.pf_pair, k.poses[patella], s.pf_fields, &pf_cache_);
+    if (backend_) {
+      backend_->evaluate(k.poses[tibia], k.poses[patella], s);
+    } else {
+      s.tf = raycontact::evaluate(m_.tf_pair, k.poses[tibia], s.tf_fields, &tf_cache_);
+      s.pf = raycontact::evaluate(m_.pf_pair, k.poses[patella], s.pf_fields, &pf_cache_);
+    }
     auto t1 = clock::now();
     timers_.contact += std::chrono::duration<double>(t1 - t0).count();
     s.tf_wrench = wrench(s.tf);
@@ -433,9 +452,13 @@ class Solver {
     auto t0 = clock::now();
     if (opt_.analytic_stiffness) {
       const Mat6x6 kt =
-          raycontact::contact_stiffness(m_.tf_pair, k.poses[tibia], s.tf_fields).matrix;
+          s.has_stiffness
+              ? s.tf_stiffness
+              : raycontact::contact_stiffness(m_.tf_pair, k.poses[tibia], s.tf_fields).matrix;
       const Mat6x6 kp =
-          raycontact::contact_stiffness(m_.pf_pair, k.poses[patella], s.pf_fields).matrix;
+          s.has_stiffness
+              ? s.pf_stiffness
+              : raycontact::contact_stiffness(m_.pf_pair, k.poses[patella], s.pf_fields).matrix;
       const Mat6x6 dt = k.jt.transpose() * kt * k.jt, dp = k.jp.transpose() * kp * k.jp;
       j.block<6, 5>(0, 0) = dt.block<6, 5>(0, 1);
       j.block<6, 6>(6, 5) = dp;
@@ -494,6 +517,7 @@ class Solver {
 
   const Model& m_;
   SolverOptions opt_;
+  ContactBackend* backend_ = nullptr;
   raycontact::ContactCache tf_cache_, pf_cache_;
   raycontact::ContactFields<double> scratch_;
   template <class Line>  // Ligament or Muscle

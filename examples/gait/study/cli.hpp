@@ -1,12 +1,17 @@
 #pragma once
 /// `gait study plan|run|status|collect`: the command line of studies (docs/CLUSTER.md).
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "../../common/plot_script.hpp"
 #include "study.hpp"
+#ifdef RAYCONTACT_GAIT_CUDA
+#include "gpu_batch.hpp"
+#endif
 
 namespace gait::study {
 
@@ -15,13 +20,16 @@ inline int study_usage(int code) {
       "usage: gait study plan MANIFEST.toml --out STUDY [--chunk K] [--throttle T]\n"
       "       gait study run STUDY [--index I] [--chunk K] | --all | --missing [--jobs N] "
       "[--quiet]\n"
+      "                         [--batch B [--gpu]]\n"
       "       gait study status STUDY\n"
       "       gait study collect STUDY [--no-plots]\n"
       "  plan     checks the manifest against the base knee, samples it and writes STUDY/\n"
       "           variants.csv, manifest.toml, slurm.sbatch (ceil(N/K) array tasks, at most T at\n"
       "           once) and study.condor\n"
       "  run      one task: variants I*K .. I*K+K-1 (I defaults to SLURM_ARRAY_TASK_ID, K to 1);\n"
-      "           --all every variant, --missing those without a result, N at a time (threads)\n"
+      "           --all every variant, --missing those without a result, N at a time (threads);\n"
+      "           --batch B: B variants in lockstep, their contact evaluated together, on the\n"
+      "           host or with --gpu in one GPU launch per Newton step (default B 64)\n"
       "  status   done, failed (with the reason) and missing variants\n"
       "  collect  STUDY/table.csv, curves.csv, sensitivity.csv and the plots bands.png and\n"
       "           sensitivity.png\n"
@@ -34,7 +42,8 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
   if (argc < 3) return study_usage(2);
   const std::string cmd = argv[1], target = argv[2];
   std::string out;
-  int chunk = 1, throttle = 0, jobs = 1;
+  int chunk = 1, throttle = 0, jobs = 1, batch = 0;
+  bool gpu = false;
   long index = -1;
   bool all = false, missing_only = false, quiet = false, plots = true;
   for (int i = 3; i < argc; ++i) {
@@ -63,6 +72,10 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
       jobs = int(value());
     else if (a == "--index")
       index = value();
+    else if (a == "--batch")
+      batch = int(value());
+    else if (a == "--gpu")
+      gpu = true;
     else if (a == "--all")
       all = true;
     else if (a == "--missing")
@@ -111,6 +124,31 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
           std::fprintf(stderr, "gait study run: task %ld is beyond the %zu variants\n", index, n);
           return 2;
         }
+      }
+      if (gpu || batch > 0) {
+        const std::size_t b = batch > 0 ? std::size_t(batch) : 64;
+        const auto t0 = std::chrono::steady_clock::now();
+        long launches = 0, evaluations = 0;
+        int failed = 0;
+        if (gpu) {
+#ifdef RAYCONTACT_GAIT_CUDA
+          failed =
+              run_lockstep(s, which, b, make_batch<GpuBatch>(), !quiet, &launches, &evaluations);
+#else
+          throw raycontact::Error("--gpu: this gait was built without the CUDA component");
+#endif
+        } else {
+          failed =
+              run_lockstep(s, which, b, make_batch<HostBatch>(), !quiet, &launches, &evaluations);
+        }
+        if (!quiet)
+          std::printf(
+              "study: %zu variants in lockstep batches of %zu on the %s: %.2f s, %ld "
+              "evaluation batches, %ld variant evaluations (TF + PF each)\n",
+              which.size(), b, gpu ? "GPU" : "host",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+              launches, evaluations);
+        return failed ? 3 : 0;
       }
       return run_many(s, which, jobs, !quiet) ? 3 : 0;
     }

@@ -24,6 +24,7 @@
 
 #include "../output.hpp"
 #include "../synthetic_model.hpp"
+#include "lockstep.hpp"
 #include "manifest.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
 #include "../opensim_model.hpp"
@@ -306,9 +307,40 @@ inline std::string format9(double x) {
   return b;
 }
 
-/// Runs variant i of a study into DIR/runs/i (a temporary folder renamed into place): gait.csv,
-/// curve.csv, result.csv (status ok or not_converged), or error.txt. Returns true when converged.
-inline bool run_variant(const Study& s, const Base& base, std::size_t i) {
+/// A variant ready to run: the base model with its values applied, and its load scale.
+struct PreparedVariant {
+  std::size_t index = 0;
+  Model model;
+  double load_scale = 1;
+  std::string error;  // set when its values could not be applied
+};
+
+inline PreparedVariant prepare(const Study& s, const Base& base, std::size_t i) {
+  PreparedVariant p;
+  p.index = i;
+  try {
+    p.model = apply(*base.model, s.manifest, s.variants.values.at(i), p.load_scale);
+  } catch (const std::exception& e) {
+    p.error = e.what();
+  }
+  return p;
+}
+
+/// Runs a prepared variant into DIR/runs/i (a temporary folder renamed into place): gait.csv,
+/// curve.csv, result.csv (status ok or not_converged), or error.txt. Contact through `backend`
+/// when given (Lockstep), else the model's own pairs. Returns true when every frame converged.
+inline bool run_variant(const Study& s, const Base& base, const PreparedVariant& pv,
+                        ContactBackend* backend = nullptr,
+                        const std::function<void()>& cycle_done = {}) {
+  struct Once {  // cycle_done exactly once: after the cycle, or when it failed
+    const std::function<void()>& f;
+    bool called = false;
+    void operator()() {
+      if (!called && f) called = true, f();
+    }
+    ~Once() { (*this)(); }
+  } done{cycle_done};
+  const std::size_t i = pv.index;
   const std::string final_dir = s.dir + "/runs/" + std::to_string(i);
   const std::string tmp = s.dir + "/runs/.tmp-" + std::to_string(i) + "-" +
                           std::to_string(getpid()) + "-" +
@@ -317,11 +349,13 @@ inline bool run_variant(const Study& s, const Base& base, std::size_t i) {
   fs::create_directories(tmp);
   bool ok = false;
   try {
-    double load_scale = 1;
-    const Model model = apply(*base.model, s.manifest, s.variants.values.at(i), load_scale);
+    if (!pv.error.empty()) throw raycontact::Error(pv.error);
+    const Model& model = pv.model;
+    const double load_scale = pv.load_scale;
     CycleSettings cs;
     cs.frames = s.manifest.frames;
     cs.progress = false;
+    cs.backend = backend;
     cs.source = [&base, load_scale](double pc) {
       GaitFrame f = base.frame(pc);
       f.load.generalized *= load_scale;
@@ -333,6 +367,7 @@ inline bool run_variant(const Study& s, const Base& base, std::size_t i) {
       return f;
     };
     const CycleResult c = run_cycle(model, SolverOptions{}, cs);
+    done();
     write_csv(tmp + "/gait.csv", model, c);
     const CycleFindings f = findings(c);
     double tf_max = 0, pf_max = 0;
@@ -371,6 +406,10 @@ inline bool run_variant(const Study& s, const Base& base, std::size_t i) {
   fs::remove_all(final_dir);
   fs::rename(tmp, final_dir);  // atomic: a killed task leaves only a .tmp folder
   return ok;
+}
+
+inline bool run_variant(const Study& s, const Base& base, std::size_t i) {
+  return run_variant(s, base, prepare(s, base, i));
 }
 
 /// A variant's state in the study folder.
@@ -421,6 +460,43 @@ inline int run_many(const Study& s, const std::vector<std::size_t>& which, int j
   for (int t = 1; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  return failed;
+}
+
+/// Runs the given variants in lockstep batches of `batch` (lockstep.hpp): a host thread per
+/// variant, every contact evaluation of the batch's running variants gathered into one call of
+/// the EvaluateAll that `make` builds from the batch's models (HostBatch, or GpuBatch). Returns
+/// the number that failed; `launches` and `jobs` receive the batches' evaluation counts.
+template <class MakeEvaluateAll>
+int run_lockstep(const Study& s, const std::vector<std::size_t>& which, std::size_t batch,
+                 MakeEvaluateAll make, bool progress, long* launches = nullptr,
+                 long* jobs = nullptr) {
+  if (which.empty()) return 0;
+  const Base base = make_base(s.manifest);
+  int failed = 0;
+  for (std::size_t b0 = 0; b0 < which.size(); b0 += batch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<PreparedVariant> v;
+    for (std::size_t k = b0; k < std::min(which.size(), b0 + batch); ++k)
+      v.push_back(prepare(s, base, which[k]));
+    std::vector<const Model*> models;
+    for (const PreparedVariant& p : v) models.push_back(&p.model);
+    Lockstep lock(v.size(), make(models));
+    std::vector<char> ok(v.size(), 0);
+    std::vector<std::thread> threads;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      threads.emplace_back([&, k] {
+        ok[k] = run_variant(s, base, v[k], lock.backend(k), [&lock] { lock.leave(); }) ? 1 : 0;
+      });
+    for (auto& t : threads) t.join();
+    for (char o : ok) failed += o ? 0 : 1;
+    if (launches) *launches += lock.launches();
+    if (jobs) *jobs += lock.jobs();
+    if (progress)
+      std::printf("study: variants %zu-%zu in lockstep: %ld evaluation batches, %.2f s\n",
+                  v.front().index, v.back().index, lock.launches(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
   return failed;
 }
 

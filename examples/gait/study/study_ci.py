@@ -4,7 +4,8 @@
 study_ci.py local GAIT MANIFEST WORKDIR
     plan; run --all --jobs 2; status; collect: every variant done, the table, curves and
     sensitivity complete, the plots written (with matplotlib); then the same study run task by
-    task in chunks of 3 (as a Slurm array would) collects to byte-identical tables.
+    task in chunks of 3 (as a Slurm array would), and in lockstep batches of 4 (run --batch 4,
+    the GPU's machinery evaluated on the host), collects to byte-identical tables.
 study_ci.py slurm GAIT MANIFEST WORKDIR
     needs a running Slurm (SLURM_CONF; .ci/slurm.sh starts one): plans the study, submits its
     array (at most 2 tasks at once), cancels one task while it runs with scancel, waits for the
@@ -65,6 +66,18 @@ def check_collected(study, n_variants):
     return rows
 
 
+def same_as(gait, manifest, study, run_args, reference, why):
+    """Plans `study`, runs it with run_args, collects, and fails unless its table and curves equal
+    those of `reference` byte for byte."""
+    shutil.rmtree(study, ignore_errors=True)
+    run(gait, "study", "plan", manifest, "--out", study)
+    run(gait, "study", "run", study, *run_args, "--quiet")
+    run(gait, "study", "collect", study, "--no-plots")
+    for f in ("table.csv", "curves.csv"):
+        if read(os.path.join(study, f)) != read(os.path.join(reference, f)):
+            fail(f"{f}: {why}")
+
+
 def local(gait, manifest, work):
     a, b = os.path.join(work, "all"), os.path.join(work, "chunks")
     for d in (a, b):
@@ -88,7 +101,11 @@ def local(gait, manifest, work):
     for f in ("table.csv", "curves.csv", "sensitivity.csv"):
         if read(os.path.join(a, f)) != read(os.path.join(b, f)):
             fail(f"{f}: run --all and chunked tasks differ")
-    print(f"study_ci.py: local study ok ({n} variants; --all --jobs 2 equals chunks of 3 byte for byte)")
+    # Lockstep batches (the GPU's machinery, with the host evaluating each batch).
+    same_as(gait, manifest, os.path.join(work, "lockstep"), ["--all", "--batch", "4"], a,
+            "run --all and lockstep batches of 4 differ")
+    print(f"study_ci.py: local study ok ({n} variants; --all --jobs 2 equals chunks of 3 and lockstep "
+          f"batches of 4 byte for byte)")
 
 
 def squeue(job):
@@ -140,12 +157,7 @@ def slurm(gait, manifest, work):
         fail("run --missing did not complete the study")
     run(gait, "study", "collect", s, "--no-plots")
     check_collected(s, n)
-    run(gait, "study", "plan", manifest, "--out", ref)
-    run(gait, "study", "run", ref, "--all", "--jobs", "2", "--quiet")
-    run(gait, "study", "collect", ref, "--no-plots")
-    for f in ("table.csv", "curves.csv"):
-        if read(os.path.join(s, f)) != read(os.path.join(ref, f)):
-            fail(f"{f}: the Slurm study differs from the local run --all")
+    same_as(gait, manifest, ref, ["--all", "--jobs", "2"], s, "the Slurm study differs from the local run --all")
     print(f"study_ci.py: Slurm study ok ({n} variants in {wall:.1f} s, 2 at a time; task {cancelled} "
           f"cancelled mid-run and completed by run --missing; table and curves equal the local "
           f"run --all byte for byte)")

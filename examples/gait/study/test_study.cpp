@@ -261,6 +261,20 @@ TEST_CASE("a variant's run: atomic, bit-identical alone and in a chunk, statuses
   std::getline(t, h), std::getline(t, r0), std::getline(t, r1);
   CHECK_FALSE(std::getline(t, extra));
   CHECK(split_csv(r1)[2] == format17(s1.variants.values[1][0]));
+  // Lockstep (every contact evaluation of the running variants gathered into one call, here on
+  // the host): the same bits as the variants run one by one.
+  const std::string d3 = tmp_path("study3");
+  fs::remove_all(d3);
+  (void)plan(manifest, d3, "gait");
+  const Study s3 = open_study(d3);
+  long launches = 0, jobs = 0;
+  CHECK(run_lockstep(s3, {0, 1}, 2, make_batch<HostBatch>(), false, &launches, &jobs) == 0);
+  for (const char* f : {"gait.csv", "curve.csv", "result.csv"})
+    for (const char* v : {"0", "1"})
+      CHECK(slurp(d3 + "/runs/" + v + "/" + f) == slurp(d1 + "/runs/" + v + "/" + f));
+  CHECK(launches > 0);
+  CHECK(jobs > launches);  // both variants in most batches
+  CHECK(jobs <= 2 * launches);
   // An error is recorded as a failed variant with its reason.
   fs::create_directories(d1 + "/runs/0");
   std::ofstream(d1 + "/runs/0/error.txt") << "something broke\n";

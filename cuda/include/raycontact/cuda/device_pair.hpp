@@ -11,6 +11,7 @@
 
 #include <raycontact/contact/contact_pair.hpp>
 #include <raycontact/contact/evaluate.hpp>
+#include <raycontact/contact/stiffness.hpp>
 #include <raycontact/tree/build.hpp>
 
 namespace raycontact::cuda {
@@ -65,11 +66,13 @@ template <class T>
 class DevicePair;
 
 /// Several pairs (e.g. tibiofemoral and patellofemoral, all on one policy's stream), pair i at
-/// pose i, in one launch; each pair uses its cache slot 0 when use_cache.
+/// pose i, in one launch; each pair uses its cache slot 0 when use_cache. With `stiffness`, also
+/// each job's 6x6 contact stiffness (contact_stiffness's, computed on the device from the faces
+/// of the same evaluation, reduced in double in a fixed order; each pair at most once per call).
 template <class T>
-std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs,
-                                             const std::vector<Pose<T>>& poses,
-                                             bool use_cache = true);
+std::vector<ContactReport<T>> evaluate_pairs(
+    const std::vector<DevicePair<T>*>& pairs, const std::vector<Pose<T>>& poses,
+    bool use_cache = true, std::vector<ContactStiffness<double>>* stiffness = nullptr);
 
 template <class T>
 class DevicePair {
@@ -122,7 +125,8 @@ class DevicePair {
   void init(const Policy& policy, const HostPairData<T>& data);
   std::unique_ptr<Impl, ImplDeleter> impl_;
   friend std::vector<ContactReport<T>> evaluate_pairs<T>(const std::vector<DevicePair<T>*>&,
-                                                         const std::vector<Pose<T>>&, bool);
+                                                         const std::vector<Pose<T>>&, bool,
+                                                         std::vector<ContactStiffness<double>>*);
 };
 
 }  // namespace raycontact::cuda
