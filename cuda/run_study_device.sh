@@ -1,27 +1,38 @@
 #!/usr/bin/env bash
 # The GPU study of issue 15 on the device machine, from the repository root, with the CUDA build
 # carried (gait built with the CUDA component; pugixml and toml++ shared libraries in BUILD/lib):
-#   bash cuda/run_study_device.sh BUILD OUT
-# 1. the GPU contact-stiffness test; 2. 64 variants on the GPU in batches of 1, 8 and 64, and on
-# all host cores (--jobs N), tables compared column by column (1e-6 relative); 3. the first 8 on
-# one core; 4. the 1,000-variant study (gpu1000.toml) on the GPU in one batch, and run twice on
-# 64 variants for determinism.
+#   bash cuda/run_study_device.sh BUILD OUT compare|thousand
+# compare: the GPU tests (stiffness and contact); 64 variants on the GPU in batches of 1, 8 and
+# 64 (twice, for determinism) and on all host cores (--jobs N), tables and curves compared column
+# by column with the CPU's; the first 8 on one core; the GPU benchmark.
+# thousand: the 1,000-variant study (gpu1000.toml) on the GPU in one batch.
 set -uo pipefail
 B=${1:-build-cuda}
 O=${2:-${OUT:-out}}
 export LD_LIBRARY_PATH="$B/lib:${LD_LIBRARY_PATH:-}"
 G="$B/examples/gait"
+MODE=${3:-compare}
 mkdir -p "$O"
+S=/tmp/gpu_study
+t() { local s=$(date +%s%N); "$@"; local e=$(date +%s%N); echo "  wall $(( (e - s) / 1000000 )) ms: ${*:2:6}"; }
+if [ "$MODE" = thousand ]; then
+  rm -rf $S; mkdir -p $S
+  "$G" study plan examples/gait/study/gpu1000.toml --out $S/all > /dev/null || exit 1
+  echo "== 1,000 variants on the GPU, one batch"
+  t timeout 560 "$G" study run $S/all --all --gpu --batch 1000
+  "$G" study status $S/all | head -3
+  "$G" study collect $S/all --no-plots
+  cp $S/all/table.csv "$O/table_1000.csv"
+  exit 0
+fi
 { nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv; nproc; lscpu | grep "Model name"; } > "$O/machine.txt" 2>&1
 cat "$O/machine.txt"
 echo "== GPU tests (stiffness and contact)"
 timeout 150 "$B/cuda/raycontact_cuda_tests" > "$O/cuda_tests.txt" 2>&1; echo "cuda tests exit $?"
 grep -E "test cases|assertions|FAILED|ERROR|stiffness" "$O/cuda_tests.txt" | head -20
-S=/tmp/gpu_study
 rm -rf $S; mkdir -p $S
 "$G" study plan examples/gait/study/gpu1000.toml --out $S/ref > /dev/null || exit 1
-for d in b1 b8 b64 b64again cpu cpu1 all; do cp -r $S/ref $S/$d; done
-t() { local s=$(date +%s%N); "$@"; local e=$(date +%s%N); echo "  wall $(( (e - s) / 1000000 )) ms: ${*:2:6}"; }
+for d in b1 b8 b64 b64again cpu cpu1; do cp -r $S/ref $S/$d; done
 echo "== 64 variants: GPU batches 1, 8, 64; host $(nproc) cores"
 t timeout 200 "$G" study run $S/b1 --index 0 --chunk 64 --gpu --batch 1 --quiet
 t timeout 100 "$G" study run $S/b8 --index 0 --chunk 64 --gpu --batch 8 --quiet
@@ -62,9 +73,7 @@ c1 = table("cpu1")
 print("one core vs all cores identical (8 variants):", all(c1[k] == cpu[k] for k in c1))
 PY
 cat "$O/compare.txt"
-echo "== 1,000 variants on the GPU, one batch"
-t timeout 400 "$G" study run $S/all --all --gpu --batch 1000
-"$G" study status $S/all | head -3
-"$G" study collect $S/all --no-plots
-cp $S/all/table.csv "$O/table_1000.csv"
 cp $S/b64/table.csv "$O/table_b64.csv"; cp $S/cpu/table.csv "$O/table_cpu64.csv"
+echo "== GPU benchmark"
+timeout 150 "$B/cuda/raycontact_bench_cuda" "$O" > "$O/bench.txt" 2>&1; echo "bench exit $?"
+cat "$O/bench.txt"
