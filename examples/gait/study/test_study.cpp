@@ -275,6 +275,23 @@ TEST_CASE("a variant's run: atomic, bit-identical alone and in a chunk, statuses
   CHECK(launches > 0);
   CHECK(jobs > launches);  // both variants in most batches
   CHECK(jobs <= 2 * launches);
+  // A batch evaluation that throws (a lost device, say) fails every variant of the batch with
+  // the reason, and nobody waits forever.
+  const std::string d4 = tmp_path("study4");
+  fs::remove_all(d4);
+  (void)plan(manifest, d4, "gait");
+  const Study s4 = open_study(d4);
+  const auto broken = [](const std::vector<const Model*>& m) {
+    return [h = std::make_shared<HostBatch>(m),
+            calls = std::make_shared<int>(0)](const std::vector<ContactRequest>& r) {
+      if (++*calls == 5) throw raycontact::Error("device lost");
+      (*h)(r);
+    };
+  };
+  CHECK(run_lockstep(s4, {0, 1}, 2, broken, false) == 2);
+  std::string why4;
+  CHECK(state_of(s4, 1, &why4) == State::failed);
+  CHECK(why4 == "error: device lost");
   // An error is recorded as a failed variant with its reason.
   fs::create_directories(d1 + "/runs/0");
   std::ofstream(d1 + "/runs/0/error.txt") << "something broke\n";
