@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -262,6 +263,24 @@ inline Study plan(const std::string& manifest_path, const std::string& dir, cons
   const Base base = make_base(m);
   check_against_model(m, *base.model, s.variants.values);
   if (chunk < 1) throw raycontact::Error("--chunk must be >= 1");
+  // Planning again into a study folder is allowed only for the same variants and base knee: its
+  // results would otherwise be taken for the new study's.
+  if (fs::exists(s.dir + "/variants.csv")) {
+    const std::string mine = s.dir + "/.variants.new";
+    write_variants(mine, s.variants);
+    auto slurp = [](const std::string& f) {
+      std::ifstream in(f, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const bool same = slurp(mine) == slurp(s.dir + "/variants.csv");
+    const Manifest old = read_manifest(s.dir + "/manifest.toml");
+    fs::remove(mine);
+    if (!same || old.model != m.model || old.density != m.density || old.frames != m.frames ||
+        old.data != m.data)
+      throw raycontact::Error(s.dir +
+                              ": already holds another study (other variants, knee or frames); "
+                              "remove it or plan into another folder");
+  }
   fs::create_directories(s.dir + "/runs");
   fs::create_directories(s.dir + "/logs");
   fs::copy_file(manifest_path, s.dir + "/manifest.toml", fs::copy_options::overwrite_existing);

@@ -238,6 +238,12 @@ TEST_CASE("a variant's run: atomic, bit-identical alone and in a chunk, statuses
   (void)plan(manifest, d1, "gait");
   (void)plan(manifest, d2, "gait");
   CHECK(slurp(d1 + "/variants.csv") == slurp(d2 + "/variants.csv"));  // plans are reproducible
+  (void)plan(manifest, d1, "gait");  // planning the same study again is harmless
+  const std::string seed6 = write_manifest(
+      "seed6.toml",
+      "model = \"synthetic\"\ndensity = 0.5\nframes = 3\nsamples = 2\nseed = 6\n" + kParam);
+  CHECK(error_of([&] { (void)plan(seed6, d1, "gait"); }).find("already holds another study") !=
+        std::string::npos);
   const Study s1 = open_study(d1), s2 = open_study(d2);
   CHECK(s1.variants.values == s2.variants.values);  // %.17g reads back exactly
   CHECK(state_of(s1, 1) == State::missing);
