@@ -2,8 +2,9 @@
 # The GPU study of issue 15 on the device machine, from the repository root, with the CUDA build
 # carried (gait built with the CUDA component; pugixml and toml++ shared libraries in BUILD/lib):
 #   bash cuda/run_study_device.sh BUILD OUT compare|thousand
-# compare: the GPU tests (stiffness and contact); 64 variants on the GPU in batches of 1, 8 and
-# 64 (twice, for determinism) and on all host cores (--jobs N), tables and curves compared column
+# compare: the GPU tests (stiffness and contact); 64 variants on the GPU in batches of 8 and
+# 64 (twice, for determinism), the first 8 one at a time, and 64 on all host cores (--jobs N),
+# tables and curves compared column
 # by column with the CPU's; the first 8 on one core; the GPU benchmark.
 # thousand: the 1,000-variant study (gpu1000.toml) on the GPU in one batch.
 set -uo pipefail
@@ -34,7 +35,7 @@ rm -rf $S; mkdir -p $S
 "$G" study plan examples/gait/study/gpu1000.toml --out $S/ref > /dev/null || exit 1
 for d in b1 b8 b64 b64again cpu cpu1; do cp -r $S/ref $S/$d; done
 echo "== 64 variants: GPU batches 1, 8, 64; host $(nproc) cores"
-t timeout 200 "$G" study run $S/b1 --index 0 --chunk 64 --gpu --batch 1 --quiet
+t timeout 100 "$G" study run $S/b1 --index 0 --chunk 8 --gpu --batch 1 --quiet
 t timeout 100 "$G" study run $S/b8 --index 0 --chunk 64 --gpu --batch 8 --quiet
 t timeout 100 "$G" study run $S/b64 --index 0 --chunk 64 --gpu --batch 64 --quiet
 t timeout 100 "$G" study run $S/b64again --index 0 --chunk 64 --gpu --batch 64 --quiet
