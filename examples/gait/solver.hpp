@@ -136,8 +136,8 @@ struct Timers {
 };
 
 /// Where a Solver's contact evaluations go instead of its own pairs: e.g. a batch of variants
-/// evaluated together (study/lockstep.hpp). Fills s.tf, s.pf (regions and totals) and, with
-/// has_stiffness, both pairs' 6x6 contact stiffness (contact_stiffness's) at the poses.
+/// evaluated together (study/lockstep.hpp). Fills s.tf, s.pf (regions and totals) and either
+/// both pairs' 6x6 contact stiffness at the poses (has_stiffness) or their per-face fields.
 struct ContactBackend {
   virtual ~ContactBackend() = default;
   virtual void evaluate(const Pose& tibia, const Pose& patella, ForceState& s) = 0;

@@ -12,8 +12,6 @@
 #include <mutex>
 #include <vector>
 
-#include <raycontact/contact/stiffness.hpp>
-
 #include "../solver.hpp"
 
 namespace gait::study {
@@ -98,8 +96,8 @@ class Lockstep {
   std::exception_ptr error_;
 };
 
-/// The host's EvaluateAll: each request on its variant's own pairs and caches, with the analytic
-/// stiffness from the same evaluation's fields (what a Solver without a backend computes).
+/// The host's EvaluateAll: each request on its variant's own pairs and caches, with the per-face
+/// fields the solver's Jacobian takes the stiffness from (as without a backend).
 class HostBatch {
  public:
   explicit HostBatch(const std::vector<const Model*>& models)
@@ -110,9 +108,6 @@ class HostBatch {
       ForceState& s = *r.out;
       s.tf = raycontact::evaluate(m.tf_pair, r.tibia, s.tf_fields, &tf_[r.variant]);
       s.pf = raycontact::evaluate(m.pf_pair, r.patella, s.pf_fields, &pf_[r.variant]);
-      s.tf_stiffness = raycontact::contact_stiffness(m.tf_pair, r.tibia, s.tf_fields).matrix;
-      s.pf_stiffness = raycontact::contact_stiffness(m.pf_pair, r.patella, s.pf_fields).matrix;
-      s.has_stiffness = true;
     }
   }
 

@@ -231,12 +231,7 @@ inline Manifest read_manifest(const std::string& path) {
     if (d.kind == Distribution::lognormal && d.max <= 0)
       fail_at(path, line_of(t->get("max"), line), "a lognormal is positive: max must be > 0");
     if (d.kind != Distribution::uniform) {  // the truncation must keep some probability
-      const auto z = [&](double x) {
-        return d.kind == Distribution::normal ? (x - d.mean) / d.sd
-                                              : (x > 0 ? (std::log(x) - d.mean) / d.sd : -INFINITY);
-      };
-      const double lo = std::isfinite(d.min) ? normal_cdf(z(d.min)) : 0.0;
-      const double hi = std::isfinite(d.max) ? normal_cdf(z(d.max)) : 1.0;
+      const auto [lo, hi] = d.probability_range();
       if (!(hi - lo > 1e-9))
         fail_at(path, line_of(t->get("min"), line),
                 "the truncation [min, max] keeps no probability of this " + kind);

@@ -73,15 +73,21 @@ struct Distribution {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
 
+  /// Normal and lognormal: the underlying normal's probabilities at min and max, {0, 1}
+  /// untruncated.
+  [[nodiscard]] std::pair<double, double> probability_range() const {
+    const auto z_of = [&](double x) {
+      return kind == normal ? (x - mean) / sd : (x > 0 ? (std::log(x) - mean) / sd : -INFINITY);
+    };
+    return {std::isfinite(min) ? normal_cdf(z_of(min)) : 0.0,
+            std::isfinite(max) ? normal_cdf(z_of(max)) : 1.0};
+  }
+
   /// The value at probability u in (0, 1): the inverse CDF (truncated: restricted to the
   /// bounds' probability range, so one u gives one value and stratification carries over).
   [[nodiscard]] double quantile(double u) const {
     if (kind == uniform) return min + (max - min) * u;
-    const auto z_of = [&](double x) {
-      return kind == normal ? (x - mean) / sd : (x > 0 ? (std::log(x) - mean) / sd : -INFINITY);
-    };
-    const double lo = std::isfinite(min) ? normal_cdf(z_of(min)) : 0.0;
-    const double hi = std::isfinite(max) ? normal_cdf(z_of(max)) : 1.0;
+    const auto [lo, hi] = probability_range();
     const double z = normal_quantile(lo + (hi - lo) * u);
     double x = kind == normal ? mean + sd * z : std::exp(mean + sd * z);
     if (x < min) x = min;  // rounding at the bounds
