@@ -312,6 +312,29 @@ TEST_CASE_TEMPLATE("parallel build is identical to the sequential build", T, flo
   }
 }
 
+TEST_CASE_TEMPLATE("build_wide equals collapsing the binary AABB tree, sequential and parallel", T,
+                   float, double) {
+  // build_wide skips the binary tree's triangle array and reads the mesh; nothing may change.
+  const auto mesh = test::random_surface<T>(5, 120);
+  BuildConfig cfg;
+  cfg.leaf_size = 4;
+  cfg.split = SplitRule::sah;
+  cfg.parallel_grain = 1000;
+  const WideTree<T> ref = collapse_to_wide(build<Aabb<T>>(seq, mesh, cfg));
+  for (const WideTree<T>& w : {build_wide(seq, mesh), build_wide(ParallelPolicy{3, 64}, mesh)}) {
+    REQUIRE(w.nodes.size() == ref.nodes.size());
+    REQUIRE(w.blocks.size() == ref.blocks.size());
+    CHECK(w.nodes.capacity() == w.nodes.size());  // reserved exactly: no second array
+    CHECK(w.blocks.capacity() == w.blocks.size());
+    CHECK(std::memcmp(w.nodes.data(), ref.nodes.data(), w.nodes.size() * sizeof(WideNode)) == 0);
+    CHECK(std::memcmp(w.blocks.data(), ref.blocks.data(), w.blocks.size() * sizeof(LeafBlock<T>)) ==
+          0);
+    CHECK(w.face_ids == ref.face_ids);
+    CHECK(w.face_slots == ref.face_slots);
+    check_wide_invariants(w, mesh);
+  }
+}
+
 TEST_CASE("real knee: tibia casting rays against the femur tree equal brute force") {
   REQUIRE_KNEE();
   const auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");

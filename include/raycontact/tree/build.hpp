@@ -186,8 +186,11 @@ inline BuildConfig with_tree_defaults(BuildConfig cfg, std::uint32_t leaf_size, 
   return cfg;
 }
 
+/// with_triangles false leaves `triangles` and `face_slots` empty: for build_wide, which copies the
+/// triangles straight from the mesh into its leaf blocks (fewer fresh pages to fault in).
 template <class BV, class T>
-Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int spawn_levels) {
+Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int spawn_levels,
+                    bool with_triangles = true) {
   static_assert(std::is_same_v<typename BV::Scalar, T>,
                 "bounding volume and mesh must share the scalar type");
   const BuildConfig cfg = with_tree_defaults(given, 1, SplitRule::mean);
@@ -206,6 +209,7 @@ Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int s
   TopDownBuilder<BV> b(fm, tree.face_ids, cfg);
   tree.depth = b.build(tree.nodes, 0, 0, n, 0, spawn_levels);
   if (tree.depth > max_tree_depth) throw Error("tree depth exceeds the supported maximum");
+  if (!with_triangles) return tree;
   tree.triangles.resize(n);
   tree.face_slots.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -225,14 +229,22 @@ template <class BV, class T>
   return detail::build_tree<BV>(mesh, cfg, 0);
 }
 
+namespace detail {
+/// Levels of the top-down build that spawn threads for `policy`.
+inline int spawn_levels(const SequentialPolicy&) { return 0; }
+inline int spawn_levels(const ParallelPolicy& policy) {
+  int levels = 0;
+  while ((1u << levels) < policy.thread_count()) ++levels;
+  return levels;
+}
+}  // namespace detail
+
 /// Parallel build: the top levels' subtrees are built on separate threads; the result is
 /// identical, node for node, to the sequential build.
 template <class BV, class T>
 [[nodiscard]] Tree<BV> build(const ParallelPolicy& policy, const TriangleMesh<T>& mesh,
                              const BuildConfig& cfg = {}) {
-  int levels = 0;
-  while ((1u << levels) < policy.thread_count()) ++levels;
-  return detail::build_tree<BV>(mesh, cfg, levels);
+  return detail::build_tree<BV>(mesh, cfg, detail::spawn_levels(policy));
 }
 
 /// Sequential build (no policy given).

@@ -5,6 +5,10 @@
 #include <type_traits>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include "../core/error.hpp"
 #include "../core/float_rounding.hpp"
 #include "../execution/policy.hpp"
@@ -94,7 +98,9 @@ template <class BV>
 class WideCollapser {
  public:
   using T = typename BV::Scalar;
-  WideCollapser(const Tree<BV>& bin, WideTree<T>& out) : bin_(bin), out_(out) {
+  /// mesh: where the triangles come from when the binary tree holds none (build_wide).
+  WideCollapser(const Tree<BV>& bin, WideTree<T>& out, const TriangleMesh<T>* mesh)
+      : bin_(bin), out_(out), mesh_(mesh) {
     // The binary AABBs already contain their triangles with padding (BvFit): box() reads them.
     if constexpr (std::is_same_v<BV, Aabb<T>>) return;
     box_.resize(bin.nodes.size());
@@ -130,33 +136,54 @@ class WideCollapser {
     }
   }
 
+  /// The binary nodes that become the lanes of the wide node over `bin_node`: its children, then
+  /// the inner lane with the largest box surface opened until there are four. Returns how many.
+  int choose_lanes(std::uint32_t bin_node, std::uint32_t lanes[4]) const {
+    const Node<BV>& nd = bin_.nodes[bin_node];
+    if (nd.is_leaf()) {
+      lanes[0] = bin_node;  // a tree that is a single leaf: one lane
+      return 1;
+    }
+    int n = 0;
+    lanes[n++] = bin_node + 1;
+    lanes[n++] = nd.index;
+    while (n < 4) {
+      int best = -1;
+      double best_area = -1;
+      for (int i = 0; i < n; ++i) {
+        if (bin_.nodes[lanes[i]].is_leaf()) continue;
+        const double area = box(lanes[i]).area();
+        if (area > best_area) best = i, best_area = area;
+      }
+      if (best < 0) break;
+      const std::uint32_t open = lanes[best];
+      lanes[best] = open + 1;
+      lanes[n++] = bin_.nodes[open].index;
+    }
+    return n;
+  }
+
+  /// Wide nodes and leaf blocks that collapse(bin_node) appends, to reserve them exactly (a
+  /// shrink_to_fit copy would fault in the pages of a second array).
+  void count(std::uint32_t bin_node, std::size_t& nodes, std::size_t& blocks) const {
+    std::uint32_t lanes[4];
+    const int n = choose_lanes(bin_node, lanes);
+    ++nodes;
+    for (int i = 0; i < n; ++i) {
+      const Node<BV>& c = bin_.nodes[lanes[i]];
+      if (c.is_leaf())
+        blocks += (c.count + 3) / 4;
+      else
+        count(lanes[i], nodes, blocks);
+    }
+  }
+
   /// Appends the wide node over binary node `bin_node` and, depth first, its inner lanes.
   void collapse(std::uint32_t bin_node) {
     const std::uint32_t self = std::uint32_t(out_.nodes.size());
     out_.nodes.emplace_back();
     std::uint32_t lanes[4];
-    int n = 0;
-    const Node<BV>& nd = bin_.nodes[bin_node];
-    if (nd.is_leaf()) {
-      lanes[n++] = bin_node;  // a tree that is a single leaf: one lane
-    } else {
-      lanes[n++] = bin_node + 1;
-      lanes[n++] = nd.index;
-      // Open the inner lane with the largest box surface until there are four lanes.
-      while (n < 4) {
-        int best = -1;
-        double best_area = -1;
-        for (int i = 0; i < n; ++i) {
-          if (bin_.nodes[lanes[i]].is_leaf()) continue;
-          const double area = box(lanes[i]).area();
-          if (area > best_area) best = i, best_area = area;
-        }
-        if (best < 0) break;
-        const std::uint32_t open = lanes[best];
-        lanes[best] = open + 1;
-        lanes[n++] = bin_.nodes[open].index;
-      }
-    }
+    const int n = choose_lanes(bin_node, lanes);
     for (int i = 0; i < 4; ++i) {
       WideNode& w = out_.nodes[self];
       if (i >= n) {
@@ -193,8 +220,9 @@ class WideCollapser {
       LeafBlock<T> blk{};
       blk.count = std::min<std::uint32_t>(4, count - b);
       for (std::uint32_t k = 0; k < blk.count; ++k) {
-        const TriangleEdges<T>& t = bin_.triangles[first + b + k];
         const std::uint32_t face = bin_.face_ids[first + b + k];
+        const TriangleEdges<T> t =
+            bin_.triangles.empty() ? mesh_->triangle(face) : bin_.triangles[first + b + k];
         blk.tri[k] = t;
         blk.face[k] = std::int32_t(face);
         out_.face_slots[face] = 4 * std::uint32_t(out_.blocks.size()) + k;
@@ -233,22 +261,39 @@ class WideCollapser {
   }
   const Tree<BV>& bin_;
   WideTree<T>& out_;
+  const TriangleMesh<T>* mesh_;
   std::vector<Box> box_;
 };
 
+/// Asks Linux for transparent huge pages over the 2 MiB-aligned interior of [p, p + bytes) before
+/// it is first written: a fresh process then faults in a large tree in a few huge pages instead of
+/// a thousand small ones (each ~10 us on a VM). Advice only; nothing changes where THP is off.
+inline void advise_huge_pages(void* p, std::size_t bytes) {
+#if defined(__linux__) && !defined(__CUDA_ARCH__)
+  constexpr std::uintptr_t huge = std::uintptr_t(1) << 21;
+  const std::uintptr_t a = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+  const std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+  if (e > a) (void)madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+#else
+  (void)p, (void)bytes;
+#endif
+}
+
 template <class BV>
-void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out) {
+void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out,
+                    const TriangleMesh<typename BV::Scalar>* mesh = nullptr) {
   using T = typename BV::Scalar;
   if (bin.nodes.empty()) return;
   if (bin.face_ids.size() >= std::size_t(UINT32_MAX / 4))
     throw Error("mesh has too many faces for a wide tree (>= 2^30)");
   out.face_slots.resize(bin.face_ids.size());
-  out.nodes.reserve(bin.nodes.size() / 2 + 1);
-  out.blocks.reserve(bin.nodes.size() / 2 + 1);
-  WideCollapser<BV> c(bin, out);
+  WideCollapser<BV> c(bin, out, mesh);
+  std::size_t nodes = 0, blocks = 0;
+  c.count(0, nodes, blocks);
+  out.nodes.reserve(nodes);
+  out.blocks.reserve(blocks);
+  advise_huge_pages(out.blocks.data(), blocks * sizeof(LeafBlock<T>));
   c.collapse(0);
-  out.nodes.shrink_to_fit();  // about a third of the reserved binary-node count is used
-  out.blocks.shrink_to_fit();
   const WideNode& root = out.nodes[0];
   Vec3<T> lo{infinity<T>(), infinity<T>(), infinity<T>()},
       hi{-infinity<T>(), -infinity<T>(), -infinity<T>()};
@@ -276,7 +321,12 @@ template <class Policy, class T>
 [[nodiscard]] WideTree<T> build_wide(const ExecutionPolicy<Policy>& policy,
                                      const TriangleMesh<T>& mesh, const BuildConfig& cfg = {}) {
   const BuildConfig c = detail::with_tree_defaults(cfg, 4, SplitRule::sah);
-  return collapse_to_wide(build<Aabb<T>>(policy.derived(), mesh, c));
+  Tree<Aabb<T>> bin =
+      detail::build_tree<Aabb<T>>(mesh, c, detail::spawn_levels(policy.derived()), false);
+  WideTree<T> out;
+  detail::collapse_nodes(bin, out, &mesh);
+  out.face_ids = std::move(bin.face_ids);
+  return out;
 }
 
 }  // namespace raycontact
