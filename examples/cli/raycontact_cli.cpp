@@ -23,6 +23,10 @@
 #include "../common/knee_joint.hpp"
 #include "pose_input.hpp"
 
+#if defined(RAYCONTACT_HAVE_OPENSIM)
+#include "joint_mechanics_cmd.hpp"
+#endif
+
 namespace {
 
 using namespace raycontact;
@@ -624,6 +628,22 @@ int cmd_demo(Args& a) {
   return 0;
 }
 
+#if defined(RAYCONTACT_HAVE_OPENSIM)
+int cmd_joint_mechanics(Args& a) {
+  const auto out = a.value("--out");
+  const std::string contacts = a.value("--contacts").value_or("");
+  const std::string frames = a.value("--frames").value_or("");
+  const bool vtp = a.flag("--vtp"), casting_only = a.flag("--casting-only"),
+             quiet = a.flag("--quiet");
+  const auto model = a.positional();
+  const auto motion = a.positional();
+  if (!model || !motion) throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot");
+  if (!out) throw UsageError("joint-mechanics needs --out DIR");
+  a.finish();
+  return cli_jm::run(*model, *motion, *out, contacts, frames, vtp, casting_only, quiet);
+}
+#endif
+
 void usage() {
   std::puts(
       "raycontact: ray-cast OBB-tree cartilage contact (elastic foundation)\n"
@@ -668,6 +688,15 @@ void usage() {
       "binary\n"
       "                                   OBB tree, or a binary AABB tree: all give identical "
       "results\n"
+      "  raycontact joint-mechanics MODEL.osim MOTION.sto|.mot --out DIR [options]\n"
+      "      every Smith2018ArticularContactForce of the model along the motion, OpenSim JAM's\n"
+      "      statistics and column names: DIR/joint_mechanics.sto and .csv\n"
+      "      --contacts A,B               only these contact forces (default all)\n"
+      "      --frames FIRST:LAST[:STEP]   motion rows, LAST inclusive (default all)\n"
+      "      --casting-only               skip the target meshes' side (half the work)\n"
+      "      --vtp                        per-frame pressure maps DIR/vtp/*.vtp and "
+      "DIR/joint_mechanics.pvd\n"
+      "      --quiet                      no progress or summary\n"
       "  raycontact mesh-info FILE [--units m|mm] [--against OTHER] [--json]\n"
       "  raycontact demo [--out DIR] [--quick]   sphere pressed into a layer vs the closed form\n"
       "\n"
@@ -687,6 +716,12 @@ int main(int argc, char** argv) {
     if (cmd == "contact") return cmd_contact(args);
     if (cmd == "mesh-info") return cmd_mesh_info(args);
     if (cmd == "demo") return cmd_demo(args);
+#if defined(RAYCONTACT_HAVE_OPENSIM)
+    if (cmd == "joint-mechanics") return cmd_joint_mechanics(args);
+#else
+    if (cmd == "joint-mechanics")
+      throw UsageError("joint-mechanics needs pugixml (Debian libpugixml-dev) at build time");
+#endif
     throw UsageError("unknown command '" + cmd + "'");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "raycontact: %s\n", e.what());

@@ -1,7 +1,10 @@
 #pragma once
 /// Module `opensim` (opt-in, beside the core; needs pugixml): OpenSim models (.osim) and tables
 /// (.mot/.sto), forward kinematics, and muscle and ligament path wrapping over the models'
-/// cylinders and ellipsoids. The core never includes it.
+/// cylinders and ellipsoids, the models' Smith2018 contacts and their joint mechanics along a
+/// motion (OpenSim JAM's conventions). The core never includes it.
+#include "opensim/contact.hpp"
+#include "opensim/joint_mechanics.hpp"
 #include "opensim/kinematics.hpp"
 #include "opensim/model.hpp"
 #include "opensim/table.hpp"

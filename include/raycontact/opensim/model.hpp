@@ -148,6 +148,7 @@ struct ContactMesh {
   std::string name, mesh_file, mesh_back_file;  // paths as written (see resolve_file)
   int frame = 0;
   Pose pose = Pose::Identity();  // mesh in its frame
+  Vec3 scale = Vec3(1, 1, 1);    // scale_factors, applied to the files' vertices
   double elastic_modulus = 0, poissons_ratio = 0, thickness = 0;
   bool use_variable_thickness = false;
   double min_thickness = 0, max_thickness = 0;
@@ -544,6 +545,8 @@ inline Model read_model(const std::string& path) {
     c.pose = rd.pose(cg, owner, "location", "orientation");
     c.mesh_file = cg.child_value("mesh_file");
     c.mesh_back_file = cg.child_value("mesh_back_file");
+    c.scale = rd.vec3(cg, "scale_factors", owner, Vec3(1, 1, 1));
+    if (!(c.scale.minCoeff() > 0)) rd.fail(owner + ": scale_factors must be positive");
     c.elastic_modulus = rd.number(cg, "elastic_modulus", 0, owner);
     c.poissons_ratio = rd.number(cg, "poissons_ratio", 0, owner);
     c.thickness = rd.number(cg, "thickness", 0, owner);

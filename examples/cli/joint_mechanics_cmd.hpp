@@ -1,0 +1,133 @@
+#pragma once
+// `raycontact joint-mechanics MODEL.osim MOTION.(sto|mot) --out DIR`: every Smith2018 contact of
+// an OpenSim model along a motion, in OpenSim JAM's conventions (raycontact/opensim/
+// joint_mechanics.hpp). Included by raycontact_cli.cpp when pugixml is there.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <raycontact/mesh/vtp.hpp>
+#include <raycontact/opensim.hpp>
+
+namespace cli_jm {
+
+namespace os = raycontact::opensim;
+
+/// "a:b:step" (any part may be empty: 0, the last row, 1), rows of the motion, b inclusive.
+inline void parse_frames(const std::string& s, os::JointMechanicsOptions& o) {
+  std::vector<std::string> p;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ':');) p.push_back(item);
+  if (s.back() == ':') p.push_back("");
+  if (p.empty() || p.size() > 3) throw raycontact::Error("--frames: expected FIRST:LAST[:STEP]");
+  auto num = [&](const std::string& v, std::size_t fallback) -> std::size_t {
+    if (v.empty()) return fallback;
+    char* end = nullptr;
+    const long long x = std::strtoll(v.c_str(), &end, 10);
+    if (*end || x < 0) throw raycontact::Error("--frames: '" + v + "' is not a row number >= 0");
+    return std::size_t(x);
+  };
+  o.first = num(p[0], 0);
+  if (p.size() > 1) o.last = num(p[1], o.last);
+  if (p.size() > 2) o.step = num(p[2], 1);
+  if (o.step == 0) throw raycontact::Error("--frames: the step must be at least 1");
+}
+
+inline void write_placed_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh,
+                             const os::Pose& x, const raycontact::ContactFields<double>& f) {
+  raycontact::TriangleMesh<double> placed = mesh;  // in ground
+  placed.transform(x.linear(), x.translation());
+  raycontact::write_vtp(path, placed,
+                        {{"pressure_Pa", f.pressure, 1}, {"proximity_m", f.depth, 1}});
+}
+
+inline int run(const std::string& model_path, const std::string& motion_path,
+               const std::string& out, const std::string& contacts, const std::string& frames,
+               bool vtp, bool casting_only, bool quiet) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const os::Model model = os::read_model(model_path);
+  const os::Table motion = os::read_table(motion_path);
+  os::JointMechanicsOptions o;
+  if (!contacts.empty()) {
+    std::stringstream ss(contacts);
+    for (std::string c; std::getline(ss, c, ',');)
+      if (!c.empty()) o.contacts.push_back(c);
+  }
+  if (!frames.empty()) parse_frames(frames, o);
+  o.target_side = !casting_only;
+  std::filesystem::create_directories(out);
+  if (vtp) std::filesystem::create_directories(out + "/vtp");
+  auto last_print = std::chrono::steady_clock::now();
+  o.progress = [&](std::size_t done, std::size_t all) {
+    const auto now = std::chrono::steady_clock::now();
+    if (quiet || (done != all && now - last_print < std::chrono::milliseconds(500))) return;
+    last_print = now;
+    std::fprintf(stderr, "\rjoint-mechanics: frame %zu / %zu", done, all);
+    if (done == all) std::fprintf(stderr, "\n");
+  };
+  std::vector<std::string> pvd;  // DataSet lines
+  const os::JointMechanics jm = os::joint_mechanics(
+      model, motion, o, [&](std::size_t k, std::size_t c, const os::ContactFrame& f) {
+        if (!vtp) return;
+        (void)c;
+        const os::ContactDefinition& def = *f.definition;
+        char name[512];
+        std::snprintf(name, sizeof name, "vtp/%s_%s_%05zu.vtp", def.force.c_str(),
+                      def.casting_mesh.c_str(), k);
+        write_placed_vtp(out + "/" + name, def.casting, f.casting_in_ground, *f.casting);
+        pvd.push_back(std::to_string(k) + " " + name);
+        if (f.target) {
+          std::snprintf(name, sizeof name, "vtp/%s_%s_%05zu.vtp", def.force.c_str(),
+                        def.target_mesh.c_str(), k);
+          write_placed_vtp(out + "/" + name, def.target, f.target_in_ground, *f.target);
+          pvd.push_back(std::to_string(k) + " " + name);
+        }
+      });
+  os::write_table(out + "/joint_mechanics.sto", jm, false);
+  os::write_table(out + "/joint_mechanics.csv", jm, true);
+  if (vtp) {
+    std::ofstream p(out + "/joint_mechanics.pvd");
+    p << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+    std::map<std::size_t, int> part;
+    for (const std::string& line : pvd) {
+      const std::size_t k = std::stoul(line.substr(0, line.find(' ')));
+      p << "<DataSet timestep=\"" << jm.time[k] << "\" part=\"" << part[k]++ << "\" file=\""
+        << line.substr(line.find(' ') + 1) << "\"/>\n";
+    }
+    p << "</Collection>\n</VTKFile>\n";
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!quiet) {
+    std::printf("%s: %zu frames of %s, %zu contacts%s\n", model_path.c_str(), jm.time.size(),
+                motion_path.c_str(), jm.contacts.size(),
+                jm.target_side ? " (casting and target sides)" : " (casting side)");
+    for (const auto& s : jm.contacts) {
+      double fmax = 0, amax = 0, pmax = 0;
+      std::size_t kmax = 0;
+      for (std::size_t k = 0; k < s.casting.size(); ++k) {
+        const double f = s.casting[k].contact_force.norm();
+        if (f > fmax) fmax = f, kmax = k;
+        amax = std::max(amax, s.casting[k].contact_area);
+        pmax = std::max(pmax, s.casting[k].max_pressure);
+      }
+      std::printf(
+          "  %s (%s on %s): peak |force| %.1f N at time %.4g, largest area %.1f mm^2, "
+          "max pressure %.3g MPa\n",
+          s.definition.force.c_str(), s.definition.casting_mesh.c_str(),
+          s.definition.target_mesh.c_str(), fmax, jm.time.empty() ? 0.0 : jm.time[kmax], amax * 1e6,
+          pmax * 1e-6);
+    }
+    for (const std::string& w : jm.warnings) std::printf("  warning: %s\n", w.c_str());
+    for (const std::string& u : model.unsupported) std::printf("  not read: %s\n", u.c_str());
+    std::printf("wrote %s/joint_mechanics.sto and .csv%s; %.3f s for the frames, %.3f s in all\n",
+                out.c_str(), vtp ? ", vtp/ and joint_mechanics.pvd" : "", jm.seconds, total);
+  }
+  return 0;
+}
+
+}  // namespace cli_jm

@@ -1,0 +1,403 @@
+#pragma once
+/// Joint mechanics of an OpenSim model along a motion, in OpenSim JAM's conventions: for every
+/// frame of a .mot/.sto table, the model posed by its coordinates, every
+/// Smith2018ArticularContactForce evaluated with the model's settings (the temporal-coherence cache
+/// carried along the motion), and per contact and mesh the statistics
+/// Smith2018ArticularContactForce reports (computeContactStats), total and in its six regions,
+/// under its ForceReporter column names.
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "../contact/evaluate.hpp"
+#include "contact.hpp"
+#include "kinematics.hpp"
+#include "table.hpp"
+
+namespace raycontact::opensim {
+
+/// One mesh's contact statistics, as Smith2018ArticularContactForce::computeContactStats defines
+/// them, in the mesh's own frame (its file's coordinates), SI units. Proximity is the overlap depth
+/// of a face whose ray hit the other mesh inside [min_proximity, max_proximity], else 0; contacting
+/// faces are those with pressure > 0.
+struct JamStats {
+  double contact_area = 0;                 // sum of the contacting faces' areas (m^2)
+  double mean_proximity = 0;               // sum of proximities / contacting faces (m)
+  double max_proximity = 0;                // max |proximity| (m)
+  Vec3 center_of_proximity{-1, -1, -1};    // sum(prox A c) / sum(prox A); -1s when that is 0
+  double mean_pressure = 0;                // sum p / contacting faces: per face (Pa)
+  double max_pressure = 0;                 // (Pa)
+  Vec3 center_of_pressure{-1, -1, -1};     // sum(p A c) / sum(p A); -1s when either sum is 0
+  Vec3 contact_force = Vec3::Zero();       // sum -p A n: on this mesh's body (N)
+  Vec3 contact_moment = Vec3::Zero();      // sum c x (-p A n): about the mesh frame's origin (N m)
+  double mean_pressure_area_weighted = 0;  // sum pA / sum A over contacting faces (not in JAM)
+};
+
+/// The statistics of the faces `faces` (nullptr: all) of `mesh` from per-face proximity and
+/// pressure (ContactFields::depth and ::pressure).
+inline JamStats jam_stats(const TriangleMesh<double>& mesh, const std::vector<double>& proximity,
+                          const std::vector<double>& pressure,
+                          const std::vector<std::uint32_t>* faces = nullptr) {
+  JamStats s;
+  const std::size_t n = faces ? faces->size() : mesh.face_count();
+  std::size_t contacting = 0;
+  double sum_p = 0, sum_prox = 0, den_prox = 0, den_p = 0;
+  Vec3 num_prox = Vec3::Zero(), num_p = Vec3::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t f = faces ? (*faces)[k] : k;
+    const double p = pressure[f], d = proximity[f], a = mesh.areas()[f];
+    const auto& c3 = mesh.centroids()[f];
+    const auto& n3 = mesh.normals()[f];
+    const Vec3 c(c3.x, c3.y, c3.z), nn(n3.x, n3.y, n3.z);
+    if (p > 0) ++contacting, s.contact_area += a;
+    sum_p += p;
+    sum_prox += d;
+    s.max_pressure = std::max(s.max_pressure, std::abs(p));
+    s.max_proximity = std::max(s.max_proximity, std::abs(d));
+    den_prox += d * a;
+    num_prox += d * a * c;
+    den_p += p * a;
+    num_p += p * a * c;
+    const Vec3 force = -p * a * nn;
+    s.contact_force += force;
+    s.contact_moment += c.cross(force);
+  }
+  if (contacting > 0) {
+    s.mean_pressure = sum_p / double(contacting);
+    s.mean_proximity = sum_prox / double(contacting);
+  }
+  if (den_prox != 0) s.center_of_proximity = num_prox / den_prox;
+  // JAM tests sum(prox A) here too; sum(p A) = 0 with proximities (gaps, min_proximity < 0)
+  // would be 0 / 0 there: -1s here, never NaN.
+  if (den_prox != 0 && den_p != 0) s.center_of_pressure = num_p / den_p;
+  if (s.contact_area > 0) s.mean_pressure_area_weighted = den_p / s.contact_area;
+  return s;
+}
+
+/// OpenSim JAM's six regions of a contact mesh (Smith2018ContactMesh): face f is in region 2j when
+/// coordinate j (x, y, z) of its centre is < 0, else in 2j + 1; every face is in three regions.
+inline std::array<std::vector<std::uint32_t>, 6> jam_regions(const TriangleMesh<double>& mesh) {
+  std::array<std::vector<std::uint32_t>, 6> r;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    for (int j = 0; j < 3; ++j)
+      r[std::size_t(2 * j + (mesh.centroids()[f][j] < 0 ? 0 : 1))].push_back(std::uint32_t(f));
+  return r;
+}
+
+/// Which table column drives each model coordinate.
+struct MotionColumns {
+  std::vector<std::size_t> column;     // per model coordinate: its column, or Table::npos
+  std::vector<std::string> defaulted;  // coordinates with no column (held at their defaults)
+  std::vector<std::string> ignored;    // columns that name no coordinate value
+};
+
+/// Matches the table's columns to the model's coordinates: by coordinate name (inverse
+/// kinematics) or by state path `/jointset/JOINT/COORDINATE/value` (forward simulations; speeds
+/// and other states are ignored). Throws Error when no column names a coordinate.
+inline MotionColumns match_motion(const Model& m, const Table& t) {
+  MotionColumns mc;
+  mc.column.assign(m.coordinates.size(), Table::npos);
+  for (std::size_t c = 1; c < t.columns.size(); ++c) {
+    std::string name = t.columns[c];
+    const std::string suffix = "/value";
+    if (name.size() > suffix.size() && name[0] == '/' &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      name = name.substr(0, name.size() - suffix.size());
+      name = name.substr(name.rfind('/') + 1);
+    } else if (name[0] == '/') {
+      mc.ignored.push_back(t.columns[c]);
+      continue;
+    }
+    const int q = m.coordinate(name);
+    if (q < 0) {
+      mc.ignored.push_back(t.columns[c]);
+      continue;
+    }
+    if (mc.column[std::size_t(q)] != Table::npos)
+      throw Error(t.path + ": coordinate " + name + " has two columns ('" +
+                  t.columns[mc.column[std::size_t(q)]] + "' and '" + t.columns[c] + "')");
+    mc.column[std::size_t(q)] = c;
+  }
+  std::size_t matched = 0;
+  for (std::size_t q = 0; q < m.coordinates.size(); ++q) {
+    if (mc.column[q] != Table::npos)
+      ++matched;
+    else
+      mc.defaulted.push_back(m.coordinates[q].name);
+  }
+  if (matched == 0)
+    throw Error(t.path + ": no column names a coordinate of " + m.path +
+                " (expected coordinate names, e.g. '" +
+                (m.coordinates.empty() ? std::string("knee_flex_r") : m.coordinates[0].name) +
+                "', or state paths such as '/jointset/knee_r/knee_flex_r/value')");
+  return mc;
+}
+
+/// The model's coordinates at table row `row` (radians for rotational coordinates when the
+/// header says inDegrees=yes; defaults where there is no column).
+inline std::vector<double> coordinates_at(const Model& m, const Table& t, const MotionColumns& mc,
+                                          std::size_t row) {
+  std::vector<double> q = m.default_coordinates();
+  for (std::size_t c = 0; c < q.size(); ++c) {
+    if (mc.column[c] == Table::npos) continue;
+    const double v = t.rows[row][mc.column[c]];
+    q[c] = t.in_degrees && m.coordinates[c].rotational ? v * 3.14159265358979323846 / 180 : v;
+  }
+  return q;
+}
+
+/// A mesh frame's pose in ground at body poses `x`.
+inline Pose mesh_in_ground(const Model& m, const std::vector<Pose>& x, int frame,
+                           const Pose& mesh_pose) {
+  const Frame& f = m.frames[std::size_t(frame)];
+  return x[std::size_t(f.body)] * f.pose * mesh_pose;
+}
+
+struct JointMechanicsOptions {
+  std::vector<std::string> contacts;  // contact forces to evaluate; empty: all of the model's
+  std::size_t first = 0, last = std::numeric_limits<std::size_t>::max(), step = 1;  // rows
+  bool target_side = true;  // also the target mesh's statistics (swapped pair, JAM's flip_meshes)
+  /// Called after every frame with (frames done, frames in all).
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+/// Per-face results of one contact at one frame (for pressure maps): the casting side, and the
+/// target side when computed; poses of both mesh frames in ground.
+struct ContactFrame {
+  const ContactDefinition* definition = nullptr;
+  const ContactFields<double>* casting = nullptr;
+  const ContactFields<double>* target = nullptr;
+  Pose casting_in_ground, target_in_ground;
+};
+
+struct ContactSeries {
+  ContactDefinition definition;
+  std::vector<JamStats> casting, target;  // per frame
+  std::vector<std::array<JamStats, 6>> casting_regional, target_regional;
+};
+
+struct JointMechanics {
+  std::vector<double> time;
+  std::vector<std::size_t> row;  // the motion's row of each frame
+  std::vector<ContactSeries> contacts;
+  bool target_side = true;
+  std::vector<std::string> warnings;  // coordinates held at defaults, out of range, thickness
+  double seconds = 0;                 // wall time of the frames (poses, evaluations, statistics)
+};
+
+/// Evaluates the model's contacts along the motion. `on_frame` (may be empty) gets each frame's
+/// per-face results, e.g. to write pressure maps. Throws Error for a model without contact forces,
+/// an unknown contact name, a missing mesh file, a motion whose columns match no coordinate, an
+/// empty frame range, or a frame whose pose is not rigid; coordinates outside their ranges are
+/// counted in `warnings`.
+inline JointMechanics joint_mechanics(
+    const Model& m, const Table& motion, const JointMechanicsOptions& opt = {},
+    const std::function<void(std::size_t frame, std::size_t contact, const ContactFrame&)>&
+        on_frame = {}) {
+  if (m.contact_forces.empty())
+    throw Error(m.path + ": the model has no Smith2018ArticularContactForce");
+  if (opt.step == 0) throw Error("joint mechanics: the frame step must be at least 1");
+  JointMechanics out;
+  out.target_side = opt.target_side;
+  const MotionColumns mc = match_motion(m, motion);
+  for (const std::string& c : mc.defaulted)
+    out.warnings.push_back("coordinate " + c + " is not in the motion: held at its default");
+  std::vector<std::string> names = opt.contacts;
+  if (names.empty())
+    for (const ContactForce& c : m.contact_forces) names.push_back(c.name);
+  struct Work {
+    ContactPair<double> pair, swapped;
+    std::array<std::vector<std::uint32_t>, 6> casting_regions, target_regions;
+    ContactCache cache, swapped_cache;
+    ContactFields<double> fields, swapped_fields;
+  };
+  std::vector<Work> work;
+  for (const std::string& n : names) {
+    ContactSeries s;
+    s.definition = contact_definition(m, n);
+    for (const std::string& note : s.definition.notes) out.warnings.push_back(note);
+    Work w{pair_of(s.definition),
+           opt.target_side ? pair_of(s.definition, true) : ContactPair<double>{},
+           jam_regions(s.definition.casting),
+           jam_regions(s.definition.target),
+           {},
+           {},
+           {},
+           {}};
+    work.push_back(std::move(w));
+    out.contacts.push_back(std::move(s));
+  }
+  const std::size_t last = std::min(opt.last, motion.rows.size() - 1);
+  if (opt.first > last)
+    throw Error(motion.path + ": frame range starts at row " + std::to_string(opt.first) +
+                " but the motion has " + std::to_string(motion.rows.size()) + " rows");
+  for (std::size_t r = opt.first; r <= last; r += opt.step) out.row.push_back(r);
+  std::vector<std::size_t> outside(m.coordinates.size(), 0);
+  std::vector<double> excess(m.coordinates.size(), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < out.row.size(); ++k) {
+    const std::size_t r = out.row[k];
+    out.time.push_back(motion.rows[r][0]);
+    const std::vector<double> q = coordinates_at(m, motion, mc, r);
+    for (std::size_t c = 0; c < q.size(); ++c) {
+      const Coordinate& co = m.coordinates[c];
+      const double e = std::max(co.min - q[c], q[c] - co.max);
+      if (mc.column[c] != Table::npos && e > 1e-9 * std::max(1.0, std::abs(q[c])))
+        ++outside[c], excess[c] = std::max(excess[c], e);
+    }
+    const std::vector<Pose> x = body_poses(m, q);
+    for (std::size_t i = 0; i < work.size(); ++i) {
+      Work& w = work[i];
+      ContactSeries& s = out.contacts[i];
+      const ContactDefinition& d = s.definition;
+      ContactFrame cf;
+      cf.definition = &d;
+      cf.casting_in_ground = mesh_in_ground(m, x, d.casting_frame, d.casting_pose);
+      cf.target_in_ground = mesh_in_ground(m, x, d.target_frame, d.target_pose);
+      const Pose pose = cf.target_in_ground.inverse() * cf.casting_in_ground;
+      try {
+        check_pose(pose, "pose");
+      } catch (const Error& e) {
+        throw Error(motion.path + ": row " + std::to_string(r) + " (time " +
+                    std::to_string(motion.rows[r][0]) + "): " + d.force + ": " + e.what() +
+                    " (the model's joints do not give a rigid transform here)");
+      }
+      (void)evaluate(w.pair, pose, w.fields, &w.cache);
+      s.casting.push_back(jam_stats(d.casting, w.fields.depth, w.fields.pressure));
+      std::array<JamStats, 6> reg;
+      for (int j = 0; j < 6; ++j)
+        reg[std::size_t(j)] = jam_stats(d.casting, w.fields.depth, w.fields.pressure,
+                                        &w.casting_regions[std::size_t(j)]);
+      s.casting_regional.push_back(reg);
+      cf.casting = &w.fields;
+      if (opt.target_side) {
+        (void)evaluate(w.swapped, Pose(pose.inverse()), w.swapped_fields, &w.swapped_cache);
+        s.target.push_back(jam_stats(d.target, w.swapped_fields.depth, w.swapped_fields.pressure));
+        for (int j = 0; j < 6; ++j)
+          reg[std::size_t(j)] =
+              jam_stats(d.target, w.swapped_fields.depth, w.swapped_fields.pressure,
+                        &w.target_regions[std::size_t(j)]);
+        s.target_regional.push_back(reg);
+        cf.target = &w.swapped_fields;
+      }
+      if (on_frame) on_frame(k, i, cf);
+    }
+    if (opt.progress) opt.progress(k + 1, out.row.size());
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (std::size_t c = 0; c < outside.size(); ++c)
+    if (outside[c])
+      out.warnings.push_back("coordinate " + m.coordinates[c].name + ": " +
+                             std::to_string(outside[c]) + " frames outside its range [" +
+                             std::to_string(m.coordinates[c].min) + ", " +
+                             std::to_string(m.coordinates[c].max) + "] (largest excess " +
+                             std::to_string(excess[c]) + ")");
+  return out;
+}
+
+namespace detail {
+inline void jam_labels(const std::string& prefix, std::vector<std::string>& out) {
+  const std::string t = prefix + ".total.";
+  for (const char* s : {"contact_area", "mean_proximity", "max_proximity"}) out.push_back(t + s);
+  for (const char* s : {"center_of_proximity"})
+    for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + s + a);
+  for (const char* s : {"mean_pressure", "max_pressure"}) out.push_back(t + s);
+  for (const char* s : {"center_of_pressure", "contact_force", "contact_moment"})
+    for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + s + a);
+  const std::string g = prefix + ".regional.";
+  for (const char* s : {"contact_area", "mean_proximity", "max_proximity"})
+    for (int i = 0; i < 6; ++i) out.push_back(g + s + "_" + std::to_string(i));
+  for (const char* s : {"center_of_proximity"})
+    for (int i = 0; i < 6; ++i)
+      for (const char* a : {"_x", "_y", "_z"}) out.push_back(g + s + "_" + std::to_string(i) + a);
+  for (const char* s : {"mean_pressure", "max_pressure"})
+    for (int i = 0; i < 6; ++i) out.push_back(g + s + "_" + std::to_string(i));
+  for (const char* s : {"center_of_pressure", "contact_force", "contact_moment"})
+    for (int i = 0; i < 6; ++i)
+      for (const char* a : {"_x", "_y", "_z"}) out.push_back(g + s + "_" + std::to_string(i) + a);
+}
+inline void jam_values(const JamStats& tot, const std::array<JamStats, 6>& reg,
+                       std::vector<double>& out) {
+  auto v3 = [&](const Vec3& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
+  out.insert(out.end(), {tot.contact_area, tot.mean_proximity, tot.max_proximity});
+  v3(tot.center_of_proximity);
+  out.insert(out.end(), {tot.mean_pressure, tot.max_pressure});
+  v3(tot.center_of_pressure);
+  v3(tot.contact_force);
+  v3(tot.contact_moment);
+  for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].contact_area);
+  for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].mean_proximity);
+  for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].max_proximity);
+  for (int i = 0; i < 6; ++i) v3(reg[std::size_t(i)].center_of_proximity);
+  for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].mean_pressure);
+  for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].max_pressure);
+  for (int i = 0; i < 6; ++i) v3(reg[std::size_t(i)].center_of_pressure);
+  for (int i = 0; i < 6; ++i) v3(reg[std::size_t(i)].contact_force);
+  for (int i = 0; i < 6; ++i) v3(reg[std::size_t(i)].contact_moment);
+}
+}  // namespace detail
+
+/// Column names of the result table: "time", then per contact the ForceReporter's labels of
+/// Smith2018ArticularContactForce (FORCE.CASTING_MESH.total.*, .regional.*_0.._5, then the same
+/// for the target mesh when computed), then the area-weighted mean pressures that JAM does not
+/// report (FORCE.MESH.total.mean_pressure_area_weighted).
+inline std::vector<std::string> column_labels(const JointMechanics& jm) {
+  std::vector<std::string> out{"time"};
+  for (const ContactSeries& s : jm.contacts) {
+    detail::jam_labels(s.definition.force + "." + s.definition.casting_mesh, out);
+    if (jm.target_side)
+      detail::jam_labels(s.definition.force + "." + s.definition.target_mesh, out);
+  }
+  for (const ContactSeries& s : jm.contacts) {
+    out.push_back(s.definition.force + "." + s.definition.casting_mesh +
+                  ".total.mean_pressure_area_weighted");
+    if (jm.target_side)
+      out.push_back(s.definition.force + "." + s.definition.target_mesh +
+                    ".total.mean_pressure_area_weighted");
+  }
+  return out;
+}
+
+/// Row `k` of the result table, in the order of column_labels.
+inline std::vector<double> table_row(const JointMechanics& jm, std::size_t k) {
+  std::vector<double> out{jm.time[k]};
+  for (const ContactSeries& s : jm.contacts) {
+    detail::jam_values(s.casting[k], s.casting_regional[k], out);
+    if (jm.target_side) detail::jam_values(s.target[k], s.target_regional[k], out);
+  }
+  for (const ContactSeries& s : jm.contacts) {
+    out.push_back(s.casting[k].mean_pressure_area_weighted);
+    if (jm.target_side) out.push_back(s.target[k].mean_pressure_area_weighted);
+  }
+  return out;
+}
+
+/// Writes the result as an OpenSim storage file (.sto, tab-separated, SI units, inDegrees=no) and,
+/// with `csv`, as comma-separated values with the same header.
+inline void write_table(const std::string& path, const JointMechanics& jm, bool csv) {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  const std::vector<std::string> labels = column_labels(jm);
+  const char sep = csv ? ',' : '\t';
+  if (!csv)
+    out << "joint_mechanics\nversion=1\nnRows=" << jm.time.size() << "\nnColumns=" << labels.size()
+        << "\ninDegrees=no\nendheader\n";
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    out << (i ? std::string(1, sep) : "") << labels[i];
+  out << '\n' << std::setprecision(10);
+  for (std::size_t k = 0; k < jm.time.size(); ++k) {
+    const std::vector<double> row = table_row(jm, k);
+    for (std::size_t i = 0; i < row.size(); ++i) out << (i ? std::string(1, sep) : "") << row[i];
+    out << '\n';
+  }
+  if (!out) throw Error(path + ": write failed");
+}
+
+}  // namespace raycontact::opensim
