@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <raycontact/mesh/vtp.hpp>
 #include <raycontact/opensim.hpp>
 
@@ -63,9 +65,10 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   std::filesystem::create_directories(out);
   if (vtp) std::filesystem::create_directories(out + "/vtp");
   auto last_print = std::chrono::steady_clock::now();
+  const bool tty = isatty(2) != 0;  // progress on a terminal only (logs stay clean)
   o.progress = [&](std::size_t done, std::size_t all) {
     const auto now = std::chrono::steady_clock::now();
-    if (quiet || (done != all && now - last_print < std::chrono::milliseconds(500))) return;
+    if (quiet || !tty || (done != all && now - last_print < std::chrono::milliseconds(500))) return;
     last_print = now;
     std::fprintf(stderr, "\rjoint-mechanics: frame %zu / %zu", done, all);
     if (done == all) std::fprintf(stderr, "\n");

@@ -179,6 +179,7 @@ int main(int argc, char** argv) {
     sopt.analytic_stiffness = !o.fd_stiffness;
     const gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
     gait::write_csv(o.out + "/gait.csv", model, cycle);
+    if (!o.real_knee.empty()) gait::write_coordinates_sto(o.out + "/coordinates.sto", model, cycle);
     gait::write_outline(o.out + "/plateau_outline.csv", model);
     if (o.vtp) gait::write_pvd(o.out + "/knee.pvd", cycle);
 

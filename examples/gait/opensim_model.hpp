@@ -122,53 +122,40 @@ inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::Triang
   return out;
 }
 
-/// The contact pair of a Smith2018ArticularContactForce (ContactDefinition::model), or the paper's
-/// settings on the same meshes (log law, E = 5 MPa, nu = 0.45, thickness from rays to the bone,
-/// window -2..8 mm). Meshes are in their bodies' frames (location and orientation applied).
-/// `compartments`: two regions, medial z < 0 and lateral (casting frame), else one.
+/// The contact pair of a Smith2018ArticularContactForce (ContactDefinition::model: the library's
+/// os::contact_definition), or the paper's settings on the same meshes (log law, E = 5 MPa,
+/// nu = 0.45, thickness from rays to the bone, window -2..8 mm). Meshes are in their bodies'
+/// frames (location and orientation applied). `compartments`: two regions, medial z < 0 and
+/// lateral (casting frame), else one.
 inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std::string& force,
                                                        ContactDefinition def, bool compartments,
                                                        std::string& description) {
   const os::Model& om = leg.model;
-  const int fi = om.contact_force(force);
-  if (fi < 0) throw raycontact::Error(om.path + ": no Smith2018ArticularContactForce " + force);
-  const os::ContactForce& cf = om.contact_forces[std::size_t(fi)];
-  auto load = [&](const os::ContactMesh& cm, const std::string& file) {
-    auto mesh = raycontact::read_stl<double>(om.resolve_file(file));
-    mesh.transform(cm.pose.linear(), cm.pose.translation());
-    return mesh;
-  };
-  const os::ContactMesh& cc = om.contact_meshes[std::size_t(cf.casting)];
-  const os::ContactMesh& tc = om.contact_meshes[std::size_t(cf.target)];
-  const auto casting = load(cc, cc.mesh_file), target = load(tc, tc.mesh_file);
-  auto thickness = [&](const os::ContactMesh& cm, const raycontact::TriangleMesh<double>& mesh,
-                       bool variable) {
-    if (!variable) return std::vector<double>(mesh.face_count(), cm.thickness);
-    if (cm.mesh_back_file.empty())
-      throw raycontact::Error(om.path + ": " + cm.name +
-                              " uses variable thickness without a mesh_back_file");
-    auto t = raycontact::bone_ray_thickness(raycontact::seq, mesh, load(cm, cm.mesh_back_file))
-                 .thickness;
-    if (def == ContactDefinition::model)
-      for (double& h : t) h = std::clamp(h, cm.min_thickness, cm.max_thickness);
-    return t;
-  };
-  raycontact::ContactConfig<double> cfg;
-  raycontact::Layer<double> lc, lt;
+  os::ContactDefinition d = os::contact_definition(om, force);
   const bool model = def == ContactDefinition::model;
-  if (model) {
-    cfg.law = cf.linear ? raycontact::PressureLaw::linear : raycontact::PressureLaw::logarithmic;
-    cfg.layers = cf.lumped ? raycontact::LayerModel::lumped : raycontact::LayerModel::two_layer;
-    cfg.min_proximity = cf.min_proximity;
-    cfg.max_proximity = cf.max_proximity;
-    lc = {cc.elastic_modulus, cc.poissons_ratio, cc.thickness};
-    lt = {tc.elastic_modulus, tc.poissons_ratio, tc.thickness};
-  } else {
-    cfg = gait_contact_config();
-    lc = lt = gait_layer();
+  if (!model) {  // the paper's: thickness from rays to the bone, whatever the model says
+    d.config = gait_contact_config();
+    d.casting_layer = d.target_layer = gait_layer();
+    const os::ContactForce& cf = om.contact_forces[std::size_t(om.contact_force(force))];
+    auto bone = [&](int mesh, const raycontact::TriangleMesh<double>& cartilage) {
+      const os::ContactMesh& cm = om.contact_meshes[std::size_t(mesh)];
+      if (cm.mesh_back_file.empty())
+        throw raycontact::Error(om.path + ": " + cm.name + " has no mesh_back_file");
+      return raycontact::bone_ray_thickness(
+                 raycontact::seq, cartilage,
+                 os::detail::load_contact_mesh(om, cm, cm.mesh_back_file))
+          .thickness;
+    };
+    d.casting_thickness = bone(cf.casting, d.casting);
+    d.target_thickness = bone(cf.target, d.target);
   }
-  const bool var_c = model ? cc.use_variable_thickness : true;
-  const bool var_t = model ? tc.use_variable_thickness : true;
+  d.casting.transform(d.casting_pose.linear(), d.casting_pose.translation());
+  d.target.transform(d.target_pose.linear(), d.target_pose.translation());
+  const os::ContactMesh& cc = om.contact_meshes[std::size_t(
+      om.contact_forces[std::size_t(om.contact_force(force))].casting)];
+  const raycontact::ContactConfig<double>& cfg = d.config;
+  const raycontact::Layer<double>& lc = d.casting_layer;
+  const raycontact::Layer<double>& lt = d.target_layer;
   char th[32], buf[256];
   std::snprintf(th, sizeof th, "%.3g mm", lc.thickness * 1e3);
   std::snprintf(
@@ -177,15 +164,17 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
       force.c_str(), cfg.law == raycontact::PressureLaw::linear ? "linear" : "logarithmic",
       cfg.layers == raycontact::LayerModel::lumped ? "lumped" : "two layers",
       lc.youngs_modulus * 1e-6, lt.youngs_modulus * 1e-6, lc.poissons_ratio,
-      var_c ? "from rays to the bone" : th, cfg.min_proximity * 1e3, cfg.max_proximity * 1e3);
+      !model || cc.use_variable_thickness ? "from rays to the bone" : th, cfg.min_proximity * 1e3,
+      cfg.max_proximity * 1e3);
   description = buf;
   std::vector<std::int32_t> region;
   if (compartments)
-    for (const auto& c : casting.centroids()) region.push_back(c.z < 0 ? 0 : 1);
-  raycontact::PairFaceData<double> data{thickness(cc, casting, var_c), thickness(tc, target, var_t),
-                                        std::move(region), compartments ? 2 : 1};
-  return raycontact::make_contact_pair(raycontact::seq, casting, target, lc, lt, cfg,
-                                       std::move(data));
+    for (const auto& c : d.casting.centroids()) region.push_back(c.z < 0 ? 0 : 1);
+  raycontact::PairFaceData<double> data{std::move(d.casting_thickness),
+                                        std::move(d.target_thickness), std::move(region),
+                                        compartments ? 2 : 1};
+  return raycontact::make_contact_pair(raycontact::seq, std::move(d.casting), std::move(d.target),
+                                       lc, lt, cfg, std::move(data));
 }
 
 /// The Lenhart 2015 knee of a Leg (data/lenhart2015/lenhart2015.osim). TF regions: medial z < 0

@@ -266,6 +266,27 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
   if (!out) throw raycontact::Error(path + ": write failed");
 }
 
+/// The solved knee and patellofemoral coordinates as an OpenSim storage file (time = % of the
+/// cycle, angles in degrees, translations in m, the model's coordinate names): the motion that
+/// `raycontact joint-mechanics lenhart2015.osim coordinates.sto` takes (real knee).
+inline void write_coordinates_sto(const std::string& path, const Model& m, const CycleResult& c) {
+  std::ofstream out(path);
+  if (!out) throw raycontact::Error(path + ": cannot open for writing");
+  out << "coordinates\nversion=1\nnRows=" << c.frames.size()
+      << "\nnColumns=13\ninDegrees=yes\n(time is the % of the gait cycle)\nendheader\ntime";
+  for (const auto& n : m.coordinate_names) out << '\t' << n;
+  out << '\n' << std::setprecision(12);
+  for (const auto& f : c.frames) {
+    out << f.input.percent;
+    for (int k = 0; k < 3; ++k) out << '\t' << f.q.tf[k] / kDeg;
+    for (int k = 3; k < 6; ++k) out << '\t' << f.q.tf[k];
+    for (int k = 0; k < 3; ++k) out << '\t' << f.q.pf[k] / kDeg;
+    for (int k = 3; k < 6; ++k) out << '\t' << f.q.pf[k] + m.patella_offset[k - 3];
+    out << '\n';
+  }
+  if (!out) throw raycontact::Error(path + ": write failed");
+}
+
 inline void write_outline(const std::string& path, const Model& m) {
   std::ofstream out(path);
   if (!out) throw raycontact::Error(path + ": cannot open for writing");

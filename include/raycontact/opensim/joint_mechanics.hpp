@@ -207,8 +207,12 @@ inline JointMechanics joint_mechanics(
   JointMechanics out;
   out.target_side = opt.target_side;
   const MotionColumns mc = match_motion(m, motion);
-  for (const std::string& c : mc.defaulted)
-    out.warnings.push_back("coordinate " + c + " is not in the motion: held at its default");
+  if (!mc.defaulted.empty()) {
+    std::string list;
+    for (const std::string& c : mc.defaulted) list += (list.empty() ? "" : ", ") + c;
+    out.warnings.push_back(std::to_string(mc.defaulted.size()) +
+                           " coordinates not in the motion, held at their defaults: " + list);
+  }
   std::vector<std::string> names = opt.contacts;
   if (names.empty())
     for (const ContactForce& c : m.contact_forces) names.push_back(c.name);

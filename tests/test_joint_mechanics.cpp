@@ -1,0 +1,328 @@
+// Module opensim: joint mechanics along a motion (opensim/joint_mechanics.hpp) against poses built
+// by hand from the Lenhart knee's joint definition, and its bad inputs.
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <doctest/doctest.h>
+
+#include <raycontact/opensim.hpp>
+
+#include "helpers.hpp"
+
+namespace os = raycontact::opensim;
+using raycontact::Error;
+
+namespace {
+
+const std::string kDir = RAYCONTACT_KNEE_DIR;
+const std::string kTmp = RAYCONTACT_TEST_TMP;
+constexpr double kPi = 3.14159265358979323846;
+
+const os::Model& lenhart() {
+  static const os::Model m = os::read_model(kDir + "/lenhart2015.osim");
+  return m;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The Lenhart model's text with every mesh file made absolute (so that a modified copy can live
+/// in the test folder).
+std::string model_text() {
+  std::string x = slurp(kDir + "/lenhart2015.osim");
+  for (const char* tag : {"mesh_file", "mesh_back_file"})
+    x = std::regex_replace(x, std::regex(std::string("<") + tag + ">lenhart"),
+                           std::string("<") + tag + ">" + kDir + "/lenhart");
+  return x;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string p = kTmp + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+/// A .sto of knee coordinates: one row per entry of `rows` (flex, add, rot in degrees, tx, ty, tz
+/// in m), written in degrees or radians.
+std::string knee_sto(const std::string& name, const std::vector<std::array<double, 6>>& rows,
+                     bool degrees) {
+  std::ostringstream s;
+  s << "sweep\nversion=1\nnRows=" << rows.size()
+    << "\nnColumns=7\ninDegrees=" << (degrees ? "yes" : "no")
+    << "\nendheader\ntime\tknee_flex_r\tknee_add_r\tknee_rot_r\tknee_tx_r\tknee_ty_r\tknee_tz_r\n";
+  s.precision(17);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    s << 0.01 * double(i);
+    for (int k = 0; k < 6; ++k) {
+      const double v = rows[i][std::size_t(k)];
+      s << '\t' << (k < 3 && !degrees ? v * kPi / 180 : v);
+    }
+    s << '\n';
+  }
+  return write(name, s.str());
+}
+
+/// The knee_r CustomJoint of the Lenhart model by hand: rotation Z (flexion, coefficient -1), then
+/// X (adduction), then Y (rotation), body-fixed; translation along the femur's axes. Both frames
+/// are the bodies themselves and the meshes sit at their bodies' origins.
+os::Pose knee_pose(const std::array<double, 6>& q) {
+  const double d = kPi / 180;
+  os::Pose x = os::Pose::Identity();
+  x.linear() = (Eigen::AngleAxisd(-q[0] * d, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(q[1] * d, Eigen::Vector3d::UnitX()) *
+                Eigen::AngleAxisd(q[2] * d, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  x.translation() = Eigen::Vector3d(q[3], q[4], q[5]);
+  return x;
+}
+
+/// |a - b| within rel of the larger magnitude (plus a floor for zeros).
+void near(double a, double b, double rel, double floor) {
+  CHECK(std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)) + floor);
+}
+
+void near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rel, double floor) {
+  CHECK((a - b).norm() <= rel * std::max(a.norm(), b.norm()) + floor);
+}
+
+void same_stats(const os::JamStats& a, const os::JamStats& b) {
+  // Poses composed in a different order round differently (1e-16); a face whose depth sits on
+  // the window's edge could flip, so totals are compared to 1e-9, not bit for bit.
+  near(a.contact_area, b.contact_area, 1e-9, 1e-15);
+  near(a.mean_pressure, b.mean_pressure, 1e-9, 1e-6);
+  near(a.max_pressure, b.max_pressure, 1e-9, 1e-6);
+  near(a.mean_proximity, b.mean_proximity, 1e-9, 1e-15);
+  near(a.max_proximity, b.max_proximity, 1e-9, 1e-15);
+  near(a.contact_force, b.contact_force, 1e-9, 1e-9);
+  near(a.contact_moment, b.contact_moment, 1e-9, 1e-12);
+  near(a.center_of_pressure, b.center_of_pressure, 1e-9, 1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("joint mechanics: JAM statistics by hand on a two-face mesh") {
+  // Two unit right triangles in z = 0 with normals +z, one on each side of x = 0.
+  const raycontact::TriangleMesh<double> mesh(
+      {{-1, 0, 0}, {0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, -1, 0}}, {{0, 1, 2}, {1, 3, 2}});
+  const std::vector<double> prox{0.001, 0.0}, p{2e6, 0.0};
+  const os::JamStats s = os::jam_stats(mesh, prox, p);
+  CHECK(s.contact_area == doctest::Approx(0.5));
+  CHECK(s.mean_pressure == doctest::Approx(2e6));
+  CHECK(s.max_proximity == doctest::Approx(0.001));
+  CHECK(s.contact_force.z() == doctest::Approx(-1e6));  // -p A n
+  const Eigen::Vector3d c(-1.0 / 3, 1.0 / 3, 0);        // the first face's centroid
+  CHECK((s.center_of_pressure - c).norm() < 1e-12);
+  CHECK((s.contact_moment - c.cross(Eigen::Vector3d(0, 0, -1e6))).norm() < 1e-6);
+  // Regions: x < 0 is region 0, x >= 0 region 1 (the second face's centroid is at x = +1/3).
+  const auto r = os::jam_regions(mesh);
+  CHECK(r[0] == std::vector<std::uint32_t>{0});
+  CHECK(r[1] == std::vector<std::uint32_t>{1});
+  // No contact: zeros, and JAM's -1 centres (never NaN).
+  const os::JamStats z = os::jam_stats(mesh, {0, 0}, {0, 0});
+  CHECK(z.contact_area == 0);
+  CHECK(z.center_of_pressure == Eigen::Vector3d(-1, -1, -1));
+  CHECK(z.mean_pressure == 0);
+}
+
+TEST_CASE("joint mechanics: a knee sweep equals evaluations at poses built by hand, deg and rad") {
+  const os::Model& m = lenhart();
+  const std::vector<std::array<double, 6>> rows{{0, 0, 0, 0, 0, 0},
+                                                {5, 0.5, -1, 0.0005, -0.0004, 0.0002},
+                                                {20, 1, 2, 0.001, -0.0012, -0.0005},
+                                                {45, -1, 4, 0.002, -0.002, 0.001}};
+  const os::Table deg = os::read_table(knee_sto("sweep_deg.sto", rows, true));
+  const os::Table rad = os::read_table(knee_sto("sweep_rad.sto", rows, false));
+  os::JointMechanicsOptions o;
+  o.contacts = {"tf_contact"};
+  const os::JointMechanics a = os::joint_mechanics(m, deg, o);
+  const os::JointMechanics b = os::joint_mechanics(m, rad, o);
+  REQUIRE(a.time.size() == rows.size());
+  const os::ContactDefinition d = os::contact_definition(m, "tf_contact");
+  const raycontact::ContactPair<double> pair = os::pair_of(d);
+  const raycontact::ContactPair<double> swapped = os::pair_of(d, true);
+  std::size_t in_contact = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const os::Pose x = knee_pose(rows[k]);
+    raycontact::ContactFields<double> f, g;
+    const auto report = raycontact::evaluate(pair, x, f);
+    (void)raycontact::evaluate(swapped, os::Pose(x.inverse()), g);
+    const os::JamStats casting = os::jam_stats(d.casting, f.depth, f.pressure);
+    const os::JamStats target = os::jam_stats(d.target, g.depth, g.pressure);
+    same_stats(a.contacts[0].casting[k], casting);
+    same_stats(a.contacts[0].target[k], target);
+    same_stats(b.contacts[0].casting[k], casting);  // radians: the same motion
+    // Both frames: JAM's casting-frame force, rotated into the femur, is the library's
+    // target-frame force; the target side pushes back with about the same force.
+    near(x.linear() * casting.contact_force, raycontact::to_eigen(report.total.force), 1e-9, 1e-9);
+    if (casting.contact_force.norm() > 100) {
+      ++in_contact;
+      CHECK((x.linear() * casting.contact_force + target.contact_force).norm() <
+            0.2 * casting.contact_force.norm());
+    }
+    for (int j = 0; j < 6; ++j)
+      same_stats(a.contacts[0].casting_regional[k][std::size_t(j)],
+                 os::jam_stats(d.casting, f.depth, f.pressure,
+                               &os::jam_regions(d.casting)[std::size_t(j)]));
+  }
+  CHECK(in_contact >= 2);  // the sweep is not trivially out of contact
+  // The table: ForceReporter labels, one row per frame.
+  const auto labels = os::column_labels(a);
+  CHECK(labels[1] == "tf_contact.tibia_cartilage.total.contact_area");
+  CHECK(labels.size() == 1 + 2 * (17 + 6 * 17) + 2);  // JAM: 17 total + 17 per region, per mesh
+  CHECK(os::table_row(a, 2).size() == labels.size());
+}
+
+TEST_CASE("joint mechanics: the default pose, state-path columns, defaults and ranges") {
+  const os::Model& m = lenhart();
+  // A forward-simulation style table: state paths, values and speeds, radians.
+  const std::string p = write("states.sto",
+                              "states\nversion=1\ninDegrees=no\nendheader\n"
+                              "time\t/jointset/knee_r/knee_flex_r/value\t"
+                              "/jointset/knee_r/knee_flex_r/speed\t/jointset/pf_r/pf_flex_r/value\n"
+                              "0\t0\t0\t0\n0.1\t3.5\t1\t0\n");
+  const os::Table t = os::read_table(p);
+  const os::MotionColumns mc = os::match_motion(m, t);
+  CHECK(mc.column[std::size_t(m.coordinate("knee_flex_r"))] == 1);
+  CHECK(mc.column[std::size_t(m.coordinate("pf_flex_r"))] == 3);
+  CHECK(mc.ignored == std::vector<std::string>{"/jointset/knee_r/knee_flex_r/speed"});
+  const os::JointMechanics jm = os::joint_mechanics(m, t);
+  REQUIRE(jm.contacts.size() == 2);  // tf_contact and pf_contact: every contact of the model
+  // Row 0 is the default pose except knee_flex_r = 0 and pf_flex_r = 0 (the columns' values).
+  std::vector<double> q = m.default_coordinates();
+  q[std::size_t(m.coordinate("knee_flex_r"))] = 0;
+  q[std::size_t(m.coordinate("pf_flex_r"))] = 0;
+  const auto x = os::body_poses(m, q);
+  const os::ContactDefinition d = os::contact_definition(m, "tf_contact");
+  const os::Pose pose = os::mesh_in_ground(m, x, d.target_frame, d.target_pose).inverse() *
+                        os::mesh_in_ground(m, x, d.casting_frame, d.casting_pose);
+  std::array<double, 6> k{};
+  for (int i = 0; i < 6; ++i)
+    k[std::size_t(i)] = q[std::size_t(m.coordinate(std::array<const char*, 6>{
+                            "knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r",
+                            "knee_tz_r"}[i]))] *
+                        (i < 3 ? 180 / kPi : 1);
+  CHECK((pose.matrix() - knee_pose(k).matrix()).cwiseAbs().maxCoeff() < 1e-12);
+  raycontact::ContactFields<double> f;
+  (void)raycontact::evaluate(os::pair_of(d), knee_pose(k), f);
+  same_stats(jm.contacts[0].casting[0], os::jam_stats(d.casting, f.depth, f.pressure));
+  // Row 1 flexes the knee to 3.5 rad: outside knee_flex_r's range, counted.
+  bool warned = false;
+  for (const auto& w : jm.warnings)
+    warned |= w.find("knee_flex_r: 1 frames outside") == 0 ||
+              w.find("coordinate knee_flex_r: 1 frames") == 0;
+  CHECK(warned);
+  // --frames: rows 1..1.
+  os::JointMechanicsOptions o;
+  o.first = 1;
+  o.target_side = false;
+  const os::JointMechanics one = os::joint_mechanics(m, t, o);
+  CHECK(one.time == std::vector<double>{0.1});
+  CHECK(one.contacts[0].target.empty());
+}
+
+TEST_CASE("joint mechanics: variable thickness from the back mesh equals the bone-ray thickness") {
+  std::string x = model_text();
+  const std::size_t at = x.find("<Smith2018ContactMesh name=\"tibia_cartilage\">");
+  REQUIRE(at != std::string::npos);
+  const std::size_t v = x.find("<use_variable_thickness>false", at);
+  x.replace(v, std::string("<use_variable_thickness>false").size(), "<use_variable_thickness>true");
+  const os::Model m = os::read_model(write("variable.osim", x));
+  const os::ContactDefinition d = os::contact_definition(m, "tf_contact");
+  const auto bone = raycontact::read_mesh<double>(kDir + "/lenhart2015-R-tibia-bone.stl");
+  // The CLI's --casting-bone thickness (the library's defaults) where neither clamps...
+  const auto cli = raycontact::bone_ray_thickness(raycontact::seq, d.casting, bone).thickness;
+  const os::ContactMesh& cm = m.contact_meshes[std::size_t(m.contact_forces[0].casting)];
+  std::size_t compared = 0;
+  for (std::size_t f = 0; f < cli.size(); ++f) {
+    const double h = d.casting_thickness[f];
+    CHECK(h >= cm.min_thickness);
+    CHECK(h <= cm.max_thickness);
+    // (3 mm exactly is the CLI's fallback where it found no bone within its 10 mm)
+    if (cli[f] > cm.min_thickness && cli[f] < std::min(cm.max_thickness, 0.008) &&
+        cli[f] != 0.003) {
+      CHECK(h == cli[f]);
+      ++compared;
+    }
+  }
+  CHECK(compared > cli.size() / 2);
+  // ...and the uniform target layer is untouched.
+  for (double h : d.target_thickness) CHECK(h == doctest::Approx(0.003));
+}
+
+TEST_CASE("joint mechanics: bad input gets a clear error or a counted warning") {
+  const os::Model& m = lenhart();
+  const os::Table ok =
+      os::read_table(knee_sto("ok.sto", {{10, 0, 0, 0, 0, 0}, {11, 0, 0, 0, 0, 0}}, true));
+  auto throws_with = [](auto&& f, const std::string& what) {
+    try {
+      f();
+      FAIL("no error; expected one containing '" << what << "'");
+    } catch (const Error& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(what) != std::string::npos);
+    }
+  };
+  // A model without contact forces.
+  {
+    std::string x = model_text();
+    x = std::regex_replace(x,
+                           std::regex("<Smith2018ArticularContactForce name=\"(tf|pf)_contact\">"
+                                      "[\\s\\S]*?</Smith2018ArticularContactForce>"),
+                           "");
+    const os::Model none = os::read_model(write("no_contact.osim", x));
+    throws_with([&] { (void)os::joint_mechanics(none, ok); }, "no Smith2018ArticularContactForce");
+  }
+  // A contact that does not exist: the model's are listed.
+  {
+    os::JointMechanicsOptions o;
+    o.contacts = {"knee_contact"};
+    throws_with([&] { (void)os::joint_mechanics(m, ok, o); }, "tf_contact, pf_contact");
+  }
+  // A missing mesh file.
+  {
+    std::string x = model_text();
+    x = std::regex_replace(x, std::regex("lenhart2015-R-tibia-cartilage.stl"), "missing.stl");
+    const os::Model bad = os::read_model(write("missing_mesh.osim", x));
+    throws_with([&] { (void)os::joint_mechanics(bad, ok); }, "missing.stl");
+  }
+  // A motion whose columns match no coordinate.
+  throws_with(
+      [&] {
+        (void)os::joint_mechanics(
+            m, os::read_table(write("nomatch.sto", "x\nendheader\ntime\tflexion\n0\t1\n1\t2\n")));
+      },
+      "no column names a coordinate");
+  // NaN in a motion: the reader names the line.
+  throws_with(
+      [&] {
+        (void)os::read_table(write("nan.sto", "x\nendheader\ntime\tknee_flex_r\n0\t1\n0.1\tnan\n"));
+      },
+      "nan.sto:5");
+  // A frame where the joints give no rigid transform: a translation function that overflows.
+  {
+    std::string x = model_text();
+    const std::size_t at =
+        x.find("<TransformAxis name=\"translation1\">", x.find("<CustomJoint name=\"knee_r\">"));
+    const std::size_t c = x.find("<coefficients> 1 0</coefficients>", at);
+    REQUIRE(c != std::string::npos);
+    x.replace(c, std::string("<coefficients> 1 0</coefficients>").size(),
+              "<coefficients> 1e308 0</coefficients>");
+    const os::Model bad = os::read_model(write("overflow.osim", x));
+    const os::Table far = os::read_table(
+        write("far.sto", "x\nendheader\ntime\tknee_flex_r\tknee_tx_r\n0\t10\t2\n0.1\t10\t2\n"));
+    throws_with([&] { (void)os::joint_mechanics(bad, far); }, "do not give a rigid transform");
+  }
+  // An empty frame range.
+  {
+    os::JointMechanicsOptions o;
+    o.first = 5;
+    throws_with([&] { (void)os::joint_mechanics(m, ok, o); }, "frame range starts at row 5");
+  }
+}
