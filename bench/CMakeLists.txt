@@ -34,3 +34,11 @@ target_link_libraries(raycontact_bench_core PRIVATE raycontact::raycontact bench
 target_compile_definitions(raycontact_bench_core PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}")
 add_executable(raycontact_bench_density bench_density.cpp benchmark_main.cpp)
 target_link_libraries(raycontact_bench_density PRIVATE raycontact::raycontact benchmark::benchmark raycontact_warnings)
+if(TARGET raycontact_opensim)  # issue 18: joint mechanics of a 1,000-frame motion
+  add_executable(raycontact_bench_joint_mechanics bench_joint_mechanics.cpp benchmark_main.cpp)
+  target_link_libraries(raycontact_bench_joint_mechanics PRIVATE raycontact::opensim
+                        benchmark::benchmark raycontact_warnings)
+  target_compile_definitions(raycontact_bench_joint_mechanics PRIVATE
+                             RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
+                             RAYCONTACT_BENCH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()

@@ -123,6 +123,10 @@ if(RAYCONTACT_BUILD_TESTS)
       add_test(NAME gait_real COMMAND gait --real-knee ${RAYCONTACT_KNEE_DIR} --no-vtp --quiet --out ${gait_real_dir})
       add_test(NAME gait_real_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gait/check_gait.py ${gait_real_dir} --targets real)
       set_tests_properties(gait_real_targets PROPERTIES DEPENDS gait_real)
+      add_test(NAME cli_joint_mechanics COMMAND ${Python3_EXECUTABLE}
+               ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
+               ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)
+      set_tests_properties(cli_joint_mechanics PROPERTIES DEPENDS gait_real)
     endif()
   endif()
 endif()
