@@ -34,6 +34,10 @@ set_target_properties(raycontact_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUT
 target_link_libraries(raycontact_python PRIVATE raycontact::raycontact raycontact_warnings)
 # pybind11's own headers trip -Wshadow/-Wconversion: keep ours on, theirs quiet.
 target_compile_options(raycontact_python PRIVATE -Wno-shadow -Wno-conversion)
+if(TARGET raycontact_opensim)  # joint_mechanics(model, motion)
+  target_link_libraries(raycontact_python PRIVATE raycontact::opensim)
+  target_compile_definitions(raycontact_python PRIVATE RAYCONTACT_PYTHON_OPENSIM)
+endif()
 if(TARGET raycontact_cuda)  # evaluate_many(device="cuda")
   target_link_libraries(raycontact_python PRIVATE raycontact_cuda)
   target_compile_definitions(raycontact_python PRIVATE RAYCONTACT_PYTHON_CUDA)

@@ -18,6 +18,9 @@ eigen = next((d for d in ("/usr/include/eigen3", "/usr/local/include/eigen3") if
 if not os.path.isdir(include) or eigen is None:
     raise SystemExit("raycontact: needs the repository's include/ beside python/ and Eigen 3 (apt-get install libeigen3-dev)")
 
+# joint_mechanics needs pugixml (libpugixml-dev); without it the module is built without it.
+opensim = os.path.exists("/usr/include/pugixml.hpp")
+
 setup(
     name="raycontact",
     version="0.1.0",
@@ -27,6 +30,8 @@ setup(
     package_data={"raycontact": ["_core.pyi", "py.typed"]},
     ext_modules=[Pybind11Extension("raycontact._core", ["src/raycontact_python.cpp"],
                                    include_dirs=[include, eigen], cxx_std=17,
+                                   define_macros=[("RAYCONTACT_PYTHON_OPENSIM", "1")] if opensim else [],
+                                   libraries=["pugixml"] if opensim else [],
                                    extra_compile_args=["-O3"], extra_link_args=["-pthread"])],
     cmdclass={"build_ext": build_ext},
     install_requires=["numpy"],

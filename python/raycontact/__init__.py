@@ -26,12 +26,13 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
-from ._core import Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cuda_status
+from ._core import (Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cuda_status,
+                    opensim_available)
 from . import _core
 
 __all__ = ["Mesh", "Layer", "ContactConfig", "ContactPair", "Cache", "Report", "Summary", "Error",
            "read_mesh", "write_vtp", "synthetic_knee", "diagnose", "SyntheticKnee", "cuda_available",
-           "cuda_status"]
+           "cuda_status", "joint_mechanics", "opensim_available"]
 
 
 def read_mesh(path: str, *, units: str = "m") -> Mesh:
@@ -183,3 +184,37 @@ def diagnose(mesh: Mesh) -> Dict[str, Any]:
     non-manifold, inconsistently oriented) and quality (density per mm^2, edge spread, radius
     ratios), with warnings (e.g. a millimetre file read as metres)."""
     return _core._diagnose(mesh)
+
+
+def joint_mechanics(model: str, motion: str, *, contacts: Optional[List[str]] = None,
+                    frames: Optional[slice] = None, target_side: bool = True) -> Dict[str, Any]:
+    """Every Smith2018ArticularContactForce of an OpenSim model (.osim) along a motion (.sto/.mot:
+    columns named by coordinate, or state paths /jointset/J/C/value; degrees per the header), in
+    OpenSim JAM's conventions, as `raycontact joint-mechanics` computes them.
+
+    Returns a dict: one numpy array per column of the CLI's table, keyed by the ForceReporter
+    label (e.g. "tf_contact.tibia_cartilage.total.contact_force_x", SI units, the mesh's own
+    frame), plus "time"; "rows" (the motion rows used), "warnings" (coordinates held at defaults
+    or out of range, thickness fallbacks) and "seconds". `contacts`: names (default all);
+    `frames`: a slice of motion rows (step >= 1); `target_side`: also the target meshes'
+    statistics (the swapped pair, JAM's flip_meshes). Needs the module built with pugixml
+    (opensim_available())."""
+    if not opensim_available():
+        raise Error("joint_mechanics: this raycontact module was built without pugixml "
+                    "(apt-get install libpugixml-dev and rebuild)")
+    first, last, step = 0, 2**63 - 1, 1
+    if frames is not None:
+        if frames.step is not None and frames.step < 1:
+            raise Error("joint_mechanics: frames needs a step >= 1")
+        first = frames.start or 0
+        last = (frames.stop - 1) if frames.stop is not None else last  # a slice's stop is exclusive
+        step = frames.step or 1
+        if first < 0 or last < first:
+            raise Error(f"joint_mechanics: frames {frames} selects no row")
+    r = _core._joint_mechanics(model, motion, list(contacts or []), first, last, step, target_side)
+    table = r["table"]
+    out: Dict[str, Any] = {name: table[:, i].copy() for i, name in enumerate(r["columns"])}
+    out["rows"] = np.asarray(r["rows"])
+    out["warnings"] = list(r["warnings"])
+    out["seconds"] = r["seconds"]
+    return out

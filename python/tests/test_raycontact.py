@@ -249,3 +249,42 @@ def test_gpu_batch_equals_the_cpu_or_says_why_not(knee):
         pair.evaluate_many(poses, device="cuda", fields=True)
     with pytest.raises(rc.Error, match="device must be"):
         pair.evaluate_many(poses, device="tpu")
+
+
+@pytest.mark.skipif(not rc.opensim_available(), reason="module built without pugixml")
+def test_joint_mechanics_equals_the_cli(tmp_path):
+    # A short knee flexion sweep (degrees), through the Lenhart model's frame graph.
+    sto = tmp_path / "sweep.sto"
+    rows = [(0, 0, 0, 0, 0, 0), (10, 0.5, 1, 0.0005, -0.0004, 0), (30, 1, 2, 0.001, -0.001, 0.0005)]
+    with open(sto, "w") as f:
+        f.write("sweep\nversion=1\ninDegrees=yes\nendheader\n"
+                "time\tknee_flex_r\tknee_add_r\tknee_rot_r\tknee_tx_r\tknee_ty_r\tknee_tz_r\n")
+        for i, r in enumerate(rows):
+            f.write("\t".join(map(repr, (0.1 * i,) + r)) + "\n")
+    model = os.path.join(KNEE, "lenhart2015.osim")
+    jm = rc.joint_mechanics(model, str(sto), contacts=["tf_contact"])
+    assert list(jm["time"]) == pytest.approx([0.0, 0.1, 0.2])
+    fx = jm["tf_contact.tibia_cartilage.total.contact_force_x"]
+    assert fx.shape == (3,)
+    assert np.max(jm["tf_contact.tibia_cartilage.total.contact_area"]) > 1e-5  # in contact
+    assert any("held at their defaults" in w for w in jm["warnings"])
+    cli = os.environ.get("RAYCONTACT_CLI")
+    if cli:
+        out = tmp_path / "cli"
+        subprocess.run([cli, "joint-mechanics", model, str(sto), "--out", str(out), "--quiet",
+                        "--contacts", "tf_contact"], check=True)
+        import csv
+        table = list(csv.DictReader(open(out / "joint_mechanics.csv")))
+        for name in table[0]:
+            got = jm[name]
+            want = np.array([float(r[name]) for r in table])
+            np.testing.assert_allclose(got, want, rtol=1e-8, atol=1e-12, err_msg=name)
+    # frames: a slice of rows; a bad slice is refused.
+    one = rc.joint_mechanics(model, str(sto), contacts=["tf_contact"], frames=slice(1, 2),
+                             target_side=False)
+    assert list(one["rows"]) == [1]
+    assert "tf_contact.femur_cartilage.total.contact_area" not in one
+    with pytest.raises(rc.Error):
+        rc.joint_mechanics(model, str(sto), frames=slice(2, 1))
+    with pytest.raises(rc.Error, match="no Smith2018ArticularContactForce 'nope'"):
+        rc.joint_mechanics(model, str(sto), contacts=["nope"])
