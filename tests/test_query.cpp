@@ -49,7 +49,7 @@ void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh)
         continue;
       }
       leaf_faces += n.count[i];
-      // the lane's blocks hold its triangles, four per block, each face once, found by face_slots
+      // the lane's blocks hold its triangles, four per block, each face once
       std::uint32_t in_blocks = 0;
       for (std::uint32_t b = n.child[i]; in_blocks < n.count[i]; ++b) {
         REQUIRE(b < tree.blocks.size());
@@ -60,13 +60,13 @@ void check_wide_invariants(const WideTree<T>& tree, const TriangleMesh<T>& mesh)
           REQUIRE(blk.face[k] >= 0);
           REQUIRE(std::size_t(blk.face[k]) < mesh.face_count());
           CHECK(seen.insert(blk.face[k]).second);
-          CHECK(tree.face_slots[std::size_t(blk.face[k])] == 4 * b + k);
           const auto& f = mesh.faces()[std::size_t(blk.face[k])];
           const TriangleEdges<T> exact = mesh.triangle(std::size_t(blk.face[k]));
+          const TriangleEdges<T> copy = triangle_of(tree.view(), std::uint32_t(blk.face[k]));
           for (int a = 0; a < 3; ++a) {
-            CHECK(blk.tri[k].v0[a] == exact.v0[a]);  // the exact test's copy
-            CHECK(blk.tri[k].e1[a] == exact.e1[a]);
-            CHECK(blk.tri[k].e2[a] == exact.e2[a]);
+            CHECK(copy.v0[a] == exact.v0[a]);  // the exact test's copy
+            CHECK(copy.e1[a] == exact.e1[a]);
+            CHECK(copy.e2[a] == exact.e2[a]);
             CHECK(blk.v0[a][k] == float(exact.v0[a]));  // the pre-test's float copy
             CHECK(blk.e1[a][k] == float(exact.e1[a]));
             CHECK(blk.e2[a][k] == float(exact.e2[a]));
@@ -88,7 +88,7 @@ void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const 
                               int rays) {
   const Tree<BV> tree = build<BV>(mesh, cfg);
   check_tree_invariants(tree, mesh);
-  const WideTree<T> wide = collapse_to_wide(tree);
+  const WideTree<T> wide = collapse_to_wide(tree, mesh);
   check_wide_invariants(wide, mesh);
   std::vector<Ray<T>> batch;
   std::vector<RayHit<T>> expected;
@@ -174,7 +174,7 @@ TEST_CASE_TEMPLATE("axis-parallel rays through vertices and edges of an axis-ali
         REQUIRE(b.valid());
         CHECK(nearest_hit(obb.view(), ray, T(-1), T(1)).face == b.face);
         CHECK(nearest_hit(aabb.view(), ray, T(-1), T(1)).face == b.face);
-        CHECK(nearest_hit(collapse_to_wide(obb).view(), ray, T(-1), T(1)).face == b.face);
+        CHECK(nearest_hit(collapse_to_wide(obb, plate).view(), ray, T(-1), T(1)).face == b.face);
       }
   }
 }
@@ -184,7 +184,8 @@ TEST_CASE_TEMPLATE("degenerate queries: empty tree, NaN ray, empty window", T, f
   CHECK(empty.empty());
   const Ray<T> ray{{T(0), T(0), T(1)}, {T(0), T(0), T(-1)}};
   CHECK_FALSE(nearest_hit(empty.view(), ray, T(-1), T(1)).valid());
-  CHECK_FALSE(nearest_hit(collapse_to_wide(empty).view(), ray, T(-1), T(1)).valid());
+  CHECK_FALSE(
+      nearest_hit(collapse_to_wide(empty, TriangleMesh<T>{}).view(), ray, T(-1), T(1)).valid());
   const auto plate =
       make_height_field<T>(T(-1), T(1), T(-1), T(1), 4, 4, [](T, T) { return T(0); });
   const auto tree = build<Obb<T>>(plate);
@@ -320,7 +321,7 @@ TEST_CASE_TEMPLATE("build_wide equals collapsing the binary AABB tree, sequentia
   cfg.leaf_size = 4;
   cfg.split = SplitRule::sah;
   cfg.parallel_grain = 1000;
-  const WideTree<T> ref = collapse_to_wide(build<Aabb<T>>(seq, mesh, cfg));
+  const WideTree<T> ref = collapse_to_wide(build<Aabb<T>>(seq, mesh, cfg), mesh);
   for (const WideTree<T>& w : {build_wide(seq, mesh), build_wide(ParallelPolicy{3, 64}, mesh)}) {
     REQUIRE(w.nodes.size() == ref.nodes.size());
     REQUIRE(w.blocks.size() == ref.blocks.size());
@@ -330,7 +331,6 @@ TEST_CASE_TEMPLATE("build_wide equals collapsing the binary AABB tree, sequentia
     CHECK(std::memcmp(w.blocks.data(), ref.blocks.data(), w.blocks.size() * sizeof(LeafBlock<T>)) ==
           0);
     CHECK(w.face_ids == ref.face_ids);
-    CHECK(w.face_slots == ref.face_slots);
     check_wide_invariants(w, mesh);
   }
 }

@@ -160,7 +160,9 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     agree("seq cold");
     const double tree_mb =
         double(tree.nodes.size() * sizeof(WideNode) + tree.blocks.size() * sizeof(tree.blocks[0]) +
-               (tree.face_ids.size() + tree.face_slots.size()) * sizeof(std::uint32_t)) /
+               tree.face_ids.size() * sizeof(std::uint32_t) +
+               tree.vertices.size() * sizeof(tree.vertices[0]) +
+               tree.triangles.size() * sizeof(tree.triangles[0])) /
         1e6;
     char mem[64];
     std::snprintf(mem, sizeof mem, "tree %.1f MB", tree_mb);

@@ -32,7 +32,7 @@ FacingReport check_facing(const TriangleMesh<typename TreeT::Scalar>& mesh, cons
     const RayHit<T> h = nearest_hit(view, ray, -max_distance, max_distance);
     if (!h.valid()) continue;
     ++r.faces_with_hit;
-    const TriangleEdges<T>& tri = triangle_of(view, std::uint32_t(h.face));
+    const TriangleEdges<T> tri = triangle_of(view, std::uint32_t(h.face));
     if (dot(cross(tri.e1, tri.e2), ray.dir) < T(0))
       ++r.opposed;
     else

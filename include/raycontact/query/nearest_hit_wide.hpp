@@ -285,7 +285,7 @@ class WideTraversal {
         tris_ += blk.count;
         for (int c = block_candidates<T>(blk, br_); c != 0; c &= c - 1) {
           const int k = ctz(unsigned(c));
-          leaf_triangle(blk.tri[k], blk.face[k]);
+          leaf_triangle(triangle_of(*tree_, std::uint32_t(blk.face[k])), blk.face[k]);
         }
       }
     }

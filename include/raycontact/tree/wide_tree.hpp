@@ -32,10 +32,10 @@ struct WideNode {
   std::uint32_t count[4];
 };
 
-/// Up to four triangles of one leaf: in float, structure of arrays ([component][lane]), for the
-/// four-at-once conservative pre-test of the wide traversal (query/nearest_hit_wide.hpp), and in T
-/// with their mesh face indices for the exact test of those that pass, so that a leaf visit reads
-/// one contiguous record. The wide tree's only copy of its triangles. Lanes >= count are zero.
+/// Up to four triangles of one leaf in float, structure of arrays ([component][lane]), for the
+/// four-at-once conservative pre-test of the wide traversal (query/nearest_hit_wide.hpp), with
+/// their mesh face indices; the exact test of those that pass reads the triangle in T from the
+/// tree's own copy of the mesh (WideTree::vertices, ::triangles). Lanes >= count are zero.
 template <class T>
 struct LeafBlock {
   alignas(16) float v0[3][4];
@@ -43,7 +43,11 @@ struct LeafBlock {
   alignas(16) float e2[3][4];
   std::uint32_t count;
   std::int32_t face[4];
-  TriangleEdges<T> tri[4];
+};
+
+/// The vertex indices of one mesh face (a plain struct: device code reads it too).
+struct TriangleIndices {
+  std::uint32_t v[3];
 };
 
 /// Non-owning, trivially copyable view of a WideTree (what traversals need).
@@ -53,19 +57,21 @@ struct WideTreeView {
   const WideNode* nodes;
   std::uint32_t node_count;
   const LeafBlock<T>* blocks;
-  const std::uint32_t* face_ids;    // leaf order -> mesh face index
-  const std::uint32_t* face_slots;  // mesh face index -> 4 x its block + its lane
+  const std::uint32_t* face_ids;     // leaf order -> mesh face index
+  const Vec3<T>* vertices;           // the mesh's
+  const TriangleIndices* triangles;  // mesh face index -> its vertices
   std::uint32_t face_count;
   Aabb<T> bounds;     // of the whole mesh, in T
   float coord_bound;  // no vertex coordinate exceeds it in magnitude
 };
 
-/// The triangle of mesh face `face` in a wide tree (as triangle_of for binary trees).
+/// The triangle of mesh face `face` in a wide tree (as triangle_of for binary trees): the same
+/// values as TriangleMesh::triangle, from the tree's copy of the mesh.
 template <class T>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<T>& triangle_of(
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE TriangleEdges<T> triangle_of(
     const WideTreeView<T>& tree, std::uint32_t face) {
-  const std::uint32_t code = tree.face_slots[face];
-  return tree.blocks[code >> 2].tri[code & 3u];
+  const TriangleIndices& i = tree.triangles[face];
+  return make_triangle_edges(tree.vertices[i.v[0]], tree.vertices[i.v[1]], tree.vertices[i.v[2]]);
 }
 
 /// 4-wide tree with float child boxes and float leaf blocks, collapsed from a binary top-down
@@ -78,16 +84,23 @@ struct WideTree {
   std::vector<WideNode> nodes;
   std::vector<LeafBlock<T>> blocks;
   std::vector<std::uint32_t> face_ids;
-  std::vector<std::uint32_t> face_slots;
+  std::vector<Vec3<T>> vertices;           // the mesh's, for the exact triangle tests
+  std::vector<TriangleIndices> triangles;  // per mesh face
   Aabb<T> bounds{};
 
   [[nodiscard]] WideTreeView<T> view() const {
     double m = 0;
     for (int a = 0; a < 3; ++a)
       m = std::max(m, std::max(std::abs(double(bounds.lo[a])), std::abs(double(bounds.hi[a]))));
-    return {nodes.data(),    std::uint32_t(nodes.size()), blocks.data(),
-            face_ids.data(), face_slots.data(),           std::uint32_t(face_ids.size()),
-            bounds,          detail::float_above(m)};
+    return {nodes.data(),
+            std::uint32_t(nodes.size()),
+            blocks.data(),
+            face_ids.data(),
+            vertices.data(),
+            triangles.data(),
+            std::uint32_t(face_ids.size()),
+            bounds,
+            detail::float_above(m)};
   }
   [[nodiscard]] bool empty() const { return nodes.empty(); }
 };
@@ -98,8 +111,8 @@ template <class BV>
 class WideCollapser {
  public:
   using T = typename BV::Scalar;
-  /// mesh: where the triangles come from when the binary tree holds none (build_wide).
-  WideCollapser(const Tree<BV>& bin, WideTree<T>& out, const TriangleMesh<T>* mesh)
+  /// mesh: the one the binary tree was built over (the blocks copy its triangles).
+  WideCollapser(const Tree<BV>& bin, WideTree<T>& out, const TriangleMesh<T>& mesh)
       : bin_(bin), out_(out), mesh_(mesh) {
     // The binary AABBs already contain their triangles with padding (BvFit): box() reads them.
     if constexpr (std::is_same_v<BV, Aabb<T>>) return;
@@ -213,19 +226,15 @@ class WideCollapser {
   }
 
  private:
-  /// Leaf blocks of the triangles in slots [first, first + count), four per block; fills their
-  /// faces' face_slots entries.
+  /// Leaf blocks of the triangles in slots [first, first + count), four per block.
   void add_blocks(std::uint32_t first, std::uint32_t count) {
     for (std::uint32_t b = 0; b < count; b += 4) {
       LeafBlock<T> blk{};
       blk.count = std::min<std::uint32_t>(4, count - b);
       for (std::uint32_t k = 0; k < blk.count; ++k) {
         const std::uint32_t face = bin_.face_ids[first + b + k];
-        const TriangleEdges<T> t =
-            bin_.triangles.empty() ? mesh_->triangle(face) : bin_.triangles[first + b + k];
-        blk.tri[k] = t;
+        const TriangleEdges<T> t = mesh_.triangle(face);
         blk.face[k] = std::int32_t(face);
-        out_.face_slots[face] = 4 * std::uint32_t(out_.blocks.size()) + k;
         for (int a = 0; a < 3; ++a) {
           blk.v0[a][k] = float(t.v0[a]);
           blk.e1[a][k] = float(t.e1[a]);
@@ -261,7 +270,7 @@ class WideCollapser {
   }
   const Tree<BV>& bin_;
   WideTree<T>& out_;
-  const TriangleMesh<T>* mesh_;
+  const TriangleMesh<T>& mesh_;
   std::vector<Box> box_;
 };
 
@@ -281,12 +290,17 @@ inline void advise_huge_pages(void* p, std::size_t bytes) {
 
 template <class BV>
 void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out,
-                    const TriangleMesh<typename BV::Scalar>* mesh = nullptr) {
+                    const TriangleMesh<typename BV::Scalar>& mesh) {
   using T = typename BV::Scalar;
   if (bin.nodes.empty()) return;
+  if (bin.face_ids.size() != mesh.face_count())
+    throw Error("collapse_to_wide: the tree was not built over this mesh (face counts differ)");
   if (bin.face_ids.size() >= std::size_t(UINT32_MAX / 4))
     throw Error("mesh has too many faces for a wide tree (>= 2^30)");
-  out.face_slots.resize(bin.face_ids.size());
+  out.vertices = mesh.vertices();
+  out.triangles.resize(mesh.face_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    for (int k = 0; k < 3; ++k) out.triangles[f].v[k] = mesh.faces()[f][std::size_t(k)];
   WideCollapser<BV> c(bin, out, mesh);
   std::size_t nodes = 0, blocks = 0;
   c.count(0, nodes, blocks);
@@ -305,12 +319,13 @@ void collapse_nodes(const Tree<BV>& bin, WideTree<typename BV::Scalar>& out,
 }
 }  // namespace detail
 
-/// Collapses a binary tree (any bounding volume) into a 4-wide tree; leaves and their triangle
-/// order are kept (face_ids), so both answer every query identically.
+/// Collapses a binary tree (any bounding volume), built over `mesh`, into a wide tree; leaves and
+/// their triangle order are kept (face_ids), so both answer every query identically.
 template <class BV>
-[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(const Tree<BV>& bin) {
+[[nodiscard]] WideTree<typename BV::Scalar> collapse_to_wide(
+    const Tree<BV>& bin, const TriangleMesh<typename BV::Scalar>& mesh) {
   WideTree<typename BV::Scalar> out;
-  detail::collapse_nodes(bin, out);
+  detail::collapse_nodes(bin, out, mesh);
   out.face_ids = bin.face_ids;
   return out;
 }
@@ -324,7 +339,7 @@ template <class Policy, class T>
   Tree<Aabb<T>> bin =
       detail::build_tree<Aabb<T>>(mesh, c, detail::spawn_levels(policy.derived()), false);
   WideTree<T> out;
-  detail::collapse_nodes(bin, out, &mesh);
+  detail::collapse_nodes(bin, out, mesh);
   out.face_ids = std::move(bin.face_ids);
   return out;
 }
