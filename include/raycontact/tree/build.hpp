@@ -186,7 +186,7 @@ inline BuildConfig with_tree_defaults(BuildConfig cfg, std::uint32_t leaf_size, 
   return cfg;
 }
 
-/// with_triangles false leaves `triangles` and `face_slots` empty: for build_wide, which copies the
+/// with_triangles false leaves `triangles` and `face_slots` empty: for build_wide, which reads the
 /// triangles straight from the mesh into its leaf blocks (fewer fresh pages to fault in).
 template <class BV, class T>
 Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int spawn_levels,
