@@ -4,7 +4,8 @@
 1. The knee and patella coordinates the gait example solved (gait --real-knee writes them as
    coordinates.sto) go through the model's frame graph: every frame's tibiofemoral and
    patellofemoral force must be the gait's own (gait.csv), to 1e-6.
-2. Three frames against the CLI's hand-posed run (`contact --joint-zxy ... --frame casting`, the
+2. Three frames, and a generated flexion sweep in degrees and in radians, against the CLI's
+   hand-posed run (`contact --joint-zxy ... --frame casting`, the
    knee_r joint composed independently): force, moment, centre of pressure, area, pressures, to
    1e-6 relative (the CLI prints 10 significant digits).
 3. The .sto header (OpenSim storage), the CSV, and with --vtp the pressure maps and the .pvd.
@@ -87,6 +88,47 @@ for k in (10, 45, 70):
         check(close(a, b, 1e-6, floor), f"frame {k}: CLI {a} vs joint-mechanics {b}")
     print(f"frame {k} ({q['knee_flex_r']:.1f} deg flexion): CLI and joint-mechanics agree, "
           f"|F| = {j['force_magnitude_N']:.1f} N")
+
+# 2b. A generated flexion sweep, written in degrees and in radians: every frame equals the CLI's
+# hand-posed run, in the casting frame (JAM's) and, rotated by the knee's R = Rz(-flex) Rx(add)
+# Ry(rot) composed here, in the femur (target) frame of the CLI's default.
+sweep = [(f, 0.3 * f / 10, -0.5 * f / 10, 0.0004, -0.0011 - 0.00002 * f, 0.0003) for f in (0, 15, 30, 60)]
+for unit in ("deg", "rad"):
+    path = os.path.join(work, f"sweep_{unit}.sto")
+    with open(path, "w") as f:
+        f.write(f"sweep\nversion=1\ninDegrees={'yes' if unit == 'deg' else 'no'}\nendheader\n"
+                "time\tknee_flex_r\tknee_add_r\tknee_rot_r\tknee_tx_r\tknee_ty_r\tknee_tz_r\n")
+        for i, q in enumerate(sweep):
+            ang = q[:3] if unit == "deg" else tuple(math.radians(a) for a in q[:3])
+            f.write("\t".join(repr(v) for v in (0.1 * i, *ang, *q[3:])) + "\n")
+    o = os.path.join(work, f"sweep_{unit}")
+    subprocess.run([exe, "joint-mechanics", model, path, "--out", o, "--quiet", "--casting-only",
+                    "--contacts", "tf_contact"], check=True)
+    srows = list(csv.DictReader(open(os.path.join(o, "joint_mechanics.csv"))))
+    check(len(srows) == len(sweep), f"sweep {unit}: {len(srows)} frames")
+    for q, r in zip(sweep, srows):
+        base = [exe, "contact", "--casting", os.path.join(knee, "lenhart2015-R-tibia-cartilage.stl"),
+                "--target", os.path.join(knee, "lenhart2015-R-femur-cartilage.stl"), "--E", "10MPa",
+                "--nu", "0.45", "--thickness", "3mm", "--law", "linear", "--min-proximity", "0",
+                "--max-proximity", "20mm", "--json", "--joint-zxy", *map(repr, q)]
+        jc = json.loads(subprocess.run(base + ["--frame", "casting"], check=True,
+                                       capture_output=True, text=True).stdout)["total"]
+        jt = json.loads(subprocess.run(base, check=True, capture_output=True, text=True).stdout)["total"]
+        fc = vec(r, tf + "contact_force")
+        for a, b in zip(jc["force_N"], fc):
+            check(close(a, b, 1e-6, 1e-6), f"sweep {unit} flex {q[0]}: casting-frame force {a} vs {b}")
+        check(close(jc["contact_area_m2"], float(r[tf + "contact_area"]), 1e-6, 1e-12),
+              f"sweep {unit} flex {q[0]}: area")
+        fl, ad, ro = (math.radians(a) for a in q[:3])
+        def rz(t): return [[math.cos(t), -math.sin(t), 0], [math.sin(t), math.cos(t), 0], [0, 0, 1]]
+        def rx(t): return [[1, 0, 0], [0, math.cos(t), -math.sin(t)], [0, math.sin(t), math.cos(t)]]
+        def ry(t): return [[math.cos(t), 0, math.sin(t)], [0, 1, 0], [-math.sin(t), 0, math.cos(t)]]
+        def mul(a, b): return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+        R = mul(mul(rz(-fl), rx(ad)), ry(ro))
+        ft = [sum(R[i][k] * fc[k] for k in range(3)) for i in range(3)]
+        for a, b in zip(jt["force_N"], ft):
+            check(close(a, b, 1e-6, 1e-6), f"sweep {unit} flex {q[0]}: femur-frame force {a} vs R F {b}")
+    print(f"sweep in {unit}: {len(srows)} frames equal the CLI's hand-posed runs in both frames")
 
 # 3. Files.
 with open(os.path.join(out, "joint_mechanics.sto")) as f:
