@@ -92,7 +92,7 @@ for k in (10, 45, 70):
 # 2b. A generated flexion sweep, written in degrees and in radians: every frame equals the CLI's
 # hand-posed run, in the casting frame (JAM's) and, rotated by the knee's R = Rz(-flex) Rx(add)
 # Ry(rot) composed here, in the femur (target) frame of the CLI's default.
-sweep = [(f, 0.3 * f / 10, -0.5 * f / 10, 0.0004, -0.0011 - 0.00002 * f, 0.0003) for f in (0, 15, 30, 60)]
+sweep = [(f, 0.3 * f / 10, -0.5 * f / 10, 0.0015, 0.0002, 0.0001) for f in (0, 15, 30, 60)]
 for unit in ("deg", "rad"):
     path = os.path.join(work, f"sweep_{unit}.sto")
     with open(path, "w") as f:
@@ -128,7 +128,10 @@ for unit in ("deg", "rad"):
         ft = [sum(R[i][k] * fc[k] for k in range(3)) for i in range(3)]
         for a, b in zip(jt["force_N"], ft):
             check(close(a, b, 1e-6, 1e-6), f"sweep {unit} flex {q[0]}: femur-frame force {a} vs R F {b}")
-    print(f"sweep in {unit}: {len(srows)} frames equal the CLI's hand-posed runs in both frames")
+    forces = [math.sqrt(sum(x * x for x in vec(r, tf + "contact_force"))) for r in srows]
+    check(min(forces) > 50, f"sweep {unit}: every frame in contact ({forces})")
+    print(f"sweep in {unit}: {len(srows)} frames ({', '.join(f'{f:.0f}' for f in forces)} N) "
+          "equal the CLI's hand-posed runs in both frames")
 
 # 3. Files.
 with open(os.path.join(out, "joint_mechanics.sto")) as f:
