@@ -256,6 +256,34 @@ TEST_CASE("joint mechanics: variable thickness from the back mesh equals the bon
   for (double h : d.target_thickness) CHECK(h == doctest::Approx(0.003));
 }
 
+TEST_CASE("joint mechanics: scale_factors scale the contact mesh files") {
+  std::string x = model_text();
+  const std::size_t at = x.find("<Smith2018ContactMesh name=\"tibia_cartilage\">");
+  const std::size_t sf = x.find("<scale_factors>1 1 1</scale_factors>", at);
+  REQUIRE(sf != std::string::npos);
+  const std::string one = "<scale_factors>1 1 1</scale_factors>";
+  std::string scaled = x, bad = x;
+  scaled.replace(sf, one.size(), "<scale_factors>2 1 0.5</scale_factors>");
+  bad.replace(sf, one.size(), "<scale_factors>0 1 1</scale_factors>");
+  const os::Model m = os::read_model(write("scaled.osim", scaled));
+  const os::ContactDefinition d = os::contact_definition(m, "tf_contact");
+  const auto file = raycontact::read_mesh<double>(kDir + "/lenhart2015-R-tibia-cartilage.stl");
+  REQUIRE(d.casting.vertex_count() == file.vertex_count());
+  for (std::size_t i = 0; i < file.vertex_count(); i += 97) {
+    CHECK(d.casting.vertices()[i].x == 2 * file.vertices()[i].x);
+    CHECK(d.casting.vertices()[i].y == file.vertices()[i].y);
+    CHECK(d.casting.vertices()[i].z == 0.5 * file.vertices()[i].z);
+  }
+  const auto femur = raycontact::read_mesh<double>(kDir + "/lenhart2015-R-femur-cartilage.stl");
+  CHECK(d.target.vertices()[7].x == femur.vertices()[7].x);  // the femur's are 1 1 1
+  try {
+    (void)os::read_model(write("bad_scale.osim", bad));
+    FAIL("scale_factors 0 1 1 accepted");
+  } catch (const Error& e) {
+    CHECK(std::string(e.what()).find("scale_factors must be positive") != std::string::npos);
+  }
+}
+
 TEST_CASE("joint mechanics: bad input gets a clear error or a counted warning") {
   const os::Model& m = lenhart();
   const os::Table ok =
