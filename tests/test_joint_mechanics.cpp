@@ -2,7 +2,6 @@
 // by hand from the Lenhart knee's joint definition, and its bad inputs.
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -33,13 +32,20 @@ std::string slurp(const std::string& p) {
   return s.str();
 }
 
+/// Every occurrence of `from` in `x` replaced by `to`.
+std::string replace_all(std::string x, const std::string& from, const std::string& to) {
+  for (std::size_t at = x.find(from); at != std::string::npos; at = x.find(from, at + to.size()))
+    x.replace(at, from.size(), to);
+  return x;
+}
+
 /// The Lenhart model's text with every mesh file made absolute (so that a modified copy can live
 /// in the test folder).
 std::string model_text() {
   std::string x = slurp(kDir + "/lenhart2015.osim");
   for (const char* tag : {"mesh_file", "mesh_back_file"})
-    x = std::regex_replace(x, std::regex(std::string("<") + tag + ">lenhart"),
-                           std::string("<") + tag + ">" + kDir + "/lenhart");
+    x = replace_all(x, std::string("<") + tag + ">lenhart",
+                    std::string("<") + tag + ">" + kDir + "/lenhart");
   return x;
 }
 
@@ -300,10 +306,13 @@ TEST_CASE("joint mechanics: bad input gets a clear error or a counted warning") 
   // A model without contact forces.
   {
     std::string x = model_text();
-    x = std::regex_replace(x,
-                           std::regex("<Smith2018ArticularContactForce name=\"(tf|pf)_contact\">"
-                                      "[\\s\\S]*?</Smith2018ArticularContactForce>"),
-                           "");
+    for (const char* name : {"tf_contact", "pf_contact"}) {
+      const std::size_t at =
+          x.find(std::string("<Smith2018ArticularContactForce name=\"") + name + "\">");
+      const std::string end = "</Smith2018ArticularContactForce>";
+      REQUIRE(at != std::string::npos);
+      x.erase(at, x.find(end, at) + end.size() - at);
+    }
     const os::Model none = os::read_model(write("no_contact.osim", x));
     throws_with([&] { (void)os::joint_mechanics(none, ok); }, "no Smith2018ArticularContactForce");
   }
@@ -316,7 +325,7 @@ TEST_CASE("joint mechanics: bad input gets a clear error or a counted warning") 
   // A missing mesh file.
   {
     std::string x = model_text();
-    x = std::regex_replace(x, std::regex("lenhart2015-R-tibia-cartilage.stl"), "missing.stl");
+    x = replace_all(x, "lenhart2015-R-tibia-cartilage.stl", "missing.stl");
     const os::Model bad = os::read_model(write("missing_mesh.osim", x));
     throws_with([&] { (void)os::joint_mechanics(bad, ok); }, "missing.stl");
   }
