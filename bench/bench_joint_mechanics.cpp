@@ -4,6 +4,7 @@
 // the measured walking trial (bench/data/lenhart2015_walking_solved_knee.sto, written by
 // `gait --real-knee`: 101 frames), interpolated to 1,000 frames. Each iteration does what
 // `raycontact joint-mechanics` does: read the model and the motion, evaluate, write the tables.
+// First, three frames are checked against evaluations at poses composed by hand.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -36,7 +37,41 @@ std::string motion(std::size_t n) {
   return path;
 }
 
+/// Before timing: the solved cycle's tibiofemoral force at three frames equals an evaluation of
+/// the same pair at the knee_r pose composed by hand (Rz(-flex) Rx(add) Ry(rot), then the
+/// translation: the Lenhart knee's CustomJoint), to 1e-9.
+bool check_against_hand_posed(benchmark::State& state) {
+  const os::Model model = os::read_model(kModel);
+  const os::Table t = os::read_table(kSolved);
+  os::JointMechanicsOptions o;
+  o.contacts = {"tf_contact"};
+  o.target_side = false;
+  const os::JointMechanics jm = os::joint_mechanics(model, t, o);
+  const os::ContactDefinition d = os::contact_definition(model, "tf_contact");
+  const auto pair = os::pair_of(d);
+  const double deg = 3.14159265358979323846 / 180;
+  for (std::size_t row : {10u, 45u, 70u}) {
+    auto q = [&](const char* c) { return t.rows[row][t.column(c)]; };
+    os::Pose x = os::Pose::Identity();
+    x.linear() = (Eigen::AngleAxisd(-q("knee_flex_r") * deg, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(q("knee_add_r") * deg, Eigen::Vector3d::UnitX()) *
+                  Eigen::AngleAxisd(q("knee_rot_r") * deg, Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    x.translation() = Eigen::Vector3d(q("knee_tx_r"), q("knee_ty_r"), q("knee_tz_r"));
+    raycontact::ContactFields<double> f;
+    (void)raycontact::evaluate(pair, x, f);
+    const Eigen::Vector3d ref = os::jam_stats(d.casting, f.depth, f.pressure).contact_force;
+    const Eigen::Vector3d got = jm.contacts[0].casting[row].contact_force;
+    if (!(ref.norm() > 100 && (got - ref).norm() <= 1e-9 * ref.norm())) {
+      state.SkipWithError("joint mechanics differ from the hand-posed evaluation");
+      return false;
+    }
+  }
+  return true;
+}
+
 void BM_JointMechanics(benchmark::State& state) {
+  if (!check_against_hand_posed(state)) return;
   const std::string m = motion(std::size_t(state.range(0)));
   os::JointMechanicsOptions o;
   o.target_side = state.range(1) != 0;

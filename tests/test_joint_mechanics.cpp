@@ -221,8 +221,7 @@ TEST_CASE("joint mechanics: the default pose, state-path columns, defaults and r
   // Row 1 flexes the knee to 3.5 rad: outside knee_flex_r's range, counted.
   bool warned = false;
   for (const auto& w : jm.warnings)
-    warned |= w.find("knee_flex_r: 1 frames outside") == 0 ||
-              w.find("coordinate knee_flex_r: 1 frames") == 0;
+    warned |= w.find("coordinate knee_flex_r: 1 frames outside its range") == 0;
   CHECK(warned);
   // --frames: rows 1..1.
   os::JointMechanicsOptions o;

@@ -61,7 +61,6 @@ check(float(peak[tf + "contact_area"]) > 1e-4, "the cycle is in contact (peak ar
 
 # 2. Hand-posed CLI runs (the model's settings: E 10 MPa, nu 0.45, 3 mm each, lumped, linear,
 # window 0..20 mm).
-coords = {}
 with open(motion) as f:
     lines = f.read().split("endheader")[1].split("\n")
 head = lines[1].split("\t")

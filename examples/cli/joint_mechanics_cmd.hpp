@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -73,37 +72,28 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     std::fprintf(stderr, "\rjoint-mechanics: frame %zu / %zu", done, all);
     if (done == all) std::fprintf(stderr, "\n");
   };
-  std::vector<std::string> pvd;  // DataSet lines
-  const os::JointMechanics jm = os::joint_mechanics(
-      model, motion, o, [&](std::size_t k, std::size_t c, const os::ContactFrame& f) {
-        if (!vtp) return;
-        (void)c;
-        const os::ContactDefinition& def = *f.definition;
-        char name[512];
-        std::snprintf(name, sizeof name, "vtp/%s_%s_%05zu.vtp", def.force.c_str(),
-                      def.casting_mesh.c_str(), k);
-        write_placed_vtp(out + "/" + name, def.casting, f.casting_in_ground, *f.casting);
-        pvd.push_back(std::to_string(k) + " " + name);
-        if (f.target) {
-          std::snprintf(name, sizeof name, "vtp/%s_%s_%05zu.vtp", def.force.c_str(),
-                        def.target_mesh.c_str(), k);
-          write_placed_vtp(out + "/" + name, def.target, f.target_in_ground, *f.target);
-          pvd.push_back(std::to_string(k) + " " + name);
-        }
-      });
+  std::vector<raycontact::PvdDataSet> pvd;
+  std::size_t frame = SIZE_MAX;
+  int part = 0;  // files of this frame so far (frames come in order, contacts within them)
+  const auto maps = [&](std::size_t k, const os::ContactFrame& f) {
+    const os::ContactDefinition& def = *f.definition;
+    if (k != frame) frame = k, part = 0;
+    auto one = [&](const std::string& mesh_name, const raycontact::TriangleMesh<double>& mesh,
+                   const os::Pose& x, const raycontact::ContactFields<double>& fields) {
+      char name[512];
+      std::snprintf(name, sizeof name, "vtp/%s_%s_%05zu.vtp", def.force.c_str(), mesh_name.c_str(),
+                    k);
+      write_placed_vtp(out + "/" + name, mesh, x, fields);
+      pvd.push_back({motion.rows[o.first + k * o.step][0], part++, name});  // frame k's time
+    };
+    one(def.casting_mesh, def.casting, f.casting_in_ground, *f.casting);
+    if (f.target) one(def.target_mesh, def.target, f.target_in_ground, *f.target);
+  };
+  const os::JointMechanics jm =
+      vtp ? os::joint_mechanics(model, motion, o, maps) : os::joint_mechanics(model, motion, o);
   os::write_table(out + "/joint_mechanics.sto", jm, false);
   os::write_table(out + "/joint_mechanics.csv", jm, true);
-  if (vtp) {
-    std::ofstream p(out + "/joint_mechanics.pvd");
-    p << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-    std::map<std::size_t, int> part;
-    for (const std::string& line : pvd) {
-      const std::size_t k = std::stoul(line.substr(0, line.find(' ')));
-      p << "<DataSet timestep=\"" << jm.time[k] << "\" part=\"" << part[k]++ << "\" file=\""
-        << line.substr(line.find(' ') + 1) << "\"/>\n";
-    }
-    p << "</Collection>\n</VTKFile>\n";
-  }
+  if (vtp) raycontact::write_pvd(out + "/joint_mechanics.pvd", pvd);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet) {
     std::printf("%s: %zu frames of %s, %zu contacts%s\n", model_path.c_str(), jm.time.size(),

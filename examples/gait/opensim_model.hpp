@@ -131,12 +131,13 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
                                                        ContactDefinition def, bool compartments,
                                                        std::string& description) {
   const os::Model& om = leg.model;
-  os::ContactDefinition d = os::contact_definition(om, force);
+  os::ContactDefinition d = os::contact_definition(om, force);  // throws for an unknown force
+  const os::ContactForce& cf = om.contact_forces[std::size_t(om.contact_force(force))];
+  const os::ContactMesh& cc = om.contact_meshes[std::size_t(cf.casting)];
   const bool model = def == ContactDefinition::model;
   if (!model) {  // the paper's: thickness from rays to the bone, whatever the model says
     d.config = gait_contact_config();
     d.casting_layer = d.target_layer = gait_layer();
-    const os::ContactForce& cf = om.contact_forces[std::size_t(om.contact_force(force))];
     auto bone = [&](int mesh, const raycontact::TriangleMesh<double>& cartilage) {
       const os::ContactMesh& cm = om.contact_meshes[std::size_t(mesh)];
       if (cm.mesh_back_file.empty())
@@ -151,8 +152,6 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
   }
   d.casting.transform(d.casting_pose.linear(), d.casting_pose.translation());
   d.target.transform(d.target_pose.linear(), d.target_pose.translation());
-  const os::ContactMesh& cc = om.contact_meshes[std::size_t(
-      om.contact_forces[std::size_t(om.contact_force(force))].casting)];
   const raycontact::ContactConfig<double>& cfg = d.config;
   const raycontact::Layer<double>& lc = d.casting_layer;
   const raycontact::Layer<double>& lt = d.target_layer;

@@ -297,19 +297,13 @@ inline void write_outline(const std::string& path, const Model& m) {
 }
 
 inline void write_pvd(const std::string& path, const CycleResult& c) {
-  std::ofstream out(path);
-  if (!out) throw raycontact::Error(path + ": cannot open for writing");
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  std::vector<raycontact::PvdDataSet> sets;
   for (const auto& f : c.frames) {
     int part = 0;
-    for (const auto& s : c.static_files)
-      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\""
-          << s << "\"/>\n";
-    for (const auto& s : f.vtp_files)
-      out << "<DataSet timestep=\"" << f.input.percent << "\" part=\"" << part++ << "\" file=\""
-          << s << "\"/>\n";
+    for (const auto& s : c.static_files) sets.push_back({f.input.percent, part++, s});
+    for (const auto& s : f.vtp_files) sets.push_back({f.input.percent, part++, s});
   }
-  out << "</Collection>\n</VTKFile>\n";
+  raycontact::write_pvd(path, sets);
 }
 
 /// Peaks and ranges the paper reports, over stance (the frames with the foot on the ground; the

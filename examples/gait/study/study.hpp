@@ -15,13 +15,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <iterator>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <raycontact/mesh/detail/file_bytes.hpp>
 
 #include "../output.hpp"
 #include "../synthetic_model.hpp"
@@ -268,11 +269,8 @@ inline Study plan(const std::string& manifest_path, const std::string& dir, cons
   if (fs::exists(s.dir + "/variants.csv")) {
     const std::string mine = s.dir + "/.variants.new";
     write_variants(mine, s.variants);
-    auto slurp = [](const std::string& f) {
-      std::ifstream in(f, std::ios::binary);
-      return std::string(std::istreambuf_iterator<char>(in), {});
-    };
-    const bool same = slurp(mine) == slurp(s.dir + "/variants.csv");
+    const bool same = raycontact::detail::read_file_bytes(mine) ==
+                      raycontact::detail::read_file_bytes(s.dir + "/variants.csv");
     const Manifest old = read_manifest(s.dir + "/manifest.toml");
     fs::remove(mine);
     if (!same || old.model != m.model || old.density != m.density || old.frames != m.frames ||

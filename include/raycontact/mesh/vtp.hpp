@@ -477,4 +477,24 @@ void write_vtp(const std::string& path, const TriangleMesh<T>& mesh,
   if (!out) throw Error(path + ": write failed");
 }
 
+/// One file of a ParaView time series: its time, its part (several files per time step), its
+/// path relative to the .pvd.
+struct PvdDataSet {
+  double timestep;
+  int part;
+  std::string file;
+};
+
+/// Writes a ParaView collection (.pvd) of VTP files: open it in ParaView to play the series.
+inline void write_pvd(const std::string& path, const std::vector<PvdDataSet>& sets) {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const PvdDataSet& s : sets)
+    out << "<DataSet timestep=\"" << s.timestep << "\" part=\"" << s.part << "\" file=\"" << s.file
+        << "\"/>\n";
+  out << "</Collection>\n</VTKFile>\n";
+  if (!out) throw Error(path + ": write failed");
+}
+
 }  // namespace raycontact

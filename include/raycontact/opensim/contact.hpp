@@ -102,16 +102,13 @@ inline ContactDefinition contact_definition(const Model& m, const std::string& f
 
 /// The contact pair of a definition in its mesh frames (casting mesh against the target), or with
 /// the roles swapped (target faces cast rays into the casting mesh: the target side's pressures,
-/// as OpenSim JAM's flip_meshes computes them). Regions: one, or `regions` labels per casting face.
-inline ContactPair<double> pair_of(const ContactDefinition& d, bool swapped = false,
-                                   std::vector<std::int32_t> regions = {},
-                                   std::int32_t region_count = 1) {
-  PairFaceData<double> data{swapped ? d.target_thickness : d.casting_thickness,
-                            swapped ? d.casting_thickness : d.target_thickness, std::move(regions),
-                            region_count};
-  return make_contact_pair(seq, swapped ? d.target : d.casting, swapped ? d.casting : d.target,
-                           swapped ? d.target_layer : d.casting_layer,
-                           swapped ? d.casting_layer : d.target_layer, d.config, std::move(data));
+/// as OpenSim JAM's flip_meshes computes them). One region.
+inline ContactPair<double> pair_of(const ContactDefinition& d, bool swapped = false) {
+  if (swapped)
+    return make_contact_pair(seq, d.target, d.casting, d.target_layer, d.casting_layer, d.config,
+                             PairFaceData<double>{d.target_thickness, d.casting_thickness, {}, 1});
+  return make_contact_pair(seq, d.casting, d.target, d.casting_layer, d.target_layer, d.config,
+                           PairFaceData<double>{d.casting_thickness, d.target_thickness, {}, 1});
 }
 
 }  // namespace raycontact::opensim

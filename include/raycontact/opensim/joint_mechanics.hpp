@@ -91,6 +91,17 @@ inline std::array<std::vector<std::uint32_t>, 6> jam_regions(const TriangleMesh<
   return r;
 }
 
+/// A mesh's total and regional statistics from its per-face results (one side of a contact).
+inline void side_stats(const TriangleMesh<double>& mesh,
+                       const std::array<std::vector<std::uint32_t>, 6>& regions,
+                       const ContactFields<double>& f, std::vector<JamStats>& total,
+                       std::vector<std::array<JamStats, 6>>& regional) {
+  total.push_back(jam_stats(mesh, f.depth, f.pressure));
+  std::array<JamStats, 6> reg;
+  for (std::size_t j = 0; j < 6; ++j) reg[j] = jam_stats(mesh, f.depth, f.pressure, &regions[j]);
+  regional.push_back(reg);
+}
+
 /// Which table column drives each model coordinate.
 struct MotionColumns {
   std::vector<std::size_t> column;     // per model coordinate: its column, or Table::npos
@@ -199,8 +210,7 @@ struct JointMechanics {
 /// counted in `warnings`.
 inline JointMechanics joint_mechanics(
     const Model& m, const Table& motion, const JointMechanicsOptions& opt = {},
-    const std::function<void(std::size_t frame, std::size_t contact, const ContactFrame&)>&
-        on_frame = {}) {
+    const std::function<void(std::size_t frame, const ContactFrame&)>& on_frame = {}) {
   if (m.contact_forces.empty())
     throw Error(m.path + ": the model has no Smith2018ArticularContactForce");
   if (opt.step == 0) throw Error("joint mechanics: the frame step must be at least 1");
@@ -274,24 +284,14 @@ inline JointMechanics joint_mechanics(
                     " (the model's joints do not give a rigid transform here)");
       }
       (void)evaluate(w.pair, pose, w.fields, &w.cache);
-      s.casting.push_back(jam_stats(d.casting, w.fields.depth, w.fields.pressure));
-      std::array<JamStats, 6> reg;
-      for (int j = 0; j < 6; ++j)
-        reg[std::size_t(j)] = jam_stats(d.casting, w.fields.depth, w.fields.pressure,
-                                        &w.casting_regions[std::size_t(j)]);
-      s.casting_regional.push_back(reg);
+      side_stats(d.casting, w.casting_regions, w.fields, s.casting, s.casting_regional);
       cf.casting = &w.fields;
       if (opt.target_side) {
         (void)evaluate(w.swapped, Pose(pose.inverse()), w.swapped_fields, &w.swapped_cache);
-        s.target.push_back(jam_stats(d.target, w.swapped_fields.depth, w.swapped_fields.pressure));
-        for (int j = 0; j < 6; ++j)
-          reg[std::size_t(j)] =
-              jam_stats(d.target, w.swapped_fields.depth, w.swapped_fields.pressure,
-                        &w.target_regions[std::size_t(j)]);
-        s.target_regional.push_back(reg);
+        side_stats(d.target, w.target_regions, w.swapped_fields, s.target, s.target_regional);
         cf.target = &w.swapped_fields;
       }
-      if (on_frame) on_frame(k, i, cf);
+      if (on_frame) on_frame(k, cf);
     }
     if (opt.progress) opt.progress(k + 1, out.row.size());
   }
