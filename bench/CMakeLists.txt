@@ -1,11 +1,9 @@
 # The mesh-density harness (paper Figures 6 and 7): no dependency beyond the library.
 add_executable(raycontact_harness harness/raycontact_harness.cpp)
 set_target_properties(raycontact_harness PROPERTIES OUTPUT_NAME raycontact-harness)
-target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact raycontact_warnings)
-include(RaycontactPython)
+target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact raycontact_support raycontact_warnings)
 target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
-                           RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py"
-                           RAYCONTACT_PLOT_PYTHON="${RAYCONTACT_PLOT_PYTHON}")
+                           RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py")
 install(TARGETS raycontact_harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET raycontact_cuda)  # the GPU column of Figure 7
   target_link_libraries(raycontact_harness PRIVATE raycontact_cuda)

@@ -46,3 +46,12 @@ if(RAYCONTACT_FUZZ)
     target_link_options(raycontact_fuzz_${r} PRIVATE -fsanitize=fuzzer,address,undefined)
   endforeach()
 endif()
+
+# The include rules (tests/layout/check_layout.py): the library, bindings and benchmarks never
+# include apps/ or examples/, apps include only public headers, layers only the layers below.
+# The self-test plants one violation of each rule in a copy of the tree and must catch them all.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME layout_includes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME layout_includes_self_test COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py --self-test)
+endif()

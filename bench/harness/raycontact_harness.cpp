@@ -27,7 +27,7 @@
 #include <raycontact/remeshing/remesh.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
-#include "../../examples/common/plot_script.hpp"
+#include <raycontact_support/plot_script.hpp>
 #include "../keep_freed_memory.hpp"
 #if defined(RAYCONTACT_HAVE_CUDA)
 #include <raycontact/cuda/device_pair.hpp>
@@ -749,7 +749,7 @@ int main(int argc, char** argv) try {
   // 5. Figures (Python + matplotlib).
   if (o.plots) {
     std::fflush(stdout);
-    const std::string problem = raycontact::apps::run_plot_script(RAYCONTACT_PLOT_SCRIPT, o.out);
+    const std::string problem = raycontact::support::run_plot_script(RAYCONTACT_PLOT_SCRIPT, o.out);
     if (!problem.empty()) std::printf("figures not written: %s\n", problem.c_str());
   }
   return 0;

@@ -29,9 +29,9 @@ struct ContactDefinition {
   std::vector<std::string> notes;  // counted fallbacks (faces without a bone hit, clamped)
 };
 
-namespace detail {
-/// A contact mesh's file (mesh_file or mesh_back_file), read (STL, OBJ or VTP) and scaled.
-inline TriangleMesh<double> load_contact_mesh(const Model& m, const ContactMesh& cm,
+/// A contact mesh's file (its mesh_file or mesh_back_file), found beside the model or in its
+/// Geometry/ folder, read (STL, OBJ or VTP) and scaled by its scale_factors: in its mesh frame.
+inline TriangleMesh<double> read_contact_mesh(const Model& m, const ContactMesh& cm,
                                               const std::string& file) {
   TriangleMesh<double> mesh = read_mesh<double>(m.resolve_file(file));
   if (cm.scale == Vec3(1, 1, 1)) return mesh;
@@ -40,6 +40,7 @@ inline TriangleMesh<double> load_contact_mesh(const Model& m, const ContactMesh&
   return TriangleMesh<double>(std::move(v), mesh.faces());
 }
 
+namespace detail {
 inline std::vector<double> contact_thickness(const Model& m, const ContactMesh& cm,
                                              const TriangleMesh<double>& mesh,
                                              std::vector<std::string>& notes) {
@@ -53,7 +54,7 @@ inline std::vector<double> contact_thickness(const Model& m, const ContactMesh& 
   cfg.max_distance = std::max(0.05, 2 * cm.max_thickness);
   cfg.fallback = cm.thickness;
   const ThicknessResult<double> t = bone_ray_thickness(
-      seq, mesh, load_contact_mesh(m, cm, cm.mesh_back_file), cm.mesh_back_file, cfg);
+      seq, mesh, read_contact_mesh(m, cm, cm.mesh_back_file), cm.mesh_back_file, cfg);
   if (t.missed)
     notes.push_back(cm.name + ": " + std::to_string(t.missed) +
                     " faces found no back mesh within " + std::to_string(cfg.max_distance) +
@@ -87,8 +88,8 @@ inline ContactDefinition contact_definition(const Model& m, const std::string& f
   d.target_frame = tc.frame;
   d.casting_pose = cc.pose;
   d.target_pose = tc.pose;
-  d.casting = detail::load_contact_mesh(m, cc, cc.mesh_file);
-  d.target = detail::load_contact_mesh(m, tc, tc.mesh_file);
+  d.casting = read_contact_mesh(m, cc, cc.mesh_file);
+  d.target = read_contact_mesh(m, tc, tc.mesh_file);
   d.casting_layer = {cc.elastic_modulus, cc.poissons_ratio, cc.thickness};
   d.target_layer = {tc.elastic_modulus, tc.poissons_ratio, tc.thickness};
   d.casting_thickness = detail::contact_thickness(m, cc, d.casting, d.notes);

@@ -144,7 +144,7 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
         throw raycontact::Error(om.path + ": " + cm.name + " has no mesh_back_file");
       return raycontact::bone_ray_thickness(
                  raycontact::seq, cartilage,
-                 os::detail::load_contact_mesh(om, cm, cm.mesh_back_file))
+                 os::read_contact_mesh(om, cm, cm.mesh_back_file))
           .thickness;
     };
     d.casting_thickness = bone(cf.casting, d.casting);

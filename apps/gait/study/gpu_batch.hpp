@@ -16,7 +16,7 @@ class GpuBatch {
  public:
   explicit GpuBatch(const std::vector<const Model*>& models) {
     if (!raycontact::cuda::device_available())
-      throw raycontact::Error("gait study --gpu: " + raycontact::cuda::device_name());
+      throw raycontact::Error("raycontact-gait study --gpu: " + raycontact::cuda::device_name());
     for (const Model* m : models) {
       tf_.push_back(std::make_unique<raycontact::cuda::DevicePair<double>>(policy_, m->tf_pair));
       pf_.push_back(std::make_unique<raycontact::cuda::DevicePair<double>>(policy_, m->pf_pair));

@@ -1,7 +1,7 @@
 #pragma once
 /// The built-in knee: the library's synthetic knee (raycontact/mesh/synthetic_knee.hpp) with 14
 /// ligament bundles and 8 muscles placed by the team on its geometry (millimetres below, in the
-/// frame of the body each point is fixed in; see examples/gait/README.md for the sources of the
+/// frame of the body each point is fixed in; see apps/gait/README.md for the sources of the
 /// stiffnesses and forces). Nothing here is fitted to the paper's results.
 #include <cmath>
 #include <string>

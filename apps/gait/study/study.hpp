@@ -22,8 +22,6 @@
 #include <thread>
 #include <vector>
 
-#include <raycontact/mesh/detail/file_bytes.hpp>
-
 #include "../output.hpp"
 #include "../synthetic_model.hpp"
 #include "lockstep.hpp"
@@ -174,6 +172,14 @@ inline std::string format17(double x) {
   return b;
 }
 
+/// A file's bytes ("" when it cannot be read).
+inline std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 inline void write_variants(const std::string& path, const Variants& v) {
   std::ofstream out(path);
   out << "variant";
@@ -197,7 +203,7 @@ inline std::vector<std::string> split_csv(const std::string& line) {
 
 inline Variants read_variants(const std::string& path, const Manifest& m) {
   std::ifstream in(path);
-  if (!in) throw raycontact::Error(path + ": cannot open (run `gait study plan` first)");
+  if (!in) throw raycontact::Error(path + ": cannot open (run `raycontact-gait study plan` first)");
   Variants v;
   std::string line;
   std::getline(in, line);
@@ -246,7 +252,7 @@ inline std::string hhmm(int minutes) {
   return b;
 }
 
-/// `gait study plan`: checks the manifest against the base model, samples, and writes
+/// `raycontact-gait study plan`: checks the manifest against the base model, samples, and writes
 /// DIR/manifest.toml, DIR/variants.csv, DIR/slurm.sbatch (an array of ceil(N / chunk) tasks,
 /// at most `throttle` at once) and DIR/study.condor (HTCondor, one job per variant).
 inline Study plan(const std::string& manifest_path, const std::string& dir, const std::string& gait,
@@ -269,8 +275,7 @@ inline Study plan(const std::string& manifest_path, const std::string& dir, cons
   if (fs::exists(s.dir + "/variants.csv")) {
     const std::string mine = s.dir + "/.variants.new";
     write_variants(mine, s.variants);
-    const bool same = raycontact::detail::read_file_bytes(mine) ==
-                      raycontact::detail::read_file_bytes(s.dir + "/variants.csv");
+    const bool same = file_text(mine) == file_text(s.dir + "/variants.csv");
     const Manifest old = read_manifest(s.dir + "/manifest.toml");
     fs::remove(mine);
     if (!same || old.model != m.model || old.density != m.density || old.frames != m.frames ||
@@ -545,7 +550,7 @@ inline double spearman(const std::vector<double>& a, const std::vector<double>& 
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::nan("");
 }
 
-/// `gait study collect`: DIR/table.csv (a row per finished variant: inputs, outputs, status),
+/// `raycontact-gait study collect`: DIR/table.csv (a row per finished variant: inputs, outputs, status),
 /// DIR/curves.csv (variant, then curve.csv's columns, every frame of every finished variant),
 /// DIR/sensitivity.csv (Spearman's rho of each input against each output over the converged
 /// variants). Returns the variants not finished (missing) for the caller to report.

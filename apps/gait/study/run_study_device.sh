@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The GPU study of issue 15 on the device machine, from the repository root, with the CUDA build
 # carried (gait built with the CUDA component; pugixml and toml++ shared libraries in BUILD/lib):
-#   bash cuda/run_study_device.sh BUILD OUT compare|thousand
+#   bash apps/gait/study/run_study_device.sh BUILD OUT compare|thousand
 # compare: the GPU tests (stiffness and contact); 64 variants on the GPU in batches of 8 and
 # 64 (twice, for determinism), the first 8 one at a time, and 64 on all host cores (--jobs N),
 # tables and curves compared column
@@ -11,14 +11,14 @@ set -uo pipefail
 B=${1:-build-cuda}
 O=${2:-${OUT:-out}}
 export LD_LIBRARY_PATH="$B/lib:${LD_LIBRARY_PATH:-}"
-G="$B/examples/gait"
+G="$B/bin/raycontact-gait"
 MODE=${3:-compare}
 mkdir -p "$O"
 S=/tmp/gpu_study
 t() { local s=$(date +%s%N); "$@"; local e=$(date +%s%N); echo "  wall $(( (e - s) / 1000000 )) ms: ${*:2:6}"; }
 if [ "$MODE" = thousand ]; then
   rm -rf $S; mkdir -p $S
-  "$G" study plan examples/gait/study/gpu1000.toml --out $S/all > /dev/null || exit 1
+  "$G" study plan apps/gait/study/gpu1000.toml --out $S/all > /dev/null || exit 1
   echo "== 1,000 variants on the GPU, one batch"
   t timeout 560 "$G" study run $S/all --all --gpu --batch 1000
   "$G" study status $S/all | head -3
@@ -32,7 +32,7 @@ echo "== GPU tests (stiffness and contact)"
 timeout 150 "$B/cuda/raycontact_cuda_tests" > "$O/cuda_tests.txt" 2>&1; echo "cuda tests exit $?"
 grep -E "test cases|assertions|FAILED|ERROR|stiffness" "$O/cuda_tests.txt" | head -20
 rm -rf $S; mkdir -p $S
-"$G" study plan examples/gait/study/gpu1000.toml --out $S/ref > /dev/null || exit 1
+"$G" study plan apps/gait/study/gpu1000.toml --out $S/ref > /dev/null || exit 1
 for d in b1 b8 b64 b64again cpu cpu1; do cp -r $S/ref $S/$d; done
 echo "== 64 variants: GPU batches 1, 8, 64; host $(nproc) cores"
 t timeout 100 "$G" study run $S/b1 --index 0 --chunk 8 --gpu --batch 1 --quiet

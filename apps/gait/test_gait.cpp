@@ -1,4 +1,4 @@
-// Model-level tests of the gait example (examples/gait): ligament law, joint transforms, the
+// Model-level tests of the gait example (apps/gait): ligament law, joint transforms, the
 // generalized-force mapping, equilibrium at a few frames, reproducibility; with pugixml, the
 // .osim and .sto readers on the shipped Lenhart model. Target gait_tests, registered with ctest.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN

@@ -1,7 +1,7 @@
 #pragma once
-// Runs a plotting script of the gait example or the harness with the Python found at configure
-// time (cmake/RaycontactPython.cmake), or RAYCONTACT_PYTHON when set; says exactly what to do
-// when there is none or the script fails. The programs' CSV output never depends on it.
+// Runs a plotting script of an application (apps/) or the harness (bench/) with the Python found
+// at configure time (cmake/RaycontactPython.cmake, target raycontact_support), or RAYCONTACT_PYTHON
+// when set; says exactly what to do when there is none or the script fails. The programs' CSV output never depends on it.
 #include <cstdlib>
 #include <string>
 
@@ -9,7 +9,7 @@
 #define RAYCONTACT_PLOT_PYTHON ""
 #endif
 
-namespace raycontact::apps {
+namespace raycontact::support {
 
 /// Runs `python script out_dir`; returns "" on success, else the message to print.
 inline std::string run_plot_script(const std::string& script, const std::string& out_dir) {
@@ -28,4 +28,4 @@ inline std::string run_plot_script(const std::string& script, const std::string&
   return "";
 }
 
-}  // namespace raycontact::apps
+}  // namespace raycontact::support

@@ -1,6 +1,6 @@
 // gait: tibiofemoral and patellofemoral cartilage contact over a walking cycle, quasi-static
 // (prescribed flexion, static-optimization knee mechanics like OpenSim JAM's COMAK; not CMC).
-// See examples/gait/README.md.
+// See apps/gait/README.md.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,7 +14,7 @@
 
 #include <raycontact/mesh/diagnostics.hpp>
 
-#include "../common/plot_script.hpp"
+#include <raycontact_support/plot_script.hpp>
 #include "output.hpp"
 #include "synthetic_model.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
@@ -39,9 +39,9 @@ struct Options {
 
 [[noreturn]] void usage(int code) {
   std::printf(
-      "usage: gait [--out DIR] [--frames N] [--density D] [--real-knee [DATA]] [--fd-stiffness]\n"
+      "usage: raycontact-gait [--out DIR] [--frames N] [--density D] [--real-knee [DATA]] [--fd-stiffness]\n"
       "            [--compare-stiffness] [--no-vtp] [--no-plots] [--quiet]\n"
-      "       gait study plan|run|status|collect ...   (studies: gait study --help)\n"
+      "       raycontact-gait study plan|run|status|collect ...   (studies: raycontact-gait study --help)\n"
       "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and "
       "writes\n"
       "  DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + matplotlib) and ParaView files\n"
@@ -64,7 +64,7 @@ Options parse(int argc, char** argv) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "gait: %s needs a value\n", a.c_str());
+        std::fprintf(stderr, "raycontact-gait: %s needs a value\n", a.c_str());
         usage(2);
       }
       return argv[++i];
@@ -73,7 +73,7 @@ Options parse(int argc, char** argv) {
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
       if (end == v.c_str() || *end || !std::isfinite(x)) {
-        std::fprintf(stderr, "gait: %s expects a number, got '%s'\n", a.c_str(), v.c_str());
+        std::fprintf(stderr, "raycontact-gait: %s expects a number, got '%s'\n", a.c_str(), v.c_str());
         usage(2);
       }
       return x;
@@ -101,12 +101,12 @@ Options parse(int argc, char** argv) {
     else if (a == "-h" || a == "--help")
       usage(0);
     else {
-      std::fprintf(stderr, "gait: unknown option '%s'\n", a.c_str());
+      std::fprintf(stderr, "raycontact-gait: unknown option '%s'\n", a.c_str());
       usage(2);
     }
   }
   if (o.frames < 2 || o.frames > 100000) {
-    std::fprintf(stderr, "gait: --frames must be in [2, 100000]\n");
+    std::fprintf(stderr, "raycontact-gait: --frames must be in [2, 100000]\n");
     std::exit(2);
   }
   return o;
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     return gait::study::study_main(argc - 1, argv + 1, ec ? std::string(argv[0]) : self.string());
 #else
     std::fprintf(stderr,
-                 "gait study: this gait was built without toml++ (apt-get install "
+                 "raycontact-gait study: this gait was built without toml++ (apt-get install "
                  "libtomlplusplus-dev, then re-run cmake)\n");
     return 1;
 #endif
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(o.out);
     if (!o.quiet)
       std::printf(
-          "gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f "
+          "raycontact-gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f "
           "s), %d frames\n",
           model.name.c_str(), density, model.tf_pair.casting.face_count(),
           model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, o.frames);
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
       quiet.progress = false;
       quiet.vtp_dir.clear();
       if (!o.quiet)
-        std::printf("gait: the same cycle with the %s contact Jacobian...\n",
+        std::printf("raycontact-gait: the same cycle with the %s contact Jacobian...\n",
                     fd.analytic_stiffness ? "analytic" : "finite-difference");
       const gait::CycleResult other = gait::run_cycle(model, fd, quiet);
       const gait::CycleResult& an = sopt.analytic_stiffness ? cycle : other;
@@ -214,13 +214,13 @@ int main(int argc, char** argv) {
       std::cout << in.rdbuf();
     }
     if (o.plots) {
-      const std::string problem = raycontact::apps::run_plot_script(
+      const std::string problem = raycontact::support::run_plot_script(
           std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", o.out);
-      if (!problem.empty()) std::fprintf(stderr, "gait: %s\n", problem.c_str());
+      if (!problem.empty()) std::fprintf(stderr, "raycontact-gait: %s\n", problem.c_str());
     }
     return cycle.converged == int(cycle.frames.size()) ? 0 : 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "gait: %s\n", e.what());
+    std::fprintf(stderr, "raycontact-gait: %s\n", e.what());
     return 1;
   }
 }

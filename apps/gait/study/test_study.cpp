@@ -1,4 +1,4 @@
-// Tests of gait studies (examples/gait/study): the portable sampler against stored values and
+// Tests of gait studies (apps/gait/study): the portable sampler against stored values and
 // its distributions, manifest errors with their lines, parameters applied to the model, and a
 // variant's run: atomic, and bit-identical alone or in a chunk. Target gait_study_tests.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN

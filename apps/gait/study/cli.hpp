@@ -1,5 +1,5 @@
 #pragma once
-/// `gait study plan|run|status|collect`: the command line of studies (docs/CLUSTER.md).
+/// `raycontact-gait study plan|run|status|collect`: the command line of studies (apps/gait/study/CLUSTER.md).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "../../common/plot_script.hpp"
+#include <raycontact_support/plot_script.hpp>
 #include "study.hpp"
 #ifdef RAYCONTACT_GAIT_CUDA
 #include "gpu_batch.hpp"
@@ -17,12 +17,12 @@ namespace gait::study {
 
 inline int study_usage(int code) {
   std::printf(
-      "usage: gait study plan MANIFEST.toml --out STUDY [--chunk K] [--throttle T]\n"
-      "       gait study run STUDY [--index I] [--chunk K] | --all | --missing [--jobs N] "
+      "usage: raycontact-gait study plan MANIFEST.toml --out STUDY [--chunk K] [--throttle T]\n"
+      "       raycontact-gait study run STUDY [--index I] [--chunk K] | --all | --missing [--jobs N] "
       "[--quiet]\n"
       "                         [--batch B [--gpu]]\n"
-      "       gait study status STUDY\n"
-      "       gait study collect STUDY [--no-plots]\n"
+      "       raycontact-gait study status STUDY\n"
+      "       raycontact-gait study collect STUDY [--no-plots]\n"
       "  plan     checks the manifest against the base knee, samples it and writes STUDY/\n"
       "           variants.csv, manifest.toml, slurm.sbatch (ceil(N/K) array tasks, at most T at\n"
       "           once) and study.condor\n"
@@ -50,13 +50,13 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
     const std::string a = argv[i];
     auto value = [&]() -> long {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "gait study: %s needs a value\n", a.c_str());
+        std::fprintf(stderr, "raycontact-gait study: %s needs a value\n", a.c_str());
         std::exit(study_usage(2));
       }
       char* end = nullptr;
       const long v = std::strtol(argv[++i], &end, 10);
       if (*end || end == argv[i] || v < 0) {
-        std::fprintf(stderr, "gait study: %s expects a non-negative integer, got '%s'\n", a.c_str(),
+        std::fprintf(stderr, "raycontact-gait study: %s expects a non-negative integer, got '%s'\n", a.c_str(),
                      argv[i]);
         std::exit(study_usage(2));
       }
@@ -85,7 +85,7 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
     else if (a == "--no-plots")
       plots = false;
     else {
-      std::fprintf(stderr, "gait study: unknown option '%s'\n", a.c_str());
+      std::fprintf(stderr, "raycontact-gait study: unknown option '%s'\n", a.c_str());
       return study_usage(2);
     }
   }
@@ -111,7 +111,7 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
           const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
           if (!task) {
             std::fprintf(stderr,
-                         "gait study run: give --index, --all or --missing (or run "
+                         "raycontact-gait study run: give --index, --all or --missing (or run "
                          "under a Slurm array)\n");
             return 2;
           }
@@ -121,7 +121,7 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
         for (long i = index * chunk; i < (index + 1) * chunk && i < long(n); ++i)
           which.push_back(std::size_t(i));
         if (which.empty()) {
-          std::fprintf(stderr, "gait study run: task %ld is beyond the %zu variants\n", index, n);
+          std::fprintf(stderr, "raycontact-gait study run: task %ld is beyond the %zu variants\n", index, n);
           return 2;
         }
       }
@@ -188,17 +188,17 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
           "sensitivity.csv\n",
           n - missing.size(), n, s.dir.c_str());
       if (plots) {
-        const std::string problem = raycontact::apps::run_plot_script(
+        const std::string problem = raycontact::support::run_plot_script(
             std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/study/plot_study.py", s.dir);
-        if (!problem.empty()) std::fprintf(stderr, "gait study: %s\n", problem.c_str());
+        if (!problem.empty()) std::fprintf(stderr, "raycontact-gait study: %s\n", problem.c_str());
       }
       if (!missing.empty())
-        std::fprintf(stderr, "gait study: %zu variants missing\n", missing.size());
+        std::fprintf(stderr, "raycontact-gait study: %zu variants missing\n", missing.size());
       return missing.empty() ? 0 : 3;
     }
     return study_usage(2);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "gait study: %s\n", e.what());
+    std::fprintf(stderr, "raycontact-gait study: %s\n", e.what());
     return 1;
   }
 }

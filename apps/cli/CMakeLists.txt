@@ -1,0 +1,32 @@
+# `raycontact`: contact, mesh-info, demo and joint-mechanics from the command line.
+add_executable(raycontact_cli raycontact_cli.cpp)
+set_target_properties(raycontact_cli PROPERTIES OUTPUT_NAME raycontact)
+target_link_libraries(raycontact_cli PRIVATE raycontact::raycontact raycontact_warnings)
+install(TARGETS raycontact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET raycontact_opensim)  # joint-mechanics reads .osim models (pugixml)
+  target_link_libraries(raycontact_cli PRIVATE raycontact::opensim)
+  target_compile_definitions(raycontact_cli PRIVATE RAYCONTACT_HAVE_OPENSIM)
+endif()
+
+if(RAYCONTACT_BUILD_TESTS)
+  # The CLI's checks: its sphere demo against the closed form, then contact and mesh-info on the
+  # demo's meshes; a wrong answer fails.
+  set(demo_dir ${CMAKE_CURRENT_BINARY_DIR}/demo)
+  add_test(NAME cli_demo COMMAND raycontact_cli demo --quick --out ${demo_dir})
+  add_test(NAME cli_contact_json COMMAND raycontact_cli contact --casting ${demo_dir}/layer.stl
+           --target ${demo_dir}/sphere.stl --translate 0 0 0.5mm --min-proximity 0 --max-proximity 3mm
+           --regions plane:0,0,0,1,0,0 --vtp ${demo_dir}/cli.vtp --json)
+  set_tests_properties(cli_contact_json PROPERTIES DEPENDS cli_demo
+                       PASS_REGULAR_EXPRESSION "\"contacting_faces\": [1-9]")
+  add_test(NAME cli_mesh_info COMMAND raycontact_cli mesh-info ${demo_dir}/layer.stl --against ${demo_dir}/sphere.stl)
+  set_tests_properties(cli_mesh_info PROPERTIES DEPENDS cli_demo PASS_REGULAR_EXPRESSION "boundary edges 192")
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)  # pose files, flag combinations, units, --joint-zxy, --frame casting, zero contact
+    add_test(NAME cli_input_checks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py
+             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_checks)
+  endif()
+  add_test(NAME cli_rejects_bad_poisson COMMAND raycontact_cli contact --casting ${demo_dir}/layer.stl
+           --target ${demo_dir}/sphere.stl --nu 0.5)
+  set_tests_properties(cli_rejects_bad_poisson PROPERTIES DEPENDS cli_demo
+                       PASS_REGULAR_EXPRESSION "Poisson.s ratio must be in \\(-1, 0.5\\)")
+endif()

@@ -1,0 +1,99 @@
+# The gait program `raycontact-gait`: quasi-static knee mechanics over a walking cycle, and its
+# study runner (`raycontact-gait study ...`, apps/gait/study).
+add_executable(raycontact_gait gait.cpp)
+set_target_properties(raycontact_gait PROPERTIES OUTPUT_NAME raycontact-gait)
+target_link_libraries(raycontact_gait PRIVATE raycontact::raycontact raycontact_support
+                      raycontact_warnings)
+target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                           RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}")
+# The real knee (--real-knee) reads OpenSim XML through pugixml (Debian libpugixml-dev), if found.
+if(TARGET raycontact_opensim)
+  target_link_libraries(raycontact_gait PRIVATE raycontact::opensim)
+  target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_OSIM)
+else()
+  message(STATUS "pugixml not found: the gait program is built without --real-knee")
+endif()
+# Studies (raycontact-gait study ...): manifests in TOML through toml++ (Debian libtomlplusplus-dev), if found.
+find_package(tomlplusplus QUIET)
+if(TARGET tomlplusplus::tomlplusplus)
+  target_link_libraries(raycontact_gait PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_STUDY)
+else()
+  message(STATUS "toml++ not found: the gait program is built without studies (raycontact-gait study)")
+endif()
+# Studies on the GPU (raycontact-gait study run --gpu): the CUDA component, where it is built.
+if(TARGET raycontact_cuda)
+  target_link_libraries(raycontact_gait PRIVATE raycontact::cuda)
+  target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_CUDA)
+endif()
+install(TARGETS raycontact_gait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(RAYCONTACT_BUILD_TESTS)
+  # The gait program's own model tests (ligament law, joint transforms, equilibrium, the .osim reader).
+  find_package(doctest REQUIRED)
+  add_executable(gait_tests test_gait.cpp)
+  target_link_libraries(gait_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
+  target_include_directories(gait_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # helpers.hpp
+  target_compile_definitions(gait_tests PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
+                             RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/gait_tests_tmp")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gait_tests_tmp)
+  if(TARGET raycontact_opensim)
+    target_link_libraries(gait_tests PRIVATE raycontact::opensim)
+    target_compile_definitions(gait_tests PRIVATE RAYCONTACT_GAIT_OSIM)
+  endif()
+  add_test(NAME gait_unit COMMAND gait_tests)
+  if(TARGET tomlplusplus::tomlplusplus)
+    add_executable(gait_study_tests study/test_study.cpp)
+    target_link_libraries(gait_study_tests PRIVATE raycontact::raycontact doctest::doctest tomlplusplus::tomlplusplus
+                          raycontact_warnings)
+    target_compile_definitions(gait_study_tests PRIVATE RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/gait_study_tmp")
+    add_test(NAME gait_study_unit COMMAND gait_study_tests)
+  endif()
+  # CI smoke: a few frames of the cycle with every output, then a check of the CSV and files.
+  set(gait_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_smoke)
+  add_test(NAME gait_smoke COMMAND raycontact_gait --frames 6 --out ${gait_dir})
+  if(RAYCONTACT_PLOT_PYTHON)
+    # The plots use the Python found at configure time, not the python3 first on PATH: a python3
+    # without matplotlib (pyenv, conda, a venv) put first on PATH must not stop them.
+    set(fake_dir ${CMAKE_CURRENT_BINARY_DIR}/python-without-matplotlib)
+    file(WRITE ${fake_dir}/python3 "#!/bin/sh\necho \"ModuleNotFoundError: No module named 'matplotlib'\" >&2\nexit 1\n")
+    file(CHMOD ${fake_dir}/python3 PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+    set(path_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_path_python)
+    add_test(NAME gait_plots_ignore_path_python
+             COMMAND ${CMAKE_COMMAND} -E env "PATH=${fake_dir}:$ENV{PATH}" $<TARGET_FILE:raycontact_gait> --frames 3 --quiet --out ${path_dir})
+    add_test(NAME gait_plots_ignore_path_python_check COMMAND ${RAYCONTACT_PLOT_PYTHON} -c
+             "import os, sys; sys.exit(0 if os.path.exists('${path_dir}/contact_forces.png') else 'no plot written')")
+    set_tests_properties(gait_plots_ignore_path_python_check PROPERTIES DEPENDS gait_plots_ignore_path_python)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME gait_smoke_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py ${gait_dir})
+    set_tests_properties(gait_smoke_check PROPERTIES DEPENDS gait_smoke)
+    # The built-in knee's whole cycle against its targets (issue 14 item 7).
+    set(gait_synthetic_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_synthetic)
+    add_test(NAME gait_synthetic COMMAND raycontact_gait --no-vtp --no-plots --quiet --out ${gait_synthetic_dir})
+    add_test(NAME gait_synthetic_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py ${gait_synthetic_dir} --targets synthetic)
+    set_tests_properties(gait_synthetic_targets PROPERTIES DEPENDS gait_synthetic)
+    # Studies end to end: locally (plan, run, status, collect; --all equals chunked tasks), and on
+    # a Slurm cluster when .ci/slurm.sh has started one (RAYCONTACT_SLURM=1; else skipped).
+    if(TARGET tomlplusplus::tomlplusplus)
+      foreach(mode local slurm)
+        add_test(NAME gait_study_${mode} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/study/study_ci.py
+                 ${mode} $<TARGET_FILE:raycontact_gait> ${CMAKE_CURRENT_SOURCE_DIR}/study/example.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/gait_study_${mode})
+        set_tests_properties(gait_study_${mode} PROPERTIES SKIP_RETURN_CODE 77)
+      endforeach()
+    endif()
+    # The real knee's walking cycle against the targets of issue 14 (a check of the printed
+    # results, not a timed test).
+    if(TARGET raycontact_opensim)
+      set(gait_real_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_real)
+      add_test(NAME gait_real COMMAND raycontact_gait --real-knee ${RAYCONTACT_KNEE_DIR} --no-vtp --quiet --out ${gait_real_dir})
+      add_test(NAME gait_real_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py ${gait_real_dir} --targets real)
+      set_tests_properties(gait_real_targets PROPERTIES DEPENDS gait_real)
+      add_test(NAME cli_joint_mechanics COMMAND ${Python3_EXECUTABLE}
+               ${PROJECT_SOURCE_DIR}/apps/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
+               ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)
+      set_tests_properties(cli_joint_mechanics PROPERTIES DEPENDS gait_real)
+    endif()
+  endif()
+endif()

@@ -1,0 +1,7 @@
+# raycontact_support: what the applications (apps/) and the benchmark harness (bench/) share and a
+# simulator would not want: running their plotting scripts with the Python found at configure time.
+# Not installed, not exported; nothing in include/, cuda/ or python/ uses it.
+include(RaycontactPython)
+add_library(raycontact_support INTERFACE)
+target_include_directories(raycontact_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(raycontact_support INTERFACE RAYCONTACT_PLOT_PYTHON="${RAYCONTACT_PLOT_PYTHON}")
