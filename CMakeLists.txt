@@ -36,23 +36,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
-# Module `opensim` (include/raycontact/opensim): .osim models, .mot/.sto tables, kinematics,
-# wrapping. Needs pugixml (Debian libpugixml-dev); exported as raycontact::opensim.
-find_package(pugixml QUIET)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/raycontact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS raycontact EXPORT raycontactTargets)
 install(EXPORT raycontactTargets NAMESPACE raycontact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
-if(TARGET pugixml::pugixml)
-  add_library(raycontact_opensim INTERFACE)
-  add_library(raycontact::opensim ALIAS raycontact_opensim)
-  set_target_properties(raycontact_opensim PROPERTIES EXPORT_NAME opensim)
-  target_link_libraries(raycontact_opensim INTERFACE raycontact pugixml::pugixml)
-  install(TARGETS raycontact_opensim EXPORT raycontactOpensimTargets)
-  install(EXPORT raycontactOpensimTargets NAMESPACE raycontact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
-else()
-  message(STATUS "pugixml not found: module opensim (and the gait's --real-knee) is left out")
-endif()
+add_subdirectory(opensim)  # raycontact::opensim, where pugixml is found
 configure_package_config_file(cmake/raycontactConfig.cmake.in
   ${PROJECT_BINARY_DIR}/raycontactConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/raycontactConfigVersion.cmake COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)

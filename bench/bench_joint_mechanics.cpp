@@ -52,7 +52,7 @@ bool check_against_hand_posed(benchmark::State& state) {
   const double deg = 3.14159265358979323846 / 180;
   for (std::size_t row : {10u, 45u, 70u}) {
     auto q = [&](const char* c) { return t.rows[row][t.column(c)]; };
-    os::Pose x = os::Pose::Identity();
+    raycontact::Pose<double> x = raycontact::Pose<double>::Identity();
     x.linear() = (Eigen::AngleAxisd(-q("knee_flex_r") * deg, Eigen::Vector3d::UnitZ()) *
                   Eigen::AngleAxisd(q("knee_add_r") * deg, Eigen::Vector3d::UnitX()) *
                   Eigen::AngleAxisd(q("knee_rot_r") * deg, Eigen::Vector3d::UnitY()))

@@ -14,6 +14,7 @@ from setuptools import setup
 
 here = os.path.dirname(os.path.abspath(__file__))
 include = os.path.join(here, "..", "include")
+include_opensim = os.path.join(here, "..", "opensim", "include")  # module opensim's own root
 eigen = next((d for d in ("/usr/include/eigen3", "/usr/local/include/eigen3") if os.path.isdir(d)), None)
 if not os.path.isdir(include) or eigen is None:
     raise SystemExit("raycontact: needs the repository's include/ beside python/ and Eigen 3 (apt-get install libeigen3-dev)")
@@ -29,7 +30,7 @@ setup(
     packages=["raycontact"],
     package_data={"raycontact": ["_core.pyi", "py.typed"]},
     ext_modules=[Pybind11Extension("raycontact._core", ["src/raycontact_python.cpp"],
-                                   include_dirs=[include, eigen], cxx_std=17,
+                                   include_dirs=[include, include_opensim, eigen], cxx_std=17,
                                    define_macros=[("RAYCONTACT_PYTHON_OPENSIM", "1")] if opensim else [],
                                    libraries=["pugixml"] if opensim else [],
                                    extra_compile_args=["-O3"], extra_link_args=["-pthread"])],

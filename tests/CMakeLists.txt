@@ -12,9 +12,14 @@ add_test(NAME unit COMMAND raycontact_tests)
 
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE RAYCONTACT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/raycontact/*.hpp)
+if(TARGET raycontact_opensim)  # the module's own root, opensim/include
+  file(GLOB_RECURSE opensim_headers RELATIVE ${PROJECT_SOURCE_DIR}/opensim/include
+       ${PROJECT_SOURCE_DIR}/opensim/include/raycontact/*.hpp)
+  list(APPEND RAYCONTACT_HEADERS ${opensim_headers})
+endif()
 set(header_tus)
 foreach(h IN LISTS RAYCONTACT_HEADERS)
-  if(h MATCHES "/detail/" OR (h MATCHES "opensim" AND NOT TARGET raycontact_opensim))
+  if(h MATCHES "/detail/")
     continue()
   endif()
   string(MAKE_C_IDENTIFIER "${h}" id)

@@ -78,9 +78,9 @@ std::string knee_sto(const std::string& name, const std::vector<std::array<doubl
 /// The knee_r CustomJoint of the Lenhart model by hand: rotation Z (flexion, coefficient -1), then
 /// X (adduction), then Y (rotation), body-fixed; translation along the femur's axes. Both frames
 /// are the bodies themselves and the meshes sit at their bodies' origins.
-os::Pose knee_pose(const std::array<double, 6>& q) {
+raycontact::Pose<double> knee_pose(const std::array<double, 6>& q) {
   const double d = kPi / 180;
-  os::Pose x = os::Pose::Identity();
+  raycontact::Pose<double> x = raycontact::Pose<double>::Identity();
   x.linear() = (Eigen::AngleAxisd(-q[0] * d, Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(q[1] * d, Eigen::Vector3d::UnitX()) *
                 Eigen::AngleAxisd(q[2] * d, Eigen::Vector3d::UnitY()))
@@ -155,10 +155,10 @@ TEST_CASE("joint mechanics: a knee sweep equals evaluations at poses built by ha
   const raycontact::ContactPair<double> swapped = os::pair_of(d, true);
   std::size_t in_contact = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    const os::Pose x = knee_pose(rows[k]);
+    const raycontact::Pose<double> x = knee_pose(rows[k]);
     raycontact::ContactFields<double> f, g;
     const auto report = raycontact::evaluate(pair, x, f);
-    (void)raycontact::evaluate(swapped, os::Pose(x.inverse()), g);
+    (void)raycontact::evaluate(swapped, raycontact::Pose<double>(x.inverse()), g);
     const os::JamStats casting = os::jam_stats(d.casting, f.depth, f.pressure);
     const os::JamStats target = os::jam_stats(d.target, g.depth, g.pressure);
     same_stats(a.contacts[0].casting[k], casting);
@@ -206,7 +206,7 @@ TEST_CASE("joint mechanics: the default pose, state-path columns, defaults and r
   q[std::size_t(m.coordinate("pf_flex_r"))] = 0;
   const auto x = os::body_poses(m, q);
   const os::ContactDefinition d = os::contact_definition(m, "tf_contact");
-  const os::Pose pose = os::mesh_in_ground(m, x, d.target_frame, d.target_pose).inverse() *
+  const raycontact::Pose<double> pose = os::mesh_in_ground(m, x, d.target_frame, d.target_pose).inverse() *
                         os::mesh_in_ground(m, x, d.casting_frame, d.casting_pose);
   std::array<double, 6> k{};
   for (int i = 0; i < 6; ++i)

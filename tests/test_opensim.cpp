@@ -64,7 +64,7 @@ TEST_CASE("opensim: the Lenhart model is read whole, and what is not understood 
     for (const auto& w : m.wraps)
       if (w.name == n) return w;
     FAIL("no wrap " << n);
-    return os::WrapObject{};
+    return raycontact::WrapObject{};
   };
   CHECK(wrap("KnExt_at_fem_r").quadrant_axis == 0);
   CHECK(wrap("KnExt_at_fem_r").quadrant_sign == 1);
@@ -105,7 +105,7 @@ TEST_CASE("opensim: forward kinematics at the default pose equals the chain comp
   q[std::size_t(m.coordinate("knee_rot_r"))] = rot;
   q[std::size_t(m.coordinate("knee_tx_r"))] = 0.004;
   q[std::size_t(m.coordinate("knee_ty_r"))] = -0.002;
-  const os::Pose rel = at("femur_distal_r").inverse() * at("tibia_proximal_r");
+  const raycontact::Pose<double> rel = at("femur_distal_r").inverse() * at("tibia_proximal_r");
   const Eigen::Matrix3d r =
       (Eigen::AngleAxisd(-flex, V3::UnitZ()) * Eigen::AngleAxisd(add, V3::UnitX()) *
        Eigen::AngleAxisd(rot, V3::UnitY()))
@@ -187,7 +187,7 @@ TEST_CASE("opensim: cylinder wrap equals the unrolled (helical) shortest path an
   for (double beta : {2.6, 3.0}) {
     for (double h : {0.0, 0.03}) {
       const V3 p(d, 0, -h / 2), s(d * std::cos(beta), d * std::sin(beta), h / 2);
-      const os::WrapPath w = os::wrap_cylinder(p, s, r, 1.0);
+      const raycontact::WrapPath w = raycontact::wrap_cylinder(p, s, r, 1.0);
       REQUIRE(w.wrapped);
       const double run = 2 * tangent + r * (beta - 2 * alpha);
       CHECK(w.length(p, s) == doctest::Approx(std::hypot(run, h)).epsilon(1e-12));
@@ -204,29 +204,29 @@ TEST_CASE("opensim: cylinder wrap equals the unrolled (helical) shortest path an
     }
   }
   // A segment that misses the cylinder does not wrap; an end inside does not either.
-  CHECK_FALSE(os::wrap_cylinder(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), r, 1.0).wrapped);
-  CHECK_FALSE(os::wrap_cylinder(V3(0.01, 0, 0), V3(-0.05, 0.001, 0), r, 1.0).wrapped);
+  CHECK_FALSE(raycontact::wrap_cylinder(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), r, 1.0).wrapped);
+  CHECK_FALSE(raycontact::wrap_cylinder(V3(0.01, 0, 0), V3(-0.05, 0.001, 0), r, 1.0).wrapped);
   // Beyond the cylinder's length: no wrap.
-  CHECK_FALSE(os::wrap_cylinder(V3(0.05, 0, 2), V3(-0.05, 0.001, 2), r, 1.0).wrapped);
+  CHECK_FALSE(raycontact::wrap_cylinder(V3(0.05, 0, 2), V3(-0.05, 0.001, 2), r, 1.0).wrapped);
   // Quadrant +y forces the path around the +y side even when -y is shorter, and wraps a segment
   // that misses the cylinder on the forbidden side.
   const V3 p(0.05, -0.001, 0), s(-0.05, -0.001, 0);
-  const os::WrapPath free = os::wrap_cylinder(p, s, r, 1.0);
-  const os::WrapPath plus = os::wrap_cylinder(p, s, r, 1.0, 1, 1);
+  const raycontact::WrapPath free = raycontact::wrap_cylinder(p, s, r, 1.0);
+  const raycontact::WrapPath plus = raycontact::wrap_cylinder(p, s, r, 1.0, 1, 1);
   REQUIRE(free.wrapped);
   REQUIRE(plus.wrapped);
   CHECK(free.t1.y() < 0);
   CHECK(plus.t1.y() > 0);
   CHECK(plus.length(p, s) > free.length(p, s));
-  CHECK(os::wrap_cylinder(V3(0.05, -0.03, 0), V3(-0.05, -0.03, 0), r, 1.0, 1, 1).wrapped);
-  CHECK_FALSE(os::wrap_cylinder(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), r, 1.0, 1, 1).wrapped);
+  CHECK(raycontact::wrap_cylinder(V3(0.05, -0.03, 0), V3(-0.05, -0.03, 0), r, 1.0, 1, 1).wrapped);
+  CHECK_FALSE(raycontact::wrap_cylinder(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), r, 1.0, 1, 1).wrapped);
 }
 
 TEST_CASE("opensim: ellipsoid wrap: exact on a sphere, near brute force on an ellipsoid") {
   // Sphere: tangent lengths plus the great-circle arc.
   const double r = 0.02, d = 0.05, beta = 2.8;
   const V3 p(d, 0, 0), s(d * std::cos(beta), d * std::sin(beta), 0);
-  const os::WrapPath w = os::wrap_ellipsoid(p, s, V3(r, r, r));
+  const raycontact::WrapPath w = raycontact::wrap_ellipsoid(p, s, V3(r, r, r));
   REQUIRE(w.wrapped);
   const double alpha = std::acos(r / d);
   CHECK(w.length(p, s) ==
@@ -235,7 +235,7 @@ TEST_CASE("opensim: ellipsoid wrap: exact on a sphere, near brute force on an el
   // brute-force shortest path and never shorter than it (beyond the polyline's chord error).
   for (const V3& semi : {V3(0.03, 0.018, 0.012), V3(0.0278, 0.0231, 0.1388)}) {
     const V3 a(0.06, 0.01, 0.02), b(-0.05, 0.015, -0.01);
-    const os::WrapPath e = os::wrap_ellipsoid(a, b, semi);
+    const raycontact::WrapPath e = raycontact::wrap_ellipsoid(a, b, semi);
     REQUIRE(e.wrapped);
     double brute = 1e300;  // the shortest of the relaxed paths started on four sides
     for (const V3& bias : {V3(0, 0.02, 0), V3(0, -0.02, 0), V3(0, 0, 0.02), V3(0, 0, -0.02)})
@@ -256,5 +256,5 @@ TEST_CASE("opensim: ellipsoid wrap: exact on a sphere, near brute force on an el
     CHECK(e.t1.cwiseQuotient(semi).norm() == doctest::Approx(1));
     CHECK(e.t2.cwiseQuotient(semi).norm() == doctest::Approx(1));
   }
-  CHECK_FALSE(os::wrap_ellipsoid(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), V3(r, r, r)).wrapped);
+  CHECK_FALSE(raycontact::wrap_ellipsoid(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), V3(r, r, r)).wrapped);
 }

@@ -40,7 +40,7 @@ inline void parse_frames(const std::string& s, os::JointMechanicsOptions& o) {
 }
 
 inline void write_placed_vtp(const std::string& path, const raycontact::TriangleMesh<double>& mesh,
-                             const os::Pose& x, const raycontact::ContactFields<double>& f) {
+                             const raycontact::Pose<double>& x, const raycontact::ContactFields<double>& f) {
   raycontact::TriangleMesh<double> placed = mesh;  // in ground
   placed.transform(x.linear(), x.translation());
   raycontact::write_vtp(path, placed,
@@ -79,12 +79,12 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     const os::ContactDefinition& def = *f.definition;
     if (k != frame) frame = k, part = 0;
     auto one = [&](const std::string& mesh_name, const raycontact::TriangleMesh<double>& mesh,
-                   const os::Pose& x, const raycontact::ContactFields<double>& fields) {
+                   const raycontact::Pose<double>& x, const raycontact::ContactFields<double>& fields) {
       char name[512];
       std::snprintf(name, sizeof name, "vtp/%s_%s_%05zu.vtp", def.force.c_str(), mesh_name.c_str(),
                     k);
       write_placed_vtp(out + "/" + name, mesh, x, fields);
-      pvd.push_back({motion.rows[o.first + k * o.step][0], part++, name});  // frame k's time
+      pvd.push_back({f.time, part++, name});
     };
     one(def.casting_mesh, def.casting, f.casting_in_ground, *f.casting);
     if (f.target) one(def.target_mesh, def.target, f.target_in_ground, *f.target);

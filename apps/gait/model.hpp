@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <raycontact/contact.hpp>
-#include <raycontact/opensim/wrap.hpp>
+#include <raycontact/wrapping/wrap.hpp>
 
 #include "../common/knee_joint.hpp"
 
@@ -76,7 +76,7 @@ struct SegmentPoint {
 /// A wrap surface fixed in a segment (its pose in the segment: surface.pose).
 struct WrapSurface {
   int segment = 0;
-  raycontact::opensim::WrapObject surface;
+  raycontact::WrapObject surface;
 };
 
 /// A line of action: points in order, wrapped over the surfaces in `wraps` (Model::wraps).

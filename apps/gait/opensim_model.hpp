@@ -78,7 +78,7 @@ struct Leg {
   /// Each segment's pose in its solved body at coordinates q (relative poses within a side do
   /// not depend on the knee's or the patella's coordinates).
   [[nodiscard]] Posture posture(const std::vector<double>& q) const {
-    const std::vector<os::Pose> x = os::body_poses(model, q);
+    const std::vector<raycontact::Pose<double>> x = os::body_poses(model, q);
     Posture p;
     for (int b : segment_body)
       p.segment.push_back(x[std::size_t(solved_osim_body(solved_body(b)))].inverse() *
@@ -314,7 +314,7 @@ struct LegLoads {
   std::vector<Point> points;
   Vec3 torque = Vec3::Zero();  // free moment on calcn_r (ground frame)
   int torque_body = 0;
-  std::vector<os::Pose> poses;  // every body in ground at that instant
+  std::vector<raycontact::Pose<double>> poses;  // every body in ground at that instant
 };
 
 inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<char>& bodies,
@@ -327,9 +327,9 @@ inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<cha
   const Vec3 cop(col("ground_force_2_px"), col("ground_force_2_py"), col("ground_force_2_pz"));
   const int calcn = om.body("calcn_r");
   l.poses = os::body_poses(om, leg.coordinates(g.ik, t));
-  const std::vector<os::Pose>& x = l.poses;
-  const std::vector<os::Pose> xp = os::body_poses(om, leg.coordinates(g.ik, t + dt));
-  const std::vector<os::Pose> xm = os::body_poses(om, leg.coordinates(g.ik, t - dt));
+  const std::vector<raycontact::Pose<double>>& x = l.poses;
+  const std::vector<raycontact::Pose<double>> xp = os::body_poses(om, leg.coordinates(g.ik, t + dt));
+  const std::vector<raycontact::Pose<double>> xm = os::body_poses(om, leg.coordinates(g.ik, t - dt));
   if (f.norm() > 1e-9) l.points.push_back({calcn, x[std::size_t(calcn)].inverse() * cop, f});
   l.torque = Vec3(col("ground_torque_2_x"), col("ground_torque_2_y"), col("ground_torque_2_z"));
   l.torque_body = calcn;
@@ -344,8 +344,8 @@ inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<cha
 
 /// The resultant of leg loads about the origin of body `frame`, in its frame: (force; moment).
 inline Vec6 leg_wrench(const LegLoads& l, int frame) {
-  const std::vector<os::Pose>& x = l.poses;
-  const os::Pose& xf = x[std::size_t(frame)];
+  const std::vector<raycontact::Pose<double>>& x = l.poses;
+  const raycontact::Pose<double>& xf = x[std::size_t(frame)];
   Vec3 f = Vec3::Zero(), mo = l.torque;
   for (const auto& p : l.points) {
     f += p.force;

@@ -13,7 +13,7 @@ namespace gait {
 struct PlacedWrap {
   Body body;
   Pose pose;  // surface frame in the body
-  const raycontact::opensim::WrapObject* surface;
+  const raycontact::WrapObject* surface;
 };
 
 struct PlacedPath {
@@ -58,7 +58,7 @@ inline PathShape shape(const std::array<Pose, 3>& poses, const PlacedPath& p) {
     for (std::size_t k = 0; k + 1 < s.nodes.size(); ++k) {
       if (s.arc[k] > 0) continue;
       const Vec3 a = xi * world(poses, s.nodes[k]), b = xi * world(poses, s.nodes[k + 1]);
-      const raycontact::opensim::WrapPath r = raycontact::opensim::wrap(*w.surface, a, b);
+      const raycontact::WrapPath r = raycontact::wrap(*w.surface, a, b);
       if (!r.wrapped) continue;
       s.nodes.insert(s.nodes.begin() + long(k) + 1,
                      {PathPoint{w.body, w.pose * r.t1}, PathPoint{w.body, w.pose * r.t2}});

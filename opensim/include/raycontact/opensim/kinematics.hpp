@@ -10,11 +10,11 @@
 namespace raycontact::opensim {
 
 /// Poses of all bodies in ground (index as Model::bodies; [0] is ground, identity).
-inline std::vector<Pose> body_poses(const Model& m, const std::vector<double>& q) {
+inline std::vector<Pose<double>> body_poses(const Model& m, const std::vector<double>& q) {
   if (q.size() != m.coordinates.size())
     throw Error(m.path + ": " + std::to_string(q.size()) + " coordinate values for " +
                 std::to_string(m.coordinates.size()) + " coordinates");
-  std::vector<Pose> x(m.bodies.size(), Pose::Identity());
+  std::vector<Pose<double>> x(m.bodies.size(), Pose<double>::Identity());
   std::vector<char> done(m.bodies.size(), 0);
   done[0] = 1;
   // Joints may come in any order: resolve bodies whose parent is known until none is left.

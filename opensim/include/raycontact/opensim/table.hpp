@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/error.hpp"
+#include <raycontact/core/error.hpp>
 
 namespace raycontact::opensim {
 

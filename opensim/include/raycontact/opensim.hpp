@@ -8,4 +8,3 @@
 #include "opensim/kinematics.hpp"
 #include "opensim/model.hpp"
 #include "opensim/table.hpp"
-#include "opensim/wrap.hpp"

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "../contact/contact_pair.hpp"
-#include "../contact/thickness.hpp"
-#include "../mesh/read_mesh.hpp"
+#include <raycontact/contact/contact_pair.hpp>
+#include <raycontact/contact/thickness.hpp>
+#include <raycontact/mesh/read_mesh.hpp>
 #include "model.hpp"
 
 namespace raycontact::opensim {
@@ -18,8 +18,8 @@ namespace raycontact::opensim {
 struct ContactDefinition {
   std::string force, casting_mesh, target_mesh;  // component names
   int casting_frame = 0, target_frame = 0;       // indices into Model::frames
-  Pose casting_pose = Pose::Identity();          // mesh frame in its model frame
-  Pose target_pose = Pose::Identity();
+  Pose<double> casting_pose = Pose<double>::Identity();          // mesh frame in its model frame
+  Pose<double> target_pose = Pose<double>::Identity();
   TriangleMesh<double> casting, target;  // in their mesh frames
   Layer<double> casting_layer, target_layer;
   /// Per-face thickness (m): the layer's uniform value, or from rays to mesh_back_file clamped to
@@ -34,7 +34,7 @@ struct ContactDefinition {
 inline TriangleMesh<double> read_contact_mesh(const Model& m, const ContactMesh& cm,
                                               const std::string& file) {
   TriangleMesh<double> mesh = read_mesh<double>(m.resolve_file(file));
-  if (cm.scale == Vec3(1, 1, 1)) return mesh;
+  if (cm.scale == Eigen::Vector3d(1, 1, 1)) return mesh;
   std::vector<raycontact::Vec3<double>> v = mesh.vertices();
   for (auto& p : v) p = {p.x * cm.scale.x(), p.y * cm.scale.y(), p.z * cm.scale.z()};
   return TriangleMesh<double>(std::move(v), mesh.faces());

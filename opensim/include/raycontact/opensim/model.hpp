@@ -19,14 +19,12 @@
 #include <Eigen/Geometry>
 #include <pugixml.hpp>
 
-#include "../core/error.hpp"
-#include "../geometry/rotation.hpp"
-#include "wrap.hpp"
+#include <raycontact/contact/pose.hpp>
+#include <raycontact/core/error.hpp>
+#include <raycontact/geometry/rotation.hpp>
+#include <raycontact/wrapping/wrap.hpp>
 
 namespace raycontact::opensim {
-
-using Vec3 = Eigen::Vector3d;
-using Pose = Eigen::Isometry3d;
 
 /// A scalar function of one coordinate, as OpenSim's Constant, LinearFunction, SimmSpline (read
 /// as a natural cubic spline through its points) and MultiplierFunction (scale x inner).
@@ -62,7 +60,7 @@ struct Function {
 /// One of a CustomJoint's six transform axes: value = function(coordinate), about (rotation) or
 /// along (translation) `axis`. coordinate < 0: no coordinate (the function of 0).
 struct TransformAxis {
-  Vec3 axis = Vec3::UnitX();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
   int coordinate = -1;
   Function function;
 };
@@ -78,7 +76,7 @@ struct Coordinate {
 struct Frame {
   std::string name;
   int body = 0;  // 0 = ground
-  Pose pose = Pose::Identity();
+  Pose<double> pose = Pose<double>::Identity();
 };
 
 /// A joint: child body placed in the parent frame by the spatial transform (OpenSim CustomJoint
@@ -92,10 +90,10 @@ struct Joint {
   std::vector<int> coordinates;
   TransformAxis axes[6];  // rotation1-3, translation1-3
 
-  /// Pose of the child frame in the parent frame at coordinate values q (all of the model's).
-  [[nodiscard]] Pose transform(const std::vector<double>& q) const {
-    Pose x = Pose::Identity();
-    Vec3 t = Vec3::Zero();
+  /// Pose<double> of the child frame in the parent frame at coordinate values q (all of the model's).
+  [[nodiscard]] Pose<double> transform(const std::vector<double>& q) const {
+    Pose<double> x = Pose<double>::Identity();
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
     for (int k = 3; k < 6; ++k) t += value(k, q) * axes[k].axis;
     x.translation() = t;
     for (int k = 0; k < 3; ++k)
@@ -111,13 +109,13 @@ struct Joint {
 struct Body {
   std::string name;
   double mass = 0;
-  Vec3 mass_center = Vec3::Zero();
+  Eigen::Vector3d mass_center = Eigen::Vector3d::Zero();
   int parent_joint = -1;
 };
 
 struct PathPoint {
   int frame = 0;
-  Vec3 location = Vec3::Zero();
+  Eigen::Vector3d location = Eigen::Vector3d::Zero();
 };
 
 struct GeometryPath {
@@ -147,8 +145,8 @@ struct CoordinateSpring {
 struct ContactMesh {
   std::string name, mesh_file, mesh_back_file;  // paths as written (see resolve_file)
   int frame = 0;
-  Pose pose = Pose::Identity();  // mesh in its frame
-  Vec3 scale = Vec3(1, 1, 1);    // scale_factors, applied to the files' vertices
+  Pose<double> pose = Pose<double>::Identity();  // mesh in its frame
+  Eigen::Vector3d scale = Eigen::Vector3d(1, 1, 1);    // scale_factors, applied to the files' vertices
   double elastic_modulus = 0, poissons_ratio = 0, thickness = 0;
   bool use_variable_thickness = false;
   double min_thickness = 0, max_thickness = 0;
@@ -163,7 +161,7 @@ struct ContactForce {
 
 struct Model {
   std::string path, directory, name;
-  Vec3 gravity = Vec3(0, -9.80665, 0);
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, -9.80665, 0);
   std::vector<Body> bodies;   // bodies[0] is ground
   std::vector<Frame> frames;  // frames[i] for i < bodies.size() is body i itself
   std::vector<Joint> joints;
@@ -243,21 +241,21 @@ struct Reader {
     if (v.size() != 1) fail(owner + " " + child + ": expected one number");
     return v[0];
   }
-  [[nodiscard]] Vec3 vec3(const pugi::xml_node& parent, const char* child, const std::string& owner,
-                          Vec3 fallback = Vec3::Zero()) const {
+  [[nodiscard]] Eigen::Vector3d vec3(const pugi::xml_node& parent, const char* child, const std::string& owner,
+                          Eigen::Vector3d fallback = Eigen::Vector3d::Zero()) const {
     const pugi::xml_node n = parent.child(child);
     if (!n) return fallback;
     const std::vector<double> v = numbers(n, owner + " " + child);
     if (v.size() != 3) fail(owner + " " + child + ": expected three numbers");
-    return Vec3(v[0], v[1], v[2]);
+    return Eigen::Vector3d(v[0], v[1], v[2]);
   }
   /// translation + orientation (body-fixed X-Y-Z angles), or the given child names.
-  [[nodiscard]] Pose pose(const pugi::xml_node& n, const std::string& owner,
+  [[nodiscard]] Pose<double> pose(const pugi::xml_node& n, const std::string& owner,
                           const char* translation = "translation",
                           const char* orientation = "orientation") const {
-    Pose p = Pose::Identity();
+    Pose<double> p = Pose<double>::Identity();
     p.translation() = vec3(n, translation, owner);
-    const Vec3 a = vec3(n, orientation, owner);
+    const Eigen::Vector3d a = vec3(n, orientation, owner);
     p.linear() = rotation_xyz(a.x(), a.y(), a.z());
     return p;
   }
@@ -338,7 +336,7 @@ inline Model read_model(const std::string& path) {
   m.name = xm.attribute("name").value();
   if (xm.child("gravity")) m.gravity = rd.vec3(xm, "gravity", "model");
 
-  m.bodies.push_back(Body{"ground", 0, Vec3::Zero(), -1});
+  m.bodies.push_back(Body{"ground", 0, Eigen::Vector3d::Zero(), -1});
   for (const pugi::xml_node& b : xm.child("BodySet").child("objects").children()) {
     if (std::string(b.name()) != "Body") {
       m.unsupported.push_back(std::string("BodySet/") + b.name() + " " +
@@ -353,7 +351,7 @@ inline Model read_model(const std::string& path) {
     m.bodies.push_back(body);
   }
   for (const Body& b : m.bodies)
-    m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose::Identity()});
+    m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose<double>::Identity()});
 
   // A frame named by a socket: a joint's offset frame ("/jointset/J/F", or "F" relative to its
   // own joint J: joints may reuse a name, as hip_l and pelvis_torso both have a pelvis_offset),
@@ -451,11 +449,11 @@ inline Model read_model(const std::string& path) {
           axis.function.a = axis.coordinate >= 0 ? 1 : 0;
       }
     } else if (jt.type == "PinJoint") {
-      jt.axes[0] = {Vec3::UnitZ(), jt.coordinates.empty() ? -1 : jt.coordinates[0], {}};
+      jt.axes[0] = {Eigen::Vector3d::UnitZ(), jt.coordinates.empty() ? -1 : jt.coordinates[0], {}};
       jt.axes[0].function.kind = Function::linear;
       jt.axes[0].function.a = 1;
       for (int k = 1; k < 6; ++k)
-        jt.axes[k].axis = k % 3 == 1 ? Vec3::UnitX() : k % 3 == 2 ? Vec3::UnitY() : Vec3::UnitZ();
+        jt.axes[k].axis = k % 3 == 1 ? Eigen::Vector3d::UnitX() : k % 3 == 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
     } else if (jt.type != "WeldJoint") {
       m.unsupported.push_back("JointSet/" + jt.type + " " + jt.name + " (held at identity)");
     }
@@ -545,7 +543,7 @@ inline Model read_model(const std::string& path) {
     c.pose = rd.pose(cg, owner, "location", "orientation");
     c.mesh_file = cg.child_value("mesh_file");
     c.mesh_back_file = cg.child_value("mesh_back_file");
-    c.scale = rd.vec3(cg, "scale_factors", owner, Vec3(1, 1, 1));
+    c.scale = rd.vec3(cg, "scale_factors", owner, Eigen::Vector3d(1, 1, 1));
     if (!(c.scale.minCoeff() > 0)) rd.fail(owner + ": scale_factors must be positive");
     c.elastic_modulus = rd.number(cg, "elastic_modulus", 0, owner);
     c.poissons_ratio = rd.number(cg, "poissons_ratio", 0, owner);

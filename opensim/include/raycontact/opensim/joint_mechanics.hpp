@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "../contact/evaluate.hpp"
+#include <raycontact/contact/evaluate.hpp>
 #include "contact.hpp"
 #include "kinematics.hpp"
 #include "table.hpp"
@@ -31,12 +31,12 @@ struct JamStats {
   double contact_area = 0;                 // sum of the contacting faces' areas (m^2)
   double mean_proximity = 0;               // sum of proximities / contacting faces (m)
   double max_proximity = 0;                // max |proximity| (m)
-  Vec3 center_of_proximity{-1, -1, -1};    // sum(prox A c) / sum(prox A); -1s when that is 0
+  Eigen::Vector3d center_of_proximity{-1, -1, -1};    // sum(prox A c) / sum(prox A); -1s when that is 0
   double mean_pressure = 0;                // sum p / contacting faces: per face (Pa)
   double max_pressure = 0;                 // (Pa)
-  Vec3 center_of_pressure{-1, -1, -1};     // sum(p A c) / sum(p A); -1s when either sum is 0
-  Vec3 contact_force = Vec3::Zero();       // sum -p A n: on this mesh's body (N)
-  Vec3 contact_moment = Vec3::Zero();      // sum c x (-p A n): about the mesh frame's origin (N m)
+  Eigen::Vector3d center_of_pressure{-1, -1, -1};     // sum(p A c) / sum(p A); -1s when either sum is 0
+  Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();       // sum -p A n: on this mesh's body (N)
+  Eigen::Vector3d contact_moment = Eigen::Vector3d::Zero();      // sum c x (-p A n): about the mesh frame's origin (N m)
   double mean_pressure_area_weighted = 0;  // sum pA / sum A over contacting faces (not in JAM)
 };
 
@@ -49,13 +49,13 @@ inline JamStats jam_stats(const TriangleMesh<double>& mesh, const std::vector<do
   const std::size_t n = faces ? faces->size() : mesh.face_count();
   std::size_t contacting = 0;
   double sum_p = 0, sum_prox = 0, den_prox = 0, den_p = 0;
-  Vec3 num_prox = Vec3::Zero(), num_p = Vec3::Zero();
+  Eigen::Vector3d num_prox = Eigen::Vector3d::Zero(), num_p = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t f = faces ? (*faces)[k] : k;
     const double p = pressure[f], d = proximity[f], a = mesh.areas()[f];
     const auto& c3 = mesh.centroids()[f];
     const auto& n3 = mesh.normals()[f];
-    const Vec3 c(c3.x, c3.y, c3.z), nn(n3.x, n3.y, n3.z);
+    const Eigen::Vector3d c(c3.x, c3.y, c3.z), nn(n3.x, n3.y, n3.z);
     if (p > 0) ++contacting, s.contact_area += a;
     sum_p += p;
     sum_prox += d;
@@ -65,7 +65,7 @@ inline JamStats jam_stats(const TriangleMesh<double>& mesh, const std::vector<do
     num_prox += d * a * c;
     den_p += p * a;
     num_p += p * a * c;
-    const Vec3 force = -p * a * nn;
+    const Eigen::Vector3d force = -p * a * nn;
     s.contact_force += force;
     s.contact_moment += c.cross(force);
   }
@@ -165,8 +165,8 @@ inline std::vector<double> coordinates_at(const Model& m, const Table& t, const 
 }
 
 /// A mesh frame's pose in ground at body poses `x`.
-inline Pose mesh_in_ground(const Model& m, const std::vector<Pose>& x, int frame,
-                           const Pose& mesh_pose) {
+inline Pose<double> mesh_in_ground(const Model& m, const std::vector<Pose<double>>& x, int frame,
+                           const Pose<double>& mesh_pose) {
   const Frame& f = m.frames[std::size_t(frame)];
   return x[std::size_t(f.body)] * f.pose * mesh_pose;
 }
@@ -179,13 +179,16 @@ struct JointMechanicsOptions {
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
-/// Per-face results of one contact at one frame (for pressure maps): the casting side, and the
-/// target side when computed; poses of both mesh frames in ground.
+/// Per-face results of one contact at one frame (for pressure maps): the motion's row and time of
+/// the frame, the casting side, and the target side when computed; poses of both mesh frames in
+/// ground.
 struct ContactFrame {
+  std::size_t row = 0;  // the motion's row (JointMechanics::row of this frame)
+  double time = 0;      // its time (s)
   const ContactDefinition* definition = nullptr;
   const ContactFields<double>* casting = nullptr;
   const ContactFields<double>* target = nullptr;
-  Pose casting_in_ground, target_in_ground;
+  Pose<double> casting_in_ground, target_in_ground;
 };
 
 struct ContactSeries {
@@ -266,16 +269,18 @@ inline JointMechanics joint_mechanics(
       if (mc.column[c] != Table::npos && e > 1e-9 * std::max(1.0, std::abs(q[c])))
         ++outside[c], excess[c] = std::max(excess[c], e);
     }
-    const std::vector<Pose> x = body_poses(m, q);
+    const std::vector<Pose<double>> x = body_poses(m, q);
     for (std::size_t i = 0; i < work.size(); ++i) {
       Work& w = work[i];
       ContactSeries& s = out.contacts[i];
       const ContactDefinition& d = s.definition;
       ContactFrame cf;
+      cf.row = r;
+      cf.time = out.time.back();
       cf.definition = &d;
       cf.casting_in_ground = mesh_in_ground(m, x, d.casting_frame, d.casting_pose);
       cf.target_in_ground = mesh_in_ground(m, x, d.target_frame, d.target_pose);
-      const Pose pose = cf.target_in_ground.inverse() * cf.casting_in_ground;
+      const Pose<double> pose = cf.target_in_ground.inverse() * cf.casting_in_ground;
       try {
         check_pose(pose, "pose");
       } catch (const Error& e) {
@@ -287,7 +292,7 @@ inline JointMechanics joint_mechanics(
       side_stats(d.casting, w.casting_regions, w.fields, s.casting, s.casting_regional);
       cf.casting = &w.fields;
       if (opt.target_side) {
-        (void)evaluate(w.swapped, Pose(pose.inverse()), w.swapped_fields, &w.swapped_cache);
+        (void)evaluate(w.swapped, Pose<double>(pose.inverse()), w.swapped_fields, &w.swapped_cache);
         side_stats(d.target, w.target_regions, w.swapped_fields, s.target, s.target_regional);
         cf.target = &w.swapped_fields;
       }
@@ -329,7 +334,7 @@ inline void jam_labels(const std::string& prefix, std::vector<std::string>& out)
 }
 inline void jam_values(const JamStats& tot, const std::array<JamStats, 6>& reg,
                        std::vector<double>& out) {
-  auto v3 = [&](const Vec3& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
+  auto v3 = [&](const Eigen::Vector3d& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
   out.insert(out.end(), {tot.contact_area, tot.mean_proximity, tot.max_proximity});
   v3(tot.center_of_proximity);
   out.insert(out.end(), {tot.mean_pressure, tot.max_pressure});

@@ -1,5 +1,5 @@
 #pragma once
-/// Path wrapping over OpenSim's wrap surfaces, in the surface's own frame: the shortest path from
+/// Path wrapping over wrap surfaces (OpenSim's WrapCylinder and WrapEllipsoid semantics), in the surface's own frame: the shortest path from
 /// p to s that stays outside the surface is straight to a tangent point t1, along the surface to
 /// a tangent point t2, straight to s.
 ///
@@ -20,12 +20,11 @@
 /// whose arc midpoint is on its side, an unconstrained one the shorter.
 #include <algorithm>
 #include <cmath>
-
 #include <string>
 
 #include <Eigen/Dense>
 
-namespace raycontact::opensim {
+namespace raycontact {
 
 /// A wrap surface of a model: ellipsoid (semi-axes) or cylinder (radius, length along its z), in
 /// its body. quadrant: axis 0-2 and sign +-1 the path must stay on (OpenSim "x", "-y", ...),
@@ -252,4 +251,4 @@ inline WrapPath wrap(const WrapObject& w, const Eigen::Vector3d& p, const Eigen:
                     : wrap_ellipsoid(p, s, w.dimensions, w.quadrant_axis, w.quadrant_sign);
 }
 
-}  // namespace raycontact::opensim
+}  // namespace raycontact
