@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <random>
 #include <sstream>
 
 #include <raycontact/contact/stiffness.hpp>
@@ -200,4 +201,63 @@ TEST_CASE("contact stiffness: no contact is zero; fields from another pair are r
   CHECK(test::error_of([&] {
           (void)contact_stiffness(pair, Pose<double>::Identity(), f);
         }).find("evaluate the pair") != std::string::npos);
+}
+
+TEST_CASE("StiffnessAccumulator: each face's terms equal the Eigen block formulas; merge adds") {
+  // The accumulator (one definition for the CPU and the GPU) against the derivative written with
+  // Eigen's blocks on random faces: the same terms evaluated in the same order, so the tolerance
+  // is a few ulps of the largest entry (an omitted term or a sign is O(1)).
+  using V = Eigen::Vector3d;
+  using M3 = Eigen::Matrix3d;
+  auto skew = [](const V& a) {
+    M3 s;
+    s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+    return s;
+  };
+  std::mt19937 gen(17);
+  struct {
+    std::mt19937& g;
+    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
+  } rng{gen};
+  StiffnessAccumulator<double> acc, first, second;
+  Mat6 reference = Mat6::Zero();
+  const V mp(0.01, -0.02, 0.005);
+  for (int face = 0; face < 200; ++face) {
+    const V n = V(rng.uniform(-1, 1), rng.uniform(-1, 1), 1.0).normalized();
+    const V m = V(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), -1.0).normalized();
+    const V c(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.01, 0.01));
+    const double p = rng.uniform(1e5, 5e6), slope = rng.uniform(1e8, 1e10),
+                 a = rng.uniform(1e-7, 1e-6), d = rng.uniform(0, 1e-3);
+    const double nm = n.dot(m);
+    const V r = c - mp, gv = m / nm, gw = (r.cross(m) + (-d) * n.cross(m)) / nm, F = -p * a * n;
+    const M3 dFv = -a * slope * n * gv.transpose();
+    const M3 dFw = -a * slope * n * gw.transpose() + a * p * skew(n);
+    reference.block<3, 3>(0, 0) += dFv;
+    reference.block<3, 3>(0, 3) += dFw;
+    reference.block<3, 3>(3, 0) += -skew(F) + skew(r) * dFv;
+    reference.block<3, 3>(3, 3) += skew(F) * skew(r) + skew(r) * dFw;
+    const auto v3 = [](const V& x) { return Vec3<double>{x.x(), x.y(), x.z()}; };
+    acc.add_contact(v3(n), v3(c), v3(m), v3(mp), p, slope, a, d);
+    (face < 100 ? first : second).add_contact(v3(n), v3(c), v3(m), v3(mp), p, slope, a, d);
+  }
+  first.merge(second);
+  const double scale = reference.cwiseAbs().maxCoeff();
+  double worst = 0, worst_merged = 0;
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 6; ++k) {
+      worst = std::max(worst, std::abs(acc(i, k) - reference(i, k)) / scale);
+      worst_merged = std::max(worst_merged, std::abs(first(i, k) - reference(i, k)) / scale);
+    }
+  MESSAGE("accumulator vs Eigen blocks: " << worst << ", two halves merged: " << worst_merged);
+  CHECK(acc.faces == 200);
+  CHECK(first.faces == 200);
+  CHECK(worst < 1e-14);
+  CHECK(worst_merged < 1e-12);
+  // A ray parallel to its hit plane (and a NaN normal) is counted as grazing, not summed.
+  StiffnessAccumulator<double> g;
+  g.add_contact({1, 0, 0}, {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 1e6, 1e9, 1e-6, 1e-4);
+  g.add_contact({std::nan(""), 0, 0}, {0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 1e6, 1e9, 1e-6, 1e-4);
+  CHECK(g.grazing == 2);
+  CHECK(g.faces == 0);
+  CHECK(g(0, 0) == 0);
 }

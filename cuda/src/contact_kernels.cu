@@ -126,56 +126,19 @@ __global__ void __launch_bounds__(kThreads)
 
 using StiffnessReduce = cub::BlockReduce<StiffnessSums, kThreads, cub::BLOCK_REDUCE_WARP_REDUCTIONS>;
 
-/// d(wrench)/d(twist) of one contacting face, added to `acc` (contact/stiffness.hpp's formulas,
-/// row-major: rows force, moment; columns v, w).
+/// One contacting face's stiffness terms, added to `acc`: the library's StiffnessAccumulator
+/// (contact/stiffness_accumulator.hpp) on the face posed by PoseRows, in double.
 template <class T>
 __device__ void add_face_stiffness(const PairView<T>& P, const PoseRows<T>& rows, std::uint32_t f,
                                    StiffnessSums& acc) {
   const std::int32_t j = P.f_face[f];
   const double p = double(P.f_pressure[f]);
   if (j < 0 || !(p > 0)) return;
-  const Vec3<double> nn = cast<double>(rows.vector(P.normal[f]));
-  const Vec3<double> c = cast<double>(rows.point(P.centroid[f]));
-  const Vec3<double> m = cast<double>(P.target_normal[j]);
-  const double nm = dot(nn, m);
-  if (!(fabs(nm) >= 1e-6)) {
-    ++acc.grazing;
-    return;
-  }
   const T d = P.f_depth[f];
-  const double slope = double(raycontact::detail::face_pressure_slope(P.k, d, f, j));
-  const double a = double(P.area[f]);
-  const Vec3<double> r = c - cast<double>(P.moment_point);
-  const double t = -double(d);
-  const Vec3<double> gv = m * (1.0 / nm);
-  const Vec3<double> gw = (cross(r, m) + cross(nn, m) * t) * (1.0 / nm);
-  const Vec3<double> F = nn * (-p * a);
-  const double n3[3] = {nn.x, nn.y, nn.z}, v3[3] = {gv.x, gv.y, gv.z}, w3[3] = {gw.x, gw.y, gw.z};
-  const double r3[3] = {r.x, r.y, r.z}, F3[3] = {F.x, F.y, F.z};
-  // skew(x) y = x cross y; S(x)[i][k]
-  auto S = [](const double* x, int i, int k) {
-    const double s[3][3] = {{0, -x[2], x[1]}, {x[2], 0, -x[0]}, {-x[1], x[0], 0}};
-    return s[i][k];
-  };
-  double dFv[3][3], dFw[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) {
-      dFv[i][k] = -a * slope * n3[i] * v3[k];
-      dFw[i][k] = -a * slope * n3[i] * w3[k] + a * p * S(n3, i, k);
-    }
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) {
-      double mv = -S(F3, i, k), mw = 0;
-      for (int l = 0; l < 3; ++l) {
-        mv += S(r3, i, l) * dFv[l][k];
-        mw += S(F3, i, l) * S(r3, l, k) + S(r3, i, l) * dFw[l][k];
-      }
-      acc.m[i * 6 + k] += dFv[i][k];
-      acc.m[i * 6 + 3 + k] += dFw[i][k];
-      acc.m[(3 + i) * 6 + k] += mv;
-      acc.m[(3 + i) * 6 + 3 + k] += mw;
-    }
-  ++acc.faces;
+  acc.add_contact(cast<double>(rows.vector(P.normal[f])), cast<double>(rows.point(P.centroid[f])),
+                  cast<double>(P.target_normal[j]), cast<double>(P.moment_point), p,
+                  double(raycontact::detail::face_pressure_slope(P.k, d, f, j)), double(P.area[f]),
+                  double(d));
 }
 
 /// Each thread its faces (the contact kernel's assignment), then a block reduction;
@@ -189,7 +152,6 @@ __global__ void __launch_bounds__(kThreads)
   const PairView<T>& P = pairs[job.pair];
   const PoseRows<T> rows = poses[job.pose];
   StiffnessSums acc;
-  acc.clear();
   const std::uint32_t stride = P.blocks * kThreads;
   int count = 0;
   for (std::uint32_t f = blockIdx.x * kThreads + threadIdx.x;
@@ -205,7 +167,6 @@ __global__ void __launch_bounds__(kThreads)
                             StiffnessSums* out) {
   __shared__ typename StiffnessReduce::TempStorage temp;
   StiffnessSums v;
-  v.clear();
   for (std::uint32_t b = threadIdx.x; b < blocks; b += kThreads)
     v.merge(partials[std::size_t(blockIdx.x) * blocks + b]);
   const StiffnessSums total = StiffnessReduce(temp).Reduce(v, Merge<StiffnessSums>{});

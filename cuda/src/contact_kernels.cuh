@@ -8,6 +8,7 @@
 #include <raycontact/contact/accumulator.hpp>
 #include <raycontact/contact/detail/face_kernel.hpp>
 #include <raycontact/contact/pose.hpp>
+#include <raycontact/contact/stiffness_accumulator.hpp>
 #include <raycontact/tree/tree.hpp>
 
 #include "common.cuh"
@@ -59,20 +60,8 @@ void launch_contact(const PairView<T>* pairs, const Job* jobs, std::uint32_t njo
                     std::uint32_t blocks, const PoseRows<T>* poses, Sums* partials,
                     std::int32_t slots, Counters* counters, Sums* out, cudaStream_t s);
 
-/// The 6x6 contact stiffness's sums (row-major, contact/stiffness.hpp's terms per face, double)
-/// and its face counts.
-struct StiffnessSums {
-  double m[36];
-  unsigned long long faces, grazing;
-  __host__ __device__ void clear() {
-    for (double& x : m) x = 0;
-    faces = grazing = 0;
-  }
-  __host__ __device__ void merge(const StiffnessSums& o) {
-    for (int i = 0; i < 36; ++i) m[i] += o.m[i];
-    faces += o.faces, grazing += o.grazing;
-  }
-};
+/// The 6x6 contact stiffness's sums: the library's accumulator (row-major, double).
+using StiffnessSums = StiffnessAccumulator<double>;
 
 /// Enqueues the stiffness of each job from the per-face fields its contact pass wrote (jobs with
 /// fields = 1): a kernel over faces (the same blocks as the contact's) and a fixed-order

@@ -263,7 +263,7 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
       const StiffnessSums& k = lead.h_stiff.p[j];
       ContactStiffness<double>& o = (*stiffness)[j];
       for (int r = 0; r < 6; ++r)
-        for (int c = 0; c < 6; ++c) o.matrix(r, c) = k.m[r * 6 + c];
+        for (int c = 0; c < 6; ++c) o.matrix(r, c) = k(r, c);
       o.faces = std::size_t(k.faces);
       o.grazing_faces = std::size_t(k.grazing);
     }

@@ -7,6 +7,7 @@
 
 #include "../core/error.hpp"
 #include "evaluate.hpp"
+#include "stiffness_accumulator.hpp"
 
 namespace raycontact {
 
@@ -25,65 +26,43 @@ struct ContactStiffness {
   Eigen::Matrix<SumScalar, 6, 6> matrix = Eigen::Matrix<SumScalar, 6, 6>::Zero();
   std::size_t faces = 0;          // contacting faces that contributed
   std::size_t grazing_faces = 0;  // contacting faces whose ray is nearly parallel to the hit plane
-                                  // (|n . m| < 1e-6): left out, counted
+                                  // (ScalarTraits::grazing_cosine): left out, counted
 };
 
-/// `fields` must come from evaluate() of the same pair at the same pose.
+/// `fields` must come from evaluate() of the same pair at the same pose. Each contacting face's
+/// terms are StiffnessAccumulator's (contact/stiffness_accumulator.hpp), as on the GPU.
 template <class SumScalar = double, class T, class TreeKind>
 ContactStiffness<SumScalar> contact_stiffness(const ContactPair<T, TreeKind>& pair,
                                               const Pose<T>& pose, const ContactFields<T>& fields) {
   using V = Eigen::Matrix<SumScalar, 3, 1>;
-  using M3 = Eigen::Matrix<SumScalar, 3, 3>;
   const std::size_t n = pair.casting.face_count();
   if (fields.pressure.size() != n || fields.depth.size() != n || fields.target_face.size() != n)
     throw Error("contact_stiffness: fields hold " + std::to_string(fields.pressure.size()) +
                 " faces for a casting mesh of " + std::to_string(n) +
                 " (evaluate the pair at this pose first)");
   const detail::FaceKernelParams<T> k = detail::face_kernel_params(pair);
-  const M3 R = pose.linear().template cast<SumScalar>();
+  const Eigen::Matrix<SumScalar, 3, 3> R = pose.linear().template cast<SumScalar>();
   const V tr = pose.translation().template cast<SumScalar>();
-  const V mp(SumScalar(pair.config.moment_point.x), SumScalar(pair.config.moment_point.y),
-             SumScalar(pair.config.moment_point.z));
   auto vec = [](const Vec3<T>& a) { return V(SumScalar(a.x), SumScalar(a.y), SumScalar(a.z)); };
-  auto skew = [](const V& a) {
-    M3 s;
-    s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-    return s;
-  };
-  ContactStiffness<SumScalar> out;
+  auto plain = [](const V& a) { return Vec3<SumScalar>{a.x(), a.y(), a.z()}; };
+  const Vec3<SumScalar> mp = cast<SumScalar>(pair.config.moment_point);
+  StiffnessAccumulator<SumScalar> acc;
   for (std::size_t f = 0; f < n; ++f) {
     const std::int32_t j = fields.target_face[f];
     const SumScalar p = SumScalar(fields.pressure[f]);
     if (j < 0 || !(p > SumScalar(0))) continue;
-    const V nn = R * vec(pair.casting.normals()[f]);
-    const V c = R * vec(pair.casting.centroids()[f]) + tr;
-    const V m = vec(pair.target.normals()[std::size_t(j)]);
-    const SumScalar nm = nn.dot(m);
-    if (!(std::abs(nm) >= SumScalar(1e-6))) {
-      ++out.grazing_faces;
-      continue;
-    }
     const T d = fields.depth[f];
-    const SumScalar slope = SumScalar(detail::face_pressure_slope(k, d, std::uint32_t(f), j));
-    const SumScalar a = SumScalar(pair.casting.areas()[f]);
-    const V r = c - mp;
-    const SumScalar t = -SumScalar(d);  // ray parameter of the hit: d = -t
-    // dd = g_v . v + g_w . w (the hit held on the target plane through the hit, normal m).
-    const V gv = m / nm;
-    const V gw = (r.cross(m) + t * nn.cross(m)) / nm;
-    const V F = -p * a * nn;
-    // dF = -A p' n (g . twist) - A p (w x n)
-    M3 dFv = -a * slope * nn * gv.transpose();
-    M3 dFw = -a * slope * nn * gw.transpose() + a * p * skew(nn);
-    // M = r x F: dM = (v + w x r) x F + r x dF
-    const M3 dMv = -skew(F) + skew(r) * dFv;
-    const M3 dMw = skew(F) * skew(r) + skew(r) * dFw;
-    out.matrix.template block<3, 3>(0, 0) += dFv;
-    out.matrix.template block<3, 3>(0, 3) += dFw;
-    out.matrix.template block<3, 3>(3, 0) += dMv;
-    out.matrix.template block<3, 3>(3, 3) += dMw;
-    ++out.faces;
+    acc.add_contact(plain(R * vec(pair.casting.normals()[f])),
+                    plain(R * vec(pair.casting.centroids()[f]) + tr),
+                    cast<SumScalar>(pair.target.normals()[std::size_t(j)]), mp, p,
+                    SumScalar(detail::face_pressure_slope(k, d, std::uint32_t(f), j)),
+                    SumScalar(pair.casting.areas()[f]), SumScalar(d));
   }
+  ContactStiffness<SumScalar> out;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) out.matrix(r, c) = acc(r, c);
+  out.faces = std::size_t(acc.faces);
+  out.grazing_faces = std::size_t(acc.grazing);
   return out;
 }
 

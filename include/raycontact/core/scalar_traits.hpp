@@ -23,6 +23,9 @@ struct ScalarTraits<float> {
   /// max |R^T R - I| a pose's rotation may have (check_pose): loose enough for poses written with
   /// a few decimals, tight enough to refuse a scaled or sheared matrix.
   static constexpr float pose_orthonormality = 1e-3f;
+  /// |n . m| below which a contacting face's ray is too parallel to its hit plane for the contact
+  /// stiffness (StiffnessAccumulator): the face is left out and counted as grazing.
+  static constexpr float grazing_cosine = 1e-6f;
 };
 
 template <>
@@ -32,6 +35,7 @@ struct ScalarTraits<double> {
   static constexpr double barycentric_eps = 1e-12;
   static constexpr double newton_tol = 1e-13;
   static constexpr double pose_orthonormality = 1e-3;
+  static constexpr double grazing_cosine = 1e-6;
 };
 
 template <class T>
