@@ -412,3 +412,59 @@ TEST_CASE("the report equals a direct sum over the per-face fields (every Contac
   for (auto t : f.target_face) hits += t >= 0 ? 1 : 0;
   CHECK(r.faces_with_hit == hits);
 }
+
+TEST_CASE("evaluate_batch equals single evaluations, seq and par, with fields and caches") {
+  // Two pairs (tibia and patella on the femur) at several poses each: every report of the batch
+  // is bit-identical to evaluate(seq, ...) of its job alone, for both policies; fields and caches
+  // are the caller's and are filled as by single calls.
+  const auto knee = make_synthetic_knee<double>(1.0);
+  ContactConfig<double> cfg;
+  const auto tf = make_contact_pair(seq, knee.tibia_cartilage, knee.femur_cartilage,
+                                    Layer<double>{}, Layer<double>{}, cfg);
+  const auto pf = make_contact_pair(seq, knee.patella_cartilage, knee.femur_cartilage,
+                                    Layer<double>{}, Layer<double>{}, cfg);
+  std::vector<Pose<double>> poses;
+  for (int i = 0; i < 6; ++i) {
+    Pose<double> p = Pose<double>::Identity();
+    p.translate(Eigen::Vector3d(0, 0.0005 * i - 0.001, 0));
+    poses.push_back(p);
+  }
+  std::vector<ContactReport<double>> alone;
+  std::vector<ContactFields<double>> alone_fields(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    alone.push_back(evaluate(seq, tf, poses[i], alone_fields[i]));
+  auto eq = [](const Vec3<double>& a, const Vec3<double>& b) {
+    return a.x == b.x && a.y == b.y && a.z == b.z;
+  };
+  auto same = [&](const ContactReport<double>& a, const ContactReport<double>& b) {
+    return eq(a.total.force, b.total.force) && eq(a.total.moment, b.total.moment) &&
+           a.total.contact_area == b.total.contact_area &&
+           a.total.contacting_faces == b.total.contacting_faces;
+  };
+  bool touched = false;
+  for (const auto& r : alone) touched = touched || r.total.contacting_faces > 0;
+  REQUIRE(touched);
+  for (int threads : {1, 3}) {
+    std::vector<ContactFields<double>> f;
+    const auto r = threads == 1 ? evaluate_batch(seq, tf, poses, &f)
+                                : evaluate_batch(ParallelPolicy(unsigned(threads)), tf, poses, &f);
+    REQUIRE(r.size() == poses.size());
+    REQUIRE(f.size() == poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      CHECK(same(r[i], alone[i]));
+      CHECK(f[i].pressure == alone_fields[i].pressure);
+    }
+  }
+  // Mixed pairs with caches: the cache is updated as by a single call with that cache.
+  ContactCache tf_cache, pf_cache, tf_ref, pf_ref;
+  ContactFields<double> a, b, scratch;
+  std::vector<ContactJob<double>> jobs = {{&tf, poses[2], &a, &tf_cache},
+                                          {&pf, Pose<double>::Identity(), &b, &pf_cache}};
+  const auto r = evaluate_batch(par, jobs);
+  CHECK(same(r[0], evaluate(seq, tf, poses[2], scratch, &tf_ref)));
+  CHECK(same(r[1], evaluate(seq, pf, Pose<double>::Identity(), scratch, &pf_ref)));
+  CHECK(tf_cache.previous_face == tf_ref.previous_face);
+  CHECK(pf_cache.previous_face == pf_ref.previous_face);
+  jobs[1].pair = nullptr;
+  CHECK_THROWS_AS(evaluate_batch(seq, jobs), Error);
+}

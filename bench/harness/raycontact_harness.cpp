@@ -570,14 +570,15 @@ int main(int argc, char** argv) try {
 #if defined(RAYCONTACT_HAVE_CUDA)
     if (cuda::device_available()) {
       // One pose end to end as the paper timed it: pose up, kernels, summaries down.
-      static cuda::Policy policy;
+      static cuda::Stream stream;  // one stream for every density
+      const cuda::Policy policy{stream};
       cuda::DevicePair<double> dev(policy, wide);
       row.gpu_build = dev.tree_info().build_ms;
       ContactFields<double> fg;
-      (void)dev.evaluate(pose, &fg, false);
+      (void)cuda::evaluate(policy, dev, pose, &fg, false);
       if (fg.target_face != f_wide.target_face)
         throw Error("GPU and CPU hit faces differ at density " + fmt(dens));
-      row.gpu = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 10, min_ms);
+      row.gpu = median_ms([&] { (void)cuda::evaluate(policy, dev, pose, nullptr, false); }, 10, min_ms);
       row.gpu_status = "ok, " + cuda::device_name();
     } else {
       row.gpu_status = "no CUDA device: " + cuda::device_name();

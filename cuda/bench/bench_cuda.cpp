@@ -64,7 +64,8 @@ int main(int argc, char** argv) try {
   Layer<double> l;
   l.youngs_modulus = 5e6;
   const Pose<double> pose = pose_at(1.4632e-3);
-  cuda::Policy policy;
+  cuda::Stream stream;
+  const cuda::Policy policy{stream};
   for (double d : densities) {
     const SyntheticKnee<double> k = make_synthetic_knee<double>(d);
     const auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, {},
@@ -84,7 +85,7 @@ int main(int argc, char** argv) try {
     std::sort(builds.begin(), builds.end());
     (void)evaluate(seq, pair, pose, fields);
     QueryStats gs, cs;
-    (void)dev.evaluate(pose, &gfields, false, &gs);
+    (void)cuda::evaluate(policy, dev, pose, &gfields, false, &gs);
     if (gfields.target_face != fields.target_face) {
       std::printf("bench_cuda: GPU and CPU hit faces differ at %g tri/mm^2\n", d);
       return 1;
@@ -92,18 +93,18 @@ int main(int argc, char** argv) try {
     auto bin = make_contact_pair<Aabb<double>>(seq, k.tibia_cartilage, k.femur_cartilage, l, l);
     (void)evaluate(seq, bin, pose, fields, nullptr, &cs);
     const double n = double(pair.casting.face_count());
-    const double single = median_ms([&] { (void)dev.evaluate(pose, nullptr, false); }, 20, 100);
+    const double single = median_ms([&] { (void)cuda::evaluate(policy, dev, pose, nullptr, false); }, 20, 100);
     int flip = 0;
     const Pose<double> p2 = pose_at(1.4632e-3 + 5e-5, 0.1);
     const double cached =
-        median_ms([&] { (void)dev.evaluate((flip++ & 1) ? pose : p2, nullptr, true); }, 20, 100);
+        median_ms([&] { (void)cuda::evaluate(policy, dev, (flip++ & 1) ? pose : p2, nullptr, true); }, 20, 100);
     std::vector<std::pair<int, double>> per_pose;
     int smallest = -1;
     for (int b : {1, 2, 4, 16, 64, 1024}) {
       if (double(b) * n > 6e8) break;
       std::vector<Pose<double>> poses;
       for (int i = 0; i < b; ++i) poses.push_back(pose_at(1.4632e-3 + 1e-6 * (i % 50), 0.01 * i));
-      const double t = median_ms([&] { (void)dev.evaluate_batch(poses, false); }, 3, 60) / b;
+      const double t = median_ms([&] { (void)cuda::evaluate_batch(policy, dev, poses, false); }, 3, 60) / b;
       per_pose.push_back({b, t});
       if (smallest < 0 && t < cpu) smallest = b;
     }
@@ -119,7 +120,7 @@ int main(int argc, char** argv) try {
     auto pf = make_contact_pair(seq, kf.tibia_cartilage, kf.femur_cartilage, lf, lf);
     cuda::DevicePair<float> devf(policy, pf);
     Pose<float> posef = pose.cast<float>();
-    const double single_f = median_ms([&] { (void)devf.evaluate(posef, nullptr, false); }, 20, 100);
+    const double single_f = median_ms([&] { (void)cuda::evaluate(policy, devf, posef, nullptr, false); }, 20, 100);
     std::printf(
         "%8.3g %9zu %9zu | %8.3g %8.3g %3.0f/%-4.0f | %9.4g %9.4g %9.4g %9.4g %9.4g | %6.1fx "
         "%6.1fx %6.1fx | %d\n",

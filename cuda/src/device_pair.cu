@@ -1,5 +1,5 @@
-// The CUDA back end's thin API: Policy, DevicePair (upload, cache slots, per-call work replayed
-// as a CUDA graph) and evaluate_pairs. The tree builder is lbvh.cu, the kernels contact_kernels.cu.
+// The CUDA back end's thin API: Stream, DevicePair (upload, cache slots, per-call work replayed
+// as a CUDA graph), evaluate, evaluate_batch and evaluate_pairs. The tree builder is lbvh.cu, the kernels contact_kernels.cu.
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -40,21 +40,27 @@ std::string device_name() {
   return p.name;
 }
 
-Policy::Policy() {
+Stream::Stream() {
   cudaStream_t s = nullptr;
   RC_CUDA(cudaStreamCreateWithFlags(&s, cudaStreamNonBlocking));
   stream_ = s;
 }
-Policy::~Policy() {
+Stream::~Stream() {
   if (stream_) cudaStreamDestroy(static_cast<cudaStream_t>(stream_));
 }
-void Policy::synchronize() const {
+void Stream::synchronize() const {
   RC_CUDA(cudaStreamSynchronize(static_cast<cudaStream_t>(stream_)));
 }
 
+namespace detail {
 template <class T>
-struct DevicePair<T>::Impl {
-  cudaStream_t stream = nullptr;
+struct DevicePairImpl {
+  Stream own;                      // the pair's own stream (Policy{} names it)
+  cudaStream_t stream = nullptr;   // where it was uploaded: the policy's stream, else own
+  /// A call's stream: the policy's, else the pair's own.
+  cudaStream_t stream_of(const Policy& p) const {
+    return p.stream ? static_cast<cudaStream_t>(p.stream) : static_cast<cudaStream_t>(own.native());
+  }
   std::uint32_t n = 0;
   std::int32_t nreg = 1;
   DeviceTreeInfo info;
@@ -78,7 +84,7 @@ struct DevicePair<T>::Impl {
   Pinned<Counters> h_counters;
   cudaGraphExec_t graph = nullptr;
   std::string graph_key;
-  ~Impl() {
+  ~DevicePairImpl() {
     if (graph) cudaGraphExecDestroy(graph);
   }
 
@@ -106,20 +112,22 @@ struct DevicePair<T>::Impl {
     v.target_normal = target_normal.p;
     return v;
   }
-  void ensure_cache(std::uint32_t slots) {
+  void ensure_cache(std::uint32_t slots, cudaStream_t s) {
     if (slots <= cache_slots) return;
     Buffer<std::int32_t> bigger;
     bigger.resize(std::size_t(slots) * n);
-    RC_CUDA(cudaMemsetAsync(bigger.p, 0xff, bigger.n * sizeof(std::int32_t), stream));  // -1
+    RC_CUDA(cudaMemsetAsync(bigger.p, 0xff, bigger.n * sizeof(std::int32_t), s));  // -1
     if (cache.p)
       RC_CUDA(cudaMemcpyAsync(bigger.p, cache.p,
                               std::size_t(cache_slots) * n * sizeof(std::int32_t),
-                              cudaMemcpyDeviceToDevice, stream));
+                              cudaMemcpyDeviceToDevice, s));
+    RC_CUDA(cudaStreamSynchronize(s));  // the old buffer is freed below
     std::swap(cache.p, bigger.p);
     std::swap(cache.n, bigger.n);
     cache_slots = slots;
   }
 };
+}  // namespace detail
 
 template <class T>
 void DevicePair<T>::ImplDeleter::operator()(Impl* p) const {
@@ -133,10 +141,10 @@ template <class T>
 DevicePair<T>& DevicePair<T>::operator=(DevicePair&&) noexcept = default;
 
 template <class T>
-void DevicePair<T>::init(const Policy& policy, const HostPairData<T>& d) {
+void DevicePair<T>::init(const Policy& policy, const detail::HostPairData<T>& d) {
   impl_.reset(new Impl());
   Impl& m = *impl_;
-  m.stream = static_cast<cudaStream_t>(policy.native_stream());
+  m.stream = m.stream_of(policy);
   const cudaStream_t s = m.stream;
   const TriangleMesh<T>& c = *d.casting;
   if (c.face_count() > 0xffffffffu / 2 || d.target->face_count() > 0x7fffffffu)
@@ -177,20 +185,18 @@ void DevicePair<T>::init(const Policy& policy, const HostPairData<T>& d) {
 }
 
 namespace {
-/// Runs jobs over one or more pairs (all on `lead`'s stream) and returns one report per job.
+/// Runs jobs over one or more pairs on stream `s` (the graph and scratch are `lead`'s) and
+/// returns one report per job.
 template <class T>
-std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
-                                       const std::vector<typename DevicePair<T>::Impl*>& pairs,
+std::vector<ContactReport<T>> run_jobs(cudaStream_t s, detail::DevicePairImpl<T>& lead,
+                                       const std::vector<detail::DevicePairImpl<T>*>& pairs,
                                        const std::vector<Job>& jobs,
                                        const std::vector<Pose<T>>& poses, QueryStats* stats,
                                        std::vector<ContactStiffness<double>>* stiffness = nullptr) {
-  const cudaStream_t s = lead.stream;
   std::int32_t slots = 1;
   std::uint32_t blocks = 1;
   std::vector<PairView<T>> views;
   for (auto* p : pairs) {
-    if (p->stream != s)
-      throw Error("cuda evaluate_pairs: all pairs must use the same policy (stream)");
     slots = std::max(slots, p->nreg + 1);
     views.push_back(p->make_view());
     blocks = std::max(blocks, views.back().blocks);
@@ -283,44 +289,48 @@ std::vector<ContactReport<T>> run_jobs(typename DevicePair<T>::Impl& lead,
 }  // namespace
 
 template <class T>
-ContactReport<T> DevicePair<T>::evaluate(const Pose<T>& pose, ContactFields<T>* fields,
-                                         bool use_cache, QueryStats* stats) {
-  Impl& m = *impl_;
-  if (use_cache) m.ensure_cache(1);
+ContactReport<T> evaluate(const Policy& policy, DevicePair<T>& pair, const Pose<T>& pose,
+                          detail::non_deduced_t<ContactFields<T>>* fields, bool use_cache,
+                          QueryStats* stats) {
+  detail::DevicePairImpl<T>& m = *pair.impl_;
+  const cudaStream_t s = m.stream_of(policy);
+  if (use_cache) m.ensure_cache(1, s);
   const std::vector<Job> jobs{{0u, 0u, use_cache ? 0u : ~0u, fields ? 1u : 0u}};
-  auto r = run_jobs<T>(m, {&m}, jobs, {pose}, stats);
+  auto r = run_jobs<T>(s, m, {&m}, jobs, {pose}, stats);
   if (fields) {
     fields->depth.resize(m.n), fields->pressure.resize(m.n), fields->thickness.resize(m.n),
         fields->target_face.resize(m.n);
     RC_CUDA(cudaMemcpyAsync(fields->depth.data(), m.f_depth.p, m.n * sizeof(T),
-                            cudaMemcpyDeviceToHost, m.stream));
+                            cudaMemcpyDeviceToHost, s));
     RC_CUDA(cudaMemcpyAsync(fields->pressure.data(), m.f_pressure.p, m.n * sizeof(T),
-                            cudaMemcpyDeviceToHost, m.stream));
+                            cudaMemcpyDeviceToHost, s));
     RC_CUDA(cudaMemcpyAsync(fields->thickness.data(), m.f_thickness.p, m.n * sizeof(T),
-                            cudaMemcpyDeviceToHost, m.stream));
+                            cudaMemcpyDeviceToHost, s));
     RC_CUDA(cudaMemcpyAsync(fields->target_face.data(), m.f_face.p, m.n * sizeof(std::int32_t),
-                            cudaMemcpyDeviceToHost, m.stream));
-    RC_CUDA(cudaStreamSynchronize(m.stream));
+                            cudaMemcpyDeviceToHost, s));
+    RC_CUDA(cudaStreamSynchronize(s));
   }
   return r[0];
 }
 
 template <class T>
-std::vector<ContactReport<T>> DevicePair<T>::evaluate_batch(const std::vector<Pose<T>>& poses,
-                                                            bool use_cache) {
-  Impl& m = *impl_;
+std::vector<ContactReport<T>> evaluate_batch(const Policy& policy, DevicePair<T>& pair,
+                                             const std::vector<Pose<T>>& poses, bool use_cache) {
+  detail::DevicePairImpl<T>& m = *pair.impl_;
   if (poses.empty()) return {};
-  if (use_cache) m.ensure_cache(std::uint32_t(poses.size()));
+  const cudaStream_t s = m.stream_of(policy);
+  if (use_cache) m.ensure_cache(std::uint32_t(poses.size()), s);
   std::vector<Job> jobs;
   for (std::uint32_t i = 0; i < poses.size(); ++i) jobs.push_back({0u, i, use_cache ? i : ~0u, 0u});
-  return run_jobs<T>(m, {&m}, jobs, poses, nullptr);
+  return run_jobs<T>(s, m, {&m}, jobs, poses, nullptr);
 }
 
 template <class T>
 void DevicePair<T>::clear_cache() {
   Impl& m = *impl_;
-  if (m.cache.p)
-    RC_CUDA(cudaMemsetAsync(m.cache.p, 0xff, m.cache.n * sizeof(std::int32_t), m.stream));
+  if (!m.cache.p) return;
+  RC_CUDA(cudaMemsetAsync(m.cache.p, 0xff, m.cache.n * sizeof(std::int32_t), m.stream));
+  RC_CUDA(cudaStreamSynchronize(m.stream));  // later calls may run on another stream
 }
 
 template <class T>
@@ -333,31 +343,38 @@ std::size_t DevicePair<T>::casting_faces() const {
 }
 
 template <class T>
-std::vector<ContactReport<T>> evaluate_pairs(const std::vector<DevicePair<T>*>& pairs,
+std::vector<ContactReport<T>> evaluate_pairs(const Policy& policy,
+                                             const std::vector<DevicePair<T>*>& pairs,
                                              const std::vector<Pose<T>>& poses, bool use_cache,
                                              std::vector<ContactStiffness<double>>* stiffness) {
   if (pairs.size() != poses.size()) throw Error("cuda evaluate_pairs: one pose per pair");
   if (pairs.empty()) return {};
-  std::vector<typename DevicePair<T>::Impl*> impls;
+  const cudaStream_t s = pairs[0]->impl_->stream_of(policy);
+  std::vector<detail::DevicePairImpl<T>*> impls;
   std::vector<Job> jobs;
   for (std::uint32_t i = 0; i < pairs.size(); ++i) {
     impls.push_back(pairs[i]->impl_.get());
     for (std::uint32_t k = 0; k < i && stiffness; ++k)
       if (pairs[k] == pairs[i])
         throw Error("cuda evaluate_pairs: with the stiffness, each pair at most once per call");
-    if (use_cache) impls.back()->ensure_cache(1);
+    if (use_cache) impls.back()->ensure_cache(1, s);
     jobs.push_back({i, i, use_cache ? 0u : ~0u, stiffness ? 1u : 0u});
   }
-  return run_jobs<T>(*impls[0], impls, jobs, poses, nullptr, stiffness);
+  return run_jobs<T>(s, *impls[0], impls, jobs, poses, nullptr, stiffness);
 }
 
 template class DevicePair<float>;
 template class DevicePair<double>;
-template std::vector<ContactReport<float>> evaluate_pairs(const std::vector<DevicePair<float>*>&,
-                                                          const std::vector<Pose<float>>&, bool,
-                                                          std::vector<ContactStiffness<double>>*);
-template std::vector<ContactReport<double>> evaluate_pairs(const std::vector<DevicePair<double>*>&,
-                                                           const std::vector<Pose<double>>&, bool,
-                                                           std::vector<ContactStiffness<double>>*);
+#define RAYCONTACT_CUDA_INSTANTIATE(T)                                                         \
+  template ContactReport<T> evaluate(const Policy&, DevicePair<T>&, const Pose<T>&,             \
+                                     non_deduced_t<ContactFields<T>>*, bool, QueryStats*);      \
+  template std::vector<ContactReport<T>> evaluate_batch(const Policy&, DevicePair<T>&,          \
+                                                        const std::vector<Pose<T>>&, bool);     \
+  template std::vector<ContactReport<T>> evaluate_pairs(                                        \
+      const Policy&, const std::vector<DevicePair<T>*>&, const std::vector<Pose<T>>&, bool,     \
+      std::vector<ContactStiffness<double>>*);
+RAYCONTACT_CUDA_INSTANTIATE(float)
+RAYCONTACT_CUDA_INSTANTIATE(double)
+#undef RAYCONTACT_CUDA_INSTANTIATE
 
 }  // namespace raycontact::cuda

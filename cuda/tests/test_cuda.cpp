@@ -80,14 +80,15 @@ void random_pairs_case() {
     auto regions = plane_regions(casting, Vec3<T>{T(0), T(0), T(0)}, Vec3<T>{T(1), T(0), T(0)});
     const auto pair =
         make_contact_pair(seq, casting, target, l, l, cfg, {{}, {}, std::move(regions), 2});
-    cuda::Policy policy;
+    cuda::Stream stream;
+    const cuda::Policy policy{stream};
     for (auto how : {cuda::TreeBuild::device_lbvh, cuda::TreeBuild::host_binary_aabb}) {
       cuda::DevicePair<T> dev(policy, pair, how);
       for (int k = 0; k < 4; ++k) {
         const Pose<T> pose = pose_t<T>(T(0.001 * k), T(-0.0005 * k), T(0.0002), T(2 * k));
         ContactFields<T> fc, fg;
         const ContactReport<T> c = evaluate(seq, pair, pose, fc);
-        const ContactReport<T> g = dev.evaluate(pose, &fg, k % 2 == 0);
+        const ContactReport<T> g = cuda::evaluate(policy, dev, pose, &fg, k % 2 == 0);
         INFO("seed " << seed << " pose " << k << " tree " << int(how));
         CHECK(fg.target_face == fc.target_face);  // the same hit face for every casting face
         // double: the same arithmetic (no FMA), so pressures agree to rounding. float: depths carry
@@ -123,13 +124,13 @@ TEST_CASE(
     l.youngs_modulus = 5e6;
     const auto pair = make_contact_pair(seq, k.tibia_cartilage, k.femur_cartilage, l, l, {},
                                         {k.tibia_thickness, k.femur_thickness, k.tibia_region, 2});
-    cuda::Policy policy;
+    const cuda::Policy policy = cuda::device;  // each pair on its own stream
     cuda::DevicePair<double> dev(policy, pair);
     std::vector<Pose<double>> poses;
     for (int i = 0; i < 16; ++i)
       poses.push_back(pose_t<double>(0.0002 * (i % 4), 0.0012 + 0.00005 * i, 0.0, 0.3 * i));
-    const auto batch = dev.evaluate_batch(poses, true);
-    const auto batch2 = dev.evaluate_batch(poses, true);  // seeded by the first batch
+    const auto batch = cuda::evaluate_batch(policy, dev, poses, true);
+    const auto batch2 = cuda::evaluate_batch(policy, dev, poses, true);  // seeded by the first batch
     ContactFields<double> fc, fg;
     for (std::size_t i = 0; i < poses.size(); ++i) {
       INFO("density " << density << " pose " << i);
@@ -139,7 +140,7 @@ TEST_CASE(
       CHECK(batch2[i].cache_seeds > 0);
       // Deterministic: the same sums bit for bit, with and without the cache.
       CHECK(batch2[i].total.force.y == batch[i].total.force.y);
-      const ContactReport<double> single = dev.evaluate(poses[i], &fg, false);
+      const ContactReport<double> single = cuda::evaluate(policy, dev, poses[i], &fg, false);
       CHECK(fg.target_face == fc.target_face);
       CHECK(single.total.force.y == batch[i].total.force.y);
     }
@@ -148,7 +149,7 @@ TEST_CASE(
     cuda::DevicePair<double> dpf(policy, pf);
     const Pose<double> ppf =
         pose_t<double>(k.patella_origin.x - 0.001, k.patella_origin.y, k.patella_origin.z);
-    const auto both = cuda::evaluate_pairs<double>({&dev, &dpf}, {poses[3], ppf});
+    const auto both = cuda::evaluate_pairs<double>(policy, {&dev, &dpf}, {poses[3], ppf});
     compare(both[0], evaluate(seq, pair, poses[3], fc), 1e-9);
     compare(both[1], evaluate(seq, pf, ppf, fc), 1e-9);
     MESSAGE("synthetic knee " << density << " tri/mm^2: LBVH " << dev.tree_info().nodes
@@ -172,15 +173,16 @@ TEST_CASE("cuda: contact stiffness on the device equals contact_stiffness (both 
                                     {k.tibia_thickness, k.femur_thickness, k.tibia_region, 2});
   const auto pf = make_contact_pair(seq, k.patella_cartilage, k.femur_cartilage, l, l, {},
                                     {k.patella_thickness, k.femur_thickness, {}, 1});
-  cuda::Policy policy;
+  cuda::Stream stream;
+  const cuda::Policy policy{stream};
   cuda::DevicePair<double> dtf(policy, tf), dpf(policy, pf);
   for (int i = 0; i < 6; ++i) {
     const Pose<double> ptf = pose_t<double>(0.0003 * (i % 3), 0.0012 + 0.0002 * i, 0.0, 0.4 * i);
     const Pose<double> ppf = pose_t<double>(k.patella_origin.x - 0.0008 - 0.0001 * i,
                                             k.patella_origin.y, k.patella_origin.z, 0.3 * i);
     std::vector<ContactStiffness<double>> ks, ks2;
-    const auto g = cuda::evaluate_pairs<double>({&dtf, &dpf}, {ptf, ppf}, true, &ks);
-    (void)cuda::evaluate_pairs<double>({&dtf, &dpf}, {ptf, ppf}, true, &ks2);
+    const auto g = cuda::evaluate_pairs<double>(policy, {&dtf, &dpf}, {ptf, ppf}, true, &ks);
+    (void)cuda::evaluate_pairs<double>(policy, {&dtf, &dpf}, {ptf, ppf}, true, &ks2);
     ContactFields<double> f1, f2;
     const ContactReport<double> c1 = evaluate(seq, tf, ptf, f1), c2 = evaluate(seq, pf, ppf, f2);
     compare(g[0], c1, 1e-9);
@@ -208,13 +210,14 @@ TEST_CASE("cuda: real knee (Lenhart 2015), tibia and patella on femur, float and
   const auto femur = read_stl<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
   Layer<double> l;
   auto pair = make_contact_pair(seq, tibia, femur, l, l);
-  cuda::Policy policy;
+  cuda::Stream stream;
+  const cuda::Policy policy{stream};
   cuda::DevicePair<double> dev(policy, pair);
   ContactFields<double> fc, fg;
   for (int k = 0; k < 5; ++k) {
     const Pose<double> pose = pose_t<double>(0.0, 0.0002 * k, 0.0, 0.2 * k);
     const auto c = evaluate(seq, pair, pose, fc);
-    const auto g = dev.evaluate(pose, &fg);
+    const auto g = cuda::evaluate(policy, dev, pose, &fg);
     CHECK(fg.target_face == fc.target_face);
     compare(g, c, 1e-9);
   }
@@ -227,7 +230,7 @@ TEST_CASE("cuda: real knee (Lenhart 2015), tibia and patella on femur, float and
   ContactFields<float> cf, gf;
   const Pose<float> pose = pose_t<float>(0.0f, 0.0005f, 0.0f, 0.5f);
   const auto c = evaluate(seq, pf, pose, cf);
-  const auto g = devf.evaluate(pose, &gf);
+  const auto g = cuda::evaluate(policy, devf, pose, &gf);
   CHECK(gf.target_face == cf.target_face);
   compare(g, c, 1e-3);
 }
@@ -237,11 +240,12 @@ TEST_CASE("cuda: bad input is rejected at the host boundary") {
   const auto mesh = test::random_surface<double>(3, 10);
   Layer<double> l;
   auto pair = make_contact_pair(seq, mesh, mesh, l, l);
-  cuda::Policy policy;
+  cuda::Stream stream;
+  const cuda::Policy policy{stream};
   cuda::DevicePair<double> dev(policy, pair);
   Pose<double> bad = Pose<double>::Identity();
   bad.translation().x() = std::nan("");
-  CHECK(test::error_of([&] { (void)dev.evaluate(bad); }).find("NaN") != std::string::npos);
+  CHECK(test::error_of([&] { (void)cuda::evaluate(policy, dev, bad); }).find("NaN") != std::string::npos);
 }
 
 int main(int argc, char** argv) {

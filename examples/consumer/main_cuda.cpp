@@ -23,9 +23,8 @@ int main() {
                 cuda::device_name().c_str(), -cpu);
     return 0;
   }
-  cuda::Policy gpu;
-  cuda::DevicePair<double> dev(gpu, pair);
-  const double g = dev.evaluate(pose).total.force.z;
+  cuda::DevicePair<double> dev(cuda::device, pair);  // uploaded once, on its own stream
+  const double g = evaluate(cuda::device, dev, pose).total.force.z;
   std::printf("consumer_cuda on %s: force GPU %.6f N, CPU %.6f N\n", cuda::device_name().c_str(),
               -g, -cpu);
   return std::abs(g - cpu) <= 1e-9 * std::abs(cpu) ? 0 : 1;

@@ -3,6 +3,7 @@
 #include "contact/contact_pair.hpp"
 #include "contact/depth.hpp"
 #include "contact/evaluate.hpp"
+#include "contact/evaluate_batch.hpp"
 #include "contact/layer.hpp"
 #include "contact/pressure_law.hpp"
 #include "contact/regions.hpp"

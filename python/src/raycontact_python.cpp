@@ -119,7 +119,6 @@ struct PyPair {
   Pair pair;
   ThicknessResult<double> casting_th, target_th;
 #ifdef RAYCONTACT_PYTHON_CUDA
-  std::unique_ptr<cuda::Policy> gpu;  // made on the first device="cuda" call
   std::unique_ptr<cuda::DevicePair<double>> device;
 #endif
 };
@@ -146,10 +145,9 @@ std::vector<PyReport> evaluate_poses_gpu(PyPair& p, const std::vector<Pose<doubl
   std::vector<PyReport> out(poses.size());
 #ifdef RAYCONTACT_PYTHON_CUDA
   if (!p.device) {
-    p.gpu = std::make_unique<cuda::Policy>();
-    p.device = std::make_unique<cuda::DevicePair<double>>(*p.gpu, p.pair);
+    p.device = std::make_unique<cuda::DevicePair<double>>(cuda::device, p.pair);
   }
-  const std::vector<ContactReport<double>> r = p.device->evaluate_batch(poses, false);
+  const std::vector<ContactReport<double>> r = cuda::evaluate_batch(cuda::device, *p.device, poses, false);
   for (std::size_t i = 0; i < r.size(); ++i) out[i].report = r[i];
 #else
   (void)p;
@@ -202,17 +200,19 @@ PyReport evaluate_one(const PyPair& p, const Pose<double>& pose, ContactCache* c
   return r;
 }
 
-/// Poses spread over `threads` host threads (each pose evaluated sequentially, in its own fields);
-/// results are identical to a loop of single evaluations.
+/// Poses spread over `threads` host threads (the library's evaluate_batch: each pose evaluated
+/// sequentially, in its own fields); results are identical to a loop of single evaluations.
 std::vector<PyReport> evaluate_poses(const PyPair& p, const std::vector<Pose<double>>& poses,
                                      int threads, bool fields) {
+  std::vector<ContactFields<double>> per_pose;
+  const std::vector<ContactReport<double>> r =
+      evaluate_batch(threads_policy(threads), p.pair, poses, fields ? &per_pose : nullptr);
   std::vector<PyReport> out(poses.size());
-  const ParallelPolicy pol = threads_policy(threads);
-  for_each_range(ParallelPolicy(pol.thread_count(), 1), poses.size(),
-                 [&](std::size_t b, std::size_t e) {
-                   for (std::size_t i = b; i < e; ++i)
-                     out[i] = evaluate_one(p, poses[i], nullptr, 1, fields);
-                 });
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    out[i].report = r[i];
+    out[i].has_fields = fields;
+    if (fields) out[i].fields = std::move(per_pose[i]);
+  }
   return out;
 }
 

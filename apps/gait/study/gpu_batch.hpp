@@ -31,7 +31,7 @@ class GpuBatch {
       pairs[n + i] = pf_[batch[i].variant].get(), poses[n + i] = batch[i].patella;
     }
     std::vector<raycontact::ContactStiffness<double>> k;
-    const auto r = raycontact::cuda::evaluate_pairs<double>(pairs, poses, true, &k);
+    const auto r = raycontact::cuda::evaluate_pairs<double>(policy_, pairs, poses, true, &k);
     for (std::size_t i = 0; i < n; ++i) {
       ForceState& s = *batch[i].out;
       s.tf = r[i];
@@ -44,7 +44,8 @@ class GpuBatch {
   [[nodiscard]] static std::string device() { return raycontact::cuda::device_name(); }
 
  private:
-  raycontact::cuda::Policy policy_;
+  raycontact::cuda::Stream stream_;  // every variant's pairs on one stream, one launch per batch
+  raycontact::cuda::Policy policy_{stream_};
   std::vector<std::unique_ptr<raycontact::cuda::DevicePair<double>>> tf_, pf_;
 };
 

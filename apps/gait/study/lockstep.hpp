@@ -103,17 +103,25 @@ class HostBatch {
   explicit HostBatch(const std::vector<const Model*>& models)
       : models_(models), tf_(models.size()), pf_(models.size()) {}
   void operator()(const std::vector<ContactRequest>& batch) {
+    jobs_.clear();
     for (const ContactRequest& r : batch) {
       const Model& m = *models_[r.variant];
       ForceState& s = *r.out;
-      s.tf = raycontact::evaluate(m.tf_pair, r.tibia, s.tf_fields, &tf_[r.variant]);
-      s.pf = raycontact::evaluate(m.pf_pair, r.patella, s.pf_fields, &pf_[r.variant]);
+      jobs_.push_back({&m.tf_pair, r.tibia, &s.tf_fields, &tf_[r.variant]});
+      jobs_.push_back({&m.pf_pair, r.patella, &s.pf_fields, &pf_[r.variant]});
+    }
+    const std::vector<raycontact::ContactReport<double>> reports =
+        raycontact::evaluate_batch(raycontact::seq, jobs_);  // one host thread per lockstep
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      batch[i].out->tf = reports[2 * i];
+      batch[i].out->pf = reports[2 * i + 1];
     }
   }
 
  private:
   std::vector<const Model*> models_;
   std::vector<raycontact::ContactCache> tf_, pf_;
+  std::vector<raycontact::ContactJob<double>> jobs_;
 };
 
 /// What run_lockstep takes to build a batch's EvaluateAll: a Batch (HostBatch, GpuBatch) made
