@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.20)
-project(raycontact VERSION 0.1.0 LANGUAGES CXX
+# The version is RAYCONTACT_VERSION in include/raycontact/core/version.hpp (one string for CMake,
+# the Python package and every program's --version).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/raycontact/core/version.hpp raycontact_version_line
+     REGEX "^#define RAYCONTACT_VERSION \"")
+string(REGEX REPLACE ".*\"([0-9.]+)\".*" "\\1" raycontact_version "${raycontact_version_line}")
+project(raycontact VERSION ${raycontact_version} LANGUAGES CXX
         DESCRIPTION "Ray-cast OBB-tree collision detection and elastic-foundation cartilage contact")
 
 if(NOT DEFINED PROJECT_IS_TOP_LEVEL)
@@ -50,12 +55,10 @@ install(FILES ${PROJECT_BINARY_DIR}/raycontactConfig.cmake ${PROJECT_BINARY_DIR}
 if(RAYCONTACT_BUILD_TESTS)
   enable_testing()  # before cuda/: its GPU tests register with ctest too
 endif()
+add_subdirectory(support)  # raycontact_support: plot-script runner and timing for apps and benchmarks (not installed)
 add_subdirectory(cuda)
 if(RAYCONTACT_BUILD_TESTS)
   add_subdirectory(tests)
-endif()
-if(RAYCONTACT_BUILD_APPS OR RAYCONTACT_BUILD_BENCHMARKS)
-  add_subdirectory(support)  # raycontact_support: the plot-script runner (not installed)
 endif()
 if(RAYCONTACT_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -65,6 +68,19 @@ if(RAYCONTACT_BUILD_APPS)
 endif()
 if(RAYCONTACT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+# Every command and subcommand of the programs answers --help (exit 0, every option listed) and
+# --version (apps/check_help.py).
+if(RAYCONTACT_BUILD_TESTS AND TARGET raycontact_cli AND TARGET raycontact_gait)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    set(help_programs $<TARGET_FILE:raycontact_cli> $<TARGET_FILE:raycontact_gait>)
+    if(TARGET raycontact_harness)
+      list(APPEND help_programs $<TARGET_FILE:raycontact_harness>)
+    endif()
+    add_test(NAME apps_help COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/apps/check_help.py
+             ${PROJECT_SOURCE_DIR} ${help_programs})
+  endif()
 endif()
 set(RAYCONTACT_PYTHON "AUTO" CACHE STRING "Build the Python module: AUTO (if pybind11 and numpy are found), ON, OFF")
 if(NOT RAYCONTACT_PYTHON STREQUAL "OFF")

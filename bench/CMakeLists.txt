@@ -1,23 +1,28 @@
-# The mesh-density harness (paper Figures 6 and 7): no dependency beyond the library.
-add_executable(raycontact_harness harness/raycontact_harness.cpp)
-set_target_properties(raycontact_harness PROPERTIES OUTPUT_NAME raycontact-harness)
-target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact raycontact_support raycontact_warnings)
-target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
-                           RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py")
-install(TARGETS raycontact_harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-if(TARGET raycontact_cuda)  # the GPU column of Figure 7
-  target_link_libraries(raycontact_harness PRIVATE raycontact_cuda)
-  target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_HAVE_CUDA)
-endif()
-if(RAYCONTACT_BUILD_TESTS)
-  # CI smoke: the quick sweep on the synthetic knee, then a sanity check of its CSV.
-  find_package(Python3 COMPONENTS Interpreter)
-  set(harness_dir ${CMAKE_CURRENT_BINARY_DIR}/harness-quick)
-  add_test(NAME harness_quick COMMAND raycontact_harness --quick --out ${harness_dir})
-  if(Python3_FOUND)
-    add_test(NAME harness_quick_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.py ${harness_dir})
-    set_tests_properties(harness_quick_check PROPERTIES DEPENDS harness_quick)
+# The mesh-density harness (paper Figures 6 and 7): the library and CLI11 (its command line).
+find_package(CLI11 2.1 CONFIG QUIET)
+if(TARGET CLI11::CLI11)
+  add_executable(raycontact_harness harness/raycontact_harness.cpp)
+  set_target_properties(raycontact_harness PROPERTIES OUTPUT_NAME raycontact-harness)
+  target_link_libraries(raycontact_harness PRIVATE raycontact::raycontact raycontact_support CLI11::CLI11 raycontact_warnings)
+  target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
+                             RAYCONTACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_harness.py")
+  install(TARGETS raycontact_harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(TARGET raycontact_cuda)  # the GPU column of Figure 7
+    target_link_libraries(raycontact_harness PRIVATE raycontact_cuda)
+    target_compile_definitions(raycontact_harness PRIVATE RAYCONTACT_HAVE_CUDA)
   endif()
+  if(RAYCONTACT_BUILD_TESTS)
+    # CI smoke: the quick sweep on the synthetic knee, then a sanity check of its CSV.
+    find_package(Python3 COMPONENTS Interpreter)
+    set(harness_dir ${CMAKE_CURRENT_BINARY_DIR}/harness-quick)
+    add_test(NAME harness_quick COMMAND raycontact_harness --quick --out ${harness_dir})
+    if(Python3_FOUND)
+      add_test(NAME harness_quick_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.py ${harness_dir})
+      set_tests_properties(harness_quick_check PROPERTIES DEPENDS harness_quick)
+    endif()
+  endif()
+else()
+  message(STATUS "CLI11 not found (apt-get install libcli11-dev): raycontact-harness is not built")
 endif()
 
 add_subdirectory(compare)

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/raycontact.hpp>
 
 using namespace raycontact;
@@ -142,7 +143,7 @@ Pose<T> trajectory_pose(long step) {
   Pose<double> p = Pose<double>::Identity();
   p.translate(Eigen::Vector3d(0.00005 * double(s) * 0.6, 0.00005 * double(s) * 0.2,
                               0.00005 * double(s) * 0.77));
-  p.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979 / 180 * double(s), Eigen::Vector3d::UnitZ()));
+  p.rotate(Eigen::AngleAxisd(0.1 * raycontact::pi<double> / 180 * double(s), Eigen::Vector3d::UnitZ()));
   return p.cast<T>();
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/opensim.hpp>
 
 namespace os = raycontact::opensim;
@@ -49,7 +50,7 @@ bool check_against_hand_posed(benchmark::State& state) {
   const os::JointMechanics jm = os::joint_mechanics(model, t, o);
   const os::ContactDefinition d = os::contact_definition(model, "tf_contact");
   const auto pair = os::pair_of(d);
-  const double deg = 3.14159265358979323846 / 180;
+  const double deg = raycontact::pi<double> / 180;
   for (std::size_t row : {10u, 45u, 70u}) {
     auto q = [&](const char* c) { return t.rows[row][t.column(c)]; };
     raycontact::Pose<double> x = raycontact::Pose<double>::Identity();

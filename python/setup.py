@@ -8,6 +8,7 @@ pybind11 (python3-pybind11, python3-numpy, python3-dev, libeigen3-dev):
 route (`cmake --install build`) installs the same package.
 """
 import os
+import re
 
 from pybind11.setup_helpers import Pybind11Extension, build_ext
 from setuptools import setup
@@ -19,12 +20,16 @@ eigen = next((d for d in ("/usr/include/eigen3", "/usr/local/include/eigen3") if
 if not os.path.isdir(include) or eigen is None:
     raise SystemExit("raycontact: needs the repository's include/ beside python/ and Eigen 3 (apt-get install libeigen3-dev)")
 
+# The one version string (include/raycontact/core/version.hpp).
+with open(os.path.join(include, "raycontact", "core", "version.hpp")) as fh:
+    version = re.search(r'#define RAYCONTACT_VERSION "([0-9.]+)"', fh.read()).group(1)
+
 # joint_mechanics needs pugixml (libpugixml-dev); without it the module is built without it.
 opensim = os.path.exists("/usr/include/pugixml.hpp")
 
 setup(
     name="raycontact",
-    version="0.1.0",
+    version=version,
     description="Ray-cast collision detection and elastic-foundation cartilage contact (numpy in, numpy out)",
     license="MIT",
     packages=["raycontact"],

@@ -1,5 +1,6 @@
-# raycontact_support: what the applications (apps/) and the benchmark harness (bench/) share and a
-# simulator would not want: running their plotting scripts with the Python found at configure time.
+# raycontact_support: what the applications (apps/) and the benchmarks (bench/, cuda/bench/) share
+# and a simulator would not want: running their plotting scripts with the Python found at
+# configure time (plot_script.hpp), and the timing of repeated runs (timing.hpp).
 # Not installed, not exported; nothing in include/, cuda/ or python/ uses it.
 include(RaycontactPython)
 add_library(raycontact_support INTERFACE)

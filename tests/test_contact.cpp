@@ -3,13 +3,14 @@
 #include <cmath>
 #include <cstring>
 
+#include <raycontact/core/constants.hpp>
 #include "helpers.hpp"
 
 using namespace raycontact;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = raycontact::pi<double>;
 
 /// Rigid sphere (radius R) pressed by delta into an elastic layer of thickness h on a rigid base:
 /// closed-form total force, linear law (exact for the sphere, not the parabolic approximation).

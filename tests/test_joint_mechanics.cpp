@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/opensim.hpp>
 
 #include "helpers.hpp"
@@ -18,7 +19,7 @@ namespace {
 
 const std::string kDir = RAYCONTACT_KNEE_DIR;
 const std::string kTmp = RAYCONTACT_TEST_TMP;
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = raycontact::pi<double>;
 
 const os::Model& lenhart() {
   static const os::Model m = os::read_model(kDir + "/lenhart2015.osim");

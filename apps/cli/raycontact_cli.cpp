@@ -17,6 +17,10 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include <raycontact/core/constants.hpp>
+#include <raycontact/core/version.hpp>
 #include <raycontact/raycontact.hpp>
 #include <raycontact/synthetic.hpp>
 
@@ -87,51 +91,37 @@ double parse_units(const std::string& text) {
   throw UsageError("--units must be m or mm");
 }
 
-/// Minimal flag parser: --name value... ; flags may repeat their values count.
+/// A subcommand's parsed command line (CLI11 did the parsing, declared in declare_*): the
+/// values of its options by name, its positional arguments in order.
 class Args {
  public:
-  Args(int argc, char** argv, int first) {
-    for (int i = first; i < argc; ++i) items_.emplace_back(argv[i]);
+  explicit Args(const CLI::App& sub) : app_(sub) {
+    for (const CLI::Option* o : app_.get_options())
+      if (o->get_positional())
+        for (const std::string& v : o->results()) positional_.push_back(v);
   }
-  bool flag(const std::string& name) {
-    for (std::size_t i = 0; i < items_.size(); ++i)
-      if (items_[i] == name) {
-        items_.erase(items_.begin() + long(i));
-        return true;
-      }
-    return false;
+  bool flag(const std::string& name) const { return given(name) != nullptr; }
+  std::optional<std::vector<std::string>> values(const std::string& name, std::size_t) const {
+    const CLI::Option* o = given(name);
+    return o ? std::optional<std::vector<std::string>>(o->results()) : std::nullopt;
   }
-  std::optional<std::vector<std::string>> values(const std::string& name, std::size_t n) {
-    for (std::size_t i = 0; i < items_.size(); ++i)
-      if (items_[i] == name) {
-        if (i + n >= items_.size())
-          throw UsageError(name + " needs " + std::to_string(n) + " value(s)");
-        std::vector<std::string> v(items_.begin() + long(i) + 1, items_.begin() + long(i + n) + 1);
-        items_.erase(items_.begin() + long(i), items_.begin() + long(i + n) + 1);
-        return v;
-      }
-    return std::nullopt;
-  }
-  std::optional<std::string> value(const std::string& name) {
-    auto v = values(name, 1);
-    return v ? std::optional<std::string>((*v)[0]) : std::nullopt;
+  std::optional<std::string> value(const std::string& name) const {
+    const CLI::Option* o = given(name);
+    return o ? std::optional<std::string>(o->results().front()) : std::nullopt;
   }
   std::optional<std::string> positional() {
-    for (std::size_t i = 0; i < items_.size(); ++i)
-      if (items_[i].rfind("--", 0) != 0) {
-        std::string v = items_[i];
-        items_.erase(items_.begin() + long(i));
-        return v;
-      }
-    return std::nullopt;
-  }
-  void finish() const {
-    if (!items_.empty())
-      throw UsageError("unknown or misplaced argument '" + items_[0] + "' (see --help)");
+    if (next_ >= positional_.size()) return std::nullopt;
+    return positional_[next_++];
   }
 
  private:
-  std::vector<std::string> items_;
+  const CLI::Option* given(const std::string& name) const {
+    const CLI::Option* o = app_.get_option_no_throw(name);
+    return o && o->count() > 0 ? o : nullptr;
+  }
+  const CLI::App& app_;
+  std::vector<std::string> positional_;
+  std::size_t next_ = 0;
 };
 
 // ---------------------------------------------------------------- JSON output
@@ -311,7 +301,7 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
 }
 
 Eigen::Matrix3d rotation_xyz_degrees(double a, double b, double c) {
-  const double d = 3.14159265358979323846 / 180.0;
+  const double d = raycontact::pi<double> / 180.0;
   return rotation_xyz(a * d, b * d, c * d);  // body-fixed X-Y-Z (OpenSim's convention)
 }
 
@@ -459,7 +449,7 @@ ContactOptions parse_contact(Args& a) {
     text << in.rdbuf();
     o.pose = cli::parse_pose_text(text.str(), *pose_file, o.units, o.warnings);
   } else if (joint) {
-    const double d = 3.14159265358979323846 / 180.0;
+    const double d = raycontact::pi<double> / 180.0;
     Eigen::Vector3d t;
     for (int k = 0; k < 3; ++k)
       t[k] = parse_quantity("--joint-zxy", (*joint)[std::size_t(3 + k)], o.units, true);
@@ -484,7 +474,6 @@ ContactOptions parse_contact(Args& a) {
 
 int cmd_contact(Args& a) {
   ContactOptions o = parse_contact(a);
-  a.finish();
   const ReadOptions ro{o.units};
   auto casting = read_mesh<double>(o.casting, ro);
   auto target = read_mesh<double>(o.target, ro);
@@ -504,7 +493,6 @@ int cmd_mesh_info(Args& a) {
   const bool json = a.flag("--json");
   const auto file = a.positional();
   if (!file) throw UsageError("mesh-info needs a mesh file");
-  a.finish();
   const auto mesh = read_mesh<double>(*file, ReadOptions{units, true});
   const MeshDiagnostics d = diagnose(mesh);
   std::optional<FacingReport> facing;
@@ -562,19 +550,18 @@ int cmd_mesh_info(Args& a) {
 // ---------------------------------------------------------------- demo
 /// Closed forms of the sphere-on-layer force (see tests/test_contact.cpp for the derivation).
 double sphere_force(PressureLaw law, double k, double h, double R, double delta) {
-  const double pi = 3.14159265358979323846;
-  if (law == PressureLaw::linear) return k / h * pi * delta * delta * (R - delta / 3);
+  constexpr double pi_ = raycontact::pi<double>;
+  if (law == PressureLaw::linear) return k / h * pi_ * delta * delta * (R - delta / 3);
   const double c = h - delta + R;
   auto G = [&](double w) {
     return -c * (w * std::log(w / h) - w) + 0.5 * w * w * std::log(w / h) - 0.25 * w * w;
   };
-  return -2 * pi * k * (G(h - delta) - G(h));
+  return -2 * pi_ * k * (G(h - delta) - G(h));
 }
 
 int cmd_demo(Args& a) {
   const std::string out = a.value("--out").value_or("results");
   const bool quick = a.flag("--quick");
-  a.finish();
   std::filesystem::create_directories(out);
   // A 50 mm radius sphere (a femoral condyle's order of size) pressed into a 24 x 24 mm layer
   // of 2 x 3 mm cartilage, E = 10 MPa, nu = 0.45.
@@ -639,90 +626,116 @@ int cmd_joint_mechanics(Args& a) {
   const auto motion = a.positional();
   if (!model || !motion) throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot");
   if (!out) throw UsageError("joint-mechanics needs --out DIR");
-  a.finish();
   return cli_jm::run(*model, *motion, *out, contacts, frames, vtp, casting_only, quiet);
 }
 #endif
 
-void usage() {
-  std::puts(
-      "raycontact: ray-cast OBB-tree cartilage contact (elastic foundation)\n"
-      "\n"
-      "  raycontact contact --casting FILE --target FILE [options]\n"
-      "      --casting-bone FILE --target-bone FILE   thickness from rays to the bone (else "
-      "uniform)\n"
-      "      --units m|mm                 units of the files and of unsuffixed lengths (default "
-      "m)\n"
-      "      --translate X Y Z            casting mesh position in the target frame\n"
-      "      --rotate-xyz A B C           degrees, body-fixed X-Y-Z (how OpenSim writes a frame's "
-      "orientation,\n"
-      "                                   not a knee joint's coordinates: see --joint-zxy), "
-      "applied before --translate\n"
-      "      --pose FILE                  4x4 row-major casting-to-target transform (translation "
-      "in --units); refused\n"
-      "                                   unless the bottom row is 0 0 0 1 and the 3x3 block a "
-      "rotation (det +1)\n"
-      "      --joint-zxy FLEX ADD ROT TX TY TZ   OpenSim knee_r CustomJoint coordinates (Lenhart / "
-      "JAM knee):\n"
-      "                                   Rz(-FLEX) Rx(ADD) Ry(ROT) in degrees, then TX TY TZ in "
-      "the target frame\n"
-      "      --frame target|casting       frame of the reported force, moment, COP and "
-      "--moment-point (default target)\n"
-      "      --E PA --nu V --thickness L  both layers (default 10MPa, 0.45, 3mm); --casting-E, "
-      "--target-E,\n"
-      "                                   --casting-nu, --target-nu, --casting-thickness, "
-      "--target-thickness override one\n"
-      "      --law log|linear             Eq. 1 (default) or the linear law\n"
-      "      --lumped | --two-layer       h = h_c + h_t with averaged E, nu (default) | springs in "
-      "series\n"
-      "      --min-proximity L --max-proximity L   depth window (default -10mm .. 10mm)\n"
-      "      --facing-only                only target faces facing the casting face are hits\n"
-      "      --regions plane:px,py,pz,nx,ny,nz     two regions split by a plane (casting frame)\n"
-      "      --moment-point X Y Z         moment reference point, in the --frame frame (default "
-      "its origin)\n"
-      "      --vtp FILE                   pressure map (casting mesh in the target frame, per-face "
-      "arrays)\n"
-      "      --json                       print the summary as JSON\n"
-      "      --threads N                  worker threads (0 = all hardware threads)\n"
-      "      --tree wide|obb|aabb         4-wide float-box tree (default, fastest), or the paper's "
-      "binary\n"
-      "                                   OBB tree, or a binary AABB tree: all give identical "
-      "results\n"
-      "  raycontact joint-mechanics MODEL.osim MOTION.sto|.mot --out DIR [options]\n"
-      "      every Smith2018ArticularContactForce of the model along the motion, OpenSim JAM's\n"
-      "      statistics and column names: DIR/joint_mechanics.sto and .csv\n"
-      "      --contacts A,B               only these contact forces (default all)\n"
-      "      --frames FIRST:LAST[:STEP]   motion rows, LAST inclusive (default all)\n"
-      "      --casting-only               skip the target meshes' side (half the work)\n"
-      "      --vtp                        per-frame pressure maps DIR/vtp/*.vtp and "
-      "DIR/joint_mechanics.pvd\n"
-      "      --quiet                      no progress or summary\n"
-      "  raycontact mesh-info FILE [--units m|mm] [--against OTHER] [--json]\n"
-      "  raycontact demo [--out DIR] [--quick]   sphere pressed into a layer vs the closed form\n"
-      "\n"
-      "Lengths accept suffixes (3mm, 0.003m), moduli too (10MPa). Output is SI (m, Pa, N).");
+/// The options of `contact`, with their help (CLI11 parses, parse_contact interprets).
+void declare_contact(CLI::App& c) {
+  c.add_option("--casting", "casting mesh (STL, OBJ, VTP): rays are cast from its faces")->required();
+  c.add_option("--target", "target mesh (STL, OBJ, VTP)")->required();
+  c.add_option("--casting-bone", "casting bone mesh: thickness from rays to it (else uniform)");
+  c.add_option("--target-bone", "target bone mesh: thickness from rays to it (else uniform)");
+  c.add_option("--units", "units of the files and of unsuffixed lengths: m (default) or mm");
+  c.add_option("--translate", "casting mesh position in the target frame")->expected(3)->type_name("X Y Z");
+  c.add_option("--rotate-xyz",
+               "degrees, body-fixed X-Y-Z (how OpenSim writes a frame's orientation, not a knee "
+               "joint's coordinates: see --joint-zxy), applied before --translate")
+      ->expected(3)->type_name("A B C");
+  c.add_option("--pose",
+               "4x4 row-major casting-to-target transform (translation in --units); refused "
+               "unless the bottom row is 0 0 0 1 and the 3x3 block a rotation (det +1)")
+      ->type_name("FILE");
+  c.add_option("--joint-zxy",
+               "OpenSim knee_r CustomJoint coordinates (Lenhart / JAM knee): Rz(-FLEX) Rx(ADD) "
+               "Ry(ROT) in degrees, then TX TY TZ in the target frame")
+      ->expected(6)->type_name("FLEX ADD ROT TX TY TZ");
+  c.add_option("--frame", "frame of the reported force, moment, COP and --moment-point: target (default) or casting");
+  c.add_option("--E", "Young's modulus of both layers (default 10MPa)")->type_name("PA");
+  c.add_option("--nu", "Poisson's ratio of both layers (default 0.45)")->type_name("V");
+  c.add_option("--thickness", "thickness of both layers (default 3mm)")->type_name("L");
+  c.add_option("--casting-E", "the casting layer's Young's modulus")->type_name("PA");
+  c.add_option("--target-E", "the target layer's Young's modulus")->type_name("PA");
+  c.add_option("--casting-nu", "the casting layer's Poisson's ratio")->type_name("V");
+  c.add_option("--target-nu", "the target layer's Poisson's ratio")->type_name("V");
+  c.add_option("--casting-thickness", "the casting layer's thickness")->type_name("L");
+  c.add_option("--target-thickness", "the target layer's thickness")->type_name("L");
+  c.add_option("--law", "pressure law: log (Eq. 1, default) or linear");
+  c.add_flag("--lumped", "h = h_c + h_t with averaged E, nu (default)");
+  c.add_flag("--two-layer", "the two layers as springs in series");
+  c.add_option("--min-proximity", "depth window, lower end (default -10mm)")->type_name("L");
+  c.add_option("--max-proximity", "depth window, upper end (default 10mm)")->type_name("L");
+  c.add_flag("--facing-only", "only target faces facing the casting face are hits");
+  c.add_option("--regions", "two regions split by a plane (casting frame)")->type_name("plane:px,py,pz,nx,ny,nz");
+  c.add_option("--moment-point", "moment reference point, in the --frame frame (default its origin)")
+      ->expected(3)->type_name("X Y Z");
+  c.add_option("--vtp", "pressure map (casting mesh in the target frame, per-face arrays)")->type_name("FILE");
+  c.add_flag("--json", "print the summary as JSON");
+  c.add_option("--threads", "worker threads (0 = all hardware threads)")->type_name("N");
+  c.add_option("--tree",
+               "wide (4-wide float-box tree, default, fastest), obb (the paper's binary OBB tree) "
+               "or aabb (binary AABB tree): all give identical results");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    usage();
-    return argc < 2 ? 2 : 0;
+  CLI::App app{"raycontact: ray-cast OBB-tree cartilage contact (elastic foundation). Lengths "
+               "accept suffixes (3mm, 0.003m), moduli too (10MPa). Output is SI (m, Pa, N).",
+               "raycontact"};
+  app.set_version_flag("--version", RAYCONTACT_VERSION);
+  app.require_subcommand(1, 1);
+  CLI::App* contact = app.add_subcommand("contact", "contact of a casting mesh against a target mesh at one pose: summary and pressure map");
+  declare_contact(*contact);
+  CLI::App* info = app.add_subcommand("mesh-info", "mesh diagnostics: size, density, edges, quality, warnings");
+  info->add_option("FILE", "the mesh (STL, OBJ, VTP)")->required();
+  info->add_option("--units", "units of the file: m (default) or mm");
+  info->add_option("--against", "a second mesh: do the normals face each other?")->type_name("OTHER");
+  info->add_flag("--json", "print the diagnostics as JSON");
+  CLI::App* demo = app.add_subcommand("demo", "a sphere pressed into a layer against the closed form (writes layer.stl, sphere.stl, sphere_force.csv, pressure_map.vtp)");
+  demo->add_option("--out", "output folder (default results)")->type_name("DIR");
+  demo->add_flag("--quick", "a coarser mesh (CI)");
+  CLI::App* jm = app.add_subcommand("joint-mechanics",
+      "every Smith2018ArticularContactForce of an OpenSim model along a motion, OpenSim JAM's "
+      "statistics and column names: DIR/joint_mechanics.sto and .csv");
+  jm->add_option("MODEL", "the OpenSim model (.osim)")->required();
+  jm->add_option("MOTION", "the motion (.sto or .mot: coordinates by name or state path)")->required();
+  jm->add_option("--out", "output folder")->required()->type_name("DIR");
+  jm->add_option("--contacts", "only these contact forces (default all)")->type_name("A,B");
+  jm->add_option("--frames", "motion rows, LAST inclusive (default all)")->type_name("FIRST:LAST[:STEP]");
+  jm->add_flag("--casting-only", "skip the target meshes' side (half the work)");
+  jm->add_flag("--vtp", "per-frame pressure maps DIR/vtp/*.vtp and DIR/joint_mechanics.pvd");
+  jm->add_flag("--quiet", "no progress or summary");
+  if (argc < 2) {
+    std::fputs(app.help().c_str(), stdout);
+    return 2;
   }
-  const std::string cmd = argv[1];
   try {
-    Args args(argc, argv, 2);
-    if (cmd == "contact") return cmd_contact(args);
-    if (cmd == "mesh-info") return cmd_mesh_info(args);
-    if (cmd == "demo") return cmd_demo(args);
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "raycontact: %s (see --help)\n", e.what());
+    return 2;
+  }
+  try {
+    if (contact->parsed()) {
+      Args a(*contact);
+      return cmd_contact(a);
+    }
+    if (info->parsed()) {
+      Args a(*info);
+      return cmd_mesh_info(a);
+    }
+    if (demo->parsed()) {
+      Args a(*demo);
+      return cmd_demo(a);
+    }
 #if defined(RAYCONTACT_HAVE_OPENSIM)
-    if (cmd == "joint-mechanics") return cmd_joint_mechanics(args);
+    Args a(*jm);
+    return cmd_joint_mechanics(a);
 #else
-    if (cmd == "joint-mechanics")
-      throw UsageError("joint-mechanics needs pugixml (Debian libpugixml-dev) at build time");
+    throw UsageError("joint-mechanics needs pugixml (Debian libpugixml-dev) at build time");
 #endif
-    throw UsageError("unknown command '" + cmd + "'");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "raycontact: %s\n", e.what());
     return 2;

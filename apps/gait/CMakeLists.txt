@@ -2,7 +2,7 @@
 # study runner (`raycontact-gait study ...`, apps/gait/study).
 add_executable(raycontact_gait gait.cpp)
 set_target_properties(raycontact_gait PROPERTIES OUTPUT_NAME raycontact-gait)
-target_link_libraries(raycontact_gait PRIVATE raycontact::raycontact raycontact_support
+target_link_libraries(raycontact_gait PRIVATE raycontact::raycontact raycontact_support CLI11::CLI11
                       raycontact_warnings)
 target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                            RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}")

@@ -12,6 +12,9 @@
 #include <sstream>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
+#include <raycontact/core/version.hpp>
 #include <raycontact/mesh/diagnostics.hpp>
 
 #include <raycontact_support/plot_script.hpp>
@@ -37,97 +40,67 @@ struct Options {
   std::string real_knee;  // data folder; empty: the built-in knee
 };
 
-[[noreturn]] void usage(int code) {
-  std::printf(
-      "usage: raycontact-gait [--out DIR] [--frames N] [--density D] [--real-knee [DATA]] [--fd-stiffness]\n"
-      "            [--compare-stiffness] [--no-vtp] [--no-plots] [--quiet]\n"
-      "       raycontact-gait study plan|run|status|collect ...   (studies: raycontact-gait study --help)\n"
-      "  Walks the built-in synthetic knee through one gait cycle (N frames, default 101) and "
-      "writes\n"
-      "  DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + matplotlib) and ParaView files\n"
-      "  (DIR/vtp/*.vtp, DIR/knee.pvd).\n"
-      "  --density D          cartilage mesh density, triangles/mm^2 (default 2.6, the paper's)\n"
-      "  --real-knee [DATA]   the Lenhart 2015 knee and its measured walking (meshes, "
-      "lenhart2015.osim,\n"
-      "                       walking/); DATA defaults to the shipped data/lenhart2015\n"
-      "  --fd-stiffness       contact Jacobian by finite differences instead of the analytic "
-      "stiffness\n"
-      "  --compare-stiffness  run the cycle with both and report the speed-up\n"
-      "  --paper-contact      real knee: the paper's contact settings (log law, 5 MPa, thickness\n"
-      "                       from bone rays) instead of the model's Smith2018 definitions\n");
-  std::exit(code);
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "raycontact-gait: %s needs a value\n", a.c_str());
-        usage(2);
-      }
-      return argv[++i];
-    };
-    auto number = [&](const std::string& v) {
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end || !std::isfinite(x)) {
-        std::fprintf(stderr, "raycontact-gait: %s expects a number, got '%s'\n", a.c_str(), v.c_str());
-        usage(2);
-      }
-      return x;
-    };
-    if (a == "--out")
-      o.out = next();
-    else if (a == "--frames")
-      o.frames = int(number(next()));
-    else if (a == "--density")
-      o.density = number(next());
-    else if (a == "--real-knee")
-      o.real_knee = (i + 1 < argc && argv[i + 1][0] != '-') ? argv[++i] : RAYCONTACT_KNEE_DIR;
-    else if (a == "--fd-stiffness")
-      o.fd_stiffness = true;
-    else if (a == "--compare-stiffness")
-      o.compare_stiffness = true;
-    else if (a == "--paper-contact")
-      o.paper_contact = true;
-    else if (a == "--no-vtp")
-      o.vtp = false;
-    else if (a == "--no-plots")
-      o.plots = false;
-    else if (a == "--quiet")
-      o.quiet = true;
-    else if (a == "-h" || a == "--help")
-      usage(0);
-    else {
-      std::fprintf(stderr, "raycontact-gait: unknown option '%s'\n", a.c_str());
-      usage(2);
-    }
-  }
-  if (o.frames < 2 || o.frames > 100000) {
-    std::fprintf(stderr, "raycontact-gait: --frames must be in [2, 100000]\n");
-    std::exit(2);
-  }
-  return o;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string(argv[1]) == "study") {
+  Options o;
+  CLI::App app{"raycontact-gait: tibiofemoral and patellofemoral cartilage contact over a walking "
+               "cycle (quasi-static knee mechanics). Walks the built-in synthetic knee through one "
+               "gait cycle and writes DIR/gait.csv, DIR/summary.md, plots (PNG, via python3 + "
+               "matplotlib) and ParaView files (DIR/vtp/*.vtp, DIR/knee.pvd).",
+               "raycontact-gait"};
+  app.set_version_flag("--version", RAYCONTACT_VERSION);
+  app.add_option("--out", o.out, "output folder (default results)")->type_name("DIR");
+  app.add_option("--frames", o.frames, "frames of the cycle (default 101)")
+      ->check(CLI::Range(2, 100000))->type_name("N");
+  app.add_option("--density", o.density,
+                 "cartilage mesh density, triangles/mm^2 (default 2.6, the paper's)")
+      ->check(CLI::PositiveNumber)->type_name("D");
+  app.add_option("--real-knee", o.real_knee,
+                 "the Lenhart 2015 knee and its measured walking (meshes, lenhart2015.osim, "
+                 "walking/); DATA defaults to the shipped data/lenhart2015")
+      ->expected(0, 1)->type_name("[DATA]");
+  app.add_flag("--fd-stiffness", o.fd_stiffness,
+               "contact Jacobian by finite differences instead of the analytic stiffness");
+  app.add_flag("--compare-stiffness", o.compare_stiffness,
+               "run the cycle with both and report the speed-up");
+  app.add_flag("--paper-contact", o.paper_contact,
+               "real knee: the paper's contact settings (log law, 5 MPa, thickness from bone "
+               "rays) instead of the model's Smith2018 definitions");
+  bool no_vtp = false, no_plots = false;
+  app.add_flag("--no-vtp", no_vtp, "no ParaView files");
+  app.add_flag("--no-plots", no_plots, "no plots");
+  app.add_flag("--quiet", o.quiet, "no progress");
 #ifdef RAYCONTACT_GAIT_STUDY
+  gait::study::StudyCommand study_command;
+  CLI::App* study = gait::study::declare_study(app, study_command);
+#else
+  CLI::App* study = app.add_subcommand("study", "studies (this build has none: it needs toml++)");
+  study->allow_extras();
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "raycontact-gait: %s (see --help)\n", e.what());
+    return 2;
+  }
+  if (app.count("--real-knee") && o.real_knee.empty()) o.real_knee = RAYCONTACT_KNEE_DIR;
+  o.vtp = !no_vtp, o.plots = !no_plots;
+#ifdef RAYCONTACT_GAIT_STUDY
+  if (study->parsed()) {
     std::error_code ec;  // the scripts plan writes name this executable by its absolute path
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    return gait::study::study_main(argc - 1, argv + 1, ec ? std::string(argv[0]) : self.string());
-#else
-    std::fprintf(stderr,
-                 "raycontact-gait study: this gait was built without toml++ (apt-get install "
-                 "libtomlplusplus-dev, then re-run cmake)\n");
-    return 1;
-#endif
+    return gait::study::study_main(study_command, ec ? std::string(argv[0]) : self.string());
   }
-  const Options o = parse(argc, argv);
+#else
+  if (study->parsed()) {
+    std::fprintf(stderr,
+                 "raycontact-gait study: this build has no studies: it needs toml++ (apt-get "
+                 "install libtomlplusplus-dev, then re-run cmake)\n");
+    return 1;
+  }
+#endif
   try {
     using clock = std::chrono::steady_clock;
     const auto t_build = clock::now();

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include <raycontact/core/constants.hpp>
 #include "model.hpp"
 #include "synthetic_model.hpp"
 
@@ -243,7 +244,7 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
   f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
       f.rotation_moment * m.body_mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
   // The leg's posture, and the demands at the model's primary coordinates (kSyntheticPrimary).
-  constexpr double deg = 3.14159265358979323846 / 180;
+  constexpr double deg = raycontact::pi<double> / 180;
   const std::vector<double> angle{f.hip_flexion_deg * deg, f.hip_adduction_deg * deg,
                                   f.ankle_dorsiflexion_deg * deg};
   const double demand[3] = {f.hip_flexion_demand, f.hip_adduction_demand, f.ankle_demand};

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/contact/thickness.hpp>
 #include <raycontact/core/error.hpp>
 #include <raycontact/mesh/stl.hpp>
@@ -94,7 +95,7 @@ struct Leg {
       if (col == os::Table::npos) continue;
       const double v = ik.at(col, t);
       q[c] =
-          ik.in_degrees && model.coordinates[c].rotational ? v * 3.14159265358979323846 / 180 : v;
+          ik.in_degrees && model.coordinates[c].rotational ? v * raycontact::pi<double> / 180 : v;
     }
     return q;
   }
@@ -399,7 +400,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   const std::vector<double> q = leg.coordinates(g.ik, t);
   GaitFrame f;
   f.percent = percent;
-  f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / 3.14159265358979323846;
+  f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / raycontact::pi<double>;
   f.stance = g.grf.at(g.grf.column("ground_force_2_vy"), t) > kStanceForce;
   f.grf_ap_bw = g.grf.at(g.grf.column("ground_force_2_vx"), t) / bw;
   f.grf_vertical_bw = g.grf.at(g.grf.column("ground_force_2_vy"), t) / bw;

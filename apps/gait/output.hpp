@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/core/error.hpp>
 #include <raycontact/mesh/vtp.hpp>
 
@@ -22,7 +23,7 @@
 
 namespace gait {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = raycontact::pi<double> / 180.0;
 
 struct FrameResult {
   GaitFrame input;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/geometry/eigen_interop.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
@@ -161,7 +162,7 @@ inline Model make_synthetic_model(double density = 2.6) {
   for (const auto& pl : {p.medial_plateau, p.lateral_plateau}) {
     std::vector<Vec3> ring;
     for (int i = 0; i <= 64; ++i) {
-      const double a = 2 * 3.14159265358979323846 * i / 64;
+      const double a = 2 * raycontact::pi<double> * i / 64;
       const double dx = pl.half_ap * std::cos(a), dz = pl.half_ml * std::sin(a);
       ring.push_back(1e-3 * Vec3(pl.x + dx, pl.y0, pl.z + dz));
     }

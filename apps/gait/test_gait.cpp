@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <raycontact/core/constants.hpp>
 #include "normative.hpp"
 #include "output.hpp"
 #include "solver.hpp"
@@ -16,7 +17,7 @@
 using namespace gait;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = raycontact::pi<double>;
 }
 
 TEST_CASE(

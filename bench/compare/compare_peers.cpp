@@ -23,6 +23,7 @@
 #include <raycontact/remeshing/subdivide.hpp>
 #include <raycontact/synthetic.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
+#include <raycontact_support/timing.hpp>
 
 #include "../keep_freed_memory.hpp"
 
@@ -48,20 +49,10 @@ struct Sample {  // one ray's answer: signed distance along +n (NaN: miss) and t
   std::int64_t face;
 };
 
-struct Timing {
-  double median = 0, min = 0, max = 0;
-};
+using raycontact::support::Timing;
 
 Timing time_it(const std::function<void()>& f, int repeats) {
-  f();  // warm-up
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return {t[t.size() / 2], t.front(), t.back()};
+  return raycontact::support::time_runs(f, repeats, 0, 0, 1);  // one warm-up, `repeats` runs
 }
 
 unsigned threads() { return std::max(1u, std::thread::hardware_concurrency()); }

@@ -21,13 +21,17 @@
 #include <thread>
 #include <vector>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/mesh/diagnostics.hpp>
 #include <raycontact/query/box_census.hpp>
 #include <raycontact/raycontact.hpp>
 #include <raycontact/remeshing/remesh.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
+#include <CLI/CLI.hpp>
+#include <raycontact/core/version.hpp>
 #include <raycontact_support/plot_script.hpp>
+#include <raycontact_support/timing.hpp>
 #include "../keep_freed_memory.hpp"
 #if defined(RAYCONTACT_HAVE_CUDA)
 #include <raycontact/cuda/device_pair.hpp>
@@ -65,18 +69,7 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr
-      << "raycontact-harness: " << why << "\n"
-      << "usage: raycontact-harness [--quick] [--out DIR] [--pair tf|pf] [--real-knee [--knee-dir "
-         "DIR]]\n"
-         "         [--casting F --target F [--casting-bone F] [--target-bone F] [--offset X,Y,Z] "
-         "[--axis X,Y,Z]]\n"
-         "         [--densities A,B,..] [--levels N] [--min-density D] [--max-density D]\n"
-         "         [--body-mass KG] [--bw X] [--load N] [--E PA] [--nu V] [--law log|linear]\n"
-         "         [--brute-cap S] [--census-rays N] [--threads N] [--no-plots]\n"
-         "Densities in triangles/mm^2, lengths in metres. Defaults: the built-in synthetic knee,\n"
-         "tibia on femur, 2.5 x body weight of a 61 kg subject, E = 5 MPa, nu = 0.45, log law (the "
-         "paper).\n";
+  std::cerr << "raycontact-harness: " << why << " (see --help)\n";
   std::exit(2);
 }
 
@@ -95,81 +88,59 @@ std::vector<double> parse_list(const std::string& s) {
 
 Options parse(int argc, char** argv) {
   Options o;
-  bool levels_given = false, max_given = false, cap_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usage("missing value after " + a);
-      return argv[++i];
-    };
-    auto num = [&]() {
-      const std::string s = next();
-      char* end = nullptr;
-      const double x = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0' || !std::isfinite(x))
-        usage("not a number after " + a + ": " + s);
-      return x;
-    };
-    auto vec = [&]() {
-      const auto v = parse_list(next());
-      if (v.size() != 3) usage(a + " needs X,Y,Z");
-      return Vec3<double>{v[0], v[1], v[2]};
-    };
-    if (a == "--quick")
-      o.quick = true;
-    else if (a == "--out")
-      o.out = next();
-    else if (a == "--pair")
-      o.pair = next();
-    else if (a == "--real-knee")
-      o.real_knee = true;
-    else if (a == "--knee-dir")
-      o.knee_dir = next();
-    else if (a == "--casting")
-      o.casting = next();
-    else if (a == "--target")
-      o.target = next();
-    else if (a == "--casting-bone")
-      o.casting_bone = next();
-    else if (a == "--target-bone")
-      o.target_bone = next();
-    else if (a == "--densities")
-      o.densities = parse_list(next());
-    else if (a == "--levels")
-      o.levels = int(num()), levels_given = true;
-    else if (a == "--min-density")
-      o.min_density = num();
-    else if (a == "--max-density")
-      o.max_density = num(), max_given = true;
-    else if (a == "--body-mass")
-      o.body_mass = num();
-    else if (a == "--bw")
-      o.bw_multiple = num();
-    else if (a == "--load")
-      o.load = num();
-    else if (a == "--E")
-      o.youngs = num();
-    else if (a == "--nu")
-      o.nu = num();
-    else if (a == "--law")
-      o.law = next();
-    else if (a == "--brute-cap")
-      o.brute_cap = num(), cap_given = true;
-    else if (a == "--census-rays")
-      o.census_rays = num();
-    else if (a == "--threads")
-      o.threads = unsigned(num());
-    else if (a == "--no-plots")
-      o.plots = false;
-    else if (a == "--offset")
-      o.offset = vec(), o.offset_given = true;
-    else if (a == "--axis")
-      o.axis = vec(), o.axis_given = true;
-    else if (a == "--help" || a == "-h")
-      usage("help");
-    else
-      usage("unknown option " + a);
+  CLI::App app{"raycontact-harness: the paper's mesh-density study (Figures 6 and 7) at one pose. "
+               "Densities in triangles/mm^2, lengths in metres. Defaults: the built-in synthetic "
+               "knee, tibia on femur, 2.5 x body weight of a 61 kg subject, E = 5 MPa, nu = 0.45, "
+               "log law (the paper).",
+               "raycontact-harness"};
+  app.set_version_flag("--version", RAYCONTACT_VERSION);
+  std::string densities, offset, axis;
+  app.add_flag("--quick", o.quick, "13 levels up to 20 tri/mm^2 (10 on a file or the real knee), brute force capped (CI)");
+  app.add_option("--out", o.out, "output folder (default results/harness)")->type_name("DIR");
+  app.add_option("--pair", o.pair, "tf (tibia on femur, default) or pf (patella on femur)");
+  app.add_flag("--real-knee", o.real_knee, "the Lenhart 2015 knee, remeshed, instead of the synthetic one");
+  app.add_option("--knee-dir", o.knee_dir, "folder of the real knee (default data/lenhart2015)")->type_name("DIR");
+  app.add_option("--casting", o.casting, "casting mesh file (with --target)")->type_name("F");
+  app.add_option("--target", o.target, "target mesh file (with --casting)")->type_name("F");
+  app.add_option("--casting-bone", o.casting_bone, "casting bone mesh (thickness)")->type_name("F");
+  app.add_option("--target-bone", o.target_bone, "target bone mesh (thickness)")->type_name("F");
+  app.add_option("--offset", offset, "casting frame origin in the target frame at the model pose")->type_name("X,Y,Z");
+  app.add_option("--axis", axis, "compressive axis in the target frame (default per pair)")->type_name("X,Y,Z");
+  app.add_option("--densities", densities, "these densities instead of a sweep")->type_name("A,B,..");
+  app.add_option("--levels", o.levels, "levels of the sweep (default 14)")->type_name("N");
+  app.add_option("--min-density", o.min_density, "lowest density of the sweep (default 0.02)")->type_name("D");
+  app.add_option("--max-density", o.max_density, "highest density of the sweep (default 144)")->type_name("D");
+  app.add_option("--body-mass", o.body_mass, "subject mass (default 61)")->type_name("KG");
+  app.add_option("--bw", o.bw_multiple, "load in body weights (default 2.5)")->type_name("X");
+  app.add_option("--load", o.load, "load in N (overrides --bw)")->type_name("N");
+  app.add_option("--E", o.youngs, "Young's modulus (default 5e6)")->type_name("PA");
+  app.add_option("--nu", o.nu, "Poisson's ratio (default 0.45)")->type_name("V");
+  app.add_option("--law", o.law, "log (default) or linear");
+  app.add_option("--brute-cap", o.brute_cap, "seconds of brute force per level (default 60)")->type_name("S");
+  app.add_option("--census-rays", o.census_rays, "rays of the box census (default 20000)")->type_name("N");
+  app.add_option("--threads", o.threads, "threads of the par column (0: all)")->type_name("N");
+  bool no_plots = false;
+  app.add_flag("--no-plots", no_plots, "no plots");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) std::exit(app.exit(e));  // --help, --version
+    usage(e.what());
   }
+  o.plots = !no_plots;
+  const bool levels_given = app.count("--levels") > 0, max_given = app.count("--max-density") > 0,
+             cap_given = app.count("--brute-cap") > 0;
+  auto vec = [&](const std::string& name, const std::string& text) {
+    const auto v = parse_list(text);
+    if (v.size() != 3) usage(name + " needs X,Y,Z");
+    return Vec3<double>{v[0], v[1], v[2]};
+  };
+  if (!densities.empty()) o.densities = parse_list(densities);
+  if (!offset.empty()) o.offset = vec("--offset", offset), o.offset_given = true;
+  if (!axis.empty()) o.axis = vec("--axis", axis), o.axis_given = true;
+  for (double x : {o.min_density, o.max_density, o.body_mass, o.bw_multiple, o.load, o.youngs, o.nu,
+                   o.brute_cap, o.census_rays})
+    if (!std::isfinite(x)) usage("options must be finite numbers");
   if (o.pair != "tf" && o.pair != "pf") usage("--pair must be tf or pf");
   if (o.law != "log" && o.law != "linear") usage("--law must be log or linear");
   if (o.casting.empty() != o.target.empty()) usage("--casting and --target go together");
@@ -327,16 +298,7 @@ Pose<double> pose_at(const Options& o, const Vec3<double>& offset, double delta)
 
 /// Median of repeated timings (ms): at least min_reps runs and until min_total_ms is spent.
 double median_ms(const std::function<void()>& f, int min_reps, double min_total_ms) {
-  std::vector<double> t;
-  const auto start = Clock::now();
-  while (int(t.size()) < min_reps ||
-         (seconds_since(start) * 1e3 < min_total_ms && t.size() < 1000)) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(seconds_since(t0) * 1e3);
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return raycontact::support::time_runs(f, min_reps, min_total_ms).median;
 }
 
 double build_ms(const std::function<void()>& f, int reps) { return median_ms(f, reps, 0); }
@@ -538,7 +500,7 @@ int main(int argc, char** argv) try {
     {  // warm: alternate between the pose and a step of 0.05 mm / 0.1 deg, each seeded by the last
       Pose<double> p2 = pose;
       p2.translate(Eigen::Vector3d(5e-5, 0, 0));
-      p2.rotate(Eigen::AngleAxisd(0.1 * 3.14159265358979323846 / 180,
+      p2.rotate(Eigen::AngleAxisd(0.1 * raycontact::pi<double> / 180,
                                   Eigen::Vector3d(o.axis.x, o.axis.y, o.axis.z)));
       ContactCache cache;
       (void)evaluate(seq, wide, pose, f_other, &cache);

@@ -11,32 +11,23 @@
 #include <string>
 #include <vector>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/cuda/device_pair.hpp>
 #include <raycontact/raycontact.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
+#include <raycontact_support/timing.hpp>
 
 using namespace raycontact;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 double median_ms(const std::function<void()>& f, int reps, double min_ms) {
-  f();  // warm-up
-  std::vector<double> t;
-  const auto start = Clock::now();
-  while (int(t.size()) < reps ||
-         (std::chrono::duration<double, std::milli>(Clock::now() - start).count() < min_ms &&
-          t.size() < 2000)) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return raycontact::support::time_runs(f, reps, min_ms, 2000, 1).median;  // one warm-up run
 }
 Pose<double> pose_at(double dy, double ang_deg = 0) {
   Pose<double> p = Pose<double>::Identity();
   p.translation() = Eigen::Vector3d(0, dy, 0);
-  p.rotate(Eigen::AngleAxisd(ang_deg * 3.14159265358979323846 / 180, Eigen::Vector3d(0, 1, 0)));
+  p.rotate(Eigen::AngleAxisd(ang_deg * raycontact::pi<double> / 180, Eigen::Vector3d(0, 1, 0)));
   return p;
 }
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/contact/stiffness.hpp>
 #include <raycontact/cuda/device_pair.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
@@ -31,7 +32,7 @@ template <class T>
 Pose<T> pose_t(T x, T y, T z, T angle_deg = T(0)) {
   Pose<T> p = Pose<T>::Identity();
   p.translation() = Eigen::Matrix<T, 3, 1>(x, y, z);
-  p.rotate(Eigen::AngleAxis<T>(angle_deg * T(3.14159265358979323846 / 180),
+  p.rotate(Eigen::AngleAxis<T>(angle_deg * T(raycontact::pi<double> / 180),
                                Eigen::Matrix<T, 3, 1>(T(0.3), T(0.9), T(0.1)).normalized()));
   return p;
 }

@@ -26,6 +26,7 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
+from ._core import __version__  # include/raycontact/core/version.hpp
 from ._core import (Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cuda_status,
                     opensim_available)
 from . import _core

@@ -226,6 +226,7 @@ double median_seconds(std::vector<double> t) {
 PYBIND11_MODULE(_core, m) {
   m.doc() =
       "raycontact: ray-cast OBB/BVH collision detection and elastic-foundation cartilage contact";
+  m.attr("__version__") = RAYCONTACT_VERSION;  // include/raycontact/core/version.hpp
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {

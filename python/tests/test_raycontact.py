@@ -288,3 +288,13 @@ def test_joint_mechanics_equals_the_cli(tmp_path):
         rc.joint_mechanics(model, str(sto), frames=slice(2, 1))
     with pytest.raises(rc.Error, match="no Smith2018ArticularContactForce 'nope'"):
         rc.joint_mechanics(model, str(sto), contacts=["nope"])
+
+
+def test_version_is_the_one_version_string():
+    # include/raycontact/core/version.hpp is the one source: the module, setup.py and CMake read it.
+    import os
+    import re
+    header = os.path.join(os.path.dirname(__file__), "..", "..", "include", "raycontact", "core", "version.hpp")
+    with open(header) as fh:
+        expected = re.search(r'#define RAYCONTACT_VERSION "([0-9.]+)"', fh.read()).group(1)
+    assert rc.__version__ == expected

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <raycontact_support/plot_script.hpp>
 #include "study.hpp"
 #ifdef RAYCONTACT_GAIT_CUDA
@@ -15,83 +16,77 @@
 
 namespace gait::study {
 
-inline int study_usage(int code) {
-  std::printf(
-      "usage: raycontact-gait study plan MANIFEST.toml --out STUDY [--chunk K] [--throttle T]\n"
-      "       raycontact-gait study run STUDY [--index I] [--chunk K] | --all | --missing [--jobs N] "
-      "[--quiet]\n"
-      "                         [--batch B [--gpu]]\n"
-      "       raycontact-gait study status STUDY\n"
-      "       raycontact-gait study collect STUDY [--no-plots]\n"
-      "  plan     checks the manifest against the base knee, samples it and writes STUDY/\n"
-      "           variants.csv, manifest.toml, slurm.sbatch (ceil(N/K) array tasks, at most T at\n"
-      "           once) and study.condor\n"
-      "  run      one task: variants I*K .. I*K+K-1 (I defaults to SLURM_ARRAY_TASK_ID, K to 1);\n"
-      "           --all every variant, --missing those without a result, N at a time (threads);\n"
-      "           --batch B: B variants in lockstep, their contact evaluated together, on the\n"
-      "           host or with --gpu in one GPU launch per Newton step (default B 64)\n"
-      "  status   done, failed (with the reason) and missing variants\n"
-      "  collect  STUDY/table.csv, curves.csv, sensitivity.csv and the plots bands.png and\n"
-      "           sensitivity.png\n"
-      "  Exit status: 0 ok, 1 error (the message names the file and line), 2 usage, 3 some\n"
-      "  variants failed or are missing.\n");
-  return code;
-}
-
-inline int study_main(int argc, char** argv, const std::string& exe) {
-  if (argc < 3) return study_usage(2);
-  const std::string cmd = argv[1], target = argv[2];
+/// What `raycontact-gait study plan|run|status|collect` was given (filled by CLI11).
+struct StudyCommand {
+  std::string verb;    // plan, run, status, collect
+  std::string target;  // the manifest (plan) or the study folder
   std::string out;
   int chunk = 1, throttle = 0, jobs = 1, batch = 0;
-  bool gpu = false;
   long index = -1;
-  bool all = false, missing_only = false, quiet = false, plots = true;
-  for (int i = 3; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> long {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "raycontact-gait study: %s needs a value\n", a.c_str());
-        std::exit(study_usage(2));
-      }
-      char* end = nullptr;
-      const long v = std::strtol(argv[++i], &end, 10);
-      if (*end || end == argv[i] || v < 0) {
-        std::fprintf(stderr, "raycontact-gait study: %s expects a non-negative integer, got '%s'\n", a.c_str(),
-                     argv[i]);
-        std::exit(study_usage(2));
-      }
-      return v;
-    };
-    if (a == "--out" && i + 1 < argc)
-      out = argv[++i];
-    else if (a == "--chunk")
-      chunk = int(value());
-    else if (a == "--throttle")
-      throttle = int(value());
-    else if (a == "--jobs")
-      jobs = int(value());
-    else if (a == "--index")
-      index = value();
-    else if (a == "--batch")
-      batch = int(value());
-    else if (a == "--gpu")
-      gpu = true;
-    else if (a == "--all")
-      all = true;
-    else if (a == "--missing")
-      missing_only = true;
-    else if (a == "--quiet")
-      quiet = true;
-    else if (a == "--no-plots")
-      plots = false;
-    else {
-      std::fprintf(stderr, "raycontact-gait study: unknown option '%s'\n", a.c_str());
-      return study_usage(2);
-    }
-  }
+  bool gpu = false, all = false, missing_only = false, quiet = false, no_plots = false;
+};
+
+/// Declares the `study` subcommand and its verbs on `app`, bound to `c`.
+inline CLI::App* declare_study(CLI::App& app, StudyCommand& c) {
+  CLI::App* study = app.add_subcommand(
+      "study",
+      "many variants of a knee from a TOML manifest, locally or on a cluster (exit status: 0 ok, "
+      "1 error naming the file and line, 2 usage, 3 some variants failed or are missing)");
+  study->require_subcommand(1, 1);
+  auto verb = [&](const char* name, const char* help) {
+    CLI::App* v = study->add_subcommand(name, help);
+    v->callback([&c, name] { c.verb = name; });
+    return v;
+  };
+  CLI::App* plan = verb("plan",
+                        "check the manifest against the base knee, sample it and write STUDY/ "
+                        "(variants.csv, manifest.toml, slurm.sbatch with ceil(N/K) array tasks, "
+                        "at most T at once, study.condor)");
+  plan->add_option("MANIFEST", c.target, "the manifest (.toml)")->required();
+  plan->add_option("--out", c.out, "the study folder")->required()->type_name("STUDY");
+  plan->add_option("--chunk", c.chunk, "variants per array task (default 1)")
+      ->check(CLI::PositiveNumber)->type_name("K");
+  plan->add_option("--throttle", c.throttle, "array tasks at once (default 0: no limit)")
+      ->check(CLI::NonNegativeNumber)->type_name("T");
+  CLI::App* run = verb("run",
+                       "one task: variants I*K .. I*K+K-1 (I defaults to SLURM_ARRAY_TASK_ID); "
+                       "--all every variant, --missing those without a result");
+  run->add_option("STUDY", c.target, "the study folder")->required();
+  run->add_option("--index", c.index, "the array task I")->check(CLI::NonNegativeNumber)->type_name("I");
+  run->add_option("--chunk", c.chunk, "variants per task K (default 1)")
+      ->check(CLI::PositiveNumber)->type_name("K");
+  run->add_flag("--all", c.all, "every variant");
+  run->add_flag("--missing", c.missing_only, "every variant without a result");
+  run->add_option("--jobs", c.jobs, "variants at a time (threads, default 1)")
+      ->check(CLI::PositiveNumber)->type_name("N");
+  run->add_option("--batch", c.batch,
+                  "B variants in lockstep, their contact evaluated together, on the host or with "
+                  "--gpu in one GPU launch per Newton step (default 64 with --gpu)")
+      ->check(CLI::NonNegativeNumber)->type_name("B");
+  run->add_flag("--gpu", c.gpu, "evaluate the batch's contact on the GPU");
+  run->add_flag("--quiet", c.quiet, "no progress");
+  CLI::App* status = verb("status", "done, failed (with the reason) and missing variants");
+  status->add_option("STUDY", c.target, "the study folder")->required();
+  CLI::App* collect = verb("collect",
+                           "STUDY/table.csv, curves.csv, sensitivity.csv and the plots bands.png "
+                           "and sensitivity.png");
+  collect->add_option("STUDY", c.target, "the study folder")->required();
+  collect->add_flag("--no-plots", c.no_plots, "no plots");
+  return study;
+}
+
+/// Runs a parsed study command; `exe` is this program's absolute path (the scripts plan writes
+/// run it).
+inline int study_main(const StudyCommand& c, const std::string& exe) {
+  const std::string& cmd = c.verb;
+  const std::string& target = c.target;
+  const std::string& out = c.out;
+  const int chunk = c.chunk, throttle = c.throttle, jobs = c.jobs, batch = c.batch;
+  const bool gpu = c.gpu, all = c.all, missing_only = c.missing_only, quiet = c.quiet,
+             plots = !c.no_plots;
+  long index = c.index;
   try {
     if (cmd == "plan") {
-      if (out.empty()) return study_usage(2);
       const Study s = plan(target, out, exe, chunk, throttle);
       std::printf(
           "study: %d variants of %zu parameters in %s (variants.csv, slurm.sbatch, "
@@ -117,7 +112,6 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
           }
           index = std::strtol(task, nullptr, 10);
         }
-        if (chunk < 1) return study_usage(2);
         for (long i = index * chunk; i < (index + 1) * chunk && i < long(n); ++i)
           which.push_back(std::size_t(i));
         if (which.empty()) {
@@ -196,7 +190,7 @@ inline int study_main(int argc, char** argv, const std::string& exe) {
         std::fprintf(stderr, "raycontact-gait study: %zu variants missing\n", missing.size());
       return missing.empty() ? 0 : 3;
     }
-    return study_usage(2);
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "raycontact-gait study: %s\n", e.what());
     return 1;

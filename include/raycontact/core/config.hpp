@@ -29,7 +29,8 @@ namespace raycontact::detail {
     if (!(cond)) __trap();      \
   } while (0)
 #else
-/// Programmer-error check kept in release builds (tier 1 of STYLE.md's error tiers).
+/// Programmer-error check kept in release builds (tier 1 of the error tiers: programmer errors;
+/// bad input throws raycontact::Error, CUDA failures become Error at one host boundary).
 #define RAYCONTACT_VERIFY(cond)                                                     \
   do {                                                                              \
     if (!(cond)) ::raycontact::detail::assertion_failed(#cond, __FILE__, __LINE__); \

@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "../core/constants.hpp"
 #include "../core/error.hpp"
 #include "triangle_mesh.hpp"
 
@@ -94,7 +95,7 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
     auto angle = [](double opp, double x, double y) {
       const double cosine =
           std::max(-1.0, std::min(1.0, (x * x + y * y - opp * opp) / (2 * x * y)));
-      return std::acos(cosine) * 180.0 / 3.14159265358979323846;
+      return std::acos(cosine) * 180.0 / pi<double>;
     };
     if (la > 0 && lb > 0 && lc > 0 && std::isfinite(half))
       min_angle = std::min({min_angle, angle(la, lb, lc), angle(lb, lc, la), angle(lc, la, lb)});

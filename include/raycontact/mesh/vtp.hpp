@@ -368,12 +368,12 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path,
 
   std::vector<std::array<double, 3>> points;
   std::vector<typename TriangleMesh<T>::Face> faces;
-  for (std::size_t pi = 0; pi < pieces.size(); ++pi) {
-    const Piece& p = pieces[pi];
+  for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
+    const Piece& p = pieces[piece];
     const std::size_t base = points.size();
     if (p.n_points > 0) {
       if (!p.has_points)
-        throw Error(path + ": VTP: piece " + std::to_string(pi) + " has no <Points> array");
+        throw Error(path + ": VTP: piece " + std::to_string(piece) + " has no <Points> array");
       if (p.points.components != 3) throw Error(path + ": VTP: Points must have 3 components");
       const std::vector<double> xyz = decode(p.points, 3 * p.n_points);
       for (std::size_t i = 0; i < p.n_points; ++i)
@@ -383,7 +383,7 @@ TriangleMesh<T> parse_vtp(const std::string& text, const std::string& path,
                      bool strips) {
       if (n == 0) return;
       if (off_ref.type.empty() || conn_ref.type.empty())
-        throw Error(path + ": VTP: piece " + std::to_string(pi) +
+        throw Error(path + ": VTP: piece " + std::to_string(piece) +
                     " lacks connectivity/offsets arrays");
       std::vector<double> off;
       // VTK writes n offsets (ends of cells); accept a leading 0 (n + 1 values) too.

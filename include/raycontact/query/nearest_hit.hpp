@@ -59,14 +59,6 @@ RAYCONTACT_HD RAYCONTACT_INLINE bool improve(const TriangleEdges<T>& tri, const 
 }
 }  // namespace detail
 
-/// The triangle of mesh face `face` as a tree stores it (the wide tree's overload is in
-/// tree/wide_tree.hpp).
-template <class BV>
-[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<typename BV::Scalar>& triangle_of(
-    const TreeView<BV>& tree, std::uint32_t face) {
-  return tree.triangles[tree.face_slots[face]];
-}
-
 /// Tests one face of a tree (binary or wide view, by mesh face index), e.g. the face hit at the
 /// previous time step: its hit in [t_min, t_max] that passes the facing filter, or none.
 template <class View>

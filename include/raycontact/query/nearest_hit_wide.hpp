@@ -216,9 +216,6 @@ RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, cons
 #endif
 }
 
-}  // namespace detail
-
-namespace detail {
 
 /// One nearest-hit traversal of a wide tree as a resumable state machine: step() visits one node.
 /// nearest_hit runs one to completion; nearest_hits interleaves several, so that the CPU overlaps

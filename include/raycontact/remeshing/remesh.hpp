@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "../core/constants.hpp"
 #include "../core/error.hpp"
 #include "../mesh/diagnostics.hpp"
 #include "../mesh/triangle_mesh.hpp"
@@ -180,7 +181,7 @@ TriangleMesh<T> remesh(const TriangleMesh<T>& input, const RemeshConfig& cfg,
   {
     std::vector<std::vector<std::uint32_t>> bn(w.p.size());
     for (const auto& e : rb) bn[e[0]].push_back(e[1]), bn[e[1]].push_back(e[0]);
-    const double cos_corner = std::cos(cfg.corner_angle_deg * 3.14159265358979323846 / 180.0);
+    const double cos_corner = std::cos(cfg.corner_angle_deg * pi<double> / 180.0);
     for (std::size_t v = 0; v < bn.size(); ++v) {
       if (bn[v].size() != 2) {
         if (!bn[v].empty()) w.corner[v] = 1;  // a vertex where boundaries meet

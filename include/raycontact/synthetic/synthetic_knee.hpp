@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "../core/constants.hpp"
 #include "../core/error.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "row_mesher.hpp"
@@ -81,7 +82,7 @@ struct KneePatch {
 /// row shrinks to a point (a point row would fan into slivers).
 inline const double tip_cut = std::sqrt(1.0 - 0.25 * 0.25);
 
-inline double deg(double a) { return a * 3.14159265358979323846 / 180.0; }
+inline double deg(double a) { return a * pi<double> / 180.0; }
 
 /// Unit normal of the patch at (u, v), pointing away from the bone.
 inline Vec3<double> patch_normal(const KneePatch& p, double u, double v) {

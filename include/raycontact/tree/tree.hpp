@@ -32,6 +32,14 @@ struct TreeView {
   std::uint32_t face_count;
 };
 
+/// The triangle of mesh face `face` as a binary tree stores it (the wide tree's overload is in
+/// tree/wide_tree.hpp).
+template <class BV>
+[[nodiscard]] RAYCONTACT_HD RAYCONTACT_INLINE const TriangleEdges<typename BV::Scalar>& triangle_of(
+    const TreeView<BV>& tree, std::uint32_t face) {
+  return tree.triangles[tree.face_slots[face]];
+}
+
 /// A bounding-volume tree over a triangle mesh (BV = Obb<T> as in the paper, or Aabb<T>).
 /// Self-contained: it keeps its own copy of the triangles in leaf order, so queries need no mesh.
 template <class BV>

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <raycontact/core/constants.hpp>
 #include <raycontact/contact/evaluate.hpp>
 #include "contact.hpp"
 #include "kinematics.hpp"
@@ -159,7 +160,7 @@ inline std::vector<double> coordinates_at(const Model& m, const Table& t, const 
   for (std::size_t c = 0; c < q.size(); ++c) {
     if (mc.column[c] == Table::npos) continue;
     const double v = t.rows[row][mc.column[c]];
-    q[c] = t.in_degrees && m.coordinates[c].rotational ? v * 3.14159265358979323846 / 180 : v;
+    q[c] = t.in_degrees && m.coordinates[c].rotational ? v * pi<double> / 180 : v;
   }
   return q;
 }
