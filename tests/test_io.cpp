@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "helpers.hpp"
 
@@ -249,4 +250,21 @@ TEST_CASE("VTP: ascii, inline binary, appended raw and base64; the writer's outp
   CHECK(back.vertices()[5].x == mesh.vertices()[5].x);  // max_digits10: exact
   CHECK(detail::read_file_bytes(test::tmp("out.vtp")).find("Name=\"pressure\"") !=
         std::string::npos);
+}
+
+TEST_CASE("write_vtp_lines: polylines with per-line arrays as VTK PolyData Lines") {
+  const std::string path = test::tmp("lines.vtp");
+  write_vtp_lines(path, {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 0, 1}, {0, 0, 2}}},
+                  {{"force_N", {10.5, 20.25}, 1}});
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  CHECK(s.find("NumberOfPoints=\"5\" NumberOfLines=\"2\"") != std::string::npos);
+  CHECK(s.find("Name=\"connectivity\" format=\"ascii\">\n0 1 2\n3 4\n</DataArray>") != std::string::npos);
+  CHECK(s.find("Name=\"offsets\" format=\"ascii\">\n3\n5\n</DataArray>") != std::string::npos);
+  CHECK(s.find("Name=\"force_N\" NumberOfComponents=\"1\" format=\"ascii\">\n10.5\n20.25\n") != std::string::npos);
+  // A per-line array of the wrong length is refused, naming it.
+  CHECK(test::error_of([&] { write_vtp_lines(path, {{{0, 0, 0}, {1, 0, 0}}}, {{"strain", {1, 2}, 1}}); })
+            .find("cell array 'strain'") != std::string::npos);
 }

@@ -441,31 +441,35 @@ struct VtpCellArray {
   int components = 1;
 };
 
-/// Writes the mesh as ASCII VTK XML PolyData with per-face (CellData) arrays, e.g. pressure in Pa,
-/// depth in m, hit face index, region label: open it in ParaView and colour by the array.
-template <class T>
-void write_vtp(const std::string& path, const TriangleMesh<T>& mesh,
-               const std::vector<VtpCellArray>& cell_arrays = {}) {
+namespace detail {
+/// The XML of VTK PolyData with `cells` cells of one kind ("Polys" or "Lines"): points, the
+/// cells' connectivity and offsets, per-cell arrays.
+inline void write_polydata(const std::string& path, const std::vector<Vec3<double>>& points,
+                           const char* kind, const std::vector<std::size_t>& connectivity,
+                           const std::vector<std::size_t>& offsets,
+                           const std::vector<VtpCellArray>& cell_arrays) {
   for (const auto& a : cell_arrays)
-    if (a.values.size() != mesh.face_count() * std::size_t(a.components))
+    if (a.values.size() != offsets.size() * std::size_t(a.components))
       throw Error(path + ": cell array '" + a.name + "' has " + std::to_string(a.values.size()) +
-                  " values for " + std::to_string(mesh.face_count()) + " faces");
+                  " values for " + std::to_string(offsets.size()) + " cells");
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
   out << std::setprecision(std::numeric_limits<double>::max_digits10);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
          "byte_order=\"LittleEndian\">\n"
-      << "<PolyData>\n<Piece NumberOfPoints=\"" << mesh.vertex_count() << "\" NumberOfPolys=\""
-      << mesh.face_count()
+      << "<PolyData>\n<Piece NumberOfPoints=\"" << points.size() << "\" NumberOf" << kind << "=\""
+      << offsets.size()
       << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& v : mesh.vertices())
-    out << double(v.x) << ' ' << double(v.y) << ' ' << double(v.z) << '\n';
-  out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-         "format=\"ascii\">\n";
-  for (const auto& f : mesh.faces()) out << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+  for (const auto& v : points) out << v.x << ' ' << v.y << ' ' << v.z << '\n';
+  out << "</DataArray>\n</Points>\n<" << kind
+      << ">\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  std::size_t c = 0;
+  for (std::size_t off : offsets) {
+    for (; c < off; ++c) out << connectivity[c] << (c + 1 < off ? ' ' : '\n');
+  }
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < mesh.face_count(); ++i) out << 3 * (i + 1) << '\n';
-  out << "</DataArray>\n</Polys>\n<CellData>\n";
+  for (std::size_t off : offsets) out << off << '\n';
+  out << "</DataArray>\n</" << kind << ">\n<CellData>\n";
   for (const auto& a : cell_arrays) {
     out << "<DataArray type=\"Float64\" Name=\"" << a.name << "\" NumberOfComponents=\""
         << a.components << "\" format=\"ascii\">\n";
@@ -475,6 +479,41 @@ void write_vtp(const std::string& path, const TriangleMesh<T>& mesh,
   }
   out << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
   if (!out) throw Error(path + ": write failed");
+}
+}  // namespace detail
+
+/// Writes the mesh as ASCII VTK XML PolyData with per-face (CellData) arrays, e.g. pressure in Pa,
+/// depth in m, hit face index, region label: open it in ParaView and colour by the array.
+template <class T>
+void write_vtp(const std::string& path, const TriangleMesh<T>& mesh,
+               const std::vector<VtpCellArray>& cell_arrays = {}) {
+  std::vector<Vec3<double>> points;
+  points.reserve(mesh.vertex_count());
+  for (const auto& v : mesh.vertices()) points.push_back({double(v.x), double(v.y), double(v.z)});
+  std::vector<std::size_t> connectivity, offsets;
+  connectivity.reserve(3 * mesh.face_count());
+  for (const auto& f : mesh.faces()) {
+    connectivity.insert(connectivity.end(), {f[0], f[1], f[2]});
+    offsets.push_back(connectivity.size());
+  }
+  detail::write_polydata(path, points, "Polys", connectivity, offsets, cell_arrays);
+}
+
+/// Writes polylines (e.g. ligament and muscle paths, in m) as ASCII VTK XML PolyData Lines with
+/// per-line (CellData) arrays, e.g. force in N and strain.
+inline void write_vtp_lines(const std::string& path,
+                            const std::vector<std::vector<Vec3<double>>>& lines,
+                            const std::vector<VtpCellArray>& cell_arrays = {}) {
+  std::vector<Vec3<double>> points;
+  std::vector<std::size_t> connectivity, offsets;
+  for (const auto& line : lines) {
+    for (const auto& p : line) {
+      connectivity.push_back(points.size());
+      points.push_back(p);
+    }
+    offsets.push_back(connectivity.size());
+  }
+  detail::write_polydata(path, points, "Lines", connectivity, offsets, cell_arrays);
 }
 
 /// One file of a ParaView time series: its time, its part (several files per time step), its
