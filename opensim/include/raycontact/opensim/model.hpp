@@ -90,7 +90,8 @@ struct Joint {
   std::vector<int> coordinates;
   TransformAxis axes[6];  // rotation1-3, translation1-3
 
-  /// Pose<double> of the child frame in the parent frame at coordinate values q (all of the model's).
+  /// Pose<double> of the child frame in the parent frame at coordinate values q (all of the
+  /// model's).
   [[nodiscard]] Pose<double> transform(const std::vector<double>& q) const {
     Pose<double> x = Pose<double>::Identity();
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
@@ -146,7 +147,8 @@ struct ContactMesh {
   std::string name, mesh_file, mesh_back_file;  // paths as written (see resolve_file)
   int frame = 0;
   Pose<double> pose = Pose<double>::Identity();  // mesh in its frame
-  Eigen::Vector3d scale = Eigen::Vector3d(1, 1, 1);    // scale_factors, applied to the files' vertices
+  Eigen::Vector3d scale =
+      Eigen::Vector3d(1, 1, 1);  // scale_factors, applied to the files' vertices
   double elastic_modulus = 0, poissons_ratio = 0, thickness = 0;
   bool use_variable_thickness = false;
   double min_thickness = 0, max_thickness = 0;
@@ -241,8 +243,9 @@ struct Reader {
     if (v.size() != 1) fail(owner + " " + child + ": expected one number");
     return v[0];
   }
-  [[nodiscard]] Eigen::Vector3d vec3(const pugi::xml_node& parent, const char* child, const std::string& owner,
-                          Eigen::Vector3d fallback = Eigen::Vector3d::Zero()) const {
+  [[nodiscard]] Eigen::Vector3d vec3(const pugi::xml_node& parent, const char* child,
+                                     const std::string& owner,
+                                     Eigen::Vector3d fallback = Eigen::Vector3d::Zero()) const {
     const pugi::xml_node n = parent.child(child);
     if (!n) return fallback;
     const std::vector<double> v = numbers(n, owner + " " + child);
@@ -251,8 +254,8 @@ struct Reader {
   }
   /// translation + orientation (body-fixed X-Y-Z angles), or the given child names.
   [[nodiscard]] Pose<double> pose(const pugi::xml_node& n, const std::string& owner,
-                          const char* translation = "translation",
-                          const char* orientation = "orientation") const {
+                                  const char* translation = "translation",
+                                  const char* orientation = "orientation") const {
     Pose<double> p = Pose<double>::Identity();
     p.translation() = vec3(n, translation, owner);
     const Eigen::Vector3d a = vec3(n, orientation, owner);
@@ -313,29 +316,8 @@ struct Reader {
   }
 };
 
-}  // namespace detail
-
-/// Reads an .osim. Throws raycontact::Error naming the file on a missing or malformed file, an
-/// element that names a frame, body, coordinate, wrap or mesh that does not exist, or a
-/// non-positive ligament or muscle parameter.
-inline Model read_model(const std::string& path) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result pr = doc.load_file(path.c_str());
-  if (!pr) {
-    if (!std::ifstream(path)) throw Error(path + ": cannot open (missing file?)");
-    throw Error(path + ": XML error at byte " + std::to_string(pr.offset) + ": " +
-                pr.description());
-  }
-  const pugi::xml_node xm = doc.child("OpenSimDocument").child("Model");
-  if (!xm) throw Error(path + ": no <OpenSimDocument><Model> element");
-  const detail::Reader rd{path};
-  Model m;
-  m.path = path;
-  const auto slash = path.find_last_of('/');
-  m.directory = slash == std::string::npos ? "." : path.substr(0, slash);
-  m.name = xm.attribute("name").value();
-  if (xm.child("gravity")) m.gravity = rd.vec3(xm, "gravity", "model");
-
+/// BodySet: ground, then every Body (mass, mass centre); each body is a frame.
+inline void read_bodies(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   m.bodies.push_back(Body{"ground", 0, Eigen::Vector3d::Zero(), -1});
   for (const pugi::xml_node& b : xm.child("BodySet").child("objects").children()) {
     if (std::string(b.name()) != "Body") {
@@ -352,46 +334,91 @@ inline Model read_model(const std::string& path) {
   }
   for (const Body& b : m.bodies)
     m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose<double>::Identity()});
+}
 
-  // A frame named by a socket: a joint's offset frame ("/jointset/J/F", or "F" relative to its
-  // own joint J: joints may reuse a name, as hip_l and pelvis_torso both have a pelvis_offset),
-  // a body ("/bodyset/B") or ground. Offset frames are stored as "J/F".
-  auto frame_of = [&](const std::string& socket, const std::string& owner,
-                      const std::string& joint = "") {
-    static const std::string js = "/jointset/";
-    int f = -1;
-    if (socket.rfind(js, 0) == 0) {
-      f = m.frame(socket.substr(js.size()));
-    } else {
-      if (!joint.empty() && socket.find('/') == std::string::npos)
-        f = m.frame(joint + "/" + socket);
-      if (f < 0) f = m.frame(detail::last_name(socket));
-    }
-    if (f < 0) rd.fail(owner + ": frame '" + socket + "' does not exist");
-    return f;
-  };
+/// A frame named by a socket: a joint's offset frame ("/jointset/J/F", or "F" relative to its
+/// own joint J: joints may reuse a name, as hip_l and pelvis_torso both have a pelvis_offset),
+/// a body ("/bodyset/B") or ground. Offset frames are stored as "J/F".
+inline int frame_of(const Model& m, const Reader& rd, const std::string& socket,
+                    const std::string& owner, const std::string& joint = "") {
+  static const std::string js = "/jointset/";
+  int f = -1;
+  if (socket.rfind(js, 0) == 0) {
+    f = m.frame(socket.substr(js.size()));
+  } else {
+    if (!joint.empty() && socket.find('/') == std::string::npos) f = m.frame(joint + "/" + socket);
+    if (f < 0) f = m.frame(last_name(socket));
+  }
+  if (f < 0) rd.fail(owner + ": frame '" + socket + "' does not exist");
+  return f;
+}
 
-  // Joints: offset frames first (their parents are bodies), then the coordinates and transforms.
+/// The joints' PhysicalOffsetFrames (their parents are bodies), as frames "J/F".
+inline void read_offset_frames(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   for (const pugi::xml_node& j : xm.child("JointSet").child("objects").children()) {
     const std::string jname = j.attribute("name").value();
     for (const pugi::xml_node& f : j.child("frames").children("PhysicalOffsetFrame")) {
       Frame fr;
       fr.name = jname + "/" + f.attribute("name").value();
-      const int base =
-          frame_of(f.child_value("socket_parent"), "joint " + jname + " frame " + fr.name, jname);
+      const int base = frame_of(m, rd, f.child_value("socket_parent"),
+                                "joint " + jname + " frame " + fr.name, jname);
       fr.body = m.frames[std::size_t(base)].body;
       fr.pose =
           m.frames[std::size_t(base)].pose * rd.pose(f, "joint " + jname + " frame " + fr.name);
       m.frames.push_back(fr);
     }
   }
+}
+
+/// A CustomJoint's SpatialTransform: each TransformAxis's axis, coordinate (one of the joint's,
+/// `local`: name -> index) and function; a coordinate on a rotation axis is rotational.
+inline void read_custom_axes(Model& m, const Reader& rd, const pugi::xml_node& j,
+                             const std::map<std::string, int>& local, const std::string& owner,
+                             Joint& jt) {
+  const char* names[6] = {"rotation1",    "rotation2",    "rotation3",
+                          "translation1", "translation2", "translation3"};
+  for (const pugi::xml_node& ta : j.child("SpatialTransform").children("TransformAxis")) {
+    const std::string an = ta.attribute("name").value();
+    const int k = int(std::find(names, names + 6, an) - names);
+    if (k == 6) rd.fail(owner + ": unknown TransformAxis " + an);
+    TransformAxis& axis = jt.axes[k];
+    axis.axis = rd.vec3(ta, "axis", owner + " " + an);
+    if (!(axis.axis.norm() > 0)) rd.fail(owner + " " + an + ": zero axis");
+    axis.axis.normalize();
+    std::istringstream cs(ta.child_value("coordinates"));
+    std::string cname;
+    if (cs >> cname) {
+      auto it = local.find(cname);
+      if (it == local.end())
+        rd.fail(owner + " " + an + ": coordinate " + cname + " is not the joint's");
+      axis.coordinate = it->second;
+      if (cs >> cname)
+        rd.fail(owner + " " + an + ": functions of several coordinates are not supported");
+      m.coordinates[std::size_t(it->second)].rotational = k < 3;
+    }
+    pugi::xml_node fn;
+    for (const pugi::xml_node& c : ta.children())
+      if (c.type() == pugi::node_element && std::string(c.name()) != "coordinates" &&
+          std::string(c.name()) != "axis")
+        fn = c;
+    if (fn)
+      axis.function = rd.function(fn, owner + " " + an);
+    else
+      axis.function.kind = axis.coordinate >= 0 ? Function::linear : Function::constant,
+      axis.function.a = axis.coordinate >= 0 ? 1 : 0;
+  }
+}
+
+/// JointSet: CustomJoint (coordinates, SpatialTransform axes and functions), PinJoint, WeldJoint;
+/// other kinds are held at identity and listed in unsupported.
+inline void read_joints(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   for (const pugi::xml_node& j : xm.child("JointSet").child("objects").children()) {
     Joint jt;
     jt.name = j.attribute("name").value();
     jt.type = j.name();
     const std::string owner = "joint " + jt.name;
-    jt.parent_frame = frame_of(j.child_value("socket_parent_frame"), owner, jt.name);
-    jt.child_frame = frame_of(j.child_value("socket_child_frame"), owner, jt.name);
+    jt.parent_frame = frame_of(m, rd, j.child_value("socket_parent_frame"), owner, jt.name);
+    jt.child_frame = frame_of(m, rd, j.child_value("socket_child_frame"), owner, jt.name);
     jt.parent_body = m.frames[std::size_t(jt.parent_frame)].body;
     jt.child_body = m.frames[std::size_t(jt.child_frame)].body;
     if (jt.child_body == 0) rd.fail(owner + ": ground cannot be a child");
@@ -416,52 +443,25 @@ inline Model read_model(const std::string& path) {
       m.coordinates.push_back(co);
     }
     if (jt.type == "CustomJoint") {
-      const char* names[6] = {"rotation1",    "rotation2",    "rotation3",
-                              "translation1", "translation2", "translation3"};
-      for (const pugi::xml_node& ta : j.child("SpatialTransform").children("TransformAxis")) {
-        const std::string an = ta.attribute("name").value();
-        const int k = int(std::find(names, names + 6, an) - names);
-        if (k == 6) rd.fail(owner + ": unknown TransformAxis " + an);
-        TransformAxis& axis = jt.axes[k];
-        axis.axis = rd.vec3(ta, "axis", owner + " " + an);
-        if (!(axis.axis.norm() > 0)) rd.fail(owner + " " + an + ": zero axis");
-        axis.axis.normalize();
-        std::istringstream cs(ta.child_value("coordinates"));
-        std::string cname;
-        if (cs >> cname) {
-          auto it = local.find(cname);
-          if (it == local.end())
-            rd.fail(owner + " " + an + ": coordinate " + cname + " is not the joint's");
-          axis.coordinate = it->second;
-          if (cs >> cname)
-            rd.fail(owner + " " + an + ": functions of several coordinates are not supported");
-          m.coordinates[std::size_t(it->second)].rotational = k < 3;
-        }
-        pugi::xml_node fn;
-        for (const pugi::xml_node& c : ta.children())
-          if (c.type() == pugi::node_element && std::string(c.name()) != "coordinates" &&
-              std::string(c.name()) != "axis")
-            fn = c;
-        if (fn)
-          axis.function = rd.function(fn, owner + " " + an);
-        else
-          axis.function.kind = axis.coordinate >= 0 ? Function::linear : Function::constant,
-          axis.function.a = axis.coordinate >= 0 ? 1 : 0;
-      }
+      read_custom_axes(m, rd, j, local, owner, jt);
     } else if (jt.type == "PinJoint") {
       jt.axes[0] = {Eigen::Vector3d::UnitZ(), jt.coordinates.empty() ? -1 : jt.coordinates[0], {}};
       jt.axes[0].function.kind = Function::linear;
       jt.axes[0].function.a = 1;
       for (int k = 1; k < 6; ++k)
-        jt.axes[k].axis = k % 3 == 1 ? Eigen::Vector3d::UnitX() : k % 3 == 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+        jt.axes[k].axis = k % 3 == 1   ? Eigen::Vector3d::UnitX()
+                          : k % 3 == 2 ? Eigen::Vector3d::UnitY()
+                                       : Eigen::Vector3d::UnitZ();
     } else if (jt.type != "WeldJoint") {
       m.unsupported.push_back("JointSet/" + jt.type + " " + jt.name + " (held at identity)");
     }
     m.bodies[std::size_t(jt.child_body)].parent_joint = int(m.joints.size());
     m.joints.push_back(jt);
   }
+}
 
-  // Wrap surfaces.
+/// Each body's WrapObjectSet: WrapEllipsoid and WrapCylinder with quadrants.
+inline void read_wraps(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   for (std::size_t bi = 1; bi < m.bodies.size(); ++bi) {
     pugi::xml_node b;
     for (const pugi::xml_node& c : xm.child("BodySet").child("objects").children("Body"))
@@ -478,7 +478,7 @@ inline Model read_model(const std::string& path) {
       }
       wo.cylinder = type == "WrapCylinder";
       wo.pose = rd.pose(w, owner, "translation", "xyz_body_rotation");
-      wo.active = detail::Reader::flag(w, "active", true);
+      wo.active = Reader::flag(w, "active", true);
       if (!wo.cylinder) {
         wo.dimensions = rd.vec3(w, "dimensions", owner);
         if (!(wo.dimensions.minCoeff() > 0)) rd.fail(owner + ": non-positive dimensions");
@@ -499,37 +499,41 @@ inline Model read_model(const std::string& path) {
       m.wraps.push_back(wo);
     }
   }
+}
 
-  auto read_path = [&](const pugi::xml_node& f, const std::string& owner) {
-    GeometryPath gp;
-    for (const pugi::xml_node& p :
-         f.child("GeometryPath").child("PathPointSet").child("objects").children()) {
-      if (std::string(p.name()) != "PathPoint") {
-        m.unsupported.push_back(owner + " " + p.name() + " " + p.attribute("name").value() +
-                                " (left out of the path)");
-        continue;
-      }
-      gp.points.push_back({frame_of(p.child_value("socket_parent_frame"), owner),
-                           rd.vec3(p, "location", owner + " path point")});
+/// A force's GeometryPath: its PathPoints (others listed in unsupported) and PathWraps.
+inline GeometryPath read_path(Model& m, const Reader& rd, const pugi::xml_node& f,
+                              const std::string& owner) {
+  GeometryPath gp;
+  for (const pugi::xml_node& p :
+       f.child("GeometryPath").child("PathPointSet").child("objects").children()) {
+    if (std::string(p.name()) != "PathPoint") {
+      m.unsupported.push_back(owner + " " + p.name() + " " + p.attribute("name").value() +
+                              " (left out of the path)");
+      continue;
     }
-    for (const pugi::xml_node& pw :
-         f.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
-      const std::string wn = pw.child_value("wrap_object");
-      int w = -1;
-      for (std::size_t i = 0; i < m.wraps.size(); ++i)
-        if (m.wraps[i].name == wn) w = int(i);
-      if (w < 0) rd.fail(owner + ": wrap object '" + wn + "' does not exist");
-      const std::vector<double> range = pw.child("range")
-                                            ? rd.numbers(pw.child("range"), owner + " range")
-                                            : std::vector<double>{};
-      if (range.size() == 2 && !(range[0] == -1 && range[1] == -1))
-        m.unsupported.push_back(owner + " PathWrap " + wn + " range (wrapped over the whole path)");
-      gp.wraps.push_back(w);
-    }
-    if (gp.points.size() < 2) rd.fail(owner + ": a path needs at least two points");
-    return gp;
-  };
+    gp.points.push_back({frame_of(m, rd, p.child_value("socket_parent_frame"), owner),
+                         rd.vec3(p, "location", owner + " path point")});
+  }
+  for (const pugi::xml_node& pw :
+       f.child("GeometryPath").child("PathWrapSet").child("objects").children()) {
+    const std::string wn = pw.child_value("wrap_object");
+    int w = -1;
+    for (std::size_t i = 0; i < m.wraps.size(); ++i)
+      if (m.wraps[i].name == wn) w = int(i);
+    if (w < 0) rd.fail(owner + ": wrap object '" + wn + "' does not exist");
+    const std::vector<double> range =
+        pw.child("range") ? rd.numbers(pw.child("range"), owner + " range") : std::vector<double>{};
+    if (range.size() == 2 && !(range[0] == -1 && range[1] == -1))
+      m.unsupported.push_back(owner + " PathWrap " + wn + " range (wrapped over the whole path)");
+    gp.wraps.push_back(w);
+  }
+  if (gp.points.size() < 2) rd.fail(owner + ": a path needs at least two points");
+  return gp;
+}
 
+/// ContactGeometrySet: every Smith2018ContactMesh.
+inline void read_contact_meshes(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   for (const pugi::xml_node& cg : xm.child("ContactGeometrySet").child("objects").children()) {
     const std::string kind = cg.name();
     if (kind != "Smith2018ContactMesh") {
@@ -539,7 +543,7 @@ inline Model read_model(const std::string& path) {
     ContactMesh c;
     c.name = cg.attribute("name").value();
     const std::string owner = "contact mesh " + c.name;
-    c.frame = frame_of(cg.child_value("socket_frame"), owner);
+    c.frame = frame_of(m, rd, cg.child_value("socket_frame"), owner);
     c.pose = rd.pose(cg, owner, "location", "orientation");
     c.mesh_file = cg.child_value("mesh_file");
     c.mesh_back_file = cg.child_value("mesh_back_file");
@@ -548,19 +552,26 @@ inline Model read_model(const std::string& path) {
     c.elastic_modulus = rd.number(cg, "elastic_modulus", 0, owner);
     c.poissons_ratio = rd.number(cg, "poissons_ratio", 0, owner);
     c.thickness = rd.number(cg, "thickness", 0, owner);
-    c.use_variable_thickness = detail::Reader::flag(cg, "use_variable_thickness", false);
+    c.use_variable_thickness = Reader::flag(cg, "use_variable_thickness", false);
     c.min_thickness = rd.number(cg, "min_thickness", 0, owner);
     c.max_thickness = rd.number(cg, "max_thickness", 1e30, owner);
     if (c.mesh_file.empty()) rd.fail(owner + ": no mesh_file");
     m.contact_meshes.push_back(c);
   }
-  auto mesh_of = [&](const std::string& socket, const std::string& owner) {
-    const std::string n = detail::last_name(socket);
-    for (std::size_t i = 0; i < m.contact_meshes.size(); ++i)
-      if (m.contact_meshes[i].name == n) return int(i);
-    rd.fail(owner + ": contact mesh '" + socket + "' does not exist");
-  };
+}
 
+/// The contact mesh a force's socket names.
+inline int mesh_of(const Model& m, const Reader& rd, const std::string& socket,
+                   const std::string& owner) {
+  const std::string n = last_name(socket);
+  for (std::size_t i = 0; i < m.contact_meshes.size(); ++i)
+    if (m.contact_meshes[i].name == n) return int(i);
+  rd.fail(owner + ": contact mesh '" + socket + "' does not exist");
+}
+
+/// ForceSet: Blankevoort1991Ligament, muscles (Millard, Thelen, DeGroote-Fregly),
+/// SpringGeneralizedForce, Smith2018ArticularContactForce; the rest listed in unsupported.
+inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   for (const pugi::xml_node& f : xm.child("ForceSet").child("objects").children()) {
     const std::string kind = f.name(), name = f.attribute("name").value();
     const std::string owner = kind + " " + name;
@@ -573,7 +584,7 @@ inline Model read_model(const std::string& path) {
       l.damping = rd.number(f, "damping_coefficient", 0.003, owner);
       if (!(l.linear_stiffness > 0 && l.slack_length > 0 && l.transition_strain > 0))
         rd.fail(owner + ": non-positive stiffness, slack length or transition strain");
-      l.path = read_path(f, owner);
+      l.path = read_path(m, rd, f, owner);
       m.ligaments.push_back(std::move(l));
     } else if (kind == "Millard2012EquilibriumMuscle" || kind == "Thelen2003Muscle" ||
                kind == "DeGrooteFregly2016Muscle") {
@@ -581,7 +592,7 @@ inline Model read_model(const std::string& path) {
       mu.name = name;
       mu.max_isometric_force = rd.number(f, "max_isometric_force", 0, owner);
       if (!(mu.max_isometric_force > 0)) rd.fail(owner + ": non-positive max_isometric_force");
-      mu.path = read_path(f, owner);
+      mu.path = read_path(m, rd, f, owner);
       m.muscles.push_back(std::move(mu));
     } else if (kind == "SpringGeneralizedForce") {
       CoordinateSpring s;
@@ -596,8 +607,8 @@ inline Model read_model(const std::string& path) {
     } else if (kind == "Smith2018ArticularContactForce") {
       ContactForce c;
       c.name = name;
-      c.casting = mesh_of(f.child_value("socket_casting_mesh"), owner);
-      c.target = mesh_of(f.child_value("socket_target_mesh"), owner);
+      c.casting = mesh_of(m, rd, f.child_value("socket_casting_mesh"), owner);
+      c.target = mesh_of(m, rd, f.child_value("socket_target_mesh"), owner);
       c.min_proximity = rd.number(f, "min_proximity", 0, owner);
       c.max_proximity = rd.number(f, "max_proximity", 0.01, owner);
       std::string law = f.child_value("elastic_foundation_formulation");
@@ -607,17 +618,53 @@ inline Model read_model(const std::string& path) {
         rd.fail(owner + ": elastic_foundation_formulation '" + law +
                 "' is not linear or nonlinear");
       c.linear = law == "linear";
-      c.lumped = detail::Reader::flag(f, "use_lumped_contact_model", true);
+      c.lumped = Reader::flag(f, "use_lumped_contact_model", true);
       if (!(c.max_proximity > c.min_proximity)) rd.fail(owner + ": max_proximity <= min_proximity");
       m.contact_forces.push_back(c);
     } else {
       m.unsupported.push_back("ForceSet/" + owner);
     }
   }
+}
+
+/// ConstraintSet and ControllerSet entries (not read): listed in unsupported.
+inline void list_unsupported_sets(Model& m, const pugi::xml_node& xm) {
   for (const char* set : {"ConstraintSet", "ControllerSet"})
     for (const pugi::xml_node& c : xm.child(set).child("objects").children())
       m.unsupported.push_back(std::string(set) + "/" + c.name() + " " +
                               c.attribute("name").value());
+}
+
+}  // namespace detail
+
+/// Reads an .osim. Throws raycontact::Error naming the file on a missing or malformed file, an
+/// element that names a frame, body, coordinate, wrap or mesh that does not exist, or a
+/// non-positive ligament or muscle parameter.
+inline Model read_model(const std::string& path) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result pr = doc.load_file(path.c_str());
+  if (!pr) {
+    if (!std::ifstream(path)) throw Error(path + ": cannot open (missing file?)");
+    throw Error(path + ": XML error at byte " + std::to_string(pr.offset) + ": " +
+                pr.description());
+  }
+  const pugi::xml_node xm = doc.child("OpenSimDocument").child("Model");
+  if (!xm) throw Error(path + ": no <OpenSimDocument><Model> element");
+  const detail::Reader rd{path};
+  Model m;
+  m.path = path;
+  const auto slash = path.find_last_of('/');
+  m.directory = slash == std::string::npos ? "." : path.substr(0, slash);
+  m.name = xm.attribute("name").value();
+  if (xm.child("gravity")) m.gravity = rd.vec3(xm, "gravity", "model");
+
+  detail::read_bodies(m, rd, xm);
+  detail::read_offset_frames(m, rd, xm);
+  detail::read_joints(m, rd, xm);
+  detail::read_wraps(m, rd, xm);
+  detail::read_contact_meshes(m, rd, xm);
+  detail::read_forces(m, rd, xm);
+  detail::list_unsupported_sets(m, xm);
   return m;
 }
 
