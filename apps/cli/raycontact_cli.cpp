@@ -404,12 +404,11 @@ ContactOptions parse_contact(Args& a) {
   len("--max-proximity", o.config.max_proximity);
   len("--min-proximity", o.config.min_proximity);
   if (auto law = a.value("--law")) {
-    if (*law == "log")
-      o.config.law = PressureLaw::logarithmic;
-    else if (*law == "linear")
-      o.config.law = PressureLaw::linear;
-    else
-      throw UsageError("--law must be log or linear");
+    try {
+      o.config.law = pressure_law_named(*law);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--") + e.what());
+    }
   }
   const bool lumped = a.flag("--lumped"), two = a.flag("--two-layer");
   if (lumped && two) throw UsageError("--lumped and --two-layer exclude each other");
@@ -598,7 +597,7 @@ int cmd_demo(Args& a) {
       const double exact = sphere_force(law, k, 0.006, R, delta);
       const double f = -r.report.total.force.z, err = (f - exact) / exact;
       worst = std::max(worst, std::abs(err));
-      const char* name = law == PressureLaw::linear ? "linear" : "log";
+      const char* name = name_of(law);
       std::printf("%10.2f %8s %12.3f %12.3f %10.2e\n", delta * 1e3, name, f, exact, err);
       csv << delta * 1e3 << ',' << name << ',' << f << ',' << exact << ',' << err << ','
           << r.report.total.contact_area * 1e6 << ',' << r.report.total.max_pressure * 1e-6 << '\n';

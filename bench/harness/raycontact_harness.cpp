@@ -142,7 +142,11 @@ Options parse(int argc, char** argv) {
                    o.brute_cap, o.census_rays})
     if (!std::isfinite(x)) usage("options must be finite numbers");
   if (o.pair != "tf" && o.pair != "pf") usage("--pair must be tf or pf");
-  if (o.law != "log" && o.law != "linear") usage("--law must be log or linear");
+  try {
+    (void)pressure_law_named(o.law);
+  } catch (const Error& e) {
+    usage(std::string("--") + e.what());
+  }
   if (o.casting.empty() != o.target.empty()) usage("--casting and --target go together");
   if (o.quick) {
     if (!max_given) o.max_density = o.real_knee || !o.casting.empty() ? 10 : 20;
@@ -279,7 +283,7 @@ Layer<double> layer(const Options& o) {
 
 ContactConfig<double> contact_config(const Options& o) {
   ContactConfig<double> c;
-  c.law = o.law == "log" ? PressureLaw::logarithmic : PressureLaw::linear;
+  c.law = pressure_law_named(o.law);
   return c;
 }
 
@@ -650,7 +654,7 @@ int main(int argc, char** argv) try {
        << " mm along the compressive axis; force " << fmt(ref.force) << " N ("
        << fmt(load / (o.body_mass * 9.81), 3) << " x body weight of " << fmt(o.body_mass, 3)
        << " kg) at the finest density\n"
-       << "- contact: " << (o.law == "log" ? "logarithmic law (Eq. 1)" : "linear law")
+       << "- contact: " << (pressure_law_named(o.law) == PressureLaw::logarithmic ? "logarithmic law (Eq. 1)" : "linear law")
        << ", E = " << fmt(o.youngs * 1e-6) << " MPa, nu = " << fmt(o.nu)
        << ", lumped layers, thickness by bone rays, window +-10 mm\n"
        << "- converged density (mean pressure, area and COP within 1 % of the finest level, and "

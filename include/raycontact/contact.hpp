@@ -4,6 +4,7 @@
 #include "contact/depth.hpp"
 #include "contact/evaluate.hpp"
 #include "contact/evaluate_batch.hpp"
+#include "contact/law_names.hpp"
 #include "contact/layer.hpp"
 #include "contact/pressure_law.hpp"
 #include "contact/regions.hpp"

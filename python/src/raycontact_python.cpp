@@ -175,17 +175,6 @@ py::dict summary_dict(const ContactSummary<double>& s) {
   return d;
 }
 
-PressureLaw parse_law(const std::string& s) {
-  if (s == "log" || s == "logarithmic") return PressureLaw::logarithmic;
-  if (s == "linear") return PressureLaw::linear;
-  throw Error("law must be 'log' or 'linear', not '" + s + "'");
-}
-LayerModel parse_layers(const std::string& s) {
-  if (s == "lumped") return LayerModel::lumped;
-  if (s == "two_layer") return LayerModel::two_layer;
-  throw Error("layers must be 'lumped' or 'two_layer', not '" + s + "'");
-}
-
 ParallelPolicy threads_policy(int threads) {
   if (threads < 0) throw Error("threads must be >= 0 (0: all cores)");
   return ParallelPolicy(unsigned(threads));
@@ -290,8 +279,10 @@ PYBIND11_MODULE(_core, m) {
              validate(l, "layer");
              return l;
            }),
-           py::arg("youngs_modulus") = 10e6, py::arg("poissons_ratio") = 0.45,
-           py::arg("thickness") = 0.003)
+           // The library's defaults (Layer's members), not copies of them.
+           py::arg("youngs_modulus") = Layer<double>{}.youngs_modulus,
+           py::arg("poissons_ratio") = Layer<double>{}.poissons_ratio,
+           py::arg("thickness") = Layer<double>{}.thickness)
       .def_readonly("youngs_modulus", &Layer<double>::youngs_modulus)
       .def_readonly("poissons_ratio", &Layer<double>::poissons_ratio)
       .def_readonly("thickness", &Layer<double>::thickness);
@@ -301,8 +292,8 @@ PYBIND11_MODULE(_core, m) {
                        double max_proximity, double log_limit, bool facing_only,
                        py::object moment_point) {
              ContactConfig<double> c;
-             c.law = parse_law(law);
-             c.layers = parse_layers(layers);
+             c.law = pressure_law_named(law);
+             c.layers = layer_model_named(layers);
              c.min_proximity = min_proximity;
              c.max_proximity = max_proximity;
              c.log_limit = log_limit;
@@ -310,17 +301,21 @@ PYBIND11_MODULE(_core, m) {
              c.moment_point = vec3_from(moment_point, "moment_point");
              return c;
            }),
-           py::kw_only(), py::arg("law") = "log", py::arg("layers") = "lumped",
-           py::arg("min_proximity") = -0.01, py::arg("max_proximity") = 0.01,
-           py::arg("log_limit") = 0.95, py::arg("facing_only") = false,
-           py::arg("moment_point") = py::make_tuple(0.0, 0.0, 0.0))
+           // The library's defaults and spellings (ContactConfig, law_names.hpp).
+           py::kw_only(), py::arg("law") = std::string(name_of(ContactConfig<double>{}.law)),
+           py::arg("layers") = std::string(name_of(ContactConfig<double>{}.layers)),
+           py::arg("min_proximity") = ContactConfig<double>{}.min_proximity,
+           py::arg("max_proximity") = ContactConfig<double>{}.max_proximity,
+           py::arg("log_limit") = ContactConfig<double>{}.log_limit,
+           py::arg("facing_only") = ContactConfig<double>{}.facing_only,
+           py::arg("moment_point") = vec(ContactConfig<double>{}.moment_point))
       .def_property_readonly("law",
                              [](const ContactConfig<double>& c) {
-                               return c.law == PressureLaw::linear ? "linear" : "log";
+                               return name_of(c.law);
                              })
       .def_property_readonly("layers",
                              [](const ContactConfig<double>& c) {
-                               return c.layers == LayerModel::lumped ? "lumped" : "two_layer";
+                               return name_of(c.layers);
                              })
       .def_readonly("min_proximity", &ContactConfig<double>::min_proximity)
       .def_readonly("max_proximity", &ContactConfig<double>::max_proximity)
