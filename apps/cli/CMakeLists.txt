@@ -1,7 +1,7 @@
 # `raycontact`: contact, mesh-info, demo and joint-mechanics from the command line.
 add_executable(raycontact_cli raycontact_cli.cpp)
 set_target_properties(raycontact_cli PROPERTIES OUTPUT_NAME raycontact)
-target_link_libraries(raycontact_cli PRIVATE raycontact::raycontact CLI11::CLI11 raycontact_warnings)
+target_link_libraries(raycontact_cli PRIVATE raycontact::raycontact raycontact_support CLI11::CLI11 raycontact_warnings)
 install(TARGETS raycontact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET raycontact_opensim)  # joint-mechanics reads .osim models (pugixml)
   target_link_libraries(raycontact_cli PRIVATE raycontact::opensim)

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <raycontact_support/command_line.hpp>
 
 #include <raycontact/core/constants.hpp>
 #include <raycontact/core/version.hpp>
@@ -709,13 +710,8 @@ int main(int argc, char** argv) {
     std::fputs(app.help().c_str(), stdout);
     return 2;
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "raycontact: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const int status = raycontact::support::parse_command_line(app, argc, argv); status >= 0)
+    return status;
   try {
     if (contact->parsed()) {
       Args a(*contact);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <raycontact_support/command_line.hpp>
 
 #include <raycontact/core/version.hpp>
 #include <raycontact/mesh/diagnostics.hpp>
@@ -78,13 +79,8 @@ int main(int argc, char** argv) {
   CLI::App* study = app.add_subcommand("study", "studies (this build has none: it needs toml++)");
   study->allow_extras();
 #endif
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "raycontact-gait: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const int status = raycontact::support::parse_command_line(app, argc, argv); status >= 0)
+    return status;
   if (app.count("--real-knee") && o.real_knee.empty()) o.real_knee = RAYCONTACT_KNEE_DIR;
   o.vtp = !no_vtp, o.plots = !no_plots;
 #ifdef RAYCONTACT_GAIT_STUDY

@@ -30,6 +30,7 @@
 
 #include <CLI/CLI.hpp>
 #include <raycontact/core/version.hpp>
+#include <raycontact_support/command_line.hpp>
 #include <raycontact_support/plot_script.hpp>
 #include <raycontact_support/timing.hpp>
 #include "../keep_freed_memory.hpp"
@@ -121,12 +122,8 @@ Options parse(int argc, char** argv) {
   app.add_option("--threads", o.threads, "threads of the par column (0: all)")->type_name("N");
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, "no plots");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) std::exit(app.exit(e));  // --help, --version
-    usage(e.what());
-  }
+  if (const int status = raycontact::support::parse_command_line(app, argc, argv); status >= 0)
+    std::exit(status);
   o.plots = !no_plots;
   const bool levels_given = app.count("--levels") > 0, max_given = app.count("--max-density") > 0,
              cap_given = app.count("--brute-cap") > 0;
