@@ -29,7 +29,8 @@ endif()
 message(STATUS "raycontact: Python module for ${Python_EXECUTABLE}")
 
 set(pkg ${CMAKE_CURRENT_BINARY_DIR}/raycontact)
-pybind11_add_module(raycontact_python NO_EXTRAS src/raycontact_python.cpp)  # no LTO: plain -O2/-O3 like the rest
+pybind11_add_module(raycontact_python NO_EXTRAS src/module.cpp src/mesh.cpp src/contact.cpp src/tools.cpp
+                    src/opensim.cpp)  # no LTO: plain -O2/-O3 like the rest
 set_target_properties(raycontact_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${pkg})
 target_link_libraries(raycontact_python PRIVATE raycontact::raycontact raycontact_warnings)
 # pybind11's own headers trip -Wshadow/-Wconversion: keep ours on, theirs quiet.

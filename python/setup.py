@@ -34,7 +34,7 @@ setup(
     license="MIT",
     packages=["raycontact"],
     package_data={"raycontact": ["_core.pyi", "py.typed"]},
-    ext_modules=[Pybind11Extension("raycontact._core", ["src/raycontact_python.cpp"],
+    ext_modules=[Pybind11Extension("raycontact._core", ["src/module.cpp", "src/mesh.cpp", "src/contact.cpp", "src/tools.cpp", "src/opensim.cpp"],
                                    include_dirs=[include, include_opensim, eigen], cxx_std=17,
                                    define_macros=[("RAYCONTACT_PYTHON_OPENSIM", "1")] if opensim else [],
                                    libraries=["pugixml"] if opensim else [],
