@@ -268,3 +268,18 @@ TEST_CASE("write_vtp_lines: polylines with per-line arrays as VTK PolyData Lines
   CHECK(test::error_of([&] { write_vtp_lines(path, {{{0, 0, 0}, {1, 0, 0}}}, {{"strain", {1, 2}, 1}}); })
             .find("cell array 'strain'") != std::string::npos);
 }
+
+TEST_CASE("boundary_edges: an open grid's rim, none on a closed surface, skipped faces") {
+  // A 3 x 2 grid of quads split into triangles: its rim has 2 (3 + 2) = 10 edges.
+  const auto grid = make_height_field<double>(0, 3, 0, 2, 3, 2, [](double, double) { return 0.0; });
+  const auto rim = boundary_edges(grid);
+  CHECK(rim.size() == 10);
+  for (const auto& e : rim) CHECK(e[0] < e[1]);
+  CHECK(std::is_sorted(rim.begin(), rim.end()));
+  // A tetrahedron is closed.
+  const std::vector<std::array<std::uint32_t, 3>> tet{{0, 1, 2}, {0, 3, 1}, {1, 3, 2}, {2, 3, 0}};
+  CHECK(boundary_edges(tet).empty());
+  // Leaving one face out opens its three edges.
+  const std::vector<char> skip{1, 0, 0, 0};
+  CHECK(boundary_edges(tet, &skip).size() == 3);
+}

@@ -26,6 +26,7 @@
 #include <raycontact/core/constants.hpp>
 #include <raycontact/contact/thickness.hpp>
 #include <raycontact/core/error.hpp>
+#include <raycontact/mesh/boundary_edges.hpp>
 #include <raycontact/mesh/stl.hpp>
 #include <raycontact/opensim.hpp>
 
@@ -106,20 +107,12 @@ enum class ContactDefinition { model, paper };
 
 /// Boundary edges of a mesh, as segments (tibia frame), for the COP plot's outline.
 inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::TriangleMesh<double>& m) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
-  for (const auto& f : m.faces())
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
-      if (a > b) std::swap(a, b);
-      ++uses[{a, b}];
-    }
   std::vector<std::vector<Vec3>> out;
-  for (const auto& [e, n] : uses)
-    if (n == 1) {
-      const auto& a = m.vertices()[e.first];
-      const auto& b = m.vertices()[e.second];
-      out.push_back({Vec3(a.x, a.y, a.z), Vec3(b.x, b.y, b.z)});
-    }
+  for (const auto& e : raycontact::boundary_edges(m)) {
+    const auto& a = m.vertices()[e[0]];
+    const auto& b = m.vertices()[e[1]];
+    out.push_back({Vec3(a.x, a.y, a.z), Vec3(b.x, b.y, b.z)});
+  }
   return out;
 }
 

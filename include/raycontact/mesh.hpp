@@ -1,5 +1,6 @@
 #pragma once
 /// Layer `mesh`: the indexed triangle mesh, file readers and writers, diagnostics.
+#include "mesh/boundary_edges.hpp"
 #include "mesh/diagnostics.hpp"
 #include "mesh/obj.hpp"
 #include "mesh/read_mesh.hpp"

@@ -8,6 +8,7 @@
 
 #include "../core/constants.hpp"
 #include "../core/error.hpp"
+#include "../mesh/boundary_edges.hpp"
 #include "../mesh/diagnostics.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "detail/closest_grid.hpp"
@@ -94,15 +95,7 @@ struct RemeshWork {
   }
   /// Edges used by exactly one live face.
   std::vector<std::array<std::uint32_t, 2>> boundary_edges() const {
-    const std::vector<std::array<std::uint32_t, 2>> e = edge_uses();
-    std::vector<std::array<std::uint32_t, 2>> out;
-    for (std::size_t i = 0; i < e.size();) {
-      std::size_t j = i;
-      while (j < e.size() && e[j] == e[i]) ++j;
-      if (j - i == 1) out.push_back(e[i]);
-      i = j;
-    }
-    return out;
+    return raycontact::boundary_edges(f, &face_dead);
   }
   void rebuild_boundary() {
     std::fill(boundary.begin(), boundary.end(), 0);
