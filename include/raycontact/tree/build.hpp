@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numeric>
-#include <thread>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -30,7 +30,7 @@ struct BuildConfig {
   /// triangle on one side) are split at the median along the longest axis, which bounds the depth
   /// by max_mean_split_depth + log2(n).
   std::uint32_t max_mean_split_depth = 32;
-  /// Subtrees with fewer triangles are built on the calling thread (parallel builds only).
+  /// Subtrees with fewer triangles are not split further across the pool (parallel builds only).
   std::uint32_t parallel_grain = 4096;
   SplitRule split = SplitRule::tree_default;
 };
@@ -46,10 +46,9 @@ class TopDownBuilder {
       : fm_(fm), prims_(prims), cfg_(cfg) {}
 
   /// Appends the subtree over prims_[begin, end) to `out` in pre-order (indices relative to
-  /// out.size() at entry + base); returns its depth. `spawn_levels` > 0 builds the left child on
-  /// a new thread; the layout is the same as the sequential one by construction.
+  /// out.size() at entry + base); returns its depth. Sequential.
   std::uint32_t build(std::vector<Node<BV>>& out, std::uint32_t base, std::uint32_t begin,
-                      std::uint32_t end, std::uint32_t depth, int spawn_levels) {
+                      std::uint32_t end, std::uint32_t depth) {
     const std::uint32_t n = end - begin;
     Eigen::Matrix3d axes;
     const BV bv = BvFit<BV>::fit(fm_, prims_.data() + begin, n, axes);
@@ -58,22 +57,69 @@ class TopDownBuilder {
     if (n <= cfg_.leaf_size) return 1;
     const std::uint32_t mid = split(bv, axes, begin, end, depth);
     out[self].count = 0;
-    std::uint32_t dl = 0, dr = 0;
-    if (spawn_levels > 0 && n >= cfg_.parallel_grain) {
-      std::vector<Node<BV>> left;
-      std::thread th([&] { dl = build(left, 0, begin, mid, depth + 1, spawn_levels - 1); });
-      std::vector<Node<BV>> right;
-      dr = build(right, 0, mid, end, depth + 1, spawn_levels - 1);
-      th.join();
-      append(out, left, std::uint32_t(base + out.size()));
-      out[self].index = std::uint32_t(base + out.size());
-      append(out, right, std::uint32_t(base + out.size()));
-    } else {
-      dl = build(out, base, begin, mid, depth + 1, spawn_levels);
-      out[self].index = std::uint32_t(base + out.size());
-      dr = build(out, base, mid, end, depth + 1, spawn_levels);
-    }
+    const std::uint32_t dl = build(out, base, begin, mid, depth + 1);
+    out[self].index = std::uint32_t(base + out.size());
+    const std::uint32_t dr = build(out, base, mid, end, depth + 1);
     return 1 + std::max(dl, dr);
+  }
+
+  /// The whole tree over prims_[0, n) into `out` (empty), its top `levels` levels split here and
+  /// the subtrees below them built as chunks on the process-wide pool (execution/thread_pool.hpp),
+  /// then spliced in pre-order: the layout is the sequential one by construction. Returns the
+  /// depth.
+  std::uint32_t build_parallel(std::vector<Node<BV>>& out, std::uint32_t n, int levels) {
+    struct Top {  // a node split here, or a subtree built on the pool (task >= 0)
+      Node<BV> node{};
+      int left = -1, right = -1, task = -1;
+    };
+    struct Task {
+      std::uint32_t begin, end, depth;
+      std::vector<Node<BV>> nodes;
+      std::uint32_t height;
+    };
+    std::vector<Top> tops;
+    std::vector<Task> tasks;
+    std::function<int(std::uint32_t, std::uint32_t, std::uint32_t, int)> plan =
+        [&](std::uint32_t b, std::uint32_t e, std::uint32_t depth, int lv) {
+          const int i = int(tops.size());
+          tops.emplace_back();
+          if (lv <= 0 || e - b < cfg_.parallel_grain) {
+            tops[std::size_t(i)].task = int(tasks.size());
+            tasks.push_back(Task{b, e, depth, {}, 0});
+            return i;
+          }
+          Eigen::Matrix3d axes;
+          const BV bv = BvFit<BV>::fit(fm_, prims_.data() + b, e - b, axes);
+          tops[std::size_t(i)].node = Node<BV>{bv, b, e - b};
+          if (e - b <= cfg_.leaf_size) return i;
+          const std::uint32_t mid = split(bv, axes, b, e, depth);
+          tops[std::size_t(i)].node.count = 0;
+          const int l = plan(b, mid, depth + 1, lv - 1);
+          const int r = plan(mid, e, depth + 1, lv - 1);
+          tops[std::size_t(i)].left = l, tops[std::size_t(i)].right = r;
+          return i;
+        };
+    plan(0, n, 0, levels);
+    ThreadPool::instance().run(tasks.size(), 1u << std::min(levels, 16), [&](std::size_t t) {
+      Task& k = tasks[t];
+      k.height = build(k.nodes, 0, k.begin, k.end, k.depth);
+    });
+    std::function<std::uint32_t(int)> emit = [&](int i) -> std::uint32_t {
+      const Top& t = tops[std::size_t(i)];
+      if (t.task >= 0) {
+        const Task& k = tasks[std::size_t(t.task)];
+        append(out, k.nodes, std::uint32_t(out.size()));
+        return k.height;
+      }
+      const std::size_t self = out.size();
+      out.push_back(t.node);
+      if (t.left < 0) return 1;  // a leaf
+      const std::uint32_t dl = emit(t.left);
+      out[self].index = std::uint32_t(out.size());
+      const std::uint32_t dr = emit(t.right);
+      return 1 + std::max(dl, dr);
+    };
+    return emit(0);
   }
 
  private:
@@ -207,7 +253,8 @@ Tree<BV> build_tree(const TriangleMesh<T>& mesh, const BuildConfig& given, int s
   std::iota(tree.face_ids.begin(), tree.face_ids.end(), 0u);
   tree.nodes.reserve(2 * std::size_t(n));
   TopDownBuilder<BV> b(fm, tree.face_ids, cfg);
-  tree.depth = b.build(tree.nodes, 0, 0, n, 0, spawn_levels);
+  tree.depth = spawn_levels > 0 ? b.build_parallel(tree.nodes, n, spawn_levels)
+                                : b.build(tree.nodes, 0, 0, n, 0);
   if (tree.depth > max_tree_depth) throw Error("tree depth exceeds the supported maximum");
   if (!with_triangles) return tree;
   tree.triangles.resize(n);
@@ -230,7 +277,7 @@ template <class BV, class T>
 }
 
 namespace detail {
-/// Levels of the top-down build that spawn threads for `policy`.
+/// Levels of the top-down build split before the pool builds the subtrees below them.
 inline int spawn_levels(const SequentialPolicy&) { return 0; }
 inline int spawn_levels(const ParallelPolicy& policy) {
   int levels = 0;
@@ -239,7 +286,7 @@ inline int spawn_levels(const ParallelPolicy& policy) {
 }
 }  // namespace detail
 
-/// Parallel build: the top levels' subtrees are built on separate threads; the result is
+/// Parallel build: the top levels' subtrees are built on the worker pool; the result is
 /// identical, node for node, to the sequential build.
 template <class BV, class T>
 [[nodiscard]] Tree<BV> build(const ParallelPolicy& policy, const TriangleMesh<T>& mesh,
