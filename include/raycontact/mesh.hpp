@@ -5,6 +5,7 @@
 #include "mesh/obj.hpp"
 #include "mesh/read_mesh.hpp"
 #include "mesh/read_options.hpp"
+#include "mesh/require_valid.hpp"
 #include "mesh/stl.hpp"
 #include "mesh/triangle_mesh.hpp"
 #include "mesh/vtp.hpp"

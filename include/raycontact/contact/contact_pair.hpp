@@ -8,7 +8,7 @@
 #include "../core/error.hpp"
 #include "../execution/policy.hpp"
 #include "../geometry/obb.hpp"
-#include "../mesh/diagnostics.hpp"
+#include "../mesh/require_valid.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "../tree/build.hpp"
 #include "../tree/wide_tree.hpp"

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "../execution/policy.hpp"
-#include "../mesh/diagnostics.hpp"
+#include "../mesh/require_valid.hpp"
 #include "../mesh/triangle_mesh.hpp"
 #include "../query/nearest_hit.hpp"
 #include "../query/nearest_hit_wide.hpp"

@@ -23,7 +23,7 @@ class TriangleMesh {
 
   TriangleMesh() = default;
   /// Throws Error when a face index is out of range; coordinates are not checked here
-  /// (see require_valid in mesh/diagnostics.hpp).
+  /// (see require_valid in mesh/require_valid.hpp).
   TriangleMesh(std::vector<Vec3<T>> vertices, std::vector<Face> faces)
       : vertices_(std::move(vertices)), faces_(std::move(faces)) {
     for (std::size_t f = 0; f < faces_.size(); ++f)
