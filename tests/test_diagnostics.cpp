@@ -38,7 +38,7 @@ TEST_CASE("diagnostics: counts, density, boundary, orientation, non-manifold, du
   mm.scale(1000.0);  // a millimetre mesh read as metres: 10 m wide
   d = diagnose(mm);
   REQUIRE_FALSE(d.warnings.empty());
-  CHECK(d.warnings[0].find("millimetre file read as metres") != std::string::npos);
+  CHECK(d.warnings[0].find("millimetres read as metres") != std::string::npos);
   CHECK(d.density_per_mm2 == doctest::Approx(2e-6));
 }
 

@@ -222,7 +222,7 @@ TEST_CASE("joint mechanics: the default pose, state-path columns, defaults and r
   // Row 1 flexes the knee to 3.5 rad: outside knee_flex_r's range, counted.
   bool warned = false;
   for (const auto& w : jm.warnings)
-    warned |= w.find("coordinate knee_flex_r: 1 frames outside its range") == 0;
+    warned |= w.message.find("coordinate knee_flex_r: 1 frames outside its range") == 0;
   CHECK(warned);
   // --frames: rows 1..1.
   os::JointMechanicsOptions o;
@@ -362,4 +362,129 @@ TEST_CASE("joint mechanics: bad input gets a clear error or a counted warning") 
     o.first = 5;
     throws_with([&] { (void)os::joint_mechanics(m, ok, o); }, "frame range starts at row 5");
   }
+}
+
+TEST_CASE("joint mechanics: inDegrees read as OpenSim reads it (case, spaces, missing)") {
+  const os::Model& m = lenhart();
+  const std::string body =
+      "endheader\ntime\tknee_flex_r\tknee_tx_r\n0\t30\t0.001\n0.1\t31\t0.001\n";
+  for (const char* line : {"inDegrees=yes", "inDegrees=Yes", "inDegrees = yes", "inDegrees=YES\t"}) {
+    CAPTURE(line);
+    const os::Table t = os::read_table(write("deg.sto", std::string("x\n") + line + "\n" + body));
+    CHECK(t.in_degrees);
+    CHECK(t.in_degrees_given);
+    const os::MotionColumns mc = os::match_motion(m, t);
+    const auto q = os::coordinates_at(m, t, mc, 0);
+    CHECK(q[std::size_t(m.coordinate("knee_flex_r"))] == doctest::Approx(30 * kPi / 180));
+    CHECK(q[std::size_t(m.coordinate("knee_tx_r"))] == 0.001);  // translational: as written
+  }
+  const os::Table rad = os::read_table(write("rad.sto", "x\ninDegrees = No\n" + body));
+  CHECK(!rad.in_degrees);
+  CHECK(rad.in_degrees_given);
+  CHECK(test::error_of([&] { (void)os::read_table(write("maybe.sto", "x\ninDegrees=maybe\n" + body)); })
+            .find("maybe.sto:2: inDegrees must be yes or no") != std::string::npos);
+  // No inDegrees line: radians (OpenSim's tools convert only on "yes"), with a counted warning
+  // that says the values look like degrees.
+  const os::Table none = os::read_table(write("none.sto", "x\n" + body));
+  CHECK(!none.in_degrees);
+  CHECK(!none.in_degrees_given);
+  os::JointMechanicsOptions o;
+  o.target_side = false;
+  const os::JointMechanics jm = os::joint_mechanics(m, none, o);
+  bool warned = false;
+  for (const auto& w : jm.warnings)
+    warned |= w.code == "in_degrees_missing" && w.message.find("look like degrees") != std::string::npos;
+  CHECK(warned);
+}
+
+TEST_CASE("joint mechanics: degrees converted by motion type, as OpenSim's CustomJoint sets it") {
+  const os::Model& m = lenhart();
+  auto motion = [&](const os::Model& x, const char* name) {
+    return x.coordinates[std::size_t(x.coordinate(name))].motion;
+  };
+  CHECK(motion(m, "knee_flex_r") == os::MotionType::rotational);  // LinearFunction slope -1
+  CHECK(motion(m, "knee_tx_r") == os::MotionType::translational);
+  const std::string knee = "<CustomJoint name=\"knee_r\">";
+  // knee_rot_r through a spline only: coupled, so inDegrees does not convert it.
+  {
+    std::string x = model_text();
+    const std::size_t at = x.find("<coordinates>knee_rot_r</coordinates>", x.find(knee));
+    const std::string lin = "<LinearFunction name=\"function\">\n\t\t\t\t\t\t\t\t<coefficients> 1 0</coefficients>\n\t\t\t\t\t\t\t</LinearFunction>";
+    const std::size_t f = x.find(lin, at);
+    REQUIRE(f != std::string::npos);
+    x.replace(f, lin.size(),
+              "<SimmSpline name=\"function\"><x> -1 0 1</x><y> -1 0 1</y></SimmSpline>");
+    const os::Model c = os::read_model(write("coupled.osim", x));
+    CHECK(motion(c, "knee_rot_r") == os::MotionType::coupled);
+    const os::Table t = os::read_table(
+        write("rot.sto", "x\ninDegrees=yes\nendheader\ntime\tknee_rot_r\n0\t0.1\n1\t0.1\n"));
+    const auto q = os::coordinates_at(c, t, os::match_motion(c, t), 0);
+    CHECK(q[std::size_t(c.coordinate("knee_rot_r"))] == 0.1);  // stays as written
+  }
+  // knee_flex_r also drives a translation through a spline: still rotational (its linear rotation
+  // axis decides), so converted; the last axis naming it no longer decides.
+  {
+    std::string x = model_text();
+    const std::size_t at = x.find("<coordinates>knee_tx_r</coordinates>", x.find(knee));
+    REQUIRE(at != std::string::npos);
+    x.replace(at, std::string("<coordinates>knee_tx_r</coordinates>").size(),
+              "<coordinates>knee_flex_r</coordinates>");
+    const std::string lin = "<LinearFunction name=\"function\">\n\t\t\t\t\t\t\t\t<coefficients> 1 0</coefficients>\n\t\t\t\t\t\t\t</LinearFunction>";
+    const std::size_t f = x.find(lin, at);
+    REQUIRE(f != std::string::npos);
+    x.replace(f, lin.size(),
+              "<SimmSpline name=\"function\"><x> 0 1 2</x><y> 0 0.001 0.003</y></SimmSpline>");
+    const os::Model c = os::read_model(write("spline_tx.osim", x));
+    CHECK(motion(c, "knee_flex_r") == os::MotionType::rotational);
+    CHECK(c.coordinates[std::size_t(c.coordinate("knee_flex_r"))].rotational);
+  }
+}
+
+TEST_CASE("joint mechanics: unmatched columns, empty ranges, boundary round-off, deep overlap") {
+  const os::Model& m = lenhart();
+  os::JointMechanicsOptions o;
+  o.target_side = false;
+  auto code_of = [](const os::JointMechanics& jm, const std::string& code) -> const raycontact::Warning* {
+    for (const auto& w : jm.warnings)
+      if (w.code == code) return &w;
+    return nullptr;
+  };
+  const double lo = m.coordinates[std::size_t(m.coordinate("knee_flex_r"))].min;
+  std::ostringstream text;
+  text.precision(17);
+  text << "x\ninDegrees=no\nendheader\ntime\tknee_flex_r\tknee_flx_r\t/jointset/knee_r/knee_ad_r/value\n"
+       << "0\t" << lo - 3.5e-8 << "\t0\t0\n0.1\t0.2\t0\t0\n";
+  const os::Table t = os::read_table(write("typo.sto", text.str()));
+  const os::JointMechanics jm = os::joint_mechanics(m, t, o);
+  const raycontact::Warning* w = code_of(jm, "columns_unmatched");
+  REQUIRE(w);
+  CHECK(w->count == 2);
+  CHECK(w->message.find("knee_flx_r, /jointset/knee_r/knee_ad_r/value") != std::string::npos);
+  CHECK(!code_of(jm, "coordinate_range"));  // -3.5e-8 rad past the bound: round-off, not counted
+  CHECK(!code_of(jm, "in_degrees_missing"));
+  // Empty ranges: a clean error saying why.
+  o.first = 50, o.last = 10;
+  CHECK(test::error_of([&] { (void)os::joint_mechanics(m, t, o); }).find("50:10 is empty") !=
+        std::string::npos);
+  o.first = 300, o.last = std::numeric_limits<std::size_t>::max();
+  CHECK(test::error_of([&] { (void)os::joint_mechanics(m, t, o); }).find("rows are 0 to 1") !=
+        std::string::npos);
+  o.first = 0;
+  // The tibia pushed 8 mm into the femur in one frame of two: depth beyond the cartilage
+  // thickness counted over the frames, per contact and side, with the rows.
+  for (const double ty : {-0.008, 0.008}) {
+    std::ostringstream deep;
+    deep << "x\ninDegrees=no\nendheader\ntime\tknee_flex_r\tknee_ty_r\n0\t0.1\t" << ty
+         << "\n0.1\t0.1\t0\n";
+    const os::JointMechanics d =
+        os::joint_mechanics(m, os::read_table(write("deep.sto", deep.str())), o);
+    if (d.contacts[0].casting[0].max_proximity < 0.007) continue;  // pulled apart: the other sign
+    const raycontact::Warning* b = code_of(d, "beyond_thickness");
+    REQUIRE(b);
+    CHECK(b->count == 1);  // one frame
+    CHECK(b->message.find("tf_contact (casting side): 1 of 2 frames (rows 0-0") == 0);
+    MESSAGE("deep overlap: " << b->message);
+    return;
+  }
+  FAIL("neither sign of knee_ty_r pressed the tibia 8 mm into the femur");
 }

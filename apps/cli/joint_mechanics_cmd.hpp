@@ -49,7 +49,7 @@ inline void write_placed_vtp(const std::string& path, const raycontact::Triangle
 
 inline int run(const std::string& model_path, const std::string& motion_path,
                const std::string& out, const std::string& contacts, const std::string& frames,
-               bool vtp, bool casting_only, bool quiet) {
+               bool vtp, bool casting_only, bool quiet, bool strict) {
   const auto t0 = std::chrono::steady_clock::now();
   const os::Model model = os::read_model(model_path);
   const os::Table motion = os::read_table(motion_path);
@@ -96,8 +96,9 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   if (vtp) raycontact::write_pvd(out + "/joint_mechanics.pvd", pvd);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet) {
-    std::printf("%s: %zu frames of %s, %zu contacts%s\n", model_path.c_str(), jm.time.size(),
-                motion_path.c_str(), jm.contacts.size(),
+    std::printf("%s: %zu frame%s of %s, %zu contact%s%s\n", model_path.c_str(), jm.time.size(),
+                jm.time.size() == 1 ? "" : "s", motion_path.c_str(), jm.contacts.size(),
+                jm.contacts.size() == 1 ? "" : "s",
                 jm.target_side ? " (casting and target sides)" : " (casting side)");
     for (const auto& s : jm.contacts) {
       double fmax = 0, amax = 0, pmax = 0;
@@ -109,16 +110,23 @@ inline int run(const std::string& model_path, const std::string& motion_path,
         pmax = std::max(pmax, s.casting[k].max_pressure);
       }
       std::printf(
-          "  %s (%s on %s): peak |force| %.1f N at time %.4g, largest area %.1f mm^2, "
+          "  %s (%s on %s): peak |force| %.1f N at t = %.4g s, largest area %.1f mm^2, "
           "max pressure %.3g MPa\n",
           s.definition.force.c_str(), s.definition.casting_mesh.c_str(),
           s.definition.target_mesh.c_str(), fmax, jm.time.empty() ? 0.0 : jm.time[kmax], amax * 1e6,
           pmax * 1e-6);
     }
-    for (const std::string& w : jm.warnings) std::printf("  warning: %s\n", w.c_str());
     for (const std::string& u : model.unsupported) std::printf("  not read: %s\n", u.c_str());
     std::printf("wrote %s/joint_mechanics.sto and .csv%s; %.3f s for the frames, %.3f s in all\n",
                 out.c_str(), vtp ? ", vtp/ and joint_mechanics.pvd" : "", jm.seconds, total);
+  }
+  // Warnings on stderr, one line each with its code; --strict: any of them is exit status 3.
+  for (const raycontact::Warning& w : jm.warnings)
+    std::fprintf(stderr, "raycontact: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
+  if (strict && !jm.warnings.empty()) {
+    std::fprintf(stderr, "raycontact: --strict: %zu warning%s, exit status 3\n",
+                 jm.warnings.size(), jm.warnings.size() == 1 ? "" : "s");
+    return 3;
   }
   return 0;
 }

@@ -178,7 +178,8 @@ struct ContactOptions {
   std::string tree = "wide";  // wide | obb | aabb
   bool casting_frame =
       false;  // --frame casting: force, moment, COP and moment point in the casting frame
-  std::vector<std::string> warnings;  // from parsing (suspicious units, repaired pose)
+  bool strict = false;                // --strict: any warning makes the exit status 3
+  std::vector<Warning> warnings;      // from parsing (suspicious units, repaired pose)
 };
 
 struct ContactRun {
@@ -187,7 +188,8 @@ struct ContactRun {
   std::size_t casting_faces = 0, target_faces = 0;
   double build_ms = 0, eval_ms = 0;
   ThicknessResult<double> casting_th, target_th;
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;  // the arguments', the library's (report) and the CLI's own
+  std::vector<std::string> notes;  // facts, not doubts (no contact): never fail --strict
 };
 
 /// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
@@ -242,6 +244,12 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
   run.eval_ms = ms_since(t0);
   run.casting_faces = pair.casting.face_count();
   run.warnings = o.warnings;
+  // The library's checks (contact/plausibility.hpp): sizes, layers, window, flipped normals,
+  // depth beyond thickness. A unit already flagged on its argument is not flagged again.
+  const bool argument_units = has_warning(o.warnings, "argument_units");
+  for (const Warning& w : run.report.warnings)
+    if (!(argument_units && (w.code == "layer_units" || w.code == "window_units")))
+      run.warnings.push_back(w);
   if (o.casting_frame) {  // force, moment (about the same physical point) and COP expressed in the
                           // casting frame
     auto to_casting = [&](ContactSummary<double>& s) {
@@ -254,36 +262,22 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
     for (auto& r : run.report.regions) to_casting(r);
   }
   if (run.report.total.contacting_faces == 0)
-    run.warnings.push_back(
+    run.notes.push_back(
         "no contact: no casting face overlaps the target at this pose (" +
         std::to_string(run.report.faces_with_hit) +
         " faces hit it within the window, none in overlap); no centre of pressure");
-  // Input sanity: implausible sizes (units) and normals that do not face each other.
   for (const auto& [name, mesh] :
        {std::pair<const char*, const TriangleMesh<double>*>{"casting", &pair.casting},
         {"target", &pair.target}}) {
     const MeshDiagnostics d = diagnose(*mesh);
-    if (d.bbox_diagonal > 1.0 || d.bbox_diagonal < 1e-3)
-      run.warnings.push_back(std::string(name) + " mesh: bounding-box diagonal " +
-                             std::to_string(d.bbox_diagonal) +
-                             " m is implausible for a joint: check --units");
     if (d.inconsistent_edges)
-      run.warnings.push_back(std::string(name) + " mesh: " + std::to_string(d.inconsistent_edges) +
-                             " edges join faces of opposite orientation (inconsistent winding)");
+      run.warnings.push_back({"inconsistent_winding",
+                              std::string(name) + " mesh: " + std::to_string(d.inconsistent_edges) +
+                                  " edges join faces of opposite orientation (inconsistent winding)",
+                              d.inconsistent_edges});
   }
-  auto placed = pair.casting;  // in the target frame: for the facing check and the VTP overlay
+  auto placed = pair.casting;  // in the target frame: for the VTP overlay
   placed.transform(o.pose.linear(), o.pose.translation());
-  const FacingReport facing =
-      check_facing(placed, pair.target_tree, pair.config.max_proximity - pair.config.min_proximity);
-  if (facing.aligned > facing.opposed)
-    run.warnings.push_back(
-        "the normals of " + std::to_string(facing.aligned) + " of " +
-        std::to_string(facing.faces_with_hit) +
-        " casting faces point the same way as the target faces they hit: one mesh is probably "
-        "flipped (both need outward normals, facing each other)");
-  if (run.report.total.faces_beyond_thickness)
-    run.warnings.push_back(std::to_string(run.report.total.faces_beyond_thickness) +
-                           " faces overlap deeper than the layer thickness (d >= h)");
   run.target_faces = pair.target.face_count();
   if (!o.vtp.empty()) {
     std::vector<double> region(pair.casting.face_count(), 0.0), face(pair.casting.face_count());
@@ -329,7 +323,13 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
               << "},\n  \"time_ms\": {\"tree_build\": " << jnum(r.build_ms)
               << ", \"evaluate\": " << jnum(r.eval_ms) << "},\n  \"warnings\": [";
     for (std::size_t i = 0; i < r.warnings.size(); ++i)
-      std::cout << (i ? ", " : "") << jstr(r.warnings[i]);
+      std::cout << (i ? ", " : "") << jstr(r.warnings[i].message);
+    std::cout << "],\n  \"warning_codes\": [";
+    for (std::size_t i = 0; i < r.warnings.size(); ++i)
+      std::cout << (i ? ", " : "") << jstr(r.warnings[i].code);
+    std::cout << "],\n  \"notes\": [";
+    for (std::size_t i = 0; i < r.notes.size(); ++i)
+      std::cout << (i ? ", " : "") << jstr(r.notes[i]);
     std::cout << "]\n}\n";
     return;
   }
@@ -349,13 +349,21 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
   std::printf(
       "pressure          mean %.4g MPa (area-weighted), %.4g MPa (per face), max %.4g MPa\n",
       t.mean_pressure_area_weighted * 1e-6, t.mean_pressure_per_face * 1e-6, t.max_pressure * 1e-6);
-  if (t.faces_beyond_thickness || t.faces_extrapolated)
-    std::printf(
-        "warning           %zu faces overlap beyond the layer thickness; %zu on the log law's "
-        "linear continuation\n",
-        t.faces_beyond_thickness, t.faces_extrapolated);
   std::printf("time              tree %.2f ms, evaluation %.3f ms\n", r.build_ms, r.eval_ms);
-  for (const auto& w : r.warnings) std::printf("warning           %s\n", w.c_str());
+  for (const auto& n : r.notes) std::printf("note              %s\n", n.c_str());
+}
+
+/// Warnings go to stderr (the results stay on stdout), one line each with the code a script can
+/// match; with --strict any warning makes the exit status 3 (the results are still printed).
+int report_warnings(const std::vector<Warning>& warnings, bool strict) {
+  for (const Warning& w : warnings)
+    std::fprintf(stderr, "raycontact: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
+  if (strict && !warnings.empty()) {
+    std::fprintf(stderr, "raycontact: --strict: %zu warning%s, exit status 3\n", warnings.size(),
+                 warnings.size() == 1 ? "" : "s");
+    return 3;
+  }
+  return 0;
 }
 
 ContactOptions parse_contact(Args& a) {
@@ -372,20 +380,37 @@ ContactOptions parse_contact(Args& a) {
   o.target_bone = a.value("--target-bone").value_or("");
   o.vtp = a.value("--vtp").value_or("");
   o.regions = a.value("--regions").value_or("");
+  // A length without a unit suffix is in --units; with --units m a value above 0.5 is most
+  // likely millimetres: warned on every length argument (argument_units).
+  auto length = [&](const std::string& name, const std::string& text) {
+    const double v = parse_quantity(name, text, o.units, true);
+    std::size_t pos = 0;
+    (void)leading_number(name, text, pos);
+    if (pos == text.size() && o.units == 1.0 && std::abs(v) > 0.5)
+      o.warnings.push_back(
+          {"argument_units",
+           name + " " + text + " is read as " + text +
+               " m (no unit suffix, --units m): a joint's lengths are millimetres; write " + text +
+               "mm if that was meant",
+           1});
+    return v;
+  };
   auto len = [&](const char* name, double& out) {
+    if (auto v = a.value(name)) out = length(name, *v);
+  };
+  // A modulus without a suffix is in Pa: below 10 kPa it is most likely MPa.
+  auto mod = [&](const char* name, double& out) {
     if (auto v = a.value(name)) {
-      out = parse_quantity(name, *v, o.units, true);
+      out = parse_quantity(name, *v, 1.0, false);
       std::size_t pos = 0;
       (void)leading_number(name, *v, pos);
-      if (pos == v->size() && o.units == 1.0 && std::abs(out) > 0.5)
-        o.warnings.push_back(
-            std::string(name) + " " + *v + " is read as " + *v +
-            " m (no unit suffix, --units m): a joint's cartilage lengths are millimetres; write " +
-            *v + "mm if that was meant");
+      if (pos == v->size() && std::abs(out) < kLayerModulusMin)
+        o.warnings.push_back({"argument_units",
+                              std::string(name) + " " + *v + " is read as " + *v +
+                                  " Pa (no unit suffix): cartilage is 1-50 MPa; write " + *v +
+                                  "MPa if that was meant",
+                              1});
     }
-  };
-  auto mod = [&](const char* name, double& out) {
-    if (auto v = a.value(name)) out = parse_quantity(name, *v, 1.0, false);
   };
   auto num = [&](const char* name, double& out) {
     if (auto v = a.value(name)) out = parse_number(name, *v);
@@ -421,6 +446,7 @@ ContactOptions parse_contact(Args& a) {
     o.tree = *t;
   }
   o.json = a.flag("--json");
+  o.strict = a.flag("--strict");
   if (auto t = a.value("--threads")) {
     const double n = parse_number("--threads", *t);
     if (!(n >= 0 && n <= 4096 && n == std::floor(n)))
@@ -429,8 +455,7 @@ ContactOptions parse_contact(Args& a) {
   }
   if (auto mp = a.values("--moment-point", 3))
     for (int k = 0; k < 3; ++k)
-      o.config.moment_point[k] =
-          parse_quantity("--moment-point", (*mp)[std::size_t(k)], o.units, true);
+      o.config.moment_point[k] = length("--moment-point", (*mp)[std::size_t(k)]);
   if (auto fr = a.value("--frame")) {
     if (*fr != "target" && *fr != "casting") throw UsageError("--frame must be target or casting");
     o.casting_frame = *fr == "casting";
@@ -447,12 +472,14 @@ ContactOptions parse_contact(Args& a) {
     if (!in) throw Error(*pose_file + ": cannot open pose file");
     std::stringstream text;
     text << in.rdbuf();
-    o.pose = cli::parse_pose_text(text.str(), *pose_file, o.units, o.warnings);
+    std::vector<std::string> repaired;
+    o.pose = cli::parse_pose_text(text.str(), *pose_file, o.units, repaired);
+    for (const std::string& w : repaired) o.warnings.push_back({"pose_repaired", w, 1});
   } else if (joint) {
     const double d = raycontact::pi<double> / 180.0;
     Eigen::Vector3d t;
     for (int k = 0; k < 3; ++k)
-      t[k] = parse_quantity("--joint-zxy", (*joint)[std::size_t(3 + k)], o.units, true);
+      t[k] = length("--joint-zxy", (*joint)[std::size_t(3 + k)]);
     o.pose = apps::knee_joint_pose(parse_number("--joint-zxy", (*joint)[0]) * d,
                                    parse_number("--joint-zxy", (*joint)[1]) * d,
                                    parse_number("--joint-zxy", (*joint)[2]) * d, t);
@@ -461,7 +488,7 @@ ContactOptions parse_contact(Args& a) {
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     if (translate)
       for (int k = 0; k < 3; ++k)
-        tr[k] = parse_quantity("--translate", (*translate)[std::size_t(k)], o.units, true);
+        tr[k] = length("--translate", (*translate)[std::size_t(k)]);
     if (rotate)
       R = rotation_xyz_degrees(parse_number("--rotate-xyz", (*rotate)[0]),
                                parse_number("--rotate-xyz", (*rotate)[1]),
@@ -482,7 +509,7 @@ int cmd_contact(Args& a) {
       : o.tree == "aabb" ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
                          : run_contact<WideTree<double>>(o, std::move(casting), std::move(target));
   print_contact(o, r);
-  return 0;
+  return report_warnings(r.warnings, o.strict);
 }
 
 // ---------------------------------------------------------------- mesh-info
@@ -626,7 +653,8 @@ int cmd_joint_mechanics(Args& a) {
   const auto motion = a.positional();
   if (!model || !motion) throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot");
   if (!out) throw UsageError("joint-mechanics needs --out DIR");
-  return cli_jm::run(*model, *motion, *out, contacts, frames, vtp, casting_only, quiet);
+  return cli_jm::run(*model, *motion, *out, contacts, frames, vtp, casting_only, quiet,
+                     a.flag("--strict"));
 }
 #endif
 
@@ -671,6 +699,7 @@ void declare_contact(CLI::App& c) {
       ->expected(3)->type_name("X Y Z");
   c.add_option("--vtp", "pressure map (casting mesh in the target frame, per-face arrays)")->type_name("FILE");
   c.add_flag("--json", "print the summary as JSON");
+  c.add_flag("--strict", "any warning (implausible units, flipped normals, depth beyond thickness) is an error: exit status 3");
   c.add_option("--threads", "worker threads (0 = all hardware threads)")->type_name("N");
   c.add_option("--tree",
                "wide (4-wide float-box tree, default, fastest), obb (the paper's binary OBB tree) "
@@ -706,6 +735,7 @@ int main(int argc, char** argv) {
   jm->add_flag("--casting-only", "skip the target meshes' side (half the work)");
   jm->add_flag("--vtp", "per-frame pressure maps DIR/vtp/*.vtp and DIR/joint_mechanics.pvd");
   jm->add_flag("--quiet", "no progress or summary");
+  jm->add_flag("--strict", "any warning (unmatched columns, no inDegrees line, depth beyond thickness, ...) is an error: exit status 3");
   if (argc < 2) {
     std::fputs(app.help().c_str(), stdout);
     return 2;

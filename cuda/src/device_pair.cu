@@ -71,6 +71,7 @@ struct DevicePairImpl {
   DeviceTree<T> tree;
   raycontact::detail::FaceKernelParams<T> k{};
   Vec3<T> moment_point{};
+  std::vector<Warning> warnings;  // the pair's input checks (contact/plausibility.hpp)
   // per-call scratch
   Buffer<PairView<T>> view;
   Buffer<Job> jobs;
@@ -155,6 +156,7 @@ void DevicePair<T>::init(const Policy& policy, const detail::HostPairData<T>& d)
     throw Error("cuda: at most " + std::to_string(kMaxRegions) + " regions per pair");
   m.k = d.params;
   m.moment_point = d.moment_point;
+  m.warnings = d.warnings;
   m.centroid.upload(c.centroids().data(), c.face_count(), s);
   m.normal.upload(c.normals().data(), c.face_count(), s);
   m.area.upload(c.areas().data(), c.face_count(), s);
@@ -283,6 +285,7 @@ std::vector<ContactReport<T>> run_jobs(cudaStream_t s, detail::DevicePairImpl<T>
     tot.report_counters(r);
     for (std::int32_t g = 0; g < p->nreg; ++g)
       r.regions.push_back(lead.h_sums.p[std::size_t(j) * slots + g].template summary<T>());
+    finish_report_warnings(p->warnings, r);  // faces_facing_away stays 0 on the GPU
   }
   return out;
 }

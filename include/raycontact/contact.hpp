@@ -5,6 +5,7 @@
 #include "contact/evaluate.hpp"
 #include "contact/evaluate_batch.hpp"
 #include "contact/law_names.hpp"
+#include "contact/plausibility.hpp"
 #include "contact/layer.hpp"
 #include "contact/pressure_law.hpp"
 #include "contact/regions.hpp"

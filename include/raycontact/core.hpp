@@ -6,3 +6,4 @@
 #include "core/float_rounding.hpp"
 #include "core/scalar_traits.hpp"
 #include "core/version.hpp"
+#include "core/warning.hpp"

@@ -8,4 +8,5 @@
 #include "mesh/require_valid.hpp"
 #include "mesh/stl.hpp"
 #include "mesh/triangle_mesh.hpp"
+#include "mesh/unit_check.hpp"
 #include "mesh/vtp.hpp"

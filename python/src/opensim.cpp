@@ -31,7 +31,10 @@ void bind_opensim(py::module_& m) {
         out["columns"] = labels;
         out["table"] = table;
         out["rows"] = jm.row;
-        out["warnings"] = jm.warnings;
+        std::vector<std::string> messages, codes;
+        for (const Warning& w : jm.warnings) messages.push_back(w.message), codes.push_back(w.code);
+        out["warnings"] = messages;
+        out["warning_codes"] = codes;
         out["seconds"] = jm.seconds;
         return out;
       },

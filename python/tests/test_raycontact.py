@@ -205,7 +205,7 @@ def test_diagnose_reports_quality_and_unit_warnings(knee):
     assert d["faces"] == 8602 and d["boundary_edges"] == 300 and d["inconsistent_edges"] == 0
     assert 3.5 < d["density_per_mm2"] < 5.0 and 0 < d["q_min"] <= d["q_p05"] <= d["q_median"] <= 1
     mm_as_m = rc.Mesh(tibia.vertices * 1000.0, tibia.faces)
-    assert any("millimetre file read as metres" in w for w in rc.diagnose(mm_as_m)["warnings"])
+    assert any("millimetres read as metres" in w for w in rc.diagnose(mm_as_m)["warnings"])
 
 
 def test_the_gil_is_released_during_a_long_evaluation(knee):

@@ -13,6 +13,7 @@
 #include "../tree/build.hpp"
 #include "../tree/wide_tree.hpp"
 #include "layer.hpp"
+#include "plausibility.hpp"
 #include "pressure_law.hpp"
 
 namespace raycontact {
@@ -75,6 +76,9 @@ struct ContactPair {
   std::vector<std::int32_t> casting_region;
   std::int32_t region_count = 1;
   ContactConfig<T> config;
+  /// Input plausibility warnings (contact/plausibility.hpp), set by make_contact_pair and copied
+  /// into every report.
+  std::vector<Warning> warnings;
 
   [[nodiscard]] T casting_h(std::size_t f) const {
     return casting_thickness.empty() ? casting_layer.thickness : casting_thickness[f];
@@ -162,6 +166,7 @@ template <class TreeKind = void, class Policy, class T>
   pair.casting_region = std::move(face_data.casting_region);
   pair.region_count = face_data.region_count;
   validate(pair);
+  pair.warnings = pair_warnings(pair);
   return pair;
 }
 

@@ -10,6 +10,7 @@
 #include "accumulator.hpp"
 #include "contact_pair.hpp"
 #include "detail/face_kernel.hpp"
+#include "plausibility.hpp"
 #include "pose.hpp"
 #include "summary.hpp"
 
@@ -108,12 +109,18 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
   std::vector<Acc> acc(std::size_t(nreg) + 1);  // regions, then the total
   Acc& total = acc[std::size_t(nreg)];
   const Vec3<SumScalar> mp = cast<SumScalar>(pair.config.moment_point);
+  std::size_t facing_away = 0;
   for (std::size_t f = 0; f < n; ++f) {
     if (flags[f] & degenerate) {
       total.add_degenerate();
       continue;
     }
-    total.add_face(fields.target_face[f] >= 0, (flags[f] & seeded) != 0);
+    const std::int32_t hit_face = fields.target_face[f];
+    total.add_face(hit_face >= 0, (flags[f] & seeded) != 0);
+    if (hit_face >= 0 &&
+        dot(rows.vector(pair.casting.normals()[f]), pair.target.normals()[std::size_t(hit_face)]) >
+            T(0))
+      ++facing_away;  // plausibility only (normals_flipped): no result depends on it
     const T p = fields.pressure[f];
     if (!(p > T(0))) continue;
     const Vec3<SumScalar> c = cast<SumScalar>(rows.point(pair.casting.centroids()[f]));
@@ -129,6 +136,8 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
   total.report_counters(report);
   for (std::int32_t i = 0; i < nreg; ++i)
     report.regions.push_back(acc[std::size_t(i)].template summary<T>());
+  report.faces_facing_away = facing_away;
+  finish_report_warnings(pair.warnings, report);
   return report;
 }
 

@@ -15,8 +15,9 @@ namespace raycontact {
 template <class T>
 using Pose = Eigen::Transform<T, 3, Eigen::Isometry>;
 
-/// Throws Error (prefixed by `who`) unless `pose` is finite with an orthonormal rotation part:
-/// the one check every back end runs before evaluating.
+/// Throws Error (prefixed by `who`) unless `pose` is finite with a proper rotation part
+/// (orthonormal to ScalarTraits::pose_orthonormality, determinant +1: a mirror is refused): the
+/// one check every back end (CPU, GPU, Python, joint-mechanics) runs before evaluating.
 template <class T>
 void check_pose(const Pose<T>& pose, const char* who) {
   if (!pose.matrix().allFinite())
@@ -27,6 +28,10 @@ void check_pose(const Pose<T>& pose, const char* who) {
     throw Error(std::string(who) +
                 ": the pose's rotation part is not orthonormal (max |R^T R - I| = " +
                 std::to_string(double(err)) + ")");
+  if (!(R.determinant() > T(0)))
+    throw Error(std::string(who) +
+                ": the pose's rotation part has determinant -1: a reflection (mirror pose, e.g. a "
+                "left knee's frame applied to a right knee's mesh), not a rotation");
 }
 
 /// A pose as 12 plain numbers (row-major rotation, then translation) that the host and the device

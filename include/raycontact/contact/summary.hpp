@@ -2,6 +2,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "../core/warning.hpp"
+
 #include "../geometry/vec3.hpp"
 
 namespace raycontact {
@@ -32,6 +34,12 @@ struct ContactReport {
   std::size_t faces_with_hit = 0;            // a target face in the window (overlap or gap)
   std::size_t degenerate_faces_skipped = 0;  // zero-area casting faces: no ray is cast
   std::size_t cache_seeds = 0;  // faces whose cached face was still hit (search seeded)
+  /// Faces with a hit whose normal points the same way as the hit target face's (CPU back ends;
+  /// 0 from the GPU): most of them means a flipped mesh.
+  std::size_t faces_facing_away = 0;
+  /// The pair's input warnings and this evaluation's (contact/plausibility.hpp): never changes a
+  /// number, says when one is probably wrong.
+  std::vector<Warning> warnings;
 };
 
 /// Per-casting-face results of the latest evaluation (sized by evaluate).

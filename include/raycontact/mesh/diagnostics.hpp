@@ -10,6 +10,7 @@
 #include "require_valid.hpp"
 #include "../core/error.hpp"
 #include "triangle_mesh.hpp"
+#include "unit_check.hpp"
 
 namespace raycontact {
 
@@ -137,13 +138,7 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
   }
   d.density_per_mm2 = d.area > 0 ? double(d.faces) / (d.area * 1e6) : 0;
   if (d.faces == 0) d.warnings.push_back("mesh has no faces");
-  if (d.bbox_diagonal > 1.0)
-    d.warnings.push_back("bounding box diagonal " + std::to_string(d.bbox_diagonal) +
-                         " is over 1 m: a millimetre file read as metres? (use --units mm / "
-                         "ReadOptions::scale = 1e-3)");
-  if (d.bbox_diagonal > 0 && d.bbox_diagonal < 1e-3)
-    d.warnings.push_back("bounding box diagonal " + std::to_string(d.bbox_diagonal) +
-                         " is under 1 mm: a metre file scaled as millimetres?");
+  if (auto w = mesh_unit_warning(mesh, "mesh")) d.warnings.push_back(w->message);
   if (d.non_finite_vertices)
     d.warnings.push_back(std::to_string(d.non_finite_vertices) +
                          " vertices have NaN/Inf coordinates");

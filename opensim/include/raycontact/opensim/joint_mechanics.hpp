@@ -18,6 +18,7 @@
 
 #include <raycontact/core/constants.hpp>
 #include <raycontact/contact/evaluate.hpp>
+#include <raycontact/core/warning.hpp>
 #include "contact.hpp"
 #include "kinematics.hpp"
 #include "table.hpp"
@@ -108,6 +109,8 @@ struct MotionColumns {
   std::vector<std::size_t> column;     // per model coordinate: its column, or Table::npos
   std::vector<std::string> defaulted;  // coordinates with no column (held at their defaults)
   std::vector<std::string> ignored;    // columns that name no coordinate value
+  std::vector<std::string> unmatched;  // of those, the ones that look like coordinates (a bare
+                                       // name or a /value state path) but match none
 };
 
 /// Matches the table's columns to the model's coordinates: by coordinate name (inverse
@@ -124,12 +127,13 @@ inline MotionColumns match_motion(const Model& m, const Table& t) {
       name = name.substr(0, name.size() - suffix.size());
       name = name.substr(name.rfind('/') + 1);
     } else if (name[0] == '/') {
-      mc.ignored.push_back(t.columns[c]);
+      mc.ignored.push_back(t.columns[c]);  // a speed, an activation, ...: not a coordinate value
       continue;
     }
     const int q = m.coordinate(name);
     if (q < 0) {
       mc.ignored.push_back(t.columns[c]);
+      mc.unmatched.push_back(t.columns[c]);
       continue;
     }
     if (mc.column[std::size_t(q)] != Table::npos)
@@ -172,6 +176,10 @@ inline Pose<double> mesh_in_ground(const Model& m, const std::vector<Pose<double
   return x[std::size_t(f.body)] * f.pose * mesh_pose;
 }
 
+/// Excess beyond a coordinate's range (rad or m) below which a frame is not counted as outside:
+/// solvers write values on the boundary with round-off (JAM's own states reach -3.5e-8 rad).
+inline constexpr double kRangeTolerance = 1e-6;
+
 struct JointMechanicsOptions {
   std::vector<std::string> contacts;  // contact forces to evaluate; empty: all of the model's
   std::size_t first = 0, last = std::numeric_limits<std::size_t>::max(), step = 1;  // rows
@@ -203,7 +211,11 @@ struct JointMechanics {
   std::vector<std::size_t> row;  // the motion's row of each frame
   std::vector<ContactSeries> contacts;
   bool target_side = true;
-  std::vector<std::string> warnings;  // coordinates held at defaults, out of range, thickness
+  /// Counted warnings (codes: coordinates_defaulted, columns_unmatched, in_degrees_missing,
+  /// coordinate_range, thickness notes as contact_note, and per contact the evaluations' own
+  /// codes aggregated over the frames: beyond_thickness, log_extrapolated, normals_flipped,
+  /// mesh_units, layer_units, window_units).
+  std::vector<Warning> warnings;
   double seconds = 0;                 // wall time of the frames (poses, evaluations, statistics)
 };
 
@@ -221,11 +233,38 @@ inline JointMechanics joint_mechanics(
   JointMechanics out;
   out.target_side = opt.target_side;
   const MotionColumns mc = match_motion(m, motion);
-  if (!mc.defaulted.empty()) {
+  auto listed = [](const std::vector<std::string>& v) {
     std::string list;
-    for (const std::string& c : mc.defaulted) list += (list.empty() ? "" : ", ") + c;
-    out.warnings.push_back(std::to_string(mc.defaulted.size()) +
-                           " coordinates not in the motion, held at their defaults: " + list);
+    for (std::size_t i = 0; i < v.size() && i < 12; ++i) list += (i ? ", " : "") + v[i];
+    if (v.size() > 12) list += ", ... (" + std::to_string(v.size() - 12) + " more)";
+    return list;
+  };
+  if (!mc.defaulted.empty())
+    out.warnings.push_back({"coordinates_defaulted",
+                            std::to_string(mc.defaulted.size()) +
+                                " coordinates not in the motion, held at their defaults: " +
+                                listed(mc.defaulted),
+                            mc.defaulted.size()});
+  if (!mc.unmatched.empty())
+    out.warnings.push_back({"columns_unmatched",
+                            motion.path + ": " + std::to_string(mc.unmatched.size()) +
+                                " columns match no coordinate of the model (not used): " +
+                                listed(mc.unmatched),
+                            mc.unmatched.size()});
+  if (!motion.in_degrees_given) {
+    double largest = 0;  // rotational values: above 2 pi they are degrees whatever the header says
+    for (std::size_t c = 0; c < m.coordinates.size(); ++c)
+      if (mc.column[c] != Table::npos && m.coordinates[c].rotational)
+        for (const auto& row : motion.rows) largest = std::max(largest, std::abs(row[mc.column[c]]));
+    out.warnings.push_back(
+        {"in_degrees_missing",
+         motion.path + ": no inDegrees line in the header: angles read as radians (what "
+                       "OpenSim's tools assume without the key)" +
+             (largest > 2 * pi<double>
+                  ? "; but rotational values reach " + std::to_string(largest) +
+                        ", which look like degrees: add inDegrees=yes to the header"
+                  : std::string()),
+         1});
   }
   std::vector<std::string> names = opt.contacts;
   if (names.empty())
@@ -240,7 +279,8 @@ inline JointMechanics joint_mechanics(
   for (const std::string& n : names) {
     ContactSeries s;
     s.definition = contact_definition(m, n);
-    for (const std::string& note : s.definition.notes) out.warnings.push_back(note);
+    for (const std::string& note : s.definition.notes)
+      out.warnings.push_back({"contact_note", note, 1});
     Work w{pair_of(s.definition),
            opt.target_side ? pair_of(s.definition, true) : ContactPair<double>{},
            jam_regions(s.definition.casting),
@@ -252,13 +292,32 @@ inline JointMechanics joint_mechanics(
     work.push_back(std::move(w));
     out.contacts.push_back(std::move(s));
   }
-  const std::size_t last = std::min(opt.last, motion.rows.size() - 1);
-  if (opt.first > last)
+  if (opt.first > opt.last)
+    throw Error("frame range " + std::to_string(opt.first) + ":" + std::to_string(opt.last) +
+                " is empty: its first row is after its last");
+  if (opt.first >= motion.rows.size())
     throw Error(motion.path + ": frame range starts at row " + std::to_string(opt.first) +
-                " but the motion has " + std::to_string(motion.rows.size()) + " rows");
+                " but the motion's rows are 0 to " + std::to_string(motion.rows.size() - 1));
+  const std::size_t last = std::min(opt.last, motion.rows.size() - 1);
   for (std::size_t r = opt.first; r <= last; r += opt.step) out.row.push_back(r);
   std::vector<std::size_t> outside(m.coordinates.size(), 0);
   std::vector<double> excess(m.coordinates.size(), 0);
+  // Each contact's evaluation warnings over the frames, by code: frames, worst count, rows.
+  struct Seen {
+    std::string code, side, message;
+    std::size_t frames = 0, worst = 0, first_row = 0, last_row = 0;
+  };
+  std::vector<std::vector<Seen>> seen(work.size());
+  auto note = [&](std::size_t i, const char* side, const ContactReport<double>& rep,
+                  std::size_t row) {
+    for (const Warning& w : rep.warnings) {
+      Seen* x = nullptr;
+      for (Seen& y : seen[i])
+        if (y.code == w.code && y.side == side) x = &y;
+      if (!x) seen[i].push_back({w.code, side, w.message, 0, 0, row, row}), x = &seen[i].back();
+      ++x->frames, x->worst = std::max(x->worst, w.count), x->last_row = row;
+    }
+  };
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < out.row.size(); ++k) {
     const std::size_t r = out.row[k];
@@ -267,7 +326,7 @@ inline JointMechanics joint_mechanics(
     for (std::size_t c = 0; c < q.size(); ++c) {
       const Coordinate& co = m.coordinates[c];
       const double e = std::max(co.min - q[c], q[c] - co.max);
-      if (mc.column[c] != Table::npos && e > 1e-9 * std::max(1.0, std::abs(q[c])))
+      if (mc.column[c] != Table::npos && e > kRangeTolerance)
         ++outside[c], excess[c] = std::max(excess[c], e);
     }
     const std::vector<Pose<double>> x = body_poses(m, q);
@@ -289,11 +348,13 @@ inline JointMechanics joint_mechanics(
                     std::to_string(motion.rows[r][0]) + "): " + d.force + ": " + e.what() +
                     " (the model's joints do not give a rigid transform here)");
       }
-      (void)evaluate(w.pair, pose, w.fields, &w.cache);
+      note(i, "casting", evaluate(w.pair, pose, w.fields, &w.cache), r);
       side_stats(d.casting, w.casting_regions, w.fields, s.casting, s.casting_regional);
       cf.casting = &w.fields;
       if (opt.target_side) {
-        (void)evaluate(w.swapped, Pose<double>(pose.inverse()), w.swapped_fields, &w.swapped_cache);
+        note(i, "target",
+             evaluate(w.swapped, Pose<double>(pose.inverse()), w.swapped_fields, &w.swapped_cache),
+             r);
         side_stats(d.target, w.target_regions, w.swapped_fields, s.target, s.target_regional);
         cf.target = &w.swapped_fields;
       }
@@ -302,13 +363,33 @@ inline JointMechanics joint_mechanics(
     if (opt.progress) opt.progress(k + 1, out.row.size());
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string(b);
+  };
   for (std::size_t c = 0; c < outside.size(); ++c)
     if (outside[c])
-      out.warnings.push_back("coordinate " + m.coordinates[c].name + ": " +
-                             std::to_string(outside[c]) + " frames outside its range [" +
-                             std::to_string(m.coordinates[c].min) + ", " +
-                             std::to_string(m.coordinates[c].max) + "] (largest excess " +
-                             std::to_string(excess[c]) + ")");
+      out.warnings.push_back({"coordinate_range",
+                              "coordinate " + m.coordinates[c].name + ": " +
+                                  std::to_string(outside[c]) + " frames outside its range [" +
+                                  g(m.coordinates[c].min) + ", " + g(m.coordinates[c].max) +
+                                  "] (largest excess " + g(excess[c]) +
+                                  (m.coordinates[c].rotational ? " rad)" : " m)"),
+                              outside[c]});
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    for (const Seen& x : seen[i]) {
+      const bool every = x.frames == out.row.size();
+      out.warnings.push_back(
+          {x.code,
+           out.contacts[i].definition.force + " (" + x.side + " side): " +
+               (every ? "every frame" : std::to_string(x.frames) + " of " +
+                                            std::to_string(out.row.size()) + " frames") +
+               " (rows " + std::to_string(x.first_row) + "-" + std::to_string(x.last_row) +
+               (x.worst > 1 ? ", up to " + std::to_string(x.worst) + " faces" : std::string()) +
+               "): " + x.message,
+           x.frames});
+    }
   return out;
 }
 

@@ -31,6 +31,7 @@ namespace raycontact::opensim {
 struct Function {
   enum Kind { constant, linear, spline } kind = constant;
   double scale = 1;          // MultiplierFunction's factor (products of nested ones)
+  bool multiplied = false;   // read through a MultiplierFunction (not a LinearFunction for OpenSim)
   double a = 0, b = 0;       // constant: a; linear: a x + b
   std::vector<double> x, y;  // spline knots
   std::vector<double> m;     // spline second derivatives at the knots (natural ends)
@@ -65,11 +66,16 @@ struct TransformAxis {
   Function function;
 };
 
+/// OpenSim's Coordinate::MotionType: what a motion file's inDegrees converts (rotational only).
+enum class MotionType { undefined, rotational, translational, coupled };
+
 struct Coordinate {
   std::string name;
   int joint = -1;
   double default_value = 0, min = -1e30, max = 1e30;
-  bool rotational = true;  // used by a rotation axis (angles: radians; else metres)
+  MotionType motion = MotionType::rotational;
+  /// Converted from degrees when a motion says inDegrees=yes: motion == rotational.
+  bool rotational = true;
 };
 
 /// A frame fixed in a body: a body itself (identity) or a PhysicalOffsetFrame.
@@ -309,6 +315,7 @@ struct Reader {
       if (!inner) fail(owner + ": MultiplierFunction without a function");
       f = function(inner, owner);
       f.scale *= number(n, "scale", 1, owner);
+      f.multiplied = true;
     } else {
       fail(owner + ": unsupported function type " + kind);
     }
@@ -371,7 +378,7 @@ inline void read_offset_frames(Model& m, const Reader& rd, const pugi::xml_node&
 }
 
 /// A CustomJoint's SpatialTransform: each TransformAxis's axis, coordinate (one of the joint's,
-/// `local`: name -> index) and function; a coordinate on a rotation axis is rotational.
+/// `local`: name -> index) and function; each coordinate's motion type.
 inline void read_custom_axes(Model& m, const Reader& rd, const pugi::xml_node& j,
                              const std::map<std::string, int>& local, const std::string& owner,
                              Joint& jt) {
@@ -394,7 +401,6 @@ inline void read_custom_axes(Model& m, const Reader& rd, const pugi::xml_node& j
       axis.coordinate = it->second;
       if (cs >> cname)
         rd.fail(owner + " " + an + ": functions of several coordinates are not supported");
-      m.coordinates[std::size_t(it->second)].rotational = k < 3;
     }
     pugi::xml_node fn;
     for (const pugi::xml_node& c : ta.children())
@@ -406,6 +412,24 @@ inline void read_custom_axes(Model& m, const Reader& rd, const pugi::xml_node& j
     else
       axis.function.kind = axis.coordinate >= 0 ? Function::linear : Function::constant,
       axis.function.a = axis.coordinate >= 0 ? 1 : 0;
+  }
+  // Motion types as OpenSim 4.5's CustomJoint::constructCoordinates sets them: over the six axes
+  // in order, an axis that is a LinearFunction of the coordinate with slope +-1 makes it
+  // rotational (axes 1-3) or translational (4-6), the last such axis deciding; any other function
+  // of it (spline, scaled, multiplied) makes it coupled unless a pure axis already decided.
+  for (const int c : jt.coordinates) {
+    MotionType mt = MotionType::undefined;
+    for (int k = 0; k < 6; ++k) {
+      const TransformAxis& ax = jt.axes[std::size_t(k)];
+      if (ax.coordinate != c) continue;
+      const Function& f = ax.function;
+      if (f.kind == Function::linear && !f.multiplied && f.scale == 1 && (f.a == 1 || f.a == -1))
+        mt = k < 3 ? MotionType::rotational : MotionType::translational;
+      else if (mt == MotionType::undefined)
+        mt = MotionType::coupled;
+    }
+    m.coordinates[std::size_t(c)].motion = mt;
+    m.coordinates[std::size_t(c)].rotational = mt == MotionType::rotational;
   }
 }
 

@@ -1,10 +1,14 @@
 #pragma once
 /// OpenSim .mot / .sto tables (inverse kinematics, inverse dynamics, ground reactions, forward
-/// simulation states): a header up to "endheader" (inDegrees=yes|no is read), one line of column
+/// simulation states): a header up to "endheader" (key=value lines; inDegrees is read as OpenSim
+/// 4.5's STOFileAdapter reads a metadata line: key and value trimmed of spaces and tabs; the value
+/// yes or no in any case, anything else an Error; no inDegrees line: radians, as OpenSim's tools
+/// assume when the key is absent, recorded in in_degrees_given), one line of column
 /// names starting with "time", rows of numbers. Throws raycontact::Error naming the file and line
 /// on a missing file, a missing header, a short row, a non-finite value or a time that does not
 /// increase.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -22,6 +26,7 @@ struct Table {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   bool in_degrees = false;
+  bool in_degrees_given = false;  // the header had an inDegrees line
   std::string path;
 
   static constexpr std::size_t npos = std::size_t(-1);
@@ -61,7 +66,22 @@ inline Table read_table(const std::string& path) {
   bool header_done = false;
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.rfind("inDegrees=yes", 0) == 0) t.in_degrees = true;
+    const std::size_t eq = line.find('=');
+    if (eq != std::string::npos) {
+      auto trim = [](std::string x) {
+        const std::size_t a = x.find_first_not_of(" \t\r"), b = x.find_last_not_of(" \t\r");
+        return a == std::string::npos ? std::string() : x.substr(a, b - a + 1);
+      };
+      if (trim(line.substr(0, eq)) == "inDegrees") {
+        std::string v = trim(line.substr(eq + 1));
+        for (char& ch : v) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+        if (v != "yes" && v != "no")
+          throw Error(path + ":" + std::to_string(lineno) + ": inDegrees must be yes or no, not '" +
+                      trim(line.substr(eq + 1)) + "'");
+        t.in_degrees = v == "yes";
+        t.in_degrees_given = true;
+      }
+    }
     if (line.rfind("endheader", 0) == 0) {
       header_done = true;
       break;

@@ -7,6 +7,7 @@
 
 #include <raycontact/contact/contact_pair.hpp>
 #include <raycontact/contact/detail/face_kernel.hpp>
+#include <raycontact/contact/plausibility.hpp>
 #include <raycontact/tree/tree.hpp>
 
 namespace raycontact::cuda::detail {
@@ -22,6 +23,7 @@ struct HostPairData {
   ::raycontact::detail::FaceKernelParams<T> params{};
   Vec3<T> moment_point{T(0), T(0), T(0)};
   const Tree<Aabb<T>>* host_tree = nullptr;  // copied instead of an LBVH build when given
+  std::vector<Warning> warnings;              // the pair's input checks, copied into each report
 };
 
 template <class T, class TreeKind>
@@ -36,6 +38,7 @@ HostPairData<T> host_pair_data(const ContactPair<T, TreeKind>& pair, const Tree<
   d.params = ::raycontact::detail::face_kernel_params(pair);
   d.moment_point = pair.config.moment_point;
   d.host_tree = host_tree;
+  d.warnings = pair_warnings(pair);
   return d;
 }
 
