@@ -74,6 +74,14 @@ if(RAYCONTACT_BUILD_TESTS)
     add_test(NAME python_pytest COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider
              ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
+    # Every README code block runs as written (tests/readme/check_readme.py): needs the
+    # programs, this module and the OpenSim module (joint-mechanics): the README's own build.
+    if(RAYCONTACT_BUILD_APPS AND TARGET raycontact_cli AND TARGET raycontact_opensim)
+      add_test(NAME readme_blocks COMMAND "${Python_EXECUTABLE}"
+               ${PROJECT_SOURCE_DIR}/tests/readme/check_readme.py ${PROJECT_SOURCE_DIR}/README.md
+               ${PROJECT_BINARY_DIR})
+      set_tests_properties(readme_blocks PROPERTIES TIMEOUT 1200)
+    endif()
     execute_process(COMMAND "${Python_EXECUTABLE}" -c "import matplotlib" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
     if(rc EQUAL 0)  # the example script: sweep, plot, VTP; fails on a non-monotone or unloaded sweep
       add_test(NAME example_python COMMAND "${Python_EXECUTABLE}" ${PROJECT_SOURCE_DIR}/examples/python/knee_sweep.py

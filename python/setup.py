@@ -10,8 +10,24 @@ route (`cmake --install build`) installs the same package.
 import os
 import re
 
-from pybind11.setup_helpers import Pybind11Extension, build_ext
+import sys
+
 from setuptools import setup
+
+_INTERPRETER = (
+    "raycontact: building the module needs {what} in the interpreter that runs pip ({exe}). With "
+    "Debian's packages: apt-get install python3-pybind11 python3-numpy python3-dev, then use "
+    "Debian's interpreter: /usr/bin/python3 -m venv --system-site-packages .venv; "
+    ".venv/bin/pip install --no-build-isolation ./python. With another python3 (pyenv, conda): "
+    "pip install pybind11 numpy into it first.")
+try:
+    from pybind11.setup_helpers import Pybind11Extension, build_ext
+except ImportError:
+    raise SystemExit(_INTERPRETER.format(what="pybind11", exe=sys.executable))
+try:
+    import numpy  # noqa: F401  (the module's arrays are numpy arrays)
+except ImportError:
+    raise SystemExit(_INTERPRETER.format(what="numpy", exe=sys.executable))
 
 here = os.path.dirname(os.path.abspath(__file__))
 include = os.path.join(here, "..", "include")

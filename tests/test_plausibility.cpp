@@ -132,3 +132,38 @@ TEST_CASE("plausibility: depth beyond thickness and the log law's continuation a
   for (const Warning& w : r.warnings)
     if (w.code == "beyond_thickness") CHECK(w.count == r.total.faces_beyond_thickness);
 }
+
+TEST_CASE("thickness rules: JAM's (miss and beyond max -> min) and the clamp rule, face by face") {
+  // Cartilage plate at z = 0 over x in [-10, 10] mm; bone below it over x < 5 mm only: 2 mm deep
+  // for x < 0, 9 mm (beyond max_thickness 8 mm) for 0 < x < 5 mm, none beyond.
+  const auto cart = make_height_field<double>(-0.01, 0.01, -0.01, 0.01, 40, 40,
+                                              [](double, double) { return 0.0; });
+  const auto bone = make_height_field<double>(-0.012, 0.005, -0.012, 0.012, 34, 48,
+                                              [](double x, double) { return x < 0.0 ? -0.002 : -0.009; });
+  ThicknessConfig<double> clamp;  // max_distance 10 mm, bounds [0.5, 8] mm, fallback 3 mm
+  ThicknessConfig<double> jam = clamp;
+  jam.rule = ThicknessRule::jam;
+  const auto a = bone_ray_thickness(seq, cart, bone, "bone", clamp);
+  const auto b = bone_ray_thickness(seq, cart, bone, "bone", jam);
+  std::size_t checked = 0;
+  for (std::size_t f = 0; f < cart.face_count(); ++f) {
+    const double x = cart.centroids()[f].x;
+    if (std::abs(x) < 0.001 || std::abs(x - 0.005) < 0.001) continue;  // the step and the edge
+    ++checked;
+    if (x < 0) {
+      CHECK(a.thickness[f] == doctest::Approx(0.002));
+      CHECK(b.thickness[f] == doctest::Approx(0.002));
+    } else if (x < 0.005) {
+      CHECK(a.thickness[f] == 0.008);  // clamped to max
+      CHECK(b.thickness[f] == 0.0005);  // JAM: min_thickness
+    } else {
+      CHECK(a.thickness[f] == 0.003);   // no bone: the fallback
+      CHECK(b.thickness[f] == 0.0005);  // JAM: min_thickness
+    }
+  }
+  CHECK(checked > 2000);
+  CHECK(b.beyond_max > 0);
+  CHECK(b.missed > 0);
+  CHECK(a.beyond_max == 0);
+  CHECK(a.missed == b.missed);  // nothing below: a miss for both (JAM searches without limit)
+}

@@ -43,12 +43,13 @@ def refused(name, args, expect):
     check(name, rc != 0 and expect in out, f"rc {rc}, expected '{expect}' in:\n{out}")
 
 
-def contact_json(*args):
-    rc, out = run(*args, "--json")
-    if rc != 0:
-        check("json run " + " ".join(args), False, out)
+def contact_json(*args, with_lengths=True):
+    p = subprocess.run([exe, *base, *(lengths if with_lengths else []), *args, "--json"],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        check("json run " + " ".join(args), False, p.stdout + p.stderr)
         return None
-    return json.loads(out)
+    return json.loads(p.stdout)  # stdout is the JSON alone; warnings also go to stderr
 
 
 # Refusals of pose files (tests/BAD_INPUT.md lists each).
@@ -148,9 +149,51 @@ none = contact_json("--translate", "0", "-30mm", "0")
 if none:
     check("no contact: zero faces", none["total"]["contacting_faces"] == 0, str(none["total"]))
     check("no contact: COP is null", none["total"]["center_of_pressure_m"] is None, str(none["total"]))
-    check("no contact: a warning says so", any(w.startswith("no contact") for w in none["warnings"]), str(none["warnings"]))
+    check("no contact: a note says so (not a warning: --strict passes)",
+          any(w.startswith("no contact") for w in none["notes"]) and not none["warnings"], str(none))
 rc, out = run("--translate", "0", "-30mm", "0")
 check("no contact: text output prints no COP", "centre of press.  none (no contact)" in out, out)
+
+# Issue 25: implausible input warns on stderr with a code; --strict turns any warning into exit 3.
+def run_split(*args, with_lengths=True):
+    p = subprocess.run([exe, *base, *(lengths if with_lengths else []), *args], capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+rc, out, err = run_split("--translate", "0", "1mm", "0", "--strict")
+check("clean input: no warning, --strict exits 0", rc == 0 and "warning" not in out + err, f"rc {rc}\n{out}{err}")
+for name, args, code, expect, lens in [
+        ("--translate 0 1 0 with --units m", ["--translate", "0", "1", "0"], "argument_units", "--translate 1 is read as 1 m", True),
+        ("--E 10 (Pa)", ["--E", "10", "--translate", "0", "1mm", "0"], "argument_units", "--E 10 is read as 10 Pa", True),
+        ("--thickness 3 (m)", ["--thickness", "3", "--max-proximity", "20mm", "--translate", "0", "1mm", "0"],
+         "argument_units", "--thickness 3 is read as 3 m", False),
+        ("metre files read as --units mm", ["--units", "mm", "--translate", "0", "0.001", "0"], "mesh_units",
+         "metres scaled as millimetres", True),
+        ("deep overlap", ["--translate", "0", "8mm", "0"], "beyond_thickness", "deeper than the layer thickness", True)]:
+    rc, out, err = run_split(*args, with_lengths=lens)
+    check(f"{name}: warning [{code}] on stderr, exit 0", rc == 0 and f"warning [{code}]" in err and expect in err
+          and "warning" not in out, f"rc {rc}\nstdout {out}\nstderr {err}")
+    rc, out, err = run_split(*args, "--strict", with_lengths=lens)
+    check(f"{name}: --strict exits 3 with the results printed", rc == 3 and "contacting faces" in out
+          and "--strict" in err, f"rc {rc}\n{out}{err}")
+rc, out, err = run_split("--translate", "0", "8mm", "0")
+check("deep overlap: warned once", err.count("deeper than the layer thickness") == 1, err)
+flipped = os.path.join(tmp, "tibia_flipped.stl")
+subprocess.run([sys.executable, "-c", f"""
+import struct
+d = open({f"{knee}/lenhart2015-R-tibia-cartilage.stl"!r}, 'rb').read()
+n = struct.unpack('<I', d[80:84])[0]
+out = bytearray(d[:84])
+for i in range(n):
+    r = d[84 + 50 * i:134 + 50 * i]
+    nx, ny, nz = struct.unpack('<3f', r[:12])
+    out += struct.pack('<3f', -nx, -ny, -nz) + r[12:24] + r[36:48] + r[24:36] + r[48:50]
+open({flipped!r}, 'wb').write(out)
+"""], check=True)
+p = subprocess.run([exe, "contact", "--casting", flipped, "--target", f"{knee}/lenhart2015-R-femur-cartilage.stl",
+                    "--translate", "0", "1mm", "0", "--strict"], capture_output=True, text=True)
+check("flipped normals: warning [normals_flipped], --strict exits 3",
+      p.returncode == 3 and "warning [normals_flipped]" in p.stderr, f"rc {p.returncode}\n{p.stdout}{p.stderr}")
 
 print(f"{len(failures)} failed" if failures else "all CLI checks passed")
 sys.exit(1 if failures else 0)

@@ -49,7 +49,8 @@ inline void write_placed_vtp(const std::string& path, const raycontact::Triangle
 
 inline int run(const std::string& model_path, const std::string& motion_path,
                const std::string& out, const std::string& contacts, const std::string& frames,
-               bool vtp, bool casting_only, bool quiet, bool strict) {
+               bool vtp, bool casting_only, bool quiet, bool strict,
+               const std::string& thickness_rule) {
   const auto t0 = std::chrono::steady_clock::now();
   const os::Model model = os::read_model(model_path);
   const os::Table motion = os::read_table(motion_path);
@@ -61,6 +62,10 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   }
   if (!frames.empty()) parse_frames(frames, o);
   o.target_side = !casting_only;
+  if (thickness_rule == "clamp")
+    o.thickness_rule = raycontact::ThicknessRule::clamp;
+  else if (!thickness_rule.empty() && thickness_rule != "jam")
+    throw raycontact::Error("--thickness-rule must be jam or clamp, not '" + thickness_rule + "'");
   std::filesystem::create_directories(out);
   if (vtp) std::filesystem::create_directories(out + "/vtp");
   auto last_print = std::chrono::steady_clock::now();
@@ -100,6 +105,10 @@ inline int run(const std::string& model_path, const std::string& motion_path,
                 jm.time.size() == 1 ? "" : "s", motion_path.c_str(), jm.contacts.size(),
                 jm.contacts.size() == 1 ? "" : "s",
                 jm.target_side ? " (casting and target sides)" : " (casting side)");
+    std::printf("  variable thickness: %s\n",
+                o.thickness_rule == raycontact::ThicknessRule::jam
+                    ? "JAM's rule (a miss or a back mesh deeper than max_thickness: min_thickness)"
+                    : "the clamp rule (a miss: the uniform thickness; clamped to the bounds)");
     for (const auto& s : jm.contacts) {
       double fmax = 0, amax = 0, pmax = 0;
       std::size_t kmax = 0;

@@ -631,8 +631,10 @@ int cmd_demo(Args& a) {
           << r.report.total.contact_area * 1e6 << ',' << r.report.total.max_pressure * 1e-6 << '\n';
       if (o.vtp.size()) last = r;
     }
-  std::printf("worst relative force error %.2e; wrote %s/sphere_force.csv, %s/pressure_map.vtp\n",
-              worst, out.c_str(), out.c_str());
+  std::printf(
+      "worst relative force error %.2e; wrote %s/layer.stl, sphere.stl (the two meshes), "
+      "sphere_force.csv and pressure_map.vtp; plot: python3 apps/cli/plot_demo.py %s\n",
+      worst, out.c_str(), out.c_str());
   // Bound from the refinement study in the tests (O(cell^2)): 2.5 mm / n cells.
   const double bound = quick ? 2e-2 : 5e-3;
   if (worst > bound) {
@@ -654,7 +656,7 @@ int cmd_joint_mechanics(Args& a) {
   if (!model || !motion) throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot");
   if (!out) throw UsageError("joint-mechanics needs --out DIR");
   return cli_jm::run(*model, *motion, *out, contacts, frames, vtp, casting_only, quiet,
-                     a.flag("--strict"));
+                     a.flag("--strict"), a.value("--thickness-rule").value_or("jam"));
 }
 #endif
 
@@ -735,6 +737,10 @@ int main(int argc, char** argv) {
   jm->add_flag("--casting-only", "skip the target meshes' side (half the work)");
   jm->add_flag("--vtp", "per-frame pressure maps DIR/vtp/*.vtp and DIR/joint_mechanics.pvd");
   jm->add_flag("--quiet", "no progress or summary");
+  jm->add_option("--thickness-rule",
+                 "variable thickness from the back mesh: jam (OpenSim JAM's rule, default) or "
+                 "clamp (raycontact's: a miss takes the uniform thickness, bounds clamp)")
+      ->type_name("RULE");
   jm->add_flag("--strict", "any warning (unmatched columns, no inDegrees line, depth beyond thickness, ...) is an error: exit status 3");
   if (argc < 2) {
     std::fputs(app.help().c_str(), stdout);

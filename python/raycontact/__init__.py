@@ -16,13 +16,20 @@ into the target frame; forces and moments act on the casting body, in the target
     report = pair.evaluate(pose)
     report.total.force, report.total.contact_area, report.pressure  # N, m^2, Pa per face
 
-Errors from the library raise raycontact.Error with its message. The GIL is released while the
-C++ code runs, so Python threads keep running.
+Errors from the library raise raycontact.Error with its message. Implausible input or results
+(a mesh in the wrong unit, a 3 m layer, flipped normals, depth beyond the thickness) are not
+errors: each report and pair has `warnings` (raycontact.WarningRecord: code, message, count), and each
+is also issued through Python's warnings module as raycontact.PlausibilityWarning, so
+`warnings.simplefilter("error", raycontact.PlausibilityWarning)` turns them into exceptions;
+`strict=True` (ContactPair, evaluate, evaluate_many, joint_mechanics) raises
+raycontact.PlausibilityError instead. The GIL is released while the C++ code runs.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, asdict
-from typing import Any, Dict, List, Optional
+import os
+import warnings as _warnings
+from typing import Any, Dict, List, NamedTuple, Optional
 
 import numpy as np
 
@@ -32,16 +39,41 @@ from ._core import (Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cu
 from . import _core
 
 __all__ = ["Mesh", "Layer", "ContactConfig", "ContactPair", "Cache", "Report", "Summary", "Error",
+           "WarningRecord", "PlausibilityWarning", "PlausibilityError",
            "read_mesh", "write_vtp", "synthetic_knee", "diagnose", "SyntheticKnee", "cuda_available",
            "cuda_status", "joint_mechanics", "opensim_available"]
 
 
-def read_mesh(path: str, *, units: str = "m") -> Mesh:
-    """Reads an STL (binary or ASCII), OBJ or VTP file; units='mm' scales a millimetre file to metres."""
+class WarningRecord(NamedTuple):
+    """A counted plausibility warning (contact/plausibility.hpp): a stable `code` (tests/BAD_INPUT.md
+    lists them), the message, and how many faces (or frames) it concerns."""
+    code: str
+    message: str
+    count: int
+
+
+class PlausibilityWarning(UserWarning):
+    """Issued for each raycontact.WarningRecord (the warnings module can turn it into an error)."""
+
+
+class PlausibilityError(Error):
+    """Raised instead of warning when strict=True."""
+
+
+def _issue(ws: List[WarningRecord], strict: bool, where: str) -> None:
+    if strict and ws:
+        raise PlausibilityError(f"{where}: " + "; ".join(f"[{w.code}] {w.message}" for w in ws))
+    for w in ws:
+        _warnings.warn(f"[{w.code}] {w.message}", PlausibilityWarning, stacklevel=3)
+
+
+def read_mesh(path, *, units: str = "m") -> Mesh:
+    """Reads an STL (binary or ASCII), OBJ or VTP file (a str or a pathlib.Path); units='mm' scales
+    a millimetre file to metres."""
     scales = {"m": 1.0, "mm": 1e-3}
     if units not in scales:
         raise Error(f"units must be 'm' or 'mm', not {units!r}")
-    return Mesh.read(path, scales[units])
+    return Mesh.read(os.fspath(path), scales[units])
 
 
 @dataclass(frozen=True)
@@ -72,14 +104,16 @@ class Report:
     `depth` (m), `pressure` (Pa), `thickness` (m), `target_face` (-1: no hit), read-only views of
     the C++ results (no copy; present when evaluated with fields=True)."""
 
-    __slots__ = ("_r", "total", "regions")
+    __slots__ = ("_r", "total", "regions", "warnings")
 
     def __init__(self, r: "_core._Report"):
         self._r = r
         self.total = Summary(**r._total)
         self.regions = [Summary(**s) for s in r._regions]
+        self.warnings = [WarningRecord(*w) for w in r._warnings]  # the pair's and this evaluation's
 
     faces_with_hit = property(lambda self: self._r.faces_with_hit)
+    faces_facing_away = property(lambda self: self._r.faces_facing_away)
     degenerate_faces_skipped = property(lambda self: self._r.degenerate_faces_skipped)
     cache_seeds = property(lambda self: self._r.cache_seeds)
 
@@ -98,7 +132,8 @@ class Report:
         return {"total": self.total.to_dict(), "regions": [s.to_dict() for s in self.regions],
                 "faces_with_hit": self.faces_with_hit,
                 "degenerate_faces_skipped": self.degenerate_faces_skipped,
-                "cache_seeds": self.cache_seeds}
+                "cache_seeds": self.cache_seeds, "faces_facing_away": self.faces_facing_away,
+                "warnings": [w._asdict() for w in self.warnings]}
 
     def __repr__(self) -> str:
         t = self.total
@@ -110,17 +145,22 @@ class ContactPair:
     """A casting mesh against a target mesh with its prebuilt tree, the two cartilage layers and
     optional per-face data. Thickness comes from, in this order: per-face arrays, rays to a bone
     mesh (same frame as its cartilage), or the layer's uniform thickness. `regions` labels each
-    casting face (e.g. 0 medial, 1 lateral); `threads` is for building (0: all cores)."""
+    casting face (e.g. 0 medial, 1 lateral); `threads` is for building (0: all cores). The input
+    checks (mesh sizes, layers, window) are in `warnings`, issued as PlausibilityWarning, or raised
+    as PlausibilityError with strict=True (then evaluations are strict too)."""
 
     def __init__(self, casting: Mesh, target: Mesh, casting_layer: Optional[Layer] = None,
                  target_layer: Optional[Layer] = None, config: Optional[ContactConfig] = None,
                  casting_bone: Optional[Mesh] = None, target_bone: Optional[Mesh] = None, *,
                  casting_thickness=None, target_thickness=None, regions=None,
-                 region_count: int = 0, threads: int = 0):
+                 region_count: int = 0, threads: int = 0, strict: bool = False):
         self._p = _core._ContactPair(casting, target, casting_layer or Layer(),
                                      target_layer or Layer(), config or ContactConfig(),
                                      casting_bone, target_bone, casting_thickness, target_thickness,
                                      regions, region_count, threads)
+        self.warnings = [WarningRecord(*w) for w in self._p._warnings]
+        self._strict = strict
+        _issue(self.warnings, strict, "ContactPair")
 
     casting = property(lambda self: self._p.casting)
     target = property(lambda self: self._p.target)
@@ -129,20 +169,37 @@ class ContactPair:
     target_thickness = property(lambda self: self._p.target_thickness)
     thickness_rays = property(lambda self: self._p.thickness_rays)
 
+    def _own(self, r: Report) -> List[WarningRecord]:
+        """The report's warnings that the pair has not already issued."""
+        return [w for w in r.warnings if w not in self.warnings]
+
     def evaluate(self, pose, cache: Optional[Cache] = None, *, threads: int = 1,
-                 fields: bool = True) -> Report:
-        """Contact at `pose` ((4, 4) casting-to-target). `cache` (a Cache, one per trajectory)
-        seeds each face's search with its previous hit; results are the same without it.
-        threads=0 uses all cores; results are identical for every thread count."""
-        return Report(self._p._evaluate(pose, cache, threads, fields))
+                 fields: bool = True, strict: Optional[bool] = None) -> Report:
+        """Contact at `pose` ((4, 4) casting-to-target; a mirror or non-rigid pose raises Error).
+        `cache` (a Cache, one per trajectory) seeds each face's search with its previous hit;
+        results are the same without it. threads=0 uses all cores; results are identical for
+        every thread count. This evaluation's warnings (normals_flipped, beyond_thickness, ...)
+        are issued as PlausibilityWarning, or raised with strict (default: the pair's)."""
+        r = Report(self._p._evaluate(pose, cache, threads, fields))
+        _issue(self._own(r), self._strict if strict is None else strict, "evaluate")
+        return r
 
     def evaluate_many(self, poses, *, threads: int = 0, fields: bool = False,
-                      device: str = "cpu") -> List[Report]:
+                      device: str = "cpu", strict: Optional[bool] = None) -> List[Report]:
         """Contact at each pose of an (N, 4, 4) array, poses spread over `threads` (0: all cores),
         each evaluated exactly as evaluate() does (no cache). device='cuda' evaluates all poses
         in one GPU launch (summaries only; the pair is uploaded on the first call; needs a module
-        built with the CUDA back end and a device: see cuda_available())."""
-        return [Report(r) for r in self._p._evaluate_many(poses, threads, fields, device)]
+        built with the CUDA back end and a device: see cuda_available()). Warnings are issued
+        once per code, counted over the poses."""
+        reports = [Report(r) for r in self._p._evaluate_many(poses, threads, fields, device)]
+        seen: Dict[str, List] = {}
+        for i, r in enumerate(reports):
+            for w in self._own(r):
+                seen.setdefault(w.code, [0, i, w])[0] += 1
+        merged = [WarningRecord(code, f"{n} of {len(reports)} poses (first: pose {i}): {w.message}", n)
+                  for code, (n, i, w) in seen.items()]
+        _issue(merged, self._strict if strict is None else strict, "evaluate_many")
+        return reports
 
     def stiffness(self, pose) -> np.ndarray:
         """(6, 6) derivative of the wrench on the casting body (force; moment about
@@ -154,7 +211,7 @@ class ContactPair:
 def write_vtp(path: str, mesh: Mesh, pose=None, cell_arrays: Optional[Dict[str, Any]] = None) -> None:
     """Writes `mesh` (placed by `pose` when given) as VTK PolyData XML with per-face arrays, e.g.
     {"pressure_Pa": report.pressure}; open in ParaView. Arrays of shape (faces,) or (faces, k)."""
-    _core._write_vtp(path, mesh, pose, dict(cell_arrays or {}))
+    _core._write_vtp(os.fspath(path), mesh, pose, dict(cell_arrays or {}))
 
 
 @dataclass(frozen=True)
@@ -183,22 +240,26 @@ def synthetic_knee(density: float = 2.6) -> SyntheticKnee:
 def diagnose(mesh: Mesh) -> Dict[str, Any]:
     """Mesh diagnostics: counts of broken things (degenerate, duplicate, non-finite, boundary,
     non-manifold, inconsistently oriented) and quality (density per mm^2, edge spread, radius
-    ratios), with warnings (e.g. a millimetre file read as metres)."""
+    ratios), with warnings (e.g. millimetres read as metres)."""
     return _core._diagnose(mesh)
 
 
-def joint_mechanics(model: str, motion: str, *, contacts: Optional[List[str]] = None,
-                    frames: Optional[slice] = None, target_side: bool = True) -> Dict[str, Any]:
+def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
+                    frames: Optional[slice] = None, target_side: bool = True,
+                    thickness_rule: str = "jam", strict: bool = False) -> Dict[str, Any]:
     """Every Smith2018ArticularContactForce of an OpenSim model (.osim) along a motion (.sto/.mot:
     columns named by coordinate, or state paths /jointset/J/C/value; degrees per the header), in
     OpenSim JAM's conventions, as `raycontact joint-mechanics` computes them.
 
     Returns a dict: one numpy array per column of the CLI's table, keyed by the ForceReporter
     label (e.g. "tf_contact.tibia_cartilage.total.contact_force_x", SI units, the mesh's own
-    frame), plus "time"; "rows" (the motion rows used), "warnings" (coordinates held at defaults
-    or out of range, thickness fallbacks) and "seconds". `contacts`: names (default all);
+    frame), plus "time"; "rows" (the motion rows used), "warnings" (raycontact.WarningRecord:
+    coordinates held at defaults or out of range, unmatched columns, no inDegrees line, depth
+    beyond the thickness per contact and frame range, ...; issued as PlausibilityWarning, or
+    raised as PlausibilityError with strict=True) and "seconds". `contacts`: names (default all);
     `frames`: a slice of motion rows (step >= 1); `target_side`: also the target meshes'
-    statistics (the swapped pair, JAM's flip_meshes). Needs the module built with pugixml
+    statistics (the swapped pair, JAM's flip_meshes); `thickness_rule`: "jam" (OpenSim JAM's
+    variable-thickness rule, default) or "clamp" (raycontact's). Needs the module built with pugixml
     (opensim_available())."""
     if not opensim_available():
         raise Error("joint_mechanics: this raycontact module was built without pugixml "
@@ -212,10 +273,12 @@ def joint_mechanics(model: str, motion: str, *, contacts: Optional[List[str]] = 
         step = frames.step or 1
         if first < 0 or last < first:
             raise Error(f"joint_mechanics: frames {frames} selects no row")
-    r = _core._joint_mechanics(model, motion, list(contacts or []), first, last, step, target_side)
+    r = _core._joint_mechanics(os.fspath(model), os.fspath(motion), list(contacts or []), first,
+                               last, step, target_side, thickness_rule)
     table = r["table"]
     out: Dict[str, Any] = {name: table[:, i].copy() for i, name in enumerate(r["columns"])}
     out["rows"] = np.asarray(r["rows"])
-    out["warnings"] = list(r["warnings"])
+    out["warnings"] = [WarningRecord(c, m, 1) for c, m in zip(r["warning_codes"], r["warnings"])]
+    _issue(out["warnings"], strict, "joint_mechanics")
     out["seconds"] = r["seconds"]
     return out

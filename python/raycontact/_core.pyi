@@ -1,5 +1,5 @@
 """Type stubs of raycontact._core, the compiled part of the raycontact package (pybind11)."""
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -61,6 +61,8 @@ class _Report:
     faces_with_hit: int
     degenerate_faces_skipped: int
     cache_seeds: int
+    faces_facing_away: int
+    _warnings: List[Tuple[str, str, int]]
     has_fields: bool
     depth: npt.NDArray[np.float64]
     pressure: npt.NDArray[np.float64]
@@ -80,6 +82,7 @@ class _ContactPair:
     casting: Mesh
     target: Mesh
     region_count: int
+    _warnings: List[Tuple[str, str, int]]
     casting_thickness: npt.NDArray[np.float64]
     target_thickness: npt.NDArray[np.float64]
     thickness_rays: Dict[str, int]
@@ -92,4 +95,4 @@ def cuda_status() -> str: ...
 
 def opensim_available() -> bool: ...
 def _joint_mechanics(model: str, motion: str, contacts: List[str], first: int, last: int,
-                     step: int, target_side: bool) -> Dict[str, Any]: ...
+                     step: int, target_side: bool, thickness_rule: str) -> Dict[str, Any]: ...

@@ -98,6 +98,19 @@ inline Mesh mesh_from_numpy(const py::handle& vertices, const py::handle& faces)
   if (!v || v.ndim() != 2 || v.shape(1) != 3) throw Error("vertices: expected an (n, 3) array");
   if (!f || f.ndim() != 2 || f.shape(1) != 3)
     throw Error("faces: expected an (m, 3) integer array");
+  // IndexArray::ensure casts floats to integers by truncation: refuse a fractional index.
+  const py::array given = py::array::ensure(faces);
+  if (given && given.dtype().kind() == 'f') {
+    const Array ff = Array::ensure(faces);
+    for (py::ssize_t i = 0; i < ff.size(); ++i)
+      if (!(std::isfinite(ff.data()[i]) && ff.data()[i] == std::floor(ff.data()[i])))
+        throw Error("faces: index " + std::to_string(ff.data()[i]) + " (entry " +
+                    std::to_string(i) + ") is not a whole number: faces must be integers");
+  }
+  for (py::ssize_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v.data()[i]))
+      throw Error("vertices: vertex " + std::to_string(i / 3) +
+                  " has a non-finite coordinate (NaN or Inf)");
   return Mesh::from_eigen(Eigen::Map<const RowsD>(v.data(), v.shape(0), 3),
                           Eigen::Map<const RowsI>(f.data(), f.shape(0), 3));
 }

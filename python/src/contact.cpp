@@ -104,6 +104,13 @@ std::vector<PyReport> evaluate_poses(const PyPair& p, const std::vector<Pose<dou
   return out;
 }
 
+/// Warnings as (code, message, count) tuples (raycontact.Warning on the Python side).
+py::list warning_list(const std::vector<Warning>& warnings) {
+  py::list l;
+  for (const Warning& w : warnings) l.append(py::make_tuple(w.code, w.message, w.count));
+  return l;
+}
+
 double median_seconds(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -183,6 +190,9 @@ void bind_contact(py::module_& m) {
       .def_property_readonly("degenerate_faces_skipped",
                              [](const PyReport& r) { return r.report.degenerate_faces_skipped; })
       .def_property_readonly("cache_seeds", [](const PyReport& r) { return r.report.cache_seeds; })
+      .def_property_readonly("faces_facing_away",
+                             [](const PyReport& r) { return r.report.faces_facing_away; })
+      .def_property_readonly("_warnings", [](const PyReport& r) { return warning_list(r.report.warnings); })
       .def_property_readonly("has_fields", [](const PyReport& r) { return r.has_fields; })
       .def_property_readonly("depth",
                              [](py::object self) {
@@ -296,6 +306,7 @@ void bind_contact(py::module_& m) {
       .def_property_readonly("casting", [](const PyPair& p) { return p.pair.casting; })
       .def_property_readonly("target", [](const PyPair& p) { return p.pair.target; })
       .def_property_readonly("region_count", [](const PyPair& p) { return p.pair.region_count; })
+      .def_property_readonly("_warnings", [](const PyPair& p) { return warning_list(p.pair.warnings); })
       .def_property_readonly("casting_thickness",
                              [](py::object self) {
                                const PyPair& p = self.cast<const PyPair&>();

@@ -9,12 +9,16 @@ void bind_opensim(py::module_& m) {
       "_joint_mechanics",
       [](const std::string& model_path, const std::string& motion_path,
          const std::vector<std::string>& contacts, std::size_t first, std::size_t last,
-         std::size_t step, bool target_side) {
+         std::size_t step, bool target_side, const std::string& thickness_rule) {
         const raycontact::opensim::Model model = raycontact::opensim::read_model(model_path);
         const raycontact::opensim::Table motion = raycontact::opensim::read_table(motion_path);
         raycontact::opensim::JointMechanicsOptions o;
         o.contacts = contacts;
         o.first = first, o.last = last, o.step = step, o.target_side = target_side;
+        if (thickness_rule == "clamp")
+          o.thickness_rule = ThicknessRule::clamp;
+        else if (thickness_rule != "jam")
+          throw Error("thickness_rule must be 'jam' or 'clamp', not '" + thickness_rule + "'");
         raycontact::opensim::JointMechanics jm;
         {
           py::gil_scoped_release release;
@@ -39,7 +43,7 @@ void bind_opensim(py::module_& m) {
         return out;
       },
       py::arg("model"), py::arg("motion"), py::arg("contacts"), py::arg("first"), py::arg("last"),
-      py::arg("step"), py::arg("target_side"));
+      py::arg("step"), py::arg("target_side"), py::arg("thickness_rule"));
 #endif
   m.def(
       "opensim_available",

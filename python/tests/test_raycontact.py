@@ -267,7 +267,7 @@ def test_joint_mechanics_equals_the_cli(tmp_path):
     fx = jm["tf_contact.tibia_cartilage.total.contact_force_x"]
     assert fx.shape == (3,)
     assert np.max(jm["tf_contact.tibia_cartilage.total.contact_area"]) > 1e-5  # in contact
-    assert any("held at their defaults" in w for w in jm["warnings"])
+    assert any("held at their defaults" in w.message for w in jm["warnings"])
     cli = os.environ.get("RAYCONTACT_CLI")
     if cli:
         out = tmp_path / "cli"
@@ -298,3 +298,79 @@ def test_version_is_the_one_version_string():
     with open(header) as fh:
         expected = re.search(r'#define RAYCONTACT_VERSION "([0-9.]+)"', fh.read()).group(1)
     assert rc.__version__ == expected
+
+
+# Issue 25: what used to pass silently is refused or warned, readable by scripts.
+
+def test_mirror_pose_is_refused(knee):
+    _, _, pair = knee
+    mirror = lift(0.001)
+    mirror[2, 2] = -1.0  # det -1
+    with pytest.raises(rc.Error, match="determinant -1"):
+        pair.evaluate(mirror)
+    with pytest.raises(rc.Error, match="mirror"):
+        pair.evaluate_many(np.stack([lift(0.001), mirror]))
+
+
+def test_wrong_units_warn_with_the_guessed_unit():
+    tibia = rc.read_mesh(knee_file("tibia-cartilage"), units="mm")  # metre files read as mm
+    femur = rc.read_mesh(knee_file("femur-cartilage"), units="mm")
+    with pytest.warns(rc.PlausibilityWarning, match="metres scaled as millimetres"):
+        pair = rc.ContactPair(tibia, femur)
+    assert [w.code for w in pair.warnings] == ["mesh_units", "mesh_units"]
+    with pytest.raises(rc.PlausibilityError, match="mesh_units"):
+        rc.ContactPair(tibia, femur, strict=True)
+
+
+def test_layer_in_the_wrong_unit_warns_and_strict_raises(knee):
+    tibia, femur, _ = knee
+    with pytest.warns(rc.PlausibilityWarning, match="thickness 3 m"):
+        pair = rc.ContactPair(tibia, femur, rc.Layer(thickness=3), rc.Layer())
+    assert pair.warnings[0].code == "layer_units"
+    with pytest.raises(rc.PlausibilityError):
+        rc.ContactPair(tibia, femur, rc.Layer(youngs_modulus=10), rc.Layer(), strict=True)
+
+
+def test_flipped_normals_are_counted_and_can_be_errors(knee):
+    tibia, femur, _ = knee
+    flipped = rc.Mesh(tibia.vertices, tibia.faces[:, ::-1].copy())
+    pair = rc.ContactPair(flipped, femur)
+    with pytest.warns(rc.PlausibilityWarning, match="normals_flipped"):
+        r = pair.evaluate(lift(0.001))
+    assert 2 * r.faces_facing_away > r.faces_with_hit
+    assert "normals_flipped" in [w.code for w in r.warnings]
+    with pytest.raises(rc.PlausibilityError, match="normals_flipped"):
+        pair.evaluate(lift(0.001), strict=True)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rc.PlausibilityWarning)
+        with pytest.raises(rc.PlausibilityWarning):
+            pair.evaluate(lift(0.001))
+    # the correctly oriented pair: no warning at all
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rc.PlausibilityWarning)
+        good = rc.ContactPair(tibia, femur).evaluate(lift(0.001))
+    assert good.warnings == [] and good.faces_facing_away * 10 < good.faces_with_hit
+
+
+def test_batch_warnings_are_issued_once_per_code(knee):
+    tibia, femur, _ = knee
+    pair = rc.ContactPair(tibia, femur)
+    with pytest.warns(rc.PlausibilityWarning, match="2 of 3 poses") as record:
+        pair.evaluate_many(np.stack([lift(0.008), lift(0.001), lift(0.009)]))
+    codes = [str(w.message).split("]")[0] for w in record]
+    assert codes.count("[beyond_thickness") == 1
+
+
+def test_mesh_refuses_nan_and_fractional_indices_and_reads_paths(knee, tmp_path):
+    import pathlib
+    v = np.array([[0, 0, 0], [1e-3, 0, 0], [0, 1e-3, 0]], float)
+    with pytest.raises(rc.Error, match="vertex 1 has a non-finite"):
+        rc.Mesh(np.array([[0, 0, 0], [np.nan, 0, 0], [0, 1e-3, 0]]), np.array([[0, 1, 2]]))
+    with pytest.raises(rc.Error, match="not a whole number"):
+        rc.Mesh(v, np.array([[0, 1, 1.5]]))
+    assert rc.Mesh(v, np.array([[0.0, 1.0, 2.0]])).face_count == 1  # whole floats are indices
+    m = rc.read_mesh(pathlib.Path(knee_file("tibia-cartilage")))
+    assert m.face_count == knee[0].face_count
+    rc.write_vtp(tmp_path / "m.vtp", m)
+    assert (tmp_path / "m.vtp").exists()

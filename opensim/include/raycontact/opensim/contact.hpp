@@ -22,9 +22,10 @@ struct ContactDefinition {
   Pose<double> target_pose = Pose<double>::Identity();
   TriangleMesh<double> casting, target;  // in their mesh frames
   Layer<double> casting_layer, target_layer;
-  /// Per-face thickness (m): the layer's uniform value, or from rays to mesh_back_file clamped to
-  /// [min_thickness, max_thickness] when use_variable_thickness is set.
+  /// Per-face thickness (m): the layer's uniform value, or from rays to mesh_back_file when
+  /// use_variable_thickness is set, by `thickness_rule` (ThicknessRule in contact/thickness.hpp).
   std::vector<double> casting_thickness, target_thickness;
+  ThicknessRule thickness_rule = ThicknessRule::jam;
   ContactConfig<double> config;    // law, lumped or not, proximity window (m)
   std::vector<std::string> notes;  // counted fallbacks (faces without a bone hit, clamped)
 };
@@ -42,7 +43,7 @@ inline TriangleMesh<double> read_contact_mesh(const Model& m, const ContactMesh&
 
 namespace detail {
 inline std::vector<double> contact_thickness(const Model& m, const ContactMesh& cm,
-                                             const TriangleMesh<double>& mesh,
+                                             const TriangleMesh<double>& mesh, ThicknessRule rule,
                                              std::vector<std::string>& notes) {
   if (!cm.use_variable_thickness) return std::vector<double>(mesh.face_count(), cm.thickness);
   if (cm.mesh_back_file.empty())
@@ -53,15 +54,28 @@ inline std::vector<double> contact_thickness(const Model& m, const ContactMesh& 
   cfg.max_thickness = cm.max_thickness;
   cfg.max_distance = std::max(0.05, 2 * cm.max_thickness);
   cfg.fallback = cm.thickness;
+  cfg.rule = rule;
   const ThicknessResult<double> t = bone_ray_thickness(
       seq, mesh, read_contact_mesh(m, cm, cm.mesh_back_file), cm.mesh_back_file, cfg);
+  if (rule == ThicknessRule::jam) {
+    if (t.missed)
+      notes.push_back(cm.name + ": " + std::to_string(t.missed) +
+                      " faces found no back mesh and use min_thickness (JAM's rule)");
+    if (t.beyond_max)
+      notes.push_back(cm.name + ": " + std::to_string(t.beyond_max) +
+                      " faces' back mesh is deeper than max_thickness: min_thickness (JAM's rule)");
+    if (t.clamped)
+      notes.push_back(cm.name + ": " + std::to_string(t.clamped) +
+                      " faces' thickness raised to min_thickness");
+    return t.thickness;
+  }
   if (t.missed)
     notes.push_back(cm.name + ": " + std::to_string(t.missed) +
                     " faces found no back mesh within " + std::to_string(cfg.max_distance) +
-                    " m and use the uniform thickness");
+                    " m and use the uniform thickness (clamp rule)");
   if (t.clamped)
     notes.push_back(cm.name + ": " + std::to_string(t.clamped) +
-                    " faces' thickness clamped to [min_thickness, max_thickness]");
+                    " faces' thickness clamped to [min_thickness, max_thickness] (clamp rule)");
   return t.thickness;
 }
 }  // namespace detail
@@ -69,7 +83,8 @@ inline std::vector<double> contact_thickness(const Model& m, const ContactMesh& 
 /// The definition of contact force `force` of the model (meshes read and scaled, thickness from
 /// the back mesh where the model asks for it). Throws Error naming the model when the force does
 /// not exist, a mesh file is missing or unreadable, or a property is impossible (validate).
-inline ContactDefinition contact_definition(const Model& m, const std::string& force) {
+inline ContactDefinition contact_definition(const Model& m, const std::string& force,
+                                            ThicknessRule rule = ThicknessRule::jam) {
   const int fi = m.contact_force(force);
   if (fi < 0) {
     std::string have;
@@ -92,8 +107,9 @@ inline ContactDefinition contact_definition(const Model& m, const std::string& f
   d.target = read_contact_mesh(m, tc, tc.mesh_file);
   d.casting_layer = {cc.elastic_modulus, cc.poissons_ratio, cc.thickness};
   d.target_layer = {tc.elastic_modulus, tc.poissons_ratio, tc.thickness};
-  d.casting_thickness = detail::contact_thickness(m, cc, d.casting, d.notes);
-  d.target_thickness = detail::contact_thickness(m, tc, d.target, d.notes);
+  d.thickness_rule = rule;
+  d.casting_thickness = detail::contact_thickness(m, cc, d.casting, rule, d.notes);
+  d.target_thickness = detail::contact_thickness(m, tc, d.target, rule, d.notes);
   d.config.law = cf.linear ? PressureLaw::linear : PressureLaw::logarithmic;
   d.config.layers = cf.lumped ? LayerModel::lumped : LayerModel::two_layer;
   d.config.min_proximity = cf.min_proximity;

@@ -184,6 +184,8 @@ struct JointMechanicsOptions {
   std::vector<std::string> contacts;  // contact forces to evaluate; empty: all of the model's
   std::size_t first = 0, last = std::numeric_limits<std::size_t>::max(), step = 1;  // rows
   bool target_side = true;  // also the target mesh's statistics (swapped pair, JAM's flip_meshes)
+  /// Variable thickness from the back mesh: JAM's rule by default (contact/thickness.hpp).
+  ThicknessRule thickness_rule = ThicknessRule::jam;
   /// Called after every frame with (frames done, frames in all).
   std::function<void(std::size_t, std::size_t)> progress;
 };
@@ -278,7 +280,7 @@ inline JointMechanics joint_mechanics(
   std::vector<Work> work;
   for (const std::string& n : names) {
     ContactSeries s;
-    s.definition = contact_definition(m, n);
+    s.definition = contact_definition(m, n, opt.thickness_rule);
     for (const std::string& note : s.definition.notes)
       out.warnings.push_back({"contact_note", note, 1});
     Work w{pair_of(s.definition),
