@@ -420,6 +420,12 @@ TEST_CASE("joint mechanics: degrees converted by motion type, as OpenSim's Custo
         write("rot.sto", "x\ninDegrees=yes\nendheader\ntime\tknee_rot_r\n0\t0.1\n1\t0.1\n"));
     const auto q = os::coordinates_at(c, t, os::match_motion(c, t), 0);
     CHECK(q[std::size_t(c.coordinate("knee_rot_r"))] == 0.1);  // stays as written
+    os::JointMechanicsOptions o;
+    o.target_side = false;
+    bool warned = false;
+    for (const auto& w : os::joint_mechanics(c, t, o).warnings)
+      warned |= w.code == "coupled_not_converted" && w.message.find("knee_rot_r") != std::string::npos;
+    CHECK(warned);
   }
   // knee_flex_r also drives a translation through a spline: still rotational (its linear rotation
   // axis decides), so converted; the last axis naming it no longer decides.

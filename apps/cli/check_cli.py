@@ -164,7 +164,8 @@ rc, out, err = run_split("--translate", "0", "1mm", "0", "--strict")
 check("clean input: no warning, --strict exits 0", rc == 0 and "warning" not in out + err, f"rc {rc}\n{out}{err}")
 for name, args, code, expect, lens in [
         ("--translate 0 1 0 with --units m", ["--translate", "0", "1", "0"], "argument_units", "--translate 1 is read as 1 m", True),
-        ("--E 10 (Pa)", ["--E", "10", "--translate", "0", "1mm", "0"], "argument_units", "--E 10 is read as 10 Pa", True),
+        ("--casting-E 10 (Pa)", ["--casting-E", "10", "--translate", "0", "1mm", "0"], "argument_units",
+         "--casting-E 10 is read as 10 Pa", True),
         ("--thickness 3 (m)", ["--thickness", "3", "--max-proximity", "20mm", "--translate", "0", "1mm", "0"],
          "argument_units", "--thickness 3 is read as 3 m", False),
         ("metre files read as --units mm", ["--units", "mm", "--translate", "0", "0.001", "0"], "mesh_units",

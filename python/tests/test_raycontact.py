@@ -168,7 +168,7 @@ def test_bad_input_raises_with_the_message(knee, tmp_path):
     with pytest.raises(rc.Error, match="vertex 5 has a non-finite"):
         rc.ContactPair(rc.Mesh(v, tibia.faces), femur)
     with pytest.raises(rc.Error, match="references vertex"):
-        rc.Mesh(v[:10], tibia.faces)
+        rc.Mesh(tibia.vertices[:10], tibia.faces)
     with pytest.raises(rc.Error, match=r"expected a \(4, 4\) array"):
         pair.evaluate(np.eye(3))
     with pytest.raises(rc.Error, match="not orthonormal"):

@@ -74,6 +74,9 @@ def main():
         env = dict(os.environ)
         env["PYTHONPATH"] = os.path.join(build, "python") + os.pathsep + env.get("PYTHONPATH", "")
         env["MPLBACKEND"] = "Agg"
+        # `python3` in a block is this interpreter's (Debian's, with the module's numpy and
+        # matplotlib), not a pyenv or conda one first on PATH.
+        env["PATH"] = os.path.dirname(sys.executable) + os.pathsep + env.get("PATH", "")
         t0 = time.time()
         if lang == "cpp":
             src = os.path.join(work, "example.cpp")

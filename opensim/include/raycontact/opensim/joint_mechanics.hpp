@@ -214,6 +214,7 @@ struct JointMechanics {
   std::vector<ContactSeries> contacts;
   bool target_side = true;
   /// Counted warnings (codes: coordinates_defaulted, columns_unmatched, in_degrees_missing,
+  /// coupled_not_converted,
   /// coordinate_range, thickness notes as contact_note, and per contact the evaluations' own
   /// codes aggregated over the frames: beyond_thickness, log_extrapolated, normals_flipped,
   /// mesh_units, layer_units, window_units).
@@ -253,6 +254,19 @@ inline JointMechanics joint_mechanics(
                                 " columns match no coordinate of the model (not used): " +
                                 listed(mc.unmatched),
                             mc.unmatched.size()});
+  if (motion.in_degrees) {  // OpenSim converts rotational coordinates only: coupled ones stay
+    std::vector<std::string> coupled;
+    for (std::size_t c = 0; c < m.coordinates.size(); ++c)
+      if (mc.column[c] != Table::npos && m.coordinates[c].motion == MotionType::coupled)
+        coupled.push_back(m.coordinates[c].name);
+    if (!coupled.empty())
+      out.warnings.push_back(
+          {"coupled_not_converted",
+           motion.path + ": inDegrees=yes, but " + std::to_string(coupled.size()) +
+               " coordinates are coupled (driven through a spline or scaled function), which "
+               "OpenSim does not convert: used as written: " + listed(coupled),
+           coupled.size()});
+  }
   if (!motion.in_degrees_given) {
     double largest = 0;  // rotational values: above 2 pi they are degrees whatever the header says
     for (std::size_t c = 0; c < m.coordinates.size(); ++c)
