@@ -53,7 +53,7 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
   if (cache && cache->previous_face.size() != n) cache->previous_face.assign(n, -1);
   const detail::FaceKernelParams<T> k = detail::face_kernel_params(pair);
   const auto tree = pair.target_tree.view();
-  enum : char { beyond = 1, extrapolated = 2, seeded = 4, degenerate = 8 };
+  enum : char { beyond = 1, extrapolated = 2, seeded = 4, degenerate = 8, facing_away = 16 };
   std::vector<char> flags(n);
   std::mutex stats_mutex;
   for_each_range(policy.derived(), n, [&](std::size_t begin, std::size_t end) {
@@ -89,8 +89,11 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
         fields.pressure[f] = r.pressure;
         fields.thickness[f] = r.thickness;
         fields.target_face[f] = r.target_face;
+        // Plausibility only (normals_flipped): the ray's direction is the placed casting normal.
+        const bool away = r.target_face >= 0 &&
+                          dot(rays[i].dir, pair.target.normals()[std::size_t(r.target_face)]) > T(0);
         flags[f] = char((r.beyond_thickness ? beyond : 0) | (r.extrapolated ? extrapolated : 0) |
-                        (r.seeded ? seeded : 0));
+                        (r.seeded ? seeded : 0) | (away ? facing_away : 0));
         if (cache) cache->previous_face[f] = r.target_face;
       }
     }
@@ -109,18 +112,14 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
   std::vector<Acc> acc(std::size_t(nreg) + 1);  // regions, then the total
   Acc& total = acc[std::size_t(nreg)];
   const Vec3<SumScalar> mp = cast<SumScalar>(pair.config.moment_point);
-  std::size_t facing_away = 0;
+  std::size_t faces_away = 0;
   for (std::size_t f = 0; f < n; ++f) {
     if (flags[f] & degenerate) {
       total.add_degenerate();
       continue;
     }
-    const std::int32_t hit_face = fields.target_face[f];
-    total.add_face(hit_face >= 0, (flags[f] & seeded) != 0);
-    if (hit_face >= 0 &&
-        dot(rows.vector(pair.casting.normals()[f]), pair.target.normals()[std::size_t(hit_face)]) >
-            T(0))
-      ++facing_away;  // plausibility only (normals_flipped): no result depends on it
+    total.add_face(fields.target_face[f] >= 0, (flags[f] & seeded) != 0);
+    faces_away += (flags[f] & facing_away) != 0;
     const T p = fields.pressure[f];
     if (!(p > T(0))) continue;
     const Vec3<SumScalar> c = cast<SumScalar>(rows.point(pair.casting.centroids()[f]));
@@ -136,7 +135,7 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
   total.report_counters(report);
   for (std::int32_t i = 0; i < nreg; ++i)
     report.regions.push_back(acc[std::size_t(i)].template summary<T>());
-  report.faces_facing_away = facing_away;
+  report.faces_facing_away = faces_away;
   finish_report_warnings(pair.warnings, report);
   return report;
 }
