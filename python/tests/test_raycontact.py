@@ -5,6 +5,7 @@ import math
 import os
 import re
 import subprocess
+import sys
 import threading
 import time
 
@@ -374,3 +375,31 @@ def test_mesh_refuses_nan_and_fractional_indices_and_reads_paths(knee, tmp_path)
     assert m.face_count == knee[0].face_count
     rc.write_vtp(tmp_path / "m.vtp", m)
     assert (tmp_path / "m.vtp").exists()
+
+
+def test_joint_mechanics_warnings_are_records_and_strict_raises(tmp_path):
+    model = os.path.join(KNEE, "lenhart2015.osim")
+    sto = tmp_path / "no_header.sto"  # no inDegrees line, a typo in a column name
+    sto.write_text("x\nendheader\ntime\tknee_flex_r\tknee_flx_r\n0\t30\t0\n0.1\t31\t0\n")
+    with pytest.warns(rc.PlausibilityWarning, match="in_degrees_missing"):
+        jm = rc.joint_mechanics(model, sto, contacts=["tf_contact"], target_side=False)  # a Path
+    codes = [w.code for w in jm["warnings"]]
+    assert "in_degrees_missing" in codes and "columns_unmatched" in codes
+    with pytest.raises(rc.PlausibilityError, match="columns_unmatched"):
+        rc.joint_mechanics(model, sto, contacts=["tf_contact"], target_side=False, strict=True)
+    with pytest.raises(rc.Error, match="thickness_rule"):
+        rc.joint_mechanics(model, sto, thickness_rule="jm")
+
+
+def test_setup_names_the_interpreter_when_pybind11_is_missing(tmp_path):
+    # A pybind11 that cannot be imported (as in a pyenv or conda python3 without it): one message,
+    # naming the interpreter and the two ways out, not a traceback.
+    fake = tmp_path / "pybind11"
+    fake.mkdir()
+    (fake / "__init__.py").write_text("raise ImportError('simulated: no pybind11 here')\n")
+    setup = os.path.join(os.path.dirname(__file__), "..", "setup.py")
+    p = subprocess.run([sys.executable, setup, "--name"], capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=str(tmp_path)), cwd=os.path.dirname(setup))
+    assert p.returncode != 0
+    assert "needs pybind11 in the interpreter that runs pip" in p.stderr
+    assert sys.executable in p.stderr and "Traceback" not in p.stderr
