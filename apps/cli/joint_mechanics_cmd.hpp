@@ -15,6 +15,8 @@
 #include <raycontact/mesh/vtp.hpp>
 #include <raycontact/opensim.hpp>
 
+#include "warnings_output.hpp"
+
 namespace cli_jm {
 
 namespace os = raycontact::opensim;
@@ -129,15 +131,7 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     std::printf("wrote %s/joint_mechanics.sto and .csv%s; %.3f s for the frames, %.3f s in all\n",
                 out.c_str(), vtp ? ", vtp/ and joint_mechanics.pvd" : "", jm.seconds, total);
   }
-  // Warnings on stderr, one line each with its code; --strict: any of them is exit status 3.
-  for (const raycontact::Warning& w : jm.warnings)
-    std::fprintf(stderr, "raycontact: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
-  if (strict && !jm.warnings.empty()) {
-    std::fprintf(stderr, "raycontact: --strict: %zu warning%s, exit status 3\n",
-                 jm.warnings.size(), jm.warnings.size() == 1 ? "" : "s");
-    return 3;
-  }
-  return 0;
+  return raycontact::cli::report_warnings(jm.warnings, strict);
 }
 
 }  // namespace cli_jm

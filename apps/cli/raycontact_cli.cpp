@@ -27,6 +27,7 @@
 
 #include "../common/knee_joint.hpp"
 #include "pose_input.hpp"
+#include "warnings_output.hpp"
 
 #if defined(RAYCONTACT_HAVE_OPENSIM)
 #include "joint_mechanics_cmd.hpp"
@@ -353,18 +354,6 @@ void print_contact(const ContactOptions& o, const ContactRun& r) {
   for (const auto& n : r.notes) std::printf("note              %s\n", n.c_str());
 }
 
-/// Warnings go to stderr (the results stay on stdout), one line each with the code a script can
-/// match; with --strict any warning makes the exit status 3 (the results are still printed).
-int report_warnings(const std::vector<Warning>& warnings, bool strict) {
-  for (const Warning& w : warnings)
-    std::fprintf(stderr, "raycontact: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
-  if (strict && !warnings.empty()) {
-    std::fprintf(stderr, "raycontact: --strict: %zu warning%s, exit status 3\n", warnings.size(),
-                 warnings.size() == 1 ? "" : "s");
-    return 3;
-  }
-  return 0;
-}
 
 ContactOptions parse_contact(Args& a) {
   ContactOptions o;
@@ -509,7 +498,7 @@ int cmd_contact(Args& a) {
       : o.tree == "aabb" ? run_contact<Aabb<double>>(o, std::move(casting), std::move(target))
                          : run_contact<WideTree<double>>(o, std::move(casting), std::move(target));
   print_contact(o, r);
-  return report_warnings(r.warnings, o.strict);
+  return cli::report_warnings(r.warnings, o.strict);
 }
 
 // ---------------------------------------------------------------- mesh-info

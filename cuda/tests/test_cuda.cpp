@@ -247,6 +247,39 @@ TEST_CASE("cuda: bad input is rejected at the host boundary") {
   Pose<double> bad = Pose<double>::Identity();
   bad.translation().x() = std::nan("");
   CHECK(test::error_of([&] { (void)cuda::evaluate(policy, dev, bad); }).find("NaN") != std::string::npos);
+  Pose<double> mirror = Pose<double>::Identity();
+  mirror.matrix()(2, 2) = -1;  // det -1: refused as on the CPU
+  CHECK(test::error_of([&] { (void)cuda::evaluate(policy, dev, mirror); }).find("mirror") !=
+        std::string::npos);
+  CHECK(test::error_of([&] {
+          (void)cuda::evaluate_batch(policy, dev, std::vector<Pose<double>>{mirror});
+        }).find("mirror") != std::string::npos);
+}
+
+TEST_CASE("cuda: reports carry the same plausibility warnings as the CPU's") {
+  REQUIRE_GPU();
+  REQUIRE_KNEE();
+  const auto tibia = read_mesh<double>(test::knee_dir() + "/lenhart2015-R-tibia-cartilage.stl");
+  const auto femur = read_mesh<double>(test::knee_dir() + "/lenhart2015-R-femur-cartilage.stl");
+  Layer<double> thick;
+  thick.thickness = 3;  // 3 m: layer_units
+  Pose<double> deep = Pose<double>::Identity();
+  deep.translate(Eigen::Vector3d(0, 0.008, 0));  // beyond the 3 mm + 3 mm of cartilage
+  for (const Layer<double>& casting : {Layer<double>{}, thick}) {
+    const auto pair = make_contact_pair(seq, tibia, femur, casting, Layer<double>{});
+    cuda::DevicePair<double> dev(cuda::device, pair);
+    ContactFields<double> f;
+    const ContactReport<double> cpu = evaluate(seq, pair, deep, f);
+    const ContactReport<double> gpu = cuda::evaluate(cuda::device, dev, deep);
+    std::vector<std::string> a, b;
+    for (const Warning& w : cpu.warnings)
+      if (w.code != "normals_flipped") a.push_back(w.code);  // codes: counts may differ by a face at d = h
+    for (const Warning& w : gpu.warnings) b.push_back(w.code);
+    CHECK(a == b);
+    CHECK(has_warning(gpu.warnings, "beyond_thickness") == (casting.thickness < 1));
+    CHECK(has_warning(gpu.warnings, "layer_units") == (casting.thickness > 1));
+    CHECK(gpu.faces_facing_away == 0);  // counted on the CPU only
+  }
 }
 
 int main(int argc, char** argv) {
