@@ -168,6 +168,8 @@ for name, args, code, expect, lens in [
          "--casting-E 10 is read as 10 Pa", True),
         ("--thickness 3 (m)", ["--thickness", "3", "--max-proximity", "20mm", "--translate", "0", "1mm", "0"],
          "argument_units", "--thickness 3 is read as 3 m", False),
+        ("--regions plane:1,0,0,... (1 m)", ["--regions", "plane:1,0,0,0,0,1", "--translate", "0", "1mm", "0"],
+         "argument_units", "--regions 1 is read as 1 m", True),
         ("metre files read as --units mm", ["--units", "mm", "--translate", "0", "0.001", "0"], "mesh_units",
          "metres scaled as millimetres", True),
         ("deep overlap", ["--translate", "0", "8mm", "0"], "beyond_thickness", "deeper than the layer thickness", True)]:

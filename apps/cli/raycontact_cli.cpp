@@ -193,6 +193,22 @@ struct ContactRun {
   std::vector<std::string> notes;  // facts, not doubts (no contact): never fail --strict
 };
 
+/// A length argument: without a unit suffix it is in `units`; with --units m a value above 0.5 is
+/// most likely millimetres, warned (argument_units) on every length argument.
+double length_argument(const std::string& name, const std::string& text, double units,
+                       std::vector<Warning>& warnings) {
+  const double v = parse_quantity(name, text, units, true);
+  std::size_t pos = 0;
+  (void)leading_number(name, text, pos);
+  if (pos == text.size() && units == 1.0 && std::abs(v) > 0.5)
+    warnings.push_back({"argument_units",
+                        name + " " + text + " is read as " + text +
+                            " m (no unit suffix, --units m): a joint's lengths are millimetres; "
+                            "write " + text + "mm if that was meant",
+                        1});
+  return v;
+}
+
 /// Shared by `contact` and `demo`: read, build, (thickness), evaluate, write VTP.
 template <class TreeKind>
 ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
@@ -221,7 +237,7 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
     std::stringstream ss(o.regions.substr(6));
     std::string item;
     while (std::getline(ss, item, ','))  // point: lengths in --units (or suffixed); normal: numbers
-      v.push_back(v.size() < 3 ? parse_quantity("--regions", item, o.units, true)
+      v.push_back(v.size() < 3 ? length_argument("--regions", item, o.units, run.warnings)
                                : parse_number("--regions", item));
     if (v.size() != 6) throw UsageError("--regions plane: needs 6 comma-separated numbers");
     face_data.casting_region =
@@ -244,10 +260,10 @@ ContactRun run_contact(const ContactOptions& o, TriangleMesh<double> casting,
   run.report = evaluate(policy, pair, o.pose, run.fields);
   run.eval_ms = ms_since(t0);
   run.casting_faces = pair.casting.face_count();
-  run.warnings = o.warnings;
+  run.warnings.insert(run.warnings.begin(), o.warnings.begin(), o.warnings.end());
   // The library's checks (contact/plausibility.hpp): sizes, layers, window, flipped normals,
   // depth beyond thickness. A unit already flagged on its argument is not flagged again.
-  const bool argument_units = has_warning(o.warnings, "argument_units");
+  const bool argument_units = has_warning(run.warnings, "argument_units");
   for (const Warning& w : run.report.warnings)
     if (!(argument_units && (w.code == "layer_units" || w.code == "window_units")))
       run.warnings.push_back(w);
@@ -369,20 +385,8 @@ ContactOptions parse_contact(Args& a) {
   o.target_bone = a.value("--target-bone").value_or("");
   o.vtp = a.value("--vtp").value_or("");
   o.regions = a.value("--regions").value_or("");
-  // A length without a unit suffix is in --units; with --units m a value above 0.5 is most
-  // likely millimetres: warned on every length argument (argument_units).
   auto length = [&](const std::string& name, const std::string& text) {
-    const double v = parse_quantity(name, text, o.units, true);
-    std::size_t pos = 0;
-    (void)leading_number(name, text, pos);
-    if (pos == text.size() && o.units == 1.0 && std::abs(v) > 0.5)
-      o.warnings.push_back(
-          {"argument_units",
-           name + " " + text + " is read as " + text +
-               " m (no unit suffix, --units m): a joint's lengths are millimetres; write " + text +
-               "mm if that was meant",
-           1});
-    return v;
+    return length_argument(name, text, o.units, o.warnings);
   };
   auto len = [&](const char* name, double& out) {
     if (auto v = a.value(name)) out = length(name, *v);
