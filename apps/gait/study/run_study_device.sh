@@ -7,6 +7,7 @@
 # tables and curves compared column
 # by column with the CPU's; the first 8 on one core; the GPU benchmark.
 # thousand: the 1,000-variant study (gpu1000.toml) on the GPU in one batch.
+# SKIP_TESTS=1 / SKIP_BENCH=1 leave out the GPU tests / the benchmark (when the same call ran them).
 set -uo pipefail
 B=${1:-build-cuda}
 O=${2:-${OUT:-out}}
@@ -28,9 +29,11 @@ if [ "$MODE" = thousand ]; then
 fi
 { nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv; nproc; lscpu | grep "Model name"; } > "$O/machine.txt" 2>&1
 cat "$O/machine.txt"
-echo "== GPU tests (stiffness and contact)"
-timeout 150 "$B/cuda/raycontact_cuda_tests" > "$O/cuda_tests.txt" 2>&1; echo "cuda tests exit $?"
-grep -E "test cases|assertions|FAILED|ERROR|stiffness" "$O/cuda_tests.txt" | head -20
+if [ -z "${SKIP_TESTS:-}" ]; then  # SKIP_TESTS=1: the caller ran them (one device call, less time)
+  echo "== GPU tests (stiffness and contact)"
+  timeout 150 "$B/cuda/raycontact_cuda_tests" > "$O/cuda_tests.txt" 2>&1; echo "cuda tests exit $?"
+  grep -E "test cases|assertions|FAILED|ERROR|stiffness" "$O/cuda_tests.txt" | head -20
+fi
 rm -rf $S; mkdir -p $S
 "$G" study plan apps/gait/study/gpu1000.toml --out $S/ref > /dev/null || exit 1
 for d in b1 b8 b64 b64again cpu cpu1; do cp -r $S/ref $S/$d; done
@@ -75,6 +78,8 @@ print("one core vs all cores identical (8 variants):", all(c1[k] == cpu[k] for k
 PY
 cat "$O/compare.txt"
 cp $S/b64/table.csv "$O/table_b64.csv"; cp $S/cpu/table.csv "$O/table_cpu64.csv"
-echo "== GPU benchmark"
-timeout 150 "$B/cuda/raycontact_bench_cuda" "$O" > "$O/bench.txt" 2>&1; echo "bench exit $?"
-cat "$O/bench.txt"
+if [ -z "${SKIP_BENCH:-}" ]; then  # SKIP_BENCH=1: no timings this call
+  echo "== GPU benchmark"
+  timeout 150 "$B/cuda/raycontact_bench_cuda" "$O" > "$O/bench.txt" 2>&1; echo "bench exit $?"
+  cat "$O/bench.txt"
+fi
