@@ -2,12 +2,12 @@
 # the install has the CUDA component, that find_package(raycontact COMPONENTS cuda) links it.
 cmake_minimum_required(VERSION 3.20)
 project(raycontact_consumer LANGUAGES CXX)
-find_package(raycontact 0.12 REQUIRED OPTIONAL_COMPONENTS cuda)
+find_package(raycontact 0.13 REQUIRED OPTIONAL_COMPONENTS cuda)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE raycontact::raycontact)
 if(raycontact_cuda_FOUND)
   # Host-only header: a plain C++ program links the GPU back end without compiling CUDA.
-  find_package(raycontact 0.12 REQUIRED COMPONENTS cuda)
+  find_package(raycontact 0.13 REQUIRED COMPONENTS cuda)
   add_executable(consumer_cuda main_cuda.cpp)
   target_link_libraries(consumer_cuda PRIVATE raycontact::cuda)
 endif()
