@@ -232,14 +232,20 @@ TEST_CASE("activation QP: equals a brute-force search over active sets on small 
     seed = seed * 6364136223846793005ull + 1442695040888963407ull;
     return double(seed >> 11) / double(1ull << 53) * 2 - 1;
   };
-  for (int trial = 0; trial < 40; ++trial) {
+  // Trials 0-39 with unit weights (the gait program's cost), 40-79 with per-muscle weights in
+  // [0.05, 1] (COMAK's volume-weighted cost has this form).
+  for (int trial = 0; trial < 80; ++trial) {
     const int rows = 1 + trial % 3, n = 3 + trial % 4;
     Eigen::MatrixXd A(rows, n);
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < n; ++c) A(r, c) = 60 * rnd();
     Eigen::VectorXd tau(rows), R = Eigen::VectorXd::Constant(rows, 10.0);
     for (int r = 0; r < rows; ++r) tau[r] = 80 * rnd();
-    const ActivationSolution so = solve_activations(A, tau, R, lo, hi);
+    Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
+    if (trial >= 40)
+      for (int c = 0; c < n; ++c) w[c] = 0.05 + 0.95 * (0.5 + 0.5 * rnd());
+    const ActivationSolution so =
+        trial >= 40 ? solve_activations(A, tau, R, lo, hi, {}, w) : solve_activations(A, tau, R, lo, hi);
     CHECK(so.residual < 1e-8);
     double best = 1e300;
     Eigen::VectorXd best_a;
@@ -248,7 +254,7 @@ TEST_CASE("activation QP: equals a brute-force search over active sets on small 
     for (int code = 0; code < combos; ++code) {
       std::vector<int> state;
       for (int k = 0, c = code; k < n; ++k, c /= 3) state.push_back(c % 3);
-      // Unknowns: free activations and the reserves; minimize |a_F|^2 + |r|^2 subject to
+      // Unknowns: free activations and the reserves; minimize sum w a_F^2 + |r|^2 subject to
       // A_F a_F + R r = tau - A_B a_B (a Lagrange system).
       std::vector<int> fr;
       Eigen::VectorXd a = Eigen::VectorXd::Zero(n), rhs = tau;
@@ -263,6 +269,7 @@ TEST_CASE("activation QP: equals a brute-force search over active sets on small 
       Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(nv + rows, nv + rows);
       Eigen::VectorXd b = Eigen::VectorXd::Zero(nv + rows);
       kkt.topLeftCorner(nv, nv).setIdentity();
+      for (int i = 0; i < nf; ++i) kkt(i, i) = w[fr[std::size_t(i)]];
       for (int i = 0; i < nf; ++i) kkt.block(nv, i, rows, 1) = A.col(fr[std::size_t(i)]);
       kkt.block(nv, nf, rows, rows) = R.asDiagonal();
       kkt.topRightCorner(nv, rows) = kkt.bottomLeftCorner(rows, nv).transpose();
@@ -274,10 +281,11 @@ TEST_CASE("activation QP: equals a brute-force search over active sets on small 
         ok = ok && x[i] >= lo - 1e-12 && x[i] <= hi + 1e-12;
       }
       if (!ok) continue;
-      const double cost = a.squaredNorm() + x.segment(nf, rows).squaredNorm();
+      const double cost = a.cwiseAbs2().dot(w) + x.segment(nf, rows).squaredNorm();
       if (cost < best) best = cost, best_a = a;
     }
-    const double cost = so.a.squaredNorm() + so.r.squaredNorm();
+    CAPTURE(trial);
+    const double cost = so.a.cwiseAbs2().dot(w) + so.r.squaredNorm();
     CHECK(cost == doctest::Approx(best).epsilon(1e-9));
     CHECK((so.a - best_a).cwiseAbs().maxCoeff() < 1e-7);
   }
