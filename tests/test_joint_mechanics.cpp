@@ -404,17 +404,26 @@ TEST_CASE("joint mechanics: degrees converted by motion type, as OpenSim's Custo
   };
   CHECK(motion(m, "knee_flex_r") == os::MotionType::rotational);  // LinearFunction slope -1
   CHECK(motion(m, "knee_tx_r") == os::MotionType::translational);
-  const std::string knee = "<CustomJoint name=\"knee_r\">";
-  // knee_rot_r through a spline only: coupled, so inDegrees does not convert it.
-  {
+  // The Lenhart model's text with the knee_r axis that names `coordinate` driven by `coordinate_as`
+  // through `function` instead of its LinearFunction (slope 1).
+  auto knee_axis = [](const std::string& coordinate, const std::string& coordinate_as,
+                      const std::string& function) {
     std::string x = model_text();
-    const std::size_t at = x.find("<coordinates>knee_rot_r</coordinates>", x.find(knee));
+    const std::string tag = "<coordinates>" + coordinate + "</coordinates>";
+    const std::size_t at = x.find(tag, x.find("<CustomJoint name=\"knee_r\">"));
+    REQUIRE(at != std::string::npos);
+    x.replace(at, tag.size(), "<coordinates>" + coordinate_as + "</coordinates>");
     const std::string lin = "<LinearFunction name=\"function\">\n\t\t\t\t\t\t\t\t<coefficients> 1 0</coefficients>\n\t\t\t\t\t\t\t</LinearFunction>";
     const std::size_t f = x.find(lin, at);
     REQUIRE(f != std::string::npos);
-    x.replace(f, lin.size(),
-              "<SimmSpline name=\"function\"><x> -1 0 1</x><y> -1 0 1</y></SimmSpline>");
-    const os::Model c = os::read_model(write("coupled.osim", x));
+    x.replace(f, lin.size(), function);
+    return x;
+  };
+  // knee_rot_r through a spline only: coupled, so inDegrees does not convert it.
+  {
+    const os::Model c = os::read_model(write(
+        "coupled.osim", knee_axis("knee_rot_r", "knee_rot_r",
+                                  "<SimmSpline name=\"function\"><x> -1 0 1</x><y> -1 0 1</y></SimmSpline>")));
     CHECK(motion(c, "knee_rot_r") == os::MotionType::coupled);
     const os::Table t = os::read_table(
         write("rot.sto", "x\ninDegrees=yes\nendheader\ntime\tknee_rot_r\n0\t0.1\n1\t0.1\n"));
@@ -430,19 +439,12 @@ TEST_CASE("joint mechanics: degrees converted by motion type, as OpenSim's Custo
   // knee_flex_r also drives a translation through a spline: still rotational (its linear rotation
   // axis decides), so converted; the last axis naming it no longer decides.
   {
-    std::string x = model_text();
-    const std::size_t at = x.find("<coordinates>knee_tx_r</coordinates>", x.find(knee));
-    REQUIRE(at != std::string::npos);
-    x.replace(at, std::string("<coordinates>knee_tx_r</coordinates>").size(),
-              "<coordinates>knee_flex_r</coordinates>");
-    const std::string lin = "<LinearFunction name=\"function\">\n\t\t\t\t\t\t\t\t<coefficients> 1 0</coefficients>\n\t\t\t\t\t\t\t</LinearFunction>";
-    const std::size_t f = x.find(lin, at);
-    REQUIRE(f != std::string::npos);
-    x.replace(f, lin.size(),
-              "<SimmSpline name=\"function\"><x> 0 1 2</x><y> 0 0.001 0.003</y></SimmSpline>");
-    const os::Model c = os::read_model(write("spline_tx.osim", x));
+    const os::Model c = os::read_model(write(
+        "spline_tx.osim",
+        knee_axis("knee_tx_r", "knee_flex_r",
+                  "<SimmSpline name=\"function\"><x> 0 1 2</x><y> 0 0.001 0.003</y></SimmSpline>")));
     CHECK(motion(c, "knee_flex_r") == os::MotionType::rotational);
-    CHECK(c.coordinates[std::size_t(c.coordinate("knee_flex_r"))].rotational);
+    CHECK(c.coordinates[std::size_t(c.coordinate("knee_flex_r"))].rotational());
   }
 }
 

@@ -64,10 +64,7 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   }
   if (!frames.empty()) parse_frames(frames, o);
   o.target_side = !casting_only;
-  if (thickness_rule == "clamp")
-    o.thickness_rule = raycontact::ThicknessRule::clamp;
-  else if (!thickness_rule.empty() && thickness_rule != "jam")
-    throw raycontact::Error("--thickness-rule must be jam or clamp, not '" + thickness_rule + "'");
+  o.thickness_rule = raycontact::thickness_rule_named(thickness_rule, "--thickness-rule");
   std::filesystem::create_directories(out);
   if (vtp) std::filesystem::create_directories(out + "/vtp");
   auto last_print = std::chrono::steady_clock::now();

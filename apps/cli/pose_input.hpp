@@ -11,6 +11,7 @@
 
 #include <raycontact/contact/pose.hpp>
 #include <raycontact/core/error.hpp>
+#include <raycontact/core/warning.hpp>
 
 namespace raycontact::cli {
 
@@ -22,12 +23,8 @@ constexpr double kRotationExact = 1e-9;
 /// rotation written with 3 or more decimals is within it; beyond it the file is refused.
 constexpr double kRotationClose = 5e-3;
 
-inline std::string number_text(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
+/// Measured values in messages, 3 significant digits (the library's short_number).
+inline std::string number_text(double v) { return short_number(v); }
 
 /// Parses the text of a pose file: 16 numbers, a row-major 4x4 casting-to-target transform whose
 /// translation is in `length_scale` units (1 for metres, 1e-3 for millimetres). Refuses (Error

@@ -195,12 +195,17 @@ struct ContactRun {
 
 /// A length argument: without a unit suffix it is in `units`; with --units m a value above 0.5 is
 /// most likely millimetres, warned (argument_units) on every length argument.
+/// True when `text` is a bare number (no unit suffix).
+bool unsuffixed(const std::string& name, const std::string& text) {
+  std::size_t pos = 0;
+  (void)leading_number(name, text, pos);
+  return pos == text.size();
+}
+
 double length_argument(const std::string& name, const std::string& text, double units,
                        std::vector<Warning>& warnings) {
   const double v = parse_quantity(name, text, units, true);
-  std::size_t pos = 0;
-  (void)leading_number(name, text, pos);
-  if (pos == text.size() && units == 1.0 && std::abs(v) > 0.5)
+  if (units == 1.0 && std::abs(v) > 0.5 && unsuffixed(name, text))
     warnings.push_back({"argument_units",
                         name + " " + text + " is read as " + text +
                             " m (no unit suffix, --units m): a joint's lengths are millimetres; "
@@ -395,9 +400,7 @@ ContactOptions parse_contact(Args& a) {
   auto mod = [&](const char* name, double& out) {
     if (auto v = a.value(name)) {
       out = parse_quantity(name, *v, 1.0, false);
-      std::size_t pos = 0;
-      (void)leading_number(name, *v, pos);
-      if (pos == v->size() && std::abs(out) < kLayerModulusMin)
+      if (std::abs(out) < kLayerModulusMin && unsuffixed(name, *v))
         o.warnings.push_back({"argument_units",
                               std::string(name) + " " + *v + " is read as " + *v +
                                   " Pa (no unit suffix): cartilage is 1-50 MPa; write " + *v +

@@ -94,9 +94,7 @@ struct Leg {
     for (std::size_t c = 0; c < model.coordinates.size(); ++c) {
       const std::size_t col = ik.find(model.coordinates[c].name);
       if (col == os::Table::npos) continue;
-      const double v = ik.at(col, t);
-      q[c] =
-          ik.in_degrees && model.coordinates[c].rotational ? v * raycontact::pi<double> / 180 : v;
+      q[c] = model.coordinates[c].from_motion(ik.at(col, t), ik.in_degrees);
     }
     return q;
   }

@@ -170,8 +170,8 @@ class ContactPair:
     thickness_rays = property(lambda self: self._p.thickness_rays)
 
     def _own(self, r: Report) -> List[WarningRecord]:
-        """The report's warnings that the pair has not already issued."""
-        return [w for w in r.warnings if w not in self.warnings]
+        """The report's warnings that the pair has not already issued (the pair's come first)."""
+        return r.warnings[len(self.warnings):]
 
     def evaluate(self, pose, cache: Optional[Cache] = None, *, threads: int = 1,
                  fields: bool = True, strict: Optional[bool] = None) -> Report:

@@ -15,10 +15,7 @@ void bind_opensim(py::module_& m) {
         raycontact::opensim::JointMechanicsOptions o;
         o.contacts = contacts;
         o.first = first, o.last = last, o.step = step, o.target_side = target_side;
-        if (thickness_rule == "clamp")
-          o.thickness_rule = ThicknessRule::clamp;
-        else if (thickness_rule != "jam")
-          throw Error("thickness_rule must be 'jam' or 'clamp', not '" + thickness_rule + "'");
+        o.thickness_rule = thickness_rule_named(thickness_rule, "thickness_rule");
         raycontact::opensim::JointMechanics jm;
         {
           py::gil_scoped_release release;

@@ -10,7 +10,6 @@
 //   log_extrapolated  faces on the log law's linear continuation (d > log_limit h)
 // Refusals (Error) stay where they were: validate() for impossible parameters, check_pose for a
 // pose that is not a proper rotation (mirror, non-orthonormal, NaN).
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,15 +27,6 @@ inline constexpr double kLayerModulusMin = 1e4, kLayerModulusMax = 1e10;
 /// A depth window reaching further than this (m) is most likely millimetres given as metres.
 inline constexpr double kWindowMax = 0.05;
 
-namespace detail {
-inline std::string short_number(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
-}  // namespace detail
-
 /// "layer_units" warnings of one layer (`name`: e.g. "casting layer").
 template <class T>
 void append_layer_warnings(const Layer<T>& l, const std::string& name,
@@ -44,23 +34,23 @@ void append_layer_warnings(const Layer<T>& l, const std::string& name,
   const double h = double(l.thickness), e = double(l.youngs_modulus);
   if (h > kLayerThicknessMax)
     out.push_back({"layer_units",
-                   name + ": thickness " + detail::short_number(h) +
+                   name + ": thickness " + short_number(h) +
                        " m is implausible for cartilage (over 2 cm): millimetres given as "
                        "metres? (3 mm is 0.003)",
                    1});
   else if (h < kLayerThicknessMin)
     out.push_back({"layer_units",
-                   name + ": thickness " + detail::short_number(h) +
+                   name + ": thickness " + short_number(h) +
                        " m is implausible for cartilage (under 0.1 mm)",
                    1});
   if (e < kLayerModulusMin)
     out.push_back({"layer_units",
-                   name + ": Young's modulus " + detail::short_number(e) +
+                   name + ": Young's modulus " + short_number(e) +
                        " Pa is implausible (under 10 kPa): MPa given as Pa? (10 MPa is 10e6)",
                    1});
   else if (e > kLayerModulusMax)
     out.push_back({"layer_units",
-                   name + ": Young's modulus " + detail::short_number(e) +
+                   name + ": Young's modulus " + short_number(e) +
                        " Pa is implausible for a contact layer (over 10 GPa)",
                    1});
 }
@@ -83,7 +73,7 @@ template <class Pair>
     if (over)
       out.push_back({"layer_units",
                      std::string(name) + ": " + std::to_string(over) +
-                         " faces thicker than 2 cm (up to " + detail::short_number(worst) +
+                         " faces thicker than 2 cm (up to " + short_number(worst) +
                          " m): millimetres given as metres?",
                      over});
   }
@@ -91,8 +81,8 @@ template <class Pair>
       std::max(std::abs(double(pair.config.max_proximity)), std::abs(double(pair.config.min_proximity)));
   if (reach > kWindowMax)
     out.push_back({"window_units",
-                   "depth window [" + detail::short_number(double(pair.config.min_proximity)) +
-                       ", " + detail::short_number(double(pair.config.max_proximity)) +
+                   "depth window [" + short_number(double(pair.config.min_proximity)) +
+                       ", " + short_number(double(pair.config.max_proximity)) +
                        "] m reaches beyond 5 cm: millimetres given as metres?",
                    1});
   return out;

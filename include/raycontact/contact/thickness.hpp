@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "../core/error.hpp"
 #include "../execution/policy.hpp"
 #include "../mesh/require_valid.hpp"
 #include "../mesh/triangle_mesh.hpp"
@@ -23,6 +24,15 @@ namespace raycontact {
 ///     limit; a miss and a depth above max_thickness both take min_thickness; a depth below
 ///     min_thickness is raised to it.
 enum class ThicknessRule { clamp, jam };
+
+/// The rule named `name` ("jam" or "clamp"; `who` prefixes the Error for any other): the one
+/// spelling the CLI and Python accept.
+[[nodiscard]] inline ThicknessRule thickness_rule_named(const std::string& name,
+                                                        const std::string& who) {
+  if (name == "jam") return ThicknessRule::jam;
+  if (name == "clamp") return ThicknessRule::clamp;
+  throw Error(who + " must be jam or clamp, not '" + name + "'");
+}
 
 /// How cartilage thickness is measured from the bone (paper Sec. 2.2).
 template <class T>
@@ -52,9 +62,9 @@ ThicknessResult<typename TreeT::Scalar> compute_thickness(
   using T = typename TreeT::Scalar;
   ThicknessResult<T> out;
   const std::size_t n = cartilage.face_count();
-  out.thickness.assign(n, cfg.fallback);
-  std::vector<char> status(n, 0);
   const bool jam = cfg.rule == ThicknessRule::jam;
+  out.thickness.assign(n, jam ? cfg.min_thickness : cfg.fallback);  // what a miss keeps
+  std::vector<char> status(n, 0);
   const auto view = bone_tree.view();
   for_each_range(policy.derived(), n, [&](std::size_t b, std::size_t e) {
     for (std::size_t f = b; f < e; ++f) {
@@ -63,7 +73,6 @@ ThicknessResult<typename TreeT::Scalar> compute_thickness(
                                                             : cfg.max_distance);
       if (!h.valid() || !(cartilage.areas()[f] > T(0))) {
         status[f] = 1;
-        if (jam) out.thickness[f] = cfg.min_thickness;
         continue;
       }
       T t = h.t;

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,14 @@ struct Warning {
   std::string message;  // one line, naming the input and what to check
   std::size_t count = 1;
 };
+
+/// `v` with `digits` significant digits (as %g): how warnings and errors print a measured value.
+[[nodiscard]] inline std::string short_number(double v, int digits = 3) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
 
 /// True when `warnings` holds one with `code`.
 [[nodiscard]] inline bool has_warning(const std::vector<Warning>& warnings,

@@ -44,16 +44,8 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
   d.vertices = mesh.vertex_count();
   d.faces = mesh.face_count();
   std::vector<char> used(mesh.vertex_count(), 0);
-  Vec3<double> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (const auto& v : mesh.vertices()) {
-    if (!is_finite(v)) {
-      ++d.non_finite_vertices;
-      continue;
-    }
-    for (int k = 0; k < 3; ++k)
-      lo[k] = std::min(lo[k], double(v[k])), hi[k] = std::max(hi[k], double(v[k]));
-  }
-  if (d.vertices > d.non_finite_vertices) d.bbox_diagonal = norm(hi - lo);
+  for (const auto& v : mesh.vertices()) d.non_finite_vertices += is_finite(v) ? 0 : 1;
+  d.bbox_diagonal = bbox_diagonal(mesh);
   struct EdgeUse {
     std::uint32_t count = 0;
     std::int32_t forward = 0;
@@ -138,7 +130,7 @@ MeshDiagnostics diagnose(const TriangleMesh<T>& mesh) {
   }
   d.density_per_mm2 = d.area > 0 ? double(d.faces) / (d.area * 1e6) : 0;
   if (d.faces == 0) d.warnings.push_back("mesh has no faces");
-  if (auto w = mesh_unit_warning(mesh, "mesh")) d.warnings.push_back(w->message);
+  if (auto w = mesh_unit_warning(d.bbox_diagonal, "mesh")) d.warnings.push_back(w->message);
   if (d.non_finite_vertices)
     d.warnings.push_back(std::to_string(d.non_finite_vertices) +
                          " vertices have NaN/Inf coordinates");

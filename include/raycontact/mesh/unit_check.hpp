@@ -19,7 +19,7 @@ inline constexpr double kMeshDiagonalMax = 1.0;
 /// Bounding-box diagonal of the finite vertices (0 for none).
 template <class T>
 [[nodiscard]] double bbox_diagonal(const TriangleMesh<T>& mesh) {
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  Vec3<double> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   bool any = false;
   for (const auto& v : mesh.vertices()) {
     if (!is_finite(v)) continue;
@@ -27,18 +27,14 @@ template <class T>
     for (int k = 0; k < 3; ++k)
       lo[k] = std::min(lo[k], double(v[k])), hi[k] = std::max(hi[k], double(v[k]));
   }
-  if (!any) return 0;
-  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  return any ? norm(hi - lo) : 0.0;
 }
 
 /// Warning "mesh_units" when `mesh` (taken as metres) is too large or too small for a joint,
 /// with the unit it most likely was in: a diagonal of 1-1000 "m" is a millimetre file read as
 /// metres; one of 1e-6-1e-3 m is a metre file scaled as millimetres (ReadOptions{1e-3}).
-template <class T>
-[[nodiscard]] std::optional<Warning> mesh_unit_warning(const TriangleMesh<T>& mesh,
-                                                       const std::string& name) {
-  const double d = bbox_diagonal(mesh);
+/// The same from a diagonal already measured (bbox_diagonal, MeshDiagnostics::bbox_diagonal).
+[[nodiscard]] inline std::optional<Warning> mesh_unit_warning(double d, const std::string& name) {
   if (d == 0 || (d >= kMeshDiagonalMin && d <= kMeshDiagonalMax)) return std::nullopt;
   std::ostringstream s;
   s.precision(3);
@@ -53,6 +49,12 @@ template <class T>
   else
     s << ": check the file's unit";
   return Warning{"mesh_units", s.str(), 1};
+}
+
+template <class T>
+[[nodiscard]] std::optional<Warning> mesh_unit_warning(const TriangleMesh<T>& mesh,
+                                                       const std::string& name) {
+  return mesh_unit_warning(bbox_diagonal(mesh), name);
 }
 
 }  // namespace raycontact

@@ -25,7 +25,6 @@ struct ContactDefinition {
   /// Per-face thickness (m): the layer's uniform value, or from rays to mesh_back_file when
   /// use_variable_thickness is set, by `thickness_rule` (ThicknessRule in contact/thickness.hpp).
   std::vector<double> casting_thickness, target_thickness;
-  ThicknessRule thickness_rule = ThicknessRule::jam;
   ContactConfig<double> config;    // law, lumped or not, proximity window (m)
   std::vector<std::string> notes;  // counted fallbacks (faces without a bone hit, clamped)
 };
@@ -107,7 +106,6 @@ inline ContactDefinition contact_definition(const Model& m, const std::string& f
   d.target = read_contact_mesh(m, tc, tc.mesh_file);
   d.casting_layer = {cc.elastic_modulus, cc.poissons_ratio, cc.thickness};
   d.target_layer = {tc.elastic_modulus, tc.poissons_ratio, tc.thickness};
-  d.thickness_rule = rule;
   d.casting_thickness = detail::contact_thickness(m, cc, d.casting, rule, d.notes);
   d.target_thickness = detail::contact_thickness(m, tc, d.target, rule, d.notes);
   d.config.law = cf.linear ? PressureLaw::linear : PressureLaw::logarithmic;

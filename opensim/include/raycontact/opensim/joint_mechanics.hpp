@@ -164,7 +164,7 @@ inline std::vector<double> coordinates_at(const Model& m, const Table& t, const 
   for (std::size_t c = 0; c < q.size(); ++c) {
     if (mc.column[c] == Table::npos) continue;
     const double v = t.rows[row][mc.column[c]];
-    q[c] = t.in_degrees && m.coordinates[c].rotational ? v * pi<double> / 180 : v;
+    q[c] = m.coordinates[c].from_motion(v, t.in_degrees);
   }
   return q;
 }
@@ -270,7 +270,7 @@ inline JointMechanics joint_mechanics(
   if (!motion.in_degrees_given) {
     double largest = 0;  // rotational values: above 2 pi they are degrees whatever the header says
     for (std::size_t c = 0; c < m.coordinates.size(); ++c)
-      if (mc.column[c] != Table::npos && m.coordinates[c].rotational)
+      if (mc.column[c] != Table::npos && m.coordinates[c].rotational())
         for (const auto& row : motion.rows) largest = std::max(largest, std::abs(row[mc.column[c]]));
     out.warnings.push_back(
         {"in_degrees_missing",
@@ -379,11 +379,7 @@ inline JointMechanics joint_mechanics(
     if (opt.progress) opt.progress(k + 1, out.row.size());
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto g = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g", v);
-    return std::string(b);
-  };
+  auto g = [](double v) { return short_number(v, 4); };
   for (std::size_t c = 0; c < outside.size(); ++c)
     if (outside[c])
       out.warnings.push_back({"coordinate_range",
@@ -391,7 +387,7 @@ inline JointMechanics joint_mechanics(
                                   std::to_string(outside[c]) + " frames outside its range [" +
                                   g(m.coordinates[c].min) + ", " + g(m.coordinates[c].max) +
                                   "] (largest excess " + g(excess[c]) +
-                                  (m.coordinates[c].rotational ? " rad)" : " m)"),
+                                  (m.coordinates[c].rotational() ? " rad)" : " m)"),
                               outside[c]});
   for (std::size_t i = 0; i < seen.size(); ++i)
     for (const Seen& x : seen[i]) {

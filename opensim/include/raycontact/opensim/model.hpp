@@ -20,6 +20,7 @@
 #include <pugixml.hpp>
 
 #include <raycontact/contact/pose.hpp>
+#include <raycontact/core/constants.hpp>
 #include <raycontact/core/error.hpp>
 #include <raycontact/geometry/rotation.hpp>
 #include <raycontact/wrapping/wrap.hpp>
@@ -74,8 +75,13 @@ struct Coordinate {
   int joint = -1;
   double default_value = 0, min = -1e30, max = 1e30;
   MotionType motion = MotionType::rotational;
-  /// Converted from degrees when a motion says inDegrees=yes: motion == rotational.
-  bool rotational = true;
+  /// Converted from degrees when a motion says inDegrees=yes.
+  [[nodiscard]] bool rotational() const { return motion == MotionType::rotational; }
+  /// A motion file's value in the model's units (rad, m): degrees converted for rotational
+  /// coordinates only, as OpenSim converts by motion type.
+  [[nodiscard]] double from_motion(double v, bool in_degrees) const {
+    return in_degrees && rotational() ? v * pi<double> / 180 : v;
+  }
 };
 
 /// A frame fixed in a body: a body itself (identity) or a PhysicalOffsetFrame.
@@ -429,7 +435,6 @@ inline void read_custom_axes(Model& m, const Reader& rd, const pugi::xml_node& j
         mt = MotionType::coupled;
     }
     m.coordinates[std::size_t(c)].motion = mt;
-    m.coordinates[std::size_t(c)].rotational = mt == MotionType::rotational;
   }
 }
 

@@ -7,7 +7,6 @@
 
 #include <raycontact/contact/contact_pair.hpp>
 #include <raycontact/contact/detail/face_kernel.hpp>
-#include <raycontact/contact/plausibility.hpp>
 #include <raycontact/tree/tree.hpp>
 
 namespace raycontact::cuda::detail {
@@ -38,7 +37,7 @@ HostPairData<T> host_pair_data(const ContactPair<T, TreeKind>& pair, const Tree<
   d.params = ::raycontact::detail::face_kernel_params(pair);
   d.moment_point = pair.config.moment_point;
   d.host_tree = host_tree;
-  d.warnings = pair_warnings(pair);
+  d.warnings = pair.warnings;  // what the CPU evaluate copies too (set by make_contact_pair)
   return d;
 }
 
