@@ -5,6 +5,7 @@
 /// a variant that finishes leaves, and the next batch goes without it. The host threads do each
 /// variant's soft tissue and linear algebra between two batches.
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -41,6 +42,9 @@ class Lockstep {
   }
   [[nodiscard]] long launches() const { return launches_; }
   [[nodiscard]] long jobs() const { return jobs_; }
+  /// Seconds spent inside EvaluateAll (the launches), summed over the batches: the rest of a
+  /// lockstep's time is its variants' host work and the waits for the slowest of them.
+  [[nodiscard]] double evaluate_seconds() const { return evaluate_seconds_; }
 
  private:
   struct Backend : ContactBackend {
@@ -73,12 +77,15 @@ class Lockstep {
     });
     lk.unlock();
     std::exception_ptr err;
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       all_(batch);
     } catch (...) {
       err = std::current_exception();
     }
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     lk.lock();
+    evaluate_seconds_ += dt;
     if (err) error_ = err;
     ++launches_;
     jobs_ += long(batch.size());
@@ -93,6 +100,7 @@ class Lockstep {
   std::vector<ContactRequest> pending_;
   std::size_t active_;
   long generation_ = 0, launches_ = 0, jobs_ = 0;
+  double evaluate_seconds_ = 0;
   std::exception_ptr error_;
 };
 

@@ -211,7 +211,9 @@ int run_lockstep(const Study& s, const std::vector<std::size_t>& which, std::siz
       v.push_back(prepare(s, base, which[k]));
     std::vector<const Model*> models;
     for (const PreparedVariant& p : v) models.push_back(&p.model);
+    const auto t1 = std::chrono::steady_clock::now();
     Lockstep lock(v.size(), make(models));
+    const auto t2 = std::chrono::steady_clock::now();
     std::vector<char> ok(v.size(), 0);
     std::vector<std::thread> threads;
     for (std::size_t k = 0; k < v.size(); ++k)
@@ -222,10 +224,15 @@ int run_lockstep(const Study& s, const std::vector<std::size_t>& which, std::siz
     for (char o : ok) failed += o ? 0 : 1;
     if (launches) *launches += lock.launches();
     if (jobs) *jobs += lock.jobs();
-    if (progress)
-      std::printf("study: variants %zu-%zu in lockstep: %ld evaluation batches, %.2f s\n",
-                  v.front().index, v.back().index, lock.launches(),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (progress) {
+      const auto s_ = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+      std::printf("study: variants %zu-%zu in lockstep: %ld evaluation batches (%ld evaluations), "
+                  "%.2f s: %.2f s preparing the models, %.2f s uploading them, %.2f s in the "
+                  "batches' evaluations\n",
+                  v.front().index, v.back().index, lock.launches(), lock.jobs(),
+                  s_(t0, std::chrono::steady_clock::now()), s_(t0, t1), s_(t1, t2),
+                  lock.evaluate_seconds());
+    }
   }
   return failed;
 }

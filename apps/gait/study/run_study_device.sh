@@ -38,10 +38,10 @@ rm -rf $S; mkdir -p $S
 "$G" study plan apps/gait/study/gpu1000.toml --out $S/ref > /dev/null || exit 1
 for d in b1 b8 b64 b64again cpu cpu1; do cp -r $S/ref $S/$d; done
 echo "== 64 variants: GPU batches 1, 8, 64; host $(nproc) cores"
-t timeout 100 "$G" study run $S/b1 --index 0 --chunk 8 --gpu --batch 1 --quiet
-t timeout 100 "$G" study run $S/b8 --index 0 --chunk 64 --gpu --batch 8 --quiet
-t timeout 100 "$G" study run $S/b64 --index 0 --chunk 64 --gpu --batch 64 --quiet
-t timeout 100 "$G" study run $S/b64again --index 0 --chunk 64 --gpu --batch 64 --quiet
+t timeout 100 "$G" study run $S/b1 --index 0 --chunk 8 --gpu --batch 1
+t timeout 100 "$G" study run $S/b8 --index 0 --chunk 64 --gpu --batch 8
+t timeout 100 "$G" study run $S/b64 --index 0 --chunk 64 --gpu --batch 64
+t timeout 100 "$G" study run $S/b64again --index 0 --chunk 64 --gpu --batch 64
 t timeout 200 "$G" study run $S/cpu --index 0 --chunk 64 --jobs "$(nproc)" --quiet
 echo "== 8 variants on one core"
 t timeout 100 "$G" study run $S/cpu1 --index 0 --chunk 8 --jobs 1 --quiet
