@@ -21,12 +21,23 @@ if(TARGET tomlplusplus::tomlplusplus)
 else()
   message(STATUS "toml++ not found: the gait program is built without studies (raycontact-gait study)")
 endif()
-# Studies on the GPU (raycontact-gait study run --gpu): the CUDA component, where it is built.
-if(TARGET raycontact_cuda)
-  target_link_libraries(raycontact_gait PRIVATE raycontact::cuda)
-  target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_CUDA)
-endif()
 install(TARGETS raycontact_gait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Studies on the GPU (raycontact-gait study run --gpu): a module the program loads when asked
+# (study/gpu_module.hpp), built with the CUDA component by `cmake --build` but not by
+# `--target raycontact_gait`, so the main job never compiles CUDA. Beside the binary in the
+# build tree, in lib/raycontact/ when installed.
+if(TARGET raycontact_cuda AND TARGET tomlplusplus::tomlplusplus)
+  add_library(raycontact_gait_gpu MODULE study/gpu_module.cpp)
+  set_target_properties(raycontact_gait_gpu PROPERTIES PREFIX "lib" OUTPUT_NAME raycontact_gait_gpu
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                        CXX_VISIBILITY_PRESET hidden)
+  target_link_libraries(raycontact_gait_gpu PRIVATE raycontact::raycontact raycontact::cuda
+                        raycontact_warnings)
+  install(TARGETS raycontact_gait_gpu LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/raycontact)
+endif()
+if(TARGET tomlplusplus::tomlplusplus)
+  target_link_libraries(raycontact_gait PRIVATE ${CMAKE_DL_LIBS})  # dlopen of the GPU module
+endif()
 if(RAYCONTACT_BUILD_TESTS)
   # The gait program's own model tests (ligament law, joint transforms, equilibrium, the .osim reader).
   find_package(doctest REQUIRED)

@@ -9,10 +9,8 @@
 
 #include <CLI/CLI.hpp>
 #include <raycontact_support/plot_script.hpp>
+#include "gpu_module.hpp"
 #include "study.hpp"
-#ifdef RAYCONTACT_GAIT_CUDA
-#include "gpu_batch.hpp"
-#endif
 
 namespace gait::study {
 
@@ -121,27 +119,11 @@ inline int study_main(const StudyCommand& c, const std::string& exe) {
       }
       if (gpu || batch > 0) {
         const std::size_t b = batch > 0 ? std::size_t(batch) : 64;
-        const auto t0 = std::chrono::steady_clock::now();
-        long launches = 0, evaluations = 0;
         int failed = 0;
-        if (gpu) {
-#ifdef RAYCONTACT_GAIT_CUDA
-          failed =
-              run_lockstep(s, which, b, make_batch<GpuBatch>(), !quiet, &launches, &evaluations);
-#else
-          throw raycontact::Error("--gpu: this gait was built without the CUDA component");
-#endif
-        } else {
-          failed =
-              run_lockstep(s, which, b, make_batch<HostBatch>(), !quiet, &launches, &evaluations);
-        }
-        if (!quiet)
-          std::printf(
-              "study: %zu variants in lockstep batches of %zu on the %s: %.2f s, %ld "
-              "evaluation batches, %ld variant evaluations (TF + PF each)\n",
-              which.size(), b, gpu ? "GPU" : "host",
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-              launches, evaluations);
+        if (gpu)
+          failed = run_lockstep(s, which, b, make_gpu_batch, !quiet);
+        else
+          failed = run_lockstep(s, which, b, [] { return std::make_unique<HostBatch>(); }, !quiet);
         return failed ? 3 : 0;
       }
       return run_many(s, which, jobs, !quiet) ? 3 : 0;

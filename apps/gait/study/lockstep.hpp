@@ -1,14 +1,17 @@
 #pragma once
-/// Many variants in lockstep: each variant's cycle runs on its own host thread with its own
-/// solver, and every contact evaluation is gathered, so that the evaluations of all running
-/// variants go out together (one call of `EvaluateAll`: one GPU launch, or a loop on the host);
-/// a variant that finishes leaves, and the next batch goes without it. The host threads do each
-/// variant's soft tissue and linear algebra between two batches.
+/// Many variants in lockstep on a batch that stays full: `slots` host threads each run one
+/// variant's cycle at a time with its own solver, and every contact evaluation is gathered, so
+/// that the evaluations of all running variants go out together (one BatchEvaluator::evaluate:
+/// one GPU launch, or a loop on the host). A variant that finishes leaves, and its slot takes the
+/// next unstarted variant from the queue (prepared while the others go on), so a batch waits for
+/// its slowest member only at the study's end, not at the end of every group of `slots`. Each
+/// variant's contact is computed from its own pairs and caches alone, so its results do not
+/// depend on which variants share its batches (the tests compare them byte for byte).
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
-#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -24,99 +27,153 @@ struct ContactRequest {
   ForceState* out;
 };
 
+/// What evaluates a lockstep's batches: the host (HostBatch) or the GPU (GpuBatch). Lockstep
+/// calls it from one thread at a time: add before a variant's first request, remove after its last.
+class BatchEvaluator {
+ public:
+  virtual ~BatchEvaluator() = default;
+  /// Variant `v` joins with its model (kept alive by the caller until remove): its pairs and caches.
+  virtual void add(std::size_t v, const Model& m) = 0;
+  virtual void remove(std::size_t v) = 0;
+  /// Evaluates a batch (sorted by variant): fills each out's tf, pf and stiffness.
+  virtual void evaluate(const std::vector<ContactRequest>& batch) = 0;
+};
+
 class Lockstep {
  public:
-  /// Evaluates a batch (sorted by variant): fills each out's tf, pf and stiffness.
-  using EvaluateAll = std::function<void(const std::vector<ContactRequest>&)>;
+  explicit Lockstep(BatchEvaluator& evaluator) : evaluator_(evaluator) {}
 
-  Lockstep(std::size_t variants, EvaluateAll all) : all_(std::move(all)), active_(variants) {
-    for (std::size_t v = 0; v < variants; ++v) backends_.emplace_back(new Backend(*this, v));
+  /// A running variant's contact backend: join() on construction, leave() when the cycle is done
+  /// (or on destruction, whichever comes first).
+  class Member : public ContactBackend {
+   public:
+    Member(Lockstep& l, std::size_t v, const Model& m) : lock_(l), variant_(v) { lock_.join(v, m); }
+    ~Member() override { leave(); }
+    Member(const Member&) = delete;
+    Member& operator=(const Member&) = delete;
+    void evaluate(const Pose& tibia, const Pose& patella, ForceState& s) override {
+      lock_.request({variant_, tibia, patella, &s});
+    }
+    void leave() {
+      if (!left_) left_ = true, lock_.leave(variant_);
+    }
+
+   private:
+    Lockstep& lock_;
+    std::size_t variant_;
+    bool left_ = false;
+  };
+
+  [[nodiscard]] long launches() const { return launches_; }
+  [[nodiscard]] long jobs() const { return jobs_; }
+  /// Seconds inside BatchEvaluator::evaluate (the launches) and inside add/remove (uploads),
+  /// summed: the rest of a study's time is its variants' host work and their waits.
+  [[nodiscard]] double evaluate_seconds() const { return evaluate_seconds_; }
+  [[nodiscard]] double add_seconds() const { return add_seconds_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
   }
-  /// The backend variant v's solver uses.
-  [[nodiscard]] ContactBackend* backend(std::size_t v) { return backends_[v].get(); }
-  /// Variant v is done (finished or failed): later batches go without it.
-  void leave() {
+
+  void join(std::size_t v, const Model& m) {
+    {
+      std::lock_guard<std::mutex> ev(evaluating_);  // not during a launch
+      const auto t0 = Clock::now();
+      evaluator_.add(v, m);
+      add_seconds_ += since(t0);
+    }
+    std::lock_guard<std::mutex> lk(mu_);
+    ++active_;
+  }
+  void leave(std::size_t v) {
+    {
+      std::lock_guard<std::mutex> ev(evaluating_);
+      const auto t0 = Clock::now();
+      evaluator_.remove(v);
+      add_seconds_ += since(t0);
+    }
     std::unique_lock<std::mutex> lk(mu_);
     --active_;
     if (active_ > 0 && pending_.size() == active_) launch(lk);
   }
-  [[nodiscard]] long launches() const { return launches_; }
-  [[nodiscard]] long jobs() const { return jobs_; }
-  /// Seconds spent inside EvaluateAll (the launches), summed over the batches: the rest of a
-  /// lockstep's time is its variants' host work and the waits for the slowest of them.
-  [[nodiscard]] double evaluate_seconds() const { return evaluate_seconds_; }
 
- private:
-  struct Backend : ContactBackend {
-    Backend(Lockstep& l, std::size_t v) : lock(l), variant(v) {}
-    void evaluate(const Pose& tibia, const Pose& patella, ForceState& s) override {
-      lock.request({variant, tibia, patella, &s});
-    }
-    Lockstep& lock;
-    std::size_t variant;
-  };
-
+  // Waits until the batch holding this request was evaluated: its own flag, not a batch count
+  // (a variant that joins while a batch is in flight queues for the next one).
   void request(const ContactRequest& r) {
     std::unique_lock<std::mutex> lk(mu_);
-    pending_.push_back(r);
-    const long gen = generation_;
+    if (error_) std::rethrow_exception(error_);
+    bool served = false;
+    pending_.push_back({r, &served});
     if (pending_.size() == active_)
       launch(lk);
     else
-      done_.wait(lk, [&] { return generation_ != gen; });
+      done_.wait(lk, [&] { return served; });
     if (error_) std::rethrow_exception(error_);
   }
 
-  // Called with the lock held when every running variant waits; runs the batch unlocked (nobody
-  // else can add to it: they all wait in it), then wakes them.
+  // Called with mu_ held when every running variant waits; runs the batch with mu_ released
+  // (every running variant waits in it; one that joins meanwhile queues for the next batch),
+  // then marks its requests served and wakes them.
   void launch(std::unique_lock<std::mutex>& lk) {
-    std::vector<ContactRequest> batch;
-    batch.swap(pending_);
-    std::sort(batch.begin(), batch.end(), [](const ContactRequest& a, const ContactRequest& b) {
-      return a.variant < b.variant;
+    std::vector<Pending> mine;
+    mine.swap(pending_);
+    std::sort(mine.begin(), mine.end(), [](const Pending& a, const Pending& b) {
+      return a.request.variant < b.request.variant;
     });
+    std::vector<ContactRequest> batch;
+    for (const Pending& p : mine) batch.push_back(p.request);
     lk.unlock();
     std::exception_ptr err;
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      all_(batch);
-    } catch (...) {
-      err = std::current_exception();
+    double dt = 0;
+    {
+      std::lock_guard<std::mutex> ev(evaluating_);
+      const auto t0 = Clock::now();
+      try {
+        evaluator_.evaluate(batch);
+      } catch (...) {
+        err = std::current_exception();
+      }
+      dt = since(t0);
     }
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     lk.lock();
     evaluate_seconds_ += dt;
-    if (err) error_ = err;
+    if (err) error_ = err;  // a lost device: every later request fails with it too
     ++launches_;
     jobs_ += long(batch.size());
-    ++generation_;
+    for (const Pending& p : mine) *p.served = true;
     done_.notify_all();
   }
 
-  EvaluateAll all_;
-  std::vector<std::unique_ptr<Backend>> backends_;
-  std::mutex mu_;
+  BatchEvaluator& evaluator_;
+  std::mutex mu_;          // pending_, active_, the counters
+  std::mutex evaluating_;  // the evaluator: one launch, add or remove at a time
   std::condition_variable done_;
-  std::vector<ContactRequest> pending_;
-  std::size_t active_;
-  long generation_ = 0, launches_ = 0, jobs_ = 0;
-  double evaluate_seconds_ = 0;
+  struct Pending {
+    ContactRequest request;
+    bool* served;  // the requester's flag, set under mu_ when its batch was evaluated
+  };
+  std::vector<Pending> pending_;
+  std::size_t active_ = 0;
+  long launches_ = 0, jobs_ = 0;
+  double evaluate_seconds_ = 0, add_seconds_ = 0;
   std::exception_ptr error_;
 };
 
-/// The host's EvaluateAll: each request on its variant's own pairs and caches, with the per-face
+/// The host's evaluator: each request on its variant's own pairs and caches, with the per-face
 /// fields the solver's Jacobian takes the stiffness from (as without a backend).
-class HostBatch {
+class HostBatch : public BatchEvaluator {
  public:
-  explicit HostBatch(const std::vector<const Model*>& models)
-      : models_(models), tf_(models.size()), pf_(models.size()) {}
-  void operator()(const std::vector<ContactRequest>& batch) {
+  void add(std::size_t v, const Model& m) override { variants_[v] = {&m, {}, {}}; }
+  void remove(std::size_t v) override { variants_.erase(v); }
+  void evaluate(const std::vector<ContactRequest>& batch) override {
     jobs_.clear();
     for (const ContactRequest& r : batch) {
-      const Model& m = *models_[r.variant];
+      Variant& v = variants_.at(r.variant);
       ForceState& s = *r.out;
-      jobs_.push_back({&m.tf_pair, r.tibia, &s.tf_fields, &tf_[r.variant]});
-      jobs_.push_back({&m.pf_pair, r.patella, &s.pf_fields, &pf_[r.variant]});
+      jobs_.push_back({&v.model->tf_pair, r.tibia, &s.tf_fields, &v.tf});
+      jobs_.push_back({&v.model->pf_pair, r.patella, &s.pf_fields, &v.pf});
     }
     const std::vector<raycontact::ContactReport<double>> reports =
         raycontact::evaluate_batch(raycontact::seq, jobs_);  // one host thread per lockstep
@@ -127,18 +184,12 @@ class HostBatch {
   }
 
  private:
-  std::vector<const Model*> models_;
-  std::vector<raycontact::ContactCache> tf_, pf_;
+  struct Variant {
+    const Model* model;
+    raycontact::ContactCache tf, pf;
+  };
+  std::map<std::size_t, Variant> variants_;
   std::vector<raycontact::ContactJob<double>> jobs_;
 };
-
-/// What run_lockstep takes to build a batch's EvaluateAll: a Batch (HostBatch, GpuBatch) made
-/// from the batch's models and shared by the copies std::function makes.
-template <class Batch>
-auto make_batch() {
-  return [](const std::vector<const Model*>& models) {
-    return [b = std::make_shared<Batch>(models)](const std::vector<ContactRequest>& r) { (*b)(r); };
-  };
-}
 
 }  // namespace gait::study

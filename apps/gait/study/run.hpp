@@ -193,47 +193,61 @@ inline int run_many(const Study& s, const std::vector<std::size_t>& which, int j
   return failed;
 }
 
-/// Runs the given variants in lockstep batches of `batch` (lockstep.hpp): a host thread per
-/// variant, every contact evaluation of the batch's running variants gathered into one call of
-/// the EvaluateAll that `make` builds from the batch's models (HostBatch, or GpuBatch). Returns
-/// the number that failed; `launches` and `jobs` receive the batches' evaluation counts.
-template <class MakeEvaluateAll>
-int run_lockstep(const Study& s, const std::vector<std::size_t>& which, std::size_t batch,
-                 MakeEvaluateAll make, bool progress, long* launches = nullptr,
+/// Runs the given variants in lockstep (lockstep.hpp) on `slots` host threads: each slot takes
+/// the next unstarted variant, prepares it, joins the batch, runs its cycle, leaves, and takes
+/// the next, so the batch stays full until the queue is empty. Every contact evaluation of the
+/// running variants goes out in one call of the evaluator `make()` returns (HostBatch, GpuBatch).
+/// Returns the number that failed; `launches` and `jobs` receive the evaluation batches' counts.
+template <class MakeEvaluator>
+int run_lockstep(const Study& s, const std::vector<std::size_t>& which, std::size_t slots,
+                 MakeEvaluator make, bool progress, long* launches = nullptr,
                  long* jobs = nullptr) {
   if (which.empty()) return 0;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   const Base base = make_base(s.manifest);
-  int failed = 0;
-  for (std::size_t b0 = 0; b0 < which.size(); b0 += batch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<PreparedVariant> v;
-    for (std::size_t k = b0; k < std::min(which.size(), b0 + batch); ++k)
-      v.push_back(prepare(s, base, which[k]));
-    std::vector<const Model*> models;
-    for (const PreparedVariant& p : v) models.push_back(&p.model);
-    const auto t1 = std::chrono::steady_clock::now();
-    Lockstep lock(v.size(), make(models));
-    const auto t2 = std::chrono::steady_clock::now();
-    std::vector<char> ok(v.size(), 0);
-    std::vector<std::thread> threads;
-    for (std::size_t k = 0; k < v.size(); ++k)
-      threads.emplace_back([&, k] {
-        ok[k] = run_variant(s, base, v[k], lock.backend(k), [&lock] { lock.leave(); }) ? 1 : 0;
-      });
-    for (auto& t : threads) t.join();
-    for (char o : ok) failed += o ? 0 : 1;
-    if (launches) *launches += lock.launches();
-    if (jobs) *jobs += lock.jobs();
-    if (progress) {
-      const auto s_ = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-      std::printf("study: variants %zu-%zu in lockstep: %ld evaluation batches (%ld evaluations), "
-                  "%.2f s: %.2f s preparing the models, %.2f s uploading them, %.2f s in the "
-                  "batches' evaluations\n",
-                  v.front().index, v.back().index, lock.launches(), lock.jobs(),
-                  s_(t0, std::chrono::steady_clock::now()), s_(t0, t1), s_(t1, t2),
-                  lock.evaluate_seconds());
-    }
-  }
+  const std::unique_ptr<BatchEvaluator> evaluator = make();
+  Lockstep lock(*evaluator);
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> failed{0};
+  std::mutex prep_mu;
+  double prepare_seconds = 0;
+  std::vector<std::thread> threads;
+  const std::size_t n = std::min(std::max<std::size_t>(slots, 1), which.size());
+  for (std::size_t k = 0; k < n; ++k)
+    threads.emplace_back([&] {
+      for (std::size_t q; (q = next++) < which.size();) {
+        const auto p0 = Clock::now();
+        const PreparedVariant v = prepare(s, base, which[q]);
+        {
+          std::lock_guard<std::mutex> g(prep_mu);
+          prepare_seconds += std::chrono::duration<double>(Clock::now() - p0).count();
+        }
+        bool ok = false;
+        if (!v.error.empty()) {
+          ok = run_variant(s, base, v);  // records the error; never joins the batch
+        } else {
+          try {
+            Lockstep::Member m(lock, v.index, v.model);
+            ok = run_variant(s, base, v, &m, [&m] { m.leave(); });
+          } catch (const std::exception& e) {  // the evaluator could not take the variant
+            std::fprintf(stderr, "raycontact-gait study: variant %zu: %s\n", v.index, e.what());
+          }
+        }
+        if (!ok) ++failed;
+      }
+    });
+  for (auto& t : threads) t.join();
+  if (launches) *launches += lock.launches();
+  if (jobs) *jobs += lock.jobs();
+  if (progress)
+    std::printf("study: %zu variants in lockstep on %zu slots: %ld evaluation batches (%ld "
+                "evaluations, %.1f per batch), %.2f s: %.2f s in the batches' evaluations, %.2f s "
+                "adding and removing variants, %.2f s preparing them (summed over the slots)\n",
+                which.size(), n, lock.launches(), lock.jobs(),
+                double(lock.jobs()) / double(std::max(1L, lock.launches())),
+                std::chrono::duration<double>(Clock::now() - t0).count(), lock.evaluate_seconds(),
+                lock.add_seconds(), prepare_seconds);
   return failed;
 }
 

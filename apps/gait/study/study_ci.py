@@ -104,8 +104,36 @@ def local(gait, manifest, work):
     # Lockstep batches (the GPU's machinery, with the host evaluating each batch).
     same_as(gait, manifest, os.path.join(work, "lockstep"), ["--all", "--batch", "4"], a,
             "run --all and lockstep batches of 4 differ")
+    gpu_module(gait, a, work)
     print(f"study_ci.py: local study ok ({n} variants; --all --jobs 2 equals chunks of 3 and lockstep "
           f"batches of 4 byte for byte)")
+
+
+def gpu_module(gait, study, work):
+    """run --gpu loads the GPU study module (apps/gait/study/gpu_module.hpp): a copy of the program
+    without the module beside it says which paths it tried; the build tree's program loads the
+    module where the CUDA component was built (then, without a device, the module's own error)."""
+    alone = os.path.join(work, "alone")
+    shutil.rmtree(alone, ignore_errors=True)
+    os.makedirs(alone)
+    copy = shutil.copy(gait, alone)
+    env = {k: v for k, v in os.environ.items() if k != "RAYCONTACT_GAIT_GPU_MODULE"}
+    p = subprocess.run([copy, "study", "run", study, "--index", "0", "--gpu", "--quiet"],
+                       capture_output=True, text=True, env=env)
+    if p.returncode == 0 or "could not be loaded" not in p.stderr or \
+            os.path.join(alone, "libraycontact_gait_gpu.so") + ": no such file" not in p.stderr:
+        fail(f"--gpu without the module: exit {p.returncode}, {p.stderr!r}")
+    module = os.path.join(os.path.dirname(gait), "libraycontact_gait_gpu.so")
+    if not os.path.exists(module):
+        print("study_ci.py: no GPU module in this build (no CUDA component): --gpu says so")
+        return
+    p = subprocess.run([gait, "study", "run", study, "--index", "0", "--gpu", "--quiet"],
+                       capture_output=True, text=True, env=env)
+    if "could not be loaded" in p.stderr:
+        fail(f"--gpu did not load the built module {module}: {p.stderr!r}")
+    if p.returncode != 0 and "--gpu: " not in p.stderr:
+        fail(f"--gpu with the module failed without the module's device message: {p.stderr!r}")
+    print(f"study_ci.py: --gpu loads {module} ({'ran' if p.returncode == 0 else p.stderr.strip()})")
 
 
 def squeue(job):

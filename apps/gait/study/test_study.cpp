@@ -5,11 +5,13 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "study.hpp"
@@ -274,27 +276,65 @@ TEST_CASE("a variant's run: atomic, bit-identical alone and in a chunk, statuses
   (void)plan(manifest, d3, "gait");
   const Study s3 = open_study(d3);
   long launches = 0, jobs = 0;
-  CHECK(run_lockstep(s3, {0, 1}, 2, make_batch<HostBatch>(), false, &launches, &jobs) == 0);
+  const auto host = [] { return std::make_unique<HostBatch>(); };
+  CHECK(run_lockstep(s3, {0, 1}, 2, host, false, &launches, &jobs) == 0);
   for (const char* f : {"gait.csv", "curve.csv", "result.csv"})
     for (const char* v : {"0", "1"})
       CHECK(slurp(d3 + "/runs/" + v + "/" + f) == slurp(d1 + "/runs/" + v + "/" + f));
   CHECK(launches > 0);
   CHECK(jobs > launches);  // both variants in most batches
   CHECK(jobs <= 2 * launches);
+  // One slot for both: the slot takes variant 1 when variant 0 leaves (the refill), every batch
+  // holds one evaluation, and the bits are still those of the variants run one by one.
+  fs::remove_all(d3);
+  (void)plan(manifest, d3, "gait");
+  long launches1 = 0, jobs1 = 0;
+  CHECK(run_lockstep(open_study(d3), {0, 1}, 1, host, false, &launches1, &jobs1) == 0);
+  for (const char* f : {"gait.csv", "curve.csv", "result.csv"})
+    for (const char* v : {"0", "1"})
+      CHECK(slurp(d3 + "/runs/" + v + "/" + f) == slurp(d1 + "/runs/" + v + "/" + f));
+  CHECK(launches1 == jobs1);
+  CHECK(jobs1 == jobs);  // the same evaluations, in more batches
+  // Three variants on two slots with a slow evaluator: the slot that finishes first prepares
+  // and joins variant 2 while the other's batch is in flight; the joiner must wait for a batch
+  // that holds its own request (a batch count would wake it with an unfilled state), and every
+  // variant's bits stay those of the variants run one by one.
+  {
+    const std::string m3 = write_manifest(
+        "run3.toml", "model = \"synthetic\"\ndensity = 0.5\nframes = 3\nsamples = 3\nseed = 5\n" +
+                         kParam);
+    const std::string ref = tmp_path("study5ref"), slow = tmp_path("study5slow");
+    fs::remove_all(ref);
+    fs::remove_all(slow);
+    (void)plan(m3, ref, "gait");
+    (void)plan(m3, slow, "gait");
+    CHECK(run_many(open_study(ref), {0, 1, 2}, 1, false) == 0);
+    struct Slow : HostBatch {
+      void evaluate(const std::vector<ContactRequest>& r) override {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        HostBatch::evaluate(r);
+      }
+    };
+    CHECK(run_lockstep(open_study(slow), {0, 1, 2}, 2, [] { return std::make_unique<Slow>(); },
+                       false) == 0);
+    for (const char* f : {"gait.csv", "curve.csv", "result.csv"})
+      for (const char* v : {"0", "1", "2"})
+        CHECK(slurp(slow + "/runs/" + v + "/" + f) == slurp(ref + "/runs/" + v + "/" + f));
+  }
   // A batch evaluation that throws (a lost device, say) fails every variant of the batch with
   // the reason, and nobody waits forever.
   const std::string d4 = tmp_path("study4");
   fs::remove_all(d4);
   (void)plan(manifest, d4, "gait");
   const Study s4 = open_study(d4);
-  const auto broken = [](const std::vector<const Model*>& m) {
-    return [h = std::make_shared<HostBatch>(m),
-            calls = std::make_shared<int>(0)](const std::vector<ContactRequest>& r) {
-      if (++*calls == 5) throw raycontact::Error("device lost");
-      (*h)(r);
-    };
+  struct Broken : HostBatch {
+    int calls = 0;
+    void evaluate(const std::vector<ContactRequest>& r) override {
+      if (++calls == 5) throw raycontact::Error("device lost");
+      HostBatch::evaluate(r);
+    }
   };
-  CHECK(run_lockstep(s4, {0, 1}, 2, broken, false) == 2);
+  CHECK(run_lockstep(s4, {0, 1}, 2, [] { return std::make_unique<Broken>(); }, false) == 2);
   std::string why4;
   CHECK(state_of(s4, 1, &why4) == State::failed);
   CHECK(why4 == "error: device lost");
