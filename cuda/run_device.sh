@@ -3,7 +3,8 @@
 # CUDA component from an out-of-tree consumer, the GPU benchmark, the harness (GPU column of
 # Figure 7). From the repository root on the GPU machine, with the build folder carried:
 #   bash cuda/run_device.sh BUILD_DIR OUT_DIR [harness args]
-# (BUILD_DIR/consumer/consumer_cuda is run when present.) The knee is the repository's data/lenhart2015.
+# (BUILD_DIR/consumer/consumer_cuda is run when present; BASELINE_BENCH=an older
+# raycontact_bench_cuda is timed beside ours; SKIP_TESTS=1 leaves the tests out.) The knee is the repository's data/lenhart2015.
 set -uo pipefail
 B=${1:-build-cuda}
 O=${2:-${OUT:-out}}
@@ -11,9 +12,11 @@ shift 2 || true
 export RAYCONTACT_KNEE_DIR="$PWD/data/lenhart2015"
 mkdir -p "$O/harness"
 { nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.max.sm --format=csv; nproc; lscpu | grep "Model name"; } > "$O/tests.txt" 2>&1
-echo "== GPU tests"
-timeout 100 "$B/cuda/raycontact_cuda_tests" >> "$O/tests.txt" 2>&1; echo "tests exit $?"
-grep -E "NVIDIA|test cases|assertions|FAILED|ERROR|MESSAGE|LBVH" "$O/tests.txt" | head -30
+if [ -z "${SKIP_TESTS:-}" ]; then  # SKIP_TESTS=1: the caller ran them in this call
+  echo "== GPU tests"
+  timeout 100 "$B/cuda/raycontact_cuda_tests" >> "$O/tests.txt" 2>&1; echo "tests exit $?"
+  grep -E "NVIDIA|test cases|assertions|FAILED|ERROR|MESSAGE|LBVH" "$O/tests.txt" | head -30
+fi
 echo "== compute-sanitizer"
 export RAYCONTACT_CUDA_TEST_SEEDS=1
 { timeout 45 compute-sanitizer --tool memcheck --error-exitcode 3 "$B/cuda/raycontact_cuda_tests" -tc="*random*,*bad input*"; echo "memcheck exit $?";
