@@ -89,7 +89,7 @@ inline int study_main(const StudyCommand& c, const std::string& exe) {
       std::printf(
           "study: %d variants of %zu parameters in %s (variants.csv, slurm.sbatch, "
           "study.condor)\n",
-          s.manifest.samples, s.variants.names.size(), s.dir.c_str());
+          s.manifest.variants(), s.variants.names.size(), s.dir.c_str());
       return 0;
     }
     const Study s = open_study(target);
@@ -158,7 +158,13 @@ inline int study_main(const StudyCommand& c, const std::string& exe) {
       return failed.empty() && missing.empty() ? 0 : 3;
     }
     if (cmd == "collect") {
-      const std::vector<std::size_t> missing = collect(s);
+      std::vector<std::string> warnings;
+      const std::vector<std::size_t> missing = collect(s, &warnings);
+      for (const std::string& w : warnings) {  // "code: message" -> "warning [code]: message"
+        const std::size_t colon = w.find(':');
+        std::fprintf(stderr, "raycontact-gait study collect: warning [%s]%s\n",
+                     w.substr(0, colon).c_str(), w.substr(colon).c_str());
+      }
       std::printf(
           "study: collected %zu of %zu variants into %s/table.csv, curves.csv, "
           "sensitivity.csv\n",

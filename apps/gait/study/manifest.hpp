@@ -8,7 +8,8 @@
 ///   frames = 101
 ///   samples = 64
 ///   seed = 2026
-///   sampling = "latin_hypercube" # or "monte_carlo"
+///   sampling = "latin_hypercube" # or "monte_carlo", or "saltelli" (Sobol indices: samples
+///                                #   base rows give samples x (parameters + 2) variants)
 ///
 ///   [[parameter]]
 ///   name = "mcl_stiffness"       # its column in the tables
@@ -91,6 +92,10 @@ struct Manifest {
   std::uint64_t seed = 1;
   Sampling sampling = Sampling::latin_hypercube;
   std::vector<Parameter> parameters;
+  /// The study's variant count: samples, or samples x (parameters + 2) for a Saltelli design.
+  [[nodiscard]] int variants() const {
+    return int(variant_count(sampling, std::size_t(samples), parameters.size()));
+  }
 };
 
 inline bool glob_match(const std::string& pattern, const std::string& name) {
@@ -170,9 +175,12 @@ inline Manifest read_manifest(const std::string& path) {
     m.sampling = Sampling::latin_hypercube;
   else if (how == "monte_carlo")
     m.sampling = Sampling::monte_carlo;
+  else if (how == "saltelli")
+    m.sampling = Sampling::saltelli;
   else
     fail_at(path, line_of(root.get("sampling"), 1),
-            "sampling must be \"latin_hypercube\" or \"monte_carlo\", not \"" + how + "\"");
+            "sampling must be \"latin_hypercube\", \"monte_carlo\" or \"saltelli\", not \"" +
+                how + "\"");
   const toml::array* params = root.get_as<toml::array>("parameter");
   if (!params || params->empty())
     fail_at(path, line_of(root.get("parameter"), 1), "no [[parameter]] to vary");

@@ -64,12 +64,12 @@ inline Study plan(const std::string& manifest_path, const std::string& dir, cons
   fs::create_directories(s.dir + "/logs");
   fs::copy_file(manifest_path, s.dir + "/manifest.toml", fs::copy_options::overwrite_existing);
   write_variants(s.dir + "/variants.csv", s.variants);
-  const int tasks = (m.samples + chunk - 1) / chunk;
+  const int tasks = (m.variants() + chunk - 1) / chunk;
   const std::string exe = fs::absolute(gait).string();
   {
     std::ofstream o(s.dir + "/slurm.sbatch");
     o << "#!/bin/bash\n"
-      << "# " << m.samples << " variants of " << m.path << " in " << tasks << " tasks of " << chunk
+      << "# " << m.variants() << " variants of " << m.path << " in " << tasks << " tasks of " << chunk
       << "; submit with: sbatch " << s.dir << "/slurm.sbatch\n"
       << "#SBATCH --job-name=gait-study\n"
       << "#SBATCH --array=0-" << tasks - 1 << (throttle > 0 ? "%" + std::to_string(throttle) : "")
@@ -85,7 +85,7 @@ inline Study plan(const std::string& manifest_path, const std::string& dir, cons
       << " --index $(Process)\nrequest_cpus = 1\nrequest_memory = 1GB\n"
       << "output = " << s.dir << "/logs/condor_$(Process).out\nerror = " << s.dir
       << "/logs/condor_$(Process).err\nlog = " << s.dir << "/logs/condor.log\n"
-      << "queue " << m.samples << "\n";
+      << "queue " << m.variants() << "\n";
   }
   return s;
 }

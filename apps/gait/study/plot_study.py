@@ -2,7 +2,7 @@
 """Plots of a gait study: python3 plot_study.py STUDY (reads STUDY/curves.csv, sensitivity.csv).
 
 Writes STUDY/bands.png (median and 5-95 % band over the variants of the tibiofemoral force, the
-medial share and the peak pressures, per frame) and STUDY/sensitivity.png (Spearman's rho of each
+medial share and the peak pressures, per frame) and STUDY/sensitivity.png (PRCC, and total Sobol indices for a Saltelli design, of each
 varied input against each output, over the converged variants).
 """
 import csv
@@ -53,24 +53,38 @@ def main(study):
     for ax in axes[1]:
         ax.set_xlabel("% gait cycle")
     axes[0][0].legend(fontsize=8)
-    fig.suptitle(f"{len(variants)} variants")
+    fig.suptitle(f"Median and 5-95 % bands over {len(variants)} variants")
     fig.tight_layout()
     fig.savefig(os.path.join(study, "bands.png"), dpi=130)
 
     with open(os.path.join(study, "sensitivity.csv"), newline="") as f:
         sens = list(csv.DictReader(f))
-    outputs = [k for k in sens[0] if k != "input" and k not in ("frames_converged", "iterations")]
-    inputs = [r["input"] for r in sens]
-    grid = [[float(r[k]) if r[k] != "nan" else float("nan") for k in outputs] for r in sens]
-    fig, ax = plt.subplots(figsize=(1.0 + 0.7 * len(outputs), 1.2 + 0.45 * len(inputs)))
-    im = ax.imshow(grid, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
-    ax.set_xticks(range(len(outputs)), outputs, rotation=45, ha="right", fontsize=8)
-    ax.set_yticks(range(len(inputs)), inputs, fontsize=8)
-    for i, row in enumerate(grid):
-        for j, v in enumerate(row):
-            ax.text(j, i, "" if math.isnan(v) else f"{v:.2f}", ha="center", va="center", fontsize=7)
-    fig.colorbar(im, ax=ax, label="Spearman's rho")
-    ax.set_title("Sensitivity: rank correlation of inputs and outputs")
+    inputs = list(dict.fromkeys(r["input"] for r in sens))
+    outputs = [o for o in dict.fromkeys(r["output"] for r in sens) if o not in ("frames_converged", "iterations")]
+    cell = {(r["input"], r["output"]): r for r in sens}
+    n = int(sens[0]["n"]) if sens else 0
+    num = lambda r, k: float(r[k]) if r[k] != "nan" else float("nan")
+    sobol = any(not math.isnan(num(r, "sobol_total")) for r in sens)
+    panels = [("prcc", "PRCC", -1, 1, "RdBu_r")] + ([("sobol_total", "total Sobol index", 0, 1, "viridis")] if sobol else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=((1.0 + 0.7 * len(outputs)) * len(panels), 1.6 + 0.45 * len(inputs)),
+                             squeeze=False)
+    for ax, (key, label, vmin, vmax, cmap) in zip(axes[0], panels):
+        grid = [[num(cell[(i, o)], key) for o in outputs] for i in inputs]
+        im = ax.imshow(grid, cmap=cmap, vmin=vmin, vmax=vmax, aspect="auto")
+        ax.set_xticks(range(len(outputs)), outputs, rotation=45, ha="right", fontsize=8)
+        ax.set_yticks(range(len(inputs)), inputs, fontsize=8)
+        for a, i in enumerate(inputs):
+            for b, o in enumerate(outputs):
+                v, lo, hi = num(cell[(i, o)], key), num(cell[(i, o)], key + "_low"), num(cell[(i, o)], key + "_high")
+                if math.isnan(v):
+                    continue
+                # grey: the 95 % interval holds 0 (or is unknown): no evidence of an effect
+                weak = math.isnan(lo) or (lo <= 0 <= hi)
+                ax.text(b, a, f"{v:.2f}", ha="center", va="center", fontsize=7, color="0.55" if weak else "black")
+        fig.colorbar(im, ax=ax, label=label)
+        ax.set_title(f"{label}, n = {n}" + (" (fewer than 10 per input: a sketch)" if n < 10 * len(inputs) else ""),
+                     fontsize=9)
+    fig.suptitle("Sensitivity (grey: the bootstrap 95 % interval holds 0)", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(study, "sensitivity.png"), dpi=130)
     print(f"plot_study: wrote bands.png, sensitivity.png in {study}")

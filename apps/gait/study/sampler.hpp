@@ -96,13 +96,34 @@ struct Distribution {
   }
 };
 
-enum class Sampling { monte_carlo, latin_hypercube };
+/// saltelli: a design for Sobol indices (sensitivity.hpp): base matrices A and B (N Latin
+/// hypercube rows each, from independent seeds), then AB_1..AB_k (A with column i from B), N rows
+/// each: N (k + 2) variants in that order.
+enum class Sampling { monte_carlo, latin_hypercube, saltelli };
+
+/// The number of variants `samples` base rows give for k parameters.
+inline std::size_t variant_count(Sampling how, std::size_t samples, std::size_t k) {
+  return how == Sampling::saltelli ? samples * (k + 2) : samples;
+}
 
 /// values[i][j]: variant i, parameter j. Monte Carlo: u_ij = draw(seed, j, i). Latin hypercube:
 /// stratum perm_j[i] of N (a Fisher-Yates permutation from stream 2^32 + j), jittered within it by
 /// draw(seed, j, i).
 inline std::vector<std::vector<double>> sample(const std::vector<Distribution>& dist, int n,
                                                std::uint64_t seed, Sampling how) {
+  if (how == Sampling::saltelli) {
+    const std::vector<std::vector<double>> a = sample(dist, n, seed, Sampling::latin_hypercube);
+    const std::vector<std::vector<double>> b =
+        sample(dist, n, mix64(seed ^ 0x5A17E111ull), Sampling::latin_hypercube);
+    std::vector<std::vector<double>> v = a;
+    v.insert(v.end(), b.begin(), b.end());
+    for (std::size_t i = 0; i < dist.size(); ++i)
+      for (std::size_t r = 0; r < a.size(); ++r) {
+        v.push_back(a[r]);
+        v.back()[i] = b[r][i];
+      }
+    return v;
+  }
   std::vector<std::vector<double>> v(std::size_t(n), std::vector<double>(dist.size()));
   for (std::size_t j = 0; j < dist.size(); ++j) {
     std::vector<std::uint64_t> stratum(static_cast<std::size_t>(n));

@@ -54,11 +54,13 @@ def check_collected(study, n_variants):
         fail(f"curves.csv has {len(curves)} rows for {n_variants} variants")
     sens = list(csv.DictReader(open(os.path.join(study, "sensitivity.csv"), newline="")))
     variants = list(csv.DictReader(open(os.path.join(study, "variants.csv"), newline="")))
-    if [s["input"] for s in sens] != [k for k in variants[0] if k != "variant"]:
+    if list(dict.fromkeys(s["input"] for s in sens)) != [k for k in variants[0] if k != "variant"]:
         fail("sensitivity.csv does not list every input")
-    load = next((s for s in sens if s["input"] == "load"), None)
-    if load is not None and not float(load["tf_peak2_bw"]) > 0.5:
-        fail(f"the load scale should drive the push-off peak (rho {load['tf_peak2_bw']})")
+    load = next((s for s in sens if s["input"] == "load" and s["output"] == "tf_peak2_bw"), None)
+    if load is not None and not float(load["spearman"]) > 0.5:
+        fail(f"the load scale should drive the push-off peak (rho {load['spearman']})")
+    if any(int(s["n"]) != n_variants for s in sens):
+        fail("sensitivity.csv: n is not the number of converged variants")
     if importlib.util.find_spec("matplotlib"):
         for png in ("bands.png", "sensitivity.png"):
             if not os.path.exists(os.path.join(study, png)):
@@ -88,8 +90,12 @@ def local(gait, manifest, work):
     status = run(gait, "study", "status", a)
     if f"{n} done, 0 failed, 0 missing" not in status:
         fail(status)
-    run(gait, "study", "collect", a)
+    p = subprocess.run([gait, "study", "collect", a], capture_output=True, text=True)
+    if p.returncode != 0:
+        fail(f"collect exited {p.returncode}: {p.stderr}")
     check_collected(a, n)
+    if n < 10 * 5 and "warning [few_variants]" not in p.stderr:  # 5 inputs in example.toml
+        fail(f"collect of {n} variants for 5 inputs did not warn: {p.stderr!r}")
     # The same study run task by task in chunks of 3, as an array would.
     run(gait, "study", "plan", manifest, "--out", b, "--chunk", "3")
     for task in range((n + 2) // 3):

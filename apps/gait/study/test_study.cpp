@@ -344,9 +344,121 @@ TEST_CASE("a variant's run: atomic, bit-identical alone and in a chunk, statuses
   std::string why;
   CHECK(state_of(s1, 0, &why) == State::failed);
   CHECK(why == "error: something broke");
+  // A Saltelli design end to end: 2 base rows and 1 parameter plan 2 x (1 + 2) = 6 variants
+  // (A, B, AB_1); collect writes the Sobol columns and warns that 2 rows are few.
+  {
+    const std::string ms = write_manifest("saltelli.toml", "model = \"synthetic\"\ndensity = 0.5\nframes = 3\n"
+                                          "samples = 2\nseed = 5\nsampling = \"saltelli\"\n" + kParam);
+    const std::string ds = tmp_path("study_saltelli");
+    fs::remove_all(ds);
+    const Study ss = plan(ms, ds, "gait");
+    REQUIRE(ss.variants.values.size() == 6);
+    CHECK(ss.variants.values[4][0] == ss.variants.values[2][0]);  // AB_1 row 0 takes B's value
+    CHECK(run_many(ss, {0, 1, 2, 3, 4, 5}, 2, false) == 0);
+    std::vector<std::string> warnings;
+    CHECK(collect(open_study(ds), &warnings).empty());
+    REQUIRE(warnings.size() == 2);
+    CHECK(warnings[1].rfind("few_variants: the Sobol indices' base rows rest on 2 for 1 inputs", 0) == 0);
+    std::ifstream sf(ds + "/sensitivity.csv");
+    std::string head, first;
+    std::getline(sf, head), std::getline(sf, first);
+    const std::vector<std::string> c = split_csv(first);
+    REQUIRE(c.size() == 13);
+    CHECK(c[0] == "k");
+    CHECK(c[2] == "4");  // rank coefficients over A and B
+    CHECK(c[10] != "nan");  // the total index of the first output
+  }
   // Spearman's rho: monotone 1, reversed -1, ties ranked by their average (hand-computed 0.8).
   CHECK(spearman({1, 2, 3, 4}, {10, 20, 35, 90}) == doctest::Approx(1));
   CHECK(spearman({1, 2, 3, 4}, {4, 3, 2, 1}) == doctest::Approx(-1));
   CHECK(spearman({1, 2, 3, 4}, {1, 3, 2, 4}) == doctest::Approx(0.8));
   CHECK(std::isnan(spearman({1, 2, 3}, {5, 5, 5})));
+}
+
+TEST_CASE("sensitivity: Sobol indices of the Ishigami function from a Saltelli design") {
+  // f = sin x1 + a sin^2 x2 + b x3^4 sin x1, x ~ U(-pi, pi), a = 7, b = 0.1: analytic first-order
+  // indices 0.3139, 0.4424, 0 and total indices 0.5576, 0.4424, 0.2437 (Ishigami and Homma 1990;
+  // Saltelli et al. 2010). With N = 4096 base rows the estimators' standard errors are about
+  // 0.01-0.02, so each estimate must lie within 0.05 of the analytic value and its bootstrap
+  // interval must be narrow (width < 0.15) and hold the estimate.
+  const double pi = 3.14159265358979323846, a = 7, b = 0.1;
+  std::vector<Distribution> d(3);
+  for (auto& x : d) x.kind = Distribution::uniform, x.min = -pi, x.max = pi;
+  const int n = 4096;
+  const auto v = sample(d, n, 2026, Sampling::saltelli);
+  REQUIRE(v.size() == variant_count(Sampling::saltelli, n, 3));
+  REQUIRE(v.size() == std::size_t(5 * n));
+  for (std::size_t i = 0; i < 3; ++i)  // AB_i is A with column i from B
+    for (std::size_t r : {std::size_t(0), std::size_t(n - 1)})
+      for (std::size_t c = 0; c < 3; ++c)
+        CHECK(v[(2 + i) * n + r][c] == (c == i ? v[n + r][c] : v[r][c]));
+  CHECK(v[0][0] != v[n][0]);  // A and B are independent samples
+  const auto f = [&](const std::vector<double>& x) {
+    return std::sin(x[0]) + a * std::pow(std::sin(x[1]), 2) + b * std::pow(x[2], 4) * std::sin(x[0]);
+  };
+  std::vector<double> fa, fb;
+  std::vector<std::vector<double>> fab(3);
+  for (int r = 0; r < n; ++r) {
+    fa.push_back(f(v[std::size_t(r)])), fb.push_back(f(v[std::size_t(n + r)]));
+    for (std::size_t i = 0; i < 3; ++i) fab[i].push_back(f(v[(2 + i) * n + std::size_t(r)]));
+  }
+  const SobolIndices s = sobol(fa, fb, fab, 7);
+  const double first[] = {0.3139, 0.4424, 0.0}, total[] = {0.5576, 0.4424, 0.2437};
+  for (std::size_t i = 0; i < 3; ++i) {
+    MESSAGE("x" << i + 1 << ": S = " << s.first[i].value << " [" << s.first[i].low << ", "
+                << s.first[i].high << "] (analytic " << first[i] << "), ST = " << s.total[i].value
+                << " [" << s.total[i].low << ", " << s.total[i].high << "] (analytic " << total[i]
+                << ")");
+    CHECK(std::abs(s.first[i].value - first[i]) < 0.05);
+    CHECK(std::abs(s.total[i].value - total[i]) < 0.05);
+    for (const Estimate& e : {s.first[i], s.total[i]}) {
+      CHECK(e.low <= e.value);
+      CHECK(e.value <= e.high);
+      CHECK(e.high - e.low < 0.15);
+    }
+  }
+}
+
+TEST_CASE("sensitivity: PRCC separates an input's effect from a correlated bystander's") {
+  // y = x1 + 0.5 x2 + small noise; x3 has no effect but is correlated with x1 (-0.7 x1 plus its
+  // own spread), as a small Latin hypercube's inputs happen to be. Spearman credits x3 with x1's
+  // effect; PRCC does not: its interval holds 0, while x1's and x2's PRCC are near 1 and clearly
+  // positive. A monotone nonlinear output (exp) keeps PRCC near 1: it is rank-based.
+  std::vector<Distribution> d(3);
+  for (auto& x : d) x.kind = Distribution::uniform, x.min = 0, x.max = 1;
+  const int n = 400;
+  auto v = sample(d, n, 5, Sampling::latin_hypercube);
+  Eigen::MatrixXd x(n, 3), y(n, 2);
+  std::vector<double> x3, out;
+  for (int r = 0; r < n; ++r) {
+    auto& row = v[std::size_t(r)];
+    row[2] = -0.7 * row[0] + 0.3 * row[2];
+    const double noise = 0.01 * (to_unit(draw(9, 1, std::uint64_t(r))) - 0.5);
+    for (int c = 0; c < 3; ++c) x(r, c) = row[std::size_t(c)];
+    y(r, 0) = row[0] + 0.5 * row[1] + noise;
+    y(r, 1) = std::exp(3 * row[0]) + 0.01 * row[1];
+    x3.push_back(row[2]), out.push_back(y(r, 0));
+  }
+  const double rho3 = spearman(x3, out);
+  const auto p = prcc_estimates(x, y, 3);
+  MESSAGE("Spearman(x3, y) = " << rho3 << "; PRCC x1 " << p[0][0].value << ", x2 " << p[1][0].value
+                               << ", x3 " << p[2][0].value << " [" << p[2][0].low << ", "
+                               << p[2][0].high << "]");
+  CHECK(rho3 < -0.5);
+  CHECK(p[0][0].value > 0.95);
+  CHECK(p[1][0].value > 0.9);
+  CHECK(p[0][0].low > 0.9);
+  CHECK(p[2][0].low < 0);
+  CHECK(p[2][0].high > 0);
+  CHECK(std::abs(p[2][0].value) < 0.15);
+  CHECK(p[0][1].value > 0.95);  // exp: monotone in x1
+  // Too few variants for the inputs: NaN, never a number from no degrees of freedom.
+  const Eigen::MatrixXd x2 = x.topRows(4), y2 = y.topRows(4);
+  CHECK(std::isnan(prcc(x2, y2)(0, 0)));
+  // A constant output (a peak always at the same frame) has no PRCC, as it has no Spearman.
+  Eigen::MatrixXd yc = y;
+  yc.col(0).setConstant(42.0);
+  CHECK(std::isnan(prcc(x, yc)(0, 0)));
+  CHECK(std::isnan(prcc(x, yc)(2, 0)));
+  CHECK_FALSE(std::isnan(prcc(x, yc)(0, 1)));
 }

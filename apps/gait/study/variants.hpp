@@ -85,9 +85,9 @@ inline Variants read_variants(const std::string& path, const Manifest& m) {
     }
     v.values.push_back(std::move(x));
   }
-  if (int(v.values.size()) != m.samples)
+  if (int(v.values.size()) != m.variants())
     throw raycontact::Error(path + ": " + std::to_string(v.values.size()) +
-                            " variants, the manifest says " + std::to_string(m.samples));
+                            " variants, the manifest says " + std::to_string(m.variants()));
   return v;
 }
 
