@@ -109,7 +109,7 @@ inline std::vector<std::size_t> collect(const Study& s, std::vector<std::string>
       std::vector<double> a(used.size()), b(used.size());
       for (std::size_t r = 0; r < used.size(); ++r)
         a[r] = x(Eigen::Index(r), Eigen::Index(j)), b[r] = y(Eigen::Index(r), Eigen::Index(o));
-      const auto f = [](double v) { return format9(v); };
+      const auto f = format9;
       const Estimate& p = pr[j][o];
       const Estimate s1 = saltelli ? sob[o].first[j] : Estimate{};
       const Estimate st = saltelli ? sob[o].total[j] : Estimate{};

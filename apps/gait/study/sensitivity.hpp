@@ -125,7 +125,7 @@ inline std::vector<std::size_t> resample(std::uint64_t seed, std::size_t b, std:
   return r;
 }
 
-inline constexpr std::size_t kBootstrap = 200;  // resamples: percentile intervals to about +-0.02
+inline constexpr std::size_t kBootstrap = 200;  // resamples per interval
 
 /// PRCC estimates with bootstrap intervals: result[j][o].
 inline std::vector<std::vector<Estimate>> prcc_estimates(const Eigen::MatrixXd& x,
