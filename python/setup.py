@@ -21,7 +21,7 @@ _INTERPRETER = (
     ".venv/bin/pip install --no-build-isolation ./python. With another python3 (pyenv, conda): "
     "pip install pybind11 numpy into it first.")
 try:
-    from pybind11.setup_helpers import Pybind11Extension, build_ext
+    from pybind11.setup_helpers import ParallelCompile, Pybind11Extension, build_ext
 except ImportError:
     raise SystemExit(_INTERPRETER.format(what="pybind11", exe=sys.executable))
 try:
@@ -39,6 +39,9 @@ if not os.path.isdir(include) or eigen is None:
 # The one version string (include/raycontact/core/version.hpp).
 with open(os.path.join(include, "raycontact", "core", "version.hpp")) as fh:
     version = re.search(r'#define RAYCONTACT_VERSION "([0-9.]+)"', fh.read()).group(1)
+
+# The five sources compile in parallel (one job per core; RAYCONTACT_BUILD_JOBS=N to choose).
+ParallelCompile("RAYCONTACT_BUILD_JOBS").install()
 
 # joint_mechanics needs pugixml (libpugixml-dev); without it the module is built without it.
 opensim = os.path.exists("/usr/include/pugixml.hpp")

@@ -10,7 +10,9 @@ target_compile_definitions(raycontact_tests PRIVATE
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 add_test(NAME unit COMMAND raycontact_tests)
 
-# Every public header compiles on its own: one generated translation unit per header.
+# Every public header compiles on its own: one generated translation unit per header (a compile
+# check only: RAYCONTACT_HEADER_CHECK=OFF leaves it out, e.g. in a sanitizer build).
+option(RAYCONTACT_HEADER_CHECK "Compile every public header on its own" ON)
 file(GLOB_RECURSE RAYCONTACT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/raycontact/*.hpp)
 if(TARGET raycontact_opensim)  # the module's own root, opensim/include
   file(GLOB_RECURSE opensim_headers RELATIVE ${PROJECT_SOURCE_DIR}/opensim/include
@@ -18,6 +20,9 @@ if(TARGET raycontact_opensim)  # the module's own root, opensim/include
   list(APPEND RAYCONTACT_HEADERS ${opensim_headers})
 endif()
 set(header_tus)
+if(NOT RAYCONTACT_HEADER_CHECK)
+  set(RAYCONTACT_HEADERS)
+endif()
 foreach(h IN LISTS RAYCONTACT_HEADERS)
   if(h MATCHES "/detail/")
     continue()
@@ -28,10 +33,14 @@ foreach(h IN LISTS RAYCONTACT_HEADERS)
   configure_file(${tu}.in ${tu} COPYONLY)
   list(APPEND header_tus ${tu})
 endforeach()
-add_library(raycontact_header_check OBJECT ${header_tus})
-target_link_libraries(raycontact_header_check PRIVATE raycontact::raycontact raycontact_warnings)
+if(header_tus)
+  add_library(raycontact_header_check OBJECT ${header_tus})
+  target_link_libraries(raycontact_header_check PRIVATE raycontact::raycontact raycontact_warnings)
+endif()
 if(TARGET raycontact_opensim)
-  target_link_libraries(raycontact_header_check PRIVATE raycontact::opensim)
+  if(header_tus)
+    target_link_libraries(raycontact_header_check PRIVATE raycontact::opensim)
+  endif()
   target_sources(raycontact_tests PRIVATE test_opensim.cpp test_joint_mechanics.cpp)
   target_link_libraries(raycontact_tests PRIVATE raycontact::opensim)
   target_compile_definitions(raycontact_tests PRIVATE RAYCONTACT_OPENSIM)
