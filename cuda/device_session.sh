@@ -3,9 +3,10 @@
 # written under one folder and packed into $OUT/results.tgz after every stage (so a call that runs
 # past its limit still brings back what it finished). From the repository root on the device:
 #   bash cuda/device_session.sh BUILD first|second
-# first:  GPU tests, the 64-variant GPU/CPU study comparison (batches 1, 8, 64, twice), the GPU
-#         benchmark beside BUILD/baseline/raycontact_bench_cuda_v06, sanitizers, consumer, Python,
-#         harness (cuda/run_device.sh with SKIP_TESTS=1).
+# first:  GPU tests, the 64-variant GPU/CPU study comparison (batches 1, 8, 64, twice), the
+#         1,000-variant study in one batch, the GPU benchmark beside
+#         BUILD/baseline/raycontact_bench_cuda_v06, then (time allowing, BUDGET s in all)
+#         sanitizers, consumer, Python, harness (cuda/run_device.sh with SKIP_TESTS=1).
 # second: the 1,000-variant study in one batch and the batch-size curve (the first 256 in batches of
 #         256, the first 64 in batches of 16), the host CPU's one-core and all-core baselines.
 set -uo pipefail
@@ -14,8 +15,13 @@ MODE=${2:-first}
 O=/tmp/session_out
 mkdir -p "$O" "$OUT"
 pack() { tar czf "$OUT/results.tgz" -C "$O" . 2>/dev/null; }
+START=$(date +%s)
+BUDGET=${BUDGET:-560}  # seconds this call may use; a stage that cannot finish in what is left is skipped
 stage() {  # stage NAME SECONDS command...: log with a wall time, then pack
   local name=$1 limit=$2; shift 2
+  local left=$(( BUDGET - ($(date +%s) - START) ))
+  if [ "$left" -lt 20 ]; then echo "=== $name skipped: $left s left" | tee -a "$O/log.txt"; return; fi
+  [ "$limit" -gt "$left" ] && limit=$left
   local s=$(date +%s)
   echo "=== $name (limit $limit s) at $(date -u +%T)" | tee -a "$O/log.txt"
   timeout "$limit" "$@" >> "$O/$name.txt" 2>&1
@@ -28,14 +34,22 @@ stage() {  # stage NAME SECONDS command...: log with a wall time, then pack
   nproc; lscpu | grep "Model name"; python3 --version; python3 -c "import numpy; print('numpy', numpy.__version__)"; } > "$O/machine.txt" 2>&1
 head -30 "$O/machine.txt"
 export LD_LIBRARY_PATH="$B/lib:${LD_LIBRARY_PATH:-}"
-if [ "$MODE" = first ]; then
+G="$B/bin/raycontact-gait"
+if [ "$MODE" = first ]; then  # the essentials, in order: tests, equality, the 1,000, the benchmark
   export RAYCONTACT_KNEE_DIR="$PWD/data/lenhart2015"
-  stage gpu_tests 120 "$B/cuda/raycontact_cuda_tests"
+  stage gpu_tests 90 "$B/cuda/raycontact_cuda_tests"
   grep -E "test cases|assertions|FAILED|ERROR|stiffness" "$O/gpu_tests.txt" | head -20
-  SKIP_TESTS=1 SKIP_BENCH=1 stage study_compare 260 bash apps/gait/study/run_study_device.sh "$B" "$O/study" compare
-  BASELINE_BENCH="$B/baseline/raycontact_bench_cuda_v06" SKIP_TESTS=1 stage device 330 bash cuda/run_device.sh "$B" "$O/device"
+  SKIP_TESTS=1 SKIP_BENCH=1 stage study_compare 200 bash apps/gait/study/run_study_device.sh "$B" "$O/study" compare
+  S=/tmp/gpu_study1; rm -rf $S; mkdir -p $S
+  "$G" study plan apps/gait/study/gpu1000.toml --out $S/all > /dev/null
+  stage thousand 150 "$G" study run $S/all --all --gpu --batch 1000
+  "$G" study collect $S/all --no-plots >> "$O/thousand.txt" 2>&1; cp $S/all/table.csv "$O/table_1000.csv" 2>/dev/null; pack
+  mkdir -p "$O/bench"
+  stage bench 60 "$B/cuda/raycontact_bench_cuda" "$O/bench"
+  stage bench_v06 60 "$B/baseline/raycontact_bench_cuda_v06" /tmp
+  stage bench_272_pairs 60 bash -c "for r in 1 2; do $B/cuda/raycontact_bench_cuda /tmp 272 | tail -1; $B/baseline/raycontact_bench_cuda_v06 /tmp 272 | tail -1; done"
+  SKIP_TESTS=1 SKIP_BENCH=1 stage device_rest 200 bash cuda/run_device.sh "$B" "$O/device"
 else
-  G="$B/bin/raycontact-gait"
   S=/tmp/gpu_study2
   rm -rf $S; mkdir -p $S
   "$G" study plan apps/gait/study/gpu1000.toml --out $S/all > /dev/null || exit 1

@@ -4,7 +4,7 @@
 # Figure 7). From the repository root on the GPU machine, with the build folder carried:
 #   bash cuda/run_device.sh BUILD_DIR OUT_DIR [harness args]
 # (BUILD_DIR/consumer/consumer_cuda is run when present; BASELINE_BENCH=an older
-# raycontact_bench_cuda is timed beside ours; SKIP_TESTS=1 leaves the tests out.) The knee is the repository's data/lenhart2015.
+# raycontact_bench_cuda is timed beside ours; SKIP_TESTS=1 / SKIP_BENCH=1 leave the tests / our benchmark out.) The knee is the repository's data/lenhart2015.
 set -uo pipefail
 B=${1:-build-cuda}
 O=${2:-${OUT:-out}}
@@ -27,9 +27,11 @@ if [ -x "$B/consumer/consumer_cuda" ]; then
   echo "== out-of-tree consumer of the installed raycontact::cuda"
   "$B/consumer/consumer_cuda"; echo "consumer_cuda exit $?"
 fi
+if [ -z "${SKIP_BENCH:-}" ]; then  # SKIP_BENCH=1: the caller timed it in this call
 echo "== GPU benchmark"
 timeout 120 "$B/cuda/raycontact_bench_cuda" "$O" > "$O/bench.txt" 2>&1; echo "bench exit $?"
 cat "$O/bench.txt"
+fi
 if [ -n "${BASELINE_BENCH:-}" ]; then  # an older raycontact_bench_cuda, timed in the same call
   mkdir -p "$O/baseline"
   echo "== baseline GPU benchmark ($BASELINE_BENCH), then both again at the finest density"
