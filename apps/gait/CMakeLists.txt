@@ -101,6 +101,11 @@ if(RAYCONTACT_BUILD_TESTS)
       add_test(NAME gait_real COMMAND raycontact_gait --real-knee ${RAYCONTACT_KNEE_DIR} --no-vtp --quiet --out ${gait_real_dir})
       add_test(NAME gait_real_targets COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py ${gait_real_dir} --targets real)
       set_tests_properties(gait_real_targets PROPERTIES DEPENDS gait_real)
+      # The same cycle against OpenSim JAM's own COMAK solution (issue 26): RMSEs and peaks printed,
+      # bounded (data/lenhart2015/comak/, the contact along COMAK's kinematics by joint-mechanics).
+      add_test(NAME gait_real_vs_comak COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_comak.py
+               $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/gait_real_vs_comak)
+      set_tests_properties(gait_real_vs_comak PROPERTIES DEPENDS gait_real)
       add_test(NAME cli_joint_mechanics COMMAND ${Python3_EXECUTABLE}
                ${PROJECT_SOURCE_DIR}/apps/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
                ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)

@@ -94,10 +94,15 @@ struct Ligament {
 
 /// A muscle: force = activation x max isometric force (no force-length-velocity or tendon: a
 /// documented simplification of the example).
+/// COMAK's muscle specific tension (Pa): its muscle volume is l0 Fmax / this (JAM COMAKTool,
+/// computeMuscleVolumes).
+constexpr double kComakSpecificTension = 350e3;
+
 struct Muscle {
   std::string name;
   LinePath path;
   double max_force = 0;  // N
+  double volume = 0;     // m^3: COMAK's l0 Fmax / 350 kPa (0: unknown; see SolverOptions::muscle_cost)
 };
 
 /// Body poses in the femur frame from the 12 coordinates (6 tibiofemoral, 6 patellofemoral).

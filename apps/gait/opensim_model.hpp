@@ -225,6 +225,7 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
     Muscle g;
     g.name = mu.name;
     g.max_force = mu.max_isometric_force;
+    g.volume = mu.optimal_fiber_length * mu.max_isometric_force / kComakSpecificTension;
     if (line(mu.path, g.path))
       m.muscles.push_back(std::move(g));
     else
@@ -232,7 +233,9 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
   }
   if (m.ligaments.empty())
     throw raycontact::Error(om.path + ": no Blankevoort1991Ligament on the right leg");
-  for (const char* c : {"hip_flex_r", "hip_add_r", "hip_rot_r", "ankle_flex_r", "subt_angle_r"})
+  // COMAK's primary coordinates in JAM's walking example (comak_settings.xml): the subtalar
+  // angle is prescribed, its moment balanced by nothing (as in COMAK).
+  for (const char* c : {"hip_flex_r", "hip_add_r", "hip_rot_r", "ankle_flex_r"})
     if (om.coordinate(c) >= 0) m.primary.push_back(c);
   if (off_leg)
     m.notes.push_back(std::to_string(off_leg) + " ligaments or muscles off the right leg left out");

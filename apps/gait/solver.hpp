@@ -33,6 +33,13 @@
 
 namespace gait {
 
+/// The static optimization's muscle cost. comak: OpenSim JAM's COMAK (COMAKTarget::objectiveFunc,
+/// opensim-jam fb77705): 1e6 V_i a_i^2 per muscle (V_i = l0 Fmax / 350 kPa, m^3) against
+/// 1e3 (tau_j)^2 per reserve (JAM's reserve actuators have an optimal force of 1 N m), i.e. the
+/// weights w_i = 1e3 V_i / R^2 in ours (sum w_i a_i^2 + sum r_j^2, tau_j = R r_j); unweighted:
+/// sum a_i^2 + sum r_j^2; automatic: comak when every muscle has a volume, else unweighted.
+enum class MuscleCost { automatic, comak, unweighted };
+
 struct SolverOptions {
   int max_iterations = 60;         // Newton iterations per inner solve
   int max_frame_iterations = 400;  // all inner iterations of one frame
@@ -44,7 +51,24 @@ struct SolverOptions {
   double min_activation = 0.01;    // muscle tone: keeps the quadriceps-patella-tendon chain taut
   double tether_strain = 0.005;    // see Solver::ligament_forces
   bool analytic_stiffness = true;  // false: contact Jacobian by forward differences
+  MuscleCost muscle_cost = MuscleCost::automatic;
 };
+
+/// The weights of a model's muscles in the activation QP under a cost (empty: unit weights).
+inline Eigen::VectorXd muscle_cost_weights(const Model& m, const SolverOptions& opt) {
+  bool all = !m.muscles.empty();
+  for (const Muscle& mu : m.muscles) all = all && mu.volume > 0;
+  if (opt.muscle_cost == MuscleCost::unweighted || (opt.muscle_cost == MuscleCost::automatic && !all))
+    return {};
+  Eigen::VectorXd w(Eigen::Index(m.muscles.size()));
+  for (std::size_t i = 0; i < m.muscles.size(); ++i) {
+    if (!(m.muscles[i].volume > 0))
+      throw raycontact::Error("gait: COMAK's muscle cost needs every muscle's volume (its optimal fibre length); " +
+                              m.muscles[i].name + " has none");
+    w[Eigen::Index(i)] = 1e3 * m.muscles[i].volume / (opt.reserve_weight * opt.reserve_weight);
+  }
+  return w;
+}
 
 /// Everything computed at one state.
 struct ForceState {
@@ -93,6 +117,7 @@ class Solver {
       : m_(model), opt_(opt), backend_(backend) {
     if (backend_ && !opt_.analytic_stiffness)
       throw raycontact::Error("gait: a contact backend needs the analytic stiffness");
+    weight_ = muscle_cost_weights(m_, opt_);
     set_posture(m_.default_posture);
   }
 
@@ -145,7 +170,7 @@ class Solver {
     std::vector<double> primary_reserve;  // of the last QP (inner_solve replaces cur)
     auto flexion_balance = [&](double target) {
       tau[Eigen::Index(np)] = target;
-      const ActivationSolution so = solve_activations(A, tau, R, opt_.min_activation, 1.0, lambda);
+      const ActivationSolution so = solve_activations(A, tau, R, opt_.min_activation, 1.0, lambda, weight_);
       lambda = so.lambda;
       for (std::size_t i = 0; i < nm; ++i) activation_[i] = so.a[Eigen::Index(i)];
       reserve_ = so.r[Eigen::Index(np)];
@@ -461,6 +486,7 @@ class Solver {
 
   const Model& m_;
   SolverOptions opt_;
+  Eigen::VectorXd weight_;  // the muscles' cost weights (empty: unit)
   ContactBackend* backend_ = nullptr;
   raycontact::ContactCache tf_cache_, pf_cache_;
   raycontact::ContactFields<double> scratch_;

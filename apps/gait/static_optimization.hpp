@@ -3,9 +3,8 @@
 /// subject to A a + diag(R) r = tau and lo <= a_i <= hi (a: muscle activations, A(j, i): muscle
 /// i's generalized force on primary coordinate j at full activation, r_j: reserve actuator j of
 /// strength R_j, tau: the moments the muscles must provide, w_i > 0 the muscle's cost weight).
-/// The gait program passes unit weights (the plain sum of squared activations). OpenSim JAM's
-/// COMAK weights each muscle by its volume (l0 Fmax / 350 kPa, normalised by the largest) times
-/// the COMAKCostFunctionParameter weight (default 1): issue 26 moves the program to that cost.
+/// The solver passes COMAK's weights (volume-weighted, against its reserves: solver.hpp
+/// MuscleCost) or unit weights (the plain sum of squared activations).
 /// Solved exactly through its dual: a(lambda) = clamp(A^T lambda / w, lo, hi), r = R lambda; the
 /// dual gradient g(lambda) = A a(lambda) + R^2 lambda - tau is piecewise linear and monotone, and
 /// a semismooth Newton method (Jacobian sum_F A_i A_i^T / w_i + R^2 over the free activations,

@@ -291,6 +291,64 @@ TEST_CASE("activation QP: equals a brute-force search over active sets on small 
   }
 }
 
+TEST_CASE("COMAK's muscle cost: weights 1e3 V / R^2, and the QP's solution minimizes COMAK's objective") {
+  // COMAKTarget::objectiveFunc: J = 1e6 sum V_i a_i^2 + 1e3 sum (reserve force)^2, reserves of
+  // optimal force 1 N m. Our reserves are tau_j = R r_j. The solution with muscle_cost_weights
+  // must be no worse in J than any feasible point: random activations within bounds (reserves
+  // then take the rest of each row: always feasible), and small moves around the solution.
+  Model m;
+  const double volumes[5] = {4.5e-4, 2.9e-5, 1.2e-4, 8.0e-5, 3.3e-4};  // m^3, a VL to a small muscle
+  for (double v : volumes) {
+    Muscle mu;
+    mu.volume = v;
+    m.muscles.push_back(mu);
+  }
+  SolverOptions opt;
+  const Eigen::VectorXd w = muscle_cost_weights(m, opt);
+  REQUIRE(w.size() == 5);
+  for (int i = 0; i < 5; ++i) CHECK(w[i] == doctest::Approx(1e3 * volumes[i] / 100).epsilon(1e-15));
+  std::uint64_t seed = 777;
+  auto rnd = [&] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return double(seed >> 11) / double(1ull << 53);
+  };
+  const double lo = 0.01, hi = 1, Rv = opt.reserve_weight;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int rows = 1 + trial % 3;
+    Eigen::MatrixXd A(rows, 5);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < 5; ++c) A(r, c) = 120 * (rnd() - 0.5);
+    Eigen::VectorXd tau(rows), R = Eigen::VectorXd::Constant(rows, Rv);
+    for (int r = 0; r < rows; ++r) tau[r] = 150 * (rnd() - 0.5);
+    auto comak_cost = [&](const Eigen::VectorXd& a) {  // reserves take what the muscles leave
+      double j = 0;
+      for (int i = 0; i < 5; ++i) j += 1e6 * volumes[i] * a[i] * a[i];
+      return j + 1e3 * (tau - A * a).squaredNorm();
+    };
+    const ActivationSolution so = solve_activations(A, tau, R, lo, hi, {}, w);
+    CHECK(so.residual < 1e-8);
+    const double best = comak_cost(so.a);
+    CAPTURE(trial);
+    for (int k = 0; k < 3000; ++k) {
+      Eigen::VectorXd a(5);
+      for (int i = 0; i < 5; ++i)
+        a[i] = k % 2 ? lo + (hi - lo) * rnd()
+                     : std::clamp(so.a[i] + 0.02 * (rnd() - 0.5), lo, hi);
+      CHECK(comak_cost(a) >= best * (1 - 1e-12));
+    }
+  }
+  // automatic: COMAK's where every muscle has a volume, else unit weights; comak refuses a muscle
+  // without one, by name.
+  m.muscles[2].volume = 0;
+  m.muscles[2].name = "vasint_r";
+  CHECK(muscle_cost_weights(m, opt).size() == 0);
+  opt.muscle_cost = MuscleCost::comak;
+  CHECK_THROWS_WITH(muscle_cost_weights(m, opt), doctest::Contains("vasint_r"));
+  opt.muscle_cost = MuscleCost::unweighted;
+  m.muscles[2].volume = 1e-4;
+  CHECK(muscle_cost_weights(m, opt).size() == 0);
+}
+
 #ifdef RAYCONTACT_GAIT_OSIM
 #include <fstream>
 
@@ -343,6 +401,14 @@ TEST_CASE("Lenhart leg: model-pose strains in range, knee flexors' moment arms, 
   const Model m = make_lenhart_model(*lenhart_leg());
   CHECK(m.ligaments.size() == 76);
   CHECK(m.muscles.size() == 44);
+  // COMAK's volumes, l0 Fmax / 350 kPa, from the file's numbers (vaslat_r: Fmax 2255.4 N,
+  // l0 0.091523166063757183 m); every muscle has one, so the solver uses COMAK's cost.
+  for (const Muscle& mu : m.muscles) CHECK(mu.volume > 0);
+  const auto vl = std::find_if(m.muscles.begin(), m.muscles.end(), [](const Muscle& mu) { return mu.name == "vaslat_r"; });
+  REQUIRE(vl != m.muscles.end());
+  CHECK(vl->volume == doctest::Approx(2255.4 * 0.091523166063757183 / 350e3).epsilon(1e-14));
+  CHECK(muscle_cost_weights(m, SolverOptions{}).size() == 44);
+  CHECK(std::find(m.primary.begin(), m.primary.end(), "subt_angle_r") == m.primary.end());  // as COMAK's settings
   CHECK(m.body_mass == doctest::Approx(62).epsilon(0.01));
   const Coordinates zero;
   const Kinematics k = kinematics(m, zero);

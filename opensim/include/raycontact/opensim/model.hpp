@@ -146,6 +146,7 @@ struct Muscle {
   std::string name;
   GeometryPath path;
   double max_isometric_force = 0;
+  double optimal_fiber_length = 0;  // m; 0 where the file gives none
 };
 
 /// SpringGeneralizedForce: generalized force -stiffness (q - rest_length) - viscosity qdot.
@@ -621,6 +622,8 @@ inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
       mu.name = name;
       mu.max_isometric_force = rd.number(f, "max_isometric_force", 0, owner);
       if (!(mu.max_isometric_force > 0)) rd.fail(owner + ": non-positive max_isometric_force");
+      mu.optimal_fiber_length = rd.number(f, "optimal_fiber_length", 0, owner);
+      if (mu.optimal_fiber_length < 0) rd.fail(owner + ": negative optimal_fiber_length");
       mu.path = read_path(m, rd, f, owner);
       m.muscles.push_back(std::move(mu));
     } else if (kind == "SpringGeneralizedForce") {

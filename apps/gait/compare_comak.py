@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""ctest gait_real_vs_comak: the real knee's walking cycle (raycontact-gait --real-knee) against
+OpenSim JAM's own COMAK solution of the same model and trial (data/lenhart2015/comak/: JAM's
+examples/walking/results/comak, opensim-jam at fb77705).
+
+COMAK's contact forces are not in its outputs; they are recomputed along its kinematics
+(walking_values.sto) by `raycontact joint-mechanics` (which reproduces JAM's JointMechanicsTool:
+ctest cli_joint_mechanics), medial = JAM region 4 (z < 0 in the tibia frame), lateral = region 5,
+as the gait program splits them. Muscle forces from COMAK's walking_force.sto. Our frames are
+at 0, 1, ..., 100 % of the cycle 1.26-2.32 s; COMAK's at 1.21, 1.22, ... s, linearly interpolated
+to ours. Stance: the gait's own stance flag (plate 2 loaded).
+
+Printed: tibiofemoral total, medial and lateral force RMSE over stance (BW) and correlation, the
+stance medial share, the push-off peak (largest total force in stance after 30 % of the cycle),
+knee rotation RMS over the cycle (deg), and the peak forces of the major muscle groups (vasti,
+hamstrings, gastrocnemii, soleus, rectus). Fails outside BOUNDS (issue 26's targets where met, a
+regression bound where not); prints each target as met or NOT met.
+usage: compare_comak.py RAYCONTACT KNEE_DIR GAIT_REAL_DIR WORK_DIR [--plot PNG]
+(--plot: the curves side by side, drawn with matplotlib where it is installed.)
+"""
+import csv
+import math
+import os
+import subprocess
+import sys
+
+exe, knee, gait_dir, work = sys.argv[1:5]
+plot = sys.argv[sys.argv.index("--plot") + 1] if "--plot" in sys.argv else None
+os.makedirs(work, exist_ok=True)
+comak = os.path.join(knee, "comak")
+
+
+def read_sto(path):
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    end = next(i for i, l in enumerate(lines) if l.strip() == "endheader")
+    names = lines[end + 1].split("\t")
+    rows = [[float(x) for x in l.split("\t")] for l in lines[end + 2:] if l.strip()]
+    return {n: [r[i] for r in rows] for i, n in enumerate(names)}
+
+
+def interp(ts, xs, t):
+    if t <= ts[0]:
+        return xs[0]
+    for i in range(1, len(ts)):
+        if t <= ts[i]:
+            w = (t - ts[i - 1]) / (ts[i] - ts[i - 1])
+            return xs[i - 1] * (1 - w) + xs[i] * w
+    return xs[-1]
+
+
+def mag(r, prefix):
+    return math.sqrt(sum(float(r[prefix + "_" + a]) ** 2 for a in "xyz"))
+
+
+# COMAK's contact along its kinematics.
+jm_dir = os.path.join(work, "jm_comak")
+subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
+                os.path.join(comak, "walking_values.sto"), "--out", jm_dir, "--quiet"], check=True)
+jm = list(csv.DictReader(open(os.path.join(jm_dir, "joint_mechanics.csv"))))
+tf = "tf_contact.tibia_cartilage."
+c_time = [float(r["time"]) for r in jm]
+c_total = [mag(r, tf + "total.contact_force") for r in jm]
+c_medial = [mag(r, tf + "regional.contact_force_4") for r in jm]
+c_lateral = [mag(r, tf + "regional.contact_force_5") for r in jm]
+values = read_sto(os.path.join(comak, "walking_values.sto"))
+forces = read_sto(os.path.join(comak, "walking_force.sto"))
+
+gait = list(csv.DictReader(open(os.path.join(gait_dir, "gait.csv"))))
+bw = float(gait[0]["tf_force_N"]) / float(gait[0]["tf_force_bw"])
+t0, t1 = 1.26, 2.32
+times = [t0 + (t1 - t0) * float(g["percent_cycle"]) / 100 for g in gait]
+stance = [g["stance"] in ("1", "true", "True") for g in gait]
+
+
+def rmse(ours, theirs, mask):
+    d = [(a - b) ** 2 for a, b, m in zip(ours, theirs, mask) if m]
+    return math.sqrt(sum(d) / len(d))
+
+
+def corr(xs, ys):
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    sx = math.sqrt(sum((x - mx) ** 2 for x in xs))
+    sy = math.sqrt(sum((y - my) ** 2 for y in ys))
+    return sxy / (sx * sy)
+
+
+results, curves = {}, {}
+for name, col, ref in (("total", "tf_force_N", c_total), ("medial", "tf_medial_N", c_medial),
+                       ("lateral", "tf_lateral_N", c_lateral)):
+    ours = [float(g[col]) / bw for g in gait]
+    theirs = [interp(c_time, ref, t) / bw for t in times]
+    curves[name] = (ours, theirs)
+    results[f"tf_{name}_rmse_bw"] = rmse(ours, theirs, stance)
+    xs = [a for a, m in zip(ours, stance) if m]
+    ys = [b for b, m in zip(theirs, stance) if m]
+    results[f"tf_{name}_r"] = corr(xs, ys)
+    if name == "total":
+        late = [i for i, g in enumerate(gait) if float(g["percent_cycle"]) >= 30 and stance[i]]
+        results["push_off_peak_bw"] = max(ours[i] for i in late)
+        results["comak_push_off_peak_bw"] = max(theirs[i] for i in late)
+    if name == "medial":
+        med_ours, med_theirs = xs, ys
+    if name == "lateral":
+        lat_ours, lat_theirs = xs, ys
+results["medial_share_pct"] = 100 * sum(med_ours) / (sum(med_ours) + sum(lat_ours))
+results["comak_medial_share_pct"] = 100 * sum(med_theirs) / (sum(med_theirs) + sum(lat_theirs))
+rot = [float(g["knee_rot_r_deg"]) for g in gait]
+rot_c = [interp(values["time"], values["knee_rot_r"], t) for t in times]
+results["knee_rotation_rms_deg"] = math.sqrt(sum((a - b) ** 2 for a, b in zip(rot, rot_c)) / len(rot))
+groups = {"vasti": ["vasint_r", "vaslat_r", "vasmed_r"],
+          "hamstrings": ["bflh_r", "bfsh_r", "semimem_r", "semiten_r"],
+          "gastrocnemii": ["gaslat_r", "gasmed_r"], "soleus": ["soleus_r"], "rectus": ["recfem_r"]}
+for g, ms in groups.items():
+    ours_c = [sum(float(r[f"mus_{m}_N"]) for m in ms) for r in gait]
+    theirs_c = [sum(interp(forces["time"], forces[f"/forceset/{m}"], t) for m in ms) for t in times]
+    curves[g] = (ours_c, theirs_c)
+    ours, theirs = max(ours_c), max(theirs_c)
+    results[f"{g}_peak_N"], results[f"comak_{g}_peak_N"] = ours, theirs
+    results[f"{g}_peak_rel"] = abs(ours - theirs) / theirs
+
+# Issue 26's targets (TARGETS, printed as met or not). BOUNDS are enforced: the targets this cycle
+# meets (COMAK's volume-weighted cost, COMAK's primary coordinates), and for knee rotation, which
+# misses its target (7.7 deg at this version), today's value with a margin: a regression guard.
+TARGETS = {"tf_total_rmse_bw": 0.2, "tf_medial_rmse_bw": 0.2, "tf_lateral_rmse_bw": 0.2,
+           "knee_rotation_rms_deg": 3.0}
+BOUNDS = {"tf_total_rmse_bw": 0.2, "tf_medial_rmse_bw": 0.2, "tf_lateral_rmse_bw": 0.2,
+          "knee_rotation_rms_deg": 9.0, "medial_share_diff_points": 3.0, "push_off_peak_rel": 0.1,
+          **{g + "_peak_rel": 0.2 for g in groups}}
+results["medial_share_diff_points"] = abs(results["medial_share_pct"] - results["comak_medial_share_pct"])
+results["push_off_peak_rel"] = abs(results["push_off_peak_bw"] / results["comak_push_off_peak_bw"] - 1)
+print(f"real knee vs COMAK (JAM walking example), {sum(stance)} stance frames of {len(gait)}, BW = {bw:.1f} N")
+for k, v in results.items():
+    print(f"  {k:28s} {v:10.4f}")
+met = []
+for k, t in TARGETS.items():
+    met.append(f"{k} {'met' if results[k] <= t else 'NOT met'} ({results[k]:.3f} vs <= {t})")
+share, pk = results["medial_share_diff_points"], results["push_off_peak_rel"]
+met.append(f"medial share {'met' if share <= 3 else 'NOT met'} ({share:.1f} points vs <= 3)")
+met.append(f"push-off peak {'met' if pk <= 0.1 else 'NOT met'} ({100 * pk:.1f} % vs <= 10 %)")
+for g in groups:
+    met.append(f"{g} peak {'met' if results[g + '_peak_rel'] <= 0.2 else 'NOT met'} "
+               f"({100 * results[g + '_peak_rel']:.0f} % vs <= 20 %)")
+print("issue 26 targets:\n  " + "\n  ".join(met))
+if plot:
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("compare_comak.py: matplotlib not installed, no plot")
+    else:
+        pc = [float(g["percent_cycle"]) for g in gait]
+        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+        for k, c in (("total", "k"), ("medial", "tab:blue"), ("lateral", "tab:red")):
+            ax[0].plot(pc, curves[k][0], c, label=f"{k}, raycontact")
+            ax[0].plot(pc, curves[k][1], c, ls="--", label=f"{k}, COMAK")
+        ax[0].set(title="tibiofemoral contact force", xlabel="% gait cycle", ylabel="BW")
+        ax[0].legend(fontsize=7)
+        ax[1].plot(pc, rot, "k", label="raycontact")
+        ax[1].plot(pc, rot_c, "k--", label="COMAK")
+        ax[1].set(title="knee rotation (knee_rot_r)", xlabel="% gait cycle", ylabel="deg")
+        ax[1].legend(fontsize=7)
+        for (g, c) in zip(groups, ("tab:blue", "tab:green", "tab:red", "tab:purple", "tab:orange")):
+            ax[2].plot(pc, [x / bw for x in curves[g][0]], c, label=f"{g}")
+            ax[2].plot(pc, [x / bw for x in curves[g][1]], c, ls="--")
+        ax[2].set(title="muscle forces (solid: raycontact, dashed: COMAK)", xlabel="% gait cycle", ylabel="BW")
+        ax[2].legend(fontsize=7)
+        for a in ax:
+            a.axvspan(0, max(p for p, st in zip(pc, stance) if st), color="0.93", zorder=0)
+        fig.suptitle("Lenhart 2015 walking: raycontact-gait --real-knee against OpenSim JAM's COMAK "
+                     f"(stance shaded; TF RMSE over stance {results['tf_total_rmse_bw']:.2f} BW)")
+        fig.tight_layout()
+        fig.savefig(plot, dpi=110)
+        print("compare_comak.py: wrote", plot)
+failures = [f"{k} = {results[k]:.4f} above its bound {b}" for k, b in BOUNDS.items() if not results[k] <= b]
+for f in failures:
+    print("FAIL:", f)
+sys.exit(1 if failures else 0)
