@@ -49,6 +49,17 @@ if [ "$MODE" = first ]; then  # the essentials, in order: tests, equality, the 1
   stage bench_v06 60 "$B/baseline/raycontact_bench_cuda_v06" /tmp
   stage bench_272_pairs 60 bash -c "for r in 1 2; do $B/cuda/raycontact_bench_cuda /tmp 272 | tail -1; $B/baseline/raycontact_bench_cuda_v06 /tmp 272 | tail -1; done"
   SKIP_TESTS=1 SKIP_BENCH=1 stage device_rest 200 bash cuda/run_device.sh "$B" "$O/device"
+elif [ "$MODE" = last ]; then  # a short call: the headline numbers first, the CPU comparison after
+  export RAYCONTACT_KNEE_DIR="$PWD/data/lenhart2015"
+  stage gpu_tests 60 "$B/cuda/raycontact_cuda_tests"
+  S=/tmp/gpu_study1; rm -rf $S; mkdir -p $S
+  "$G" study plan apps/gait/study/gpu1000.toml --out $S/all > /dev/null
+  stage thousand 120 "$G" study run $S/all --all --gpu --batch 1000
+  "$G" study collect $S/all --no-plots >> "$O/thousand.txt" 2>&1; cp $S/all/table.csv "$O/table_1000.csv" 2>/dev/null; pack
+  stage bench_272_pairs 50 bash -c "for r in 1 2; do $B/cuda/raycontact_bench_cuda /tmp 272 | tail -1; $B/baseline/raycontact_bench_cuda_v06 /tmp 272 | tail -1; done"
+  SKIP_TESTS=1 SKIP_BENCH=1 stage study_compare 200 bash apps/gait/study/run_study_device.sh "$B" "$O/study" compare
+  mkdir -p "$O/bench"
+  stage bench 60 "$B/cuda/raycontact_bench_cuda" "$O/bench"
 else
   S=/tmp/gpu_study2
   rm -rf $S; mkdir -p $S

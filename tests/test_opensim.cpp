@@ -258,3 +258,76 @@ TEST_CASE("opensim: ellipsoid wrap: exact on a sphere, near brute force on an el
   }
   CHECK_FALSE(raycontact::wrap_ellipsoid(V3(0.05, 0.03, 0), V3(-0.05, 0.03, 0), V3(r, r, r)).wrapped);
 }
+
+TEST_CASE("opensim: JAM's COMAK settings file (the walking example) is read as JAM reads it") {
+  REQUIRE_KNEE();
+  const std::string file = test::knee_dir() + "/comak/comak_settings.xml";
+  const os::ComakSettings s = os::read_comak_settings(file);
+  // The values as written in JAM's examples/walking/inputs/comak_settings.xml (fb77705).
+  CHECK(s.start_time == 1.21);
+  CHECK(s.stop_time == 2.32);
+  CHECK(s.time_step == 0.01);
+  CHECK(s.lowpass_filter_frequency == 6);
+  CHECK(s.results_prefix == "walking");
+  CHECK(s.contact_energy_weight == 0);
+  CHECK(s.max_iterations == 25);
+  CHECK(s.settle_at_start);
+  REQUIRE(s.primary_coordinates.size() == 5);
+  CHECK(s.primary_coordinates[3] == "/jointset/knee_r/knee_flex_r");
+  CHECK(os::ComakSettings::name_of(s.primary_coordinates[4]) == "ankle_flex_r");
+  REQUIRE(s.secondary.size() == 11);
+  const os::ComakSecondaryCoordinate* rot = s.find_secondary("knee_rot_r");
+  REQUIRE(rot != nullptr);
+  CHECK(rot->coordinate == "/jointset/knee_r/knee_rot_r");  // the file's trailing space trimmed
+  CHECK(rot->damping == 5);
+  CHECK(rot->max_change == 0.05);
+  CHECK(s.find_secondary("knee_ty_r")->damping == 200);
+  CHECK(s.find_secondary("pf_flex_r")->damping == 0.1);
+  CHECK(s.find_secondary("pf_tz_r")->damping == 30);
+  CHECK(s.find_secondary("knee_flex_r") == nullptr);
+  CHECK(s.cost.empty());
+  CHECK(s.unsupported.empty());
+  // Paths relative to the settings file's folder, as JAM resolves them.
+  CHECK(s.model_file.find("..") == std::string::npos);  // normalized
+  CHECK(s.model_file.find("models/lenhart2015/lenhart2015.osim") != std::string::npos);
+  CHECK(s.results_directory.find("results/comak") != std::string::npos);
+
+  const std::string dir = RAYCONTACT_TEST_TMP;
+  auto write = [&](const std::string& name, const std::string& body) {
+    std::ofstream(dir + "/" + name) << "<OpenSimDocument Version=\"40000\"><COMAKTool>" << body
+                                    << "</COMAKTool></OpenSimDocument>";
+    return dir + "/" + name;
+  };
+  CHECK_THROWS_WITH(os::read_comak_settings(dir + "/no-such.xml"), doctest::Contains("not readable as XML"));
+  {
+    std::ofstream(dir + "/notcomak.xml") << "<OpenSimDocument><JointMechanicsTool/></OpenSimDocument>";
+    CHECK_THROWS_WITH(os::read_comak_settings(dir + "/notcomak.xml"), doctest::Contains("no OpenSimDocument/COMAKTool"));
+  }
+  CHECK_THROWS_WITH(os::read_comak_settings(write("step.xml", "<time_step>0</time_step>")),
+                    doctest::Contains("time_step must be positive"));
+  CHECK_THROWS_WITH(os::read_comak_settings(write("range.xml", "<start_time>2</start_time><stop_time>1</stop_time>")),
+                    doctest::Contains("stop_time must be after start_time"));
+  CHECK_THROWS_WITH(os::read_comak_settings(write("nan.xml", "<time_step>nan</time_step>")),
+                    doctest::Contains("not a finite number"));
+  CHECK_THROWS_WITH(os::read_comak_settings(write("flag.xml", "<settle_secondary_coordinates_at_start>yes"
+                                                              "</settle_secondary_coordinates_at_start>")),
+                    doctest::Contains("neither true nor false"));
+  CHECK_THROWS_WITH(
+      os::read_comak_settings(write("damp.xml", "<COMAKSecondaryCoordinateSet><objects><COMAKSecondaryCoordinate "
+                                                "name=\"r\"><coordinate>/jointset/knee_r/knee_rot_r</coordinate>"
+                                                "<comak_damping>-1</comak_damping></COMAKSecondaryCoordinate>"
+                                                "</objects></COMAKSecondaryCoordinateSet>")),
+      doctest::Contains("negative comak_damping"));
+  const os::ComakSettings w = os::read_comak_settings(write(
+      "weights.xml",
+      "<COMAKCostFunctionParameterSet><objects><COMAKCostFunctionParameter name=\"vl\"><actuator>"
+      "/forceset/vaslat_r</actuator><weight><Constant><value>2.5</value></Constant></weight>"
+      "</COMAKCostFunctionParameter><COMAKCostFunctionParameter name=\"vm\"><actuator>/forceset/vasmed_r"
+      "</actuator><weight><PiecewiseLinearFunction/></weight></COMAKCostFunctionParameter></objects>"
+      "</COMAKCostFunctionParameterSet>"));
+  REQUIRE(w.cost.size() == 2);
+  CHECK(w.cost[0].actuator == "/forceset/vaslat_r");
+  CHECK(w.cost[0].weight == 2.5);
+  REQUIRE(w.unsupported.size() == 1);
+  CHECK(w.unsupported[0].find("PiecewiseLinearFunction") != std::string::npos);
+}

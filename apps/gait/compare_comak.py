@@ -13,8 +13,8 @@ to ours. Stance: the gait's own stance flag (plate 2 loaded).
 Printed: tibiofemoral total, medial and lateral force RMSE over stance (BW) and correlation, the
 stance medial share, the push-off peak (largest total force in stance after 30 % of the cycle),
 knee rotation RMS over the cycle (deg), and the peak forces of the major muscle groups (vasti,
-hamstrings, gastrocnemii, soleus, rectus). Fails outside BOUNDS (issue 26's targets where met, a
-regression bound where not); prints each target as met or NOT met.
+hamstrings, gastrocnemii, soleus, rectus). Fails outside issue 26's targets (BOUNDS); prints
+each as met or NOT met.
 usage: compare_comak.py RAYCONTACT KNEE_DIR GAIT_REAL_DIR WORK_DIR [--plot PNG]
 (--plot: the curves side by side, drawn with matplotlib where it is installed.)
 """
@@ -120,13 +120,12 @@ for g, ms in groups.items():
     results[f"{g}_peak_N"], results[f"comak_{g}_peak_N"] = ours, theirs
     results[f"{g}_peak_rel"] = abs(ours - theirs) / theirs
 
-# Issue 26's targets (TARGETS, printed as met or not). BOUNDS are enforced: the targets this cycle
-# meets (COMAK's volume-weighted cost, COMAK's primary coordinates), and for knee rotation, which
-# misses its target (7.7 deg at this version), today's value with a margin: a regression guard.
+# Issue 26's targets, enforced (BOUNDS) and printed as met or not (TARGETS): the program solves
+# COMAK's problem as JAM's settings file states it (volume-weighted cost, its primary
+# coordinates, its secondary damping toward the previous frame).
 TARGETS = {"tf_total_rmse_bw": 0.2, "tf_medial_rmse_bw": 0.2, "tf_lateral_rmse_bw": 0.2,
            "knee_rotation_rms_deg": 3.0}
-BOUNDS = {"tf_total_rmse_bw": 0.2, "tf_medial_rmse_bw": 0.2, "tf_lateral_rmse_bw": 0.2,
-          "knee_rotation_rms_deg": 9.0, "medial_share_diff_points": 3.0, "push_off_peak_rel": 0.1,
+BOUNDS = {**TARGETS, "medial_share_diff_points": 3.0, "push_off_peak_rel": 0.1,
           **{g + "_peak_rel": 0.2 for g in groups}}
 results["medial_share_diff_points"] = abs(results["medial_share_pct"] - results["comak_medial_share_pct"])
 results["push_off_peak_rel"] = abs(results["push_off_peak_bw"] / results["comak_push_off_peak_bw"] - 1)

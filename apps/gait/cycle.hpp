@@ -49,6 +49,7 @@ struct CycleSettings {
   int settle_iterations = 300;
   std::function<GaitFrame(double percent)> source;  // empty: the built-in normative gait
   ContactBackend* backend = nullptr;                // empty: the model's own pairs, on this thread
+  double frame_dt = 0;  // s between frames, for SolverOptions::damping (0: no damping)
 };
 
 /// A load between two frames (continuation substeps): loads and demands blended, the target
@@ -112,6 +113,7 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       q.pf = prev.pf + s * (prev.pf - prev2.pf);
     }
     q.tf[0] = flex;
+    if (cs.frame_dt > 0 && i > 0) solver.set_damping_reference(prev, cs.frame_dt);
     fr.diag = solver.solve(q, fr.input.load, fr.state, i == 0 ? cs.settle_iterations : 0);
     if (!fr.diag.converged && i > 0) {
       // Continuation: walk from the previous frame's solution to this frame in four substeps

@@ -39,6 +39,7 @@ struct Options {
   bool compare_stiffness = false;
   bool paper_contact = false;
   std::string real_knee;  // data folder; empty: the built-in knee
+  std::string comak_settings;  // real knee: a COMAKTool settings file; empty: DIR/comak/comak_settings.xml
 };
 
 }  // namespace
@@ -61,6 +62,11 @@ int main(int argc, char** argv) {
                  "the Lenhart 2015 knee and its measured walking (meshes, lenhart2015.osim, "
                  "walking/); DATA defaults to the shipped data/lenhart2015")
       ->expected(0, 1)->type_name("[DATA]");
+  app.add_option("--comak-settings", o.comak_settings,
+                 "real knee: OpenSim JAM's COMAKTool settings file whose problem to solve (primary "
+                 "coordinates, secondary damping, muscle weights); default DATA/comak/comak_settings.xml "
+                 "(JAM's walking example), 'none' for each frame's own equilibrium")
+      ->type_name("FILE");
   app.add_flag("--fd-stiffness", o.fd_stiffness,
                "contact Jacobian by finite differences instead of the analytic stiffness");
   app.add_flag("--compare-stiffness", o.compare_stiffness,
@@ -106,10 +112,19 @@ int main(int argc, char** argv) {
     std::shared_ptr<const gait::Leg> leg;
     if (!o.real_knee.empty())
       leg = std::make_shared<const gait::Leg>(o.real_knee + "/lenhart2015.osim");
-    auto model_ptr = std::make_shared<const gait::Model>(
-        leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
-                                                             : gait::ContactDefinition::model)
-            : gait::make_synthetic_model(o.density));
+    gait::SolverOptions sopt;
+    gait::Model built = leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
+                                                                        : gait::ContactDefinition::model)
+                            : gait::make_synthetic_model(o.density);
+    if (leg && o.comak_settings != "none") {
+      const std::string file =
+          o.comak_settings.empty() ? o.real_knee + "/comak/comak_settings.xml" : o.comak_settings;
+      if (!o.comak_settings.empty() || std::filesystem::exists(file))
+        gait::apply_comak_settings(raycontact::opensim::read_comak_settings(file), built, sopt);
+    } else if (!leg && !o.comak_settings.empty() && o.comak_settings != "none") {
+      throw raycontact::Error("--comak-settings: only with --real-knee");
+    }
+    auto model_ptr = std::make_shared<const gait::Model>(std::move(built));
     const gait::Model& model = *model_ptr;
     if (leg) {
       auto measured =
@@ -123,12 +138,14 @@ int main(int argc, char** argv) {
                     "toe-off at %.1f %% (plate 2)",
                     measured->mass, measured->grf_mass, measured->toe_off);
       mass_note = note;
+      settings.frame_dt = (measured->id.t1() - measured->id.t0()) / (o.frames - 1);
     }
 #else
     if (!o.real_knee.empty() || o.paper_contact)
       throw raycontact::Error(
           "--real-knee: this gait was built without pugixml (apt-get install libpugixml-dev)");
     const gait::Model model = gait::make_synthetic_model(o.density);
+    gait::SolverOptions sopt;
 #endif
     const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
     const double density =
@@ -144,7 +161,6 @@ int main(int argc, char** argv) {
     settings.frames = o.frames;
     settings.progress = !o.quiet;
     settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
-    gait::SolverOptions sopt;
     sopt.analytic_stiffness = !o.fd_stiffness;
     const gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
     gait::write_csv(o.out + "/gait.csv", model, cycle);

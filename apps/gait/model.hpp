@@ -103,6 +103,7 @@ struct Muscle {
   LinePath path;
   double max_force = 0;  // N
   double volume = 0;     // m^3: COMAK's l0 Fmax / 350 kPa (0: unknown; see SolverOptions::muscle_cost)
+  double cost_weight = 1;  // COMAKCostFunctionParameter weight (COMAK's cost only)
 };
 
 /// Body poses in the femur frame from the 12 coordinates (6 tibiofemoral, 6 patellofemoral).

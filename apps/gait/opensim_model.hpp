@@ -258,6 +258,74 @@ struct MeasuredGait {
   }
 };
 
+/// Takes what a COMAKTool settings file (JAM's, read by opensim::read_comak_settings) says about
+/// the problem the solver solves: the primary coordinates (knee_flex_r required: the knee row;
+/// the others must be among the leg's hip_flex_r, hip_add_r, hip_rot_r, ankle_flex_r,
+/// subt_angle_r), every secondary coordinate's comak_damping (exactly the knee's and patella's 11),
+/// the cost function's muscle weights (Constant). Refused by name: another secondary or primary
+/// coordinate, a desired activation, a contact energy weight, an unknown actuator. Listed in the
+/// model's notes as not applied: the settings' files and time range (the program reads its own
+/// trial), the low-pass filter, max_change and the settle settings (solver details).
+inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOptions& opt) {
+  const std::string who = cs.path + ": ";
+  bool knee = false;
+  std::vector<std::string> primary;
+  for (const std::string& p : cs.primary_coordinates) {
+    const std::string c = os::ComakSettings::name_of(p);
+    if (c == "knee_flex_r") {
+      knee = true;
+      continue;
+    }
+    if (c != "hip_flex_r" && c != "hip_add_r" && c != "hip_rot_r" && c != "ankle_flex_r" &&
+        c != "subt_angle_r")
+      throw raycontact::Error(who + "primary coordinate " + p +
+                              " is not supported (the gait solver's primary coordinates: knee_flex_r, "
+                              "hip_flex_r, hip_add_r, hip_rot_r, ankle_flex_r, subt_angle_r)");
+    primary.push_back(c);
+  }
+  if (!knee) throw raycontact::Error(who + "knee_flex_r must be a primary coordinate");
+  m.primary = primary;
+  static const char* secondary[11] = {"knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r",
+                                      "knee_tz_r",  "pf_flex_r",  "pf_rot_r",  "pf_tilt_r",
+                                      "pf_tx_r",    "pf_ty_r",    "pf_tz_r"};
+  for (const os::ComakSecondaryCoordinate& s : cs.secondary)
+    if (std::find_if(std::begin(secondary), std::end(secondary), [&](const char* n) {
+          return os::ComakSettings::name_of(s.coordinate) == n;
+        }) == std::end(secondary))
+      throw raycontact::Error(who + "secondary coordinate " + s.coordinate +
+                              " is not supported (the gait solver's: the knee_r and pf_r coordinates but flexion)");
+  for (int i = 0; i < 11; ++i) {
+    const os::ComakSecondaryCoordinate* s = cs.find_secondary(secondary[i]);
+    if (!s)
+      throw raycontact::Error(who + secondary[i] +
+                              " is not a secondary coordinate (the gait solver solves all 11 of knee_r and pf_r)");
+    opt.damping[std::size_t(i)] = s->damping;
+  }
+  for (const os::ComakCostParameter& p : cs.cost) {
+    const std::string name = os::ComakSettings::name_of(p.actuator);
+    const auto mu = std::find_if(m.muscles.begin(), m.muscles.end(),
+                                 [&](const Muscle& x) { return x.name == name; });
+    if (mu == m.muscles.end())
+      throw raycontact::Error(who + "COMAKCostFunctionParameter " + p.actuator + ": no such muscle on the leg");
+    if (p.desired_activation != 0)
+      throw raycontact::Error(who + "COMAKCostFunctionParameter " + p.actuator +
+                              ": desired_activation is not supported");
+    mu->cost_weight = p.weight;
+  }
+  if (cs.contact_energy_weight != 0)
+    throw raycontact::Error(who + "contact_energy_weight " + std::to_string(cs.contact_energy_weight) +
+                            " is not supported (0 only)");
+  opt.muscle_cost = MuscleCost::comak;
+  std::string note = "COMAK settings " + cs.path + ": primary coordinates, secondary damping";
+  if (!cs.cost.empty()) note += ", " + std::to_string(cs.cost.size()) + " cost weights";
+  note += " applied; not applied: its files and time range (this program's trial), ";
+  if (cs.lowpass_filter_frequency > 0)
+    note += "the " + std::to_string(int(cs.lowpass_filter_frequency)) + " Hz low-pass of the kinematics, ";
+  note += "max_change and settle settings (solver details)";
+  m.notes.push_back(note);
+  for (const std::string& u : cs.unsupported) m.notes.push_back("COMAK settings, not used: " + u);
+}
+
 /// Plate 2's vertical force above which the right foot is on the ground (N).
 constexpr double kStanceForce = 20;
 

@@ -52,6 +52,11 @@ struct SolverOptions {
   double tether_strain = 0.005;    // see Solver::ligament_forces
   bool analytic_stiffness = true;  // false: contact Jacobian by forward differences
   MuscleCost muscle_cost = MuscleCost::automatic;
+  /// COMAK's secondary-coordinate damping (COMAKSecondaryCoordinate comak_damping; N s/m on
+  /// translations, N m s/rad on rotations), in Solver::coord's order: each secondary coordinate
+  /// gets the generalized force -c_i (q_i - q_i,prev) / dt toward the previous frame's solution
+  /// (Solver::set_damping_reference). All zero: each frame's own equilibrium.
+  std::array<double, 11> damping{};
 };
 
 /// The weights of a model's muscles in the activation QP under a cost (empty: unit weights).
@@ -65,7 +70,8 @@ inline Eigen::VectorXd muscle_cost_weights(const Model& m, const SolverOptions& 
     if (!(m.muscles[i].volume > 0))
       throw raycontact::Error("gait: COMAK's muscle cost needs every muscle's volume (its optimal fibre length); " +
                               m.muscles[i].name + " has none");
-    w[Eigen::Index(i)] = 1e3 * m.muscles[i].volume / (opt.reserve_weight * opt.reserve_weight);
+    w[Eigen::Index(i)] = 1e3 * m.muscles[i].volume * m.muscles[i].cost_weight /
+                         (opt.reserve_weight * opt.reserve_weight);
   }
   return w;
 }
@@ -85,7 +91,7 @@ struct ForceState {
   double reserve = 0;                   // N m on the flexion coordinate
   std::vector<double> primary_reserve;  // N m at Model::primary
   Vec12 q_contact = Vec12::Zero(), q_ligament = Vec12::Zero(), q_muscle = Vec12::Zero(),
-        q_external = Vec12::Zero();
+        q_external = Vec12::Zero(), q_damping = Vec12::Zero();
   Eigen::Matrix<double, 11, 1> residual;  // generalized-force balance of the secondary coordinates
   double flexion_residual = 0;            // N m: balance of the prescribed flexion coordinate
   double merit = 0;                       // max |scaled residual| (convergence test)
@@ -266,7 +272,13 @@ class Solver {
     s.q_muscle = muscle_forces(k, activation);
     s.q_muscle[0] += reserve;
     timers_.muscles += std::chrono::duration<double>(clock::now() - t2).count();
-    const Vec12 total = s.q_contact + s.q_ligament + s.q_muscle + s.q_external;
+    if (damping_dt_ > 0) {
+      Coordinates qq = q;
+      for (int i = 0; i < 11; ++i)
+        s.q_damping[i + 1] = -opt_.damping[std::size_t(i)] *
+                             (coord(qq, i) - coord(damping_reference_, i)) / damping_dt_;
+    }
+    const Vec12 total = s.q_contact + s.q_ligament + s.q_muscle + s.q_external + s.q_damping;
     s.flexion_residual = total[0];
     s.residual = total.tail<11>();
     const Eigen::Matrix<double, 11, 1> scaled = scaled_residual(s);
@@ -276,6 +288,13 @@ class Solver {
   }
 
   [[nodiscard]] const Timers& timers() const { return timers_; }
+
+  /// The previous frame's solution and the time to it (s) for SolverOptions::damping; dt <= 0
+  /// (the first frame) turns the damping off.
+  void set_damping_reference(const Coordinates& previous, double dt) {
+    damping_reference_ = previous;
+    damping_dt_ = dt;
+  }
 
   /// Index i of the 11 secondary coordinates: tf adduction, rotation, tx, ty, tz, then pf 0..5.
   static double& coord(Coordinates& q, int i) { return i < 5 ? q.tf[i + 1] : q.pf[i - 5]; }
@@ -480,6 +499,8 @@ class Solver {
       };
       j.col(c) += (side(a) - side(b)) / (2 * h);
     }
+    if (damping_dt_ > 0)  // the damping's own derivative: -c_i / dt on its coordinate
+      for (int c = 0; c < 11; ++c) j(c + 1, c) -= opt_.damping[std::size_t(c)] / damping_dt_;
     timers_.ligaments += std::chrono::duration<double>(clock::now() - t1).count();
     return j;
   }
@@ -487,6 +508,8 @@ class Solver {
   const Model& m_;
   SolverOptions opt_;
   Eigen::VectorXd weight_;  // the muscles' cost weights (empty: unit)
+  Coordinates damping_reference_;
+  double damping_dt_ = 0;
   ContactBackend* backend_ = nullptr;
   raycontact::ContactCache tf_cache_, pf_cache_;
   raycontact::ContactFields<double> scratch_;

@@ -349,6 +349,54 @@ TEST_CASE("COMAK's muscle cost: weights 1e3 V / R^2, and the QP's solution minim
   CHECK(muscle_cost_weights(m, opt).size() == 0);
 }
 
+TEST_CASE("COMAK's secondary damping: -c (q - q_prev) / dt in the residual, its Jacobian, and its limits") {
+  // The synthetic knee at 30 % of the cycle, solved from the 0 % frame's solution q0 with the
+  // damping referenced to q0: zero damping gives the undamped frame exactly; with damping the
+  // residual rows still balance (the damping is part of them); as the damping grows the solution
+  // approaches q0 (|q - q0| falls monotonically: 36 %, 3.3 %, 1.8 % of the undamped move at 1,
+  // 100, 1e4; the patella, pulled by its tendon as flexion changes, keeps the last bit), as a
+  // stiff spring would.
+  const Model m = make_synthetic_model(2.6);
+  const GaitFrame f0 = normative_frame(0, m), f30 = normative_frame(30, m);
+  Coordinates q0;
+  q0.tf[0] = f0.flexion_deg * raycontact::pi<double> / 180;
+  ForceState st;
+  {
+    Solver s(m);
+    REQUIRE(s.solve(q0, f0.load, st, 300).converged);
+  }
+  auto solve = [&](double c, bool reference) {
+    SolverOptions opt;
+    opt.damping.fill(c);
+    Solver s(m, opt);
+    if (reference) s.set_damping_reference(q0, 0.0106);
+    Coordinates q = q0;
+    q.tf[0] = f30.flexion_deg * raycontact::pi<double> / 180;
+    ForceState out;
+    const FrameDiagnostics d = s.solve(q, f30.load, out, 300);
+    CAPTURE(c);
+    CHECK(d.converged);
+    double dq = 0;
+    for (int i = 0; i < 11; ++i) dq = std::max(dq, std::abs(Solver::coord(q, i) - Solver::coord(q0, i)));
+    return std::make_pair(dq, out);
+  };
+  const auto [free_dq, free_state] = solve(0, false);
+  const auto [zero_dq, zero_state] = solve(0, true);
+  CHECK(zero_dq == free_dq);  // zero damping: bit-identical
+  CHECK(zero_state.q_damping.isZero());
+  double last = free_dq;
+  for (double c : {1.0, 100.0, 1e4}) {
+    const auto [dq, out] = solve(c, true);
+    CAPTURE(c);
+    CHECK(dq < last);
+    CHECK(!out.q_damping.tail<11>().isZero());
+    CHECK(out.q_damping[0] == 0);  // flexion is prescribed: never damped
+    MESSAGE("damping " << c << ": max |q - q0| " << dq << " (undamped " << free_dq << ")");
+    last = dq;
+  }
+  CHECK(last < 0.02 * free_dq);
+}
+
 #ifdef RAYCONTACT_GAIT_OSIM
 #include <fstream>
 
@@ -409,6 +457,71 @@ TEST_CASE("Lenhart leg: model-pose strains in range, knee flexors' moment arms, 
   CHECK(vl->volume == doctest::Approx(2255.4 * 0.091523166063757183 / 350e3).epsilon(1e-14));
   CHECK(muscle_cost_weights(m, SolverOptions{}).size() == 44);
   CHECK(std::find(m.primary.begin(), m.primary.end(), "subt_angle_r") == m.primary.end());  // as COMAK's settings
+}
+
+TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; what is not supported refused by name") {
+  REQUIRE_KNEE();
+  namespace os = raycontact::opensim;
+  const os::ComakSettings example = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
+  Model m = make_lenhart_model(*lenhart_leg());
+  SolverOptions opt;
+  opt.muscle_cost = MuscleCost::unweighted;
+  apply_comak_settings(example, m, opt);
+  CHECK(opt.muscle_cost == MuscleCost::comak);
+  CHECK(m.primary == std::vector<std::string>{"hip_flex_r", "hip_add_r", "hip_rot_r", "ankle_flex_r"});
+  const std::array<double, 11> damping{5, 5, 200, 200, 200, 0.1, 2, 2, 30, 30, 30};  // the file's, in coord() order
+  CHECK(opt.damping == damping);
+  CHECK(m.notes.back().find("6 Hz low-pass") != std::string::npos);
+  auto refused = [&](os::ComakSettings s, const char* what) {
+    Model mm = make_lenhart_model(*lenhart_leg());
+    SolverOptions o;
+    CHECK_THROWS_WITH(apply_comak_settings(s, mm, o), doctest::Contains(what));
+  };
+  {
+    os::ComakSettings s = example;
+    s.primary_coordinates.push_back("/jointset/lumbar/lumbar_ext");
+    refused(s, "primary coordinate /jointset/lumbar/lumbar_ext is not supported");
+  }
+  {
+    os::ComakSettings s = example;
+    s.primary_coordinates.erase(s.primary_coordinates.begin() + 3);  // knee_flex_r
+    refused(s, "knee_flex_r must be a primary coordinate");
+  }
+  {
+    os::ComakSettings s = example;
+    s.secondary.pop_back();  // pf_tz_r
+    refused(s, "pf_tz_r is not a secondary coordinate");
+  }
+  {
+    os::ComakSettings s = example;
+    s.secondary.push_back({"m", "/jointset/meniscus_r/meniscus_flex_r", 1, 0.05});
+    refused(s, "secondary coordinate /jointset/meniscus_r/meniscus_flex_r is not supported");
+  }
+  {
+    os::ComakSettings s = example;
+    s.contact_energy_weight = 100;
+    refused(s, "contact_energy_weight");
+  }
+  {
+    os::ComakSettings s = example;
+    s.cost.push_back({"/forceset/nosuch_r", 2, 0});
+    refused(s, "/forceset/nosuch_r: no such muscle");
+  }
+  {
+    os::ComakSettings s = example;
+    s.cost.push_back({"/forceset/vaslat_r", 2, 0.1});
+    refused(s, "desired_activation is not supported");
+  }
+  // A weight scales that muscle's COMAK weight and nothing else.
+  os::ComakSettings s = example;
+  s.cost.push_back({"/forceset/vaslat_r", 2.5, 0});
+  Model mw = make_lenhart_model(*lenhart_leg());
+  SolverOptions ow;
+  apply_comak_settings(s, mw, ow);
+  const Eigen::VectorXd w0 = muscle_cost_weights(m, opt), w1 = muscle_cost_weights(mw, ow);
+  for (std::size_t i = 0; i < m.muscles.size(); ++i)
+    CHECK(w1[Eigen::Index(i)] ==
+          doctest::Approx(m.muscles[i].name == "vaslat_r" ? 2.5 * w0[Eigen::Index(i)] : w0[Eigen::Index(i)]).epsilon(1e-15));
   CHECK(m.body_mass == doctest::Approx(62).epsilon(0.01));
   const Coordinates zero;
   const Kinematics k = kinematics(m, zero);

@@ -34,6 +34,8 @@ namespace fs = std::filesystem;
 struct Base {
   std::shared_ptr<const Model> model;
   std::function<GaitFrame(double)> frame;  // the base model's frame at % cycle
+  SolverOptions options;  // the real knee: its COMAK settings' problem, as raycontact-gait --real-knee
+  double frame_dt = 0;    // s between frames (CycleSettings::frame_dt)
 };
 
 inline Base make_base(const Manifest& m) {
@@ -47,8 +49,12 @@ inline Base make_base(const Manifest& m) {
 #ifdef RAYCONTACT_GAIT_OSIM
   const std::string dir = m.data.empty() ? std::string(RAYCONTACT_KNEE_DIR) : m.data;
   auto leg = std::make_shared<const Leg>(dir + "/lenhart2015.osim");
-  auto model = std::make_shared<const Model>(make_lenhart_model(*leg));
+  Model built = make_lenhart_model(*leg);
+  if (const std::string settings = dir + "/comak/comak_settings.xml"; fs::exists(settings))
+    apply_comak_settings(raycontact::opensim::read_comak_settings(settings), built, b.options);
+  auto model = std::make_shared<const Model>(std::move(built));
   auto measured = std::make_shared<const MeasuredGait>(read_measured_gait(dir, leg));
+  b.frame_dt = (measured->id.t1() - measured->id.t0()) / (m.frames - 1);
   b.model = model;
   // The demands come from the base model: the inverse dynamics was computed with its ligaments.
   b.frame = [measured, model](double pc) { return measured_frame(*measured, *model, pc); };

@@ -96,7 +96,8 @@ inline bool run_variant(const Study& s, const Base& base, const PreparedVariant&
       f.rotation_moment *= load_scale;
       return f;
     };
-    const CycleResult c = run_cycle(model, SolverOptions{}, cs);
+    cs.frame_dt = base.frame_dt;
+    const CycleResult c = run_cycle(model, base.options, cs);
     done();
     write_csv(tmp + "/gait.csv", model, c);
     const CycleFindings f = findings(c);

@@ -3,6 +3,7 @@
 /// (.mot/.sto), forward kinematics, and muscle and ligament path wrapping over the models'
 /// cylinders and ellipsoids, the models' Smith2018 contacts and their joint mechanics along a
 /// motion (OpenSim JAM's conventions). The core never includes it.
+#include "opensim/comak_settings.hpp"
 #include "opensim/contact.hpp"
 #include "opensim/joint_mechanics.hpp"
 #include "opensim/kinematics.hpp"
