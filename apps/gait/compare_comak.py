@@ -174,6 +174,37 @@ if plot:
         fig.savefig(plot, dpi=110)
         print("compare_comak.py: wrote", plot)
 failures = [f"{k} = {results[k]:.4f} above its bound {b}" for k, b in BOUNDS.items() if not results[k] <= b]
+# The run's COMAK-layout outputs (write_comak_outputs): COMAK's file names, COMAK's columns, and
+# the same numbers as gait.csv.
+prefix = os.path.join(gait_dir, "walking")
+if os.path.exists(prefix + "_values.sto"):
+    ov, of, oa = (read_sto(f"{prefix}_{k}.sto") for k in ("values", "force", "activation"))
+    if list(ov) != list(values):
+        failures.append("walking_values.sto: columns differ from COMAK's")
+    muscles = [c for c in of if c.startswith("/forceset/") and not c.endswith("_reserve")]
+    if sorted(muscles) != sorted(c for c in forces if c.startswith("/forceset/") and not c.endswith("_reserve")):
+        failures.append("walking_force.sto: muscle columns differ from COMAK's")
+    if list(of) != list(oa):
+        failures.append("walking_force.sto and walking_activation.sto: different columns")
+    reserves = [c for c in of if c.endswith("_reserve")]
+    missing = [c for c in reserves if c not in forces]
+    if missing:
+        failures.append(f"walking_force.sto: reserves not in COMAK's file: {missing}")
+    worst = 0.0
+    for i, g in enumerate(gait):
+        if abs(ov["time"][i] - times[i]) > 1e-9:
+            failures.append(f"walking_values.sto: time {ov['time'][i]} at frame {i}, expected {times[i]}")
+            break
+        worst = max(worst, abs(ov["knee_rot_r"][i] - float(g["knee_rot_r_deg"])))
+        for c in muscles:
+            ref = float(g["mus_" + c[len("/forceset/"):] + "_N"])
+            worst = max(worst, abs(of[c][i] - ref) / max(abs(ref), 1.0))
+    print(f"COMAK-layout outputs: {len(ov) - 1} coordinates, {len(muscles)} muscles, {len(reserves)} reserves; "
+          f"worst difference to gait.csv {worst:.1e}")
+    if worst > 1e-6:
+        failures.append(f"walking_*.sto differ from gait.csv by {worst}")
+else:
+    failures.append(f"{prefix}_values.sto: not written")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)

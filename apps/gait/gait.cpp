@@ -113,22 +113,26 @@ int main(int argc, char** argv) {
     if (!o.real_knee.empty())
       leg = std::make_shared<const gait::Leg>(o.real_knee + "/lenhart2015.osim");
     gait::SolverOptions sopt;
+    std::string comak_prefix = "comak";  // the COMAK-layout result files (the settings' results_prefix)
+    std::shared_ptr<gait::MeasuredGait> measured;
     gait::Model built = leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
                                                                         : gait::ContactDefinition::model)
                             : gait::make_synthetic_model(o.density);
     if (leg && o.comak_settings != "none") {
       const std::string file =
           o.comak_settings.empty() ? o.real_knee + "/comak/comak_settings.xml" : o.comak_settings;
-      if (!o.comak_settings.empty() || std::filesystem::exists(file))
-        gait::apply_comak_settings(raycontact::opensim::read_comak_settings(file), built, sopt);
+      if (!o.comak_settings.empty() || std::filesystem::exists(file)) {
+        const raycontact::opensim::ComakSettings cs = raycontact::opensim::read_comak_settings(file);
+        gait::apply_comak_settings(cs, built, sopt);
+        comak_prefix = cs.results_prefix;
+      }
     } else if (!leg && !o.comak_settings.empty() && o.comak_settings != "none") {
       throw raycontact::Error("--comak-settings: only with --real-knee");
     }
     auto model_ptr = std::make_shared<const gait::Model>(std::move(built));
     const gait::Model& model = *model_ptr;
     if (leg) {
-      auto measured =
-          std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee, leg));
+      measured = std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee, leg));
       settings.source = [measured, model_ptr](double percent) {
         return gait::measured_frame(*measured, *model_ptr, percent);
       };
@@ -165,6 +169,9 @@ int main(int argc, char** argv) {
     const gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
     gait::write_csv(o.out + "/gait.csv", model, cycle);
     if (!o.real_knee.empty()) gait::write_coordinates_sto(o.out + "/coordinates.sto", model, cycle);
+#ifdef RAYCONTACT_GAIT_OSIM
+    if (leg) gait::write_comak_outputs(o.out, comak_prefix, *leg, *measured, model, cycle);
+#endif
     gait::write_outline(o.out + "/plateau_outline.csv", model);
     if (o.vtp) gait::write_pvd(o.out + "/knee.pvd", cycle);
 

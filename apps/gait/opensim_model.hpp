@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
+#include <iomanip>
 #include <map>
 #include <memory>
 #include <string>
@@ -488,6 +490,69 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   const std::vector<double> lig = primary_ligament_forces(m, qk, f.load);
   for (std::size_t j = 0; j < lig.size(); ++j) f.load.demand[j] += lig[j];
   return f;
+}
+
+/// COMAK's three result tables for a solved cycle of the real knee, named and laid out as COMAK
+/// writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
+/// model coordinate in the model's order, degrees for rotational ones: the solved knee_r and pf_r
+/// coordinates, the others from the trial's inverse kinematics at that time),
+/// DIR/PREFIX_activation.sto and DIR/PREFIX_force.sto (/forceset/<muscle> activations and forces
+/// in N, then the reserves /forceset/<coordinate>_reserve of the solved rows in N m, whose
+/// optimal force is 1 as in JAM's reserve set, so activation = moment). Frames the solver did not
+/// converge are written too; the gait's CSV says which.
+inline void write_comak_outputs(const std::string& dir, const std::string& prefix, const Leg& leg,
+                                const MeasuredGait& g, const Model& m, const CycleResult& c) {
+  const os::Model& om = leg.model;
+  auto open = [&](const std::string& name, const char* title, std::size_t columns, bool degrees) {
+    auto out = std::make_unique<std::ofstream>(dir + "/" + prefix + "_" + name + ".sto");
+    if (!*out) throw raycontact::Error(dir + "/" + prefix + "_" + name + ".sto: cannot open for writing");
+    *out << title << "\nnColumns=" << columns + 1 << "\nnRows=" << c.frames.size()
+         << "\nDataType=double\nversion=3\n" << (degrees ? "inDegrees=yes\n" : "") << "endheader\ntime";
+    *out << std::setprecision(12);
+    return out;
+  };
+  std::vector<std::string> reserves;
+  for (const std::string& p : m.primary) reserves.push_back(p);
+  reserves.push_back("knee_flex_r");
+  const std::size_t nm = m.muscles.size();
+  auto values = open("values", "raycontact-gait Model Values", om.coordinates.size(), true);
+  for (const auto& co : om.coordinates) *values << '\t' << co.name;
+  *values << '\n';
+  auto act = open("activation", "raycontact-gait Actuator Activations", nm + reserves.size(), false);
+  auto force = open("force", "raycontact-gait Actuator Forces", nm + reserves.size(), false);
+  for (auto* out : {act.get(), force.get()}) {
+    for (const Muscle& mu : m.muscles) *out << "\t/forceset/" << mu.name;
+    for (const std::string& r : reserves) *out << "\t/forceset/" << r << "_reserve";
+    *out << '\n';
+  }
+  for (const FrameResult& f : c.frames) {
+    const double t = g.time(f.input.percent);
+    std::vector<double> q = leg.coordinates(g.ik, t);
+    for (int k = 0; k < 12; ++k) {
+      const int ci = om.coordinate(m.coordinate_names[std::size_t(k)]);
+      const Vec6& side = k < 6 ? f.q.tf : f.q.pf;
+      q[std::size_t(ci)] = side[k % 6] + (k >= 9 ? m.patella_offset[k - 9] : 0.0);
+    }
+    *values << t;
+    for (std::size_t i = 0; i < om.coordinates.size(); ++i)
+      *values << '\t' << (om.coordinates[i].rotational() ? q[i] * 180 / raycontact::pi<double> : q[i]);
+    *values << '\n';
+    *act << t;
+    *force << t;
+    for (std::size_t i = 0; i < nm; ++i) {
+      *act << '\t' << f.state.activation[i];
+      *force << '\t' << f.state.muscle_force[i];
+    }
+    for (std::size_t j = 0; j < reserves.size(); ++j) {
+      const double r = j < m.primary.size() ? f.state.primary_reserve[j] : f.state.reserve;
+      *act << '\t' << r;
+      *force << '\t' << r;
+    }
+    *act << '\n';
+    *force << '\n';
+  }
+  for (auto* out : {values.get(), act.get(), force.get()})
+    if (!*out) throw raycontact::Error(dir + "/" + prefix + "_*.sto: write failed");
 }
 
 }  // namespace gait
