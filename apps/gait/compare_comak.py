@@ -199,8 +199,15 @@ if os.path.exists(prefix + "_values.sto"):
         for c in muscles:
             ref = float(g["mus_" + c[len("/forceset/"):] + "_N"])
             worst = max(worst, abs(of[c][i] - ref) / max(abs(ref), 1.0))
+    # joint-mechanics reads our values file as it reads COMAK's: the same contact as the gait's.
+    jm_ours = os.path.join(work, "jm_ours")
+    subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"), prefix + "_values.sto",
+                    "--out", jm_ours, "--quiet"], check=True)
+    for r, g in zip(csv.DictReader(open(os.path.join(jm_ours, "joint_mechanics.csv"))), gait):
+        ref = float(g["tf_force_N"])
+        worst = max(worst, abs(mag(r, tf + "total.contact_force") - ref) / max(ref, 1.0))
     print(f"COMAK-layout outputs: {len(ov) - 1} coordinates, {len(muscles)} muscles, {len(reserves)} reserves; "
-          f"worst difference to gait.csv {worst:.1e}")
+          f"worst difference to gait.csv (and of joint-mechanics along walking_values.sto) {worst:.1e}")
     if worst > 1e-6:
         failures.append(f"walking_*.sto differ from gait.csv by {worst}")
 else:
