@@ -17,7 +17,7 @@ patellofemoral force with a peak in early stance and one in late stance / early 
 
 --targets synthetic: the built-in knee's: no stance frame with a compartment at zero force (issue
 14 item 7), both stance peaks 2.5-5 BW; its medial share is printed against the issue's 55-75 %
-and checked only against 85 % (a regression bound: it is 81.7 %, see apps/gait/README.md)."""
+and checked only against 85 % (a regression bound: it is 82.8 %, see apps/gait/README.md)."""
 import csv
 import importlib.util
 import math

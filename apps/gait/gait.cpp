@@ -163,6 +163,10 @@ int main(int argc, char** argv) {
           model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, o.frames);
 
     settings.frames = o.frames;
+    if (o.real_knee.empty()) {  // the synthetic knee: JAM's example damping over a 1.1 s cycle
+      sopt.damping = gait::kComakExampleDamping;
+      settings.frame_dt = gait::kNormativeCycleSeconds / (o.frames - 1);
+    }
     settings.progress = !o.quiet;
     settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
     sopt.analytic_stiffness = !o.fd_stiffness;

@@ -239,12 +239,20 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
   f.hip_flexion_demand = hip_moment(percent);
   f.hip_adduction_demand = abduction(percent);
   f.ankle_demand = ankle_moment(percent);
-  // External generalized forces on the tibiofemoral coordinates.
-  const double bw = m.body_mass * m.gravity;
-  f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
-      f.rotation_moment * m.body_mass, f.grf_ap_bw * bw, f.grf_vertical_bw * bw, f.grf_ml_bw * bw;
-  // The leg's posture, and the demands at the model's primary coordinates (kSyntheticPrimary).
+  // External generalized forces on the tibiofemoral coordinates: the knee moments as the
+  // normative curves give them (in the knee's frame), the ground reaction's components (ground
+  // frame: x anterior, y up, z lateral) turned into the femur frame, in which the knee's
+  // translations are expressed: F_femur = R^T F_ground with R the femur's orientation in ground
+  // (pelvis upright: the hip's flexion about z, then adduction about x, as synthetic_posture).
   constexpr double deg = raycontact::pi<double> / 180;
+  const double bw = m.body_mass * m.gravity;
+  const Eigen::Matrix3d femur = (Eigen::AngleAxisd(f.hip_flexion_deg * deg, Vec3::UnitZ()) *
+                                 Eigen::AngleAxisd(f.hip_adduction_deg * deg, Vec3::UnitX()))
+                                    .toRotationMatrix();
+  const Vec3 grf = femur.transpose() * Vec3(f.grf_ap_bw, f.grf_vertical_bw, f.grf_ml_bw) * bw;
+  f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
+      f.rotation_moment * m.body_mass, grf.x(), grf.y(), grf.z();
+  // The leg's posture, and the demands at the model's primary coordinates (kSyntheticPrimary).
   const std::vector<double> angle{f.hip_flexion_deg * deg, f.hip_adduction_deg * deg,
                                   f.ankle_dorsiflexion_deg * deg};
   const double demand[3] = {f.hip_flexion_demand, f.hip_adduction_demand, f.ankle_demand};

@@ -118,6 +118,27 @@ TEST_CASE("normative gait curves: periodic, double-humped stance load, swing unl
   CHECK(normative_frame_61(72).flexion_deg > 55);
 }
 
+TEST_CASE("synthetic knee: the ground reaction acts on the knee's translations in the femur frame") {
+  // The knee translations are femur-frame coordinates: the ground reaction (ground frame: x
+  // anterior, y up, z lateral) must be turned by the femur's orientation, the same the leg's
+  // posture uses (the pelvis segment sits in the femur frame with the hip's inverse rotation), so
+  // F_femur = R_pelvis-in-femur F_ground; the force's magnitude is kept, and with the hip flexed
+  // part of the vertical force becomes femur-frame AP shear.
+  const Model m = make_synthetic_model(2.6);
+  const double bw = m.body_mass * m.gravity;
+  for (double pc : {0.0, 13.0, 30.0, 48.0}) {
+    CAPTURE(pc);
+    const GaitFrame f = normative_frame(pc, m);
+    const Vec3 ground = Vec3(f.grf_ap_bw, f.grf_vertical_bw, f.grf_ml_bw) * bw;
+    const Vec3 femur = f.load.generalized.tail<3>();
+    const Vec3 expected = f.load.posture.segment[pelvis].linear() * ground;
+    CHECK((femur - expected).norm() <= 1e-9 * ground.norm());
+    CHECK(femur.norm() == doctest::Approx(ground.norm()).epsilon(1e-12));
+    if (std::abs(f.hip_flexion_deg) > 10 && ground.norm() > 100)
+      CHECK(std::abs(femur.x() - ground.x()) > 0.1 * ground.norm());  // not the ground components
+  }
+}
+
 TEST_CASE(
     "synthetic leg: OpenSim's hip and ankle conventions; ligament hip moments are minus the "
     "derivative of their elastic energy") {
@@ -353,9 +374,8 @@ TEST_CASE("COMAK's secondary damping: -c (q - q_prev) / dt in the residual, its 
   // The synthetic knee at 30 % of the cycle, solved from the 0 % frame's solution q0 with the
   // damping referenced to q0: zero damping gives the undamped frame exactly; with damping the
   // residual rows still balance (the damping is part of them); as the damping grows the solution
-  // approaches q0 (|q - q0| falls monotonically: 36 %, 3.3 %, 1.8 % of the undamped move at 1,
-  // 100, 1e4; the patella, pulled by its tendon as flexion changes, keeps the last bit), as a
-  // stiff spring would.
+  // approaches q0 (|q - q0| falls monotonically, to about 3 % of the undamped move at 1e4; the
+  // patella, pulled by its tendon as flexion changes, keeps the last bit), as a stiff spring would.
   const Model m = make_synthetic_model(2.6);
   const GaitFrame f0 = normative_frame(0, m), f30 = normative_frame(30, m);
   Coordinates q0;
@@ -394,7 +414,7 @@ TEST_CASE("COMAK's secondary damping: -c (q - q_prev) / dt in the residual, its 
     MESSAGE("damping " << c << ": max |q - q0| " << dq << " (undamped " << free_dq << ")");
     last = dq;
   }
-  CHECK(last < 0.02 * free_dq);
+  CHECK(last < 0.05 * free_dq);
 }
 
 #ifdef RAYCONTACT_GAIT_OSIM

@@ -44,6 +44,8 @@ inline Base make_base(const Manifest& m) {
     auto model = std::make_shared<const Model>(make_synthetic_model(m.density));
     b.model = model;
     b.frame = [model](double pc) { return normative_frame(pc, *model); };
+    b.options.damping = kComakExampleDamping;  // as raycontact-gait's synthetic knee
+    b.frame_dt = kNormativeCycleSeconds / (m.frames - 1);
     return b;
   }
 #ifdef RAYCONTACT_GAIT_OSIM
