@@ -118,15 +118,12 @@ int main(int argc, char** argv) {
     gait::Model built = leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
                                                                         : gait::ContactDefinition::model)
                             : gait::make_synthetic_model(o.density);
-    if (leg && o.comak_settings != "none") {
-      const std::string file =
-          o.comak_settings.empty() ? o.real_knee + "/comak/comak_settings.xml" : o.comak_settings;
-      if (!o.comak_settings.empty() || std::filesystem::exists(file)) {
-        const raycontact::opensim::ComakSettings cs = raycontact::opensim::read_comak_settings(file);
-        gait::apply_comak_settings(cs, built, sopt);
-        comak_prefix = cs.results_prefix;
+    if (leg) {
+      if (const auto cs = gait::comak_settings_for(o.real_knee, o.comak_settings)) {
+        gait::apply_comak_settings(*cs, built, sopt);
+        comak_prefix = cs->results_prefix;
       }
-    } else if (!leg && !o.comak_settings.empty() && o.comak_settings != "none") {
+    } else if (!o.comak_settings.empty() && o.comak_settings != "none") {
       throw raycontact::Error("--comak-settings: only with --real-knee");
     }
     auto model_ptr = std::make_shared<const gait::Model>(std::move(built));
@@ -142,7 +139,7 @@ int main(int argc, char** argv) {
                     "toe-off at %.1f %% (plate 2)",
                     measured->mass, measured->grf_mass, measured->toe_off);
       mass_note = note;
-      settings.frame_dt = (measured->id.t1() - measured->id.t0()) / (o.frames - 1);
+      settings.frame_dt = measured->frame_dt(o.frames);
     }
 #else
     if (!o.real_knee.empty() || o.paper_contact)
@@ -163,10 +160,7 @@ int main(int argc, char** argv) {
           model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, o.frames);
 
     settings.frames = o.frames;
-    if (o.real_knee.empty()) {  // the synthetic knee: JAM's example damping over a 1.1 s cycle
-      sopt.damping = gait::kComakExampleDamping;
-      settings.frame_dt = gait::kNormativeCycleSeconds / (o.frames - 1);
-    }
+    if (o.real_knee.empty()) settings.frame_dt = gait::use_synthetic_damping(sopt, o.frames);
     settings.progress = !o.quiet;
     settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
     sopt.analytic_stiffness = !o.fd_stiffness;

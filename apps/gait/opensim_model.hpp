@@ -18,10 +18,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -258,6 +260,8 @@ struct MeasuredGait {
   [[nodiscard]] double time(double percent) const {
     return id.t0() + (id.t1() - id.t0()) * percent / 100;
   }
+  /// Seconds between frames of a cycle of `frames` frames (CycleSettings::frame_dt).
+  [[nodiscard]] double frame_dt(int frames) const { return (id.t1() - id.t0()) / (frames - 1); }
 };
 
 /// Takes what a COMAKTool settings file (JAM's, read by opensim::read_comak_settings) says about
@@ -287,19 +291,18 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
   }
   if (!knee) throw raycontact::Error(who + "knee_flex_r must be a primary coordinate");
   m.primary = primary;
-  static const char* secondary[11] = {"knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r",
-                                      "knee_tz_r",  "pf_flex_r",  "pf_rot_r",  "pf_tilt_r",
-                                      "pf_tx_r",    "pf_ty_r",    "pf_tz_r"};
+  // The 11 secondary coordinates in Solver::coord's order: the model's names but knee flexion.
+  const auto secondary = m.coordinate_names.begin() + 1;
   for (const os::ComakSecondaryCoordinate& s : cs.secondary)
-    if (std::find_if(std::begin(secondary), std::end(secondary), [&](const char* n) {
-          return os::ComakSettings::name_of(s.coordinate) == n;
-        }) == std::end(secondary))
+    if (std::find(secondary, m.coordinate_names.end(), os::ComakSettings::name_of(s.coordinate)) ==
+        m.coordinate_names.end())
       throw raycontact::Error(who + "secondary coordinate " + s.coordinate +
                               " is not supported (the gait solver's: the knee_r and pf_r coordinates but flexion)");
   for (int i = 0; i < 11; ++i) {
-    const os::ComakSecondaryCoordinate* s = cs.find_secondary(secondary[i]);
+    const std::string& name = secondary[i];
+    const os::ComakSecondaryCoordinate* s = cs.find_secondary(name);
     if (!s)
-      throw raycontact::Error(who + secondary[i] +
+      throw raycontact::Error(who + name +
                               " is not a secondary coordinate (the gait solver solves all 11 of knee_r and pf_r)");
     opt.damping[std::size_t(i)] = s->damping;
   }
@@ -326,6 +329,17 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
   note += "max_change and settle settings (solver details)";
   m.notes.push_back(note);
   for (const std::string& u : cs.unsupported) m.notes.push_back("COMAK settings, not used: " + u);
+}
+
+/// The COMAK settings a real-knee run solves: `file` if given, none for "none", else the data
+/// folder's comak/comak_settings.xml (JAM's walking example) where it exists.
+inline std::optional<os::ComakSettings> comak_settings_for(const std::string& data_dir,
+                                                           const std::string& file = {}) {
+  if (file == "none") return std::nullopt;
+  if (!file.empty()) return os::read_comak_settings(file);
+  const std::string shipped = data_dir + "/comak/comak_settings.xml";
+  if (!std::filesystem::exists(shipped)) return std::nullopt;
+  return os::read_comak_settings(shipped);
 }
 
 /// Plate 2's vertical force above which the right foot is on the ground (N).

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -65,6 +66,13 @@ constexpr std::array<double, 11> kComakExampleDamping{5, 5, 200, 200, 200, 0.1, 
 /// The normative gait's cycle duration (s) for the damping's time step: 1.1 s, a typical
 /// self-selected walking stride (the Lenhart trial's is 1.06 s).
 constexpr double kNormativeCycleSeconds = 1.1;
+
+/// The synthetic knee's damping: JAM's example values over a normative cycle of `frames` frames;
+/// returns CycleSettings::frame_dt.
+inline double use_synthetic_damping(SolverOptions& opt, int frames) {
+  opt.damping = kComakExampleDamping;
+  return kNormativeCycleSeconds / (frames - 1);
+}
 
 /// The weights of a model's muscles in the activation QP under a cost (empty: unit weights).
 inline Eigen::VectorXd muscle_cost_weights(const Model& m, const SolverOptions& opt) {
@@ -279,12 +287,10 @@ class Solver {
     s.q_muscle = muscle_forces(k, activation);
     s.q_muscle[0] += reserve;
     timers_.muscles += std::chrono::duration<double>(clock::now() - t2).count();
-    if (damping_dt_ > 0) {
-      Coordinates qq = q;
+    if (damping_dt_ > 0)
       for (int i = 0; i < 11; ++i)
         s.q_damping[i + 1] = -opt_.damping[std::size_t(i)] *
-                             (coord(qq, i) - coord(damping_reference_, i)) / damping_dt_;
-    }
+                             (coord(q, i) - coord(std::as_const(damping_reference_), i)) / damping_dt_;
     const Vec12 total = s.q_contact + s.q_ligament + s.q_muscle + s.q_external + s.q_damping;
     s.flexion_residual = total[0];
     s.residual = total.tail<11>();
@@ -305,6 +311,7 @@ class Solver {
 
   /// Index i of the 11 secondary coordinates: tf adduction, rotation, tx, ty, tz, then pf 0..5.
   static double& coord(Coordinates& q, int i) { return i < 5 ? q.tf[i + 1] : q.pf[i - 5]; }
+  static double coord(const Coordinates& q, int i) { return i < 5 ? q.tf[i + 1] : q.pf[i - 5]; }
   static bool is_rotation(int i) { return i < 2 || (i >= 5 && i < 8); }
 
   /// The secondary residual in scaled units: rotational rows (N m) divided by the lever.

@@ -44,19 +44,17 @@ inline Base make_base(const Manifest& m) {
     auto model = std::make_shared<const Model>(make_synthetic_model(m.density));
     b.model = model;
     b.frame = [model](double pc) { return normative_frame(pc, *model); };
-    b.options.damping = kComakExampleDamping;  // as raycontact-gait's synthetic knee
-    b.frame_dt = kNormativeCycleSeconds / (m.frames - 1);
+    b.frame_dt = use_synthetic_damping(b.options, m.frames);  // as raycontact-gait's synthetic knee
     return b;
   }
 #ifdef RAYCONTACT_GAIT_OSIM
   const std::string dir = m.data.empty() ? std::string(RAYCONTACT_KNEE_DIR) : m.data;
   auto leg = std::make_shared<const Leg>(dir + "/lenhart2015.osim");
   Model built = make_lenhart_model(*leg);
-  if (const std::string settings = dir + "/comak/comak_settings.xml"; fs::exists(settings))
-    apply_comak_settings(raycontact::opensim::read_comak_settings(settings), built, b.options);
+  if (const auto settings = comak_settings_for(dir)) apply_comak_settings(*settings, built, b.options);
   auto model = std::make_shared<const Model>(std::move(built));
   auto measured = std::make_shared<const MeasuredGait>(read_measured_gait(dir, leg));
-  b.frame_dt = (measured->id.t1() - measured->id.t0()) / (m.frames - 1);
+  b.frame_dt = measured->frame_dt(m.frames);
   b.model = model;
   // The demands come from the base model: the inverse dynamics was computed with its ligaments.
   b.frame = [measured, model](double pc) { return measured_frame(*measured, *model, pc); };
