@@ -289,7 +289,7 @@ TEST_CASE("opensim: JAM's COMAK settings file (the walking example) is read as J
   CHECK(s.unsupported.empty());
   // Paths relative to the settings file's folder, as JAM resolves them.
   CHECK(s.model_file.find("..") == std::string::npos);  // normalized
-  CHECK(s.model_file.find("models/lenhart2015/lenhart2015.osim") != std::string::npos);
+  CHECK(std::filesystem::equivalent(s.model_file, test::knee_dir() + "/lenhart2015.osim"));  // the shipped layout
   CHECK(s.results_directory.find("results/comak") != std::string::npos);
 
   const std::string dir = RAYCONTACT_TEST_TMP;
@@ -330,4 +330,121 @@ TEST_CASE("opensim: JAM's COMAK settings file (the walking example) is read as J
   CHECK(w.cost[0].weight == 2.5);
   REQUIRE(w.unsupported.size() == 1);
   CHECK(w.unsupported[0].find("PiecewiseLinearFunction") != std::string::npos);
+  // JAM's own muscle-weights example writes the function as <Constant name="weight"> (OpenSim's
+  // form for a Function property); its 14 weights as written, its typo'd actuator kept verbatim.
+  const os::ComakSettings jw = os::read_comak_settings(
+      test::knee_dir() + "/comak/muscle_weights/comak_settings_muscle_weights.xml");
+  REQUIRE(jw.cost.size() == 14);
+  auto weight = [&](const std::string& a) {
+    for (const os::ComakCostParameter& p : jw.cost)
+      if (p.actuator == a) return p.weight;
+    return -1.0;
+  };
+  CHECK(weight("/forceset/gasmed_r") == 4);
+  CHECK(weight("/forceset/gaslat_r") == 7);
+  CHECK(weight("/forceset/soleus_r") == 0.9);
+  CHECK(weight("/forceset/recfem_r") == 3);
+  CHECK(weight("/forceset/\"bflh_r") > 0);
+  CHECK(jw.unsupported.empty());
+}
+
+TEST_CASE("opensim signal: the zero-phase Butterworth, the odd-reflection pad, the SimmSpline") {
+  // A sine at the cut-off comes out at half its amplitude (third order, run twice), in phase; one
+  // an octave below passes nearly whole (|H|^2 = 1 / (1 + 2^-6)); both after the start-up.
+  const double T = 0.01, fc = 6;
+  for (const auto& [f, gain] : {std::pair{6.0, 0.5}, std::pair{3.0, 1 / (1 + std::pow(0.5, 6))}}) {
+    std::vector<double> y;
+    for (int i = 0; i < 2000; ++i) y.push_back(std::sin(2 * raycontact::pi<double> * f * i * T));
+    const std::vector<double> out = os::lowpass_iir(y, T, fc);
+    double worst = 0;
+    for (int i = 500; i < 1500; ++i) worst = std::max(worst, std::abs(out[std::size_t(i)] - gain * y[std::size_t(i)]));
+    INFO("f " << f << " Hz");
+    CHECK(worst < 2e-3);  // the bilinear transform's warping is exact at fc; 1e-3 of start-up
+  }
+  CHECK_THROWS_WITH(os::lowpass_iir({1, 2, 3}, T, fc), doctest::Contains("fewer than 4"));
+  CHECK_THROWS(os::lowpass_iir({1, 2, 3, 4}, 0, fc));
+  // Padding continues value and slope: a line stays a line.
+  const std::vector<double> p = os::pad_reflected({1, 3, 5, 7}, 3);
+  CHECK(p == std::vector<double>{-5, -3, -1, 1, 3, 5, 7, 9, 11, 13});
+  CHECK_THROWS(os::pad_reflected({1, 2}, 2));
+  // The spline reproduces a cubic exactly (its end conditions fit the end samples' cubic), and
+  // its derivatives, on uneven abscissae; outside it continues linearly.
+  const std::vector<double> x{0, 0.3, 0.5, 1.1, 1.4, 2.0, 2.2};
+  std::vector<double> yc;
+  auto cubic = [](double t) { return 2 - t + 0.5 * t * t - 0.7 * t * t * t; };
+  for (double t : x) yc.push_back(cubic(t));
+  const os::CubicSpline s(x, yc);
+  for (double t : {0.1, 0.5, 0.77, 1.3, 2.19}) {
+    CHECK(s(t) == doctest::Approx(cubic(t)).epsilon(1e-12));
+    CHECK(s(t, 1) == doctest::Approx(-1 + t - 2.1 * t * t).epsilon(1e-10));
+    CHECK(s(t, 2) == doctest::Approx(1 - 4.2 * t).epsilon(1e-9));
+  }
+  CHECK(s(2.5) == doctest::Approx(cubic(2.2) + 0.3 * s(2.2, 1)));
+  CHECK_THROWS_WITH(os::CubicSpline({0, 1, 1}, {0, 1, 2}), doctest::Contains("increase"));
+}
+
+TEST_CASE("opensim: COMAK's processed kinematics reproduced (values, speeds, accelerations)") {
+  REQUIRE_KNEE();
+  // JAM's walking run (fb77705) printed the kinematics it solved along: the prescribed and
+  // primary coordinates are its processed input (IK resampled at 0.01 s, padded, 6 Hz low-pass,
+  // SimmSpline derivatives). Ours from the same settings must give the same numbers.
+  const os::ComakSettings cs = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
+  const os::ComakInputs in = os::read_comak_inputs(cs);
+  REQUIRE(in.motion.time.size() == 112);
+  CHECK(in.motion.missing.empty());
+  REQUIRE(in.loads);
+  CHECK(in.loads->forces.size() == 3);
+  const os::Table ref = os::read_table(test::knee_dir() + "/comak/walking_kinematics.sto");
+  REQUIRE(ref.rows.size() == 112);
+  for (std::size_t col = 1; col + 2 < ref.columns.size(); col += 3) {
+    const std::string path = ref.columns[col].substr(0, ref.columns[col].size() - 6);  // "/value"
+    const std::string name = path.substr(path.rfind('/') + 1);
+    const int c = in.model.coordinate(name);
+    REQUIRE(c >= 0);
+    const double k = in.model.coordinates[std::size_t(c)].rotational() ? 180 / raycontact::pi<double> : 1;
+    double eq = 0, eu = 0, ea = 0, ma = 0;
+    for (std::size_t f = 0; f < 112; ++f) {
+      CHECK(in.motion.time[f] == doctest::Approx(ref.rows[f][0]).epsilon(1e-12));
+      eq = std::max(eq, std::abs(in.motion.q[f][std::size_t(c)] * k - ref.rows[f][col]));
+      eu = std::max(eu, std::abs(in.motion.u[f][std::size_t(c)] * k - ref.rows[f][col + 1]));
+      ea = std::max(ea, std::abs(in.motion.udot[f][std::size_t(c)] * k - ref.rows[f][col + 2]));
+      ma = std::max(ma, std::abs(ref.rows[f][col + 2]));
+    }
+    MESSAGE(name << ": largest difference to COMAK's value " << eq << ", speed " << eu
+                 << ", acceleration " << ea << " (of " << ma << ")");
+    CHECK(eq < 1e-9);  // printed to 16 digits: the same arithmetic
+    CHECK(eu < 1e-2);  // deg/s or m/s; 1e-11 but for the pelvis tilt and subtalar (<= 4e-3)
+    // COMAK prints the accelerations its optimization reached, within its udot_tolerance of
+    // the spline's: within 1 % of their range here.
+    CHECK(ea < 0.01 * ma);
+  }
+}
+
+TEST_CASE("opensim: external loads bound to the model; bad files refused by name") {
+  REQUIRE_KNEE();
+  const os::Model m = os::read_model(test::knee_dir() + "/lenhart2015.osim");
+  const std::string file = test::knee_dir() + "/walking/overground_17_ext_loads.xml";
+  const os::ExternalLoads el = os::read_external_loads(file, m);
+  REQUIRE(el.forces.size() == 3);
+  CHECK(el.forces[1].applied_to_body == "calcn_r");
+  CHECK(el.forces[1].body == m.body("calcn_r"));
+  // At 1.5 s (mid-stance of the right foot) the force equals the data file's columns, at its point.
+  const std::vector<raycontact::Pose<double>> x = os::body_poses(m, m.default_coordinates());
+  const std::vector<os::AppliedForce> f = os::external_loads_at(el, 1.5, x);
+  CHECK(f[1].force.y() == doctest::Approx(el.data.at(el.data.column("ground_force_2_vy"), 1.5)));
+  CHECK(f[1].point.x() == doctest::Approx(el.data.at(el.data.column("ground_force_2_px"), 1.5)));
+  CHECK(f[1].force.y() > 400);
+  auto write = [&](const std::string& name, const std::string& body) {
+    std::ofstream(test::tmp(name)) << "<OpenSimDocument><ExternalLoads><objects>" << body
+                                    << "</objects><datafile>" << test::knee_dir()
+                                    << "/walking/overground_17_grf.mot</datafile></ExternalLoads></OpenSimDocument>";
+    return test::tmp(name);
+  };
+  const std::string ok = "<force_identifier>ground_force_2_v</force_identifier>";
+  CHECK_THROWS_WITH(os::read_external_loads(write("body.xml", "<ExternalForce name=\"F\"><applied_to_body>calcn_x</applied_to_body>" + ok + "</ExternalForce>"), m),
+                    doctest::Contains("no body 'calcn_x'"));
+  CHECK_THROWS_WITH(os::read_external_loads(write("col.xml", "<ExternalForce name=\"F\"><applied_to_body>calcn_r</applied_to_body><force_identifier>ground_force_9_v</force_identifier></ExternalForce>"), m),
+                    doctest::Contains("ground_force_9_vx"));
+  CHECK_THROWS_WITH(os::read_external_loads(write("none.xml", ""), m), doctest::Contains("no ExternalForce"));
+  CHECK_THROWS_WITH(os::read_external_loads(test::tmp("missing_loads.xml"), m), doctest::Contains("not readable"));
 }

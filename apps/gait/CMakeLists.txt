@@ -106,6 +106,18 @@ if(RAYCONTACT_BUILD_TESTS)
       add_test(NAME gait_real_vs_comak COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_comak.py
                $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/gait_real_vs_comak)
       set_tests_properties(gait_real_vs_comak PROPERTIES DEPENDS gait_real)
+      # A case held back from the tuning: JAM's walking example with its muscle-weight settings
+      # (comak_settings_muscle_weights.xml: 14 Constant weights), run as a JAM user runs it
+      # (`raycontact-gait comak SETTINGS.xml`) and compared with COMAK's own solution of it.
+      set(gait_weights_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_muscle_weights)
+      set(weights_data ${RAYCONTACT_KNEE_DIR}/comak/muscle_weights)
+      add_test(NAME gait_comak_muscle_weights COMMAND raycontact_gait comak
+               ${weights_data}/comak_settings_muscle_weights.xml --out ${gait_weights_dir} --no-vtp --no-plots --quiet)
+      add_test(NAME gait_comak_muscle_weights_vs_comak COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_comak.py
+               $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${gait_weights_dir}
+               ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_muscle_weights_vs_comak
+               --comak ${weights_data} --prefix walking_muscle_weights --known-miss vasti_peak_rel)
+      set_tests_properties(gait_comak_muscle_weights_vs_comak PROPERTIES DEPENDS gait_comak_muscle_weights)
       add_test(NAME cli_joint_mechanics COMMAND ${Python3_EXECUTABLE}
                ${PROJECT_SOURCE_DIR}/apps/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
                ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)

@@ -7,8 +7,8 @@ COMAK's contact forces are not in its outputs; they are recomputed along its kin
 (walking_values.sto) by `raycontact joint-mechanics` (which reproduces JAM's JointMechanicsTool:
 ctest cli_joint_mechanics), medial = JAM region 4 (z < 0 in the tibia frame), lateral = region 5,
 as the gait program splits them. Muscle forces from COMAK's walking_force.sto. Our frames are
-at 0, 1, ..., 100 % of the cycle 1.26-2.32 s; COMAK's at 1.21, 1.22, ... s, linearly interpolated
-to ours. Stance: the gait's own stance flag (plate 2 loaded).
+COMAK's (the settings' 1.21, 1.22, ..., 2.32 s; another --frames count is interpolated linearly
+from COMAK's). Stance: the gait's own stance flag (the right foot's ground reaction > 20 N).
 
 Printed: tibiofemoral total, medial and lateral force RMSE over stance (BW) and correlation, the
 stance medial share, the push-off peak (largest total force in stance after 30 % of the cycle),
@@ -16,7 +16,10 @@ knee rotation RMS over the cycle (deg), and the peak forces of the major muscle 
 hamstrings, gastrocnemii, soleus, rectus). Fails outside issue 26's targets (BOUNDS); prints
 each as met or NOT met.
 usage: compare_comak.py RAYCONTACT KNEE_DIR GAIT_REAL_DIR WORK_DIR [--plot PNG]
-(--plot: the curves side by side, drawn with matplotlib where it is installed.)
+                        [--comak DIR] [--prefix PREFIX]
+(--plot: the curves side by side, drawn with matplotlib where it is installed; --comak: the folder
+of COMAK's PREFIX_values.sto and PREFIX_force.sto, default KNEE_DIR/comak with prefix walking: the
+held-back case is comak/muscle_weights with prefix walking_muscle_weights.)
 """
 import csv
 import math
@@ -27,7 +30,11 @@ import sys
 exe, knee, gait_dir, work = sys.argv[1:5]
 plot = sys.argv[sys.argv.index("--plot") + 1] if "--plot" in sys.argv else None
 os.makedirs(work, exist_ok=True)
-comak = os.path.join(knee, "comak")
+comak = sys.argv[sys.argv.index("--comak") + 1] if "--comak" in sys.argv else os.path.join(knee, "comak")
+run_prefix = sys.argv[sys.argv.index("--prefix") + 1] if "--prefix" in sys.argv else "walking"
+# --known-miss NAME: a bound this case is known to miss (printed NOT met, not failed): for a held-back
+# case, where a miss is a finding to report, not a reason to tune.
+known = {sys.argv[i + 1] for i, a in enumerate(sys.argv) if a == "--known-miss"}
 
 
 def read_sto(path):
@@ -56,19 +63,20 @@ def mag(r, prefix):
 # COMAK's contact along its kinematics.
 jm_dir = os.path.join(work, "jm_comak")
 subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
-                os.path.join(comak, "walking_values.sto"), "--out", jm_dir, "--quiet"], check=True)
+                os.path.join(comak, run_prefix + "_values.sto"), "--out", jm_dir, "--quiet"], check=True)
 jm = list(csv.DictReader(open(os.path.join(jm_dir, "joint_mechanics.csv"))))
 tf = "tf_contact.tibia_cartilage."
 c_time = [float(r["time"]) for r in jm]
 c_total = [mag(r, tf + "total.contact_force") for r in jm]
 c_medial = [mag(r, tf + "regional.contact_force_4") for r in jm]
 c_lateral = [mag(r, tf + "regional.contact_force_5") for r in jm]
-values = read_sto(os.path.join(comak, "walking_values.sto"))
-forces = read_sto(os.path.join(comak, "walking_force.sto"))
+values = read_sto(os.path.join(comak, run_prefix + "_values.sto"))
+forces = read_sto(os.path.join(comak, run_prefix + "_force.sto"))
 
 gait = list(csv.DictReader(open(os.path.join(gait_dir, "gait.csv"))))
 bw = float(gait[0]["tf_force_N"]) / float(gait[0]["tf_force_bw"])
-t0, t1 = 1.26, 2.32
+# The trial's time range: COMAK's (start_time, stop_time of the settings the run solved).
+t0, t1 = values["time"][0], values["time"][-1]
 times = [t0 + (t1 - t0) * float(g["percent_cycle"]) / 100 for g in gait]
 stance = [g["stance"] in ("1", "true", "True") for g in gait]
 
@@ -129,7 +137,7 @@ BOUNDS = {**TARGETS, "medial_share_diff_points": 3.0, "push_off_peak_rel": 0.1,
           **{g + "_peak_rel": 0.2 for g in groups}}
 results["medial_share_diff_points"] = abs(results["medial_share_pct"] - results["comak_medial_share_pct"])
 results["push_off_peak_rel"] = abs(results["push_off_peak_bw"] / results["comak_push_off_peak_bw"] - 1)
-print(f"real knee vs COMAK (JAM walking example), {sum(stance)} stance frames of {len(gait)}, BW = {bw:.1f} N")
+print(f"real knee vs COMAK ({os.path.relpath(comak, knee)}/{run_prefix}_*.sto), {sum(stance)} stance frames of {len(gait)}, BW = {bw:.1f} N")
 for k, v in results.items():
     print(f"  {k:28s} {v:10.4f}")
 met = []
@@ -168,15 +176,18 @@ if plot:
         ax[2].legend(fontsize=7)
         for a in ax:
             a.axvspan(0, max(p for p, st in zip(pc, stance) if st), color="0.93", zorder=0)
-        fig.suptitle("Lenhart 2015 walking: raycontact-gait --real-knee against OpenSim JAM's COMAK "
+        fig.suptitle(f"Lenhart 2015 walking ({run_prefix}): raycontact-gait against OpenSim JAM's COMAK "
                      f"(stance shaded; TF RMSE over stance {results['tf_total_rmse_bw']:.2f} BW)")
         fig.tight_layout()
         fig.savefig(plot, dpi=110)
         print("compare_comak.py: wrote", plot)
-failures = [f"{k} = {results[k]:.4f} above its bound {b}" for k, b in BOUNDS.items() if not results[k] <= b]
+failures = [f"{k} = {results[k]:.4f} above its bound {b}" for k, b in BOUNDS.items()
+            if not results[k] <= b and k not in known]
+for k in sorted(known):
+    print(f"known miss (not failed): {k} = {results[k]:.4f}, bound {BOUNDS[k]}")
 # The run's COMAK-layout outputs (write_comak_outputs): COMAK's file names, COMAK's columns, and
 # the same numbers as gait.csv.
-prefix = os.path.join(gait_dir, "walking")
+prefix = os.path.join(gait_dir, run_prefix)
 if os.path.exists(prefix + "_values.sto"):
     ov, of, oa = (read_sto(f"{prefix}_{k}.sto") for k in ("values", "force", "activation"))
     if list(ov) != list(values):
@@ -192,7 +203,7 @@ if os.path.exists(prefix + "_values.sto"):
         failures.append(f"walking_force.sto: reserves not in COMAK's file: {missing}")
     worst = 0.0
     for i, g in enumerate(gait):
-        if abs(ov["time"][i] - times[i]) > 1e-9:
+        if abs(ov["time"][i] - times[i]) > 1e-6:  # gait.csv percent: 8 digits
             failures.append(f"walking_values.sto: time {ov['time'][i]} at frame {i}, expected {times[i]}")
             break
         worst = max(worst, abs(ov["knee_rot_r"][i] - float(g["knee_rot_r_deg"])))

@@ -48,6 +48,10 @@ struct CycleSettings {
   std::string vtp_dir;  // empty: no ParaView output
   int settle_iterations = 300;
   std::function<GaitFrame(double percent)> source;  // empty: the built-in normative gait
+  /// Where set, the frame again at the solver's knee state: called with the predicted knee before
+  /// each frame's solve and, at frame 0, with the settled knee before a second solve (the real
+  /// knee's inverse dynamics depend on where the tibia and foot are).
+  std::function<GaitFrame(double percent, const Coordinates& knee)> source_at;
   ContactBackend* backend = nullptr;                // empty: the model's own pairs, on this thread
   double frame_dt = 0;  // s between frames, for SolverOptions::damping (0: no damping)
 };
@@ -114,7 +118,16 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
     }
     q.tf[0] = flex;
     if (cs.frame_dt > 0 && i > 0) solver.set_damping_reference(prev, cs.frame_dt);
+    if (cs.source_at && i > 0) fr.input = cs.source_at(pc, q);
     fr.diag = solver.solve(q, fr.input.load, fr.state, i == 0 ? cs.settle_iterations : 0);
+    if (cs.source_at && i == 0) {  // the settled knee's loads, solved again from there
+      fr.input = cs.source_at(pc, q);
+      const FrameDiagnostics again = solver.solve(q, fr.input.load, fr.state, cs.settle_iterations);
+      fr.diag.iterations += again.iterations;
+      fr.diag.evaluations += again.evaluations;
+      fr.diag.residual = again.residual;
+      fr.diag.converged = again.converged;
+    }
     if (!fr.diag.converged && i > 0) {
       // Continuation: walk from the previous frame's solution to this frame in four substeps
       // of flexion and load (needed where frames are far apart, e.g. a coarse --frames).

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -40,6 +41,7 @@ struct Options {
   bool paper_contact = false;
   std::string real_knee;  // data folder; empty: the built-in knee
   std::string comak_settings;  // real knee: a COMAKTool settings file; empty: DIR/comak/comak_settings.xml
+  std::string comak_file;      // `comak FILE`: the settings name the model, trial and results folder
 };
 
 }  // namespace
@@ -78,6 +80,22 @@ int main(int argc, char** argv) {
   app.add_flag("--no-vtp", no_vtp, "no ParaView files");
   app.add_flag("--no-plots", no_plots, "no plots");
   app.add_flag("--quiet", o.quiet, "no progress");
+  CLI::App* comak = app.add_subcommand(
+      "comak",
+      "OpenSim JAM's COMAK on the settings file's model and trial: reads the COMAKTool settings "
+      "(model_file, coordinates_file processed as COMAK does: time_step, 6 Hz-style "
+      "lowpass_filter_frequency, spline speeds and accelerations; external_loads_file; "
+      "start_time/stop_time; primary coordinates, secondary damping, cost weights) and writes "
+      "COMAK's PREFIX_values.sto, PREFIX_activation.sto, PREFIX_force.sto with the gait outputs "
+      "into --out (default: the settings' results_directory). The model must be a Lenhart-type "
+      "right knee (knee_r, pf_r, femur_distal_r, tibia_proximal_r, patella_r); what the settings "
+      "ask that the solver does not model is refused by name.");
+  comak->fallthrough();  // the program's own flags (--no-vtp, --quiet, ...) after the file too
+  comak->add_option("settings", o.comak_file, "COMAKTool settings file (.xml)")
+      ->required()->check(CLI::ExistingFile)->type_name("SETTINGS.xml");
+  std::string comak_out;
+  comak->add_option("--out", comak_out, "output folder (default: the settings' results_directory)")
+      ->type_name("DIR");
 #ifdef RAYCONTACT_GAIT_STUDY
   gait::study::StudyCommand study_command;
   CLI::App* study = gait::study::declare_study(app, study_command);
@@ -88,6 +106,7 @@ int main(int argc, char** argv) {
   if (const int status = raycontact::support::parse_command_line(app, argc, argv); status >= 0)
     return status;
   if (app.count("--real-knee") && o.real_knee.empty()) o.real_knee = RAYCONTACT_KNEE_DIR;
+  const bool frames_given = app.count("--frames") > 0;
   o.vtp = !no_vtp, o.plots = !no_plots;
 #ifdef RAYCONTACT_GAIT_STUDY
   if (study->parsed()) {
@@ -110,33 +129,51 @@ int main(int argc, char** argv) {
     std::string mass_note;  // where the body mass and the stance phase come from (summary)
 #ifdef RAYCONTACT_GAIT_OSIM
     std::shared_ptr<const gait::Leg> leg;
-    if (!o.real_knee.empty())
+    std::optional<raycontact::opensim::ComakSettings> cs;
+    if (comak->parsed()) {
+      if (!o.real_knee.empty() || app.count("--comak-settings"))
+        throw raycontact::Error("comak: the settings file names the model and trial (no --real-knee, --comak-settings)");
+      cs = raycontact::opensim::read_comak_settings(o.comak_file);
+      if (cs->model_file.empty()) throw raycontact::Error(cs->path + ": no model_file");
+      leg = std::make_shared<const gait::Leg>(cs->model_file);
+      o.out = !comak_out.empty() ? comak_out : !cs->results_directory.empty() ? cs->results_directory : o.out;
+    } else if (!o.real_knee.empty()) {
       leg = std::make_shared<const gait::Leg>(o.real_knee + "/lenhart2015.osim");
+      cs = gait::comak_settings_for(o.real_knee, o.comak_settings);
+    } else if (!o.comak_settings.empty() && o.comak_settings != "none") {
+      throw raycontact::Error("--comak-settings: only with --real-knee");
+    }
     gait::SolverOptions sopt;
     std::string comak_prefix = "comak";  // the COMAK-layout result files (the settings' results_prefix)
     std::shared_ptr<gait::MeasuredGait> measured;
     gait::Model built = leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
                                                                         : gait::ContactDefinition::model)
                             : gait::make_synthetic_model(o.density);
-    if (leg) {
-      if (const auto cs = gait::comak_settings_for(o.real_knee, o.comak_settings)) {
-        gait::apply_comak_settings(*cs, built, sopt);
-        comak_prefix = cs->results_prefix;
-      }
-    } else if (!o.comak_settings.empty() && o.comak_settings != "none") {
-      throw raycontact::Error("--comak-settings: only with --real-knee");
+    if (leg && cs) {
+      gait::apply_comak_settings(*cs, built, sopt);
+      comak_prefix = cs->results_prefix;
     }
     auto model_ptr = std::make_shared<const gait::Model>(std::move(built));
     const gait::Model& model = *model_ptr;
+    for (const std::string& w : model.warnings)  // also in summary.md, counted
+      std::fprintf(stderr, "raycontact-gait: warning [%s]:%s\n", w.substr(0, w.find(':')).c_str(),
+                   w.substr(w.find(':') + 1).c_str());
     if (leg) {
-      measured = std::make_shared<gait::MeasuredGait>(gait::read_measured_gait(o.real_knee, leg));
+      // The trial: the settings' (the shipped JAM walking settings' with --comak-settings none).
+      measured = std::make_shared<gait::MeasuredGait>(
+          cs ? gait::read_comak_trial(*cs, leg) : gait::read_measured_gait(o.real_knee, leg));
       settings.source = [measured, model_ptr](double percent) {
         return gait::measured_frame(*measured, *model_ptr, percent);
       };
-      char note[160];
+      settings.source_at = [measured, model_ptr](double percent, const gait::Coordinates& knee) {
+        return gait::measured_frame(*measured, *model_ptr, percent, &knee);
+      };
+      if (!frames_given) o.frames = measured->frames();
+      char note[320];
       std::snprintf(note, sizeof note,
-                    "mass %.2f kg (the model's bodies; the ground reaction implies %.2f kg); "
-                    "toe-off at %.1f %% (plate 2)",
+                    "trial %.3f-%.3f s of %s (%d frames of the processed kinematics); mass %.2f kg "
+                    "(the model's bodies; the ground reaction implies %.2f kg); toe-off at %.1f %%",
+                    measured->t0(), measured->t1(), measured->settings_path.c_str(), measured->frames(),
                     measured->mass, measured->grf_mass, measured->toe_off);
       mass_note = note;
       settings.frame_dt = measured->frame_dt(o.frames);

@@ -144,6 +144,7 @@ struct Model {
       "knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r",
       "pf_flex_r",   "pf_rot_r",   "pf_tilt_r",  "pf_tx_r",   "pf_ty_r",   "pf_tz_r"};
   std::vector<std::string> notes;  // simplifications of a model read from a file, for the summary
+  std::vector<std::string> warnings;  // "code: message" of inputs taken as the reference tool takes them
 
   [[nodiscard]] std::array<Pose, 3> poses(const Coordinates& q) const {
     return {Pose::Identity(), custom_joint(q.tf), custom_joint(q.pf, patella_offset)};

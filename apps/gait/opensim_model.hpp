@@ -249,19 +249,51 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
   return m;
 }
 
-/// The measured walking cycle of the Lenhart data over the inverse-dynamics file's time range
-/// (one right-leg cycle, 1.26-2.32 s).
+/// A COMAK trial of the leg: the frames and inputs a COMAKTool settings file names (its model,
+/// coordinates file processed as COMAK processes it, external loads, start/stop/step), read by
+/// opensim::read_comak_inputs' rules. Percent of the cycle is percent of [start, stop].
 struct MeasuredGait {
-  os::Table ik, id, grf;
+  os::Table ik;                     // the coordinates file as read
+  os::CoordinateTrajectory motion;  // processed: resampled, low-passed, spline speeds/accelerations
+  os::ExternalLoads loads;
   std::shared_ptr<const Leg> leg;
+  std::string settings_path;
   double mass = 0;      // kg, the model's
   double grf_mass = 0;  // kg implied by the ground reaction (mean vertical force / g)
-  double toe_off = 0;   // % of the cycle where plate 2 unloads
-  [[nodiscard]] double time(double percent) const {
-    return id.t0() + (id.t1() - id.t0()) * percent / 100;
-  }
+  double toe_off = 0;   // % of the cycle where the leg's foot unloads
+  std::vector<int> foot_forces;  // the external forces applied on the solved leg's foot
+  [[nodiscard]] double t0() const { return motion.time.front(); }
+  [[nodiscard]] double t1() const { return motion.time.back(); }
+  [[nodiscard]] double time(double percent) const { return t0() + (t1() - t0()) * percent / 100; }
   /// Seconds between frames of a cycle of `frames` frames (CycleSettings::frame_dt).
-  [[nodiscard]] double frame_dt(int frames) const { return (id.t1() - id.t0()) / (frames - 1); }
+  [[nodiscard]] double frame_dt(int frames) const { return (t1() - t0()) / (frames - 1); }
+  /// The trial's own frame count (COMAK's frames).
+  [[nodiscard]] int frames() const { return int(motion.time.size()); }
+  /// Processed (q, u, udot) at time t: linear between the processed frames.
+  void state_at(double t, std::vector<double>& q, std::vector<double>& u, std::vector<double>& a) const {
+    const std::vector<double>& ts = motion.time;
+    std::size_t k = std::size_t(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
+    k = k == 0 ? 0 : std::min(k - 1, ts.size() - 1);
+    const std::size_t k1 = std::min(k + 1, ts.size() - 1);
+    const double w = k1 == k ? 0.0 : std::clamp((t - ts[k]) / (ts[k1] - ts[k]), 0.0, 1.0);
+    q = motion.q[k], u = motion.u[k], a = motion.udot[k];
+    for (std::size_t c = 0; c < q.size(); ++c) {
+      q[c] += w * (motion.q[k1][c] - q[c]);
+      u[c] += w * (motion.u[k1][c] - u[c]);
+      a[c] += w * (motion.udot[k1][c] - a[c]);
+    }
+  }
+  /// The leg's foot's ground reaction at t (ground frame, N).
+  [[nodiscard]] Vec3 foot_force(double t) const {
+    Vec3 f = Vec3::Zero();
+    for (int i : foot_forces) {
+      const os::ExternalForce& e = loads.forces[std::size_t(i)];
+      if (e.force_col == os::Table::npos) continue;
+      f += Vec3(loads.data.at(e.force_col, t), loads.data.at(e.force_col + 1, t),
+                loads.data.at(e.force_col + 2, t));
+    }
+    return f;
+  }
 };
 
 /// Takes what a COMAKTool settings file (JAM's, read by opensim::read_comak_settings) says about
@@ -269,9 +301,11 @@ struct MeasuredGait {
 /// the others must be among the leg's hip_flex_r, hip_add_r, hip_rot_r, ankle_flex_r,
 /// subt_angle_r), every secondary coordinate's comak_damping (exactly the knee's and patella's 11),
 /// the cost function's muscle weights (Constant). Refused by name: another secondary or primary
-/// coordinate, a desired activation, a contact energy weight, an unknown actuator. Listed in the
-/// model's notes as not applied: the settings' files and time range (the program reads its own
-/// trial), the low-pass filter, max_change and the settle settings (solver details).
+/// coordinate, a desired activation, a contact energy weight; a weight for no muscle of the leg is
+/// ignored as COMAK ignores it, with a warning (Model::warnings). The trial it
+/// names (model, coordinates processed with its time step and low-pass, external loads, time
+/// range) is read_comak_trial's. Listed in the model's notes as not applied: the force set file
+/// (the solver's own reserves), max_change and the settle settings (solver details).
 inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOptions& opt) {
   const std::string who = cs.path + ": ";
   bool knee = false;
@@ -307,11 +341,15 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
     opt.damping[std::size_t(i)] = s->damping;
   }
   for (const os::ComakCostParameter& p : cs.cost) {
-    const std::string name = os::ComakSettings::name_of(p.actuator);
+    // As COMAKTool: a parameter applies to the muscle whose absolute path is its actuator; one
+    // that matches none is ignored (JAM says nothing; we warn, counted in the summary).
     const auto mu = std::find_if(m.muscles.begin(), m.muscles.end(),
-                                 [&](const Muscle& x) { return x.name == name; });
-    if (mu == m.muscles.end())
-      throw raycontact::Error(who + "COMAKCostFunctionParameter " + p.actuator + ": no such muscle on the leg");
+                                 [&](const Muscle& x) { return p.actuator == "/forceset/" + x.name; });
+    if (mu == m.muscles.end()) {
+      m.warnings.push_back("comak_cost_parameter_unmatched: COMAKCostFunctionParameter " + p.actuator +
+                           " matches no muscle of the leg: ignored, as COMAK ignores it (weight 1 stays)");
+      continue;
+    }
     if (p.desired_activation != 0)
       throw raycontact::Error(who + "COMAKCostFunctionParameter " + p.actuator +
                               ": desired_activation is not supported");
@@ -323,10 +361,8 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
   opt.muscle_cost = MuscleCost::comak;
   std::string note = "COMAK settings " + cs.path + ": primary coordinates, secondary damping";
   if (!cs.cost.empty()) note += ", " + std::to_string(cs.cost.size()) + " cost weights";
-  note += " applied; not applied: its files and time range (this program's trial), ";
-  if (cs.lowpass_filter_frequency > 0)
-    note += "the " + std::to_string(int(cs.lowpass_filter_frequency)) + " Hz low-pass of the kinematics, ";
-  note += "max_change and settle settings (solver details)";
+  note += " applied; not applied: the force set file (the solver's own reserves), max_change and "
+          "settle settings (solver details)";
   m.notes.push_back(note);
   for (const std::string& u : cs.unsupported) m.notes.push_back("COMAK settings, not used: " + u);
 }
@@ -342,116 +378,58 @@ inline std::optional<os::ComakSettings> comak_settings_for(const std::string& da
   return os::read_comak_settings(shipped);
 }
 
-/// Plate 2's vertical force above which the right foot is on the ground (N).
+/// The leg's foot's vertical ground reaction above which it is on the ground (N).
 constexpr double kStanceForce = 20;
 
-inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg) {
-  MeasuredGait g{os::read_table(dir + "/walking/overground_17_ik.mot"),
-                 os::read_table(dir + "/walking/walking_inverse_dynamics.sto"),
-                 os::read_table(dir + "/walking/overground_17_grf.mot"), std::move(leg)};
-  (void)g.ik.column("knee_flex_r");
-  for (const char* c : {"hip_flex_r_moment", "hip_add_r_moment", "hip_rot_r_moment",
-                        "ankle_flex_r_moment", "subt_angle_r_moment"})
-    (void)g.id.column(c);
-  for (const char* c : {"ground_force_2_vx", "ground_force_2_vy", "ground_force_2_vz",
-                        "ground_force_2_px", "ground_force_2_py", "ground_force_2_pz",
-                        "ground_torque_2_x", "ground_torque_2_y", "ground_torque_2_z"})
-    (void)g.grf.column(c);
+/// Reads a COMAK trial for `leg` from COMAK settings (the leg's model must be the settings' model:
+/// its coordinates are matched by name). The ground reaction on the leg's foot is the external
+/// forces applied to calcn_r (the forces must be expressed in ground for the stance test).
+inline MeasuredGait read_comak_trial(const os::ComakSettings& cs, std::shared_ptr<const Leg> leg) {
+  if (cs.coordinates_file.empty()) throw raycontact::Error(cs.path + ": no coordinates_file");
+  if (cs.external_loads_file.empty()) throw raycontact::Error(cs.path + ": no external_loads_file");
+  MeasuredGait g;
+  g.settings_path = cs.path;
+  g.ik = os::read_table(cs.coordinates_file);
+  g.motion = os::process_coordinates(leg->model, g.ik, cs.start_time, cs.stop_time, cs.time_step,
+                                     cs.lowpass_filter_frequency);
+  if (g.motion.time.size() < 2) throw raycontact::Error(cs.path + ": fewer than 2 frames in the time range");
+  g.loads = os::read_external_loads(cs.external_loads_file, leg->model);
+  g.leg = std::move(leg);
+  const int calcn = g.leg->model.body("calcn_r");
+  for (std::size_t i = 0; i < g.loads.forces.size(); ++i)
+    if (g.loads.forces[i].body == calcn) {
+      if (g.loads.forces[i].force_frame != 0)
+        throw raycontact::Error(g.loads.path + ": ExternalForce " + g.loads.forces[i].name +
+                                " on calcn_r: the force must be expressed in ground");
+      g.foot_forces.push_back(int(i));
+    }
+  if (g.foot_forces.empty())
+    throw raycontact::Error(g.loads.path + ": no ExternalForce applied to calcn_r (the solved leg's foot)");
   g.mass = g.leg->model.total_mass();
-  // GRF-implied mass: mean total vertical force of the three plates over the cycle / g.
+  // GRF-implied mass: mean vertical force of all forces over the trial / g.
   double sum = 0;
   int n = 0;
-  for (double t = g.id.t0(); t <= g.id.t1(); t += 0.001, ++n)
-    for (const char* c : {"ground_force_1_vy", "ground_force_2_vy", "ground_force_3_vy"})
-      if (g.grf.find(c) != os::Table::npos) sum += g.grf.at(g.grf.column(c), t);
+  for (double t = g.t0(); t <= g.t1(); t += 0.001, ++n)
+    for (const os::ExternalForce& e : g.loads.forces)
+      if (e.force_col != os::Table::npos && e.force_frame == 0) sum += g.loads.data.at(e.force_col + 1, t);
   g.grf_mass = sum / n / g.leg->model.gravity.norm();
-  // Toe-off: plate 2's vertical force falls below the stance threshold after mid-stance.
-  const std::size_t fy = g.grf.column("ground_force_2_vy");
+  // Toe-off: the foot's vertical force falls below the stance threshold after mid-stance.
   g.toe_off = 100;
   for (double pc = 30; pc <= 100; pc += 0.1)
-    if (g.grf.at(fy, g.time(pc)) < kStanceForce) {
+    if (g.foot_force(g.time(pc)).y() < kStanceForce) {
       g.toe_off = pc;
       break;
     }
   return g;
 }
 
-/// Time step of the central differences that give the centres of mass' accelerations (s): 3
-/// samples of the 100 Hz kinematics, a low-pass of about 15 Hz (the hip-moment check against the
-/// inverse dynamics is closest from 0.03 to 0.05 s; 0.01 s doubles its error at heel strike).
-constexpr double kAccelerationStep = 0.03;
-
-/// Loads applied to the leg at one instant, in ground: the plate's force at its centre of
-/// pressure with its free moment (on calcn_r), and for each body in `bodies` (a mask) its weight
-/// and linear inertia (m g - m a) at its centre of mass.
-struct LegLoads {
-  struct Point {
-    int body;
-    Vec3 local;  // in the body
-    Vec3 force;  // ground frame
-  };
-  std::vector<Point> points;
-  Vec3 torque = Vec3::Zero();  // free moment on calcn_r (ground frame)
-  int torque_body = 0;
-  std::vector<raycontact::Pose<double>> poses;  // every body in ground at that instant
-};
-
-inline LegLoads leg_loads(const MeasuredGait& g, double t, const std::vector<char>& bodies,
-                          double dt = kAccelerationStep) {
-  const Leg& leg = *g.leg;
-  const os::Model& om = leg.model;
-  LegLoads l;
-  auto col = [&](const char* c) { return g.grf.at(g.grf.column(c), t); };
-  const Vec3 f(col("ground_force_2_vx"), col("ground_force_2_vy"), col("ground_force_2_vz"));
-  const Vec3 cop(col("ground_force_2_px"), col("ground_force_2_py"), col("ground_force_2_pz"));
-  const int calcn = om.body("calcn_r");
-  l.poses = os::body_poses(om, leg.coordinates(g.ik, t));
-  const std::vector<raycontact::Pose<double>>& x = l.poses;
-  const std::vector<raycontact::Pose<double>> xp = os::body_poses(om, leg.coordinates(g.ik, t + dt));
-  const std::vector<raycontact::Pose<double>> xm = os::body_poses(om, leg.coordinates(g.ik, t - dt));
-  if (f.norm() > 1e-9) l.points.push_back({calcn, x[std::size_t(calcn)].inverse() * cop, f});
-  l.torque = Vec3(col("ground_torque_2_x"), col("ground_torque_2_y"), col("ground_torque_2_z"));
-  l.torque_body = calcn;
-  for (std::size_t b = 1; b < om.bodies.size(); ++b) {
-    if (!bodies[b] || !(om.bodies[b].mass > 0)) continue;
-    const Vec3 c = om.bodies[b].mass_center;
-    const Vec3 a = (xp[b] * c - 2 * (x[b] * c) + xm[b] * c) / (dt * dt);
-    l.points.push_back({int(b), c, om.bodies[b].mass * (om.gravity - a)});
-  }
-  return l;
-}
-
-/// The resultant of leg loads about the origin of body `frame`, in its frame: (force; moment).
-inline Vec6 leg_wrench(const LegLoads& l, int frame) {
-  const std::vector<raycontact::Pose<double>>& x = l.poses;
-  const raycontact::Pose<double>& xf = x[std::size_t(frame)];
-  Vec3 f = Vec3::Zero(), mo = l.torque;
-  for (const auto& p : l.points) {
-    f += p.force;
-    mo += (x[std::size_t(p.body)] * p.local - xf.translation()).cross(p.force);
-  }
-  Vec6 w;
-  w << xf.linear().transpose() * f, xf.linear().transpose() * mo;
-  return w;
-}
-
-/// Generalized force of leg loads on coordinate c by virtual work (central differences of the
-/// forward kinematics, all in ground): the reference the wrench mapping is tested against.
-inline double virtual_work(const Leg& leg, std::vector<double> q, const LegLoads& l, int c,
-                           double h = 1e-6) {
-  const double q0 = q[std::size_t(c)];
-  q[std::size_t(c)] = q0 + h;
-  const auto xp = os::body_poses(leg.model, q);
-  q[std::size_t(c)] = q0 - h;
-  const auto xm = os::body_poses(leg.model, q);
-  double w = 0;
-  for (const auto& p : l.points)
-    w += p.force.dot(xp[std::size_t(p.body)] * p.local - xm[std::size_t(p.body)] * p.local) /
-         (2 * h);
-  const Eigen::AngleAxisd rot(xp[std::size_t(l.torque_body)].linear() *
-                              xm[std::size_t(l.torque_body)].linear().transpose());
-  w += l.torque.dot(rot.angle() * rot.axis()) / (2 * h);
-  return w;
+/// The trial a real-knee run of DATA walks: the settings file's, else the shipped JAM walking
+/// settings' (DATA/comak/comak_settings.xml).
+inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg,
+                                       const std::string& settings = {}) {
+  return read_comak_trial(
+      os::read_comak_settings(settings.empty() || settings == "none" ? dir + "/comak/comak_settings.xml" : settings),
+      std::move(leg));
 }
 
 /// The 12 solved knee coordinates of a model coordinate vector q (patella translations relative
@@ -467,42 +445,62 @@ inline Coordinates knee_coordinates(const Model& m, const os::Model& om,
   return c;
 }
 
-/// One frame of the measured cycle at `percent` of the ID file's time range. The demands are the
-/// inverse dynamics' hip and ankle columns plus the moments its ligaments applied there (the file
-/// was computed with them: the ITB spans the hip), at the measured coordinates: net moments.
-inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double percent) {
+/// The model coordinates of the trial at t with the 12 knee coordinates replaced by `knee` (where
+/// given): speeds and accelerations stay the trial's.
+inline void trial_state(const MeasuredGait& g, const Model& m, double t, const Coordinates* knee,
+                        std::vector<double>& q, std::vector<double>& u, std::vector<double>& a) {
+  g.state_at(t, q, u, a);
+  if (!knee) return;
+  const os::Model& om = g.leg->model;
+  for (int k = 0; k < 12; ++k) {
+    const int ci = om.coordinate(m.coordinate_names[std::size_t(k)]);
+    const Vec6& side = k < 6 ? knee->tf : knee->pf;
+    q[std::size_t(ci)] = side[k % 6] + (k >= 9 ? m.patella_offset[k - 9] : 0.0);
+  }
+}
+
+/// One frame of the trial at `percent` of its time range, with the knee at `knee` (the predicted
+/// or solved secondary coordinates; the trial's where null). The load on the tibia side and the
+/// primary coordinates' demands are the model's inverse dynamics at that state
+/// (opensim::inverse_dynamics: weights, the external loads, linear and rotational inertia from
+/// the processed speeds and accelerations), as COMAK's equations of motion at the frame: the
+/// demand of a primary coordinate is what muscles, ligaments and reserves must supply there.
+inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double percent,
+                                const Coordinates* knee = nullptr) {
   const Leg& leg = *g.leg;
   const os::Model& om = leg.model;
   const double t = g.time(percent);
   const double bw = m.body_mass * m.gravity;
-  const std::vector<double> q = leg.coordinates(g.ik, t);
+  std::vector<double> q, u, a;
+  trial_state(g, m, t, knee, q, u, a);
   GaitFrame f;
   f.percent = percent;
   f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / raycontact::pi<double>;
-  f.stance = g.grf.at(g.grf.column("ground_force_2_vy"), t) > kStanceForce;
-  f.grf_ap_bw = g.grf.at(g.grf.column("ground_force_2_vx"), t) / bw;
-  f.grf_vertical_bw = g.grf.at(g.grf.column("ground_force_2_vy"), t) / bw;
-  f.grf_ml_bw = g.grf.at(g.grf.column("ground_force_2_vz"), t) / bw;
+  const Vec3 grf = g.foot_force(t);
+  f.stance = grf.y() > kStanceForce;
+  f.grf_ap_bw = grf.x() / bw;
+  f.grf_vertical_bw = grf.y() / bw;
+  f.grf_ml_bw = grf.z() / bw;
+  const os::BodyMotion motion = os::body_motion(om, q, u, a);
+  const std::vector<os::AppliedForce> ext = os::external_loads_at(g.loads, t, motion.poses);
   // The load on the tibia side of the knee, in the femur frame about its origin.
-  const LegLoads loads = leg_loads(g, t, leg.on_tibia);
-  f.load.wrench = leg_wrench(loads, leg.femur_body);
-  // For display: its generalized forces at the measured knee coordinates.
+  f.load.wrench = os::resultant(os::body_loads(om, motion, ext, leg.on_tibia), leg.femur_body);
+  // For display: its generalized forces at the knee coordinates.
   const Coordinates qk = knee_coordinates(m, om, q);
   const Vec6 gen = joint_twists(qk.tf, Vec3::Zero()).transpose() * f.load.wrench;
   f.flexion_moment = gen[0] / g.mass;
   f.adduction_moment = gen[1] / g.mass;
   f.rotation_moment = gen[2] / g.mass;
   f.load.posture = leg.posture(q);
+  const os::BodyLoads all = os::body_loads(om, motion, ext);
   for (const std::string& c : m.primary) {
     std::vector<double> qp = q, qm = q;
     qp[std::size_t(om.coordinate(c))] += f.load.h;
     qm[std::size_t(om.coordinate(c))] -= f.load.h;
     f.load.plus.push_back(leg.posture(qp));
     f.load.minus.push_back(leg.posture(qm));
-    f.load.demand.push_back(g.id.at(g.id.column(c + "_moment"), t));
+    f.load.demand.push_back(-os::generalized_force(om, q, all, om.coordinate(c)));
   }
-  const std::vector<double> lig = primary_ligament_forces(m, qk, f.load);
-  for (std::size_t j = 0; j < lig.size(); ++j) f.load.demand[j] += lig[j];
   return f;
 }
 
@@ -541,7 +539,8 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
   }
   for (const FrameResult& f : c.frames) {
     const double t = g.time(f.input.percent);
-    std::vector<double> q = leg.coordinates(g.ik, t);
+    std::vector<double> q, u, a;
+    g.state_at(t, q, u, a);  // the processed trial (COMAK's values of the prescribed coordinates)
     for (int k = 0; k < 12; ++k) {
       const int ci = om.coordinate(m.coordinate_names[std::size_t(k)]);
       const Vec6& side = k < 6 ? f.q.tf : f.q.pf;

@@ -237,6 +237,8 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
       << " ms.\n";
   for (const auto& note : m.notes) out << "\nModel: " << note << ".";
   if (!m.notes.empty()) out << "\n";
+  for (const auto& w : m.warnings) out << "\nWarning [" << w.substr(0, w.find(':')) << "]:" << w.substr(w.find(':') + 1) << ".";
+  if (!m.warnings.empty()) out << "\n\nWarnings: " << m.warnings.size() << "\n";
   if (!extra.empty()) out << "\n" << extra;
 }
 

@@ -491,7 +491,13 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
   CHECK(m.primary == std::vector<std::string>{"hip_flex_r", "hip_add_r", "hip_rot_r", "ankle_flex_r"});
   const std::array<double, 11> damping{5, 5, 200, 200, 200, 0.1, 2, 2, 30, 30, 30};  // the file's, in coord() order
   CHECK(opt.damping == damping);
-  CHECK(m.notes.back().find("6 Hz low-pass") != std::string::npos);
+  CHECK(m.notes.back().find("not applied: the force set file") != std::string::npos);
+  // The trial it names: COMAK's 112 frames, 1.21-2.32 s at 0.01 s, the 6 Hz low-pass applied.
+  const MeasuredGait trial = read_comak_trial(example, lenhart_leg());
+  CHECK(trial.frames() == 112);
+  CHECK(trial.t0() == doctest::Approx(1.21));
+  CHECK(trial.t1() == doctest::Approx(2.32));
+  CHECK(trial.frame_dt(trial.frames()) == doctest::Approx(0.01));
   auto refused = [&](os::ComakSettings s, const char* what) {
     Model mm = make_lenhart_model(*lenhart_leg());
     SolverOptions o;
@@ -524,8 +530,15 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
   }
   {
     os::ComakSettings s = example;
+    // COMAK ignores a weight that names no muscle (JAM's muscle-weights example has one:
+    // /forceset/"bflh_r); so do we, with a warning, and the muscles keep their weights.
     s.cost.push_back({"/forceset/nosuch_r", 2, 0});
-    refused(s, "/forceset/nosuch_r: no such muscle");
+    Model mm = make_lenhart_model(*lenhart_leg());
+    SolverOptions o;
+    apply_comak_settings(s, mm, o);
+    REQUIRE(mm.warnings.size() == 1);
+    CHECK(mm.warnings[0].rfind("comak_cost_parameter_unmatched: COMAKCostFunctionParameter /forceset/nosuch_r", 0) == 0);
+    for (const Muscle& mu : mm.muscles) CHECK(mu.cost_weight == 1);
   }
   {
     os::ComakSettings s = example;
@@ -580,55 +593,63 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
 }
 
 TEST_CASE(
-    "external load: the chain reproduces the inverse dynamics' hip moments in stance; "
+    "inverse dynamics: at COMAK's solution the demands reproduce OpenSim's inverse dynamics file; "
     "the knee's generalized forces are frame-invariant") {
   REQUIRE_KNEE();
   const auto& leg = lenhart_leg();
   const MeasuredGait g = read_measured_gait(test::knee_dir(), leg);
   const auto& om = leg->model;
-  const std::vector<char> below_hip = raycontact::opensim::subtree(om, om.joint("hip_r"));
   const Model m = make_lenhart_model(*leg);
-  const char* names[3] = {"hip_flex_r", "hip_add_r", "hip_rot_r"};
-  double worst[3] = {0, 0, 0};
-  for (double pc = 8; pc <= 60; pc += 2) {
-    const double t = g.time(pc);
-    const std::vector<double> q = leg->coordinates(g.ik, t);
-    const LegLoads l = leg_loads(g, t, below_hip);
-    // The inverse dynamics was computed with the ligaments applied, so its hip columns are net of
-    // the ITB's moment there; the frame's demands add it back (measured_frame).
-    const GaitFrame f = measured_frame(g, m, pc);
-    for (int k = 0; k < 3; ++k) {
-      // Net internal generalized force = -(external + inertial) generalized force.
-      const double tau = -virtual_work(*leg, q, l, om.coordinate(names[k]));
-      const auto j =
-          std::size_t(std::find(m.primary.begin(), m.primary.end(), names[k]) - m.primary.begin());
-      REQUIRE(j < m.primary.size());
-      const double net = f.load.demand[j];
-      const double id = g.id.at(g.id.column(std::string(names[k]) + "_moment"), t);
-      INFO(names[k] << " at " << pc << " %: chain " << tau << " N m, inverse dynamics " << id
-                    << " + ligaments " << net - id);
-      // Within 10 N m (the issue's bound): the chain has no rotational inertia and its own
-      // accelerations (central differences over 0.03 s).
-      CHECK(std::abs(tau - net) < 10.0);
-      worst[k] = std::max(worst[k], std::abs(tau - net));
-      if (k == 1 && pc >= 10 && pc <= 50)
-        CHECK(net - id < -2.0);  // the ITB abducts: 3-6 N m through stance
+  // JAM's walking/inverse_dynamics_settings.xml ran OpenSim's InverseDynamicsTool on COMAK's
+  // solution (walking_values.sto, low-passed at 6 Hz) with the ligaments applied (only muscles
+  // excluded). Our demand at the same knee state is what muscles and ligaments must supply
+  // together, so it must equal the file's moment plus the ligaments' moment there.
+  const os::Table values = os::read_table(test::knee_dir() + "/comak/walking_values.sto");
+  const os::Table id = os::read_table(test::knee_dir() + "/walking/walking_inverse_dynamics.sto");
+  // Processed as the tool processed it: its own 0.01 s samples, padded, low-passed at 6 Hz.
+  const os::CoordinateTrajectory at = os::process_coordinates(om, values, -1, -1, -1, 6);
+  const os::ExternalLoads loads =
+      os::read_external_loads(test::knee_dir() + "/walking/overground_17_ext_loads.xml", om);
+  std::vector<int> columns;
+  for (const std::string& c : m.primary) columns.push_back(om.coordinate(c));
+  double worst = 0, sum2 = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < at.time.size(); k += 2) {
+    const double t = at.time[k];
+    if (t < id.t0() + 0.01 || t > id.t1() - 0.05) continue;  // the files' end effects (padding)
+    const auto poses = os::body_poses(om, at.q[k]);
+    const std::vector<double> tau = os::inverse_dynamics(om, at.q[k], at.u[k], at.udot[k],
+                                                         os::external_loads_at(loads, t, poses), columns);
+    const Coordinates knee = knee_coordinates(m, om, at.q[k]);
+    const GaitFrame f = measured_frame(g, m, 100 * (t - g.t0()) / (g.t1() - g.t0()), &knee);
+    const std::vector<double> lig = primary_ligament_forces(m, knee, f.load);
+    for (std::size_t j = 0; j < m.primary.size(); ++j) {
+      const double file = id.at(id.column(m.primary[j] + "_moment"), t);
+      INFO(m.primary[j] << " at " << t << " s: ours " << tau[j] << " N m, file " << file
+                        << " + ligaments " << lig[j]);
+      const double e = std::abs(tau[j] - (file + lig[j]));
+      CHECK(e < 0.5);  // 0.04 N m RMS: the tool's splines and interpolation of the loads
+      worst = std::max(worst, e);
+      sum2 += e * e;
+      ++n;
     }
   }
-  MESSAGE("largest hip-moment differences, 8-60 % (flexion, adduction, rotation): "
-          << worst[0] << ", " << worst[1] << ", " << worst[2] << " N m");
+  MESSAGE("demands vs OpenSim's inverse dynamics + ligaments at COMAK's solution (hip x3, ankle; "
+          << n << " values): RMS " << std::sqrt(sum2 / n) << " N m, largest " << worst << " N m");
   // Frame invariance: J^T W (femur frame, the gait's twists) equals the virtual work in ground.
   for (double pc : {5.0, 15.0, 45.0, 75.0}) {
-    const double t = g.time(pc);
-    const std::vector<double> q = leg->coordinates(g.ik, t);
-    const LegLoads l = leg_loads(g, t, leg->on_tibia);
-    const Vec6 w = leg_wrench(l, leg->femur_body);
+    std::vector<double> q, u, a;
+    g.state_at(g.time(pc), q, u, a);
+    const os::BodyMotion motion = os::body_motion(om, q, u, a);
+    const os::BodyLoads l = os::body_loads(
+        om, motion, os::external_loads_at(g.loads, g.time(pc), motion.poses), leg->on_tibia);
+    const Vec6 w = os::resultant(l, leg->femur_body);
     Vec6 qk;
     for (int k = 0; k < 6; ++k)
       qk[k] = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];
     const Vec6 gen = joint_twists(qk, Vec3::Zero()).transpose() * w;
     for (int k = 0; k < 6; ++k) {
-      const double vw = virtual_work(*leg, q, l, om.coordinate(m.coordinate_names[std::size_t(k)]));
+      const double vw = os::generalized_force(om, q, l, om.coordinate(m.coordinate_names[std::size_t(k)]));
       INFO(m.coordinate_names[std::size_t(k)] << " at " << pc << " %");
       CHECK(gen[k] == doctest::Approx(vw).epsilon(1e-6).scale(1e-3));
     }

@@ -34,6 +34,7 @@ namespace fs = std::filesystem;
 struct Base {
   std::shared_ptr<const Model> model;
   std::function<GaitFrame(double)> frame;  // the base model's frame at % cycle
+  std::function<GaitFrame(double, const Coordinates&)> frame_at;  // at a knee state (CycleSettings::source_at)
   SolverOptions options;  // the real knee: its COMAK settings' problem, as raycontact-gait --real-knee
   double frame_dt = 0;    // s between frames (CycleSettings::frame_dt)
 };
@@ -56,8 +57,11 @@ inline Base make_base(const Manifest& m) {
   auto measured = std::make_shared<const MeasuredGait>(read_measured_gait(dir, leg));
   b.frame_dt = measured->frame_dt(m.frames);
   b.model = model;
-  // The demands come from the base model: the inverse dynamics was computed with its ligaments.
+  // The loads and demands are the base model's inverse dynamics at the variant's knee state.
   b.frame = [measured, model](double pc) { return measured_frame(*measured, *model, pc); };
+  b.frame_at = [measured, model](double pc, const Coordinates& knee) {
+    return measured_frame(*measured, *model, pc, &knee);
+  };
   return b;
 #else
   throw raycontact::Error(m.path + ": model = \"real\" needs the gait built with pugixml");

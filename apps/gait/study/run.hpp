@@ -86,8 +86,7 @@ inline bool run_variant(const Study& s, const Base& base, const PreparedVariant&
     cs.frames = s.manifest.frames;
     cs.progress = false;
     cs.backend = backend;
-    cs.source = [&base, load_scale](double pc) {
-      GaitFrame f = base.frame(pc);
+    auto scaled = [load_scale](GaitFrame f) {
       f.load.generalized *= load_scale;
       f.load.wrench *= load_scale;
       for (double& d : f.load.demand) d *= load_scale;
@@ -96,6 +95,11 @@ inline bool run_variant(const Study& s, const Base& base, const PreparedVariant&
       f.rotation_moment *= load_scale;
       return f;
     };
+    cs.source = [&base, scaled](double pc) { return scaled(base.frame(pc)); };
+    if (base.frame_at)
+      cs.source_at = [&base, scaled](double pc, const Coordinates& knee) {
+        return scaled(base.frame_at(pc, knee));
+      };
     cs.frame_dt = base.frame_dt;
     const CycleResult c = run_cycle(model, base.options, cs);
     done();

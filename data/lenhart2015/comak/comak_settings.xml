@@ -2,11 +2,11 @@
 <OpenSimDocument Version="40000">
     <COMAKTool>
     <!--Path to .osim model to use in COMAK simulation.-->
-    <model_file>../../../models/lenhart2015/lenhart2015.osim</model_file>
+    <model_file>../lenhart2015.osim</model_file>
     <!--Path to input .sto file containing joint angles vs time for all prescribed, primary, and secondary coordinates.-->
-    <coordinates_file>../results/comak-inverse-kinematics/overground_17_ik.mot</coordinates_file>
+    <coordinates_file>../walking/overground_17_ik.mot</coordinates_file>
     <!--Path to .xml file that defines the ExternalLoads applied to the model.-->
-    <external_loads_file>../../../models/lenhart2015/motion_data/overground_17_ext_loads.xml</external_loads_file>
+    <external_loads_file>../walking/overground_17_ext_loads.xml</external_loads_file>
     <!--Path to folder where all results files will be written.-->
     <results_directory>../results/comak/</results_directory>
     <!--Prefix to all results files names.-->

@@ -3,9 +3,13 @@
 /// (.mot/.sto), forward kinematics, and muscle and ligament path wrapping over the models'
 /// cylinders and ellipsoids, the models' Smith2018 contacts and their joint mechanics along a
 /// motion (OpenSim JAM's conventions). The core never includes it.
+#include "opensim/comak_inputs.hpp"
 #include "opensim/comak_settings.hpp"
 #include "opensim/contact.hpp"
+#include "opensim/external_loads.hpp"
+#include "opensim/inverse_dynamics.hpp"
 #include "opensim/joint_mechanics.hpp"
 #include "opensim/kinematics.hpp"
 #include "opensim/model.hpp"
+#include "opensim/signal.hpp"
 #include "opensim/table.hpp"

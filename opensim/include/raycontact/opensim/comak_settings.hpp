@@ -35,7 +35,7 @@ struct ComakSettings {
   std::string path;  // the settings file
   std::string model_file, coordinates_file, external_loads_file, results_directory,
       results_prefix = "comak", force_set_file;  // paths resolved against the file's folder
-  double start_time = -1, stop_time = -1, time_step = 0.01;
+  double start_time = -1, stop_time = -1, time_step = -1;  // -1: the coordinates file's
   double lowpass_filter_frequency = -1;  // Hz; <= 0: none
   std::vector<std::string> prescribed_coordinates, primary_coordinates;
   std::vector<ComakSecondaryCoordinate> secondary;
@@ -99,8 +99,8 @@ inline ComakSettings read_comak_settings(const std::string& path) {
   const std::string owner = "COMAKTool";
   s.start_time = rd.number(tool, "start_time", -1, owner);
   s.stop_time = rd.number(tool, "stop_time", -1, owner);
-  s.time_step = rd.number(tool, "time_step", 0.01, owner);
-  if (!(s.time_step > 0)) rd.fail("time_step must be positive");
+  s.time_step = rd.number(tool, "time_step", -1, owner);
+  if (!(s.time_step > 0) && s.time_step != -1) rd.fail("time_step must be positive (or -1: the coordinates file's)");
   if (s.start_time >= 0 && s.stop_time >= 0 && !(s.stop_time > s.start_time))
     rd.fail("stop_time must be after start_time");
   s.lowpass_filter_frequency = rd.number(tool, "lowpass_filter_frequency", -1, owner);
@@ -131,9 +131,13 @@ inline ComakSettings read_comak_settings(const std::string& path) {
     std::istringstream in(c.child_value("actuator"));
     in >> p.actuator;
     if (p.actuator.empty()) rd.fail(who + ": no actuator");
-    const pugi::xml_node w = c.child("weight");
-    if (w) {
-      const pugi::xml_node f = w.first_child();
+    // The weight is a Function property named "weight": OpenSim writes it as the function's
+    // element with name="weight" (JAM's files: <Constant name="weight">), or wrapped in <weight>.
+    pugi::xml_node f;
+    for (const pugi::xml_node& k : c.children())
+      if (std::string(k.attribute("name").value()) == "weight") f = k;
+    if (!f && c.child("weight")) f = c.child("weight").first_child();
+    if (f) {
       if (std::string(f.name()) == "Constant")
         p.weight = rd.number(f, "value", 1, who + " weight");
       else

@@ -124,6 +124,7 @@ struct Body {
   double mass = 0;
   Eigen::Vector3d mass_center = Eigen::Vector3d::Zero();
   int parent_joint = -1;
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the mass centre, body frame (kg m^2)
 };
 
 struct PathPoint {
@@ -332,7 +333,7 @@ struct Reader {
 
 /// BodySet: ground, then every Body (mass, mass centre); each body is a frame.
 inline void read_bodies(Model& m, const Reader& rd, const pugi::xml_node& xm) {
-  m.bodies.push_back(Body{"ground", 0, Eigen::Vector3d::Zero(), -1});
+  m.bodies.push_back(Body{"ground", 0, Eigen::Vector3d::Zero(), -1, Eigen::Matrix3d::Zero()});
   for (const pugi::xml_node& b : xm.child("BodySet").child("objects").children()) {
     if (std::string(b.name()) != "Body") {
       m.unsupported.push_back(std::string("BodySet/") + b.name() + " " +
@@ -344,6 +345,12 @@ inline void read_bodies(Model& m, const Reader& rd, const pugi::xml_node& xm) {
     body.mass = rd.number(b, "mass", 0, "body " + body.name);
     body.mass_center = rd.vec3(b, "mass_center", "body " + body.name);
     if (!(body.mass >= 0)) rd.fail("body " + body.name + " has a negative mass");
+    if (const pugi::xml_node in = b.child("inertia")) {  // Ixx Iyy Izz Ixy Ixz Iyz
+      const std::vector<double> v = rd.numbers(in, "body " + body.name + " inertia");
+      if (v.size() != 6) rd.fail("body " + body.name + " inertia: expected 6 numbers");
+      body.inertia << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+      if (v[0] < 0 || v[1] < 0 || v[2] < 0) rd.fail("body " + body.name + " has a negative moment of inertia");
+    }
     m.bodies.push_back(body);
   }
   for (const Body& b : m.bodies)
