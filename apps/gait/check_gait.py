@@ -37,12 +37,20 @@ def main(out):
         fail(f"{len(rows)} frames")
     need = ["percent_cycle", "tf_force_bw", "tf_medial_N", "tf_lateral_N", "tf_medial_mean_MPa", "tf_lateral_area_mm2",
             "cop_medial_x_mm", "pf_force_N", "reserve_Nm", "knee_tx_r_mm", "pf_flex_r_deg", "pf_tilt_r_deg", "stance",
-            "iterations", "residual", "converged", "tibia_force_residual_N", "patella_force_residual_N"]
+            "iterations", "residual", "converged", "tibia_force_residual_N", "patella_force_residual_N",
+            "tf_faces_with_hit", "pf_faces_with_hit", "tf_faces_in_contact", "pf_faces_in_contact", "contact_warnings"]
     for k in need:
         if k not in rows[0]:
             fail(f"column {k} missing")
     for i, r in enumerate(rows):
+        if r["contact_warnings"]:
+            # pair:code xcount;...  (the library's warning codes, tests/BAD_INPUT.md)
+            for w in r["contact_warnings"].split(";"):
+                if not re.fullmatch(r"(tf|pf):[a-z_]+ x[0-9]+", w):
+                    fail(f"frame {i}: contact_warnings entry {w!r}")
         for k, v in r.items():
+            if k == "contact_warnings":
+                continue
             x = float(v)
             if math.isnan(x) and k.startswith("cop_"):
                 side = k.split("_")[1]
@@ -58,6 +66,8 @@ def main(out):
                 fail(f"frame {i}: {k} = {r[k]}")
         if float(r["percent_cycle"]) < 55 and float(r["tf_force_bw"]) <= 0:
             fail(f"frame {i}: no tibiofemoral force in stance")
+        if float(r["tf_force_bw"]) > 0 and int(r["tf_faces_in_contact"]) == 0:
+            fail(f"frame {i}: TF force without a face in contact")
     pvd = os.path.join(out, "knee.pvd")
     if os.path.exists(pvd):
         for f in re.findall(r'file="([^"]+)"', open(pvd).read()):

@@ -10,6 +10,7 @@
 #include <functional>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,6 +27,17 @@ namespace gait {
 
 inline double magnitude(const raycontact::Vec3<double>& f) {
   return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+}
+
+/// The frame's contact warnings as "pair:code xcount" joined by ';' (empty: none): a window
+/// reached, faces deeper than the layer, flipped normals (contact/plausibility.hpp's codes).
+inline std::string contact_warning_codes(const ForceState& s) {
+  std::string out;
+  for (const auto* r : {&s.tf, &s.pf})
+    for (const raycontact::Warning& w : r->warnings)
+      out += (out.empty() ? "" : ";") + std::string(r == &s.tf ? "tf:" : "pf:") + w.code + " x" +
+             std::to_string(w.count);
+  return out;
 }
 
 inline void write_csv(const std::string& path, const Model& m, const CycleResult& c) {
@@ -48,7 +60,8 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
   for (int k = 1; k < 12; ++k)
     out << m.coordinate_names[std::size_t(k)] << ((k % 6) < 3 ? "_deg," : "_mm,");
   out << "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_"
-         "residual_N\n";
+         "residual_N,tf_faces_with_hit,pf_faces_with_hit,tf_faces_in_contact,pf_faces_in_contact,"
+         "contact_warnings\n";
   const double bw = c.body_weight;
   for (const auto& f : c.frames) {
     const auto& s = f.state;
@@ -80,7 +93,9 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
     for (int k = 3; k < 6; ++k) out << (f.q.pf[k] + m.patella_offset[k - 3]) * 1e3 << ',';
     out << f.diag.iterations << ',' << f.diag.evaluations << ',' << f.diag.residual << ','
         << (f.diag.converged ? 1 : 0) << ',' << s.residual.segment<3>(2).norm() << ','
-        << s.residual.segment<3>(8).norm() << '\n';
+        << s.residual.segment<3>(8).norm() << ',' << s.tf.faces_with_hit << ',' << s.pf.faces_with_hit
+        << ',' << s.tf.total.contacting_faces << ',' << s.pf.total.contacting_faces << ','
+        << contact_warning_codes(s) << '\n';
   }
   if (!out) throw raycontact::Error(path + ": write failed");
 }
@@ -222,6 +237,23 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
          "contact: "
       << percent_list(f.empty_medial)
       << "; without lateral contact: " << percent_list(f.empty_lateral) << ".\n\n";
+  {  // Robustness, per frame in gait.csv (contact_warnings, *_faces_*): counted here.
+    int no_tf = 0, no_pf = 0, warned = 0, unconverged = 0;
+    std::map<std::string, int> codes;
+    for (const FrameResult& fr : c.frames) {
+      no_tf += fr.state.tf.total.contacting_faces == 0;
+      no_pf += fr.state.pf.total.contacting_faces == 0;
+      unconverged += !fr.diag.converged;
+      bool any = false;
+      for (const auto* r : {&fr.state.tf, &fr.state.pf})
+        for (const raycontact::Warning& w : r->warnings) ++codes[(r == &fr.state.tf ? "tf:" : "pf:") + w.code], any = true;
+      warned += any;
+    }
+    out << "Frames: " << unconverged << " not converged, " << no_tf << " without TF contact, " << no_pf
+        << " without PF contact, " << warned << " with contact warnings";
+    for (const auto& [code, k] : codes) out << (&code == &codes.begin()->first ? " (" : ", ") << code << " in " << k;
+    out << (codes.empty() ? "" : ")") << ".\n\n";
+  }
   out << "Body weight " << c.body_weight << " N (" << m.body_mass << " kg"
       << (mass_note.empty() ? "" : "; " + mass_note) << ").\n\n";
   out << "Contact: " << m.contact_source << ".\n\n";

@@ -21,7 +21,7 @@ def read(path):
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit(f"plot_gait: {path} has no rows")
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+    return {k: [float(r[k]) for r in rows] for k in rows[0] if k != "contact_warnings"}  # text
 
 
 STANCE_END = 62.0  # % cycle; replaced by the CSV's stance column (the force plate) when read

@@ -656,3 +656,11 @@ TEST_CASE(
   }
 }
 #endif
+
+TEST_CASE("robustness: a frame's contact warnings are written per frame, with their counts") {
+  ForceState s;
+  CHECK(contact_warning_codes(s).empty());
+  s.tf.warnings.push_back({"beyond_thickness", "3 faces overlap deeper than the layer", 3});
+  s.pf.warnings.push_back({"normals_flipped", "flipped", 12});
+  CHECK(contact_warning_codes(s) == "tf:beyond_thickness x3;pf:normals_flipped x12");
+}
