@@ -118,6 +118,14 @@ if(RAYCONTACT_BUILD_TESTS)
                ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_muscle_weights_vs_comak
                --comak ${weights_data} --prefix walking_muscle_weights --known-miss vasti_peak_rel)
       set_tests_properties(gait_comak_muscle_weights_vs_comak PROPERTIES DEPENDS gait_comak_muscle_weights)
+      # A second model (issue 26 item 6): JAM's ACL-deficient Lenhart knee (lenhart2015_acld.osim)
+      # walking the same trial through the same COMAK settings; every frame must converge.
+      set(gait_acld_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_acld)
+      add_test(NAME gait_comak_acld COMMAND raycontact_gait comak
+               ${RAYCONTACT_KNEE_DIR}/comak/acld/comak_settings_acld.xml --out ${gait_acld_dir} --no-vtp --no-plots --quiet)
+      add_test(NAME gait_comak_acld_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py
+               ${gait_acld_dir} --against-intact ${gait_real_dir})
+      set_tests_properties(gait_comak_acld_check PROPERTIES DEPENDS "gait_comak_acld;gait_real")
       add_test(NAME cli_joint_mechanics COMMAND ${Python3_EXECUTABLE}
                ${PROJECT_SOURCE_DIR}/apps/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
                ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)

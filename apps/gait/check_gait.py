@@ -17,7 +17,12 @@ patellofemoral force with a peak in early stance and one in late stance / early 
 
 --targets synthetic: the built-in knee's: no stance frame with a compartment at zero force (issue
 14 item 7), both stance peaks 2.5-5 BW; its medial share is printed against the issue's 55-75 %
-and checked only against 85 % (a regression bound: it is 82.8 %, see apps/gait/README.md)."""
+and checked only against 85 % (a regression bound: it is 82.8 %, see apps/gait/README.md).
+
+--against-intact INTACT_DIR (a second model: the ACL-deficient Lenhart knee on the same trial):
+no ACL bundle in its CSV, and removing the ACL, which restrains anterior tibial translation, must
+not reduce it: the stance mean of knee_tx_r above the intact run's (both printed with the
+difference's range, and the MCL's mean force, the secondary restraint)."""
 import csv
 import importlib.util
 import math
@@ -146,10 +151,30 @@ def check_real_targets(out):
     print("check_gait.py: real-knee targets ok (" + "; ".join(msg) + ")")
 
 
+def check_against_intact(out, intact):
+    a = list(csv.DictReader(open(os.path.join(intact, "gait.csv"), newline="")))
+    b = list(csv.DictReader(open(os.path.join(out, "gait.csv"), newline="")))
+    if len(a) != len(b):
+        fail(f"{len(b)} frames against the intact run's {len(a)}")
+    if any(c.startswith("lig_ACL") for c in b[0]):
+        fail("the ACL-deficient run has ACL bundles")
+    st = [r["stance"] == "1" for r in a]
+    d = [float(y["knee_tx_r_mm"]) - float(x["knee_tx_r_mm"]) for x, y, s in zip(a, b, st) if s]
+    mcl = lambda rows: sum(sum(float(r[c]) for c in r if c.startswith("lig_MCL")) for r, s in zip(rows, st) if s) / sum(st)
+    print(f"check_gait.py: without the ACL, anterior tibial translation in stance +{sum(d) / len(d):.2f} mm "
+          f"on average ({min(d):.2f} to {max(d):.2f}); MCL {mcl(a):.0f} -> {mcl(b):.0f} N")
+    if not sum(d) / len(d) > 0:
+        fail("the ACL-deficient knee is not more anterior than the intact one in stance")
+
+
 if __name__ == "__main__":
     targets = {"real": check_real_targets, "synthetic": check_synthetic_targets}
-    if len(sys.argv) not in (2, 4) or (len(sys.argv) == 4 and (sys.argv[2] != "--targets" or sys.argv[3] not in targets)):
-        sys.exit("usage: check_gait.py DIR [--targets real|synthetic]")
+    ok = len(sys.argv) == 2 or (len(sys.argv) == 4 and (
+        (sys.argv[2] == "--targets" and sys.argv[3] in targets) or sys.argv[2] == "--against-intact"))
+    if not ok:
+        sys.exit("usage: check_gait.py DIR [--targets real|synthetic | --against-intact INTACT_DIR]")
     main(sys.argv[1])
-    if len(sys.argv) == 4:
+    if len(sys.argv) == 4 and sys.argv[2] == "--targets":
         targets[sys.argv[3]](sys.argv[1])
+    elif len(sys.argv) == 4:
+        check_against_intact(sys.argv[1], sys.argv[3])
