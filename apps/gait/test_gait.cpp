@@ -655,6 +655,45 @@ TEST_CASE(
     }
   }
 }
+
+TEST_CASE("COMAK trial: what a settings file names that cannot be walked is refused by name") {
+  REQUIRE_KNEE();
+  namespace os = raycontact::opensim;
+  const os::ComakSettings example = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
+  auto refused = [&](const os::ComakSettings& s, const char* what) {
+    CHECK_THROWS_WITH(read_comak_trial(s, lenhart_leg()), doctest::Contains(what));
+  };
+  {
+    os::ComakSettings s = example;
+    s.start_time = 0.5, s.stop_time = 3.0;  // the IK ends at 2.36 s
+    refused(s, "is not within the file's");
+  }
+  {
+    os::ComakSettings s = example;
+    s.coordinates_file = test::tmp("missing_ik.mot");
+    refused(s, "missing_ik.mot");
+  }
+  {
+    os::ComakSettings s = example;
+    s.external_loads_file.clear();
+    refused(s, "no external_loads_file");
+  }
+  {  // forces on the left foot only: the solved leg has no ground reaction
+    const std::string xml = test::tmp("left_only_loads.xml");
+    std::ofstream(xml) << "<OpenSimDocument><ExternalLoads><objects><ExternalForce name=\"FP1\">"
+                          "<applied_to_body>calcn_l</applied_to_body><force_identifier>ground_force_1_v"
+                          "</force_identifier></ExternalForce></objects><datafile>"
+                       << test::knee_dir() << "/walking/overground_17_grf.mot</datafile></ExternalLoads></OpenSimDocument>";
+    os::ComakSettings s = example;
+    s.external_loads_file = xml;
+    refused(s, "no ExternalForce applied to calcn_r");
+  }
+  {
+    os::ComakSettings s = example;
+    s.time_step = 0;
+    refused(s, "time_step");
+  }
+}
 #endif
 
 TEST_CASE("robustness: a frame's contact warnings are written per frame, with their counts") {
