@@ -118,11 +118,18 @@ if(RAYCONTACT_BUILD_TESTS)
                ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_muscle_weights_vs_comak
                --comak ${weights_data} --prefix walking_muscle_weights --known-miss vasti_peak_rel)
       set_tests_properties(gait_comak_muscle_weights_vs_comak PROPERTIES DEPENDS gait_comak_muscle_weights)
+      # `comak SETTINGS.xml` on the shipped settings is --real-knee, byte for byte.
+      set(gait_comak_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_walking)
+      add_test(NAME gait_comak_walking COMMAND raycontact_gait comak ${RAYCONTACT_KNEE_DIR}/comak/comak_settings.xml
+               --out ${gait_comak_dir} --no-vtp --no-plots --quiet)
+      add_test(NAME gait_comak_equals_real_knee COMMAND ${CMAKE_COMMAND} -E compare_files
+               ${gait_comak_dir}/gait.csv ${gait_real_dir}/gait.csv)
+      set_tests_properties(gait_comak_equals_real_knee PROPERTIES DEPENDS "gait_comak_walking;gait_real")
       # A second model (issue 26 item 6): JAM's ACL-deficient Lenhart knee (lenhart2015_acld.osim)
       # walking the same trial through the same COMAK settings; every frame must converge.
       set(gait_acld_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_acld)
       add_test(NAME gait_comak_acld COMMAND raycontact_gait comak
-               ${RAYCONTACT_KNEE_DIR}/comak/acld/comak_settings_acld.xml --out ${gait_acld_dir} --no-vtp --no-plots --quiet)
+               ${RAYCONTACT_KNEE_DIR}/comak/acld/comak_settings_acld.xml --out ${gait_acld_dir} --no-vtp --quiet)
       add_test(NAME gait_comak_acld_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py
                ${gait_acld_dir} --against-intact ${gait_real_dir})
       set_tests_properties(gait_comak_acld_check PROPERTIES DEPENDS "gait_comak_acld;gait_real")

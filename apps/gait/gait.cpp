@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
     return status;
   if (app.count("--real-knee") && o.real_knee.empty()) o.real_knee = RAYCONTACT_KNEE_DIR;
   const bool frames_given = app.count("--frames") > 0;
+  const bool real = !o.real_knee.empty() || comak->parsed();  // a model from a file, not the synthetic knee
   o.vtp = !no_vtp, o.plots = !no_plots;
 #ifdef RAYCONTACT_GAIT_STUDY
   if (study->parsed()) {
@@ -179,9 +180,9 @@ int main(int argc, char** argv) {
       settings.frame_dt = measured->frame_dt(o.frames);
     }
 #else
-    if (!o.real_knee.empty() || o.paper_contact)
+    if (real || o.paper_contact)
       throw raycontact::Error(
-          "--real-knee: this gait was built without pugixml (apt-get install libpugixml-dev)");
+          "--real-knee, comak: this gait was built without pugixml (apt-get install libpugixml-dev)");
     const gait::Model model = gait::make_synthetic_model(o.density);
     gait::SolverOptions sopt;
 #endif
@@ -197,13 +198,13 @@ int main(int argc, char** argv) {
           model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, o.frames);
 
     settings.frames = o.frames;
-    if (o.real_knee.empty()) settings.frame_dt = gait::use_synthetic_damping(sopt, o.frames);
+    if (!real) settings.frame_dt = gait::use_synthetic_damping(sopt, o.frames);
     settings.progress = !o.quiet;
     settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
     sopt.analytic_stiffness = !o.fd_stiffness;
     const gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
     gait::write_csv(o.out + "/gait.csv", model, cycle);
-    if (!o.real_knee.empty()) gait::write_coordinates_sto(o.out + "/coordinates.sto", model, cycle);
+    if (real) gait::write_coordinates_sto(o.out + "/coordinates.sto", model, cycle);
 #ifdef RAYCONTACT_GAIT_OSIM
     if (leg) gait::write_comak_outputs(o.out, comak_prefix, *leg, *measured, model, cycle);
 #endif

@@ -266,6 +266,7 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
       << " ms, ligaments (forces, and the ligament and muscle Jacobian) "
       << 1e3 * c.timers.ligaments / n << " ms, muscle forces " << 1e3 * c.timers.muscles / n
       << " ms, solver (static optimization, linear algebra) " << 1e3 * c.timers.solver / n
+      << " ms, frame inputs (kinematics, loads, inverse dynamics) " << 1e3 * c.input_seconds / n
       << " ms.\n";
   for (const auto& note : m.notes) out << "\nModel: " << note << ".";
   if (!m.notes.empty()) out << "\n";
