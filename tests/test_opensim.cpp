@@ -352,7 +352,8 @@ TEST_CASE("opensim signal: the zero-phase Butterworth, the odd-reflection pad, t
   // A sine at the cut-off comes out at half its amplitude (third order, run twice), in phase; one
   // an octave below passes nearly whole (|H|^2 = 1 / (1 + 2^-6)); both after the start-up.
   const double T = 0.01, fc = 6;
-  for (const auto& [f, gain] : {std::pair{6.0, 0.5}, std::pair{3.0, 1 / (1 + std::pow(0.5, 6))}}) {
+  for (const std::pair<double, double>& fg : {std::pair{6.0, 0.5}, std::pair{3.0, 1 / (1 + std::pow(0.5, 6))}}) {
+    const double f = fg.first, gain = fg.second;  // (clang 14 cannot capture a structured binding)
     std::vector<double> y;
     for (int i = 0; i < 2000; ++i) y.push_back(std::sin(2 * raycontact::pi<double> * f * i * T));
     const std::vector<double> out = os::lowpass_iir(y, T, fc);

@@ -41,7 +41,7 @@ from . import _core
 __all__ = ["Mesh", "Layer", "ContactConfig", "ContactPair", "Cache", "Report", "Summary", "Error",
            "WarningRecord", "PlausibilityWarning", "PlausibilityError",
            "read_mesh", "write_vtp", "synthetic_knee", "diagnose", "SyntheticKnee", "cuda_available",
-           "cuda_status", "joint_mechanics", "opensim_available"]
+           "cuda_status", "joint_mechanics", "opensim_available", "comak_inputs"]
 
 
 class WarningRecord(NamedTuple):
@@ -282,3 +282,25 @@ def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
     _issue(out["warnings"], strict, "joint_mechanics")
     out["seconds"] = r["seconds"]
     return out
+
+
+def comak_inputs(settings, *, inverse_dynamics: Optional[List[str]] = None) -> Dict[str, Any]:
+    """The trial an OpenSim JAM COMAKTool settings file names, prepared as COMAK prepares it
+    (opensim-jam fb77705): its coordinates_file resampled at time_step, padded and low-passed at
+    lowpass_filter_frequency (OpenSim's zero-phase Butterworth), speeds and accelerations from
+    OpenSim's SimmSpline, the frames from start_time to stop_time; a coordinate the file lacks is 0
+    (as COMAK; listed in "missing").
+
+    Returns a dict: "time" (s), "coordinates" (the model's names, in order), "q", "u", "udot"
+    (frames x coordinates, rad or m, /s, /s^2), "missing", "model_file". With
+    `inverse_dynamics=[names]`: also "inverse_dynamics" (frames x names, N m or N), the model's
+    inverse dynamics along the trial under the settings' external loads (weights, ground
+    reactions, linear and rotational inertia; no muscles, ligaments or contact), as OpenSim's
+    InverseDynamicsTool reports it with all forces excluded. Bad files raise raycontact.Error
+    naming them. Needs the module built with pugixml (opensim_available())."""
+    if not opensim_available():
+        raise Error("comak_inputs: this raycontact module was built without pugixml "
+                    "(apt-get install libpugixml-dev and rebuild)")
+    r = _core._comak_inputs(os.fspath(settings), list(inverse_dynamics or []))
+    r["time"] = np.asarray(r["time"])
+    return r

@@ -41,6 +41,62 @@ void bind_opensim(py::module_& m) {
       },
       py::arg("model"), py::arg("motion"), py::arg("contacts"), py::arg("first"), py::arg("last"),
       py::arg("step"), py::arg("target_side"), py::arg("thickness_rule"));
+  // A COMAK settings file's trial as COMAK prepares it, and the model's inverse dynamics along it.
+  m.def(
+      "_comak_inputs",
+      [](const std::string& settings, const std::vector<std::string>& id_coordinates) {
+        namespace os = raycontact::opensim;
+        const os::ComakSettings cs = os::read_comak_settings(settings);
+        os::ComakInputs in;
+        std::vector<int> columns;
+        py::array_t<double> tau;
+        {
+          py::gil_scoped_release release;
+          in = os::read_comak_inputs(cs);
+        }
+        for (const std::string& c : id_coordinates) {
+          const int k = in.model.coordinate(c);
+          if (k < 0) throw raycontact::Error(in.model.path + ": no coordinate " + c);
+          columns.push_back(k);
+        }
+        const std::size_t nf = in.motion.time.size(), nc = in.model.coordinates.size();
+        auto matrix = [&](const std::vector<std::vector<double>>& v) {
+          py::array_t<double> a({py::ssize_t(nf), py::ssize_t(nc)});
+          auto w = a.mutable_unchecked<2>();
+          for (std::size_t f = 0; f < nf; ++f)
+            for (std::size_t c = 0; c < nc; ++c) w(py::ssize_t(f), py::ssize_t(c)) = v[f][c];
+          return a;
+        };
+        py::dict out;
+        if (!columns.empty()) {
+          if (!in.loads) throw raycontact::Error(cs.path + ": no external_loads_file for the inverse dynamics");
+          std::vector<std::vector<double>> t(nf);
+          {
+            py::gil_scoped_release release;
+            for (std::size_t f = 0; f < nf; ++f) {
+              const auto poses = os::body_poses(in.model, in.motion.q[f]);
+              t[f] = os::inverse_dynamics(in.model, in.motion.q[f], in.motion.u[f], in.motion.udot[f],
+                                          os::external_loads_at(*in.loads, in.motion.time[f], poses), columns);
+            }
+          }
+          py::array_t<double> a({py::ssize_t(nf), py::ssize_t(columns.size())});
+          auto w = a.mutable_unchecked<2>();
+          for (std::size_t f = 0; f < nf; ++f)
+            for (std::size_t c = 0; c < columns.size(); ++c) w(py::ssize_t(f), py::ssize_t(c)) = t[f][c];
+          out["inverse_dynamics"] = a;
+        }
+        std::vector<std::string> names;
+        for (const auto& c : in.model.coordinates) names.push_back(c.name);
+        out["time"] = in.motion.time;
+        out["coordinates"] = names;
+        out["q"] = matrix(in.motion.q);
+        out["u"] = matrix(in.motion.u);
+        out["udot"] = matrix(in.motion.udot);
+        out["missing"] = in.motion.missing;
+        out["model_file"] = cs.model_file;
+        return out;
+      },
+      py::arg("settings"), py::arg("id_coordinates"));
 #endif
   m.def(
       "opensim_available",

@@ -403,3 +403,50 @@ def test_setup_names_the_interpreter_when_pybind11_is_missing(tmp_path):
     assert p.returncode != 0
     assert "needs pybind11 in the interpreter that runs pip" in p.stderr
     assert sys.executable in p.stderr and "Traceback" not in p.stderr
+
+
+def _read_sto(path):
+    lines = open(path).read().splitlines()
+    end = lines.index("endheader")
+    names = lines[end + 1].split("\t")
+    rows = np.array([[float(x) for x in l.split("\t")] for l in lines[end + 2:] if l.strip()])
+    return {n: rows[:, i] for i, n in enumerate(names)}
+
+
+@pytest.mark.skipif(not rc.opensim_available(), reason="built without pugixml")
+def test_comak_inputs_reproduce_comaks_processed_kinematics():
+    # JAM's walking run printed the kinematics it solved along (data/lenhart2015/comak/
+    # walking_kinematics.sto, degrees): ours from the same settings file, to print precision.
+    r = rc.comak_inputs(os.path.join(KNEE, "comak", "comak_settings.xml"))
+    assert len(r["time"]) == 112 and r["time"][0] == pytest.approx(1.21) and not r["missing"]
+    ref = _read_sto(os.path.join(KNEE, "comak", "walking_kinematics.sto"))
+    k = r["coordinates"].index("knee_flex_r")
+    deg = 180 / np.pi
+    assert np.max(np.abs(r["q"][:, k] * deg - ref["/jointset/knee_r/knee_flex_r/value"])) < 1e-9
+    assert np.max(np.abs(r["u"][:, k] * deg - ref["/jointset/knee_r/knee_flex_r/speed"])) < 1e-6
+    with pytest.raises(rc.Error, match="no_such_settings.xml"):
+        rc.comak_inputs("no_such_settings.xml")
+
+
+@pytest.mark.skipif(not rc.opensim_available(), reason="built without pugixml")
+def test_comak_inputs_inverse_dynamics_equals_opensims_file(tmp_path):
+    # OpenSim's InverseDynamicsTool ran on COMAK's solution (walking_values.sto, 6 Hz): a settings
+    # file naming that as its coordinates gives the same trial; the ankle has no ligament, so our
+    # inverse dynamics must equal the file's ankle column (0.04 N m RMS in gait_unit).
+    src = open(os.path.join(KNEE, "comak", "comak_settings.xml")).read()
+    s = (src.replace("<coordinates_file>../walking/overground_17_ik.mot</coordinates_file>",
+                     f"<coordinates_file>{KNEE}/comak/walking_values.sto</coordinates_file>")
+            .replace("<model_file>../lenhart2015.osim</model_file>", f"<model_file>{KNEE}/lenhart2015.osim</model_file>")
+            .replace("<external_loads_file>../walking/overground_17_ext_loads.xml</external_loads_file>",
+                     f"<external_loads_file>{KNEE}/walking/overground_17_ext_loads.xml</external_loads_file>")
+            .replace("<start_time>1.21</start_time>", "<start_time>1.27</start_time>")
+            .replace("<stop_time>2.32</stop_time>", "<stop_time>2.27</stop_time>")
+            .replace("<time_step>0.01</time_step>", "<time_step>-1</time_step>"))
+    settings = tmp_path / "id_settings.xml"
+    settings.write_text(s)
+    r = rc.comak_inputs(settings, inverse_dynamics=["ankle_flex_r"])
+    ref = _read_sto(os.path.join(KNEE, "walking", "walking_inverse_dynamics.sto"))
+    file = np.interp(r["time"], ref["time"], ref["ankle_flex_r_moment"])
+    assert np.max(np.abs(r["inverse_dynamics"][:, 0] - file)) < 0.5
+    with pytest.raises(rc.Error, match="no coordinate ankle_flx_r"):
+        rc.comak_inputs(settings, inverse_dynamics=["ankle_flx_r"])
