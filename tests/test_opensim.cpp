@@ -298,10 +298,10 @@ TEST_CASE("opensim: JAM's COMAK settings file (the walking example) is read as J
                                     << "</COMAKTool></OpenSimDocument>";
     return dir + "/" + name;
   };
-  CHECK_THROWS_WITH(os::read_comak_settings(dir + "/no-such.xml"), doctest::Contains("not readable as XML"));
+  CHECK_THROWS_WITH(os::read_comak_settings(dir + "/no-such.xml"), doctest::Contains("cannot open (missing file?)"));
   {
     std::ofstream(dir + "/notcomak.xml") << "<OpenSimDocument><JointMechanicsTool/></OpenSimDocument>";
-    CHECK_THROWS_WITH(os::read_comak_settings(dir + "/notcomak.xml"), doctest::Contains("no OpenSimDocument/COMAKTool"));
+    CHECK_THROWS_WITH(os::read_comak_settings(dir + "/notcomak.xml"), doctest::Contains("no <OpenSimDocument><COMAKTool> element"));
   }
   CHECK_THROWS_WITH(os::read_comak_settings(write("step.xml", "<time_step>0</time_step>")),
                     doctest::Contains("time_step must be positive"));
@@ -447,5 +447,5 @@ TEST_CASE("opensim: external loads bound to the model; bad files refused by name
   CHECK_THROWS_WITH(os::read_external_loads(write("col.xml", "<ExternalForce name=\"F\"><applied_to_body>calcn_r</applied_to_body><force_identifier>ground_force_9_v</force_identifier></ExternalForce>"), m),
                     doctest::Contains("ground_force_9_vx"));
   CHECK_THROWS_WITH(os::read_external_loads(write("none.xml", ""), m), doctest::Contains("no ExternalForce"));
-  CHECK_THROWS_WITH(os::read_external_loads(test::tmp("missing_loads.xml"), m), doctest::Contains("not readable"));
+  CHECK_THROWS_WITH(os::read_external_loads(test::tmp("missing_loads.xml"), m), doctest::Contains("cannot open"));
 }

@@ -60,10 +60,7 @@ inline ComakSettings read_comak_settings(const std::string& path) {
   ComakSettings s;
   s.path = path;
   pugi::xml_document doc;
-  const pugi::xml_parse_result ok = doc.load_file(path.c_str());
-  if (!ok) throw Error(path + ": not readable as XML (" + ok.description() + ")");
-  const pugi::xml_node tool = doc.child("OpenSimDocument").child("COMAKTool");
-  if (!tool) throw Error(path + ": no OpenSimDocument/COMAKTool (is this a COMAK settings file?)");
+  const pugi::xml_node tool = detail::open_document(doc, path, "COMAKTool", "a COMAK settings file");
   const detail::Reader rd{path};
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   auto text = [&](const char* child) {

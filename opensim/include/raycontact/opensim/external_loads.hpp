@@ -45,10 +45,7 @@ inline ExternalLoads read_external_loads(const std::string& path, const Model& m
   ExternalLoads el;
   el.path = path;
   pugi::xml_document doc;
-  const pugi::xml_parse_result ok = doc.load_file(path.c_str());
-  if (!ok) throw Error(path + ": not readable as XML (" + ok.description() + ")");
-  const pugi::xml_node root = doc.child("OpenSimDocument").child("ExternalLoads");
-  if (!root) throw Error(path + ": no OpenSimDocument/ExternalLoads (is this an external loads file?)");
+  const pugi::xml_node root = detail::open_document(doc, path, "ExternalLoads", "an external loads file");
   auto text = [](const pugi::xml_node& n, const char* child) {
     std::string v = n.child_value(child);
     const std::size_t a = v.find_first_not_of(" \t\r\n"), b = v.find_last_not_of(" \t\r\n");

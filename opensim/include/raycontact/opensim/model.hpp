@@ -231,6 +231,22 @@ inline std::string last_name(const std::string& s) {
   return k == std::string::npos ? s : s.substr(k + 1);
 }
 
+/// Loads an OpenSim XML document and returns its OpenSimDocument/`element` node: a missing file,
+/// malformed XML or another kind of document is an Error naming the file (`kind`: what the
+/// caller expected, for the message).
+inline pugi::xml_node open_document(pugi::xml_document& doc, const std::string& path,
+                                    const char* element, const char* kind) {
+  const pugi::xml_parse_result pr = doc.load_file(path.c_str());
+  if (!pr) {
+    if (!std::ifstream(path)) throw Error(path + ": cannot open (missing file?)");
+    throw Error(path + ": XML error at byte " + std::to_string(pr.offset) + ": " + pr.description());
+  }
+  const pugi::xml_node n = doc.child("OpenSimDocument").child(element);
+  if (!n)
+    throw Error(path + ": no <OpenSimDocument><" + element + "> element (is this " + kind + "?)");
+  return n;
+}
+
 struct Reader {
   const std::string& path;
 
@@ -681,14 +697,7 @@ inline void list_unsupported_sets(Model& m, const pugi::xml_node& xm) {
 /// non-positive ligament or muscle parameter.
 inline Model read_model(const std::string& path) {
   pugi::xml_document doc;
-  const pugi::xml_parse_result pr = doc.load_file(path.c_str());
-  if (!pr) {
-    if (!std::ifstream(path)) throw Error(path + ": cannot open (missing file?)");
-    throw Error(path + ": XML error at byte " + std::to_string(pr.offset) + ": " +
-                pr.description());
-  }
-  const pugi::xml_node xm = doc.child("OpenSimDocument").child("Model");
-  if (!xm) throw Error(path + ": no <OpenSimDocument><Model> element");
+  const pugi::xml_node xm = detail::open_document(doc, path, "Model", "an OpenSim model");
   const detail::Reader rd{path};
   Model m;
   m.path = path;
