@@ -43,7 +43,7 @@ def main(out):
     need = ["percent_cycle", "tf_force_bw", "tf_medial_N", "tf_lateral_N", "tf_medial_mean_MPa", "tf_lateral_area_mm2",
             "cop_medial_x_mm", "pf_force_N", "reserve_Nm", "knee_tx_r_mm", "pf_flex_r_deg", "pf_tilt_r_deg", "stance",
             "iterations", "residual", "converged", "tibia_force_residual_N", "patella_force_residual_N",
-            "tf_faces_with_hit", "pf_faces_with_hit", "tf_faces_in_contact", "pf_faces_in_contact", "contact_warnings"]
+            "tf_faces_with_hit", "pf_faces_with_hit", "tf_faces_in_contact", "pf_faces_in_contact", "contact_warnings", "time_s"]
     for k in need:
         if k not in rows[0]:
             fail(f"column {k} missing")

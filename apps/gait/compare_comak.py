@@ -75,9 +75,7 @@ forces = read_sto(os.path.join(comak, run_prefix + "_force.sto"))
 
 gait = list(csv.DictReader(open(os.path.join(gait_dir, "gait.csv"))))
 bw = float(gait[0]["tf_force_N"]) / float(gait[0]["tf_force_bw"])
-# The trial's time range: COMAK's (start_time, stop_time of the settings the run solved).
-t0, t1 = values["time"][0], values["time"][-1]
-times = [t0 + (t1 - t0) * float(g["percent_cycle"]) / 100 for g in gait]
+times = [float(g["time_s"]) for g in gait]  # the trial's time of each frame
 stance = [g["stance"] in ("1", "true", "True") for g in gait]
 
 
@@ -203,7 +201,7 @@ if os.path.exists(prefix + "_values.sto"):
         failures.append(f"walking_force.sto: reserves not in COMAK's file: {missing}")
     worst = 0.0
     for i, g in enumerate(gait):
-        if abs(ov["time"][i] - times[i]) > 1e-6:  # gait.csv percent: 8 digits
+        if abs(ov["time"][i] - times[i]) > 1e-9:
             failures.append(f"walking_values.sto: time {ov['time'][i]} at frame {i}, expected {times[i]}")
             break
         worst = max(worst, abs(ov["knee_rot_r"][i] - float(g["knee_rot_r_deg"])))

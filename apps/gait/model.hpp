@@ -37,6 +37,10 @@ inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
 /// f = k (e - e_t / 2) beyond (continuous value and slope at e_t); plus damping c k de/dt while
 /// stretched and lengthening in the toe or linear region (c = 0.003 s in the Lenhart model; the
 /// quasi-static solve passes de/dt = 0). k in N (force per unit strain).
+/// The normative gait's cycle duration (s), for the damping's time step and the synthetic knee's
+/// time axis: 1.1 s, a typical self-selected walking stride (the Lenhart trial's is 1.06 s).
+constexpr double kNormativeCycleSeconds = 1.1;
+
 struct Blankevoort {
   double stiffness = 0;     // k, N
   double slack_length = 0;  // m

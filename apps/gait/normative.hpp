@@ -57,6 +57,7 @@ class PeriodicCurve {
 /// leg's pelvis and foot, and their net moments are what the muscles must provide there.
 struct GaitFrame {
   double percent = 0;
+  double time_s = 0;  // the trial's time (real knee); percent of a kNormativeCycleSeconds cycle (synthetic)
   double flexion_deg = 0;
   bool stance = false;                                       // the foot on the ground
   double grf_vertical_bw = 0, grf_ap_bw = 0, grf_ml_bw = 0;  // on the foot, body weights
@@ -225,6 +226,7 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
                                            {90, 0.0}});
   GaitFrame f;
   f.percent = percent;
+  f.time_s = percent / 100 * kNormativeCycleSeconds;
   f.flexion_deg = flexion(percent);
   const bool stance = std::fmod(percent + 100.0, 100.0) < 62.0;  // loads (periodic)
   f.stance = stance && percent < 100;  // this cycle's stance (100 % is the next heel strike)

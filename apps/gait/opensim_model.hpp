@@ -475,6 +475,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   trial_state(g, m, t, knee, q, u, a);
   GaitFrame f;
   f.percent = percent;
+  f.time_s = t;
   f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / raycontact::pi<double>;
   const Vec3 grf = g.foot_force(t);
   f.stance = grf.y() > kStanceForce;

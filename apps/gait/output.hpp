@@ -61,7 +61,7 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
     out << m.coordinate_names[std::size_t(k)] << ((k % 6) < 3 ? "_deg," : "_mm,");
   out << "iterations,contact_evaluations,residual,converged,tibia_force_residual_N,patella_force_"
          "residual_N,tf_faces_with_hit,pf_faces_with_hit,tf_faces_in_contact,pf_faces_in_contact,"
-         "contact_warnings\n";
+         "contact_warnings,time_s\n";
   const double bw = c.body_weight;
   for (const auto& f : c.frames) {
     const auto& s = f.state;
@@ -95,7 +95,8 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
         << (f.diag.converged ? 1 : 0) << ',' << s.residual.segment<3>(2).norm() << ','
         << s.residual.segment<3>(8).norm() << ',' << s.tf.faces_with_hit << ',' << s.pf.faces_with_hit
         << ',' << s.tf.total.contacting_faces << ',' << s.pf.total.contacting_faces << ','
-        << contact_warning_codes(s) << '\n';
+        << contact_warning_codes(s) << ',' << std::setprecision(12) << f.input.time_s
+        << std::setprecision(7) << '\n';
   }
   if (!out) throw raycontact::Error(path + ": write failed");
 }

@@ -63,9 +63,6 @@ struct SolverOptions {
 /// The secondary damping of JAM's walking example (comak_settings.xml, in Solver::coord's order),
 /// used for the synthetic knee, which has no settings file of its own.
 constexpr std::array<double, 11> kComakExampleDamping{5, 5, 200, 200, 200, 0.1, 2, 2, 30, 30, 30};
-/// The normative gait's cycle duration (s) for the damping's time step: 1.1 s, a typical
-/// self-selected walking stride (the Lenhart trial's is 1.06 s).
-constexpr double kNormativeCycleSeconds = 1.1;
 
 /// The synthetic knee's damping: JAM's example values over a normative cycle of `frames` frames;
 /// returns CycleSettings::frame_dt.
