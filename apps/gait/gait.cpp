@@ -137,7 +137,8 @@ int main(int argc, char** argv) {
       cs = raycontact::opensim::read_comak_settings(o.comak_file);
       if (cs->model_file.empty()) throw raycontact::Error(cs->path + ": no model_file");
       leg = std::make_shared<const gait::Leg>(cs->model_file);
-      o.out = !comak_out.empty() ? comak_out : !cs->results_directory.empty() ? cs->results_directory : o.out;
+      if (!comak_out.empty()) o.out = comak_out;  // comak FILE --out DIR
+      else if (!app.count("--out") && !cs->results_directory.empty()) o.out = cs->results_directory;
     } else if (!o.real_knee.empty()) {
       leg = std::make_shared<const gait::Leg>(o.real_knee + "/lenhart2015.osim");
       cs = gait::comak_settings_for(o.real_knee, o.comak_settings);
