@@ -108,9 +108,12 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   for (int i = 0; i < cs.frames; ++i) {
     FrameResult fr;
     const double pc = 100.0 * i / (cs.frames - 1);
-    auto t_in = clock::now();
-    fr.input = cs.source ? cs.source(pc) : normative_frame(pc, m);
-    out.input_seconds += std::chrono::duration<double>(clock::now() - t_in).count();
+    auto timed = [&](auto&& make) {  // a frame's inputs, their time in input_seconds
+      const auto t_in = clock::now();
+      fr.input = make();
+      out.input_seconds += std::chrono::duration<double>(clock::now() - t_in).count();
+    };
+    timed([&] { return cs.source ? cs.source(pc) : normative_frame(pc, m); });
     // Predictor: the secondary coordinates follow flexion (the patellar tendon is nearly
     // inextensible), so extrapolate along the secant in flexion, which also turns with it.
     const double flex = fr.input.flexion_deg * kDeg, dflex = prev.tf[0] - prev2.tf[0];
@@ -121,14 +124,10 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
     }
     q.tf[0] = flex;
     if (cs.frame_dt > 0 && i > 0) solver.set_damping_reference(prev, cs.frame_dt);
-    t_in = clock::now();
-    if (cs.source_at && i > 0) fr.input = cs.source_at(pc, q);
-    out.input_seconds += std::chrono::duration<double>(clock::now() - t_in).count();
+    if (cs.source_at && i > 0) timed([&] { return cs.source_at(pc, q); });
     fr.diag = solver.solve(q, fr.input.load, fr.state, i == 0 ? cs.settle_iterations : 0);
     if (cs.source_at && i == 0) {  // the settled knee's loads, solved again from there
-      t_in = clock::now();
-      fr.input = cs.source_at(pc, q);
-      out.input_seconds += std::chrono::duration<double>(clock::now() - t_in).count();
+      timed([&] { return cs.source_at(pc, q); });
       const FrameDiagnostics again = solver.solve(q, fr.input.load, fr.state, cs.settle_iterations);
       fr.diag.iterations += again.iterations;
       fr.diag.evaluations += again.evaluations;

@@ -157,9 +157,8 @@ int main(int argc, char** argv) {
     }
     auto model_ptr = std::make_shared<const gait::Model>(std::move(built));
     const gait::Model& model = *model_ptr;
-    for (const std::string& w : model.warnings)  // also in summary.md, counted
-      std::fprintf(stderr, "raycontact-gait: warning [%s]:%s\n", w.substr(0, w.find(':')).c_str(),
-                   w.substr(w.find(':') + 1).c_str());
+    for (const raycontact::Warning& w : model.warnings)  // also in summary.md, counted
+      std::fprintf(stderr, "raycontact-gait: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
     if (leg) {
       // The trial: the settings' (the shipped JAM walking settings' with --comak-settings none).
       measured = std::make_shared<gait::MeasuredGait>(

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <raycontact/contact.hpp>
+#include <raycontact/core/warning.hpp>
 #include <raycontact/wrapping/wrap.hpp>
 
 #include "../common/knee_joint.hpp"
@@ -32,15 +33,15 @@ inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
   return raycontact::apps::knee_joint_pose(q[0], q[1], q[2], offset + q.tail<3>());
 }
 
+/// The normative gait's cycle duration (s), for the damping's time step and the synthetic knee's
+/// time axis: 1.1 s, a typical self-selected walking stride (the Lenhart trial's is 1.06 s).
+constexpr double kNormativeCycleSeconds = 1.1;
+
 /// Blankevoort & Huiskes (1991) ligament law, as OpenSim JAM's Blankevoort1991Ligament: zero in
 /// compression; toe region f = k e^2 / (2 e_t) up to the transition strain e_t; linear
 /// f = k (e - e_t / 2) beyond (continuous value and slope at e_t); plus damping c k de/dt while
 /// stretched and lengthening in the toe or linear region (c = 0.003 s in the Lenhart model; the
 /// quasi-static solve passes de/dt = 0). k in N (force per unit strain).
-/// The normative gait's cycle duration (s), for the damping's time step and the synthetic knee's
-/// time axis: 1.1 s, a typical self-selected walking stride (the Lenhart trial's is 1.06 s).
-constexpr double kNormativeCycleSeconds = 1.1;
-
 struct Blankevoort {
   double stiffness = 0;     // k, N
   double slack_length = 0;  // m
@@ -148,7 +149,7 @@ struct Model {
       "knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r",
       "pf_flex_r",   "pf_rot_r",   "pf_tilt_r",  "pf_tx_r",   "pf_ty_r",   "pf_tz_r"};
   std::vector<std::string> notes;  // simplifications of a model read from a file, for the summary
-  std::vector<std::string> warnings;  // "code: message" of inputs taken as the reference tool takes them
+  std::vector<raycontact::Warning> warnings;  // inputs taken as the reference tool takes them
 
   [[nodiscard]] std::array<Pose, 3> poses(const Coordinates& q) const {
     return {Pose::Identity(), custom_joint(q.tf), custom_joint(q.pf, patella_offset)};

@@ -245,12 +245,10 @@ inline GaitFrame normative_frame(double percent, const Model& m) {
   // normative curves give them (in the knee's frame), the ground reaction's components (ground
   // frame: x anterior, y up, z lateral) turned into the femur frame, in which the knee's
   // translations are expressed: F_femur = R^T F_ground with R the femur's orientation in ground
-  // (pelvis upright: the hip's flexion about z, then adduction about x, as synthetic_posture).
+  // (synthetic_hip_rotation, as synthetic_posture poses the leg).
   constexpr double deg = raycontact::pi<double> / 180;
   const double bw = m.body_mass * m.gravity;
-  const Eigen::Matrix3d femur = (Eigen::AngleAxisd(f.hip_flexion_deg * deg, Vec3::UnitZ()) *
-                                 Eigen::AngleAxisd(f.hip_adduction_deg * deg, Vec3::UnitX()))
-                                    .toRotationMatrix();
+  const Eigen::Matrix3d femur = synthetic_hip_rotation(f.hip_flexion_deg * deg, f.hip_adduction_deg * deg);
   const Vec3 grf = femur.transpose() * Vec3(f.grf_ap_bw, f.grf_vertical_bw, f.grf_ml_bw) * bw;
   f.load.generalized << f.flexion_moment * m.body_mass, f.adduction_moment * m.body_mass,
       f.rotation_moment * m.body_mass, grf.x(), grf.y(), grf.z();

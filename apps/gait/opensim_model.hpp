@@ -91,17 +91,6 @@ struct Leg {
                           x[std::size_t(b)]);
     return p;
   }
-  /// The model's coordinates from one row of an inverse-kinematics table at time t (columns
-  /// named by coordinate; degrees per the header; coordinates not in the table at defaults).
-  [[nodiscard]] std::vector<double> coordinates(const os::Table& ik, double t) const {
-    std::vector<double> q = model.default_coordinates();
-    for (std::size_t c = 0; c < model.coordinates.size(); ++c) {
-      const std::size_t col = ik.find(model.coordinates[c].name);
-      if (col == os::Table::npos) continue;
-      q[c] = model.coordinates[c].from_motion(ik.at(col, t), ik.in_degrees);
-    }
-    return q;
-  }
 };
 
 /// How the real knee's contact is set up: the model's Smith2018 definitions, or the paper's.
@@ -253,7 +242,6 @@ inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactD
 /// coordinates file processed as COMAK processes it, external loads, start/stop/step), read by
 /// opensim::read_comak_inputs' rules. Percent of the cycle is percent of [start, stop].
 struct MeasuredGait {
-  os::Table ik;                     // the coordinates file as read
   os::CoordinateTrajectory motion;  // processed: resampled, low-passed, spline speeds/accelerations
   os::ExternalLoads loads;
   std::shared_ptr<const Leg> leg;
@@ -346,8 +334,10 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
     const auto mu = std::find_if(m.muscles.begin(), m.muscles.end(),
                                  [&](const Muscle& x) { return p.actuator == "/forceset/" + x.name; });
     if (mu == m.muscles.end()) {
-      m.warnings.push_back("comak_cost_parameter_unmatched: COMAKCostFunctionParameter " + p.actuator +
-                           " matches no muscle of the leg: ignored, as COMAK ignores it (weight 1 stays)");
+      m.warnings.push_back({"comak_cost_parameter_unmatched",
+                            "COMAKCostFunctionParameter " + p.actuator +
+                                " matches no muscle of the leg: ignored, as COMAK ignores it (weight 1 stays)",
+                            1});
       continue;
     }
     if (p.desired_activation != 0)
@@ -385,15 +375,13 @@ constexpr double kStanceForce = 20;
 /// its coordinates are matched by name). The ground reaction on the leg's foot is the external
 /// forces applied to calcn_r (the forces must be expressed in ground for the stance test).
 inline MeasuredGait read_comak_trial(const os::ComakSettings& cs, std::shared_ptr<const Leg> leg) {
-  if (cs.coordinates_file.empty()) throw raycontact::Error(cs.path + ": no coordinates_file");
   if (cs.external_loads_file.empty()) throw raycontact::Error(cs.path + ": no external_loads_file");
+  os::ComakInputs in = os::read_comak_inputs(cs, leg->model);
+  if (in.motion.time.size() < 2) throw raycontact::Error(cs.path + ": fewer than 2 frames in the time range");
   MeasuredGait g;
   g.settings_path = cs.path;
-  g.ik = os::read_table(cs.coordinates_file);
-  g.motion = os::process_coordinates(leg->model, g.ik, cs.start_time, cs.stop_time, cs.time_step,
-                                     cs.lowpass_filter_frequency);
-  if (g.motion.time.size() < 2) throw raycontact::Error(cs.path + ": fewer than 2 frames in the time range");
-  g.loads = os::read_external_loads(cs.external_loads_file, leg->model);
+  g.motion = std::move(in.motion);
+  g.loads = std::move(*in.loads);
   g.leg = std::move(leg);
   const int calcn = g.leg->model.body("calcn_r");
   for (std::size_t i = 0; i < g.loads.forces.size(); ++i)
@@ -423,13 +411,10 @@ inline MeasuredGait read_comak_trial(const os::ComakSettings& cs, std::shared_pt
   return g;
 }
 
-/// The trial a real-knee run of DATA walks: the settings file's, else the shipped JAM walking
-/// settings' (DATA/comak/comak_settings.xml).
-inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg,
-                                       const std::string& settings = {}) {
-  return read_comak_trial(
-      os::read_comak_settings(settings.empty() || settings == "none" ? dir + "/comak/comak_settings.xml" : settings),
-      std::move(leg));
+/// The trial of the shipped JAM walking settings of DATA (DATA/comak/comak_settings.xml): what a
+/// real-knee run walks without settings of its own (--comak-settings none, a study).
+inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg) {
+  return read_comak_trial(os::read_comak_settings(dir + "/comak/comak_settings.xml"), std::move(leg));
 }
 
 /// The 12 solved knee coordinates of a model coordinate vector q (patella translations relative
@@ -508,7 +493,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
 /// COMAK's three result tables for a solved cycle of the real knee, named and laid out as COMAK
 /// writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
 /// model coordinate in the model's order, degrees for rotational ones: the solved knee_r and pf_r
-/// coordinates, the others from the trial's inverse kinematics at that time),
+/// coordinates, the others the trial's processed kinematics at that time, as COMAK writes them),
 /// DIR/PREFIX_activation.sto and DIR/PREFIX_force.sto (/forceset/<muscle> activations and forces
 /// in N, then the reserves /forceset/<coordinate>_reserve of the solved rows in N m, whose
 /// optimal force is 1 as in JAM's reserve set, so activation = moment). Frames the solver did not
@@ -541,12 +526,7 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
   for (const FrameResult& f : c.frames) {
     const double t = g.time(f.input.percent);
     std::vector<double> q, u, a;
-    g.state_at(t, q, u, a);  // the processed trial (COMAK's values of the prescribed coordinates)
-    for (int k = 0; k < 12; ++k) {
-      const int ci = om.coordinate(m.coordinate_names[std::size_t(k)]);
-      const Vec6& side = k < 6 ? f.q.tf : f.q.pf;
-      q[std::size_t(ci)] = side[k % 6] + (k >= 9 ? m.patella_offset[k - 9] : 0.0);
-    }
+    trial_state(g, m, t, &f.q, q, u, a);  // the processed trial with the solved knee
     *values << t;
     for (std::size_t i = 0; i < om.coordinates.size(); ++i)
       *values << '\t' << (om.coordinates[i].rotational() ? q[i] * 180 / raycontact::pi<double> : q[i]);

@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <raycontact/core/constants.hpp>
@@ -252,7 +253,8 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
     }
     out << "Frames: " << unconverged << " not converged, " << no_tf << " without TF contact, " << no_pf
         << " without PF contact, " << warned << " with contact warnings";
-    for (const auto& [code, k] : codes) out << (&code == &codes.begin()->first ? " (" : ", ") << code << " in " << k;
+    const char* sep = " (";
+    for (const auto& [code, k] : codes) out << std::exchange(sep, ", ") << code << " in " << k;
     out << (codes.empty() ? "" : ")") << ".\n\n";
   }
   out << "Body weight " << c.body_weight << " N (" << m.body_mass << " kg"
@@ -271,7 +273,7 @@ inline void write_summary(const std::string& path, const Model& m, const CycleRe
       << " ms.\n";
   for (const auto& note : m.notes) out << "\nModel: " << note << ".";
   if (!m.notes.empty()) out << "\n";
-  for (const auto& w : m.warnings) out << "\nWarning [" << w.substr(0, w.find(':')) << "]:" << w.substr(w.find(':') + 1) << ".";
+  for (const raycontact::Warning& w : m.warnings) out << "\nWarning [" << w.code << "]: " << w.message << ".";
   if (!m.warnings.empty()) out << "\n\nWarnings: " << m.warnings.size() << "\n";
   if (!extra.empty()) out << "\n" << extra;
 }

@@ -49,12 +49,17 @@ inline const Vec3 kAnkleCentre{-0.004, -0.403, 0};  // tibia frame (m)
 /// The primary coordinates the synthetic leg's muscles balance besides knee flexion.
 inline const std::vector<std::string> kSyntheticPrimary{"hip_flex_r", "hip_add_r", "ankle_flex_r"};
 
+/// The synthetic femur's orientation in the pelvis (and in ground: the pelvis is upright) at hip
+/// flexion and adduction (rad): flexion about z, then adduction about x.
+inline Eigen::Matrix3d synthetic_hip_rotation(double flexion, double adduction) {
+  return (Eigen::AngleAxisd(flexion, Vec3::UnitZ()) * Eigen::AngleAxisd(adduction, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
 /// Segment poses in their solved bodies at hip flexion, hip adduction and ankle dorsiflexion
 /// (rad), in the order of kSyntheticPrimary.
 inline Posture synthetic_posture(const std::vector<double>& angle) {
-  const Eigen::Matrix3d hip = (Eigen::AngleAxisd(angle.at(0), Vec3::UnitZ()) *
-                               Eigen::AngleAxisd(angle.at(1), Vec3::UnitX()))
-                                  .toRotationMatrix();
+  const Eigen::Matrix3d hip = synthetic_hip_rotation(angle.at(0), angle.at(1));
   Posture p;
   p.segment.assign(5, Pose::Identity());
   // A point x_p of the pelvis is x_f = hip centre + R^T x_p in the femur (R: femur in pelvis).

@@ -537,7 +537,8 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
     SolverOptions o;
     apply_comak_settings(s, mm, o);
     REQUIRE(mm.warnings.size() == 1);
-    CHECK(mm.warnings[0].rfind("comak_cost_parameter_unmatched: COMAKCostFunctionParameter /forceset/nosuch_r", 0) == 0);
+    CHECK(mm.warnings[0].code == "comak_cost_parameter_unmatched");
+    CHECK(mm.warnings[0].message.rfind("COMAKCostFunctionParameter /forceset/nosuch_r", 0) == 0);
     for (const Muscle& mu : mm.muscles) CHECK(mu.cost_weight == 1);
   }
   {

@@ -43,10 +43,8 @@ inline CoordinateTrajectory process_coordinates(const Model& m, const Table& ik,
                                                 double stop_time, double time_step,
                                                 double lowpass_hz) {
   if (ik.rows.size() < 4) throw Error(ik.path + ": fewer than 4 rows of coordinates");
-  std::vector<double> t_in;
+  std::vector<double> t_in;  // increasing: read_table refuses a file whose times do not
   for (const auto& r : ik.rows) t_in.push_back(r[0]);
-  for (std::size_t i = 0; i + 1 < t_in.size(); ++i)
-    if (!(t_in[i + 1] > t_in[i])) throw Error(ik.path + ": times do not increase at row " + std::to_string(i + 2));
   const double t0 = start_time == -1 ? t_in.front() : start_time;
   const double t1 = stop_time == -1 ? t_in.back() : stop_time;
   if (!(t1 >= t0) || t0 < t_in.front() - 1e-9 || t1 > t_in.back() + 1e-9)
@@ -84,6 +82,7 @@ inline CoordinateTrajectory process_coordinates(const Model& m, const Table& ik,
       out.missing.push_back(m.coordinates[c].name);
       continue;
     }
+    // In radians first, then resampled: COMAK's order (convertDegreesToRadians, resampleLinear).
     std::vector<double> y;
     for (const auto& r : ik.rows) y.push_back(m.coordinates[c].from_motion(r[col], ik.in_degrees));
     if (resample) y = interpolate_linear(t_in, y, std::vector<double>(t.begin() + long(pad), t.end() - long(pad)));
@@ -106,14 +105,20 @@ struct ComakInputs {
   std::optional<ExternalLoads> loads;
 };
 
-inline ComakInputs read_comak_inputs(const ComakSettings& s) {
-  if (s.model_file.empty()) throw Error(s.path + ": no model_file");
+/// The inputs of settings `s` on `model` (one already read: the settings' model_file, or a caller's
+/// copy of it).
+inline ComakInputs read_comak_inputs(const ComakSettings& s, Model model) {
   if (s.coordinates_file.empty()) throw Error(s.path + ": no coordinates_file");
-  ComakInputs in{read_model(s.model_file), read_table(s.coordinates_file), {}, std::nullopt};
+  ComakInputs in{std::move(model), read_table(s.coordinates_file), {}, std::nullopt};
   in.motion = process_coordinates(in.model, in.coordinates_file, s.start_time, s.stop_time,
                                   s.time_step, s.lowpass_filter_frequency);
   if (!s.external_loads_file.empty()) in.loads = read_external_loads(s.external_loads_file, in.model);
   return in;
+}
+
+inline ComakInputs read_comak_inputs(const ComakSettings& s) {
+  if (s.model_file.empty()) throw Error(s.path + ": no model_file");
+  return read_comak_inputs(s, read_model(s.model_file));
 }
 
 }  // namespace raycontact::opensim
