@@ -1,6 +1,6 @@
 #pragma once
 // Pose input of the `raycontact contact` command: 4x4 pose files, checked and refused with the
-// reason (--joint-zxy uses apps/common/knee_joint.hpp).
+// reason (--joint-zxy uses raycontact/knee/knee_joint.hpp).
 #include <cmath>
 #include <sstream>
 #include <string>

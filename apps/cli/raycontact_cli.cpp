@@ -25,7 +25,7 @@
 #include <raycontact/raycontact.hpp>
 #include <raycontact/synthetic.hpp>
 
-#include "../common/knee_joint.hpp"
+#include <raycontact/knee/knee_joint.hpp>
 #include "pose_input.hpp"
 #include "warnings_output.hpp"
 
@@ -476,7 +476,7 @@ ContactOptions parse_contact(Args& a) {
     Eigen::Vector3d t;
     for (int k = 0; k < 3; ++k)
       t[k] = length("--joint-zxy", (*joint)[std::size_t(3 + k)]);
-    o.pose = apps::knee_joint_pose(parse_number("--joint-zxy", (*joint)[0]) * d,
+    o.pose = knee::knee_joint_pose(parse_number("--joint-zxy", (*joint)[0]) * d,
                                    parse_number("--joint-zxy", (*joint)[1]) * d,
                                    parse_number("--joint-zxy", (*joint)[2]) * d, t);
   } else {

@@ -13,7 +13,11 @@ raised to COMAK's own push-off peak on this model and trial, 5.10 BW, plus 10 %:
 solves COMAK's problem, see compare_comak.py); medial share of the stance
 force 60-75 %; no stance frame with a compartment at zero force; the walking EMG pattern
 (quadriceps on at 10-20 %, hamstrings at heel strike, gastrocnemius rising to push-off); the
-patellofemoral force with a peak in early stance and one in late stance / early swing.
+patellofemoral force with a peak in early stance and one in late stance / early swing; and the
+same run's joint_mechanics.csv (every contact along the solution, through the model's frame
+graph, as JAM's JointMechanicsTool reports it) must give the solver's tibiofemoral and
+patellofemoral force magnitudes at every frame within 0.01 N + 1e-5 relative (gait.csv prints
+0.001 N; a wrong pose, frame or contact definition on either side would show in newtons).
 
 --targets synthetic: the built-in knee's: no stance frame with a compartment at zero force (issue
 14 item 7), both stance peaks 2.5-5 BW; its medial share is printed against the issue's 55-75 %
@@ -148,6 +152,21 @@ def check_real_targets(out):
     if not (early > 2 * mid and late > 2 * mid):
         fail(f"patellofemoral force lacks its peaks (early {early:.2f}, late {late:.2f}, mid-stance {mid:.2f} BW)")
     msg.append(f"PF peaks {early:.2f} / {late:.2f} BW")
+    jm_path = os.path.join(out, "joint_mechanics.csv")
+    if not os.path.exists(jm_path):
+        fail("joint_mechanics.csv missing (the contacts along the solution)")
+    jm = list(csv.DictReader(open(jm_path, newline="")))
+    if len(jm) != len(rows):
+        fail(f"joint_mechanics.csv has {len(jm)} frames, gait.csv {len(rows)}")
+    worst = 0.0
+    for i, (r, j) in enumerate(zip(rows, jm)):
+        for pre, c in (("tf_contact.tibia_cartilage", "tf_force_N"), ("pf_contact.patella_cartilage", "pf_force_N")):
+            f = math.sqrt(sum(float(j[f"{pre}.total.contact_force_{k}"]) ** 2 for k in "xyz"))
+            diff = abs(f - float(r[c]))
+            worst = max(worst, diff)
+            if diff > 0.01 + 1e-5 * f:
+                fail(f"frame {i}: {c} {r[c]} N against the joint mechanics' {f:.4f} N along the solution")
+    msg.append(f"joint mechanics along the solution: contact forces within {worst:.2g} N")
     print("check_gait.py: real-knee targets ok (" + "; ".join(msg) + ")")
 
 

@@ -23,7 +23,7 @@
 #include "output.hpp"
 #include "synthetic_model.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
-#include "opensim_model.hpp"
+#include "real_knee.hpp"
 #endif
 #ifdef RAYCONTACT_GAIT_STUDY
 #include "study/cli.hpp"
@@ -129,55 +129,45 @@ int main(int argc, char** argv) {
     gait::CycleSettings settings;
     std::string mass_note;  // where the body mass and the stance phase come from (summary)
 #ifdef RAYCONTACT_GAIT_OSIM
-    std::shared_ptr<const gait::Leg> leg;
-    std::optional<raycontact::opensim::ComakSettings> cs;
+    // A model from a file is the library's COMAK problem (raycontact/opensim/comak.hpp).
+    std::optional<gait::Problem> problem;
+    const auto def = o.paper_contact ? gait::ContactDefinition::paper : gait::ContactDefinition::model;
     if (comak->parsed()) {
       if (!o.real_knee.empty() || app.count("--comak-settings"))
         throw raycontact::Error("comak: the settings file names the model and trial (no --real-knee, --comak-settings)");
-      cs = raycontact::opensim::read_comak_settings(o.comak_file);
-      if (cs->model_file.empty()) throw raycontact::Error(cs->path + ": no model_file");
-      leg = std::make_shared<const gait::Leg>(cs->model_file);
+      problem = gait::make_problem(raycontact::opensim::read_comak_settings(o.comak_file), def);
       if (!comak_out.empty()) o.out = comak_out;  // comak FILE --out DIR
-      else if (!app.count("--out") && !cs->results_directory.empty()) o.out = cs->results_directory;
+      else if (!app.count("--out") && !problem->results_directory.empty()) o.out = problem->results_directory;
     } else if (!o.real_knee.empty()) {
-      leg = std::make_shared<const gait::Leg>(o.real_knee + "/lenhart2015.osim");
-      cs = gait::comak_settings_for(o.real_knee, o.comak_settings);
+      // The settings' problem and trial; with --comak-settings none, the shipped settings' trial.
+      const auto solve = gait::comak_settings_for(o.real_knee, o.comak_settings);
+      problem = gait::make_problem(o.real_knee + "/lenhart2015.osim", solve,
+                                   solve ? *solve : raycontact::opensim::read_comak_settings(
+                                                        o.real_knee + "/comak/comak_settings.xml"),
+                                   def);
     } else if (!o.comak_settings.empty() && o.comak_settings != "none") {
       throw raycontact::Error("--comak-settings: only with --real-knee");
     }
-    gait::SolverOptions sopt;
-    std::string comak_prefix = "comak";  // the COMAK-layout result files (the settings' results_prefix)
-    std::shared_ptr<gait::MeasuredGait> measured;
-    gait::Model built = leg ? gait::make_lenhart_model(*leg, o.paper_contact ? gait::ContactDefinition::paper
-                                                                        : gait::ContactDefinition::model)
-                            : gait::make_synthetic_model(o.density);
-    if (leg && cs) {
-      gait::apply_comak_settings(*cs, built, sopt);
-      comak_prefix = cs->results_prefix;
-    }
-    auto model_ptr = std::make_shared<const gait::Model>(std::move(built));
+    std::shared_ptr<const gait::Model> model_ptr =
+        problem ? problem->model : std::make_shared<const gait::Model>(gait::make_synthetic_model(o.density));
     const gait::Model& model = *model_ptr;
+    gait::SolverOptions sopt = problem ? problem->options : gait::SolverOptions{};
     for (const raycontact::Warning& w : model.warnings)  // also in summary.md, counted
       std::fprintf(stderr, "raycontact-gait: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
-    if (leg) {
-      // The trial: the settings' (the shipped JAM walking settings' with --comak-settings none).
-      measured = std::make_shared<gait::MeasuredGait>(
-          cs ? gait::read_comak_trial(*cs, leg) : gait::read_measured_gait(o.real_knee, leg));
-      settings.source = [measured, model_ptr](double percent) {
-        return gait::measured_frame(*measured, *model_ptr, percent);
-      };
-      settings.source_at = [measured, model_ptr](double percent, const gait::Coordinates& knee) {
-        return gait::measured_frame(*measured, *model_ptr, percent, &knee);
-      };
-      if (!frames_given) o.frames = measured->frames();
+    if (problem) {
+      if (frames_given) gait::set_frames(*problem, o.frames);
+      o.frames = problem->cycle.frames;
+      settings = problem->cycle;
+      const gait::MeasuredGait& measured = *problem->trial;
       char note[320];
       std::snprintf(note, sizeof note,
                     "trial %.3f-%.3f s of %s (%d frames of the processed kinematics); mass %.2f kg "
                     "(the model's bodies; the ground reaction implies %.2f kg); toe-off at %.1f %%",
-                    measured->t0(), measured->t1(), measured->settings_path.c_str(), measured->frames(),
-                    measured->mass, measured->grf_mass, measured->toe_off);
+                    measured.t0(), measured.t1(), measured.settings_path.c_str(), measured.frames(),
+                    measured.mass, measured.grf_mass, measured.toe_off);
       mass_note = note;
-      settings.frame_dt = measured->frame_dt(o.frames);
+    } else {
+      settings = gait::normative_cycle(model);
     }
 #else
     if (real || o.paper_contact)
@@ -185,6 +175,7 @@ int main(int argc, char** argv) {
           "--real-knee, comak: this gait was built without pugixml (apt-get install libpugixml-dev)");
     const gait::Model model = gait::make_synthetic_model(o.density);
     gait::SolverOptions sopt;
+    settings = gait::normative_cycle(model);
 #endif
     const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
     const double density =
@@ -206,7 +197,18 @@ int main(int argc, char** argv) {
     gait::write_csv(o.out + "/gait.csv", model, cycle);
     if (real) gait::write_coordinates_sto(o.out + "/coordinates.sto", model, cycle);
 #ifdef RAYCONTACT_GAIT_OSIM
-    if (leg) gait::write_comak_outputs(o.out, comak_prefix, *leg, *measured, model, cycle);
+    if (problem) {
+      gait::write_comak_outputs(o.out, *problem, cycle);
+      // The contacts along the solution, as JAM's JointMechanicsTool reports them after COMAK.
+      const raycontact::opensim::JointMechanics jm = gait::solution_joint_mechanics(*problem, cycle);
+      raycontact::opensim::write_table(o.out + "/joint_mechanics.sto", jm, false);
+      raycontact::opensim::write_table(o.out + "/joint_mechanics.csv", jm, true);
+      for (const raycontact::Warning& w : jm.warnings)
+        std::fprintf(stderr, "raycontact-gait: joint mechanics: warning [%s] (%zu): %s\n", w.code.c_str(),
+                     w.count, w.message.c_str());
+      for (const std::string& f : gait::unconverged_frames(cycle))
+        std::fprintf(stderr, "raycontact-gait: %s\n", f.c_str());
+    }
 #endif
     gait::write_outline(o.out + "/plateau_outline.csv", model);
     if (o.vtp) gait::write_pvd(o.out + "/knee.pvd", cycle);
@@ -242,9 +244,9 @@ int main(int argc, char** argv) {
       std::cout << in.rdbuf();
     }
     if (o.plots) {
-      const std::string problem = raycontact::support::run_plot_script(
+      const std::string plot_problem = raycontact::support::run_plot_script(
           std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", o.out);
-      if (!problem.empty()) std::fprintf(stderr, "raycontact-gait: %s\n", problem.c_str());
+      if (!plot_problem.empty()) std::fprintf(stderr, "raycontact-gait: %s\n", plot_problem.c_str());
     }
     return cycle.converged == int(cycle.frames.size()) ? 0 : 3;
   } catch (const std::exception& e) {

@@ -20,9 +20,8 @@
 #include <raycontact/core/error.hpp>
 #include <raycontact/mesh/vtp.hpp>
 
-#include "cycle.hpp"
+#include "knee.hpp"
 #include "normative.hpp"
-#include "solver.hpp"
 
 namespace gait {
 

@@ -10,31 +10,26 @@
 #include <raycontact/geometry/eigen_interop.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
-#include "model.hpp"
-#include "paths.hpp"
+#include "knee.hpp"
 
 namespace gait {
+
+/// The normative gait's cycle duration (s), for the damping's time step and the synthetic knee's
+/// time axis: 1.1 s, a typical self-selected walking stride (the Lenhart trial's is 1.06 s).
+constexpr double kNormativeCycleSeconds = 1.1;
+
+/// The synthetic knee's damping: JAM's example values over a normative cycle of `frames` frames;
+/// returns CycleSettings::frame_dt.
+inline double use_synthetic_damping(SolverOptions& opt, int frames) {
+  opt.damping = kComakExampleDamping;
+  return kNormativeCycleSeconds / (frames - 1);
+}
 
 namespace detail {
 inline SegmentPoint mm(int segment, double x, double y, double z) {
   return {segment, Vec3(x, y, z) * 1e-3};
 }
 }  // namespace detail
-
-/// Contact settings of the example: the paper's log law with E = 5 MPa, nu = 0.45 for both layers
-/// (lumped), the thickness per face from the synthetic knee's generating fields (or a bone ray).
-inline raycontact::ContactConfig<double> gait_contact_config() {
-  raycontact::ContactConfig<double> c;
-  c.law = raycontact::PressureLaw::logarithmic;
-  c.layers = raycontact::LayerModel::lumped;
-  c.min_proximity = -0.002;
-  c.max_proximity = 0.008;
-  return c;
-}
-
-inline raycontact::Layer<double> gait_layer(double thickness = 0.003) {
-  return {5e6, 0.45, thickness};
-}
 
 /// The synthetic leg around the knee: a pelvis on the femur at the hip centre and a foot on the
 /// tibia at the ankle centre (the Lenhart model's distances, rounded), posed by the hip and ankle
@@ -155,12 +150,12 @@ inline Model make_synthetic_model(double density = 2.6) {
   m.contact_source =
       "the example's: log law, E = 5 MPa, nu = 0.45, generated thickness, window -2..8 mm";
   m.patella_offset = raycontact::to_eigen(knee.patella_origin);
-  const auto cfg = gait_contact_config();
+  const auto cfg = paper_contact_config();
   m.tf_pair = raycontact::make_contact_pair(
-      raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
+      raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, paper_layer(), paper_layer(), cfg,
       {knee.tibia_thickness, knee.femur_thickness, knee.tibia_region, 2});
   m.pf_pair = raycontact::make_contact_pair(raycontact::seq, knee.patella_cartilage,
-                                            knee.femur_cartilage, gait_layer(), gait_layer(), cfg,
+                                            knee.femur_cartilage, paper_layer(), paper_layer(), cfg,
                                             {knee.patella_thickness, knee.femur_thickness, {}, 1});
   // Plateau outlines: the synthetic plateaus' ellipses (tibia frame).
   const raycontact::SyntheticKneeParams p;

@@ -8,10 +8,9 @@
 #include <cmath>
 
 #include <raycontact/core/constants.hpp>
+#include "knee.hpp"
 #include "normative.hpp"
 #include "output.hpp"
-#include "solver.hpp"
-#include "static_optimization.hpp"
 #include "synthetic_model.hpp"
 
 using namespace gait;
@@ -189,7 +188,7 @@ TEST_CASE(
   // the external force), so a wrong path gradient or joint mapping would show. Tolerance: the
   // solver's 1 N per row, times sqrt(3) for the vector norm.
   const Model m = make_synthetic_model(2.6);
-  CycleSettings cs;
+  CycleSettings cs = normative_cycle(m);
   cs.frames = 5;  // 0, 25, 50, 75, 100 % of the cycle
   cs.progress = false;
   const CycleResult c = run_cycle(m, SolverOptions{}, cs);
@@ -224,7 +223,7 @@ TEST_CASE(
     "the cycle is reproducible: same output twice, analytic and finite-difference Jacobians "
     "agree") {
   const Model m = make_synthetic_model(1.0);
-  CycleSettings cs;
+  CycleSettings cs = normative_cycle(m);
   cs.frames = 4;
   cs.progress = false;
   const CycleResult a = run_cycle(m, SolverOptions{}, cs), b = run_cycle(m, SolverOptions{}, cs);
@@ -421,7 +420,7 @@ TEST_CASE("COMAK's secondary damping: -c (q - q_prev) / dt in the residual, its 
 #include <fstream>
 
 #include "helpers.hpp"
-#include "opensim_model.hpp"
+#include "real_knee.hpp"
 
 namespace {
 std::string write_tmp(const std::string& name, const std::string& text) {
@@ -466,7 +465,7 @@ const std::shared_ptr<const Leg>& lenhart_leg() {
 
 TEST_CASE("Lenhart leg: model-pose strains in range, knee flexors' moment arms, wraps engaged") {
   REQUIRE_KNEE();
-  const Model m = make_lenhart_model(*lenhart_leg());
+  const Model m = make_knee_model(*lenhart_leg());
   CHECK(m.ligaments.size() == 76);
   CHECK(m.muscles.size() == 44);
   // COMAK's volumes, l0 Fmax / 350 kPa, from the file's numbers (vaslat_r: Fmax 2255.4 N,
@@ -483,7 +482,7 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
   REQUIRE_KNEE();
   namespace os = raycontact::opensim;
   const os::ComakSettings example = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
-  Model m = make_lenhart_model(*lenhart_leg());
+  Model m = make_knee_model(*lenhart_leg());
   SolverOptions opt;
   opt.muscle_cost = MuscleCost::unweighted;
   apply_comak_settings(example, m, opt);
@@ -499,7 +498,7 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
   CHECK(trial.t1() == doctest::Approx(2.32));
   CHECK(trial.frame_dt(trial.frames()) == doctest::Approx(0.01));
   auto refused = [&](os::ComakSettings s, const char* what) {
-    Model mm = make_lenhart_model(*lenhart_leg());
+    Model mm = make_knee_model(*lenhart_leg());
     SolverOptions o;
     CHECK_THROWS_WITH(apply_comak_settings(s, mm, o), doctest::Contains(what));
   };
@@ -533,7 +532,7 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
     // COMAK ignores a weight that names no muscle (JAM's muscle-weights example has one:
     // /forceset/"bflh_r); so do we, with a warning, and the muscles keep their weights.
     s.cost.push_back({"/forceset/nosuch_r", 2, 0});
-    Model mm = make_lenhart_model(*lenhart_leg());
+    Model mm = make_knee_model(*lenhart_leg());
     SolverOptions o;
     apply_comak_settings(s, mm, o);
     REQUIRE(mm.warnings.size() == 1);
@@ -549,7 +548,7 @@ TEST_CASE("COMAK settings applied to the Lenhart leg: the example's problem; wha
   // A weight scales that muscle's COMAK weight and nothing else.
   os::ComakSettings s = example;
   s.cost.push_back({"/forceset/vaslat_r", 2.5, 0});
-  Model mw = make_lenhart_model(*lenhart_leg());
+  Model mw = make_knee_model(*lenhart_leg());
   SolverOptions ow;
   apply_comak_settings(s, mw, ow);
   const Eigen::VectorXd w0 = muscle_cost_weights(m, opt), w1 = muscle_cost_weights(mw, ow);
@@ -600,7 +599,7 @@ TEST_CASE(
   const auto& leg = lenhart_leg();
   const MeasuredGait g = read_measured_gait(test::knee_dir(), leg);
   const auto& om = leg->model;
-  const Model m = make_lenhart_model(*leg);
+  const Model m = make_knee_model(*leg);
   // JAM's walking/inverse_dynamics_settings.xml ran OpenSim's InverseDynamicsTool on COMAK's
   // solution (walking_values.sto, low-passed at 6 Hz) with the ligaments applied (only muscles
   // excluded). Our demand at the same knee state is what muscles and ligaments must supply

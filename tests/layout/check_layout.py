@@ -7,7 +7,7 @@ Rules (a violation prints the file, the line and the rule, and exits 1):
   2. apps/ include only public library headers (no detail/ folder) and, by relative path, only
      their own files under apps/ (and the tests' helpers.hpp from a test).
   3. The core layers (core, execution, geometry, mesh, tree, query, contact) never include a
-     module (synthetic, remeshing, opensim) or the CUDA back end, and a layer includes only the
+     module (synthetic, remeshing, wrapping, knee, opensim) or the CUDA back end, and a layer includes only the
      layers below it (core lowest).
   4. The library's rooms (folders of headers and sources) form no cycle.
 
@@ -29,7 +29,7 @@ SOURCE = (".hpp", ".h", ".cpp", ".cu", ".cuh")
 INCLUDE_ROOTS = ("include", "opensim/include", "cuda/include", "support")
 LIBRARY = ("include", "opensim", "cuda", "python", "bench", "support")
 CORE_LAYERS = ("core", "execution", "geometry", "mesh", "tree", "query", "contact")
-MODULES = ("synthetic", "remeshing", "opensim")
+MODULES = ("synthetic", "remeshing", "wrapping", "knee", "opensim")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SKIP_DIRS = {".git", "data", "corpus", "build", "__pycache__"}
 
@@ -149,7 +149,7 @@ def self_test():
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.normpath(os.path.join(here, "..", ".."))
     plants = {
-        "bench/zz_rule1.cpp": '#include "../apps/gait/model.hpp"\n',
+        "bench/zz_rule1.cpp": '#include "../apps/gait/knee.hpp"\n',
         "apps/zz_rule2.cpp": "#include <raycontact/contact/detail/face_kernel.hpp>\n",
         "apps/zz_rule2b.cpp": '#include "../bench/keep_freed_memory.hpp"\n',
         "include/raycontact/geometry/zz_rule3.hpp": '#include "../contact/depth.hpp"\n',

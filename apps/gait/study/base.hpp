@@ -23,7 +23,7 @@
 #include "lockstep.hpp"
 #include "manifest.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
-#include "../opensim_model.hpp"
+#include "../real_knee.hpp"
 #endif
 
 namespace gait::study {
@@ -51,7 +51,7 @@ inline Base make_base(const Manifest& m) {
 #ifdef RAYCONTACT_GAIT_OSIM
   const std::string dir = m.data.empty() ? std::string(RAYCONTACT_KNEE_DIR) : m.data;
   auto leg = std::make_shared<const Leg>(dir + "/lenhart2015.osim");
-  Model built = make_lenhart_model(*leg);
+  Model built = make_knee_model(*leg);
   if (const auto settings = comak_settings_for(dir)) apply_comak_settings(*settings, built, b.options);
   auto model = std::make_shared<const Model>(std::move(built));
   auto measured = std::make_shared<const MeasuredGait>(read_measured_gait(dir, leg));

@@ -16,7 +16,9 @@
 #include <mutex>
 #include <vector>
 
-#include "../solver.hpp"
+#include <raycontact/contact/evaluate_batch.hpp>
+
+#include "../knee.hpp"
 
 namespace gait::study {
 

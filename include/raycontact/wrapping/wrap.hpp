@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -216,10 +217,23 @@ inline WrapPath wrap_ellipsoid(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   const Eigen::Vector2d c0 = -q.inverse() * l / 2;
   const double kc = p.dot(dm * p) - 1 - c0.dot(q * c0);  // conic: (y-c0)^T Q (y-c0) = -kc
   if (!(kc < 0)) return out;  // the plane misses the surface (cannot happen when p-s cuts it)
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(q / -kc);
-  Eigen::Matrix2d e = es.eigenvectors();
+  // The conic's axes: the symmetric 2x2 Q / -kc diagonalized by one Jacobi rotation (closed
+  // form; Eigen's SelfAdjointEigenSolver costs every including translation unit seconds of
+  // template instantiation), eigenvalues ascending as Eigen orders them, a right-handed basis.
+  const Eigen::Matrix2d qn = q / -kc;
+  const double off = 0.5 * (qn(0, 1) + qn(1, 0));
+  const double axis_angle = 0.5 * std::atan2(2 * off, qn(0, 0) - qn(1, 1));
+  const double co = std::cos(axis_angle), si = std::sin(axis_angle);
+  double lam[2] = {co * co * qn(0, 0) + 2 * si * co * off + si * si * qn(1, 1),
+                   si * si * qn(0, 0) - 2 * si * co * off + co * co * qn(1, 1)};
+  Eigen::Matrix2d e;
+  e << co, -si, si, co;
+  if (lam[0] > lam[1]) {
+    std::swap(lam[0], lam[1]);
+    e.col(0).swap(e.col(1));
+  }
   if (e.determinant() < 0) e.col(1) = -e.col(1);  // keep the plane's orientation
-  const double a = 1 / std::sqrt(es.eigenvalues()[0]), b = 1 / std::sqrt(es.eigenvalues()[1]);
+  const double a = 1 / std::sqrt(lam[0]), b = 1 / std::sqrt(lam[1]);
   auto to2 = [&](const Eigen::Vector3d& x) {
     return Eigen::Vector2d(e.transpose() * (Eigen::Vector2d((x - p).dot(u), (x - p).dot(v)) - c0));
   };

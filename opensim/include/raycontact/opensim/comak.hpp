@@ -16,6 +16,8 @@
 /// pelvis and femur or across the ankle, so those columns are clean; its knee columns are not
 /// used: they were computed on a solved knee with ligaments and contact applied).
 #include <algorithm>
+#include <cstdio>
+#include <functional>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -32,16 +34,46 @@
 #include <raycontact/core/error.hpp>
 #include <raycontact/mesh/boundary_edges.hpp>
 #include <raycontact/mesh/stl.hpp>
-#include <raycontact/opensim.hpp>
 
-#include "normative.hpp"
-#include "paths.hpp"
-#include "solver.hpp"
-#include "synthetic_model.hpp"
+#include <raycontact/knee.hpp>
+#include <raycontact/opensim/comak_inputs.hpp>
+#include <raycontact/opensim/comak_settings.hpp>
+#include <raycontact/opensim/contact.hpp>
+#include <raycontact/opensim/external_loads.hpp>
+#include <raycontact/opensim/inverse_dynamics.hpp>
+#include <raycontact/opensim/joint_mechanics.hpp>
+#include <raycontact/opensim/kinematics.hpp>
+#include <raycontact/opensim/model.hpp>
 
-namespace gait {
+namespace raycontact::opensim::comak {
 
 namespace os = raycontact::opensim;
+// The knee-mechanics module's names this file builds on (comak::Model is the knee model solved;
+// the OpenSim model it is read from is os::Model).
+using knee::Body;
+using knee::Coordinates;
+using knee::CycleResult;
+using knee::CycleSettings;
+using knee::FrameResult;
+using knee::GaitFrame;
+using knee::Ligament;
+using knee::LinePath;
+using knee::Model;
+using knee::Muscle;
+using knee::MuscleCost;
+using knee::PathPoint;
+using knee::Pose;
+using knee::Posture;
+using knee::SolverOptions;
+using knee::Vec3;
+using knee::Vec6;
+using knee::femur;
+using knee::patella;
+using knee::tibia;
+using knee::joint_twists;
+using knee::kComakSpecificTension;
+using knee::paper_contact_config;
+using knee::paper_layer;
 
 /// The leg of an OpenSim knee model: which bodies ride on femur_distal_r, tibia_proximal_r and
 /// patella_r, and the posture of each at a set of coordinates.
@@ -121,8 +153,8 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
   const os::ContactMesh& cc = om.contact_meshes[std::size_t(cf.casting)];
   const bool model = def == ContactDefinition::model;
   if (!model) {  // the paper's: thickness from rays to the bone, whatever the model says
-    d.config = gait_contact_config();
-    d.casting_layer = d.target_layer = gait_layer();
+    d.config = paper_contact_config();
+    d.casting_layer = d.target_layer = paper_layer();
     auto bone = [&](int mesh, const raycontact::TriangleMesh<double>& cartilage) {
       const os::ContactMesh& cm = om.contact_meshes[std::size_t(mesh)];
       if (cm.mesh_back_file.empty())
@@ -163,7 +195,7 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
 
 /// The Lenhart 2015 knee of a Leg (data/lenhart2015/lenhart2015.osim). TF regions: medial z < 0
 /// (tibia frame).
-inline Model make_lenhart_model(const Leg& leg, ContactDefinition def = ContactDefinition::model) {
+inline Model make_knee_model(const Leg& leg, ContactDefinition def = ContactDefinition::model) {
   const os::Model& om = leg.model;
   Model m;
   m.name = "Lenhart 2015 knee";
@@ -490,6 +522,28 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   return f;
 }
 
+/// The model's coordinates over a solved cycle as a motion (time in s, every coordinate in the
+/// model's order, radians and metres): the solved knee_r and pf_r coordinates, the others the
+/// trial's processed kinematics at each frame's time. PREFIX_values.sto writes it (in degrees);
+/// joint_mechanics takes it to report every contact along the solution.
+inline os::Table solution_motion(const Leg& leg, const MeasuredGait& g, const Model& m, const CycleResult& c) {
+  const os::Model& om = leg.model;
+  os::Table t;
+  t.columns.push_back("time");
+  for (const auto& co : om.coordinates) t.columns.push_back(co.name);
+  t.path = "the solved cycle";
+  t.in_degrees = false;
+  t.in_degrees_given = true;
+  for (const FrameResult& f : c.frames) {
+    const double time = g.time(f.input.percent);
+    std::vector<double> q, u, a;
+    trial_state(g, m, time, &f.q, q, u, a);  // the processed trial with the solved knee
+    q.insert(q.begin(), time);
+    t.rows.push_back(std::move(q));
+  }
+  return t;
+}
+
 /// COMAK's three result tables for a solved cycle of the real knee, named and laid out as COMAK
 /// writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
 /// model coordinate in the model's order, degrees for rotational ones: the solved knee_r and pf_r
@@ -523,16 +577,16 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
     for (const std::string& r : reserves) *out << "\t/forceset/" << r << "_reserve";
     *out << '\n';
   }
-  for (const FrameResult& f : c.frames) {
-    const double t = g.time(f.input.percent);
-    std::vector<double> q, u, a;
-    trial_state(g, m, t, &f.q, q, u, a);  // the processed trial with the solved knee
-    *values << t;
+  const os::Table motion = solution_motion(leg, g, m, c);
+  for (std::size_t k = 0; k < c.frames.size(); ++k) {
+    const FrameResult& f = c.frames[k];
+    const std::vector<double>& row = motion.rows[k];
+    *values << row[0];
     for (std::size_t i = 0; i < om.coordinates.size(); ++i)
-      *values << '\t' << (om.coordinates[i].rotational() ? q[i] * 180 / raycontact::pi<double> : q[i]);
+      *values << '\t' << (om.coordinates[i].rotational() ? row[i + 1] * 180 / raycontact::pi<double> : row[i + 1]);
     *values << '\n';
-    *act << t;
-    *force << t;
+    *act << row[0];
+    *force << row[0];
     for (std::size_t i = 0; i < nm; ++i) {
       *act << '\t' << f.state.activation[i];
       *force << '\t' << f.state.muscle_force[i];
@@ -549,4 +603,88 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
     if (!*out) throw raycontact::Error(dir + "/" + prefix + "_*.sto: write failed");
 }
 
-}  // namespace gait
+/// A COMAK problem read and ready to solve: the leg of the settings' model, the knee model built
+/// from it with the settings applied (apply_comak_settings), the trial (read_comak_trial) and
+/// the cycle's settings (one frame per processed frame of the trial, the frames' sources at the
+/// solver's knee state, the damping's time step). What a simulator calls: make_problem, then
+/// knee::run_cycle(*p.model, p.options, p.cycle), then write_comak_outputs.
+struct Problem {
+  std::shared_ptr<const Leg> leg;
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const MeasuredGait> trial;
+  SolverOptions options;
+  CycleSettings cycle;
+  std::string results_prefix = "comak";  // the settings' results_prefix (COMAK's file names)
+  std::string results_directory;         // the settings' results_directory
+};
+
+/// The problem of `solve` (COMAK settings whose model, problem and trial to solve; without them,
+/// each frame's own equilibrium, unweighted, of `model_file` along the trial of `trial`, which
+/// names the trial only) with the contact definition `def`. Throws raycontact::Error on what it
+/// cannot read or does not support (by name).
+inline Problem make_problem(const std::string& model_file, const std::optional<os::ComakSettings>& solve,
+                            const os::ComakSettings& trial, ContactDefinition def = ContactDefinition::model) {
+  Problem p;
+  if (model_file.empty()) throw raycontact::Error(trial.path + ": no model_file");
+  p.leg = std::make_shared<const Leg>(model_file);
+  Model m = make_knee_model(*p.leg, def);
+  if (solve) {
+    apply_comak_settings(*solve, m, p.options);
+    p.results_prefix = solve->results_prefix;
+    p.results_directory = solve->results_directory;
+  }
+  p.model = std::make_shared<const Model>(std::move(m));
+  p.trial = std::make_shared<const MeasuredGait>(read_comak_trial(trial, p.leg));
+  p.cycle.frames = p.trial->frames();
+  p.cycle.frame_dt = p.trial->frame_dt(p.cycle.frames);
+  p.cycle.source = [g = p.trial, m = p.model](double percent) { return measured_frame(*g, *m, percent); };
+  p.cycle.source_at = [g = p.trial, m = p.model](double percent, const Coordinates& knee) {
+    return measured_frame(*g, *m, percent, &knee);
+  };
+  return p;
+}
+
+/// COMAK's problem as its settings file states it: the model, trial, problem and results names.
+inline Problem make_problem(const os::ComakSettings& cs, ContactDefinition def = ContactDefinition::model) {
+  return make_problem(cs.model_file, cs, cs, def);
+}
+
+/// Sets the frame count (the trial's by default): the damping's time step follows.
+inline void set_frames(Problem& p, int frames) {
+  if (frames < 2) throw raycontact::Error("comak: at least 2 frames");
+  p.cycle.frames = frames;
+  p.cycle.frame_dt = p.trial->frame_dt(frames);
+}
+
+/// Solves the problem's cycle (knee::run_cycle).
+inline CycleResult solve(const Problem& p) { return knee::run_cycle(*p.model, p.options, p.cycle); }
+
+/// COMAK's three result tables of a solved problem in DIR (write_comak_outputs above).
+inline void write_comak_outputs(const std::string& dir, const Problem& p, const CycleResult& c) {
+  write_comak_outputs(dir, p.results_prefix, *p.leg, *p.trial, *p.model, c);
+}
+
+/// Every Smith2018 contact of the model along the solved cycle (joint_mechanics: OpenSim JAM's
+/// statistics and column names), what JAM's JointMechanicsTool reports after COMAK.
+inline os::JointMechanics solution_joint_mechanics(const Problem& p, const CycleResult& c,
+                                                   const os::JointMechanicsOptions& o = {}) {
+  return os::joint_mechanics(p.leg->model, solution_motion(*p.leg, *p.trial, *p.model, c), o);
+}
+
+/// Frames of a solved cycle that did not converge, with the reason (the residual left, the
+/// iterations spent), one line each: what a tool prints rather than dropping them.
+inline std::vector<std::string> unconverged_frames(const CycleResult& c) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < c.frames.size(); ++i) {
+    const FrameResult& f = c.frames[i];
+    if (f.diag.converged) continue;
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "frame %zu (t = %.4f s, %.1f %%): not converged, residual %.3g after %d iterations",
+                  i, f.input.time_s, f.input.percent, f.diag.residual, f.diag.iterations);
+    out.emplace_back(buf);
+  }
+  return out;
+}
+
+}  // namespace raycontact::opensim::comak

@@ -12,7 +12,7 @@
 /// Jacobian regular. With w = 1 every operation is the unweighted one's (bit-identical).
 #include <Eigen/Dense>
 
-namespace gait {
+namespace raycontact::knee {
 
 struct ActivationSolution {
   Eigen::VectorXd a, r, lambda;
@@ -66,4 +66,4 @@ inline ActivationSolution solve_activations(const Eigen::MatrixXd& A, const Eige
   return s;
 }
 
-}  // namespace gait
+}  // namespace raycontact::knee

@@ -3,10 +3,10 @@
 /// coordinates, and the gradient of a ligament or muscle path's length over the 12 coordinates.
 #include <Eigen/Dense>
 
-#include "model.hpp"
-#include "paths.hpp"
+#include <raycontact/knee/model.hpp>
+#include <raycontact/knee/paths.hpp>
 
-namespace gait {
+namespace raycontact::knee {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat6x6 = Eigen::Matrix<double, 6, 6>;
@@ -65,4 +65,4 @@ inline Vec12 path_gradient(const Kinematics& k, const PathShape& path) {
   return g;
 }
 
-}  // namespace gait
+}  // namespace raycontact::knee

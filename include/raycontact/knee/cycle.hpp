@@ -14,10 +14,10 @@
 #include <raycontact/core/error.hpp>
 #include <raycontact/mesh/vtp.hpp>
 
-#include "normative.hpp"
-#include "solver.hpp"
+#include <raycontact/knee/frame.hpp>
+#include <raycontact/knee/solver.hpp>
 
-namespace gait {
+namespace raycontact::knee {
 
 constexpr double kDeg = raycontact::pi<double> / 180.0;
 
@@ -48,7 +48,7 @@ struct CycleSettings {
   bool progress = true;
   std::string vtp_dir;  // empty: no ParaView output
   int settle_iterations = 300;
-  std::function<GaitFrame(double percent)> source;  // empty: the built-in normative gait
+  std::function<GaitFrame(double percent)> source;  // the frame at % of the cycle (required)
   /// Where set, the frame again at the solver's knee state: called with the predicted knee before
   /// each frame's solve and, at frame 0, with the settled knee before a second solve (the real
   /// knee's inverse dynamics depend on where the tibia and foot are).
@@ -97,6 +97,7 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   out.body_weight = m.body_mass * m.gravity;
   if (cs.backend && !cs.vtp_dir.empty())
     throw raycontact::Error("gait: no ParaView output with a contact backend (no per-face fields)");
+  if (!cs.source) throw raycontact::Error("run_cycle: no frame source (CycleSettings::source)");
   Solver solver(m, sopt, cs.backend);
   if (!cs.vtp_dir.empty()) {
     std::filesystem::create_directories(cs.vtp_dir);
@@ -113,7 +114,7 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
       fr.input = make();
       out.input_seconds += std::chrono::duration<double>(clock::now() - t_in).count();
     };
-    timed([&] { return cs.source ? cs.source(pc) : normative_frame(pc, m); });
+    timed([&] { return cs.source(pc); });
     // Predictor: the secondary coordinates follow flexion (the patellar tendon is nearly
     // inextensible), so extrapolate along the secant in flexion, which also turns with it.
     const double flex = fr.input.flexion_deg * kDeg, dflex = prev.tf[0] - prev2.tf[0];
@@ -203,4 +204,4 @@ inline CycleResult run_cycle(const Model& m, const SolverOptions& sopt, const Cy
   return out;
 }
 
-}  // namespace gait
+}  // namespace raycontact::knee

@@ -6,9 +6,9 @@
 #include <array>
 #include <vector>
 
-#include "model.hpp"
+#include <raycontact/knee/model.hpp>
 
-namespace gait {
+namespace raycontact::knee {
 
 struct PlacedWrap {
   Body body;
@@ -106,4 +106,4 @@ inline std::vector<double> primary_ligament_forces(const Model& m, const Coordin
   return out;
 }
 
-}  // namespace gait
+}  // namespace raycontact::knee

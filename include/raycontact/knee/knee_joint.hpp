@@ -5,7 +5,7 @@
 
 #include <raycontact/contact/pose.hpp>
 
-namespace raycontact::apps {
+namespace raycontact::knee {
 
 /// The child frame in the parent frame: rotation Rz(-flexion) Rx(adduction) Ry(rotation)
 /// (body-fixed; the model's flexion has coefficient -1), translated by `translation` in the parent
@@ -20,4 +20,4 @@ inline Pose<double> knee_joint_pose(double flexion, double adduction, double rot
   return p;
 }
 
-}  // namespace raycontact::apps
+}  // namespace raycontact::knee

@@ -11,13 +11,14 @@
 
 #include <Eigen/Geometry>
 
-#include <raycontact/contact.hpp>
+#include <raycontact/contact/contact_pair.hpp>
+#include <raycontact/contact/pose.hpp>
 #include <raycontact/core/warning.hpp>
 #include <raycontact/wrapping/wrap.hpp>
 
-#include "../common/knee_joint.hpp"
+#include <raycontact/knee/knee_joint.hpp>
 
-namespace gait {
+namespace raycontact::knee {
 
 using Vec3 = Eigen::Vector3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -30,12 +31,8 @@ enum Body : int { femur = 0, tibia = 1, patella = 2 };
 /// then internal rotation about the new y, body-fixed) and translated by offset + (q3, q4, q5) in
 /// the parent frame. q: flexion, adduction, rotation (rad), tx, ty, tz (m).
 inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
-  return raycontact::apps::knee_joint_pose(q[0], q[1], q[2], offset + q.tail<3>());
+  return knee_joint_pose(q[0], q[1], q[2], offset + q.tail<3>());
 }
-
-/// The normative gait's cycle duration (s), for the damping's time step and the synthetic knee's
-/// time axis: 1.1 s, a typical self-selected walking stride (the Lenhart trial's is 1.06 s).
-constexpr double kNormativeCycleSeconds = 1.1;
 
 /// Blankevoort & Huiskes (1991) ligament law, as OpenSim JAM's Blankevoort1991Ligament: zero in
 /// compression; toe region f = k e^2 / (2 e_t) up to the transition strain e_t; linear
@@ -62,6 +59,21 @@ inline double blankevoort_force(const Blankevoort& b, double strain, double stra
 inline double blankevoort_slope(const Blankevoort& b, double strain) {
   if (!(strain > 0)) return 0;
   return strain < b.transition_strain ? b.stiffness * strain / b.transition_strain : b.stiffness;
+}
+
+/// The paper's contact settings (the synthetic knee's, and the real knee's with --paper-contact): the log law with E = 5 MPa, nu = 0.45 for both layers
+/// (lumped), the thickness per face from the synthetic knee's generating fields (or a bone ray).
+inline raycontact::ContactConfig<double> paper_contact_config() {
+  raycontact::ContactConfig<double> c;
+  c.law = raycontact::PressureLaw::logarithmic;
+  c.layers = raycontact::LayerModel::lumped;
+  c.min_proximity = -0.002;
+  c.max_proximity = 0.008;
+  return c;
+}
+
+inline raycontact::Layer<double> paper_layer(double thickness = 0.003) {
+  return {5e6, 0.45, thickness};
 }
 
 /// A point fixed in a solved body (femur, tibia, patella): what forces and gradients use.
@@ -177,4 +189,4 @@ inline Vec3 world(const std::array<Pose, 3>& poses, const PathPoint& p) {
   return poses[p.body] * p.local;
 }
 
-}  // namespace gait
+}  // namespace raycontact::knee

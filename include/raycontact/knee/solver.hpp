@@ -27,12 +27,12 @@
 
 #include <raycontact/contact/stiffness.hpp>
 
-#include "kinematics.hpp"
-#include "model.hpp"
-#include "paths.hpp"
-#include "static_optimization.hpp"
+#include <raycontact/knee/kinematics.hpp>
+#include <raycontact/knee/model.hpp>
+#include <raycontact/knee/paths.hpp>
+#include <raycontact/knee/static_optimization.hpp>
 
-namespace gait {
+namespace raycontact::knee {
 
 /// The static optimization's muscle cost. comak: OpenSim JAM's COMAK (COMAKTarget::objectiveFunc,
 /// opensim-jam fb77705): 1e6 V_i a_i^2 per muscle (V_i = l0 Fmax / 350 kPa, m^3) against
@@ -63,13 +63,6 @@ struct SolverOptions {
 /// The secondary damping of JAM's walking example (comak_settings.xml, in Solver::coord's order),
 /// used for the synthetic knee, which has no settings file of its own.
 constexpr std::array<double, 11> kComakExampleDamping{5, 5, 200, 200, 200, 0.1, 2, 2, 30, 30, 30};
-
-/// The synthetic knee's damping: JAM's example values over a normative cycle of `frames` frames;
-/// returns CycleSettings::frame_dt.
-inline double use_synthetic_damping(SolverOptions& opt, int frames) {
-  opt.damping = kComakExampleDamping;
-  return kNormativeCycleSeconds / (frames - 1);
-}
 
 /// The weights of a model's muscles in the activation QP under a cost (empty: unit weights).
 inline Eigen::VectorXd muscle_cost_weights(const Model& m, const SolverOptions& opt) {
@@ -538,4 +531,4 @@ class Solver {
   Timers timers_;
 };
 
-}  // namespace gait
+}  // namespace raycontact::knee
