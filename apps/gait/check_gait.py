@@ -20,8 +20,9 @@ patellofemoral force magnitudes at every frame within 0.01 N + 1e-5 relative (ga
 0.001 N; a wrong pose, frame or contact definition on either side would show in newtons).
 
 --targets synthetic: the built-in knee's: no stance frame with a compartment at zero force (issue
-14 item 7), both stance peaks 2.5-5 BW; its medial share is printed against the issue's 55-75 %
-and checked only against 85 % (a regression bound: it is 82.8 %, see apps/gait/README.md).
+14 item 7), both stance peaks 2.5-5 BW; its medial share is printed against issue 26's in-vivo
+60-70 % and checked only against 78 % (a regression bound: it is 74.8 % with COMAK's cost, 82.8 %
+before; see apps/gait/README.md).
 
 --against-intact INTACT_DIR (a second model: the ACL-deficient Lenhart knee on the same trial):
 no ACL bundle in its CSV, and removing the ACL, which restrains anterior tibial translation, must
@@ -115,10 +116,10 @@ def check_synthetic_targets(out):
     for p in (first, second):
         if not 2.5 <= p[0] <= 5.0:
             fail(msg + ": outside 2.5-5 BW")
-    if not share <= 0.85:
-        fail(f"medial share {100 * share:.1f} % above the 85 % regression bound")
+    if not share <= 0.78:
+        fail(f"medial share {100 * share:.1f} % above the 78 % regression bound")
     print(f"check_gait.py: synthetic-knee targets ok ({msg}; both compartments loaded in stance; medial share "
-          f"{100 * share:.1f} %, the issue's band 55-75 % {'met' if 0.55 <= share <= 0.75 else 'missed'})")
+          f"{100 * share:.1f} %, issue 26's in-vivo band 60-70 % {'met' if 0.60 <= share <= 0.70 else 'missed'})")
 
 
 def check_real_targets(out):

@@ -5,6 +5,8 @@
 /// stiffnesses and forces). Nothing here is fitted to the paper's results.
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <raycontact/core/constants.hpp>
 #include <raycontact/geometry/eigen_interop.hpp>
@@ -134,6 +136,35 @@ inline void add_synthetic_soft_tissue(Model& m) {
   // Ankle.
   mus("soleus", {mm(tibia, -2, -92, 10), mm(foot, -45, -11, 3)}, 3586);
   mus("tibant", {mm(tibia, 22, -132, 16), mm(tibia, 29, -369, -13), mm(foot, 68, -25, -23)}, 674);
+  // COMAK's cost weights each squared activation by the muscle's volume l0 Fmax / 350 kPa
+  // (solver.hpp: MuscleCost::comak). Optimal fibre lengths l0 (m) of the Lenhart 2015 model
+  // (data/lenhart2015/lenhart2015.osim, the `_r` muscles of the same names), with this model's
+  // forces; a muscle that lumps several of the Lenhart model's has their volumes summed, its
+  // bundles' forces split as above (medham: Arnold 2010's semimembranosus 1,288 N and
+  // semitendinosus 410 N; the others: the Lenhart model's own bundle forces).
+  const std::vector<std::pair<const char*, std::vector<std::pair<double, double>>>> bundles{
+      {"vasmed", {{0.089013721845643184, 1294}}},
+      {"vaslat", {{0.091523166063757183, 1871}}},
+      {"vasint", {{0.091100821757700082, 1365}}},
+      {"recfem", {{0.070966782608117437, 1169}}},
+      {"medham", {{0.063683424195466021, 1288}, {0.17949047456539649, 410}}},
+      {"bflh", {{0.090223873593504186, 705}}},
+      {"bfsh", {{0.10383225913531322, 632}}},
+      {"medgas", {{0.051063432460438374, 1558}}},
+      {"latgas", {{0.05895434127217148, 683}}},
+      {"glmax", {{0.15446898667438008, 1092.2}, {0.16298228839799664, 1561}, {0.17258995491918033, 1058.2}}},
+      {"glmed_a", {{0.075963740077416547, 1762.2}, {0.068272707380353154, 720}, {0.055773390716439795, 760}}},
+      {"glmed_p", {{0.076068949911587733, 1033}, {0.078254726874388864, 1404}, {0.03831493034804203, 860}}},
+      {"iliopsoas", {{0.1120883185888779, 2487.6}, {0.12329696106258366, 1916}}},
+      {"adductors",
+       {{0.10463770501709857, 303.7}, {0.10293757599702238, 399.5}, {0.1119573343808325, 324.2},
+        {0.13041476997913204, 324.2}, {0.16174126038329398, 324.2}, {0.14198799416063607, 324.2}}},
+      {"soleus", {{0.04436373983187291, 3586}}},
+      {"tibant", {{0.068864623420839113, 674}}}};
+  for (Muscle& mu : m.muscles)
+    for (const auto& [name, parts] : bundles)
+      if (mu.name == name)
+        for (const auto& [l0, f0] : parts) mu.volume += l0 * f0 / kComakSpecificTension;
   m.primary = kSyntheticPrimary;
 }
 

@@ -226,8 +226,15 @@ TEST_CASE(
   CycleSettings cs = normative_cycle(m);
   cs.frames = 4;
   cs.progress = false;
-  const CycleResult a = run_cycle(m, SolverOptions{}, cs), b = run_cycle(m, SolverOptions{}, cs);
-  SolverOptions fd;
+  // The plain sum of squares: with COMAK's cost (the synthetic knee's default since its muscles
+  // have volumes) the coupled problem has distinct equilibria in swing, and the two Jacobians'
+  // iterates can settle on different ones (62 N apart at 67 % in this 4-frame cycle, both
+  // residuals under 1 N; 19 N at most over a damped 101-frame cycle): a property of the problem,
+  // not of the Jacobians, which this test compares.
+  SolverOptions an;
+  an.muscle_cost = MuscleCost::unweighted;
+  const CycleResult a = run_cycle(m, an, cs), b = run_cycle(m, an, cs);
+  SolverOptions fd = an;
   fd.analytic_stiffness = false;
   const CycleResult c = run_cycle(m, fd, cs);
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
