@@ -701,6 +701,51 @@ TEST_CASE("COMAK trial: what a settings file names that cannot be walked is refu
     refused(s, "time_step");
   }
 }
+
+TEST_CASE("COMAK as a library call: make_problem reads what the settings name, refuses by name") {
+  REQUIRE_KNEE();
+  namespace os = raycontact::opensim;
+  const os::ComakSettings example = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
+  Problem p = make_problem(example);
+  // The settings' trial (COMAK's 112 frames, 0.01 s apart), names and problem.
+  CHECK(p.cycle.frames == 112);
+  CHECK(p.cycle.frame_dt == doctest::Approx(0.01).epsilon(1e-9));
+  CHECK(p.results_prefix == "walking");
+  CHECK(p.options.muscle_cost == MuscleCost::comak);
+  CHECK(p.options.damping[2] == example.find_secondary("knee_tx_r")->damping);
+  REQUIRE(p.cycle.source);
+  REQUIRE(p.cycle.source_at);
+  const GaitFrame f = p.cycle.source(50);
+  CHECK(f.time_s == doctest::Approx(p.trial->time(50)));
+  CHECK(f.load.demand.size() == p.model->primary.size());
+  set_frames(p, 12);
+  CHECK(p.cycle.frame_dt == doctest::Approx((p.trial->t1() - p.trial->t0()) / 11));
+  CHECK_THROWS_WITH(set_frames(p, 1), doctest::Contains("at least 2 frames"));
+  {
+    os::ComakSettings s = example;
+    s.model_file.clear();
+    CHECK_THROWS_WITH(make_problem(s), doctest::Contains("no model_file"));
+  }
+  {  // a model without the knee the solver needs
+    const std::string osim = test::tmp("no_knee.osim");
+    std::ofstream(osim) << "<OpenSimDocument Version=\"40000\"><Model name=\"m\"><BodySet><objects>"
+                           "<Body name=\"pelvis\"><mass>10</mass></Body></objects></BodySet></Model></OpenSimDocument>";
+    os::ComakSettings s = example;
+    s.model_file = osim;
+    CHECK_THROWS_WITH(make_problem(s), doctest::Contains("femur_distal_r"));
+  }
+  // A frame that did not converge is listed with its time, residual and iterations.
+  CycleResult c;
+  c.frames.resize(3);
+  for (FrameResult& fr : c.frames) fr.diag.converged = true;
+  c.frames[1].diag = {57, 120, 3.5, false};
+  c.frames[1].input.time_s = 1.5;
+  c.frames[1].input.percent = 26;
+  const std::vector<std::string> u = unconverged_frames(c);
+  REQUIRE(u.size() == 1);
+  CHECK(u[0].find("frame 1 (t = 1.5000 s, 26.0 %)") != std::string::npos);
+  CHECK(u[0].find("residual 3.5 after 57 iterations") != std::string::npos);
+}
 #endif
 
 TEST_CASE("robustness: a frame's contact warnings are written per frame, with their counts") {
