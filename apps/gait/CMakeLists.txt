@@ -125,6 +125,15 @@ if(RAYCONTACT_BUILD_TESTS)
       add_test(NAME gait_comak_equals_real_knee COMMAND ${CMAKE_COMMAND} -E compare_files
                ${gait_comak_dir}/gait.csv ${gait_real_dir}/gait.csv)
       set_tests_properties(gait_comak_equals_real_knee PROPERTIES DEPENDS "gait_comak_walking;gait_real")
+      # The settings' inputs from the command line: the same settings cut at 1.5 s under another
+      # prefix must walk COMAK's frames 1.21-1.50 s (30 at 0.01 s) into short_*.sto.
+      set(gait_override_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_overrides)
+      add_test(NAME gait_comak_overrides COMMAND raycontact_gait comak ${RAYCONTACT_KNEE_DIR}/comak/comak_settings.xml
+               --stop 1.5 --results-prefix short --out ${gait_override_dir} --no-vtp --no-plots --quiet)
+      add_test(NAME gait_comak_overrides_check COMMAND ${Python3_EXECUTABLE} -c
+               "import csv, sys; d = sys.argv[1]; r = list(csv.DictReader(open(d + '/gait.csv'))); h = open(d + '/short_values.sto').read(); t = [float(x['time_s']) for x in r]; ok = len(r) == 30 and 'nRows=30' in h and abs(t[0] - 1.21) < 1e-9 and abs(t[-1] - 1.5) < 1e-9; print('frames', len(r), 'from', t[0], 'to', t[-1]); sys.exit(0 if ok else 'expected 30 frames 1.21-1.50 s in gait.csv and short_values.sto')"
+               ${gait_override_dir})
+      set_tests_properties(gait_comak_overrides_check PROPERTIES DEPENDS gait_comak_overrides)
       # A second model (issue 26 item 6): JAM's ACL-deficient Lenhart knee (lenhart2015_acld.osim)
       # walking the same trial through the same COMAK settings; every frame must converge.
       set(gait_acld_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_acld)

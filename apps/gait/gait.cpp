@@ -96,6 +96,23 @@ int main(int argc, char** argv) {
   std::string comak_out;
   comak->add_option("--out", comak_out, "output folder (default: the settings' results_directory)")
       ->type_name("DIR");
+  // The settings' inputs from the command line (a cohort script's trial on one settings file):
+  // each replaces the file's value; paths as given (relative to the working folder).
+  struct ComakOverrides {
+    std::string model, coordinates, external_loads, prefix;
+    double start = -1, stop = -1, step = -1, lowpass = -1;
+  } ov;
+  comak->add_option("--model", ov.model, "replaces model_file")->check(CLI::ExistingFile)->type_name("FILE.osim");
+  comak->add_option("--coordinates", ov.coordinates, "replaces coordinates_file (IK .mot/.sto)")
+      ->check(CLI::ExistingFile)->type_name("FILE");
+  comak->add_option("--external-loads", ov.external_loads, "replaces external_loads_file (ExternalLoads .xml)")
+      ->check(CLI::ExistingFile)->type_name("FILE.xml");
+  comak->add_option("--start", ov.start, "replaces start_time (s)")->check(CLI::NonNegativeNumber)->type_name("T");
+  comak->add_option("--stop", ov.stop, "replaces stop_time (s)")->check(CLI::NonNegativeNumber)->type_name("T");
+  comak->add_option("--time-step", ov.step, "replaces time_step (s)")->check(CLI::PositiveNumber)->type_name("DT");
+  comak->add_option("--lowpass", ov.lowpass, "replaces lowpass_filter_frequency (Hz; 0: none)")
+      ->check(CLI::NonNegativeNumber)->type_name("HZ");
+  comak->add_option("--results-prefix", ov.prefix, "replaces results_prefix (COMAK's file names)")->type_name("NAME");
 #ifdef RAYCONTACT_GAIT_STUDY
   gait::study::StudyCommand study_command;
   CLI::App* study = gait::study::declare_study(app, study_command);
@@ -135,7 +152,16 @@ int main(int argc, char** argv) {
     if (comak->parsed()) {
       if (!o.real_knee.empty() || app.count("--comak-settings"))
         throw raycontact::Error("comak: the settings file names the model and trial (no --real-knee, --comak-settings)");
-      problem = gait::make_problem(raycontact::opensim::read_comak_settings(o.comak_file), def);
+      raycontact::opensim::ComakSettings cs = raycontact::opensim::read_comak_settings(o.comak_file);
+      if (!ov.model.empty()) cs.model_file = ov.model;
+      if (!ov.coordinates.empty()) cs.coordinates_file = ov.coordinates;
+      if (!ov.external_loads.empty()) cs.external_loads_file = ov.external_loads;
+      if (!ov.prefix.empty()) cs.results_prefix = ov.prefix;
+      if (comak->count("--start")) cs.start_time = ov.start;
+      if (comak->count("--stop")) cs.stop_time = ov.stop;
+      if (comak->count("--time-step")) cs.time_step = ov.step;
+      if (comak->count("--lowpass")) cs.lowpass_filter_frequency = ov.lowpass > 0 ? ov.lowpass : -1;
+      problem = gait::make_problem(cs, def);
       if (!comak_out.empty()) o.out = comak_out;  // comak FILE --out DIR
       else if (!app.count("--out") && !problem->results_directory.empty()) o.out = problem->results_directory;
     } else if (!o.real_knee.empty()) {
