@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-vtp", no_vtp, "no ParaView files");
   app.add_flag("--no-plots", no_plots, "no plots");
   app.add_flag("--quiet", o.quiet, "no progress");
+  std::string jm_sides = "casting";
+  app.add_option("--joint-mechanics", jm_sides,
+                 "a model from a file: joint_mechanics.sto/.csv along the solution for the casting "
+                 "meshes (tibia, patella: default, 0.3 s for the walking trial), both sides (the "
+                 "femur's too, as JAM's JointMechanicsTool: 1.2 s) or none")
+      ->check(CLI::IsMember({"casting", "both", "none"}))->type_name("casting|both|none");
   CLI::App* comak = app.add_subcommand(
       "comak",
       "OpenSim JAM's COMAK on the settings file's model and trial: reads the COMAKTool settings "
@@ -226,12 +232,16 @@ int main(int argc, char** argv) {
     if (problem) {
       gait::write_comak_outputs(o.out, *problem, cycle);
       // The contacts along the solution, as JAM's JointMechanicsTool reports them after COMAK.
-      const raycontact::opensim::JointMechanics jm = gait::solution_joint_mechanics(*problem, cycle);
-      raycontact::opensim::write_table(o.out + "/joint_mechanics.sto", jm, false);
-      raycontact::opensim::write_table(o.out + "/joint_mechanics.csv", jm, true);
-      for (const raycontact::Warning& w : jm.warnings)
-        std::fprintf(stderr, "raycontact-gait: joint mechanics: warning [%s] (%zu): %s\n", w.code.c_str(),
-                     w.count, w.message.c_str());
+      if (jm_sides != "none") {
+        raycontact::opensim::JointMechanicsOptions jo;
+        jo.target_side = jm_sides == "both";
+        const raycontact::opensim::JointMechanics jm = gait::solution_joint_mechanics(*problem, cycle, jo);
+        raycontact::opensim::write_table(o.out + "/joint_mechanics.sto", jm, false);
+        raycontact::opensim::write_table(o.out + "/joint_mechanics.csv", jm, true);
+        for (const raycontact::Warning& w : jm.warnings)
+          std::fprintf(stderr, "raycontact-gait: joint mechanics: warning [%s] (%zu): %s\n", w.code.c_str(),
+                       w.count, w.message.c_str());
+      }
       for (const std::string& f : gait::unconverged_frames(cycle))
         std::fprintf(stderr, "raycontact-gait: %s\n", f.c_str());
     }
