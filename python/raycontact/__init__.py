@@ -39,7 +39,7 @@ from ._core import (Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cu
 from . import _core
 
 __all__ = ["Mesh", "Layer", "ContactConfig", "ContactPair", "Cache", "Report", "Summary", "Error",
-           "WarningRecord", "PlausibilityWarning", "PlausibilityError",
+           "WarningRecord", "PlausibilityWarning", "PlausibilityError", "comak",
            "read_mesh", "write_vtp", "synthetic_knee", "diagnose", "SyntheticKnee", "cuda_available",
            "cuda_status", "joint_mechanics", "opensim_available", "comak_inputs"]
 
@@ -282,6 +282,36 @@ def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
     _issue(out["warnings"], strict, "joint_mechanics")
     out["seconds"] = r["seconds"]
     return out
+
+
+def comak(settings, *, frames: Optional[int] = None, strict: bool = False) -> Dict[str, Any]:
+    """OpenSim JAM's COMAK on a COMAKTool settings file (opensim-jam fb77705), as
+    `raycontact-gait comak SETTINGS.xml` solves it: the model, the trial prepared as COMAK prepares
+    it, the primary coordinates, the secondary damping and the cost weights the file names
+    (raycontact/opensim/comak.hpp). `frames`: resample the trial to that many frames (default: the
+    trial's own, one per time_step).
+
+    Returns a dict of numpy arrays over the frames: "time" (s), "percent" (of the time range),
+    "coordinates" (the model's names) and "q" (frames x coordinates, rad or m: the solved knee_r and
+    pf_r coordinates, the others the processed trial), "muscles", "activation", "muscle_force" (N),
+    "reserves" and "reserve" (N m), "tf_force" and "pf_force" (frames x 3, N, on the tibia and
+    patella in the femur frame), "tf_compartment_force" (frames x 2: medial, lateral |F|, N),
+    "converged", "iterations", "residual", "unconverged" (one line per frame that did not
+    converge, with its reason), "body_weight" (N), "seconds", and "warnings" (WarningRecord: what
+    the settings name that COMAK ignores, e.g. a cost weight for no muscle), each also issued as
+    PlausibilityWarning, or raised as PlausibilityError with strict. What the solver does not
+    model is refused by name (raycontact.Error). Needs opensim_available()."""
+    if not opensim_available():
+        raise Error("comak: this raycontact module was built without pugixml "
+                    "(apt-get install libpugixml-dev and rebuild)")
+    if frames is not None and (not isinstance(frames, (int, np.integer)) or frames < 2):
+        raise Error(f"comak: frames must be an integer >= 2, not {frames!r}")
+    r = _core._comak(os.fspath(settings), int(frames or 0))
+    for k in ("time", "percent", "converged", "iterations", "residual"):
+        r[k] = np.asarray(r[k])
+    r["warnings"] = [WarningRecord(*w) for w in r["warnings"]]
+    _issue(r["warnings"], strict, "comak")
+    return r
 
 
 def comak_inputs(settings, *, inverse_dynamics: Optional[List[str]] = None) -> Dict[str, Any]:

@@ -1,5 +1,12 @@
-// raycontact._core: joint mechanics of an OpenSim model along a motion (module opensim, pugixml).
+// raycontact._core: joint mechanics of an OpenSim model along a motion, COMAK's inputs and COMAK
+// itself on a JAM settings file (module opensim, pugixml).
 #include "bindings.hpp"
+
+#include <limits>
+
+#ifdef RAYCONTACT_PYTHON_OPENSIM
+#include <raycontact/opensim/comak.hpp>
+#endif
 
 namespace raycontact_python {
 
@@ -97,6 +104,88 @@ void bind_opensim(py::module_& m) {
         return out;
       },
       py::arg("settings"), py::arg("id_coordinates"));
+  // COMAK on a JAM settings file (raycontact/opensim/comak.hpp): the solved cycle as arrays.
+  m.def(
+      "_comak",
+      [](const std::string& settings, int frames) {
+        namespace os = raycontact::opensim;
+        namespace comak = raycontact::opensim::comak;
+        comak::Problem p = comak::make_problem(os::read_comak_settings(settings));
+        if (frames > 0) comak::set_frames(p, frames);
+        p.cycle.progress = false;
+        raycontact::knee::CycleResult c;
+        os::Table motion;
+        {
+          py::gil_scoped_release release;
+          c = comak::solve(p);
+          motion = comak::solution_motion(*p.leg, *p.trial, *p.model, c);
+        }
+        const std::size_t nf = c.frames.size(), nc = motion.columns.size() - 1, nm = p.model->muscles.size();
+        py::array_t<double> q({py::ssize_t(nf), py::ssize_t(nc)}), act({py::ssize_t(nf), py::ssize_t(nm)}),
+            force({py::ssize_t(nf), py::ssize_t(nm)}), tf({py::ssize_t(nf), py::ssize_t(3)}),
+            pf({py::ssize_t(nf), py::ssize_t(3)}), comp({py::ssize_t(nf), py::ssize_t(2)}),
+            reserve({py::ssize_t(nf), py::ssize_t(p.model->primary.size() + 1)});
+        auto wq = q.mutable_unchecked<2>(), wa = act.mutable_unchecked<2>(), wf = force.mutable_unchecked<2>(),
+             wt = tf.mutable_unchecked<2>(), wp = pf.mutable_unchecked<2>(), wc = comp.mutable_unchecked<2>(),
+             wr = reserve.mutable_unchecked<2>();
+        std::vector<double> time, percent, residual;
+        std::vector<int> iterations;
+        std::vector<bool> converged;
+        for (std::size_t k = 0; k < nf; ++k) {
+          const py::ssize_t i = py::ssize_t(k);
+          const raycontact::knee::FrameResult& f = c.frames[k];
+          time.push_back(motion.rows[k][0]);
+          percent.push_back(f.input.percent);
+          converged.push_back(f.diag.converged);
+          iterations.push_back(f.diag.iterations);
+          residual.push_back(f.diag.residual);
+          for (std::size_t j = 0; j < nc; ++j) wq(i, py::ssize_t(j)) = motion.rows[k][j + 1];
+          for (std::size_t j = 0; j < nm; ++j) {
+            wa(i, py::ssize_t(j)) = f.state.activation[j];
+            wf(i, py::ssize_t(j)) = f.state.muscle_force[j];
+          }
+          const auto& t = f.state.tf.total.force;
+          const auto& r = f.state.pf.total.force;
+          wt(i, 0) = t.x, wt(i, 1) = t.y, wt(i, 2) = t.z;
+          wp(i, 0) = r.x, wp(i, 1) = r.y, wp(i, 2) = r.z;
+          for (py::ssize_t s = 0; s < 2; ++s) {  // medial, lateral (NaN: a pair without compartments)
+            wc(i, s) = std::numeric_limits<double>::quiet_NaN();
+            if (f.state.tf.regions.size() < 2) continue;
+            const auto& g = f.state.tf.regions[std::size_t(s)].force;
+            wc(i, s) = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+          }
+          for (std::size_t j = 0; j < p.model->primary.size(); ++j) wr(i, py::ssize_t(j)) = f.state.primary_reserve[j];
+          wr(i, py::ssize_t(p.model->primary.size())) = f.state.reserve;
+        }
+        std::vector<std::string> muscles, reserves = p.model->primary;
+        for (const auto& mu : p.model->muscles) muscles.push_back(mu.name);
+        reserves.push_back("knee_flex_r");
+        py::dict out;
+        out["time"] = time;
+        out["percent"] = percent;
+        out["coordinates"] = std::vector<std::string>(motion.columns.begin() + 1, motion.columns.end());
+        out["q"] = q;
+        out["muscles"] = muscles;
+        out["activation"] = act;
+        out["muscle_force"] = force;
+        out["reserves"] = reserves;
+        out["reserve"] = reserve;
+        out["tf_force"] = tf;
+        out["pf_force"] = pf;
+        out["tf_compartment_force"] = comp;
+        out["converged"] = converged;
+        out["iterations"] = iterations;
+        out["residual"] = residual;
+        out["unconverged"] = comak::unconverged_frames(c);
+        out["body_weight"] = c.body_weight;
+        out["results_prefix"] = p.results_prefix;
+        out["seconds"] = c.seconds;
+        py::list warnings;
+        for (const Warning& w : p.model->warnings) warnings.append(py::make_tuple(w.code, w.message, w.count));
+        out["warnings"] = warnings;
+        return out;
+      },
+      py::arg("settings"), py::arg("frames"));
 #endif
   m.def(
       "opensim_available",

@@ -450,3 +450,52 @@ def test_comak_inputs_inverse_dynamics_equals_opensims_file(tmp_path):
     assert np.max(np.abs(r["inverse_dynamics"][:, 0] - file)) < 0.5
     with pytest.raises(rc.Error, match="no coordinate ankle_flx_r"):
         rc.comak_inputs(settings, inverse_dynamics=["ankle_flx_r"])
+
+
+@pytest.mark.skipif(not rc.opensim_available(), reason="built without pugixml")
+def test_comak_solves_the_walking_settings_near_comaks_own_solution():
+    # COMAK itself on JAM's walking settings: every frame converged, the prescribed coordinates
+    # exactly the trial COMAK prepared (comak_inputs), and the muscles COMAK's own solution names
+    # within issue 26's 20 % of its peaks (vasti, soleus: gait_real_vs_comak prints the rest).
+    settings = os.path.join(KNEE, "comak", "comak_settings.xml")
+    r = rc.comak(settings)
+    inputs = rc.comak_inputs(settings)
+    assert len(r["time"]) == 112 and bool(np.all(r["converged"])) and not r["unconverged"]
+    assert np.max(np.abs(r["time"] - inputs["time"])) < 1e-12
+    for name in ("knee_flex_r", "hip_flex_r", "ankle_flex_r"):
+        k, i = r["coordinates"].index(name), inputs["coordinates"].index(name)
+        assert np.max(np.abs(r["q"][:, k] - inputs["q"][:, i])) < 1e-12, name
+    assert r["activation"].shape == (112, len(r["muscles"])) and r["muscle_force"].shape == r["activation"].shape
+    assert np.all(r["activation"] >= 0.01 - 1e-12) and np.all(r["activation"] <= 1 + 1e-12)
+    ref = _read_sto(os.path.join(KNEE, "comak", "walking_force.sto"))
+    for group in (("vasmed", "vaslat", "vasint"), ("soleus",)):
+        ours = sum(r["muscle_force"][:, r["muscles"].index(m + "_r")] for m in group).max()
+        theirs = sum(ref[f"/forceset/{m}_r"] for m in group).max()
+        assert abs(ours - theirs) <= 0.2 * theirs, (group, ours, theirs)
+    # Push-off: the second stance peak of the tibiofemoral force, in body weights (COMAK 5.10).
+    tf = np.linalg.norm(r["tf_force"], axis=1) / r["body_weight"]
+    assert 4.5 < tf.max() < 5.6
+    med, lat = r["tf_compartment_force"].T
+    assert np.all(med + lat >= np.linalg.norm(r["tf_force"], axis=1) * (1 - 1e-9))  # |a + b| <= |a| + |b|
+    loaded = tf > 1  # stance, roughly: the medial share there in the 60-75 % band of gait_real_targets
+    assert 0.60 < med[loaded].sum() / (med[loaded] + lat[loaded]).sum() < 0.75
+    assert r["results_prefix"] == "walking" and r["warnings"] == []
+
+
+@pytest.mark.skipif(not rc.opensim_available(), reason="built without pugixml")
+def test_comak_refuses_bad_input_by_name(tmp_path):
+    settings = os.path.join(KNEE, "comak", "comak_settings.xml")
+    assert len(rc.comak(settings, frames=12)["time"]) == 12
+    with pytest.raises(rc.Error, match="frames must be an integer >= 2"):
+        rc.comak(settings, frames=1)
+    with pytest.raises(rc.Error, match="no_such_settings.xml"):
+        rc.comak("no_such_settings.xml")
+    bad = tmp_path / "energy.xml"
+    bad.write_text(open(settings).read()
+                   .replace("<contact_energy_weight>0</contact_energy_weight>",
+                            "<contact_energy_weight>1</contact_energy_weight>")
+                   .replace("<model_file>../", f"<model_file>{KNEE}/")
+                   .replace("<coordinates_file>../", f"<coordinates_file>{KNEE}/")
+                   .replace("<external_loads_file>../", f"<external_loads_file>{KNEE}/"))
+    with pytest.raises(rc.Error, match="contact_energy_weight"):
+        rc.comak(str(bad))
