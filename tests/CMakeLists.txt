@@ -24,7 +24,9 @@ if(NOT RAYCONTACT_HEADER_CHECK)
   set(RAYCONTACT_HEADERS)
 endif()
 foreach(h IN LISTS RAYCONTACT_HEADERS)
-  if(h MATCHES "/detail/")
+  # Internal headers; and raycontact/knee.hpp, whose headers raycontact/knee/cycle.hpp's unit
+  # already compiles together (cycle.hpp includes every one of them), 42 s for nothing.
+  if(h MATCHES "/detail/" OR h STREQUAL "raycontact/knee.hpp")
     continue()
   endif()
   string(MAKE_C_IDENTIFIER "${h}" id)
