@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
       const auto solve = gait::comak_settings_for(o.real_knee, o.comak_settings);
       problem = gait::make_problem(o.real_knee + "/lenhart2015.osim", solve,
                                    solve ? *solve : raycontact::opensim::read_comak_settings(
-                                                        o.real_knee + "/comak/comak_settings.xml"),
+                                                        gait::shipped_comak_settings(o.real_knee)),
                                    def);
     } else if (!o.comak_settings.empty() && o.comak_settings != "none") {
       throw raycontact::Error("--comak-settings: only with --real-knee");

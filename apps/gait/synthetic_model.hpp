@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <raycontact/core/constants.hpp>
+#include <raycontact/core/error.hpp>
 #include <raycontact/geometry/eigen_interop.hpp>
 #include <raycontact/synthetic/synthetic_knee.hpp>
 
@@ -161,10 +162,13 @@ inline void add_synthetic_soft_tissue(Model& m) {
         {0.13041476997913204, 324.2}, {0.16174126038329398, 324.2}, {0.14198799416063607, 324.2}}},
       {"soleus", {{0.04436373983187291, 3586}}},
       {"tibant", {{0.068864623420839113, 674}}}};
-  for (Muscle& mu : m.muscles)
+  for (Muscle& mu : m.muscles) {
     for (const auto& [name, parts] : bundles)
       if (mu.name == name)
         for (const auto& [l0, f0] : parts) mu.volume += l0 * f0 / kComakSpecificTension;
+    // Without a volume the solver's automatic cost would fall back to the plain sum of squares.
+    if (!(mu.volume > 0)) throw raycontact::Error("synthetic knee: muscle " + mu.name + " has no volume");
+  }
   m.primary = kSyntheticPrimary;
 }
 

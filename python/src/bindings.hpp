@@ -123,6 +123,13 @@ inline std::vector<double> per_face(const py::handle& obj, std::size_t n, const 
   return std::vector<double>(a.data(), a.data() + n);
 }
 
+/// Warnings as (code, message, count) tuples (raycontact.WarningRecord on the Python side).
+inline py::list warning_list(const std::vector<Warning>& warnings) {
+  py::list l;
+  for (const Warning& w : warnings) l.append(py::make_tuple(w.code, w.message, w.count));
+  return l;
+}
+
 void bind_mesh(py::module_& m);
 void bind_contact(py::module_& m);
 void bind_tools(py::module_& m);

@@ -104,13 +104,6 @@ std::vector<PyReport> evaluate_poses(const PyPair& p, const std::vector<Pose<dou
   return out;
 }
 
-/// Warnings as (code, message, count) tuples (raycontact.Warning on the Python side).
-py::list warning_list(const std::vector<Warning>& warnings) {
-  py::list l;
-  for (const Warning& w : warnings) l.append(py::make_tuple(w.code, w.message, w.count));
-  return l;
-}
-
 double median_seconds(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];

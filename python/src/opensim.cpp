@@ -124,7 +124,7 @@ void bind_opensim(py::module_& m) {
         py::array_t<double> q({py::ssize_t(nf), py::ssize_t(nc)}), act({py::ssize_t(nf), py::ssize_t(nm)}),
             force({py::ssize_t(nf), py::ssize_t(nm)}), tf({py::ssize_t(nf), py::ssize_t(3)}),
             pf({py::ssize_t(nf), py::ssize_t(3)}), comp({py::ssize_t(nf), py::ssize_t(2)}),
-            reserve({py::ssize_t(nf), py::ssize_t(p.model->primary.size() + 1)});
+            reserve({py::ssize_t(nf), py::ssize_t(comak::reserve_names(*p.model).size())});
         auto wq = q.mutable_unchecked<2>(), wa = act.mutable_unchecked<2>(), wf = force.mutable_unchecked<2>(),
              wt = tf.mutable_unchecked<2>(), wp = pf.mutable_unchecked<2>(), wc = comp.mutable_unchecked<2>(),
              wr = reserve.mutable_unchecked<2>();
@@ -154,12 +154,11 @@ void bind_opensim(py::module_& m) {
             const auto& g = f.state.tf.regions[std::size_t(s)].force;
             wc(i, s) = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
           }
-          for (std::size_t j = 0; j < p.model->primary.size(); ++j) wr(i, py::ssize_t(j)) = f.state.primary_reserve[j];
-          wr(i, py::ssize_t(p.model->primary.size())) = f.state.reserve;
+          for (py::ssize_t j = 0; j < reserve.shape(1); ++j)
+            wr(i, j) = comak::reserve_value(*p.model, f.state, std::size_t(j));
         }
-        std::vector<std::string> muscles, reserves = p.model->primary;
+        std::vector<std::string> muscles;
         for (const auto& mu : p.model->muscles) muscles.push_back(mu.name);
-        reserves.push_back("knee_flex_r");
         py::dict out;
         out["time"] = time;
         out["percent"] = percent;
@@ -168,7 +167,7 @@ void bind_opensim(py::module_& m) {
         out["muscles"] = muscles;
         out["activation"] = act;
         out["muscle_force"] = force;
-        out["reserves"] = reserves;
+        out["reserves"] = comak::reserve_names(*p.model);
         out["reserve"] = reserve;
         out["tf_force"] = tf;
         out["pf_force"] = pf;
@@ -180,9 +179,7 @@ void bind_opensim(py::module_& m) {
         out["body_weight"] = c.body_weight;
         out["results_prefix"] = p.results_prefix;
         out["seconds"] = c.seconds;
-        py::list warnings;
-        for (const Warning& w : p.model->warnings) warnings.append(py::make_tuple(w.code, w.message, w.count));
-        out["warnings"] = warnings;
+        out["warnings"] = warning_list(p.model->warnings);
         return out;
       },
       py::arg("settings"), py::arg("frames"));

@@ -1,6 +1,7 @@
 #pragma once
-/// The real knee: the Lenhart 2015 model (lenhart2015.osim through raycontact::opensim) and its
-/// measured walking trial. What the gait takes from the model:
+/// COMAK on an OpenSim JAM knee model (the Lenhart 2015 knee and models like it: knee_r, pf_r,
+/// femur_distal_r, tibia_proximal_r, patella_r) and a COMAKTool settings file. What the knee model
+/// (raycontact::knee::Model) takes from the .osim:
 /// - the right leg's chain (ground, pelvis, femur, tibia, talus, calcaneus, toes) with the
 ///   model's joints, driven every frame by the inverse-kinematics coordinates, so that every
 ///   path point and wrap surface sits in its body's real posture (Posture);
@@ -10,17 +11,16 @@
 ///   elastic modulus, Poisson's ratio, thickness or variable thickness from the back mesh,
 ///   proximity window, linear or nonlinear law, lumped or not), unless overridden;
 /// - the mass (the bodies' sum).
-/// The external load on the tibia comes from the measured ground reaction and the shank's and
-/// foot's weights and linear inertia (measured_frame); the hip and ankle moments the muscles must
-/// provide from the inverse-dynamics file's hip and ankle columns (no knee tissue lies between
-/// pelvis and femur or across the ankle, so those columns are clean; its knee columns are not
-/// used: they were computed on a solved knee with ligaments and contact applied).
+/// The load on the tibia side and the primary coordinates' demands at each frame are the model's
+/// own inverse dynamics at the solver's knee state (measured_frame: weights, the settings'
+/// external loads, linear and rotational inertia from the processed trial), as COMAK's equations
+/// of motion. One call: make_problem, solve, write_comak_outputs.
 #include <algorithm>
-#include <cstdio>
-#include <functional>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -389,13 +389,18 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
   for (const std::string& u : cs.unsupported) m.notes.push_back("COMAK settings, not used: " + u);
 }
 
+/// The JAM walking example's settings file in a data folder (data/lenhart2015's layout).
+inline std::string shipped_comak_settings(const std::string& data_dir) {
+  return data_dir + "/comak/comak_settings.xml";
+}
+
 /// The COMAK settings a real-knee run solves: `file` if given, none for "none", else the data
 /// folder's comak/comak_settings.xml (JAM's walking example) where it exists.
 inline std::optional<os::ComakSettings> comak_settings_for(const std::string& data_dir,
                                                            const std::string& file = {}) {
   if (file == "none") return std::nullopt;
   if (!file.empty()) return os::read_comak_settings(file);
-  const std::string shipped = data_dir + "/comak/comak_settings.xml";
+  const std::string shipped = shipped_comak_settings(data_dir);
   if (!std::filesystem::exists(shipped)) return std::nullopt;
   return os::read_comak_settings(shipped);
 }
@@ -446,7 +451,7 @@ inline MeasuredGait read_comak_trial(const os::ComakSettings& cs, std::shared_pt
 /// The trial of the shipped JAM walking settings of DATA (DATA/comak/comak_settings.xml): what a
 /// real-knee run walks without settings of its own (--comak-settings none, a study).
 inline MeasuredGait read_measured_gait(const std::string& dir, std::shared_ptr<const Leg> leg) {
-  return read_comak_trial(os::read_comak_settings(dir + "/comak/comak_settings.xml"), std::move(leg));
+  return read_comak_trial(os::read_comak_settings(shipped_comak_settings(dir)), std::move(leg));
 }
 
 /// The 12 solved knee coordinates of a model coordinate vector q (patella translations relative
@@ -544,6 +549,19 @@ inline os::Table solution_motion(const Leg& leg, const MeasuredGait& g, const Mo
   return t;
 }
 
+/// The solved rows' reserve actuators in COMAK's order for its force tables: the primary
+/// coordinates, then knee flexion (names without the /forceset/ and _reserve).
+inline std::vector<std::string> reserve_names(const Model& m) {
+  std::vector<std::string> r = m.primary;
+  r.push_back("knee_flex_r");
+  return r;
+}
+
+/// Reserve j of reserve_names(m) at a solved state (N m).
+inline double reserve_value(const Model& m, const knee::ForceState& s, std::size_t j) {
+  return j < m.primary.size() ? s.primary_reserve[j] : s.reserve;
+}
+
 /// COMAK's three result tables for a solved cycle of the real knee, named and laid out as COMAK
 /// writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
 /// model coordinate in the model's order, degrees for rotational ones: the solved knee_r and pf_r
@@ -563,9 +581,7 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
     *out << std::setprecision(12);
     return out;
   };
-  std::vector<std::string> reserves;
-  for (const std::string& p : m.primary) reserves.push_back(p);
-  reserves.push_back("knee_flex_r");
+  const std::vector<std::string> reserves = reserve_names(m);
   const std::size_t nm = m.muscles.size();
   auto values = open("values", "raycontact-gait Model Values", om.coordinates.size(), true);
   for (const auto& co : om.coordinates) *values << '\t' << co.name;
@@ -592,7 +608,7 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
       *force << '\t' << f.state.muscle_force[i];
     }
     for (std::size_t j = 0; j < reserves.size(); ++j) {
-      const double r = j < m.primary.size() ? f.state.primary_reserve[j] : f.state.reserve;
+      const double r = reserve_value(m, f.state, j);
       *act << '\t' << r;
       *force << '\t' << r;
     }
@@ -618,9 +634,10 @@ struct Problem {
   std::string results_directory;         // the settings' results_directory
 };
 
-/// The problem of `solve` (COMAK settings whose model, problem and trial to solve; without them,
-/// each frame's own equilibrium, unweighted, of `model_file` along the trial of `trial`, which
-/// names the trial only) with the contact definition `def`. Throws raycontact::Error on what it
+/// The problem of `solve` (COMAK settings whose problem to solve: primary coordinates, damping,
+/// cost weights, results names; without them, each frame's own equilibrium with COMAK's
+/// volume-weighted cost and no damping) for `model_file` along the trial `trial` names, with the
+/// contact definition `def`. Throws raycontact::Error on what it
 /// cannot read or does not support (by name).
 inline Problem make_problem(const std::string& model_file, const std::optional<os::ComakSettings>& solve,
                             const os::ComakSettings& trial, ContactDefinition def = ContactDefinition::model) {
