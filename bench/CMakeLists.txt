@@ -44,4 +44,7 @@ if(TARGET raycontact_opensim)  # issue 18: joint mechanics of a 1,000-frame moti
   target_compile_definitions(raycontact_bench_joint_mechanics PRIVATE
                              RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}"
                              RAYCONTACT_BENCH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(TARGET raycontact_opensim_h5)  # issue 27: with ligaments, muscles and the .h5
+    target_link_libraries(raycontact_bench_joint_mechanics PRIVATE raycontact::opensim_h5)
+  endif()
 endif()

@@ -4,7 +4,9 @@
 // the measured walking trial (bench/data/lenhart2015_walking_solved_knee.sto, written by
 // `gait --real-knee`: 101 frames), interpolated to 1,000 frames. Each iteration does what
 // `raycontact joint-mechanics` does: read the model and the motion, evaluate, write the tables.
-// First, three frames are checked against evaluations at poses composed by hand.
+// First, three frames are checked against evaluations at poses composed by hand. Issue 27's
+// target: the same with every ligament and muscle and the .h5 written (ligaments_h5 = 1), under
+// 10 s on one core.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -12,6 +14,9 @@
 
 #include <raycontact/core/constants.hpp>
 #include <raycontact/opensim.hpp>
+#ifdef RAYCONTACT_HAVE_HDF5
+#include <raycontact/opensim/jam_h5.hpp>
+#endif
 
 namespace os = raycontact::opensim;
 
@@ -76,6 +81,14 @@ void BM_JointMechanics(benchmark::State& state) {
   const std::string m = motion(std::size_t(state.range(0)));
   os::JointMechanicsOptions o;
   o.target_side = state.range(1) != 0;
+  const bool full = state.range(2) != 0;
+#ifndef RAYCONTACT_HAVE_HDF5
+  if (full) {
+    state.SkipWithError("built without HDF5: no .h5");
+    return;
+  }
+#endif
+  o.ligaments = o.muscles = full;
   double frames_s = 0;
   for (auto _ : state) {
     const os::Model model = os::read_model(kModel);
@@ -83,6 +96,9 @@ void BM_JointMechanics(benchmark::State& state) {
     const os::JointMechanics jm = os::joint_mechanics(model, t, o);
     os::write_table("/tmp/raycontact_bench_jm.sto", jm, false);
     os::write_table("/tmp/raycontact_bench_jm.csv", jm, true);
+#ifdef RAYCONTACT_HAVE_HDF5
+    if (full) os::write_jam_h5("/tmp/raycontact_bench_jm.h5", jm);
+#endif
     frames_s = jm.seconds;
     benchmark::DoNotOptimize(jm.contacts[0].casting.back().contact_area);
   }
@@ -93,8 +109,10 @@ void BM_JointMechanics(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_JointMechanics)
-    ->ArgNames({"frames", "target_side"})
-    ->Args({1000, 1})
-    ->Args({1000, 0})
+    ->ArgNames({"frames", "target_side", "ligaments_h5"})
+    ->Args({1000, 1, 0})
+    ->Args({1000, 0, 0})
+    ->Args({1000, 1, 1})
+    ->Args({1000, 0, 1})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);

@@ -43,7 +43,7 @@ if(TARGET raycontact_cuda)  # evaluate_many(device="cuda")
   target_link_libraries(raycontact_python PRIVATE raycontact_cuda)
   target_compile_definitions(raycontact_python PRIVATE RAYCONTACT_PYTHON_CUDA)
 endif()
-foreach(f __init__.py _core.pyi py.typed)
+foreach(f __init__.py jam_h5.py _core.pyi py.typed)
   configure_file(raycontact/${f} ${pkg}/${f} COPYONLY)
 endforeach()
 
@@ -61,7 +61,7 @@ print(os.path.relpath(site, prefix))
 set(RAYCONTACT_PYTHON_INSTALL_DIR "${default_site_rel}" CACHE STRING
     "Where cmake --install puts the raycontact package, relative to CMAKE_INSTALL_PREFIX")
 install(TARGETS raycontact_python LIBRARY DESTINATION ${RAYCONTACT_PYTHON_INSTALL_DIR}/raycontact)
-install(FILES raycontact/__init__.py raycontact/_core.pyi raycontact/py.typed
+install(FILES raycontact/__init__.py raycontact/jam_h5.py raycontact/_core.pyi raycontact/py.typed
         DESTINATION ${RAYCONTACT_PYTHON_INSTALL_DIR}/raycontact)
 
 if(RAYCONTACT_BUILD_TESTS)

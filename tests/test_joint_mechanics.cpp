@@ -1,6 +1,8 @@
 // Module opensim: joint mechanics along a motion (opensim/joint_mechanics.hpp) against poses built
 // by hand from the Lenhart knee's joint definition, and its bad inputs.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -9,6 +11,9 @@
 
 #include <raycontact/core/constants.hpp>
 #include <raycontact/opensim.hpp>
+#ifdef RAYCONTACT_HAVE_HDF5
+#include <raycontact/opensim/jam_h5.hpp>
+#endif
 
 #include "helpers.hpp"
 
@@ -184,6 +189,35 @@ TEST_CASE("joint mechanics: a knee sweep equals evaluations at poses built by ha
   CHECK(labels[1] == "tf_contact.tibia_cartilage.total.contact_area");
   CHECK(labels.size() == 1 + 2 * (17 + 6 * 17) + 2);  // JAM: 17 total + 17 per region, per mesh
   CHECK(os::table_row(a, 2).size() == labels.size());
+  // JAM 2020's columns (its ForceReporter labels at opensim-jam fb77705): the casting side only,
+  // 17 totals and the six regional forces; moments F x c, the opposite of 2021's c x F.
+  std::size_t loaded = 0;  // the frame with the largest force
+  for (std::size_t k = 0; k < a.time.size(); ++k)
+    if (a.contacts[0].casting[k].contact_force.norm() >
+        a.contacts[0].casting[loaded].contact_force.norm())
+      loaded = k;
+  REQUIRE(a.contacts[0].casting[loaded].contact_force.norm() > 1);
+  const auto l20 = os::column_labels(a, os::JamLabels::v2020);
+  const auto r20 = os::table_row(a, loaded, os::JamLabels::v2020);
+  const auto r21 = os::table_row(a, loaded);
+  REQUIRE(l20.size() == 1 + 17 + 18);
+  CHECK(r20.size() == l20.size());
+  auto at = [&](const std::string& label) {
+    const auto it = std::find(labels.begin(), labels.end(), label);
+    REQUIRE(it != labels.end());
+    return r21[std::size_t(it - labels.begin())];
+  };
+  CHECK(l20[13] == "tf_contact.casting.total.contact_force_y");
+  CHECK(r20[13] == at("tf_contact.tibia_cartilage.total.contact_force_y"));
+  CHECK(l20[15] == "tf_contact.casting.total.contact_moment_x");
+  CHECK(r20[15] == -at("tf_contact.tibia_cartilage.total.contact_moment_x"));
+  CHECK(r20[15] != 0);
+  CHECK(l20[35] == "tf_contact.casting.regional.contact_force_5_z");
+  CHECK(r20[35] == at("tf_contact.tibia_cartilage.regional.contact_force_5_z"));
+  CHECK(os::jam_labels_named("2020") == os::JamLabels::v2020);
+  CHECK_THROWS_WITH_AS(os::jam_labels_named("2019", "--jam-labels"),
+                       "--jam-labels: '2019' is not a JAM label version (2020 or 2021)",
+                       raycontact::Error);
 }
 
 TEST_CASE("joint mechanics: the default pose, state-path columns, defaults and ranges") {
@@ -231,6 +265,18 @@ TEST_CASE("joint mechanics: the default pose, state-path columns, defaults and r
   const os::JointMechanics one = os::joint_mechanics(m, t, o);
   CHECK(one.time == std::vector<double>{0.1});
   CHECK(one.contacts[0].target.empty());
+  // The table keeps the target side's columns, as -1s (JAM's positions); the Python dict drops them.
+  const auto full = os::column_labels(one), some = os::column_labels(one, os::JamLabels::v2021, false);
+  const std::size_t nc = one.contacts.size();  // tf and pf
+  CHECK(nc == 2);
+  CHECK(full.size() == 1 + nc * (2 * (17 + 6 * 17) + 2));
+  CHECK(some.size() == 1 + nc * (17 + 6 * 17 + 1));
+  const auto row = os::table_row(one, 0);
+  REQUIRE(row.size() == full.size());
+  CHECK(full[1 + 119] == "tf_contact.femur_cartilage.total.contact_area");
+  CHECK(row[1 + 119] == -1.0);
+  CHECK(row.back() == -1.0);
+  CHECK(os::table_row(one, 0, os::JamLabels::v2021, false).size() == some.size());
 }
 
 TEST_CASE("joint mechanics: variable thickness from the back mesh equals the bone-ray thickness") {
@@ -496,3 +542,155 @@ TEST_CASE("joint mechanics: unmatched columns, empty ranges, boundary round-off,
   }
   FAIL("neither sign of knee_ty_r pressed the tibia 8 mm into the femur");
 }
+
+TEST_CASE("joint mechanics: ligaments along a motion, JAM's Blankevoort law, selections") {
+  const os::Model& m = lenhart();
+  // A flexion sweep of the knee, degrees, through the state paths.
+  std::string text = "sweep\nversion=1\ninDegrees=yes\nendheader\ntime\tknee_flex_r\n";
+  for (int k = 0; k <= 8; ++k) text += std::to_string(0.01 * k) + "\t" + std::to_string(10.0 * k) + "\n";
+  const os::Table t = os::read_table(write("lig_sweep.sto", text));
+  os::JointMechanicsOptions o;
+  o.contacts = {"none"};
+  o.ligaments = true;
+  const os::JointMechanics jm = os::joint_mechanics(m, t, o);
+  CHECK(jm.contacts.empty());
+  REQUIRE(jm.ligaments.size() == m.ligaments.size());
+  std::size_t stretched = 0;
+  for (std::size_t i = 0; i < jm.ligaments.size(); ++i) {
+    const os::LigamentSeries& ls = jm.ligaments[i];
+    const os::Ligament& l = m.ligaments[i];
+    REQUIRE(ls.strain.size() == 9);
+    for (std::size_t k = 0; k < 9; ++k) {
+      // The length is the path through the posed points (and wraps); strain = l / l0 - 1; the
+      // force is JAM's law on that strain and the finite-difference rate.
+      const std::vector<double> q = os::coordinates_at(m, t, os::match_motion(m, t), k);
+      CHECK(ls.length[k] == doctest::Approx(os::path_length(m, os::body_poses(m, q), l.path)).epsilon(1e-14));
+      CHECK(ls.strain[k] == doctest::Approx(ls.length[k] / l.slack_length - 1).epsilon(1e-14));
+      const raycontact::knee::Blankevoort law{l.linear_stiffness, l.slack_length, l.transition_strain, l.damping};
+      CHECK(ls.spring_force[k] == raycontact::knee::blankevoort_spring_force(law, ls.strain[k]));
+      CHECK(ls.total_force[k] ==
+            doctest::Approx(std::max(0.0, ls.spring_force[k] + ls.damping_force[k])));
+      if (ls.spring_force[k] > 0) ++stretched;
+    }
+    // central differences inside, one-sided at the ends
+    CHECK(ls.strain_rate[4] == doctest::Approx((ls.strain[5] - ls.strain[3]) / (jm.time[5] - jm.time[3])));
+    CHECK(ls.strain_rate[0] == doctest::Approx((ls.strain[1] - ls.strain[0]) / (jm.time[1] - jm.time[0])));
+    CHECK(ls.lengthening_speed[4] == doctest::Approx(ls.strain_rate[4] * l.slack_length));
+  }
+  CHECK(stretched > 50);  // the sweep loads ligaments
+  // A straight two-point ligament by hand: the distance between its posed points.
+  for (std::size_t i = 0; i < m.ligaments.size(); ++i) {
+    const os::Ligament& l = m.ligaments[i];
+    if (l.path.points.size() != 2 || !l.path.wraps.empty()) continue;
+    const std::vector<double> q = os::coordinates_at(m, t, os::match_motion(m, t), 5);
+    const auto x = os::body_poses(m, q);
+    auto at = [&](const os::PathPoint& p) {
+      const os::Frame& f = m.frames[std::size_t(p.frame)];
+      return Eigen::Vector3d(x[std::size_t(f.body)] * f.pose * p.location);
+    };
+    CHECK(jm.ligaments[i].length[5] ==
+          doctest::Approx((at(l.path.points[1]) - at(l.path.points[0])).norm()).epsilon(1e-14));
+    break;
+  }
+  // The table: JAM's ForceReporter labels after the (absent) contacts.
+  const auto labels = os::column_labels(jm);
+  CHECK(labels.size() == 1 + 7 * m.ligaments.size());
+  CHECK(labels[1] == m.ligaments[0].name + ".force_spring");
+  CHECK(labels[7] == m.ligaments[0].name + ".strain_rate");
+  // Selections: named ligaments only; an unknown name and nothing to report are errors.
+  o.ligament_names = {m.ligaments[3].name};
+  CHECK(os::joint_mechanics(m, t, o).ligaments.size() == 1);
+  o.ligament_names = {"ACLxx"};
+  CHECK_THROWS_WITH_AS(os::joint_mechanics(m, t, o),
+                       doctest::Contains("no Blankevoort1991Ligament named 'ACLxx'"), raycontact::Error);
+  o.ligaments = false;
+  CHECK_THROWS_WITH_AS(os::joint_mechanics(m, t, o),
+                       doctest::Contains("contacts 'none' and neither ligaments nor muscles"),
+                       raycontact::Error);
+  o.muscles = true;
+  const os::JointMechanics mu = os::joint_mechanics(m, t, o);
+  REQUIRE(mu.muscles.size() == m.muscles.size());
+  CHECK(mu.muscles[0].activation.empty());  // not a states file
+  CHECK(mu.muscles[0].length[0] == doctest::Approx(os::path_length(
+                                       m, os::body_poses(m, os::coordinates_at(m, t, os::match_motion(m, t), 0)),
+                                       m.muscles[0].path)));
+}
+
+TEST_CASE("joint mechanics: JointMechanicsTool settings, read and processed as JAM does") {
+  const std::string dir = kDir + "/joint_mechanics";
+  const os::JointMechanicsSettings s = os::read_joint_mechanics_settings(dir + "/joint_mechanics_settings.xml");
+  CHECK(s.model_file == (std::filesystem::path(dir) / "../lenhart2015.osim").lexically_normal().string());
+  CHECK(s.states_file == dir + "/walking_states.sto");
+  CHECK(s.results_file_basename == "walking");
+  CHECK(s.start_time == 1.26);
+  CHECK(s.stop_time == 2.32);
+  CHECK(s.normalize_to_cycle);
+  CHECK(s.contacts.all);
+  CHECK(s.ligaments.all);
+  CHECK(s.muscles.all);
+  CHECK(s.write_h5_file);
+  CHECK(s.force_reporter);
+  CHECK(s.unsupported.size() == 1);  // attached_geometry_bodies all (no bone meshes written)
+  // JointMechanicsTool's processing: cut to 1.26-2.32 s, 101 frames, linear in between.
+  const os::Table raw = os::read_table(s.states_file);
+  const os::Table p = os::process_states(raw, s);
+  REQUIRE(p.rows.size() == 101);
+  CHECK(p.rows.front()[0] == doctest::Approx(1.26).epsilon(1e-12));
+  CHECK(p.rows.back()[0] == doctest::Approx(2.32).epsilon(1e-12));
+  const std::size_t c = raw.column("/jointset/knee_r/knee_flex_r/value");
+  // frame 50 at 1.79 s is a row of the states file (0.01 s steps from 1.21): equal values
+  std::size_t r = 0;
+  while (std::abs(raw.rows[r][0] - 1.79) > 1e-9) ++r;
+  CHECK(p.rows[50][c] == doctest::Approx(raw.rows[r][c]).epsilon(1e-9));
+  // frame 1 at 1.2706 s: between the rows at 1.27 and 1.28
+  while (std::abs(raw.rows[r][0] - 1.27) > 1e-9) --r;
+  const double w = (1.2706 - 1.27) / 0.01;
+  CHECK(p.rows[1][c] == doctest::Approx((1 - w) * raw.rows[r][c] + w * raw.rows[r + 1][c]).epsilon(1e-9));
+  // a resample step instead; then a range with no row
+  os::JointMechanicsSettings t = s;
+  t.normalize_to_cycle = false;
+  t.resample_step_size = 0.05;
+  CHECK(os::process_states(raw, t).rows.size() == 22);  // 1.26, 1.31, ..., 2.31
+  t.start_time = 5, t.stop_time = 6;
+  CHECK_THROWS_WITH_AS(os::process_states(raw, t), doctest::Contains("no row between start_time"),
+                       raycontact::Error);
+  // a file in degrees is not filtered (JAM filters radians only): said
+  os::JointMechanicsSettings f = s;
+  f.lowpass_filter_frequency = 6;
+  os::Table deg = raw;
+  deg.in_degrees = true;
+  std::vector<std::string> notes;
+  const os::Table unfiltered = os::process_states(deg, f, &notes);
+  CHECK(unfiltered.rows[50][c] == p.rows[50][c]);
+  REQUIRE(notes.size() == 1);
+  CHECK(notes[0].find("JointMechanicsTool filters only files in radians") != std::string::npos);
+  const os::Table filtered = os::process_states(raw, f);
+  CHECK(filtered.rows[50][c] != p.rows[50][c]);
+  CHECK(std::abs(filtered.rows[50][c] - p.rows[50][c]) < 0.05);  // a 6 Hz filter of a walk
+  // bad files: by element
+  const std::string bad = write("bad_jm_settings.xml",
+                                "<OpenSimDocument><JointMechanicsTool><model_file>m.osim</model_file>"
+                                "<states_file>s.sto</states_file><resample_step_size>0</resample_step_size>"
+                                "</JointMechanicsTool></OpenSimDocument>");
+  CHECK_THROWS_WITH_AS(os::read_joint_mechanics_settings(bad),
+                       doctest::Contains("resample_step_size must be positive"), raycontact::Error);
+  const std::string none = write("no_model_jm_settings.xml",
+                                 "<OpenSimDocument><JointMechanicsTool><states_file>s.sto</states_file>"
+                                 "</JointMechanicsTool></OpenSimDocument>");
+  CHECK_THROWS_WITH_AS(os::read_joint_mechanics_settings(none), doctest::Contains("no <model_file>"),
+                       raycontact::Error);
+  CHECK_THROWS_AS(os::read_joint_mechanics_settings(write("cut.xml", "<OpenSimDocument><JointMech")),
+                  raycontact::Error);
+}
+
+#ifdef RAYCONTACT_HAVE_HDF5
+TEST_CASE("joint mechanics: the .h5 writer refuses a path it cannot create, without HDF5's stack") {
+  os::JointMechanics jm;
+  jm.model_name = "m";
+  CHECK_THROWS_WITH_AS(os::write_jam_h5(kTmp + "/no_such_folder/x.h5", jm),
+                       doctest::Contains("cannot create the HDF5 file"), raycontact::Error);
+  jm.model_name.clear();
+  CHECK_THROWS_WITH_AS(os::write_jam_h5(kTmp + "/unnamed.h5", jm),
+                       doctest::Contains("the model has no name"), raycontact::Error);
+}
+#endif

@@ -6,6 +6,9 @@ install(TARGETS raycontact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET raycontact_opensim)  # joint-mechanics reads .osim models (pugixml)
   target_link_libraries(raycontact_cli PRIVATE raycontact::opensim)
   target_compile_definitions(raycontact_cli PRIVATE RAYCONTACT_HAVE_OPENSIM)
+  if(TARGET raycontact_opensim_h5)  # joint-mechanics --h5 (HDF5)
+    target_link_libraries(raycontact_cli PRIVATE raycontact::opensim_h5)
+  endif()
 endif()
 
 if(RAYCONTACT_BUILD_TESTS)
@@ -24,6 +27,21 @@ if(RAYCONTACT_BUILD_TESTS)
   if(Python3_FOUND)  # pose files, flag combinations, units, --joint-zxy, --frame casting, zero contact
     add_test(NAME cli_input_checks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py
              $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_checks)
+  endif()
+  # JointMechanicsTool's .h5 (issue 27): the layout JAM's reader expects, against JAM's own file,
+  # and JAM's ligaments on JAM's coordinates (data/jam-resources). Needs HDF5 and h5py.
+  if(TARGET raycontact_opensim_h5 AND RAYCONTACT_PLOT_PYTHON)
+    execute_process(COMMAND ${RAYCONTACT_PLOT_PYTHON} -c "import h5py" RESULT_VARIABLE no_h5py
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(no_h5py EQUAL 0)
+      add_test(NAME jam_h5_layout COMMAND ${RAYCONTACT_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_jam_h5.py
+               $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${PROJECT_SOURCE_DIR}/data/jam-resources
+               ${CMAKE_CURRENT_BINARY_DIR}/jam_h5_layout)
+      # item 3, the package's reader, where the Python module is built (else skipped)
+      set_tests_properties(jam_h5_layout PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+    else()
+      message(STATUS "h5py not found for ${RAYCONTACT_PLOT_PYTHON}: ctest jam_h5_layout left out (apt-get install python3-h5py)")
+    endif()
   endif()
   add_test(NAME cli_rejects_bad_poisson COMMAND raycontact_cli contact --casting ${demo_dir}/layer.stl
            --target ${demo_dir}/sphere.stl --nu 0.5)

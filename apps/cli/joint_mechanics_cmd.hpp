@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@
 
 #include <raycontact/mesh/vtp.hpp>
 #include <raycontact/opensim.hpp>
+#ifdef RAYCONTACT_HAVE_HDF5
+#include <raycontact/opensim/jam_h5.hpp>
+#endif
 
 #include "warnings_output.hpp"
 
@@ -49,22 +53,66 @@ inline void write_placed_vtp(const std::string& path, const raycontact::Triangle
                         {{"pressure_Pa", f.pressure, 1}, {"proximity_m", f.depth, 1}});
 }
 
+/// What `joint-mechanics` writes beside the contact table.
+struct Outputs {
+  bool vtp = false, h5 = false, ligaments = false, muscles = false;
+  std::string jam_labels = "2021";
+  std::string h5_model_group;  // empty: the model's name
+  std::string out;
+  /// With a JointMechanicsTool settings file: its selections and switches (the flags add to
+  /// them), its time processing, and JAM's file names (BASENAME_ForceReporter_forces.sto with a
+  /// ForceReporter, BASENAME.h5).
+  std::optional<os::JointMechanicsSettings> settings;
+  std::string basename;
+};
+
+inline std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  for (std::string c; std::getline(ss, c, ',');)
+    if (!c.empty()) v.push_back(c);
+  return v;
+}
+
 inline int run(const std::string& model_path, const std::string& motion_path,
                const std::string& out, const std::string& contacts, const std::string& frames,
-               bool vtp, bool casting_only, bool quiet, bool strict,
+               Outputs w, bool casting_only, bool quiet, bool strict,
                const std::string& thickness_rule) {
+  std::vector<raycontact::Warning> setting_notes;
+  os::JointMechanicsOptions o;
+  if (w.settings) {
+    const os::JointMechanicsSettings& js = *w.settings;
+    w.vtp |= js.write_vtp_files;
+    w.h5 |= js.write_h5_file;
+    if (js.contacts.none()) o.contacts = {"none"};
+    else if (!js.contacts.all) o.contacts = js.contacts.names;
+    if (!js.ligaments.none()) w.ligaments = true, o.ligament_names = js.ligaments.names;
+    if (!js.muscles.none()) w.muscles = true, o.muscle_names = js.muscles.names;
+    for (const std::string& u : js.unsupported)
+      setting_notes.push_back({"settings_not_modelled", js.path + ": " + u, 1});
+  }
+  const bool vtp = w.vtp;
+#ifndef RAYCONTACT_HAVE_HDF5
+  if (w.h5)
+    throw raycontact::Error(
+        "--h5: this raycontact was built without HDF5 (apt-get install libhdf5-dev, reconfigure)");
+#endif
   const auto t0 = std::chrono::steady_clock::now();
   const os::Model model = os::read_model(model_path);
-  const os::Table motion = os::read_table(motion_path);
-  os::JointMechanicsOptions o;
-  if (!contacts.empty()) {
-    std::stringstream ss(contacts);
-    for (std::string c; std::getline(ss, c, ',');)
-      if (!c.empty()) o.contacts.push_back(c);
+  os::Table motion = os::read_table(motion_path);
+  if (w.settings) {  // JointMechanicsTool's cut, filter and resampling
+    std::vector<std::string> notes;
+    motion = os::process_states(motion, *w.settings, &notes);
+    for (const std::string& n : notes) setting_notes.push_back({"settings_filter_skipped", n, 1});
   }
+  if (!contacts.empty()) o.contacts = split_commas(contacts);
   if (!frames.empty()) parse_frames(frames, o);
   o.target_side = !casting_only;
   o.thickness_rule = raycontact::thickness_rule_named(thickness_rule, "--thickness-rule");
+  const os::JamLabels labels = os::jam_labels_named(w.jam_labels, "--jam-labels");
+  o.ligaments = w.ligaments;
+  o.muscles = w.muscles;
+  if (labels == os::JamLabels::v2020) o.target_side = false;  // 2020 reports the casting side only
   std::filesystem::create_directories(out);
   if (vtp) std::filesystem::create_directories(out + "/vtp");
   auto last_print = std::chrono::steady_clock::now();
@@ -95,15 +143,22 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   };
   const os::JointMechanics jm =
       vtp ? os::joint_mechanics(model, motion, o, maps) : os::joint_mechanics(model, motion, o);
-  os::write_table(out + "/joint_mechanics.sto", jm, false);
-  os::write_table(out + "/joint_mechanics.csv", jm, true);
-  if (vtp) raycontact::write_pvd(out + "/joint_mechanics.pvd", pvd);
+  const std::string base = w.basename.empty() ? "joint_mechanics" : w.basename;
+  const std::string table =
+      out + "/" + (w.settings && w.settings->force_reporter ? base + "_ForceReporter_forces" : base);
+  os::write_table(table + ".sto", jm, false, labels);
+  os::write_table(table + ".csv", jm, true, labels);
+  if (vtp) raycontact::write_pvd(out + "/" + base + ".pvd", pvd);
+#ifdef RAYCONTACT_HAVE_HDF5
+  if (w.h5) os::write_jam_h5(out + "/" + base + ".h5", jm, {w.h5_model_group});
+#endif
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet) {
     std::printf("%s: %zu frame%s of %s, %zu contact%s%s\n", model_path.c_str(), jm.time.size(),
                 jm.time.size() == 1 ? "" : "s", motion_path.c_str(), jm.contacts.size(),
                 jm.contacts.size() == 1 ? "" : "s",
                 jm.target_side ? " (casting and target sides)" : " (casting side)");
+    std::printf("  column names: JAM %s\n", os::jam_labels_name(labels));
     std::printf("  variable thickness: %s\n",
                 o.thickness_rule == raycontact::ThicknessRule::jam
                     ? "JAM's rule (a miss or a back mesh deeper than max_thickness: min_thickness)"
@@ -125,10 +180,16 @@ inline int run(const std::string& model_path, const std::string& motion_path,
           pmax * 1e-6);
     }
     for (const std::string& u : model.unsupported) std::printf("  not read: %s\n", u.c_str());
-    std::printf("wrote %s/joint_mechanics.sto and .csv%s; %.3f s for the frames, %.3f s in all\n",
-                out.c_str(), vtp ? ", vtp/ and joint_mechanics.pvd" : "", jm.seconds, total);
+    if (!jm.ligaments.empty() || !jm.muscles.empty())
+      std::printf("  %zu ligaments, %zu muscles (their columns follow the contacts')\n", jm.ligaments.size(),
+                  jm.muscles.size());
+    std::printf("wrote %s.sto and .csv%s%s; %.3f s for the frames, %.3f s in all\n",
+                table.c_str(), vtp ? (", vtp/ and " + base + ".pvd").c_str() : "",
+                w.h5 ? (", " + base + ".h5").c_str() : "", jm.seconds, total);
   }
-  return raycontact::cli::report_warnings(jm.warnings, strict);
+  std::vector<raycontact::Warning> all = setting_notes;
+  all.insert(all.end(), jm.warnings.begin(), jm.warnings.end());
+  return raycontact::cli::report_warnings(all, strict);
 }
 
 }  // namespace cli_jm

@@ -645,13 +645,30 @@ int cmd_joint_mechanics(Args& a) {
   const auto out = a.value("--out");
   const std::string contacts = a.value("--contacts").value_or("");
   const std::string frames = a.value("--frames").value_or("");
-  const bool vtp = a.flag("--vtp"), casting_only = a.flag("--casting-only"),
+  const bool vtp = a.flag("--vtp") && !a.flag("--no-vtp"), casting_only = a.flag("--casting-only"),
              quiet = a.flag("--quiet");
-  const auto model = a.positional();
-  const auto motion = a.positional();
-  if (!model || !motion) throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot");
-  if (!out) throw UsageError("joint-mechanics needs --out DIR");
-  return cli_jm::run(*model, *motion, *out, contacts, frames, vtp, casting_only, quiet,
+  auto model = a.positional();
+  auto motion = a.positional();
+  cli_jm::Outputs w;
+  if (const auto settings = a.value("--settings")) {  // JAM's file; the command line overrides it
+    const raycontact::opensim::JointMechanicsSettings js =
+        raycontact::opensim::read_joint_mechanics_settings(*settings);
+    w.settings = js;
+    if (!model) model = js.model_file;
+    if (!motion) motion = js.states_file;
+    if (!out) w.out = js.results_directory;
+    if (a.flag("--no-vtp")) w.settings->write_vtp_files = false;
+    w.basename = js.results_file_basename;
+  }
+  if (!model || !motion)
+    throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot (or --settings FILE)");
+  if (out) w.out = *out;
+  if (w.out.empty()) throw UsageError("joint-mechanics needs --out DIR (or a settings file's results_directory)");
+  w.vtp = vtp, w.h5 = a.flag("--h5"), w.ligaments = a.flag("--ligaments"),
+  w.muscles = a.flag("--muscles");
+  w.jam_labels = a.value("--jam-labels").value_or("2021");
+  w.h5_model_group = a.value("--h5-model-group").value_or("");
+  return cli_jm::run(*model, *motion, w.out, contacts, frames, w, casting_only, quiet,
                      a.flag("--strict"), a.value("--thickness-rule").value_or("jam"));
 }
 #endif
@@ -724,11 +741,15 @@ int main(int argc, char** argv) {
   demo->add_flag("--quick", "a coarser mesh (CI)");
   CLI::App* jm = app.add_subcommand("joint-mechanics",
       "every Smith2018ArticularContactForce of an OpenSim model along a motion, OpenSim JAM's "
-      "statistics and column names: DIR/joint_mechanics.sto and .csv");
-  jm->add_option("MODEL", "the OpenSim model (.osim)")->required();
-  jm->add_option("MOTION", "the motion (.sto or .mot: coordinates by name or state path)")->required();
-  jm->add_option("--out", "output folder")->required()->type_name("DIR");
-  jm->add_option("--contacts", "only these contact forces (default all)")->type_name("A,B");
+      "statistics and column names: DIR/joint_mechanics.sto and .csv (and .h5)");
+  jm->add_option("MODEL", "the OpenSim model (.osim; default the settings file's model_file)");
+  jm->add_option("MOTION", "the motion (.sto or .mot: coordinates by name or state path; default the settings file's states_file)");
+  jm->add_option("--settings", "OpenSim JAM's JointMechanicsTool settings file: its model, states, "
+                 "time range, resampling, filter, contacts, ligaments, muscles, .h5 and VTP "
+                 "switches; the command line overrides it")
+      ->type_name("FILE.xml");
+  jm->add_option("--out", "output folder (default the settings file's results_directory)")->type_name("DIR");
+  jm->add_option("--contacts", "only these contact forces (default all; none: ligaments or muscles only)")->type_name("A,B");
   jm->add_option("--frames", "motion rows, LAST inclusive (default all)")->type_name("FIRST:LAST[:STEP]");
   jm->add_flag("--casting-only", "skip the target meshes' side (half the work)");
   jm->add_flag("--vtp", "per-frame pressure maps DIR/vtp/*.vtp and DIR/joint_mechanics.pvd");
@@ -737,6 +758,18 @@ int main(int argc, char** argv) {
                  "variable thickness from the back mesh: jam (OpenSim JAM's rule, default) or "
                  "clamp (raycontact's: a miss takes the uniform thickness, bounds clamp)")
       ->type_name("RULE");
+  jm->add_flag("--ligaments", "every Blankevoort1991Ligament's length, strain, strain rate and "
+               "forces (JAM's ForceReporter columns, after the contacts')");
+  jm->add_flag("--muscles", "every muscle's path length (and activation from a states file)");
+  jm->add_flag("--h5", "DIR/joint_mechanics.h5 in JointMechanicsTool's layout (needs HDF5)");
+  jm->add_flag("--no-vtp", "no VTP files, whatever the settings file's write_vtp_files says");
+  jm->add_option("--h5-model-group", "the .h5's model group (default the model's name, as JAM)")
+      ->type_name("NAME");
+  jm->add_option("--jam-labels",
+                 "the release of JAM's column names: 2021 (FORCE.MESH.*, moments c x F, default) "
+                 "or 2020 (FORCE.casting.*, casting side only, moments F x c: what JAM's 2020 "
+                 "example scripts read)")
+      ->type_name("YEAR");
   jm->add_flag("--strict", "any warning (unmatched columns, no inDegrees line, depth beyond thickness, ...) is an error: exit status 3");
   if (argc < 2) {
     std::fputs(app.help().c_str(), stdout);

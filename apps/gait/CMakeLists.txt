@@ -146,6 +146,12 @@ if(RAYCONTACT_BUILD_TESTS)
                ${PROJECT_SOURCE_DIR}/apps/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
                ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)
       set_tests_properties(cli_joint_mechanics PROPERTIES DEPENDS gait_real)
+      # JAM's walking plot script (generate_walking_results_plots.m) finds its columns in our
+      # COMAK outputs and in joint-mechanics --jam-labels 2020 (issue 27).
+      add_test(NAME jam_plot_lookups COMMAND ${Python3_EXECUTABLE}
+               ${PROJECT_SOURCE_DIR}/apps/cli/check_jam_plot_lookups.py $<TARGET_FILE:raycontact_cli>
+               ${RAYCONTACT_KNEE_DIR} ${gait_comak_dir} ${CMAKE_CURRENT_BINARY_DIR}/jam_plot_lookups)
+      set_tests_properties(jam_plot_lookups PROPERTIES DEPENDS gait_comak_walking)
     endif()
   endif()
 endif()

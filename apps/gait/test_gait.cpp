@@ -40,9 +40,12 @@ TEST_CASE(
           doctest::Approx((blankevoort_force(b, s + h) - blankevoort_force(b, s - h)) / (2 * h))
               .epsilon(1e-5));
   }
-  // Damping acts only while stretched and lengthening.
+  // Damping c de/dt (JAM: not times k) acts only while stretched and lengthening, phased in
+  // by Simbody's smooth step over 0 < e < 0.01 (half at e = 0.005).
   CHECK(blankevoort_force(b, 0.05, 0.5) ==
-        doctest::Approx(blankevoort_force(b, 0.05) + 0.003 * 2000 * 0.5));
+        doctest::Approx(blankevoort_force(b, 0.05) + 0.003 * 0.5));
+  CHECK(blankevoort_damping_force(b, 0.005, 0.5) == doctest::Approx(0.5 * 0.003 * 0.5));
+  CHECK(blankevoort_damping_force(b, 0.0099, 0.5) < 0.003 * 0.5);
   CHECK(blankevoort_force(b, 0.05, -0.5) == doctest::Approx(blankevoort_force(b, 0.05)));
   CHECK(blankevoort_force(b, -0.05, 0.5) == 0);
 }

@@ -28,11 +28,13 @@ void bind_opensim(py::module_& m) {
           py::gil_scoped_release release;
           jm = raycontact::opensim::joint_mechanics(model, motion, o);
         }
-        const std::vector<std::string> labels = raycontact::opensim::column_labels(jm);
+        const std::vector<std::string> labels = raycontact::opensim::column_labels(
+            jm, raycontact::opensim::JamLabels::v2021, false);  // no -1 placeholder columns
         py::array_t<double> table({py::ssize_t(jm.time.size()), py::ssize_t(labels.size())});
         auto t = table.mutable_unchecked<2>();
         for (std::size_t k = 0; k < jm.time.size(); ++k) {
-          const std::vector<double> row = raycontact::opensim::table_row(jm, k);
+          const std::vector<double> row = raycontact::opensim::table_row(
+              jm, k, raycontact::opensim::JamLabels::v2021, false);
           for (std::size_t c = 0; c < row.size(); ++c) t(py::ssize_t(k), py::ssize_t(c)) = row[c];
         }
         py::dict out;

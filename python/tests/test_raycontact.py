@@ -499,3 +499,40 @@ def test_comak_refuses_bad_input_by_name(tmp_path):
                    .replace("<external_loads_file>../", f"<external_loads_file>{KNEE}/"))
     with pytest.raises(rc.Error, match="contact_energy_weight"):
         rc.comak(str(bad))
+
+
+def test_read_jam_h5_reads_jams_file_and_refuses_bad_files(tmp_path):
+    h5py = pytest.importorskip("h5py")
+    jam_file = os.path.join(KNEE, "..", "jam-resources", "smith2019_walking.h5")
+    jam = rc.read_jam_h5(jam_file)
+    assert jam["model"] == "smith2019" and jam["time"].shape == (101,)
+    tf = jam["forceset"]["Smith2018ArticularContactForce"]["tf_contact"]["tibia_cartilage"]
+    assert tf["total_contact_force"].shape == (101, 3)
+    assert len(tf["region"]) == 6 and tf["region"][4]["regional_contact_force"].shape == (101, 3)
+    assert tf["region"][4]["regional_contact_area"].shape == (101,)
+    with h5py.File(jam_file, "r") as f:  # region r of a scalar is column r
+        area = f["smith2019/forceset/Smith2018ArticularContactForce/tf_contact/tibia_cartilage/regional_contact_area"][()]
+    assert np.array_equal(tf["region"][2]["regional_contact_area"], area[:, 2])
+    assert "region" not in jam["forceset"]["Smith2018ArticularContactForce"]["tf_contact"]["femur_cartilage"]
+    assert jam["coordinateset"]["knee_flex_r"]["value"].max() > 40  # degrees
+    assert jam["comak"]["iterations"].shape == (122,)
+    with pytest.raises(rc.Error, match="no such file"):
+        rc.read_jam_h5(tmp_path / "missing.h5")
+    (tmp_path / "text.h5").write_text("not hdf5")
+    with pytest.raises(rc.Error, match="not an HDF5 file"):
+        rc.read_jam_h5(tmp_path / "text.h5")
+    with h5py.File(tmp_path / "notime.h5", "w") as f:
+        f["model/coordinateset/a/value"] = np.zeros(3)
+    with pytest.raises(rc.Error, match="no /time"):
+        rc.read_jam_h5(tmp_path / "notime.h5")
+    with h5py.File(tmp_path / "two.h5", "w") as f:
+        f["time"] = np.zeros(3)
+        f["a/coordinateset/q/value"] = np.zeros(3)
+        f["b/coordinateset/q/value"] = np.zeros(3)
+    with pytest.raises(rc.Error, match="expected one model group"):
+        rc.read_jam_h5(tmp_path / "two.h5")
+    with h5py.File(tmp_path / "regions.h5", "w") as f:
+        f["time"] = np.zeros(3)
+        f["m/forceset/Smith2018ArticularContactForce/c/mesh/regional_contact_area"] = np.zeros((3, 4))
+    with pytest.raises(rc.Error, match=r"expected \(N, 6\)"):
+        rc.read_jam_h5(tmp_path / "regions.h5")

@@ -16,6 +16,7 @@
 #include <raycontact/core/warning.hpp>
 #include <raycontact/wrapping/wrap.hpp>
 
+#include <raycontact/knee/blankevoort.hpp>
 #include <raycontact/knee/knee_joint.hpp>
 
 namespace raycontact::knee {
@@ -32,33 +33,6 @@ enum Body : int { femur = 0, tibia = 1, patella = 2 };
 /// the parent frame. q: flexion, adduction, rotation (rad), tx, ty, tz (m).
 inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
   return knee_joint_pose(q[0], q[1], q[2], offset + q.tail<3>());
-}
-
-/// Blankevoort & Huiskes (1991) ligament law, as OpenSim JAM's Blankevoort1991Ligament: zero in
-/// compression; toe region f = k e^2 / (2 e_t) up to the transition strain e_t; linear
-/// f = k (e - e_t / 2) beyond (continuous value and slope at e_t); plus damping c k de/dt while
-/// stretched and lengthening in the toe or linear region (c = 0.003 s in the Lenhart model; the
-/// quasi-static solve passes de/dt = 0). k in N (force per unit strain).
-struct Blankevoort {
-  double stiffness = 0;     // k, N
-  double slack_length = 0;  // m
-  double transition_strain = 0.06;
-  double damping = 0.003;  // s
-};
-
-inline double blankevoort_force(const Blankevoort& b, double strain, double strain_rate = 0) {
-  if (!(strain > 0)) return 0;
-  const double e_t = b.transition_strain;
-  const double elastic =
-      strain < e_t ? b.stiffness * strain * strain / (2 * e_t) : b.stiffness * (strain - 0.5 * e_t);
-  const double damp = strain_rate > 0 ? b.damping * b.stiffness * strain_rate : 0;
-  return elastic + damp;
-}
-
-/// df/de of the elastic part.
-inline double blankevoort_slope(const Blankevoort& b, double strain) {
-  if (!(strain > 0)) return 0;
-  return strain < b.transition_strain ? b.stiffness * strain / b.transition_strain : b.stiffness;
 }
 
 /// The paper's contact settings (the synthetic knee's, and the real knee's with --paper-contact): the log law with E = 5 MPa, nu = 0.45 for both layers

@@ -5,6 +5,7 @@
 /// carried along the motion), and per contact and mesh the statistics
 /// Smith2018ArticularContactForce reports (computeContactStats), total and in its six regions,
 /// under its ForceReporter column names.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -20,7 +21,9 @@
 #include <raycontact/contact/evaluate.hpp>
 #include <raycontact/core/warning.hpp>
 #include "contact.hpp"
+#include <raycontact/knee/blankevoort.hpp>
 #include "kinematics.hpp"
+#include "paths.hpp"
 #include "table.hpp"
 
 namespace raycontact::opensim {
@@ -181,9 +184,12 @@ inline Pose<double> mesh_in_ground(const Model& m, const std::vector<Pose<double
 inline constexpr double kRangeTolerance = 1e-6;
 
 struct JointMechanicsOptions {
-  std::vector<std::string> contacts;  // contact forces to evaluate; empty: all of the model's
+  std::vector<std::string> contacts;  // contact forces to evaluate; empty: all; {"none"}: none
   std::size_t first = 0, last = std::numeric_limits<std::size_t>::max(), step = 1;  // rows
   bool target_side = true;  // also the target mesh's statistics (swapped pair, JAM's flip_meshes)
+  bool ligaments = false;  // every Blankevoort1991Ligament's outputs (JointMechanicsTool's <ligaments>)
+  bool muscles = false;    // every muscle's path length (and activation when the motion has it)
+  std::vector<std::string> ligament_names, muscle_names;  // only these (empty: all)
   /// Variable thickness from the back mesh: JAM's rule by default (contact/thickness.hpp).
   ThicknessRule thickness_rule = ThicknessRule::jam;
   /// Called after every frame with (frames done, frames in all).
@@ -208,10 +214,36 @@ struct ContactSeries {
   std::vector<std::array<JamStats, 6>> casting_regional, target_regional;
 };
 
+/// A Blankevoort1991Ligament along the motion, JAM's outputs of that name (SI units). The strain
+/// rate is the strain's finite difference over the frames' times (central inside, one-sided at the
+/// ends; JAM differentiates with the states' speeds): only the damping force, c de/dt with c =
+/// 0.003 N s in JAM's models (under 0.01 N on JAM's walking), depends on it.
+struct LigamentSeries {
+  std::string name;
+  std::vector<double> length, lengthening_speed, strain, strain_rate, spring_force, damping_force,
+      total_force;
+};
+
+/// A muscle along the motion: its path's length (m; OpenSim's output "length", the path points
+/// and wraps of the model; conditional and moving path points are not read, model.unsupported
+/// lists them) and, where the motion has the state /forceset/NAME/activation, its activation.
+struct MuscleSeries {
+  std::string name;
+  std::vector<double> length, activation;
+};
+
 struct JointMechanics {
+  std::string model_name;  // the .osim's Model name
   std::vector<double> time;
   std::vector<std::size_t> row;  // the motion's row of each frame
   std::vector<ContactSeries> contacts;
+  /// The model's coordinates (names, rotational or not) and their values per frame (rad or m),
+  /// as the motion posed the model (defaults where it has no column).
+  std::vector<std::string> coordinate_names;
+  std::vector<char> coordinate_rotational;
+  std::vector<std::vector<double>> coordinates;
+  std::vector<LigamentSeries> ligaments;  // with JointMechanicsOptions::ligaments
+  std::vector<MuscleSeries> muscles;      // with JointMechanicsOptions::muscles
   bool target_side = true;
   /// Counted warnings (codes: coordinates_defaulted, columns_unmatched, in_degrees_missing,
   /// coupled_not_converted,
@@ -230,10 +262,15 @@ struct JointMechanics {
 inline JointMechanics joint_mechanics(
     const Model& m, const Table& motion, const JointMechanicsOptions& opt = {},
     const std::function<void(std::size_t frame, const ContactFrame&)>& on_frame = {}) {
-  if (m.contact_forces.empty())
+  const bool no_contacts = opt.contacts.size() == 1 && opt.contacts[0] == "none";
+  if (m.contact_forces.empty() && !no_contacts)
     throw Error(m.path + ": the model has no Smith2018ArticularContactForce");
+  if (no_contacts && !opt.ligaments && !opt.muscles)
+    throw Error("joint mechanics: contacts 'none' and neither ligaments nor muscles: nothing to "
+                "report");
   if (opt.step == 0) throw Error("joint mechanics: the frame step must be at least 1");
   JointMechanics out;
+  out.model_name = m.name;
   out.target_side = opt.target_side;
   const MotionColumns mc = match_motion(m, motion);
   auto listed = [](const std::vector<std::string>& v) {
@@ -282,8 +319,8 @@ inline JointMechanics joint_mechanics(
                   : std::string()),
          1});
   }
-  std::vector<std::string> names = opt.contacts;
-  if (names.empty())
+  std::vector<std::string> names = no_contacts ? std::vector<std::string>{} : opt.contacts;
+  if (names.empty() && !no_contacts)
     for (const ContactForce& c : m.contact_forces) names.push_back(c.name);
   struct Work {
     ContactPair<double> pair, swapped;
@@ -334,11 +371,43 @@ inline JointMechanics joint_mechanics(
       ++x->frames, x->worst = std::max(x->worst, w.count), x->last_row = row;
     }
   };
+  for (const Coordinate& c : m.coordinates)
+    out.coordinate_names.push_back(c.name), out.coordinate_rotational.push_back(c.rotational());
+  // The ligaments and muscles asked for, as indices into the model's.
+  auto pick = [&](const auto& all, const std::vector<std::string>& only, const char* kind) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (only.empty() || std::find(only.begin(), only.end(), all[i].name) != only.end())
+        idx.push_back(i);
+    for (const std::string& n : only) {
+      bool found = false;
+      for (const auto& x : all) found |= x.name == n;
+      if (!found) {
+        std::vector<std::string> theirs;
+        for (const auto& x : all) theirs.push_back(x.name);
+        throw Error(m.path + ": no " + kind + " named '" + n + "' (the model's: " + listed(theirs) + ")");
+      }
+    }
+    return idx;
+  };
+  const std::vector<std::size_t> ligament_index =
+      opt.ligaments ? pick(m.ligaments, opt.ligament_names, "Blankevoort1991Ligament")
+                    : std::vector<std::size_t>{};
+  const std::vector<std::size_t> muscle_index =
+      opt.muscles ? pick(m.muscles, opt.muscle_names, "muscle") : std::vector<std::size_t>{};
+  for (std::size_t i : ligament_index)
+    out.ligaments.push_back({m.ligaments[i].name, {}, {}, {}, {}, {}, {}, {}});
+  std::vector<std::size_t> activation_column;
+  for (std::size_t i : muscle_index) {
+    out.muscles.push_back({m.muscles[i].name, {}, {}});
+    activation_column.push_back(motion.find("/forceset/" + m.muscles[i].name + "/activation"));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < out.row.size(); ++k) {
     const std::size_t r = out.row[k];
     out.time.push_back(motion.rows[r][0]);
     const std::vector<double> q = coordinates_at(m, motion, mc, r);
+    out.coordinates.push_back(q);
     for (std::size_t c = 0; c < q.size(); ++c) {
       const Coordinate& co = m.coordinates[c];
       const double e = std::max(co.min - q[c], q[c] - co.max);
@@ -346,6 +415,17 @@ inline JointMechanics joint_mechanics(
         ++outside[c], excess[c] = std::max(excess[c], e);
     }
     const std::vector<Pose<double>> x = body_poses(m, q);
+    for (std::size_t i = 0; i < out.ligaments.size(); ++i) {
+      const Ligament& l = m.ligaments[ligament_index[i]];
+      const double length = path_length(m, x, l.path);
+      out.ligaments[i].length.push_back(length);
+      out.ligaments[i].strain.push_back(length / l.slack_length - 1);
+    }
+    for (std::size_t i = 0; i < out.muscles.size(); ++i) {
+      out.muscles[i].length.push_back(path_length(m, x, m.muscles[muscle_index[i]].path));
+      if (activation_column[i] != Table::npos)
+        out.muscles[i].activation.push_back(motion.rows[r][activation_column[i]]);
+    }
     for (std::size_t i = 0; i < work.size(); ++i) {
       Work& w = work[i];
       ContactSeries& s = out.contacts[i];
@@ -377,6 +457,22 @@ inline JointMechanics joint_mechanics(
       if (on_frame) on_frame(k, cf);
     }
     if (opt.progress) opt.progress(k + 1, out.row.size());
+  }
+  for (std::size_t i = 0; i < out.ligaments.size(); ++i) {  // rates, then JAM's forces
+    LigamentSeries& ls = out.ligaments[i];
+    const Ligament& l = m.ligaments[ligament_index[i]];
+    const knee::Blankevoort law{l.linear_stiffness, l.slack_length, l.transition_strain, l.damping};
+    const std::size_t n = ls.strain.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t a = k > 0 ? k - 1 : 0, b = k + 1 < n ? k + 1 : n - 1;
+      const double dt = out.time[b] - out.time[a];
+      ls.strain_rate.push_back(b > a && dt > 0 ? (ls.strain[b] - ls.strain[a]) / dt : 0.0);
+      ls.lengthening_speed.push_back(ls.strain_rate.back() * l.slack_length);
+      ls.spring_force.push_back(knee::blankevoort_spring_force(law, ls.strain[k]));
+      ls.damping_force.push_back(
+          knee::blankevoort_damping_force(law, ls.strain[k], ls.strain_rate[k]));
+      ls.total_force.push_back(knee::blankevoort_force(law, ls.strain[k], ls.strain_rate[k]));
+    }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   auto g = [](double v) { return short_number(v, 4); };
@@ -447,56 +543,149 @@ inline void jam_values(const JamStats& tot, const std::array<JamStats, 6>& reg,
 }
 }  // namespace detail
 
-/// Column names of the result table: "time", then per contact the ForceReporter's labels of
-/// Smith2018ArticularContactForce (FORCE.CASTING_MESH.total.*, .regional.*_0.._5, then the same
-/// for the target mesh when computed), then the area-weighted mean pressures that JAM does not
-/// report (FORCE.MESH.total.mean_pressure_area_weighted).
-inline std::vector<std::string> column_labels(const JointMechanics& jm) {
+/// Which release of OpenSim JAM's ForceReporter columns a result table follows.
+/// - v2021 (the default; JAM 2021 and later): FORCE.MESH.total.* and .regional.*_0.._5 for the
+///   casting mesh, then the target mesh (its columns -1 when the target side was not computed,
+///   as JAM writes them without flip_meshes, so positions never move), moments c x F; then our
+///   area-weighted mean pressures, which JAM does not report.
+/// - v2020 (JAM's 2020 release, what its example results and plotting scripts read):
+///   FORCE.casting.total.* (17 columns) and FORCE.casting.regional.contact_force_0.._5 (18), the
+///   casting side only, moments F x c (the opposite sign).
+enum class JamLabels { v2020, v2021 };
+
+/// "2020" or "2021"; throws Error naming `what` otherwise.
+inline JamLabels jam_labels_named(const std::string& s, const std::string& what = "jam labels") {
+  if (s == "2020") return JamLabels::v2020;
+  if (s == "2021") return JamLabels::v2021;
+  throw Error(what + ": '" + s + "' is not a JAM label version (2020 or 2021)");
+}
+
+inline const char* jam_labels_name(JamLabels v) { return v == JamLabels::v2020 ? "2020" : "2021"; }
+
+namespace detail {
+inline void jam_labels_2020(const std::string& force, std::vector<std::string>& out) {
+  const std::string t = force + ".casting.total.";
+  for (const char* s : {"contact_area", "mean_proximity", "max_proximity"}) out.push_back(t + s);
+  for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + "center_of_proximity" + a);
+  for (const char* s : {"mean_pressure", "max_pressure"}) out.push_back(t + s);
+  for (const char* s : {"center_of_pressure", "contact_force", "contact_moment"})
+    for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + s + a);
+  for (int i = 0; i < 6; ++i)
+    for (const char* a : {"_x", "_y", "_z"})
+      out.push_back(force + ".casting.regional.contact_force_" + std::to_string(i) + a);
+}
+inline void jam_values_2020(const JamStats& tot, const std::array<JamStats, 6>& reg,
+                            std::vector<double>& out) {
+  auto v3 = [&](const Eigen::Vector3d& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
+  out.insert(out.end(), {tot.contact_area, tot.mean_proximity, tot.max_proximity});
+  v3(tot.center_of_proximity);
+  out.insert(out.end(), {tot.mean_pressure, tot.max_pressure});
+  v3(tot.center_of_pressure);
+  v3(tot.contact_force);
+  v3(-tot.contact_moment);  // JAM 2020: cross(force, center)
+  for (int i = 0; i < 6; ++i) v3(reg[std::size_t(i)].contact_force);
+}
+/// Ligaments' and muscles' columns: JAM's ForceReporter labels of Blankevoort1991Ligament
+/// (NAME.force_spring, .force_damping, .force_total, .length, .lengthening_speed, .strain,
+/// .strain_rate), then per muscle NAME.length and, from a states file, NAME.activation.
+inline void line_labels(const JointMechanics& jm, std::vector<std::string>& out) {
+  for (const LigamentSeries& l : jm.ligaments)
+    for (const char* s : {".force_spring", ".force_damping", ".force_total", ".length",
+                          ".lengthening_speed", ".strain", ".strain_rate"})
+      out.push_back(l.name + s);
+  for (const MuscleSeries& mu : jm.muscles) {
+    out.push_back(mu.name + ".length");
+    if (!mu.activation.empty()) out.push_back(mu.name + ".activation");
+  }
+}
+inline void line_values(const JointMechanics& jm, std::size_t k, std::vector<double>& out) {
+  for (const LigamentSeries& l : jm.ligaments)
+    out.insert(out.end(), {l.spring_force[k], l.damping_force[k], l.total_force[k], l.length[k],
+                           l.lengthening_speed[k], l.strain[k], l.strain_rate[k]});
+  for (const MuscleSeries& mu : jm.muscles) {
+    out.push_back(mu.length[k]);
+    if (!mu.activation.empty()) out.push_back(mu.activation[k]);
+  }
+}
+}  // namespace detail
+
+/// Column names of the result table, in the release `v`'s order (see JamLabels): "time", then per
+/// contact Smith2018ArticularContactForce's ForceReporter labels, then the ligaments' and muscles'
+/// (detail::line_labels; with JointMechanicsOptions::ligaments / muscles), then (2021) our
+/// area-weighted mean pressures.
+/// `placeholders` false leaves the target side's -1 columns out when it was not computed (the
+/// Python dict; files keep them).
+inline std::vector<std::string> column_labels(const JointMechanics& jm,
+                                              JamLabels v = JamLabels::v2021,
+                                              bool placeholders = true) {
   std::vector<std::string> out{"time"};
+  if (v == JamLabels::v2020) {
+    for (const ContactSeries& s : jm.contacts) detail::jam_labels_2020(s.definition.force, out);
+    detail::line_labels(jm, out);
+    return out;
+  }
   for (const ContactSeries& s : jm.contacts) {
     detail::jam_labels(s.definition.force + "." + s.definition.casting_mesh, out);
-    if (jm.target_side)
+    if (jm.target_side || placeholders)
       detail::jam_labels(s.definition.force + "." + s.definition.target_mesh, out);
   }
+  detail::line_labels(jm, out);
   for (const ContactSeries& s : jm.contacts) {
     out.push_back(s.definition.force + "." + s.definition.casting_mesh +
                   ".total.mean_pressure_area_weighted");
-    if (jm.target_side)
+    if (jm.target_side || placeholders)
       out.push_back(s.definition.force + "." + s.definition.target_mesh +
                     ".total.mean_pressure_area_weighted");
   }
   return out;
 }
 
-/// Row `k` of the result table, in the order of column_labels.
-inline std::vector<double> table_row(const JointMechanics& jm, std::size_t k) {
+/// Row `k` of the result table, in the order of column_labels(jm, v, placeholders).
+inline std::vector<double> table_row(const JointMechanics& jm, std::size_t k,
+                                     JamLabels v = JamLabels::v2021, bool placeholders = true) {
   std::vector<double> out{jm.time[k]};
-  for (const ContactSeries& s : jm.contacts) {
-    detail::jam_values(s.casting[k], s.casting_regional[k], out);
-    if (jm.target_side) detail::jam_values(s.target[k], s.target_regional[k], out);
+  if (v == JamLabels::v2020) {
+    for (const ContactSeries& s : jm.contacts)
+      detail::jam_values_2020(s.casting[k], s.casting_regional[k], out);
+    detail::line_values(jm, k, out);
+    return out;
   }
   for (const ContactSeries& s : jm.contacts) {
+    detail::jam_values(s.casting[k], s.casting_regional[k], out);
+    if (jm.target_side) {
+      detail::jam_values(s.target[k], s.target_regional[k], out);
+    } else if (placeholders) {  // JAM's -1s where the target side is not computed
+      const std::size_t n = out.size();
+      detail::jam_values(s.casting[k], s.casting_regional[k], out);
+      std::fill(out.begin() + long(n), out.end(), -1.0);
+    }
+  }
+  detail::line_values(jm, k, out);
+  for (const ContactSeries& s : jm.contacts) {
     out.push_back(s.casting[k].mean_pressure_area_weighted);
-    if (jm.target_side) out.push_back(s.target[k].mean_pressure_area_weighted);
+    if (jm.target_side || placeholders)
+      out.push_back(jm.target_side ? s.target[k].mean_pressure_area_weighted : -1.0);
   }
   return out;
 }
 
-/// Writes the result as an OpenSim storage file (.sto, tab-separated, SI units, inDegrees=no) and,
-/// with `csv`, as comma-separated values with the same header.
-inline void write_table(const std::string& path, const JointMechanics& jm, bool csv) {
+/// Writes the result as an OpenSim storage file (.sto, tab-separated, SI units, inDegrees=no,
+/// the header naming the label release: jam_labels=2020|2021) and, with `csv`, as comma-separated
+/// values with the same column names.
+inline void write_table(const std::string& path, const JointMechanics& jm, bool csv,
+                        JamLabels v = JamLabels::v2021) {
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
-  const std::vector<std::string> labels = column_labels(jm);
+  const std::vector<std::string> labels = column_labels(jm, v);
   const char sep = csv ? ',' : '\t';
   if (!csv)
     out << "joint_mechanics\nversion=1\nnRows=" << jm.time.size() << "\nnColumns=" << labels.size()
-        << "\ninDegrees=no\nendheader\n";
+        << "\ninDegrees=no\njam_labels=" << jam_labels_name(v) << "\nendheader\n";
   for (std::size_t i = 0; i < labels.size(); ++i)
     out << (i ? std::string(1, sep) : "") << labels[i];
   out << '\n' << std::setprecision(10);
   for (std::size_t k = 0; k < jm.time.size(); ++k) {
-    const std::vector<double> row = table_row(jm, k);
+    const std::vector<double> row = table_row(jm, k, v);
     for (std::size_t i = 0; i < row.size(); ++i) out << (i ? std::string(1, sep) : "") << row[i];
     out << '\n';
   }

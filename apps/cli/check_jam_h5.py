@@ -1,0 +1,257 @@
+#!/usr/bin/env python3
+"""ctest jam_h5_layout: `raycontact joint-mechanics --h5` writes JointMechanicsTool's .h5 layout.
+
+1. JAM's reader, re-expressed: `jam_analysis_read` below follows jam-resources'
+   matlab/analysis/jam_analysis.m (commit 73306a0) step by step (its groups, the first two mesh
+   groups of a contact, six datasets per regional vector group, a regional scalar's column r, the
+   other datasets as they are; MATLAB's h5read transposes, so its (3, N) is h5py's (N, 3)). It must
+   read JAM's own file (data/jam-resources/smith2019_walking.h5) and ours, and every dataset name
+   and shape JAM's file has for a contact mesh, a ligament and a coordinate must be in ours.
+2. Ours against our own .sto: the .h5's contact forces, areas and ligament forces equal the
+   table's columns to its 10 printed digits; coordinates are in degrees (rotational) as JAM's.
+3. raycontact.read_jam_h5 (the Python package, when importable) builds the same structure with
+   the same arrays as the re-expressed reader, on both files.
+4. JAM's ligaments: the smith2019 model posed by the .h5's own coordinates (a .sto written from
+   /smith2019/coordinateset, inDegrees=yes) through `joint-mechanics --contacts none --ligaments
+   --h5`: every Blankevoort1991Ligament's strain and total force against JAM's, 91 ligaments x 101
+   frames; worst differences printed and bounded (see BOUNDS).
+usage: check_jam_h5.py RAYCONTACT KNEE_DIR JAM_RESOURCES_DIR WORK_DIR
+"""
+import csv
+import math
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+exe, knee, jr, work = sys.argv[1:5]
+os.makedirs(work, exist_ok=True)
+failures = []
+# JAM's own strains and forces against ours on the same coordinates (item 4). Straight
+# ligaments: the same points through the same joints, strain to 1e-9; wrapped ones (MCL, pCAP,
+# PT over their cylinders and ellipsoids): our shortest path against OpenSim's wrap solvers, 5e-4
+# strain (0.04 mm on the 72 mm MCLs). Force: the spring part follows the strain (k 500-10,000 N per
+# unit strain): k x the strain bound + 0.02 N, beyond our damping force c de/dt (c = 0.003 N s;
+# our rate is a finite difference, JAM's from the states' speeds).
+BOUNDS = {"strain_straight": 1e-9, "strain_wrapped": 5e-4, "force_N": 0.02}
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def jam_analysis_read(path):
+    """jam_analysis.m's reading loop for one file (the model group: the one beside /time and
+    /comak, which the script's test passes by name)."""
+    f = h5py.File(path, "r")
+    obj = {"time": f["/time"][()], "forceset": {}, "coordinateset": {}, "comak": {}}
+    model = [k for k in f if isinstance(f[k], h5py.Group) and k != "comak"]
+    assert len(model) == 1, f"{path}: model groups {model}"
+    root = "/" + model[0]
+    for grp in sorted(f[root].keys()):  # h5info lists groups by name
+        if grp == "forceset":
+            info = f[root + "/forceset"]
+            for comp in sorted(info.keys()):
+                obj["forceset"].setdefault(comp, {})
+                for force in sorted(info[comp].keys()):
+                    fg = info[comp][force]
+                    if "Smith2018ArticularContactForce" in comp:
+                        meshes = sorted(k for k in fg.keys() if isinstance(fg[k], h5py.Group))
+                        assert len(meshes) >= 2, f"{fg.name}: {len(meshes)} mesh groups"
+                        for mesh in meshes[:2]:
+                            mg = fg[mesh]
+                            d = obj["forceset"][comp].setdefault(force, {}).setdefault(mesh, {})
+                            regions = lambda: d.setdefault("region", [dict() for _ in range(6)])
+                            for v in sorted(k for k in mg if isinstance(mg[k], h5py.Group)):
+                                sets = sorted(mg[v].keys())
+                                for r in range(6):  # Datasets(r) for r = 1:6
+                                    regions()[r][v] = mg[v][sets[r]][()]
+                            for param in sorted(k for k in mg if isinstance(mg[k], h5py.Dataset)):
+                                data = mg[param][()]
+                                if "regional" in param:
+                                    for r in range(6):
+                                        regions()[r][param] = data[:, r]
+                                else:
+                                    d[param] = data
+                    else:
+                        obj["forceset"][comp][force] = {p: fg[p][()] for p in sorted(fg.keys())}
+        elif grp == "coordinateset":
+            for coord in sorted(f[root + "/coordinateset"].keys()):
+                g = f[root + "/coordinateset/" + coord]
+                obj["coordinateset"][coord] = {p: g[p][()] for p in sorted(g.keys())}
+    if "comak" in f:
+        obj["comak"] = {p: f["/comak/" + p][()] for p in sorted(f["/comak"].keys())}
+    f.close()
+    return obj
+
+
+def shapes(d, prefix=""):
+    """Every leaf of a read structure as path -> trailing shape (rows dropped)."""
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(shapes(v, prefix + k + "/"))
+        elif isinstance(v, list):
+            for r, x in enumerate(v):
+                out.update(shapes(x, f"{prefix}{k}[{r}]/"))
+        else:
+            out[prefix + k] = np.shape(v)[1:]
+    return out
+
+
+def same(a, b, where=""):
+    if isinstance(a, dict):
+        check(isinstance(b, dict) and sorted(a) == sorted(b), f"{where}: keys {sorted(a)[:5]} vs "
+              f"{sorted(b)[:5] if isinstance(b, dict) else type(b)}")
+        for k in a:
+            if isinstance(b, dict) and k in b:
+                same(a[k], b[k], where + "/" + k)
+    elif isinstance(a, list):
+        check(isinstance(b, list) and len(a) == len(b), f"{where}: list lengths")
+        for r, (x, y) in enumerate(zip(a, b)):
+            same(x, y, f"{where}[{r}]")
+    else:
+        check(np.array_equal(np.asarray(a), np.asarray(b)), f"{where}: arrays differ")
+
+
+def read_sto(path):
+    with open(path) as f:
+        lines = f.read().split("\n")
+    i = next(k for k, line in enumerate(lines) if line.strip().lower() == "endheader")
+    cols = lines[i + 1].split("\t")
+    rows = [[float(x) for x in line.split("\t")] for line in lines[i + 2:] if line.strip()]
+    return {c: np.array([r[k] for r in rows]) for k, c in enumerate(cols)}
+
+
+jam_file = os.path.join(jr, "smith2019_walking.h5")
+jam = jam_analysis_read(jam_file)
+
+# 1-2. Ours on the Lenhart model along COMAK's walking solution.
+out = os.path.join(work, "lenhart")
+subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
+                os.path.join(knee, "comak", "walking_values.sto"), "--out", out, "--quiet",
+                "--h5", "--ligaments", "--muscles"], check=True)
+ours_file = os.path.join(out, "joint_mechanics.h5")
+ours = jam_analysis_read(ours_file)
+js, os_ = shapes(jam), shapes(ours)
+needed = [p for p in js if p.startswith(("forceset/Smith2018ArticularContactForce/tf_contact/",
+                                         "forceset/Smith2018ArticularContactForce/pf_contact/"))]
+needed += [p for p in js if p.startswith("forceset/Blankevoort1991Ligament/MCLs1/")]
+needed += [p for p in js if p.startswith("coordinateset/knee_flex_r/") and p.endswith("value")]
+missing = [p for p in needed if p not in os_]
+check(not missing, f"dataset paths of JAM's file missing from ours: {missing[:6]}")
+wrong = [p for p in needed if p in os_ and os_[p] != js[p]]
+check(not wrong, f"shapes differ from JAM's: {[(p, js[p], os_[p]) for p in wrong[:4]]}")
+print(f"jam_analysis.m's reader: JAM's file {len(js)} datasets, ours {len(os_)}; "
+      f"{len(needed)} of JAM's contact, ligament and coordinate paths checked: "
+      f"{len(needed) - len(missing) - len(wrong)} present with JAM's shapes")
+
+sto = read_sto(os.path.join(out, "joint_mechanics.sto"))
+n = len(ours["time"])
+check(n == len(sto["time"]) and np.allclose(ours["time"], sto["time"], rtol=1e-9, atol=0),
+      "the .h5's time is the table's")
+tf = ours["forceset"]["Smith2018ArticularContactForce"]["tf_contact"]["tibia_cartilage"]
+worst = 0.0
+for a, axis in enumerate("xyz"):
+    col = sto[f"tf_contact.tibia_cartilage.total.contact_force_{axis}"]
+    worst = max(worst, float(np.max(np.abs(tf["total_contact_force"][:, a] - col) /
+                                    np.maximum(np.abs(col), 1e-3))))
+    reg = sto[f"tf_contact.tibia_cartilage.regional.contact_force_4_{axis}"]
+    check(np.allclose(tf["region"][4]["regional_contact_force"][:, a], reg, rtol=1e-9, atol=1e-9),
+          f"regional force 4 {axis} differs from the table")
+check(worst < 1e-9, f"total contact force vs the table: {worst}")
+check(np.allclose(tf["region"][2]["regional_contact_area"],
+                  sto["tf_contact.tibia_cartilage.regional.contact_area_2"], rtol=1e-9, atol=1e-15),
+      "regional area 2 differs from the table")
+lig = ours["forceset"]["Blankevoort1991Ligament"]
+check(len(lig) > 50, f"{len(lig)} ligaments in ours")
+check(np.allclose(lig["MCLs1"]["total_force"], sto["MCLs1.force_total"], rtol=1e-9, atol=1e-9),
+      "MCLs1 force differs from the table")
+peak = float(np.max(np.linalg.norm(tf["total_contact_force"], axis=1)))
+check(peak > 1000, f"the walking cycle loads the knee: peak {peak} N")
+flex = ours["coordinateset"]["knee_flex_r"]["value"]
+check(40 < float(np.max(flex)) < 80, f"knee_flex_r in degrees as JAM's: max {np.max(flex)}")
+print(f"ours against our table: {n} frames, contact force to {worst:.1e} relative, peak "
+      f"{peak:.0f} N, {len(lig)} ligaments, {len(ours['forceset'].get('Muscle', {}))} muscles, "
+      f"knee_flex_r up to {np.max(flex):.1f} deg")
+
+# 3. The package's reader.
+try:
+    import raycontact
+    for path, ref in ((jam_file, jam), (ours_file, ours)):
+        mine = raycontact.read_jam_h5(path)
+        for key in ("forceset", "coordinateset"):
+            same(ref[key], mine[key], os.path.basename(path) + ":" + key)
+        check(np.array_equal(ref["time"], mine["time"]), "time")
+    check(raycontact.read_jam_h5(jam_file)["model"] == "smith2019", "JAM's model group")
+    print("raycontact.read_jam_h5: the same structure and arrays as jam_analysis.m's reader, both files")
+except ImportError:
+    print("raycontact (Python) not importable here: item 3 skipped")
+
+# 4. JAM's ligaments on JAM's coordinates.
+f = h5py.File(jam_file, "r")
+coords = sorted(f["/smith2019/coordinateset"].keys())
+time = f["/time"][()]
+motion = os.path.join(work, "smith2019_coordinates.sto")
+with open(motion, "w") as m:
+    m.write(f"smith2019 coordinates from JAM's walking.h5\nversion=1\nnRows={len(time)}\n"
+            f"nColumns={len(coords) + 1}\ninDegrees=yes\nendheader\n")
+    m.write("\t".join(["time"] + coords) + "\n")
+    for k in range(len(time)):
+        m.write("\t".join(repr(float(x)) for x in
+                          [time[k]] + [f[f"/smith2019/coordinateset/{c}/value"][k] for c in coords]) + "\n")
+jam_lig = {name: {p: f[f"/smith2019/forceset/Blankevoort1991Ligament/{name}/{p}"][()]
+                  for p in ("strain", "total_force")}
+           for name in f["/smith2019/forceset/Blankevoort1991Ligament"].keys()}
+f.close()
+s_out = os.path.join(work, "smith2019")
+subprocess.run([exe, "joint-mechanics", os.path.join(jr, "smith2019.osim"), motion, "--out", s_out,
+                "--quiet", "--contacts", "none", "--ligaments", "--h5"], check=True)
+mine = jam_analysis_read(os.path.join(s_out, "joint_mechanics.h5"))["forceset"]["Blankevoort1991Ligament"]
+check(sorted(mine) == sorted(jam_lig), f"ligament names: {len(mine)} vs JAM's {len(jam_lig)}")
+import xml.etree.ElementTree as ET
+params = {}
+for lig in ET.parse(os.path.join(jr, "smith2019.osim")).getroot().iter("Blankevoort1991Ligament"):
+    params[lig.get("name")] = (float(lig.findtext("linear_stiffness")),
+                               lig.find("GeometryPath/PathWrapSet/objects/PathWrap") is not None)
+# JAM's frame 1 (t = 1.2706 s) is not a pose of its own coordinates: ITB1's strain there is frame
+# 0's to the last digit while the knee moved, and the patellar ligaments (PT, lPFL, mPFL) jump by
+# 0.1-0.2 strain for that one frame and back (a state recorded before the frame's coordinates were
+# applied). It is left out of the comparison, and the evidence is checked.
+stale = 1
+check(jam_lig["ITB1"]["strain"][stale] == jam_lig["ITB1"]["strain"][0] and
+      mine["ITB1"]["strain"][stale] != mine["ITB1"]["strain"][0],
+      "JAM's frame 1 is stale (ITB1's strain equals frame 0's) while ours moved")
+keep = [k for k in range(len(time)) if k != stale]
+rows = []
+for name in sorted(jam_lig):
+    if name not in mine:
+        continue
+    k, wrapped = params[name]
+    de = float(np.max(np.abs(mine[name]["strain"][keep] - jam_lig[name]["strain"][keep])))
+    # the damping part rests on the strain rate, ours by finite differences, JAM's from the
+    # states' speeds (they differ most at the ends: frame 0's one-sided difference): allowed in full
+    excess = (np.abs(mine[name]["total_force"][keep] - jam_lig[name]["total_force"][keep]) -
+              np.abs(mine[name]["damping_force"][keep]))
+    df = float(np.max(excess))
+    rows.append((de, df, name, wrapped, k, float(np.max(jam_lig[name]["total_force"]))))
+rows.sort(reverse=True)
+print(f"smith2019 ligaments on JAM's coordinates ({len(rows)} ligaments x {len(keep)} frames, "
+      f"JAM's stale frame {stale} left out), worst first:")
+print("  ligament      wrapped  |strain - JAM's|  |force - JAM's| - our damping, N  JAM's peak N")
+for de, df, name, wrapped, k, fmax in rows[:8]:
+    print(f"  {name:14s} {'yes' if wrapped else 'no':7s}  {de:.2e}          {df:.2e}           {fmax:8.2f}")
+for wrapped in (False, True):
+    sel = [r for r in rows if r[3] == wrapped]
+    bound = BOUNDS["strain_wrapped" if wrapped else "strain_straight"]
+    we = max(r[0] for r in sel)
+    print(f"{'wrapped' if wrapped else 'straight'} ligaments ({len(sel)}): worst strain difference "
+          f"{we:.2e} (bound {bound:.0e}), worst force difference beyond our damping {max(r[1] for r in sel):.2e} N")
+    for de, df, name, _, k, _ in sel:
+        check(de <= bound, f"{name}: strain differs from JAM's by {de}")
+        check(df <= BOUNDS["force_N"] + k * bound, f"{name}: force differs from JAM's by {df} N")
+if failures:
+    sys.exit(f"{len(failures)} failures")
+print("JointMechanicsTool .h5 layout and JAM's ligaments: ok")

@@ -1,0 +1,186 @@
+#pragma once
+/// Joint mechanics as OpenSim JAM's JointMechanicsTool writes them to HDF5 (the layout of the .h5
+/// files JAM's analysis code reads: jam-resources' matlab/analysis/jam_analysis.m and its test
+/// data test/jam_analysis/data/*/walking.h5, written by JAM for the smith2019 model):
+///
+///   /time                                                     (N)    s
+///   /MODEL/coordinateset/COORD/value                           (N)    deg (rotational) or m
+///   /MODEL/forceset/Smith2018ArticularContactForce/FORCE/MESH/total_contact_area          (N)
+///        .../total_{mean,max}_{pressure,proximity}                                        (N)
+///        .../total_{center_of_pressure,center_of_proximity,contact_force,contact_moment}  (N, 3)
+///        .../regional_{contact_area,mean_*,max_*}                                         (N, 6)
+///        .../regional_{center_of_*,contact_force,contact_moment}/0 .. /5                  (N, 3)
+///   /MODEL/forceset/Blankevoort1991Ligament/LIG/{length,lengthening_speed,strain,strain_rate,
+///                                               spring_force,damping_force,total_force} (N)
+///   /MODEL/forceset/Muscle/MUSCLE/length (N) [, activation (N)]
+///   /comak/{time,converged,iterations,max_udot_error}  (COMAK runs: one row per solved frame)
+///
+/// Doubles, row-major (time first: h5py reads (N, 3); MATLAB's h5read transposes, as JAM's).
+/// MODEL is the model's name (JAM's files: "smith2019"; jam_analysis.m's current code looks for
+/// "model": JamH5Options::model_group names it). Both meshes of a contact carry totals and regions
+/// (JAM's file has the casting mesh's regions only); moments are JAM 2021's c x F. SI units.
+/// Needs HDF5 (Debian libhdf5-dev: target raycontact::opensim_h5, defined when CMake finds it).
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+#include <raycontact/core/error.hpp>
+#include <raycontact/core/constants.hpp>
+
+#include "joint_mechanics.hpp"
+
+namespace raycontact::opensim {
+
+/// A new HDF5 file (an existing one is replaced) of double datasets; groups are made on demand.
+class H5Writer {
+ public:
+  explicit H5Writer(const std::string& path) : path_(path) {
+    H5E_auto2_t handler = nullptr;
+    void* data = nullptr;
+    H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our Error says it, not HDF5's stack print
+    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Eset_auto2(H5E_DEFAULT, handler, data);
+    if (file_ < 0) throw Error(path + ": cannot create the HDF5 file (does its folder exist?)");
+    links_ = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(links_, 1);
+  }
+  H5Writer(const H5Writer&) = delete;
+  H5Writer& operator=(const H5Writer&) = delete;
+  ~H5Writer() {
+    if (links_ >= 0) H5Pclose(links_);
+    if (file_ >= 0) H5Fclose(file_);
+  }
+
+  /// A dataset of rows x cols doubles (cols 0: one dimension), row-major.
+  void write(const std::string& name, const double* data, std::size_t rows, std::size_t cols = 0) {
+    const hsize_t dims[2] = {hsize_t(rows), hsize_t(cols)};
+    const hid_t space = H5Screate_simple(cols ? 2 : 1, dims, nullptr);
+    const hid_t set = H5Dcreate2(file_, name.c_str(), H5T_IEEE_F64LE, space, links_, H5P_DEFAULT,
+                                 H5P_DEFAULT);
+    const herr_t status =
+        set >= 0 && rows > 0 ? H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data)
+                             : herr_t(set >= 0 ? 0 : -1);
+    if (set >= 0) H5Dclose(set);
+    H5Sclose(space);
+    if (status < 0) throw Error(path_ + ": cannot write the dataset " + name);
+  }
+  void write(const std::string& name, const std::vector<double>& v) {
+    write(name, v.data(), v.size());
+  }
+
+  /// Flushes and closes; throws where HDF5 reports a failure (a full disk).
+  void close() {
+    if (links_ >= 0) H5Pclose(links_), links_ = -1;
+    if (file_ >= 0) {
+      const herr_t status = H5Fclose(file_);
+      file_ = -1;
+      if (status < 0) throw Error(path_ + ": closing the HDF5 file failed");
+    }
+  }
+
+ private:
+  std::string path_;
+  hid_t file_ = -1, links_ = -1;
+};
+
+struct JamH5Options {
+  std::string model_group;  // empty: the model's name (JAM's files)
+};
+
+/// COMAK's per-frame convergence, /comak in JAM's files.
+struct ComakConvergence {
+  std::vector<double> time, converged, iterations, max_udot_error;
+};
+
+namespace detail {
+
+inline void write_stats(H5Writer& h5, const std::string& g, const std::vector<JamStats>& total,
+                        const std::vector<std::array<JamStats, 6>>& regional) {
+  const std::size_t n = total.size();
+  using Scalar = double JamStats::*;
+  using Vector = Eigen::Vector3d JamStats::*;
+  const std::pair<const char*, Scalar> scalars[] = {
+      {"contact_area", &JamStats::contact_area},   {"mean_proximity", &JamStats::mean_proximity},
+      {"max_proximity", &JamStats::max_proximity}, {"mean_pressure", &JamStats::mean_pressure},
+      {"max_pressure", &JamStats::max_pressure}};
+  const std::pair<const char*, Vector> vectors[] = {
+      {"center_of_proximity", &JamStats::center_of_proximity},
+      {"center_of_pressure", &JamStats::center_of_pressure},
+      {"contact_force", &JamStats::contact_force},
+      {"contact_moment", &JamStats::contact_moment}};
+  std::vector<double> buf;
+  for (const auto& [name, field] : scalars) {
+    buf.clear();
+    for (const JamStats& s : total) buf.push_back(s.*field);
+    h5.write(g + "/total_" + name, buf);
+    buf.clear();
+    for (const auto& r : regional)
+      for (const JamStats& s : r) buf.push_back(s.*field);
+    h5.write(g + "/regional_" + name, buf.data(), n, 6);
+  }
+  for (const auto& [name, field] : vectors) {
+    buf.clear();
+    for (const JamStats& s : total) buf.insert(buf.end(), {(s.*field).x(), (s.*field).y(), (s.*field).z()});
+    h5.write(g + "/total_" + name, buf.data(), n, 3);
+    for (std::size_t j = 0; j < 6; ++j) {
+      buf.clear();
+      for (const auto& r : regional) {
+        const Eigen::Vector3d& v = r[j].*field;
+        buf.insert(buf.end(), {v.x(), v.y(), v.z()});
+      }
+      h5.write(g + "/regional_" + name + "/" + std::to_string(j), buf.data(), n, 3);
+    }
+  }
+}
+
+}  // namespace detail
+
+/// Writes `jm` in JointMechanicsTool's layout (above); `comak` adds the /comak group. Throws Error
+/// where the file cannot be written.
+inline void write_jam_h5(const std::string& path, const JointMechanics& jm,
+                         const JamH5Options& o = {}, const ComakConvergence* comak = nullptr) {
+  H5Writer h5(path);
+  const std::string model = "/" + (o.model_group.empty() ? jm.model_name : o.model_group);
+  if (model == "/") throw Error(path + ": the model has no name to group its results under");
+  h5.write("/time", jm.time);
+  const std::size_t n = jm.time.size();
+  std::vector<double> buf(n);
+  for (std::size_t c = 0; c < jm.coordinate_names.size(); ++c) {
+    const double scale = jm.coordinate_rotational[c] ? 180 / pi<double> : 1.0;
+    for (std::size_t k = 0; k < n; ++k) buf[k] = jm.coordinates[k][c] * scale;
+    h5.write(model + "/coordinateset/" + jm.coordinate_names[c] + "/value", buf);
+  }
+  const std::string forces = model + "/forceset";
+  for (const ContactSeries& s : jm.contacts) {
+    const std::string g = forces + "/Smith2018ArticularContactForce/" + s.definition.force + "/";
+    detail::write_stats(h5, g + s.definition.casting_mesh, s.casting, s.casting_regional);
+    if (jm.target_side)
+      detail::write_stats(h5, g + s.definition.target_mesh, s.target, s.target_regional);
+  }
+  for (const LigamentSeries& l : jm.ligaments) {
+    const std::string g = forces + "/Blankevoort1991Ligament/" + l.name + "/";
+    h5.write(g + "length", l.length);
+    h5.write(g + "lengthening_speed", l.lengthening_speed);
+    h5.write(g + "strain", l.strain);
+    h5.write(g + "strain_rate", l.strain_rate);
+    h5.write(g + "spring_force", l.spring_force);
+    h5.write(g + "damping_force", l.damping_force);
+    h5.write(g + "total_force", l.total_force);
+  }
+  for (const MuscleSeries& mu : jm.muscles) {
+    const std::string g = forces + "/Muscle/" + mu.name + "/";
+    h5.write(g + "length", mu.length);
+    if (!mu.activation.empty()) h5.write(g + "activation", mu.activation);
+  }
+  if (comak) {
+    h5.write("/comak/time", comak->time);
+    h5.write("/comak/converged", comak->converged);
+    h5.write("/comak/iterations", comak->iterations);
+    h5.write("/comak/max_udot_error", comak->max_udot_error);
+  }
+  h5.close();
+}
+
+}  // namespace raycontact::opensim
