@@ -25,7 +25,7 @@ COMMANDS = {
     ("raycontact", "demo"): ["--out", "--quick"],
     ("raycontact", "joint-mechanics"): ["MODEL", "MOTION", "--out", "--contacts", "--frames",
                                         "--casting-only", "--vtp", "--quiet", "--jam-labels", "--settings",
-                                        "--h5", "--ligaments", "--muscles", "--no-vtp"],
+                                        "--h5", "--ligaments", "--muscles", "--no-vtp", "--vtp-layout"],
     ("raycontact-gait",): ["--out", "--frames", "--density", "--real-knee", "--fd-stiffness",
                            "--compare-stiffness", "--paper-contact", "--no-vtp", "--no-plots",
                            "--quiet", "--version", "study"],

@@ -177,6 +177,44 @@ print(f"ours against our table: {n} frames, contact force to {worst:.1e} relativ
       f"{peak:.0f} N, {len(lig)} ligaments, {len(ours['forceset'].get('Muscle', {}))} muscles, "
       f"knee_flex_r up to {np.max(flex):.1f} deg")
 
+# JAM's VTP layout (--vtp-layout jam): one file per mesh and frame with every contact of the mesh.
+import re
+vout = os.path.join(work, "jam_vtp")
+subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
+                os.path.join(knee, "comak", "walking_values.sto"), "--out", vout, "--quiet",
+                "--frames", "58:59", "--vtp", "--vtp-layout", "jam"], check=True)
+
+
+def vtp_arrays(path):
+    text = open(path).read()
+    cells = text[text.index("<CellData"):text.index("</CellData>")]
+    out = {}
+    for m in re.finditer(r'<DataArray[^>]*Name="([^"]+)"[^>]*>([^<]*)</DataArray>', cells):
+        out[m.group(1)] = np.array([float(x) for x in m.group(2).split()])
+    return out
+
+
+files = sorted(f for f in os.listdir(vout) if f.endswith(".vtp"))
+expect = [f"joint_mechanics_contact_{mesh}_dynamic_ground_ground_{k}.vtp"
+          for mesh in ("femur_cartilage", "patella_cartilage", "tibia_cartilage") for k in (0, 1)]
+check(files == sorted(expect), f"JAM-layout VTP files: {files}")
+if files == sorted(expect):
+    fem = vtp_arrays(os.path.join(vout, expect[0]))
+    tib = vtp_arrays(os.path.join(vout, expect[4]))
+    check(sorted(tib) == sorted(["casting_triangle_pressure_tf_contact", "casting_triangle_proximity_tf_contact",
+                                 "casting_triangle_pressure", "casting_triangle_proximity"]),
+          f"tibia arrays {sorted(tib)}")
+    want = [f"target_triangle_{q}{c}" for q in ("pressure", "proximity") for c in ("_tf_contact", "_pf_contact", "")]
+    check(sorted(fem) == sorted(want), f"femur arrays {sorted(fem)}")
+    if sorted(fem) == sorted(want):
+        both = fem["target_triangle_pressure_tf_contact"] + fem["target_triangle_pressure_pf_contact"]
+        check(np.allclose(fem["target_triangle_pressure"], both, rtol=1e-9, atol=1e-6),
+              "the femur's combined pressure is the sum of its contacts'")
+        check(fem["target_triangle_pressure_tf_contact"].max() > 1e5 and
+              fem["target_triangle_pressure_pf_contact"].max() > 1e4, "both contacts load the femur")
+    print(f"--vtp-layout jam: {len(files)} files (3 meshes x 2 frames), JAM's names and arrays; "
+          f"the femur's combined pressure is the sum of tf_contact's and pf_contact's")
+
 # 3. The package's reader.
 try:
     import raycontact

@@ -124,6 +124,28 @@ if force and ref:
     if m20 and m21:
         check(all(a == -b for a, b in zip(m20, m21)) and max(map(abs, m21)) > 0,
               "2020 moments are F x c, the 2021 file's c x F negated")
+# `raycontact-gait comak --h5`: the solution's joint mechanics and COMAK's convergence per frame.
+h5 = os.path.join(comak_dir, "joint_mechanics.h5")
+try:
+    import h5py
+except ImportError:
+    h5py = None
+    print(f"h5py is not importable by {sys.executable}: the .h5 check is skipped")
+if os.path.isfile(h5) and h5py:
+    jd, jl = read_opensim_mot(os.path.join(comak_dir, "joint_mechanics.sto"))
+    with h5py.File(h5, "r") as f:
+        n = len(f["/comak/time"])
+        check(n == len(jd) == len(f["/time"]), f"/comak/time has {n} frames, the table {len(jd)}")
+        check(all(f["/comak/converged"][()] == 1), "every frame converged")
+        its = int(sum(f["/comak/iterations"][()]))
+        check(its > n, f"{its} iterations")
+        fy = f["/lenhart2015/forceset/Smith2018ArticularContactForce/tf_contact/tibia_cartilage/total_contact_force"][:, 1]
+        col = lookup(jd, jl, "tf_contact.tibia_cartilage.total.contact_force_y", "joint_mechanics.sto")
+        if col:
+            worst = max(abs(a - b) / max(abs(b), 1.0) for a, b in zip(fy, col))
+            check(worst < 1e-9, f"the .h5's force vs the table: {worst}")
+        print(f"raycontact-gait comak --h5: /comak over {n} frames ({its} iterations, all converged), "
+              f"contact forces equal to joint_mechanics.sto")
 if failures:
     sys.exit(f"{len(failures)} failures")
 print("JAM's walking plot lookups: all found")

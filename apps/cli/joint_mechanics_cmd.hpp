@@ -53,11 +53,70 @@ inline void write_placed_vtp(const std::string& path, const raycontact::Triangle
                         {{"pressure_Pa", f.pressure, 1}, {"proximity_m", f.depth, 1}});
 }
 
+/// JAM's VTP layout (JointMechanicsTool::writeVTPFile, opensim-jam fb77705): per frame one file
+/// per contact mesh holding every contact of that mesh, DIR/BASE_contact_MESH_dynamic_ground_
+/// ground_N.vtp (N the frame, unpadded, as JAM numbers them), the mesh placed in ground, cell
+/// arrays SIDE_triangle_pressure_FORCE and SIDE_triangle_proximity_FORCE per contact (SIDE
+/// casting, or target where the mesh is a target and that side is computed) and their sums over
+/// the mesh's contacts, SIDE_triangle_pressure / _proximity. JAM's per-face potential energy is
+/// not written.
+class JamVtp {
+ public:
+  JamVtp(std::string dir, std::string base) : dir_(std::move(dir)), base_(std::move(base)) {}
+  void add(std::size_t frame, const std::string& force, const std::string& mesh_name,
+           const char* side, const raycontact::TriangleMesh<double>& mesh,
+           const raycontact::Pose<double>& x, const raycontact::ContactFields<double>& f) {
+    if (frame != frame_) flush(), frame_ = frame;
+    Mesh* m = nullptr;
+    for (Mesh& e : meshes_)
+      if (e.name == mesh_name) m = &e;
+    if (!m) {
+      meshes_.push_back({mesh_name, mesh, {}});
+      m = &meshes_.back();
+      m->placed.transform(x.linear(), x.translation());
+    }
+    auto put = [&](const std::string& name, const std::vector<double>& v, bool sum) {
+      for (raycontact::VtpCellArray& a : m->arrays)
+        if (a.name == name) {
+          for (std::size_t i = 0; i < v.size(); ++i) a.values[i] += sum ? v[i] : 0.0;
+          return;
+        }
+      m->arrays.push_back({name, v, 1});
+    };
+    const std::string prefix = std::string(side) + "_triangle_";
+    put(prefix + "pressure_" + force, f.pressure, false);
+    put(prefix + "proximity_" + force, f.depth, false);
+    put(prefix + "pressure", f.pressure, true);
+    put(prefix + "proximity", f.depth, true);
+  }
+  void flush() {
+    for (const Mesh& m : meshes_) {
+      const std::string name = base_ + "_contact_" + m.name + "_dynamic_ground_ground_" +
+                               std::to_string(frame_) + ".vtp";
+      raycontact::write_vtp(dir_ + "/" + name, m.placed, m.arrays);
+      ++files_;
+    }
+    meshes_.clear();
+  }
+  [[nodiscard]] std::size_t files() const { return files_; }
+
+ private:
+  struct Mesh {
+    std::string name;
+    raycontact::TriangleMesh<double> placed;
+    std::vector<raycontact::VtpCellArray> arrays;
+  };
+  std::string dir_, base_;
+  std::vector<Mesh> meshes_;
+  std::size_t frame_ = SIZE_MAX, files_ = 0;
+};
+
 /// What `joint-mechanics` writes beside the contact table.
 struct Outputs {
   bool vtp = false, h5 = false, ligaments = false, muscles = false;
   std::string jam_labels = "2021";
   std::string h5_model_group;  // empty: the model's name
+  bool jam_vtp = false;        // --vtp-layout jam (JamVtp) instead of ours
   std::string out;
   /// With a JointMechanicsTool settings file: its selections and switches (the flags add to
   /// them), its time processing, and JAM's file names (BASENAME_ForceReporter_forces.sto with a
@@ -114,7 +173,7 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   o.muscles = w.muscles;
   if (labels == os::JamLabels::v2020) o.target_side = false;  // 2020 reports the casting side only
   std::filesystem::create_directories(out);
-  if (vtp) std::filesystem::create_directories(out + "/vtp");
+  if (vtp && !w.jam_vtp) std::filesystem::create_directories(out + "/vtp");
   auto last_print = std::chrono::steady_clock::now();
   const bool tty = isatty(2) != 0;  // progress on a terminal only (logs stay clean)
   o.progress = [&](std::size_t done, std::size_t all) {
@@ -127,8 +186,16 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   std::vector<raycontact::PvdDataSet> pvd;
   std::size_t frame = SIZE_MAX;
   int part = 0;  // files of this frame so far (frames come in order, contacts within them)
+  const std::string base = w.basename.empty() ? "joint_mechanics" : w.basename;
+  JamVtp jam_vtp(out, base);
   const auto maps = [&](std::size_t k, const os::ContactFrame& f) {
     const os::ContactDefinition& def = *f.definition;
+    if (w.jam_vtp) {
+      jam_vtp.add(k, def.force, def.casting_mesh, "casting", def.casting, f.casting_in_ground, *f.casting);
+      if (f.target)
+        jam_vtp.add(k, def.force, def.target_mesh, "target", def.target, f.target_in_ground, *f.target);
+      return;
+    }
     if (k != frame) frame = k, part = 0;
     auto one = [&](const std::string& mesh_name, const raycontact::TriangleMesh<double>& mesh,
                    const raycontact::Pose<double>& x, const raycontact::ContactFields<double>& fields) {
@@ -143,12 +210,12 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   };
   const os::JointMechanics jm =
       vtp ? os::joint_mechanics(model, motion, o, maps) : os::joint_mechanics(model, motion, o);
-  const std::string base = w.basename.empty() ? "joint_mechanics" : w.basename;
+  if (w.jam_vtp) jam_vtp.flush();
   const std::string table =
       out + "/" + (w.settings && w.settings->force_reporter ? base + "_ForceReporter_forces" : base);
   os::write_table(table + ".sto", jm, false, labels);
   os::write_table(table + ".csv", jm, true, labels);
-  if (vtp) raycontact::write_pvd(out + "/" + base + ".pvd", pvd);
+  if (vtp && !w.jam_vtp) raycontact::write_pvd(out + "/" + base + ".pvd", pvd);
 #ifdef RAYCONTACT_HAVE_HDF5
   if (w.h5) os::write_jam_h5(out + "/" + base + ".h5", jm, {w.h5_model_group});
 #endif
@@ -184,7 +251,10 @@ inline int run(const std::string& model_path, const std::string& motion_path,
       std::printf("  %zu ligaments, %zu muscles (their columns follow the contacts')\n", jm.ligaments.size(),
                   jm.muscles.size());
     std::printf("wrote %s.sto and .csv%s%s; %.3f s for the frames, %.3f s in all\n",
-                table.c_str(), vtp ? (", vtp/ and " + base + ".pvd").c_str() : "",
+                table.c_str(),
+                !vtp ? ""
+                : w.jam_vtp ? (", " + std::to_string(jam_vtp.files()) + " VTP files in JAM's layout").c_str()
+                            : (", vtp/ and " + base + ".pvd").c_str(),
                 w.h5 ? (", " + base + ".h5").c_str() : "", jm.seconds, total);
   }
   std::vector<raycontact::Warning> all = setting_notes;

@@ -668,6 +668,11 @@ int cmd_joint_mechanics(Args& a) {
   w.muscles = a.flag("--muscles");
   w.jam_labels = a.value("--jam-labels").value_or("2021");
   w.h5_model_group = a.value("--h5-model-group").value_or("");
+  if (const auto layout = a.value("--vtp-layout")) {
+    if (*layout != "ours" && *layout != "jam")
+      throw UsageError("--vtp-layout: '" + *layout + "' is neither ours nor jam");
+    w.jam_vtp = *layout == "jam";
+  }
   return cli_jm::run(*model, *motion, w.out, contacts, frames, w, casting_only, quiet,
                      a.flag("--strict"), a.value("--thickness-rule").value_or("jam"));
 }
@@ -762,6 +767,11 @@ int main(int argc, char** argv) {
                "forces (JAM's ForceReporter columns, after the contacts')");
   jm->add_flag("--muscles", "every muscle's path length (and activation from a states file)");
   jm->add_flag("--h5", "DIR/joint_mechanics.h5 in JointMechanicsTool's layout (needs HDF5)");
+  jm->add_option("--vtp-layout",
+                 "ours (default: vtp/FORCE_MESH_NNNNN.vtp per contact side, a .pvd) or jam "
+                 "(JAM's: BASE_contact_MESH_dynamic_ground_ground_N.vtp, every contact of a "
+                 "mesh in one file, its arrays named as JAM's)")
+      ->type_name("LAYOUT");
   jm->add_flag("--no-vtp", "no VTP files, whatever the settings file's write_vtp_files says");
   jm->add_option("--h5-model-group", "the .h5's model group (default the model's name, as JAM)")
       ->type_name("NAME");

@@ -10,6 +10,9 @@ target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_SOURCE_DIR="$
 if(TARGET raycontact_opensim)
   target_link_libraries(raycontact_gait PRIVATE raycontact::opensim)
   target_compile_definitions(raycontact_gait PRIVATE RAYCONTACT_GAIT_OSIM)
+  if(TARGET raycontact_opensim_h5)  # --h5
+    target_link_libraries(raycontact_gait PRIVATE raycontact::opensim_h5)
+  endif()
 else()
   message(STATUS "pugixml not found: the gait program is built without --real-knee")
 endif()
@@ -120,8 +123,12 @@ if(RAYCONTACT_BUILD_TESTS)
       set_tests_properties(gait_comak_muscle_weights_vs_comak PROPERTIES DEPENDS gait_comak_muscle_weights)
       # `comak SETTINGS.xml` on the shipped settings is --real-knee, byte for byte.
       set(gait_comak_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_walking)
+      set(comak_h5)
+      if(TARGET raycontact_opensim_h5)
+        set(comak_h5 --h5)  # joint_mechanics.h5 with /comak (checked by jam_plot_lookups)
+      endif()
       add_test(NAME gait_comak_walking COMMAND raycontact_gait comak ${RAYCONTACT_KNEE_DIR}/comak/comak_settings.xml
-               --out ${gait_comak_dir} --no-vtp --no-plots --quiet)
+               --out ${gait_comak_dir} --no-vtp --no-plots --quiet ${comak_h5})
       add_test(NAME gait_comak_equals_real_knee COMMAND ${CMAKE_COMMAND} -E compare_files
                ${gait_comak_dir}/gait.csv ${gait_real_dir}/gait.csv)
       set_tests_properties(gait_comak_equals_real_knee PROPERTIES DEPENDS "gait_comak_walking;gait_real")
@@ -148,7 +155,11 @@ if(RAYCONTACT_BUILD_TESTS)
       set_tests_properties(cli_joint_mechanics PROPERTIES DEPENDS gait_real)
       # JAM's walking plot script (generate_walking_results_plots.m) finds its columns in our
       # COMAK outputs and in joint-mechanics --jam-labels 2020 (issue 27).
-      add_test(NAME jam_plot_lookups COMMAND ${Python3_EXECUTABLE}
+      set(lookup_python ${Python3_EXECUTABLE})
+      if(RAYCONTACT_PLOT_PYTHON)
+        set(lookup_python ${RAYCONTACT_PLOT_PYTHON})  # Debian's, with h5py for the .h5 part
+      endif()
+      add_test(NAME jam_plot_lookups COMMAND ${lookup_python}
                ${PROJECT_SOURCE_DIR}/apps/cli/check_jam_plot_lookups.py $<TARGET_FILE:raycontact_cli>
                ${RAYCONTACT_KNEE_DIR} ${gait_comak_dir} ${CMAKE_CURRENT_BINARY_DIR}/jam_plot_lookups)
       set_tests_properties(jam_plot_lookups PROPERTIES DEPENDS gait_comak_walking)

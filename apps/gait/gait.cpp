@@ -24,6 +24,9 @@
 #include "synthetic_model.hpp"
 #ifdef RAYCONTACT_GAIT_OSIM
 #include "real_knee.hpp"
+#ifdef RAYCONTACT_HAVE_HDF5
+#include <raycontact/opensim/jam_h5.hpp>
+#endif
 #endif
 #ifdef RAYCONTACT_GAIT_STUDY
 #include "study/cli.hpp"
@@ -86,6 +89,10 @@ int main(int argc, char** argv) {
                  "meshes (tibia, patella: default, 0.3 s for the walking trial), both sides (the "
                  "femur's too, as JAM's JointMechanicsTool: 1.2 s) or none")
       ->check(CLI::IsMember({"casting", "both", "none"}))->type_name("casting|both|none");
+  bool h5 = false;
+  app.add_flag("--h5", h5,
+               "a model from a file: also joint_mechanics.h5, JAM JointMechanicsTool's layout "
+               "with a /comak group (time, converged, iterations, max_residual_N; needs HDF5)");
   CLI::App* comak = app.add_subcommand(
       "comak",
       "OpenSim JAM's COMAK on the settings file's model and trial: reads the COMAKTool settings "
@@ -238,6 +245,23 @@ int main(int argc, char** argv) {
         const raycontact::opensim::JointMechanics jm = gait::solution_joint_mechanics(*problem, cycle, jo);
         raycontact::opensim::write_table(o.out + "/joint_mechanics.sto", jm, false);
         raycontact::opensim::write_table(o.out + "/joint_mechanics.csv", jm, true);
+        if (h5) {
+#ifdef RAYCONTACT_HAVE_HDF5
+          // COMAK's convergence per frame, as JAM's files carry it; the residual is ours (the
+          // largest generalized-force imbalance in N, moments over the solver's 5 cm lever), not
+          // COMAK's udot error.
+          raycontact::opensim::ComakConvergence cc;
+          for (const gait::FrameResult& f : cycle.frames) {
+            cc.time.push_back(f.input.time_s);
+            cc.converged.push_back(f.diag.converged ? 1.0 : 0.0);
+            cc.iterations.push_back(double(f.diag.iterations));
+            cc.max_residual.push_back(f.diag.residual);
+          }
+          raycontact::opensim::write_jam_h5(o.out + "/joint_mechanics.h5", jm, {}, &cc);
+#else
+          throw raycontact::Error("--h5: this raycontact-gait was built without HDF5 (apt-get install libhdf5-dev, reconfigure)");
+#endif
+        }
         for (const raycontact::Warning& w : jm.warnings)
           std::fprintf(stderr, "raycontact-gait: joint mechanics: warning [%s] (%zu): %s\n", w.code.c_str(),
                        w.count, w.message.c_str());

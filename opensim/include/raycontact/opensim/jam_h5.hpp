@@ -13,7 +13,7 @@
 ///   /MODEL/forceset/Blankevoort1991Ligament/LIG/{length,lengthening_speed,strain,strain_rate,
 ///                                               spring_force,damping_force,total_force} (N)
 ///   /MODEL/forceset/Muscle/MUSCLE/length (N) [, activation (N)]
-///   /comak/{time,converged,iterations,max_udot_error}  (COMAK runs: one row per solved frame)
+///   /comak/{time,converged,iterations,max_udot_error | max_residual_N}  (COMAK runs, per frame)
 ///
 /// Doubles, row-major (time first: h5py reads (N, 3); MATLAB's h5read transposes, as JAM's).
 /// MODEL is the model's name (JAM's files: "smith2019"; jam_analysis.m's current code looks for
@@ -89,9 +89,11 @@ struct JamH5Options {
   std::string model_group;  // empty: the model's name (JAM's files)
 };
 
-/// COMAK's per-frame convergence, /comak in JAM's files.
+/// COMAK's per-frame convergence, /comak in JAM's files (time, converged, iterations,
+/// max_udot_error there). A solver that measures convergence otherwise fills max_residual instead
+/// (written as /comak/max_residual_N), never a quantity under another's name.
 struct ComakConvergence {
-  std::vector<double> time, converged, iterations, max_udot_error;
+  std::vector<double> time, converged, iterations, max_udot_error, max_residual;
 };
 
 namespace detail {
@@ -178,7 +180,8 @@ inline void write_jam_h5(const std::string& path, const JointMechanics& jm,
     h5.write("/comak/time", comak->time);
     h5.write("/comak/converged", comak->converged);
     h5.write("/comak/iterations", comak->iterations);
-    h5.write("/comak/max_udot_error", comak->max_udot_error);
+    if (!comak->max_udot_error.empty()) h5.write("/comak/max_udot_error", comak->max_udot_error);
+    if (!comak->max_residual.empty()) h5.write("/comak/max_residual_N", comak->max_residual);
   }
   h5.close();
 }
