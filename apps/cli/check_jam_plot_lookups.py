@@ -11,7 +11,8 @@ line of whitespace-separated names, rows read as numbers) and the lookups, on
 - `raycontact-gait comak`'s walking_values.sto and walking_activation.sto, and
 - `raycontact joint-mechanics --settings` on JAM's own joint_mechanics_settings.xml of that
   example (COMAK's states file), `--jam-labels 2020`, into walking_ForceReporter_forces.sto,
-and fails unless every lookup finds exactly one column (what the script's plots assume) of finite
+and JAM's anterior-laxity script's ACL lookup (contains 'ACL', endsWith 'force_total' / 'strain') on
+the same ForceReporter file; and fails unless every lookup finds exactly one column (what the script's plots assume) of finite
 numbers, the settings' time processing gives 101 frames over 1.26-2.32 s, and the 2020 force
 column equals the 2021 file's tibia_cartilage column (moments negated).
 usage: check_jam_plot_lookups.py RAYCONTACT KNEE_DIR GAIT_COMAK_DIR WORK_DIR
@@ -110,6 +111,13 @@ d21, l21 = runs["2021"]
 ref = lookup(d21, l21, "tf_contact.tibia_cartilage.total.contact_force_y", "2021")
 for lig in ("MCLs1.force_total", "ACLam1.strain_rate", "PT1.lengthening_speed"):  # unique names
     lookup(fd, fl, lig, "2020 ligament")
+# JAM's anterior-laxity plot script (generate_anterior_laxity_results_plots.m) picks the ACL's
+# bundles from a ForceReporter file: find(and(contains(labels, 'ACL'), endsWith(labels, X))).
+for suffix in ("force_total", "strain"):
+    acl = [label for label in fl if "ACL" in label and label.endswith(suffix)]
+    check(len(acl) == 12, f"ACL bundles ending {suffix}: {len(acl)} ({acl[:3]}...), the Lenhart "
+                          f"model has 12 (ACLam1-6, ACLpl1-6)")
+print("the anterior-laxity script's ACL lookups: 12 bundles' force_total and strain found")
 for mus in ("vasmed_r.activation", "soleus_r.length"):
     lookup(fd, fl, mus, "2020 muscle")
 if force and ref:

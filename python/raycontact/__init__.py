@@ -247,7 +247,8 @@ def diagnose(mesh: Mesh) -> Dict[str, Any]:
 
 def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
                     frames: Optional[slice] = None, target_side: bool = True,
-                    thickness_rule: str = "jam", strict: bool = False) -> Dict[str, Any]:
+                    thickness_rule: str = "jam", ligaments: bool = False, muscles: bool = False,
+                    strict: bool = False) -> Dict[str, Any]:
     """Every Smith2018ArticularContactForce of an OpenSim model (.osim) along a motion (.sto/.mot:
     columns named by coordinate, or state paths /jointset/J/C/value; degrees per the header), in
     OpenSim JAM's conventions, as `raycontact joint-mechanics` computes them.
@@ -260,8 +261,11 @@ def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
     raised as PlausibilityError with strict=True) and "seconds". `contacts`: names (default all);
     `frames`: a slice of motion rows (step >= 1); `target_side`: also the target meshes'
     statistics (the swapped pair, JAM's flip_meshes); `thickness_rule`: "jam" (OpenSim JAM's
-    variable-thickness rule, default) or "clamp" (raycontact's). Needs the module built with pugixml
-    (opensim_available())."""
+    variable-thickness rule, default) or "clamp" (raycontact's); `ligaments`: every
+    Blankevoort1991Ligament's JAM outputs as columns "NAME.force_spring", ".force_damping",
+    ".force_total", ".length", ".lengthening_speed", ".strain", ".strain_rate"; `muscles`: every
+    muscle's "NAME.length" (and "NAME.activation" from a states file); contacts=["none"] with
+    either reports them alone. Needs the module built with pugixml (opensim_available())."""
     if not opensim_available():
         raise Error("joint_mechanics: this raycontact module was built without pugixml "
                     "(apt-get install libpugixml-dev and rebuild)")
@@ -275,7 +279,7 @@ def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
         if first < 0 or last < first:
             raise Error(f"joint_mechanics: frames {frames} selects no row")
     r = _core._joint_mechanics(os.fspath(model), os.fspath(motion), list(contacts or []), first,
-                               last, step, target_side, thickness_rule)
+                               last, step, target_side, thickness_rule, ligaments, muscles)
     table = r["table"]
     out: Dict[str, Any] = {name: table[:, i].copy() for i, name in enumerate(r["columns"])}
     out["rows"] = np.asarray(r["rows"])

@@ -16,13 +16,16 @@ void bind_opensim(py::module_& m) {
       "_joint_mechanics",
       [](const std::string& model_path, const std::string& motion_path,
          const std::vector<std::string>& contacts, std::size_t first, std::size_t last,
-         std::size_t step, bool target_side, const std::string& thickness_rule) {
+         std::size_t step, bool target_side, const std::string& thickness_rule, bool ligaments,
+         bool muscles) {
         const raycontact::opensim::Model model = raycontact::opensim::read_model(model_path);
         const raycontact::opensim::Table motion = raycontact::opensim::read_table(motion_path);
         raycontact::opensim::JointMechanicsOptions o;
         o.contacts = contacts;
         o.first = first, o.last = last, o.step = step, o.target_side = target_side;
         o.thickness_rule = thickness_rule_named(thickness_rule, "thickness_rule");
+        o.ligaments = ligaments;
+        o.muscles = muscles;
         raycontact::opensim::JointMechanics jm;
         {
           py::gil_scoped_release release;
@@ -49,7 +52,8 @@ void bind_opensim(py::module_& m) {
         return out;
       },
       py::arg("model"), py::arg("motion"), py::arg("contacts"), py::arg("first"), py::arg("last"),
-      py::arg("step"), py::arg("target_side"), py::arg("thickness_rule"));
+      py::arg("step"), py::arg("target_side"), py::arg("thickness_rule"), py::arg("ligaments"),
+      py::arg("muscles"));
   // A COMAK settings file's trial as COMAK prepares it, and the model's inverse dynamics along it.
   m.def(
       "_comak_inputs",

@@ -536,3 +536,31 @@ def test_read_jam_h5_reads_jams_file_and_refuses_bad_files(tmp_path):
         f["m/forceset/Smith2018ArticularContactForce/c/mesh/regional_contact_area"] = np.zeros((3, 4))
     with pytest.raises(rc.Error, match=r"expected \(N, 6\)"):
         rc.read_jam_h5(tmp_path / "regions.h5")
+
+
+def test_joint_mechanics_ligaments_and_muscles():
+    if not rc.opensim_available():
+        pytest.skip("module built without pugixml")
+    import xml.etree.ElementTree as ET
+    model = os.path.join(KNEE, "lenhart2015.osim")
+    states = os.path.join(KNEE, "joint_mechanics", "walking_states.sto")  # COMAK's states
+    with pytest.warns(rc.PlausibilityWarning):  # COMAK's states file has no inDegrees line
+        jm = rc.joint_mechanics(model, states, contacts=["none"], ligaments=True, muscles=True,
+                                frames=slice(50, 60))
+    assert not any(k.startswith("tf_contact") for k in jm)
+    lig = {l.get("name"): l for l in ET.parse(model).getroot().iter("Blankevoort1991Ligament")}
+    slack = float(lig["MCLs1"].findtext("slack_length"))
+    k = float(lig["MCLs1"].findtext("linear_stiffness"))
+    e = jm["MCLs1.strain"]
+    assert e.shape == (10,)
+    assert np.allclose(e, jm["MCLs1.length"] / slack - 1, rtol=0, atol=1e-12)
+    spring = np.where(e <= 0, 0, np.where(e < 0.06, 0.5 * k / 0.06 * e**2, k * (e - 0.03)))
+    assert np.allclose(jm["MCLs1.force_spring"], spring, rtol=1e-12, atol=1e-9)
+    assert np.allclose(jm["MCLs1.force_total"], np.maximum(0, spring + jm["MCLs1.force_damping"]))
+    with open(states) as f:  # the activation column of rows 50-59, as written
+        lines = f.read().split("\n")
+    h = next(i for i, line in enumerate(lines) if line.strip() == "endheader")
+    col = lines[h + 1].split("\t").index("/forceset/vasmed_r/activation")
+    want = [float(lines[h + 2 + r].split("\t")[col]) for r in range(50, 60)]
+    assert np.array_equal(jm["vasmed_r.activation"], want)
+    assert np.all(jm["vasmed_r.length"] > 0.05)
