@@ -62,31 +62,16 @@ inline ComakSettings read_comak_settings(const std::string& path) {
   pugi::xml_document doc;
   const pugi::xml_node tool = detail::open_document(doc, path, "COMAKTool", "a COMAK settings file");
   const detail::Reader rd{path};
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  auto text = [&](const char* child) {
-    std::istringstream in(tool.child_value(child));
-    std::string v, w;
-    while (in >> w) v += (v.empty() ? "" : " ") + w;
-    return v;
-  };
-  auto file = [&](const char* child) {
-    const std::string v = text(child);
-    if (v.empty()) return v;
-    return (dir / v).lexically_normal().string();
-  };
+  const detail::ToolElement el{tool, rd, std::filesystem::path(path).parent_path()};
+  auto text = [&](const char* child) { return el.text(child); };
+  auto file = [&](const char* child) { return el.file(child); };
   auto list = [&](const char* child) {
     std::istringstream in(tool.child_value(child));
     std::vector<std::string> v;
     for (std::string w; in >> w;) v.push_back(w);
     return v;
   };
-  auto flag = [&](const char* child, bool fallback) {
-    const std::string v = text(child);
-    if (v.empty()) return fallback;
-    if (v == "true") return true;
-    if (v == "false") return false;
-    rd.fail(std::string(child) + ": '" + v + "' is neither true nor false");
-  };
+  auto flag = [&](const char* child, bool fallback) { return el.flag(child, fallback); };
   s.model_file = file("model_file");
   s.coordinates_file = file("coordinates_file");
   s.external_loads_file = file("external_loads_file");

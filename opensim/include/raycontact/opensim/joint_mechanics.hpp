@@ -502,14 +502,26 @@ inline JointMechanics joint_mechanics(
 }
 
 namespace detail {
-inline void jam_labels(const std::string& prefix, std::vector<std::string>& out) {
-  const std::string t = prefix + ".total.";
+/// The 17 total statistics' labels under `t` (e.g. "tf_contact.tibia_cartilage.total.").
+inline void jam_total_labels(const std::string& t, std::vector<std::string>& out) {
   for (const char* s : {"contact_area", "mean_proximity", "max_proximity"}) out.push_back(t + s);
-  for (const char* s : {"center_of_proximity"})
-    for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + s + a);
+  for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + "center_of_proximity" + a);
   for (const char* s : {"mean_pressure", "max_pressure"}) out.push_back(t + s);
   for (const char* s : {"center_of_pressure", "contact_force", "contact_moment"})
     for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + s + a);
+}
+/// Their values; `moment_sign` -1 for JAM 2020's F x c.
+inline void jam_total_values(const JamStats& tot, double moment_sign, std::vector<double>& out) {
+  auto v3 = [&](const Eigen::Vector3d& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
+  out.insert(out.end(), {tot.contact_area, tot.mean_proximity, tot.max_proximity});
+  v3(tot.center_of_proximity);
+  out.insert(out.end(), {tot.mean_pressure, tot.max_pressure});
+  v3(tot.center_of_pressure);
+  v3(tot.contact_force);
+  v3(moment_sign * tot.contact_moment);
+}
+inline void jam_labels(const std::string& prefix, std::vector<std::string>& out) {
+  jam_total_labels(prefix + ".total.", out);
   const std::string g = prefix + ".regional.";
   for (const char* s : {"contact_area", "mean_proximity", "max_proximity"})
     for (int i = 0; i < 6; ++i) out.push_back(g + s + "_" + std::to_string(i));
@@ -525,12 +537,7 @@ inline void jam_labels(const std::string& prefix, std::vector<std::string>& out)
 inline void jam_values(const JamStats& tot, const std::array<JamStats, 6>& reg,
                        std::vector<double>& out) {
   auto v3 = [&](const Eigen::Vector3d& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
-  out.insert(out.end(), {tot.contact_area, tot.mean_proximity, tot.max_proximity});
-  v3(tot.center_of_proximity);
-  out.insert(out.end(), {tot.mean_pressure, tot.max_pressure});
-  v3(tot.center_of_pressure);
-  v3(tot.contact_force);
-  v3(tot.contact_moment);
+  jam_total_values(tot, 1.0, out);
   for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].contact_area);
   for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].mean_proximity);
   for (int i = 0; i < 6; ++i) out.push_back(reg[std::size_t(i)].max_proximity);
@@ -564,26 +571,18 @@ inline const char* jam_labels_name(JamLabels v) { return v == JamLabels::v2020 ?
 
 namespace detail {
 inline void jam_labels_2020(const std::string& force, std::vector<std::string>& out) {
-  const std::string t = force + ".casting.total.";
-  for (const char* s : {"contact_area", "mean_proximity", "max_proximity"}) out.push_back(t + s);
-  for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + "center_of_proximity" + a);
-  for (const char* s : {"mean_pressure", "max_pressure"}) out.push_back(t + s);
-  for (const char* s : {"center_of_pressure", "contact_force", "contact_moment"})
-    for (const char* a : {"_x", "_y", "_z"}) out.push_back(t + s + a);
+  jam_total_labels(force + ".casting.total.", out);
   for (int i = 0; i < 6; ++i)
     for (const char* a : {"_x", "_y", "_z"})
       out.push_back(force + ".casting.regional.contact_force_" + std::to_string(i) + a);
 }
 inline void jam_values_2020(const JamStats& tot, const std::array<JamStats, 6>& reg,
                             std::vector<double>& out) {
-  auto v3 = [&](const Eigen::Vector3d& v) { out.insert(out.end(), {v.x(), v.y(), v.z()}); };
-  out.insert(out.end(), {tot.contact_area, tot.mean_proximity, tot.max_proximity});
-  v3(tot.center_of_proximity);
-  out.insert(out.end(), {tot.mean_pressure, tot.max_pressure});
-  v3(tot.center_of_pressure);
-  v3(tot.contact_force);
-  v3(-tot.contact_moment);  // JAM 2020: cross(force, center)
-  for (int i = 0; i < 6; ++i) v3(reg[std::size_t(i)].contact_force);
+  jam_total_values(tot, -1.0, out);  // JAM 2020: cross(force, center)
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d& f = reg[std::size_t(i)].contact_force;
+    out.insert(out.end(), {f.x(), f.y(), f.z()});
+  }
 }
 /// Ligaments' and muscles' columns: JAM's ForceReporter labels of Blankevoort1991Ligament
 /// (NAME.force_spring, .force_damping, .force_total, .length, .lengthening_speed, .strain,

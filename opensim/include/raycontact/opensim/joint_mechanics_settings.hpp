@@ -72,24 +72,10 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
   const pugi::xml_node tool =
       detail::open_document(doc, path, "JointMechanicsTool", "a JointMechanicsTool settings file");
   const detail::Reader rd{path};
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  auto text = [&](const char* child) {
-    std::istringstream in(tool.child_value(child));
-    std::string v, w;
-    while (in >> w) v += (v.empty() ? "" : " ") + w;
-    return v;
-  };
-  auto file = [&](const char* child) {
-    const std::string v = text(child);
-    return v.empty() ? v : (dir / v).lexically_normal().string();
-  };
-  auto flag = [&](const char* child, bool fallback) {
-    const std::string v = text(child);
-    if (v.empty()) return fallback;
-    if (v == "true") return true;
-    if (v == "false") return false;
-    rd.fail(std::string(child) + ": '" + v + "' is neither true nor false");
-  };
+  const detail::ToolElement el{tool, rd, std::filesystem::path(path).parent_path()};
+  auto text = [&](const char* child) { return el.text(child); };
+  auto file = [&](const char* child) { return el.file(child); };
+  auto flag = [&](const char* child, bool fallback) { return el.flag(child, fallback); };
   const std::string owner = "JointMechanicsTool";
   s.model_file = file("model_file");
   s.states_file = file("states_file");

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -344,6 +345,32 @@ struct Reader {
       fail(owner + ": unsupported function type " + kind);
     }
     return f;
+  }
+};
+
+/// A tool's settings element as JAM's tools read it: text with its whitespace runs made single
+/// spaces, file paths resolved against the settings file's folder, true/false flags (anything
+/// else an Error naming the element).
+struct ToolElement {
+  pugi::xml_node tool;
+  const Reader& rd;
+  std::filesystem::path dir;
+  [[nodiscard]] std::string text(const char* child) const {
+    std::istringstream in(tool.child_value(child));
+    std::string v, w;
+    while (in >> w) v += (v.empty() ? "" : " ") + w;
+    return v;
+  }
+  [[nodiscard]] std::string file(const char* child) const {
+    const std::string v = text(child);
+    return v.empty() ? v : (dir / v).lexically_normal().string();
+  }
+  [[nodiscard]] bool flag(const char* child, bool fallback) const {
+    const std::string v = text(child);
+    if (v.empty()) return fallback;
+    if (v == "true") return true;
+    if (v == "false") return false;
+    rd.fail(std::string(child) + ": '" + v + "' is neither true nor false");
   }
 };
 
