@@ -76,6 +76,36 @@ bool check_against_hand_posed(benchmark::State& state) {
   return true;
 }
 
+/// Before timing the lines: every ligament of the model is reported, and each two-point ligament
+/// without wraps has the length of the segment between its posed points, at three frames, to 1e-12.
+bool check_ligaments(benchmark::State& state) {
+  const os::Model model = os::read_model(kModel);
+  const os::Table t = os::read_table(kSolved);
+  os::JointMechanicsOptions o;
+  o.contacts = {"none"};
+  o.ligaments = true;
+  const os::JointMechanics jm = os::joint_mechanics(model, t, o);
+  const os::MotionColumns mc = os::match_motion(model, t);
+  std::size_t straight = 0;
+  bool ok = jm.ligaments.size() == model.ligaments.size();
+  for (std::size_t row : {10u, 45u, 70u}) {
+    const auto x = os::body_poses(model, os::coordinates_at(model, t, mc, row));
+    for (std::size_t i = 0; ok && i < model.ligaments.size(); ++i) {
+      const os::GeometryPath& p = model.ligaments[i].path;
+      if (p.points.size() != 2 || !p.wraps.empty()) continue;
+      Eigen::Vector3d end[2];
+      for (int e = 0; e < 2; ++e) {
+        const os::Frame& f = model.frames[std::size_t(p.points[std::size_t(e)].frame)];
+        end[e] = x[std::size_t(f.body)] * f.pose * p.points[std::size_t(e)].location;
+      }
+      ok = std::abs(jm.ligaments[i].length[row] - (end[1] - end[0]).norm()) <= 1e-12;
+      ++straight;
+    }
+  }
+  if (!ok || straight == 0) state.SkipWithError("ligament lengths differ from the posed points");
+  return ok && straight > 0;
+}
+
 void BM_JointMechanics(benchmark::State& state) {
   if (!check_against_hand_posed(state)) return;
   const std::string m = motion(std::size_t(state.range(0)));
@@ -88,6 +118,7 @@ void BM_JointMechanics(benchmark::State& state) {
     return;
   }
 #endif
+  if (full && !check_ligaments(state)) return;
   o.ligaments = o.muscles = full;
   double frames_s = 0;
   for (auto _ : state) {

@@ -566,8 +566,10 @@ TEST_CASE("joint mechanics: ligaments along a motion, JAM's Blankevoort law, sel
       const std::vector<double> q = os::coordinates_at(m, t, os::match_motion(m, t), k);
       CHECK(ls.length[k] == doctest::Approx(os::path_length(m, os::body_poses(m, q), l.path)).epsilon(1e-14));
       CHECK(ls.strain[k] == doctest::Approx(ls.length[k] / l.slack_length - 1).epsilon(1e-14));
-      const raycontact::knee::Blankevoort law{l.linear_stiffness, l.slack_length, l.transition_strain, l.damping};
-      CHECK(ls.spring_force[k] == raycontact::knee::blankevoort_spring_force(law, ls.strain[k]));
+      // JAM's spring law written out: k e^2 / (2 e_t) in the toe region, k (e - e_t / 2) beyond
+      const double e = ls.strain[k], et = l.transition_strain, kk = l.linear_stiffness;
+      const double spring = e <= 0 ? 0 : e < et ? kk * e * e / (2 * et) : kk * (e - et / 2);
+      CHECK(ls.spring_force[k] == doctest::Approx(spring).epsilon(1e-12));
       CHECK(ls.total_force[k] ==
             doctest::Approx(std::max(0.0, ls.spring_force[k] + ls.damping_force[k])));
       if (ls.spring_force[k] > 0) ++stretched;

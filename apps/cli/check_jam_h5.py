@@ -17,11 +17,11 @@
    frames; worst differences printed and bounded (see BOUNDS).
 usage: check_jam_h5.py RAYCONTACT KNEE_DIR JAM_RESOURCES_DIR WORK_DIR
 """
-import csv
-import math
 import os
+import re
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import h5py
 import numpy as np
@@ -178,7 +178,6 @@ print(f"ours against our table: {n} frames, contact force to {worst:.1e} relativ
       f"knee_flex_r up to {np.max(flex):.1f} deg")
 
 # JAM's VTP layout (--vtp-layout jam): one file per mesh and frame with every contact of the mesh.
-import re
 vout = os.path.join(work, "jam_vtp")
 subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
                 os.path.join(knee, "comak", "walking_values.sto"), "--out", vout, "--quiet",
@@ -249,7 +248,6 @@ subprocess.run([exe, "joint-mechanics", os.path.join(jr, "smith2019.osim"), moti
                 "--quiet", "--contacts", "none", "--ligaments", "--h5"], check=True)
 mine = jam_analysis_read(os.path.join(s_out, "joint_mechanics.h5"))["forceset"]["Blankevoort1991Ligament"]
 check(sorted(mine) == sorted(jam_lig), f"ligament names: {len(mine)} vs JAM's {len(jam_lig)}")
-import xml.etree.ElementTree as ET
 params = {}
 for lig in ET.parse(os.path.join(jr, "smith2019.osim")).getroot().iter("Blankevoort1991Ligament"):
     params[lig.get("name")] = (float(lig.findtext("linear_stiffness")),

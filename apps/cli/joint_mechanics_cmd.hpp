@@ -113,7 +113,7 @@ class JamVtp {
 
 /// What `joint-mechanics` writes beside the contact table.
 struct Outputs {
-  bool vtp = false, h5 = false, ligaments = false, muscles = false;
+  bool vtp = false, no_vtp = false, h5 = false, ligaments = false, muscles = false;
   std::string jam_labels = "2021";
   std::string h5_model_group;  // empty: the model's name
   bool jam_vtp = false;        // --vtp-layout jam (JamVtp) instead of ours
@@ -134,9 +134,9 @@ inline std::vector<std::string> split_commas(const std::string& s) {
 }
 
 inline int run(const std::string& model_path, const std::string& motion_path,
-               const std::string& out, const std::string& contacts, const std::string& frames,
-               Outputs w, bool casting_only, bool quiet, bool strict,
-               const std::string& thickness_rule) {
+               const std::string& contacts, const std::string& frames, Outputs w,
+               bool casting_only, bool quiet, bool strict, const std::string& thickness_rule) {
+  const std::string& out = w.out;
   std::vector<raycontact::Warning> setting_notes;
   os::JointMechanicsOptions o;
   if (w.settings) {
@@ -150,7 +150,7 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     for (const std::string& u : js.unsupported)
       setting_notes.push_back({"settings_not_modelled", js.path + ": " + u, 1});
   }
-  const bool vtp = w.vtp;
+  const bool vtp = w.vtp && !w.no_vtp;  // --no-vtp wins over --vtp and the settings
 #ifndef RAYCONTACT_HAVE_HDF5
   if (w.h5)
     throw raycontact::Error(

@@ -645,8 +645,7 @@ int cmd_joint_mechanics(Args& a) {
   const auto out = a.value("--out");
   const std::string contacts = a.value("--contacts").value_or("");
   const std::string frames = a.value("--frames").value_or("");
-  const bool vtp = a.flag("--vtp") && !a.flag("--no-vtp"), casting_only = a.flag("--casting-only"),
-             quiet = a.flag("--quiet");
+  const bool casting_only = a.flag("--casting-only"), quiet = a.flag("--quiet");
   auto model = a.positional();
   auto motion = a.positional();
   cli_jm::Outputs w;
@@ -657,15 +656,14 @@ int cmd_joint_mechanics(Args& a) {
     if (!model) model = js.model_file;
     if (!motion) motion = js.states_file;
     if (!out) w.out = js.results_directory;
-    if (a.flag("--no-vtp")) w.settings->write_vtp_files = false;
     w.basename = js.results_file_basename;
   }
   if (!model || !motion)
     throw UsageError("joint-mechanics needs MODEL.osim and MOTION.sto|.mot (or --settings FILE)");
   if (out) w.out = *out;
   if (w.out.empty()) throw UsageError("joint-mechanics needs --out DIR (or a settings file's results_directory)");
-  w.vtp = vtp, w.h5 = a.flag("--h5"), w.ligaments = a.flag("--ligaments"),
-  w.muscles = a.flag("--muscles");
+  w.vtp = a.flag("--vtp"), w.no_vtp = a.flag("--no-vtp"), w.h5 = a.flag("--h5");
+  w.ligaments = a.flag("--ligaments"), w.muscles = a.flag("--muscles");
   w.jam_labels = a.value("--jam-labels").value_or("2021");
   w.h5_model_group = a.value("--h5-model-group").value_or("");
   if (const auto layout = a.value("--vtp-layout")) {
@@ -673,7 +671,7 @@ int cmd_joint_mechanics(Args& a) {
       throw UsageError("--vtp-layout: '" + *layout + "' is neither ours nor jam");
     w.jam_vtp = *layout == "jam";
   }
-  return cli_jm::run(*model, *motion, w.out, contacts, frames, w, casting_only, quiet,
+  return cli_jm::run(*model, *motion, contacts, frames, w, casting_only, quiet,
                      a.flag("--strict"), a.value("--thickness-rule").value_or("jam"));
 }
 #endif

@@ -154,6 +154,11 @@ int main(int argc, char** argv) {
   }
 #endif
   try {
+#ifndef RAYCONTACT_HAVE_HDF5
+    if (h5)
+      throw raycontact::Error("--h5: this raycontact-gait was built without HDF5 (apt-get install "
+                              "libhdf5-dev, reconfigure)");
+#endif
     using clock = std::chrono::steady_clock;
     const auto t_build = clock::now();
     gait::CycleSettings settings;
@@ -246,7 +251,7 @@ int main(int argc, char** argv) {
         raycontact::opensim::write_table(o.out + "/joint_mechanics.sto", jm, false);
         raycontact::opensim::write_table(o.out + "/joint_mechanics.csv", jm, true);
         if (h5) {
-#ifdef RAYCONTACT_HAVE_HDF5
+#ifdef RAYCONTACT_HAVE_HDF5  // (refused before the run without HDF5)
           // COMAK's convergence per frame, as JAM's files carry it; the residual is ours (the
           // largest generalized-force imbalance in N, moments over the solver's 5 cm lever), not
           // COMAK's udot error.
@@ -258,8 +263,6 @@ int main(int argc, char** argv) {
             cc.max_residual.push_back(f.diag.residual);
           }
           raycontact::opensim::write_jam_h5(o.out + "/joint_mechanics.h5", jm, {}, &cc);
-#else
-          throw raycontact::Error("--h5: this raycontact-gait was built without HDF5 (apt-get install libhdf5-dev, reconfigure)");
 #endif
         }
         for (const raycontact::Warning& w : jm.warnings)

@@ -552,7 +552,7 @@ def test_joint_mechanics_ligaments_and_muscles():
     slack = float(lig["MCLs1"].findtext("slack_length"))
     k = float(lig["MCLs1"].findtext("linear_stiffness"))
     e = jm["MCLs1.strain"]
-    assert e.shape == (10,)
+    assert e.shape == (10,) and e.max() > 0  # stretched: the spring law below is not all zeros
     assert np.allclose(e, jm["MCLs1.length"] / slack - 1, rtol=0, atol=1e-12)
     spring = np.where(e <= 0, 0, np.where(e < 0.06, 0.5 * k / 0.06 * e**2, k * (e - 0.03)))
     assert np.allclose(jm["MCLs1.force_spring"], spring, rtol=1e-12, atol=1e-9)

@@ -63,21 +63,18 @@ inline ComakSettings read_comak_settings(const std::string& path) {
   const pugi::xml_node tool = detail::open_document(doc, path, "COMAKTool", "a COMAK settings file");
   const detail::Reader rd{path};
   const detail::ToolElement el{tool, rd, std::filesystem::path(path).parent_path()};
-  auto text = [&](const char* child) { return el.text(child); };
-  auto file = [&](const char* child) { return el.file(child); };
   auto list = [&](const char* child) {
     std::istringstream in(tool.child_value(child));
     std::vector<std::string> v;
     for (std::string w; in >> w;) v.push_back(w);
     return v;
   };
-  auto flag = [&](const char* child, bool fallback) { return el.flag(child, fallback); };
-  s.model_file = file("model_file");
-  s.coordinates_file = file("coordinates_file");
-  s.external_loads_file = file("external_loads_file");
-  s.results_directory = file("results_directory");
-  s.force_set_file = file("force_set_file");
-  if (const std::string p = text("results_prefix"); !p.empty()) s.results_prefix = p;
+  s.model_file = el.file("model_file");
+  s.coordinates_file = el.file("coordinates_file");
+  s.external_loads_file = el.file("external_loads_file");
+  s.results_directory = el.file("results_directory");
+  s.force_set_file = el.file("force_set_file");
+  if (const std::string p = el.text("results_prefix"); !p.empty()) s.results_prefix = p;
   const std::string owner = "COMAKTool";
   s.start_time = rd.number(tool, "start_time", -1, owner);
   s.stop_time = rd.number(tool, "stop_time", -1, owner);
@@ -101,7 +98,7 @@ inline ComakSettings read_comak_settings(const std::string& path) {
     if (sc.damping < 0) rd.fail("COMAKSecondaryCoordinate " + sc.name + ": negative comak_damping");
     s.secondary.push_back(sc);
   }
-  s.settle_at_start = flag("settle_secondary_coordinates_at_start", true);
+  s.settle_at_start = el.flag("settle_secondary_coordinates_at_start", true);
   s.settle_threshold = rd.number(tool, "settle_threshold", 1e-4, owner);
   s.max_iterations = int(rd.number(tool, "max_iterations", 25, owner));
   s.udot_tolerance = rd.number(tool, "udot_tolerance", 1, owner);

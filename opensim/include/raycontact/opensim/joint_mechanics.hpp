@@ -20,8 +20,8 @@
 #include <raycontact/core/constants.hpp>
 #include <raycontact/contact/evaluate.hpp>
 #include <raycontact/core/warning.hpp>
-#include "contact.hpp"
 #include <raycontact/knee/blankevoort.hpp>
+#include "contact.hpp"
 #include "kinematics.hpp"
 #include "paths.hpp"
 #include "table.hpp"
@@ -502,6 +502,8 @@ inline JointMechanics joint_mechanics(
 }
 
 namespace detail {
+/// Columns per mesh: 17 totals, and the same 17 in each of the six regions.
+inline constexpr std::size_t kJamColumnsPerMesh = 17 + 6 * 17;
 /// The 17 total statistics' labels under `t` (e.g. "tf_contact.tibia_cartilage.total.").
 inline void jam_total_labels(const std::string& t, std::vector<std::string>& out) {
   for (const char* s : {"contact_area", "mean_proximity", "max_proximity"}) out.push_back(t + s);
@@ -654,9 +656,7 @@ inline std::vector<double> table_row(const JointMechanics& jm, std::size_t k,
     if (jm.target_side) {
       detail::jam_values(s.target[k], s.target_regional[k], out);
     } else if (placeholders) {  // JAM's -1s where the target side is not computed
-      const std::size_t n = out.size();
-      detail::jam_values(s.casting[k], s.casting_regional[k], out);
-      std::fill(out.begin() + long(n), out.end(), -1.0);
+      out.insert(out.end(), detail::kJamColumnsPerMesh, -1.0);
     }
   }
   detail::line_values(jm, k, out);

@@ -73,15 +73,12 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
       detail::open_document(doc, path, "JointMechanicsTool", "a JointMechanicsTool settings file");
   const detail::Reader rd{path};
   const detail::ToolElement el{tool, rd, std::filesystem::path(path).parent_path()};
-  auto text = [&](const char* child) { return el.text(child); };
-  auto file = [&](const char* child) { return el.file(child); };
-  auto flag = [&](const char* child, bool fallback) { return el.flag(child, fallback); };
   const std::string owner = "JointMechanicsTool";
-  s.model_file = file("model_file");
-  s.states_file = file("states_file");
-  if (s.states_file.empty()) s.states_file = file("input_states_file");  // later JAM releases
-  s.results_directory = file("results_directory");
-  if (const std::string b = text("results_file_basename"); !b.empty()) s.results_file_basename = b;
+  s.model_file = el.file("model_file");
+  s.states_file = el.file("states_file");
+  if (s.states_file.empty()) s.states_file = el.file("input_states_file");  // later JAM releases
+  s.results_directory = el.file("results_directory");
+  if (const std::string b = el.text("results_file_basename"); !b.empty()) s.results_file_basename = b;
   s.start_time = rd.number(tool, "start_time", -1, owner);
   s.stop_time = rd.number(tool, "stop_time", -1, owner);
   s.resample_step_size = rd.number(tool, "resample_step_size", -1, owner);
@@ -92,12 +89,12 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
     rd.fail("lowpass_filter_frequency must be positive (or -1: no filter)");
   if (s.start_time != -1 && s.stop_time != -1 && !(s.stop_time > s.start_time))
     rd.fail("stop_time must be after start_time");
-  s.normalize_to_cycle = flag("normalize_to_cycle", false);
+  s.normalize_to_cycle = el.flag("normalize_to_cycle", false);
   s.contacts = detail::selection(tool, "contacts", true);
   s.ligaments = detail::selection(tool, "ligaments", false);
   s.muscles = detail::selection(tool, "muscles", false);
-  s.write_vtp_files = flag("write_vtp_files", true);
-  s.write_h5_file = flag("write_h5_file", true);
+  s.write_vtp_files = el.flag("write_vtp_files", true);
+  s.write_h5_file = el.flag("write_h5_file", true);
   for (const pugi::xml_node& a : tool.child("AnalysisSet").child("objects").children()) {
     if (std::string(a.name()) == "ForceReporter")
       s.force_reporter = true;
@@ -106,14 +103,14 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
                               a.attribute("name").value() + " (not run)");
   }
   for (const char* outputs : {"contact_outputs", "ligament_outputs", "muscle_outputs"})
-    if (const std::string v = text(outputs); !v.empty() && v != "all")
+    if (const std::string v = el.text(outputs); !v.empty() && v != "all")
       s.unsupported.push_back(std::string(outputs) + " '" + v + "' (every output is written)");
   for (const char* frame : {"output_origin", "output_frame"})
-    if (const std::string v = text(frame); !v.empty() && v != "ground")
+    if (const std::string v = el.text(frame); !v.empty() && v != "ground")
       s.unsupported.push_back(std::string(frame) + " '" + v + "' (the VTP files are in ground)");
-  if (const std::string v = text("contact_mesh_properties"); !v.empty() && v != "none")
+  if (const std::string v = el.text("contact_mesh_properties"); !v.empty() && v != "none")
     s.unsupported.push_back("contact_mesh_properties '" + v + "' (not written)");
-  if (const std::string v = text("attached_geometry_bodies"); !v.empty() && v != "none" && s.write_vtp_files)
+  if (const std::string v = el.text("attached_geometry_bodies"); !v.empty() && v != "none" && s.write_vtp_files)
     s.unsupported.push_back("attached_geometry_bodies '" + v + "' (bone meshes are not written)");
   if (s.model_file.empty()) rd.fail("no <model_file>");
   if (s.states_file.empty()) rd.fail("no <states_file>");
