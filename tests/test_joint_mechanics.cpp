@@ -612,7 +612,8 @@ TEST_CASE("joint mechanics: ligaments along a motion, JAM's Blankevoort law, sel
   o.muscles = true;
   const os::JointMechanics mu = os::joint_mechanics(m, t, o);
   REQUIRE(mu.muscles.size() == m.muscles.size());
-  CHECK(mu.muscles[0].activation.empty());  // not a states file
+  CHECK(mu.muscles[0].activation.empty());  // not a states file: no activation, no force
+  CHECK(mu.muscles[0].actuation.empty());
   CHECK(mu.muscles[0].length[0] == doctest::Approx(os::path_length(
                                        m, os::body_poses(m, os::coordinates_at(m, t, os::match_motion(m, t), 0)),
                                        m.muscles[0].path)));

@@ -11,10 +11,11 @@
    table's columns to its 10 printed digits; coordinates are in degrees (rotational) as JAM's.
 3. raycontact.read_jam_h5 (the Python package, when importable) builds the same structure with
    the same arrays as the re-expressed reader, on both files.
-4. JAM's ligaments: the smith2019 model posed by the .h5's own coordinates (a .sto written from
-   /smith2019/coordinateset, inDegrees=yes) through `joint-mechanics --contacts none --ligaments
-   --h5`: every Blankevoort1991Ligament's strain and total force against JAM's, 91 ligaments x 101
-   frames; worst differences printed and bounded (see BOUNDS).
+4. JAM's ligaments and muscles: the smith2019 model posed by the .h5's own coordinates and given
+   its activations (a states .sto written from /smith2019/coordinateset and Muscle/*/activation,
+   inDegrees=yes) through `joint-mechanics --contacts none --ligaments --muscles --h5`: every
+   Blankevoort1991Ligament's strain and total force against JAM's, 91 ligaments x 101 frames, and
+   every muscle's actuation (44 muscles); worst differences printed and bounded (see BOUNDS).
 usage: check_jam_h5.py RAYCONTACT KNEE_DIR JAM_RESOURCES_DIR WORK_DIR
 """
 import os
@@ -35,7 +36,9 @@ failures = []
 # strain (0.04 mm on the 72 mm MCLs). Force: the spring part follows the strain (k 500-10,000 N per
 # unit strain): k x the strain bound + 0.02 N, beyond our damping force c de/dt (c = 0.003 N s;
 # our rate is a finite difference, JAM's from the states' speeds).
-BOUNDS = {"strain_straight": 1e-9, "strain_wrapped": 5e-4, "force_N": 0.02}
+# actuation_rel: the same two doubles multiplied (activations written with repr, read back exact):
+# one rounding at most
+BOUNDS = {"strain_straight": 1e-9, "strain_wrapped": 5e-4, "force_N": 0.02, "actuation_rel": 2.3e-16}
 def check(ok, what):
     if not ok:
         failures.append(what)
@@ -227,26 +230,47 @@ try:
 except ImportError:
     print("raycontact (Python) not importable here: item 3 skipped")
 
-# 4. JAM's ligaments on JAM's coordinates.
+# 4. JAM's ligaments and muscles on JAM's coordinates and activations.
 f = h5py.File(jam_file, "r")
 coords = sorted(f["/smith2019/coordinateset"].keys())
+muscles = sorted(f["/smith2019/forceset/Muscle"].keys())
 time = f["/time"][()]
-motion = os.path.join(work, "smith2019_coordinates.sto")
+motion = os.path.join(work, "smith2019_states.sto")
 with open(motion, "w") as m:
-    m.write(f"smith2019 coordinates from JAM's walking.h5\nversion=1\nnRows={len(time)}\n"
-            f"nColumns={len(coords) + 1}\ninDegrees=yes\nendheader\n")
-    m.write("\t".join(["time"] + coords) + "\n")
+    m.write(f"smith2019 coordinates and activations from JAM's walking.h5\nversion=1\n"
+            f"nRows={len(time)}\nnColumns={len(coords) + len(muscles) + 1}\ninDegrees=yes\nendheader\n")
+    m.write("\t".join(["time"] + coords + [f"/forceset/{n}/activation" for n in muscles]) + "\n")
     for k in range(len(time)):
         m.write("\t".join(repr(float(x)) for x in
-                          [time[k]] + [f[f"/smith2019/coordinateset/{c}/value"][k] for c in coords]) + "\n")
+                          [time[k]] + [f[f"/smith2019/coordinateset/{c}/value"][k] for c in coords] +
+                          [f[f"/smith2019/forceset/Muscle/{n}/activation"][k] for n in muscles]) + "\n")
 jam_lig = {name: {p: f[f"/smith2019/forceset/Blankevoort1991Ligament/{name}/{p}"][()]
                   for p in ("strain", "total_force")}
            for name in f["/smith2019/forceset/Blankevoort1991Ligament"].keys()}
+jam_msl = {n: f[f"/smith2019/forceset/Muscle/{n}/actuation"][()] for n in muscles}
 f.close()
 s_out = os.path.join(work, "smith2019")
 subprocess.run([exe, "joint-mechanics", os.path.join(jr, "smith2019.osim"), motion, "--out", s_out,
-                "--quiet", "--contacts", "none", "--ligaments", "--h5"], check=True)
-mine = jam_analysis_read(os.path.join(s_out, "joint_mechanics.h5"))["forceset"]["Blankevoort1991Ligament"]
+                "--quiet", "--contacts", "none", "--ligaments", "--muscles", "--h5"], check=True)
+mine_all = jam_analysis_read(os.path.join(s_out, "joint_mechanics.h5"))["forceset"]
+mine = mine_all["Blankevoort1991Ligament"]
+# JAM's file is COMAK's: a muscle's actuation is activation x max_isometric_force (its own arrays
+# give that to the last bit); ours from the same activations and the .osim's forces must too, and
+# the .sto's ForceReporter column NAME must carry it.
+msl = mine_all.get("Muscle", {})
+check(sorted(msl) == muscles, f"muscle names: {len(msl)} vs JAM's {len(muscles)}")
+s_sto = read_sto(os.path.join(s_out, "joint_mechanics.sto"))
+wm = max((float(np.max(np.abs(msl[n]["actuation"] - jam_msl[n]) / np.maximum(np.abs(jam_msl[n]), 1e-9)))
+          for n in muscles if n in msl), default=np.inf)
+check(wm <= BOUNDS["actuation_rel"], f"muscle actuation vs JAM's: {wm}")
+check(all(np.allclose(s_sto[n], msl[n]["actuation"], rtol=1e-9, atol=1e-9) for n in muscles if n in msl),
+      "the .sto's muscle force columns are the .h5's actuation (to its 10 printed digits)")
+check(all(np.all(np.diff(msl[n]["length"]) != 0) for n in ("vaslat_r", "gasmed_r") if n in msl),
+      "the knee muscles' lengths move")
+peak_msl = max(float(np.max(jam_msl[n])) for n in muscles)
+print(f"smith2019 muscles on JAM's activations ({len(muscles)} muscles x {len(time)} frames): actuation "
+      f"= activation x max_isometric_force to {wm:.1e} relative of JAM's (bound {BOUNDS['actuation_rel']:.0e}; "
+      f"largest {peak_msl:.0f} N); the .sto's NAME columns equal it")
 check(sorted(mine) == sorted(jam_lig), f"ligament names: {len(mine)} vs JAM's {len(jam_lig)}")
 params = {}
 for lig in ET.parse(os.path.join(jr, "smith2019.osim")).getroot().iter("Blankevoort1991Ligament"):

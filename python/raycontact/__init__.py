@@ -264,8 +264,9 @@ def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
     variable-thickness rule, default) or "clamp" (raycontact's); `ligaments`: every
     Blankevoort1991Ligament's JAM outputs as columns "NAME.force_spring", ".force_damping",
     ".force_total", ".length", ".lengthening_speed", ".strain", ".strain_rate"; `muscles`: every
-    muscle's "NAME.length" (and "NAME.activation" from a states file); contacts=["none"] with
-    either reports them alone. Needs the module built with pugixml (opensim_available())."""
+    muscle's "NAME.length" (and from a states file "NAME.activation" and "NAME": activation x
+    max_isometric_force, COMAK's muscle force, not Millard's force-length-velocity); contacts=["none"]
+    with either reports them alone. Needs the module built with pugixml (opensim_available())."""
     if not opensim_available():
         raise Error("joint_mechanics: this raycontact module was built without pugixml "
                     "(apt-get install libpugixml-dev and rebuild)")

@@ -564,3 +564,7 @@ def test_joint_mechanics_ligaments_and_muscles():
     want = [float(lines[h + 2 + r].split("\t")[col]) for r in range(50, 60)]
     assert np.array_equal(jm["vasmed_r.activation"], want)
     assert np.all(jm["vasmed_r.length"] > 0.05)
+    # the force column: COMAK's activation x max_isometric_force of the .osim
+    fmax = next(float(m.findtext("max_isometric_force")) for m in ET.parse(model).getroot().iter()
+                if m.get("name") == "vasmed_r" and m.find("max_isometric_force") is not None)
+    assert fmax > 1000 and np.array_equal(jm["vasmed_r"], np.array(want) * fmax)

@@ -12,7 +12,7 @@
 ///        .../regional_{center_of_*,contact_force,contact_moment}/0 .. /5                  (N, 3)
 ///   /MODEL/forceset/Blankevoort1991Ligament/LIG/{length,lengthening_speed,strain,strain_rate,
 ///                                               spring_force,damping_force,total_force} (N)
-///   /MODEL/forceset/Muscle/MUSCLE/length (N) [, activation (N)]
+///   /MODEL/forceset/Muscle/MUSCLE/length (N) [, activation, actuation (N): from a states file]
 ///   /comak/{time,converged,iterations,max_udot_error | max_residual_N}  (COMAK runs, per frame)
 ///
 /// Doubles, row-major (time first: h5py reads (N, 3); MATLAB's h5read transposes, as JAM's).
@@ -174,7 +174,9 @@ inline void write_jam_h5(const std::string& path, const JointMechanics& jm,
   for (const MuscleSeries& mu : jm.muscles) {
     const std::string g = forces + "/Muscle/" + mu.name + "/";
     h5.write(g + "length", mu.length);
-    if (!mu.activation.empty()) h5.write(g + "activation", mu.activation);
+    if (mu.activation.empty()) continue;
+    h5.write(g + "activation", mu.activation);
+    h5.write(g + "actuation", mu.actuation);
   }
   if (comak) {
     h5.write("/comak/time", comak->time);

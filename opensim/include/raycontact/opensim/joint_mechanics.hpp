@@ -226,10 +226,14 @@ struct LigamentSeries {
 
 /// A muscle along the motion: its path's length (m; OpenSim's output "length", the path points
 /// and wraps of the model; conditional and moving path points are not read, model.unsupported
-/// lists them) and, where the motion has the state /forceset/NAME/activation, its activation.
+/// lists them) and, where the motion has the state /forceset/NAME/activation, its activation and
+/// actuation (N): activation x max_isometric_force, the force COMAK optimizes with and writes (its
+/// _force.sto, its .h5's Muscle/NAME/actuation: JAM's smith2019 walking.h5 to the last bit). Not
+/// OpenSim's Millard2012 fibre force: force-length, force-velocity and passive fibre force are not
+/// modelled, so a forward simulation's ForceReporter differs where fibres are off optimal length.
 struct MuscleSeries {
   std::string name;
-  std::vector<double> length, activation;
+  std::vector<double> length, activation, actuation;
 };
 
 struct JointMechanics {
@@ -399,7 +403,7 @@ inline JointMechanics joint_mechanics(
     out.ligaments.push_back({m.ligaments[i].name, {}, {}, {}, {}, {}, {}, {}});
   std::vector<std::size_t> activation_column;
   for (std::size_t i : muscle_index) {
-    out.muscles.push_back({m.muscles[i].name, {}, {}});
+    out.muscles.push_back({m.muscles[i].name, {}, {}, {}});
     activation_column.push_back(motion.find("/forceset/" + m.muscles[i].name + "/activation"));
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -423,8 +427,10 @@ inline JointMechanics joint_mechanics(
     }
     for (std::size_t i = 0; i < out.muscles.size(); ++i) {
       out.muscles[i].length.push_back(path_length(m, x, m.muscles[muscle_index[i]].path));
-      if (activation_column[i] != Table::npos)
-        out.muscles[i].activation.push_back(motion.rows[r][activation_column[i]]);
+      if (activation_column[i] == Table::npos) continue;
+      const double a = motion.rows[r][activation_column[i]];
+      out.muscles[i].activation.push_back(a);
+      out.muscles[i].actuation.push_back(a * m.muscles[muscle_index[i]].max_isometric_force);
     }
     for (std::size_t i = 0; i < work.size(); ++i) {
       Work& w = work[i];
@@ -588,7 +594,8 @@ inline void jam_values_2020(const JamStats& tot, const std::array<JamStats, 6>& 
 }
 /// Ligaments' and muscles' columns: JAM's ForceReporter labels of Blankevoort1991Ligament
 /// (NAME.force_spring, .force_damping, .force_total, .length, .lengthening_speed, .strain,
-/// .strain_rate), then per muscle NAME.length and, from a states file, NAME.activation.
+/// .strain_rate), then per muscle NAME.length and, from a states file, NAME.activation and NAME
+/// (ForceReporter's label of a muscle's force; here MuscleSeries::actuation).
 inline void line_labels(const JointMechanics& jm, std::vector<std::string>& out) {
   for (const LigamentSeries& l : jm.ligaments)
     for (const char* s : {".force_spring", ".force_damping", ".force_total", ".length",
@@ -596,7 +603,7 @@ inline void line_labels(const JointMechanics& jm, std::vector<std::string>& out)
       out.push_back(l.name + s);
   for (const MuscleSeries& mu : jm.muscles) {
     out.push_back(mu.name + ".length");
-    if (!mu.activation.empty()) out.push_back(mu.name + ".activation");
+    if (!mu.activation.empty()) out.insert(out.end(), {mu.name + ".activation", mu.name});
   }
 }
 inline void line_values(const JointMechanics& jm, std::size_t k, std::vector<double>& out) {
@@ -605,7 +612,7 @@ inline void line_values(const JointMechanics& jm, std::size_t k, std::vector<dou
                            l.lengthening_speed[k], l.strain[k], l.strain_rate[k]});
   for (const MuscleSeries& mu : jm.muscles) {
     out.push_back(mu.length[k]);
-    if (!mu.activation.empty()) out.push_back(mu.activation[k]);
+    if (!mu.activation.empty()) out.insert(out.end(), {mu.activation[k], mu.actuation[k]});
   }
 }
 }  // namespace detail
