@@ -633,7 +633,8 @@ TEST_CASE("joint mechanics: JointMechanicsTool settings, read and processed as J
   CHECK(s.muscles.all);
   CHECK(s.write_h5_file);
   CHECK(s.force_reporter);
-  CHECK(s.unsupported.size() == 1);  // attached_geometry_bodies all (no bone meshes written)
+  CHECK(s.attached_geometry_bodies.all);
+  CHECK(s.unsupported.empty());
   // JointMechanicsTool's processing: cut to 1.26-2.32 s, 101 frames, linear in between.
   const os::Table raw = os::read_table(s.states_file);
   const os::Table p = os::process_states(raw, s);

@@ -182,9 +182,10 @@ print(f"ours against our table: {n} frames, contact force to {worst:.1e} relativ
 
 # JAM's VTP layout (--vtp-layout jam): one file per mesh and frame with every contact of the mesh.
 vout = os.path.join(work, "jam_vtp")
-subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
-                os.path.join(knee, "comak", "walking_values.sto"), "--out", vout, "--quiet",
-                "--frames", "58:59", "--vtp", "--vtp-layout", "jam"], check=True)
+jv = subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osim"),
+                     os.path.join(knee, "comak", "walking_values.sto"), "--out", vout, "--quiet",
+                     "--frames", "58:59", "--vtp", "--vtp-layout", "jam", "--ligaments", "--muscles",
+                     "--attached-geometry", "all"], check=True, capture_output=True, text=True)
 
 
 def vtp_arrays(path):
@@ -196,7 +197,7 @@ def vtp_arrays(path):
     return out
 
 
-files = sorted(f for f in os.listdir(vout) if f.endswith(".vtp"))
+files = sorted(f for f in os.listdir(vout) if f.endswith(".vtp") and "_contact_" in f)
 expect = [f"joint_mechanics_contact_{mesh}_dynamic_ground_ground_{k}.vtp"
           for mesh in ("femur_cartilage", "patella_cartilage", "tibia_cartilage") for k in (0, 1)]
 check(files == sorted(expect), f"JAM-layout VTP files: {files}")
@@ -216,6 +217,64 @@ if files == sorted(expect):
               fem["target_triangle_pressure_pf_contact"].max() > 1e4, "both contacts load the femur")
     print(f"--vtp-layout jam: {len(files)} files (3 meshes x 2 frames), JAM's names and arrays; "
           f"the femur's combined pressure is the sum of tf_contact's and pf_contact's")
+
+
+def vtp_points(path):
+    text = open(path).read()
+    pts = text[text.index("<Points>"):text.index("</Points>")]
+    body = re.search(r"<DataArray[^>]*>([^<]*)</DataArray>", pts).group(1)
+    return np.array([float(x) for x in body.split()]).reshape(-1, 3)
+
+
+# The rest of JAM's layout: ligament and muscle lines, attached meshes (bones) per frame.
+vsto = read_sto(os.path.join(vout, "joint_mechanics.sto"))
+model_root = ET.parse(os.path.join(knee, "lenhart2015.osim")).getroot()
+wrapped = {l.get("name"): l.find("GeometryPath/PathWrapSet/objects/PathWrap") is not None
+           for l in model_root.iter("Blankevoort1991Ligament")}
+line_files = [f for f in os.listdir(vout) if "_ligament_" in f or "_muscle_" in f]
+check(len(line_files) == 2 * (len(wrapped) + 44), f"{len(line_files)} line files for "
+      f"{len(wrapped)} ligaments and 44 muscles x 2 frames")
+worst_straight, shortest_wrapped = 0.0, 1.0
+for name, w in wrapped.items():
+    for k in (0, 1):
+        path = os.path.join(vout, f"joint_mechanics_ligament_{name}_ground_ground_{k}.vtp")
+        if not os.path.exists(path):
+            check(False, f"{path} missing")
+            continue
+        p = vtp_points(path)
+        chord = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+        length = vsto[f"{name}.length"][k]
+        if w:  # tangent points joined straight: the chord is shorter than the arc, not by much
+            shortest_wrapped = min(shortest_wrapped, chord / length)
+        else:
+            worst_straight = max(worst_straight, abs(chord - length) / length)
+        force = vtp_arrays(path)["total_force"]
+        check(force.shape == (1,) and abs(force[0] - vsto[f"{name}.force_total"][k]) <=
+              1e-9 * max(1, abs(force[0])), f"{name} frame {k}: the line's total_force is the table's")
+# the .sto prints 10 digits: 1e-9 relative
+check(worst_straight < 1e-9, f"straight ligaments' polylines against their lengths: {worst_straight}")
+check(0.97 < shortest_wrapped <= 1 + 1e-12, f"wrapped ligaments' chords / lengths: {shortest_wrapped}")
+mesh_files = sorted(f for f in os.listdir(vout) if "_mesh_" in f)
+want_meshes = [f"joint_mechanics_mesh_{m}_dynamic_ground_ground_{k}.vtp" for k in (0, 1) for m in
+               ("femur_bone", "femur_cartilage", "patella_bone", "patella_cartilage", "tibia_bone",
+                "tibia_cartilage")]
+check(mesh_files == sorted(want_meshes), f"attached mesh files: {mesh_files}")
+worst_pose = 0.0
+for m in ("femur_cartilage", "patella_cartilage", "tibia_cartilage"):
+    for k in (0, 1):  # a body's attached mesh and the contact mesh on it: placed the same way
+        a = os.path.join(vout, f"joint_mechanics_mesh_{m}_dynamic_ground_ground_{k}.vtp")
+        b = os.path.join(vout, f"joint_mechanics_contact_{m}_dynamic_ground_ground_{k}.vtp")
+        if os.path.exists(a) and os.path.exists(b):
+            pa, pb = vtp_points(a), vtp_points(b)
+            worst_pose = max(worst_pose, float(np.max(np.abs(pa - pb))) if pa.shape == pb.shape else np.inf)
+check(worst_pose < 1e-12, f"attached cartilage meshes against the contact files: {worst_pose} m")
+unread = re.search(r"warning \[attached_mesh_unread\]: (\d+) attached meshes", jv.stderr)
+check(unread is not None and int(unread.group(1)) > 0,
+      "the model's display meshes that are not shipped (pelvis.vtp, ...) are one counted warning")
+print(f"--vtp-layout jam lines: {len(line_files)} files; straight ligaments' polylines = their "
+      f"lengths to {worst_straight:.1e}, wrapped chords >= {shortest_wrapped:.4f} of the arc length; "
+      f"{len(mesh_files)} attached mesh files, cartilage placed as the contact files to "
+      f"{worst_pose:.1e} m; {unread.group(1) if unread else '?'} display meshes not shipped: one warning")
 
 # 3. The package's reader.
 try:

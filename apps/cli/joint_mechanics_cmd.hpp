@@ -111,12 +111,101 @@ class JamVtp {
   std::size_t frame_ = SIZE_MAX, files_ = 0;
 };
 
+/// The rest of JAM's VTP layout (JointMechanicsTool::writeLineVTPFiles and
+/// writeAttachedGeometryVTPFiles): per frame N, every reported ligament's and muscle's path as a
+/// polyline, DIR/BASE_ligament_NAME_ground_ground_N.vtp and BASE_muscle_NAME_ground_ground_N.vtp
+/// (its points in ground with each wrap's tangent points, JAM's output names as arrays: one value
+/// per line as cell data, where JAM repeats it per point), and each attached Mesh of the selected
+/// frames (bones), DIR/BASE_mesh_NAME_dynamic_ground_ground_N.vtp. A mesh file that cannot be
+/// found or read is left out, counted in one warning (attached_mesh_unread, count = meshes). Returns the files
+/// written.
+inline std::size_t write_jam_lines_and_meshes(const std::string& dir, const std::string& base,
+                                              const os::Model& model, const os::JointMechanics& jm,
+                                              const os::ComponentSelection& bodies,
+                                              std::vector<raycontact::Warning>& warnings) {
+  struct Placed {
+    std::string name;
+    int frame;
+    raycontact::TriangleMesh<double> mesh;
+  };
+  std::vector<Placed> meshes;
+  std::vector<std::string> unread;
+  std::string first_error;
+  for (const os::AttachedMesh& a : model.attached_meshes) {
+    const std::string& fname = model.frames[std::size_t(a.frame)].name;
+    const std::string short_name = fname.substr(fname.find_last_of('/') + 1);
+    bool wanted = bodies.all;
+    for (const std::string& n : bodies.names) wanted = wanted || n == fname || n == short_name;
+    if (!wanted) continue;
+    try {
+      meshes.push_back({a.name, a.frame, os::read_model_mesh(model, a.mesh_file, a.scale)});
+    } catch (const raycontact::Error& e) {
+      if (unread.empty()) first_error = e.what();
+      unread.push_back(a.name);
+    }
+  }
+  if (!unread.empty()) {  // one warning, counted per mesh: models name many display files
+    std::string names;
+    for (std::size_t i = 0; i < unread.size() && i < 6; ++i) names += (i ? ", " : "") + unread[i];
+    warnings.push_back({"attached_mesh_unread",
+                        std::to_string(unread.size()) + " attached meshes not written (" + names +
+                            (unread.size() > 6 ? ", ..." : "") + "); the first: " + first_error,
+                        unread.size()});
+  }
+  auto find_path = [&](const auto& components, const std::string& name) -> const os::GeometryPath& {
+    for (const auto& c : components)
+      if (c.name == name) return c.path;
+    throw raycontact::Error("joint-mechanics: no path named " + name);
+  };
+  std::size_t files = 0;
+  const auto line = [&](const std::string& kind, const std::string& name,
+                        const os::GeometryPath& path, const std::vector<raycontact::Pose<double>>& x,
+                        std::size_t k, std::vector<raycontact::VtpCellArray> arrays) {
+    std::vector<raycontact::Vec3<double>> points;
+    for (const Eigen::Vector3d& p : os::place_path(model, x, path).nodes) points.push_back({p.x(), p.y(), p.z()});
+    raycontact::write_vtp_lines(dir + "/" + base + "_" + kind + "_" + name + "_ground_ground_" +
+                                    std::to_string(k) + ".vtp",
+                                {points}, arrays);
+    ++files;
+  };
+  for (std::size_t k = 0; k < jm.time.size(); ++k) {
+    const std::vector<raycontact::Pose<double>> x = os::body_poses(model, jm.coordinates[k]);
+    for (const os::LigamentSeries& l : jm.ligaments)
+      line("ligament", l.name, find_path(model.ligaments, l.name), x, k,
+           {{"spring_force", {l.spring_force[k]}, 1}, {"damping_force", {l.damping_force[k]}, 1},
+            {"total_force", {l.total_force[k]}, 1}, {"length", {l.length[k]}, 1},
+            {"lengthening_speed", {l.lengthening_speed[k]}, 1}, {"strain", {l.strain[k]}, 1},
+            {"strain_rate", {l.strain_rate[k]}, 1}});
+    for (const os::MuscleSeries& mu : jm.muscles) {
+      std::vector<raycontact::VtpCellArray> arrays{{"length", {mu.length[k]}, 1}};
+      if (!mu.activation.empty())
+        arrays.push_back({"activation", {mu.activation[k]}, 1}),
+            arrays.push_back({"actuation", {mu.actuation[k]}, 1});
+      line("muscle", mu.name, find_path(model.muscles, mu.name), x, k, arrays);
+    }
+    for (const Placed& p : meshes) {
+      const os::Frame& f = model.frames[std::size_t(p.frame)];
+      const raycontact::Pose<double> g = x[std::size_t(f.body)] * f.pose;
+      raycontact::TriangleMesh<double> placed = p.mesh;
+      placed.transform(g.linear(), g.translation());
+      raycontact::write_vtp(dir + "/" + base + "_mesh_" + p.name + "_dynamic_ground_ground_" +
+                                std::to_string(k) + ".vtp",
+                            placed);
+      ++files;
+    }
+  }
+  return files;
+}
+
 /// What `joint-mechanics` writes beside the contact table.
 struct Outputs {
   bool vtp = false, no_vtp = false, h5 = false, ligaments = false, muscles = false;
   std::string jam_labels = "2021";
   std::string h5_model_group;  // empty: the model's name
   bool jam_vtp = false;        // --vtp-layout jam (JamVtp) instead of ours
+  bool layout_given = false;   // --vtp-layout on the command line (else jam with --settings)
+  os::ComponentSelection attached_geometry;  // --attached-geometry (JAM layout: bones per frame)
+  bool attached_given = false;               // the flag wins over the settings
   std::string out;
   /// With a JointMechanicsTool settings file: its selections and switches (the flags add to
   /// them), its time processing, and JAM's file names (BASENAME_ForceReporter_forces.sto with a
@@ -147,6 +236,8 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     else if (!js.contacts.all) o.contacts = js.contacts.names;
     if (!js.ligaments.none()) w.ligaments = true, o.ligament_names = js.ligaments.names;
     if (!js.muscles.none()) w.muscles = true, o.muscle_names = js.muscles.names;
+    if (!w.attached_given) w.attached_geometry = js.attached_geometry_bodies;
+    if (!w.layout_given) w.jam_vtp = true;  // JAM's settings: JAM's files
     for (const std::string& u : js.unsupported)
       setting_notes.push_back({"settings_not_modelled", js.path + ": " + u, 1});
   }
@@ -210,7 +301,12 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   };
   const os::JointMechanics jm =
       vtp ? os::joint_mechanics(model, motion, o, maps) : os::joint_mechanics(model, motion, o);
-  if (w.jam_vtp) jam_vtp.flush();
+  std::size_t jam_files = 0;
+  if (vtp && w.jam_vtp) {
+    jam_vtp.flush();
+    jam_files = jam_vtp.files() +
+                write_jam_lines_and_meshes(out, base, model, jm, w.attached_geometry, setting_notes);
+  }
   const std::string table =
       out + "/" + (w.settings && w.settings->force_reporter ? base + "_ForceReporter_forces" : base);
   os::write_table(table + ".sto", jm, false, labels);
@@ -253,7 +349,7 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     std::printf("wrote %s.sto and .csv%s%s; %.3f s for the frames, %.3f s in all\n",
                 table.c_str(),
                 !vtp ? ""
-                : w.jam_vtp ? (", " + std::to_string(jam_vtp.files()) + " VTP files in JAM's layout").c_str()
+                : w.jam_vtp ? (", " + std::to_string(jam_files) + " VTP files in JAM's layout").c_str()
                             : (", vtp/ and " + base + ".pvd").c_str(),
                 w.h5 ? (", " + base + ".h5").c_str() : "", jm.seconds, total);
   }

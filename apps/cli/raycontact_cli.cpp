@@ -670,6 +670,12 @@ int cmd_joint_mechanics(Args& a) {
     if (*layout != "ours" && *layout != "jam")
       throw UsageError("--vtp-layout: '" + *layout + "' is neither ours nor jam");
     w.jam_vtp = *layout == "jam";
+    w.layout_given = true;
+  }
+  if (const auto g = a.value("--attached-geometry")) {
+    w.attached_given = true;
+    if (*g == "all") w.attached_geometry.all = true;
+    else if (*g != "none") w.attached_geometry.names = cli_jm::split_commas(*g);
   }
   return cli_jm::run(*model, *motion, contacts, frames, w, casting_only, quiet,
                      a.flag("--strict"), a.value("--thickness-rule").value_or("jam"));
@@ -768,9 +774,15 @@ int main(int argc, char** argv) {
   jm->add_option("--vtp-layout",
                  "ours (default: vtp/FORCE_MESH_NNNNN.vtp per contact side, a .pvd) or jam "
                  "(JAM's: BASE_contact_MESH_dynamic_ground_ground_N.vtp, every contact of a "
-                 "mesh in one file, its arrays named as JAM's)")
+                 "mesh in one file, its arrays named as JAM's; ligament and muscle lines; the "
+                 "default with --settings)")
       ->type_name("LAYOUT");
   jm->add_flag("--no-vtp", "no VTP files, whatever the settings file's write_vtp_files says");
+  jm->add_option("--attached-geometry",
+                 "with --vtp-layout jam: the attached Mesh geometry (bones) of these bodies or "
+                 "frames per frame, all, or none (default: the settings file's "
+                 "attached_geometry_bodies, else none)")
+      ->type_name("BODIES");
   jm->add_option("--h5-model-group", "the .h5's model group (default the model's name, as JAM)")
       ->type_name("NAME");
   jm->add_option("--jam-labels",

@@ -29,15 +29,20 @@ struct ContactDefinition {
   std::vector<std::string> notes;  // counted fallbacks (faces without a bone hit, clamped)
 };
 
-/// A contact mesh's file (its mesh_file or mesh_back_file), found beside the model or in its
-/// Geometry/ folder, read (STL, OBJ or VTP) and scaled by its scale_factors: in its mesh frame.
+/// A mesh file named in the model (a contact mesh's mesh_file or mesh_back_file, an attached
+/// geometry's), found beside the model or in its Geometry/ folder, read (STL, OBJ or VTP) and
+/// scaled by the component's scale_factors: in its mesh frame.
+inline TriangleMesh<double> read_model_mesh(const Model& m, const std::string& file,
+                                            const Eigen::Vector3d& scale) {
+  TriangleMesh<double> mesh = read_mesh<double>(m.resolve_file(file));
+  if (scale == Eigen::Vector3d(1, 1, 1)) return mesh;
+  std::vector<raycontact::Vec3<double>> v = mesh.vertices();
+  for (auto& p : v) p = {p.x * scale.x(), p.y * scale.y(), p.z * scale.z()};
+  return TriangleMesh<double>(std::move(v), mesh.faces());
+}
 inline TriangleMesh<double> read_contact_mesh(const Model& m, const ContactMesh& cm,
                                               const std::string& file) {
-  TriangleMesh<double> mesh = read_mesh<double>(m.resolve_file(file));
-  if (cm.scale == Eigen::Vector3d(1, 1, 1)) return mesh;
-  std::vector<raycontact::Vec3<double>> v = mesh.vertices();
-  for (auto& p : v) p = {p.x * cm.scale.x(), p.y * cm.scale.y(), p.z * cm.scale.z()};
-  return TriangleMesh<double>(std::move(v), mesh.faces());
+  return read_model_mesh(m, file, cm.scale);
 }
 
 namespace detail {

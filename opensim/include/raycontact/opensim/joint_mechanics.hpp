@@ -7,6 +7,7 @@
 /// under its ForceReporter column names.
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,22 +46,16 @@ struct JamStats {
   double mean_pressure_area_weighted = 0;  // sum pA / sum A over contacting faces (not in JAM)
 };
 
-/// The statistics of the faces `faces` (nullptr: all) of `mesh` from per-face proximity and
-/// pressure (ContactFields::depth and ::pressure).
-inline JamStats jam_stats(const TriangleMesh<double>& mesh, const std::vector<double>& proximity,
-                          const std::vector<double>& pressure,
-                          const std::vector<std::uint32_t>* faces = nullptr) {
+namespace detail {
+/// The running sums of one JamStats. A face with zero pressure and zero proximity adds exact
+/// zeros (never a -0 to a +0 sum), so skipping it changes no bit of the result.
+struct JamSums {
   JamStats s;
-  const std::size_t n = faces ? faces->size() : mesh.face_count();
   std::size_t contacting = 0;
   double sum_p = 0, sum_prox = 0, den_prox = 0, den_p = 0;
   Eigen::Vector3d num_prox = Eigen::Vector3d::Zero(), num_p = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t f = faces ? (*faces)[k] : k;
-    const double p = pressure[f], d = proximity[f], a = mesh.areas()[f];
-    const auto& c3 = mesh.centroids()[f];
-    const auto& n3 = mesh.normals()[f];
-    const Eigen::Vector3d c(c3.x, c3.y, c3.z), nn(n3.x, n3.y, n3.z);
+
+  void add(double p, double d, double a, const Eigen::Vector3d& c, const Eigen::Vector3d& nn) {
     if (p > 0) ++contacting, s.contact_area += a;
     sum_p += p;
     sum_prox += d;
@@ -74,37 +69,73 @@ inline JamStats jam_stats(const TriangleMesh<double>& mesh, const std::vector<do
     s.contact_force += force;
     s.contact_moment += c.cross(force);
   }
-  if (contacting > 0) {
-    s.mean_pressure = sum_p / double(contacting);
-    s.mean_proximity = sum_prox / double(contacting);
+  JamStats finish() const {
+    JamStats r = s;
+    if (contacting > 0) {
+      r.mean_pressure = sum_p / double(contacting);
+      r.mean_proximity = sum_prox / double(contacting);
+    }
+    if (den_prox != 0) r.center_of_proximity = num_prox / den_prox;
+    // JAM tests sum(prox A) here too; sum(p A) = 0 with proximities (gaps, min_proximity < 0)
+    // would be 0 / 0 there: -1s here, never NaN.
+    if (den_prox != 0 && den_p != 0) r.center_of_pressure = num_p / den_p;
+    if (r.contact_area > 0) r.mean_pressure_area_weighted = den_p / r.contact_area;
+    return r;
   }
-  if (den_prox != 0) s.center_of_proximity = num_prox / den_prox;
-  // JAM tests sum(prox A) here too; sum(p A) = 0 with proximities (gaps, min_proximity < 0)
-  // would be 0 / 0 there: -1s here, never NaN.
-  if (den_prox != 0 && den_p != 0) s.center_of_pressure = num_p / den_p;
-  if (s.contact_area > 0) s.mean_pressure_area_weighted = den_p / s.contact_area;
-  return s;
+};
+inline Eigen::Vector3d as_eigen(const Vec3<double>& v) { return {v.x, v.y, v.z}; }
+}  // namespace detail
+
+/// The statistics of the faces `faces` (nullptr: all) of `mesh` from per-face proximity and
+/// pressure (ContactFields::depth and ::pressure).
+inline JamStats jam_stats(const TriangleMesh<double>& mesh, const std::vector<double>& proximity,
+                          const std::vector<double>& pressure,
+                          const std::vector<std::uint32_t>* faces = nullptr) {
+  detail::JamSums sums;
+  const std::size_t n = faces ? faces->size() : mesh.face_count();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t f = faces ? (*faces)[k] : k;
+    const double p = pressure[f], d = proximity[f];
+    if (p == 0 && d == 0) continue;
+    sums.add(p, d, mesh.areas()[f], detail::as_eigen(mesh.centroids()[f]),
+             detail::as_eigen(mesh.normals()[f]));
+  }
+  return sums.finish();
 }
 
 /// OpenSim JAM's six regions of a contact mesh (Smith2018ContactMesh): face f is in region 2j when
 /// coordinate j (x, y, z) of its centre is < 0, else in 2j + 1; every face is in three regions.
+inline int jam_region(const TriangleMesh<double>& mesh, std::size_t f, int j) {
+  return 2 * j + (mesh.centroids()[f][j] < 0 ? 0 : 1);
+}
 inline std::array<std::vector<std::uint32_t>, 6> jam_regions(const TriangleMesh<double>& mesh) {
   std::array<std::vector<std::uint32_t>, 6> r;
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
-    for (int j = 0; j < 3; ++j)
-      r[std::size_t(2 * j + (mesh.centroids()[f][j] < 0 ? 0 : 1))].push_back(std::uint32_t(f));
+    for (int j = 0; j < 3; ++j) r[std::size_t(jam_region(mesh, f, j))].push_back(std::uint32_t(f));
   return r;
 }
 
-/// A mesh's total and regional statistics from its per-face results (one side of a contact).
-inline void side_stats(const TriangleMesh<double>& mesh,
-                       const std::array<std::vector<std::uint32_t>, 6>& regions,
-                       const ContactFields<double>& f, std::vector<JamStats>& total,
+/// A mesh's total and regional statistics from its per-face results (one side of a contact): the
+/// same numbers as jam_stats over all faces and over each of jam_regions' lists (faces in the same
+/// order), in one pass over the faces with pressure or proximity.
+inline void side_stats(const TriangleMesh<double>& mesh, const ContactFields<double>& fields,
+                       std::vector<JamStats>& total,
                        std::vector<std::array<JamStats, 6>>& regional) {
-  total.push_back(jam_stats(mesh, f.depth, f.pressure));
-  std::array<JamStats, 6> reg;
-  for (std::size_t j = 0; j < 6; ++j) reg[j] = jam_stats(mesh, f.depth, f.pressure, &regions[j]);
-  regional.push_back(reg);
+  detail::JamSums all;
+  std::array<detail::JamSums, 6> reg;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const double p = fields.pressure[f], d = fields.depth[f];
+    if (p == 0 && d == 0) continue;
+    const double a = mesh.areas()[f];
+    const Eigen::Vector3d c = detail::as_eigen(mesh.centroids()[f]);
+    const Eigen::Vector3d nn = detail::as_eigen(mesh.normals()[f]);
+    all.add(p, d, a, c, nn);
+    for (int j = 0; j < 3; ++j) reg[std::size_t(jam_region(mesh, f, j))].add(p, d, a, c, nn);
+  }
+  total.push_back(all.finish());
+  std::array<JamStats, 6> out;
+  for (std::size_t j = 0; j < 6; ++j) out[j] = reg[j].finish();
+  regional.push_back(out);
 }
 
 /// Which table column drives each model coordinate.
@@ -328,7 +359,6 @@ inline JointMechanics joint_mechanics(
     for (const ContactForce& c : m.contact_forces) names.push_back(c.name);
   struct Work {
     ContactPair<double> pair, swapped;
-    std::array<std::vector<std::uint32_t>, 6> casting_regions, target_regions;
     ContactCache cache, swapped_cache;
     ContactFields<double> fields, swapped_fields;
   };
@@ -340,8 +370,6 @@ inline JointMechanics joint_mechanics(
       out.warnings.push_back({"contact_note", note, 1});
     Work w{pair_of(s.definition),
            opt.target_side ? pair_of(s.definition, true) : ContactPair<double>{},
-           jam_regions(s.definition.casting),
-           jam_regions(s.definition.target),
            {},
            {},
            {},
@@ -451,13 +479,13 @@ inline JointMechanics joint_mechanics(
                     " (the model's joints do not give a rigid transform here)");
       }
       note(i, "casting", evaluate(w.pair, pose, w.fields, &w.cache), r);
-      side_stats(d.casting, w.casting_regions, w.fields, s.casting, s.casting_regional);
+      side_stats(d.casting, w.fields, s.casting, s.casting_regional);
       cf.casting = &w.fields;
       if (opt.target_side) {
         note(i, "target",
              evaluate(w.swapped, Pose<double>(pose.inverse()), w.swapped_fields, &w.swapped_cache),
              r);
-        side_stats(d.target, w.target_regions, w.swapped_fields, s.target, s.target_regional);
+        side_stats(d.target, w.swapped_fields, s.target, s.target_regional);
         cf.target = &w.swapped_fields;
       }
       if (on_frame) on_frame(k, cf);
@@ -689,11 +717,21 @@ inline void write_table(const std::string& path, const JointMechanics& jm, bool 
         << "\ninDegrees=no\njam_labels=" << jam_labels_name(v) << "\nendheader\n";
   for (std::size_t i = 0; i < labels.size(); ++i)
     out << (i ? std::string(1, sep) : "") << labels[i];
-  out << '\n' << std::setprecision(10);
+  out << '\n';
+  // 10 significant digits: std::to_chars' general format is printf's %.10g, as the stream's
+  // setprecision(10) wrote them, without the stream's per-value cost (a 1,000-frame run's
+  // table has 1.5 million values).
+  std::string line;
+  char buf[32];
   for (std::size_t k = 0; k < jm.time.size(); ++k) {
     const std::vector<double> row = table_row(jm, k, v);
-    for (std::size_t i = 0; i < row.size(); ++i) out << (i ? std::string(1, sep) : "") << row[i];
-    out << '\n';
+    line.clear();
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i) line.push_back(sep);
+      line.append(buf, std::to_chars(buf, buf + sizeof buf, row[i], std::chars_format::general, 10).ptr);
+    }
+    line.push_back('\n');
+    out.write(line.data(), std::streamsize(line.size()));
   }
   if (!out) throw Error(path + ": write failed");
 }

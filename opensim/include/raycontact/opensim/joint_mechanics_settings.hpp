@@ -41,6 +41,7 @@ struct JointMechanicsSettings {
   bool normalize_to_cycle = false;         // 101 frames from start to stop
   double lowpass_filter_frequency = -1;    // Hz; -1: none
   ComponentSelection contacts{true, {}}, ligaments, muscles;
+  ComponentSelection attached_geometry_bodies;  // frames whose attached Mesh geometry is written
   bool write_vtp_files = true, write_h5_file = true, force_reporter = false;
   std::vector<std::string> unsupported;
 };
@@ -110,8 +111,7 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
       s.unsupported.push_back(std::string(frame) + " '" + v + "' (the VTP files are in ground)");
   if (const std::string v = el.text("contact_mesh_properties"); !v.empty() && v != "none")
     s.unsupported.push_back("contact_mesh_properties '" + v + "' (not written)");
-  if (const std::string v = el.text("attached_geometry_bodies"); !v.empty() && v != "none" && s.write_vtp_files)
-    s.unsupported.push_back("attached_geometry_bodies '" + v + "' (bone meshes are not written)");
+  s.attached_geometry_bodies = detail::selection(tool, "attached_geometry_bodies", false);
   if (s.model_file.empty()) rd.fail("no <model_file>");
   if (s.states_file.empty()) rd.fail("no <states_file>");
   return s;

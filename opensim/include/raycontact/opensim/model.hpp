@@ -169,6 +169,14 @@ struct ContactMesh {
   double min_thickness = 0, max_thickness = 0;
 };
 
+/// A Mesh in a frame's attached_geometry (bones, cartilage as displayed): what JointMechanicsTool
+/// writes per frame as BASE_mesh_NAME_dynamic_ground_ground_N.vtp.
+struct AttachedMesh {
+  std::string name, mesh_file;  // the file as written (see Model::resolve_file)
+  int frame = 0;                // index into Model::frames
+  Eigen::Vector3d scale = Eigen::Vector3d(1, 1, 1);
+};
+
 struct ContactForce {
   std::string name;
   int casting = -1, target = -1;  // indices into Model::contact_meshes
@@ -189,6 +197,7 @@ struct Model {
   std::vector<CoordinateSpring> springs;
   std::vector<ContactMesh> contact_meshes;
   std::vector<ContactForce> contact_forces;
+  std::vector<AttachedMesh> attached_meshes;  // bodies' and offset frames' Mesh geometry, once per name
   std::vector<std::string> unsupported;  // "ForceSet/PointActuator foo", ...
 
   static constexpr int npos = -1;
@@ -374,6 +383,24 @@ struct ToolElement {
   }
 };
 
+/// The Mesh entries of a frame's attached_geometry (a name already seen is skipped, as JAM does).
+inline void read_attached_meshes(Model& m, const Reader& rd, const pugi::xml_node& frame_node,
+                                 int frame) {
+  for (const pugi::xml_node& g : frame_node.child("attached_geometry").children("Mesh")) {
+    AttachedMesh a;
+    a.name = g.attribute("name").value();
+    a.frame = frame;
+    a.mesh_file = g.child_value("mesh_file");
+    const std::string owner = "attached_geometry Mesh " + a.name;
+    a.scale = rd.vec3(g, "scale_factors", owner, Eigen::Vector3d(1, 1, 1));
+    if (!(a.scale.minCoeff() > 0)) rd.fail(owner + ": scale_factors must be positive");
+    if (a.mesh_file.empty()) rd.fail(owner + ": no mesh_file");
+    bool seen = false;
+    for (const AttachedMesh& e : m.attached_meshes) seen = seen || e.name == a.name;
+    if (!seen) m.attached_meshes.push_back(a);
+  }
+}
+
 /// BodySet: ground, then every Body (mass, mass centre); each body is a frame.
 inline void read_bodies(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   m.bodies.push_back(Body{"ground", 0, Eigen::Vector3d::Zero(), -1, Eigen::Matrix3d::Zero()});
@@ -398,6 +425,9 @@ inline void read_bodies(Model& m, const Reader& rd, const pugi::xml_node& xm) {
   }
   for (const Body& b : m.bodies)
     m.frames.push_back(Frame{b.name, int(&b - m.bodies.data()), Pose<double>::Identity()});
+  read_attached_meshes(m, rd, xm.child("Ground"), 0);
+  for (const pugi::xml_node& b : xm.child("BodySet").child("objects").children("Body"))
+    read_attached_meshes(m, rd, b, m.body(b.attribute("name").value()));
 }
 
 /// A frame named by a socket: a joint's offset frame ("/jointset/J/F", or "F" relative to its
@@ -430,6 +460,7 @@ inline void read_offset_frames(Model& m, const Reader& rd, const pugi::xml_node&
       fr.pose =
           m.frames[std::size_t(base)].pose * rd.pose(f, "joint " + jname + " frame " + fr.name);
       m.frames.push_back(fr);
+      read_attached_meshes(m, rd, f, int(m.frames.size()) - 1);
     }
   }
 }

@@ -12,15 +12,30 @@
 
 namespace raycontact::opensim {
 
-/// The path's length (m) at body poses `x` (body_poses).
-inline double path_length(const Model& m, const std::vector<Pose<double>>& x,
-                          const GeometryPath& path) {
+/// A path placed at body poses `x` (body_poses): its points in ground, with each wrap's two
+/// tangent points inserted, and per node the arc length to the next node over a wrap surface
+/// (0: a straight segment).
+struct PlacedPath {
   std::vector<Eigen::Vector3d> nodes;
+  std::vector<double> arc;
+  [[nodiscard]] double length() const {
+    double l = 0;
+    for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
+      l += arc[i] > 0 ? arc[i] : (nodes[i + 1] - nodes[i]).norm();
+    return l;
+  }
+};
+
+inline PlacedPath place_path(const Model& m, const std::vector<Pose<double>>& x,
+                             const GeometryPath& path) {
+  PlacedPath pp;
+  std::vector<Eigen::Vector3d>& nodes = pp.nodes;
   for (const PathPoint& p : path.points) {
     const Frame& f = m.frames[std::size_t(p.frame)];
     nodes.push_back(x[std::size_t(f.body)] * f.pose * p.location);
   }
-  std::vector<double> arc(nodes.size(), 0.0);  // arc[i] > 0: nodes i, i + 1 joined over a surface
+  std::vector<double>& arc = pp.arc;  // arc[i] > 0: nodes i, i + 1 joined over a surface
+  arc.assign(nodes.size(), 0.0);
   for (int wi : path.wraps) {
     const WrapObject& w = m.wraps[std::size_t(wi)];
     if (!w.active) continue;
@@ -35,10 +50,13 @@ inline double path_length(const Model& m, const std::vector<Pose<double>>& x,
       break;
     }
   }
-  double length = 0;
-  for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
-    length += arc[i] > 0 ? arc[i] : (nodes[i + 1] - nodes[i]).norm();
-  return length;
+  return pp;
+}
+
+/// The path's length (m) at body poses `x` (body_poses).
+inline double path_length(const Model& m, const std::vector<Pose<double>>& x,
+                          const GeometryPath& path) {
+  return place_path(m, x, path).length();
 }
 
 }  // namespace raycontact::opensim
