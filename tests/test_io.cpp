@@ -267,6 +267,16 @@ TEST_CASE("write_vtp_lines: polylines with per-line arrays as VTK PolyData Lines
   // A per-line array of the wrong length is refused, naming it.
   CHECK(test::error_of([&] { write_vtp_lines(path, {{{0, 0, 0}, {1, 0, 0}}}, {{"strain", {1, 2}, 1}}); })
             .find("cell array 'strain'") != std::string::npos);
+  // Per-point arrays (JAM's line files colour by point data): one value per point, in order.
+  write_vtp_lines(path, {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}}, {}, {{"total_force", {3, 4, 5}, 1}});
+  std::ifstream in2(path);
+  std::stringstream text2;
+  text2 << in2.rdbuf();
+  CHECK(text2.str().find("<PointData>\n<DataArray type=\"Float64\" Name=\"total_force\" "
+                         "NumberOfComponents=\"1\" format=\"ascii\">\n3\n4\n5\n</DataArray>\n</PointData>") !=
+        std::string::npos);
+  CHECK(test::error_of([&] { write_vtp_lines(path, {{{0, 0, 0}, {1, 0, 0}}}, {}, {{"f", {1}, 1}}); })
+            .find("point array 'f' has 1 values for 2 points") != std::string::npos);
 }
 
 TEST_CASE("boundary_edges: an open grid's rim, none on a closed surface, skipped faces") {

@@ -698,3 +698,26 @@ TEST_CASE("joint mechanics: the .h5 writer refuses a path it cannot create, with
                        doctest::Contains("the model has no name"), raycontact::Error);
 }
 #endif
+
+TEST_CASE("joint mechanics: the Blankevoort spring's potential energy is the integral of its force") {
+  // JAM's computePotentialEnergy in closed form against l0 times the spring force integrated over
+  // strain (Simpson, 20,000 steps: its error is far below 1e-10 relative for these cubics and
+  // quadratics, and the toe-linear kink is a step boundary).
+  const raycontact::knee::Blankevoort b{2500.0, 0.04, 0.06, 0.003};
+  CHECK(raycontact::knee::blankevoort_potential_energy(b, -0.02) == 0.0);
+  for (double e : {0.01, 0.03, 0.06, 0.09, 0.15}) {
+    const int n = 20000;
+    const auto simpson = [&](double a, double c) {
+      if (c <= a) return 0.0;
+      const double h = (c - a) / n;
+      double s = 0;
+      for (int i = 0; i <= n; ++i)
+        s += (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2)) *
+             raycontact::knee::blankevoort_spring_force(b, a + i * h);
+      return s * h / 3;
+    };
+    const double integral = b.slack_length * (simpson(0, std::min(e, 0.06)) + simpson(0.06, e));
+    CHECK(raycontact::knee::blankevoort_potential_energy(b, e) ==
+          doctest::Approx(integral).epsilon(1e-10));
+  }
+}

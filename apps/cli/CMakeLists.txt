@@ -43,6 +43,13 @@ if(RAYCONTACT_BUILD_TESTS)
       message(STATUS "h5py not found for ${RAYCONTACT_PLOT_PYTHON}: ctest jam_h5_layout left out (apt-get install python3-h5py)")
     endif()
   endif()
+  # JAM's own ParaView state files of its walking example load our JAM-layout VTP files
+  # (issue 27): data/lenhart2015/joint_mechanics/paraview_state_references.json. Needs numpy.
+  if(TARGET raycontact_opensim AND RAYCONTACT_PLOT_PYTHON)
+    add_test(NAME jam_paraview_states COMMAND ${RAYCONTACT_PLOT_PYTHON}
+             ${CMAKE_CURRENT_SOURCE_DIR}/check_jam_paraview_states.py $<TARGET_FILE:raycontact_cli>
+             ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/jam_paraview_states)
+  endif()
   add_test(NAME cli_rejects_bad_poisson COMMAND raycontact_cli contact --casting ${demo_dir}/layer.stl
            --target ${demo_dir}/sphere.stl --nu 0.5)
   set_tests_properties(cli_rejects_bad_poisson PROPERTIES DEPENDS cli_demo

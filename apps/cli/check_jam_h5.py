@@ -188,9 +188,9 @@ jv = subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osi
                      "--attached-geometry", "all"], check=True, capture_output=True, text=True)
 
 
-def vtp_arrays(path):
+def vtp_arrays(path, kind="CellData"):
     text = open(path).read()
-    cells = text[text.index("<CellData"):text.index("</CellData>")]
+    cells = text[text.index("<" + kind):text.index("</" + kind + ">")]
     out = {}
     for m in re.finditer(r'<DataArray[^>]*Name="([^"]+)"[^>]*>([^<]*)</DataArray>', cells):
         out[m.group(1)] = np.array([float(x) for x in m.group(2).split()])
@@ -204,10 +204,10 @@ check(files == sorted(expect), f"JAM-layout VTP files: {files}")
 if files == sorted(expect):
     fem = vtp_arrays(os.path.join(vout, expect[0]))
     tib = vtp_arrays(os.path.join(vout, expect[4]))
-    check(sorted(tib) == sorted(["casting_triangle_pressure_tf_contact", "casting_triangle_proximity_tf_contact",
-                                 "casting_triangle_pressure", "casting_triangle_proximity"]),
+    quantities = ("pressure", "proximity", "potential_energy")
+    check(sorted(tib) == sorted(f"casting_triangle_{q}{c}" for q in quantities for c in ("_tf_contact", "")),
           f"tibia arrays {sorted(tib)}")
-    want = [f"target_triangle_{q}{c}" for q in ("pressure", "proximity") for c in ("_tf_contact", "_pf_contact", "")]
+    want = [f"target_triangle_{q}{c}" for q in quantities for c in ("_tf_contact", "_pf_contact", "")]
     check(sorted(fem) == sorted(want), f"femur arrays {sorted(fem)}")
     if sorted(fem) == sorted(want):
         both = fem["target_triangle_pressure_tf_contact"] + fem["target_triangle_pressure_pf_contact"]
@@ -215,6 +215,24 @@ if files == sorted(expect):
               "the femur's combined pressure is the sum of its contacts'")
         check(fem["target_triangle_pressure_tf_contact"].max() > 1e5 and
               fem["target_triangle_pressure_pf_contact"].max() > 1e4, "both contacts load the femur")
+    # JAM's linear lumped energy 1/2 A K d^2 / h is 1/2 p d A (p = K d / h), per face, against
+    # the file's own pressure, proximity and areas
+    if "casting_triangle_potential_energy" in tib:
+        e, p_, d_ = (tib[f"casting_triangle_{q}"] for q in ("potential_energy", "pressure", "proximity"))
+        text = open(os.path.join(vout, expect[4])).read()
+        blocks = re.findall(r"<DataArray[^>]*>([^<]*)</DataArray>", text)
+        pts = np.array([float(x) for x in blocks[0].split()]).reshape(-1, 3)  # Points, connectivity
+        tri = np.array([int(x) for x in blocks[1].split()]).reshape(-1, 3)
+        area = 0.5 * np.linalg.norm(np.cross(pts[tri[:, 1]] - pts[tri[:, 0]], pts[tri[:, 2]] - pts[tri[:, 0]]), axis=1)
+        loaded = p_ > 0
+        ratio = e[loaded] / (0.5 * p_[loaded] * d_[loaded] * area[loaded])
+        check(ratio.size > 100 and np.allclose(ratio, 1, rtol=1e-9, atol=0) and np.all(e[p_ <= 0] == 0),
+              "the tibia's potential energy is 1/2 p d per unit area times the face area")
+        bound = 0.5 * float(d_.max()) * float(np.sum(p_ * area))  # sum 1/2 p d A <= 1/2 max(d) sum p A
+        check(0 < float(e.sum()) <= bound, f"the TF contact's energy {e.sum()} J within (0, {bound}]")
+        print(f"potential energy (JAM's linear law): tibia {e.sum() * 1e3:.1f} mJ at frame 58, "
+              f"1/2 p d A on {ratio.size} loaded faces to {np.max(np.abs(ratio - 1)):.1e} (areas from "
+              f"the file's 17-digit points)")
     print(f"--vtp-layout jam: {len(files)} files (3 meshes x 2 frames), JAM's names and arrays; "
           f"the femur's combined pressure is the sum of tf_contact's and pf_contact's")
 
@@ -248,9 +266,10 @@ for name, w in wrapped.items():
             shortest_wrapped = min(shortest_wrapped, chord / length)
         else:
             worst_straight = max(worst_straight, abs(chord - length) / length)
-        force = vtp_arrays(path)["total_force"]
-        check(force.shape == (1,) and abs(force[0] - vsto[f"{name}.force_total"][k]) <=
-              1e-9 * max(1, abs(force[0])), f"{name} frame {k}: the line's total_force is the table's")
+        force = vtp_arrays(path, "PointData")["total_force"]  # JAM's: the value at every point
+        check(force.shape == (len(p),) and np.all(np.abs(force - vsto[f"{name}.force_total"][k]) <=
+                                                  1e-9 * max(1, abs(force[0]))),
+              f"{name} frame {k}: the line's total_force (point data) is the table's")
 # the .sto prints 10 digits: 1e-9 relative
 check(worst_straight < 1e-9, f"straight ligaments' polylines against their lengths: {worst_straight}")
 check(0.97 < shortest_wrapped <= 1 + 1e-12, f"wrapped ligaments' chords / lengths: {shortest_wrapped}")

@@ -53,19 +53,60 @@ inline void write_placed_vtp(const std::string& path, const raycontact::Triangle
                         {{"pressure_Pa", f.pressure, 1}, {"proximity_m", f.depth, 1}});
 }
 
+/// JointMechanicsTool's output_frame and output_origin: every VTP position p (in ground) is
+/// written as R_F^T (p - o), R_F the orientation of the frame F = output_frame in ground and o the
+/// ground position of the output_origin frame's origin (JAM's findTransformBetween(s, F) * p -
+/// origin expressed in F); the file names carry both frames' last names
+/// (..._dynamic_FRAME_ORIGIN_N.vtp). Both default to ground (no change).
+class OutputPlacement {
+ public:
+  OutputPlacement(const os::Model& m, const std::string& frame, const std::string& origin)
+      : frame_(find(m, frame, "output_frame")), origin_(find(m, origin, "output_origin")),
+        tag_(os::detail::last_name(frame) + "_" + os::detail::last_name(origin)), model_(&m) {}
+  /// The transform applied to ground positions at body poses `x`.
+  [[nodiscard]] raycontact::Pose<double> at(const std::vector<raycontact::Pose<double>>& x) const {
+    const raycontact::Pose<double> f = placed(frame_, x), o = placed(origin_, x);
+    raycontact::Pose<double> t = raycontact::Pose<double>::Identity();
+    t.linear() = f.linear().transpose();
+    t.translation() = -(f.linear().transpose() * o.translation());
+    return t;
+  }
+  [[nodiscard]] const std::string& tag() const { return tag_; }  // "ground_ground"
+
+ private:
+  static int find(const os::Model& m, const std::string& path, const char* what) {
+    const std::string n = os::detail::last_name(path);
+    if (n.empty() || n == "ground") return 0;
+    for (std::size_t i = 0; i < m.frames.size(); ++i)
+      if (m.frames[i].name == n || os::detail::last_name(m.frames[i].name) == n) return int(i);
+    throw raycontact::Error(std::string(what) + ": '" + path + "' names no body or frame of " + m.path);
+  }
+  [[nodiscard]] raycontact::Pose<double> placed(int i, const std::vector<raycontact::Pose<double>>& x) const {
+    const os::Frame& fr = model_->frames[std::size_t(i)];
+    return x[std::size_t(fr.body)] * fr.pose;
+  }
+  int frame_, origin_;
+  std::string tag_;
+  const os::Model* model_;
+};
+
 /// JAM's VTP layout (JointMechanicsTool::writeVTPFile, opensim-jam fb77705): per frame one file
 /// per contact mesh holding every contact of that mesh, DIR/BASE_contact_MESH_dynamic_ground_
 /// ground_N.vtp (N the frame, unpadded, as JAM numbers them), the mesh placed in ground, cell
 /// arrays SIDE_triangle_pressure_FORCE and SIDE_triangle_proximity_FORCE per contact (SIDE
 /// casting, or target where the mesh is a target and that side is computed) and their sums over
-/// the mesh's contacts, SIDE_triangle_pressure / _proximity. JAM's per-face potential energy is
-/// not written.
+/// the mesh's contacts, SIDE_triangle_pressure / _proximity, and for a linear law
+/// SIDE_triangle_potential_energy[_FORCE] (1/2 p d A per face: JAM's lumped and variable linear
+/// energies both reduce to it; the log law's are not written, a counted warning).
 class JamVtp {
  public:
-  JamVtp(std::string dir, std::string base) : dir_(std::move(dir)), base_(std::move(base)) {}
+  JamVtp(std::string dir, std::string base, std::string tag)
+      : dir_(std::move(dir)), base_(std::move(base)), tag_(std::move(tag)) {}
+  /// `x`: the mesh's pose in the output frame (OutputPlacement::at times its ground pose).
   void add(std::size_t frame, const std::string& force, const std::string& mesh_name,
            const char* side, const raycontact::TriangleMesh<double>& mesh,
-           const raycontact::Pose<double>& x, const raycontact::ContactFields<double>& f) {
+           const raycontact::Pose<double>& x, const raycontact::ContactFields<double>& f,
+           bool linear_law) {
     if (frame != frame_) flush(), frame_ = frame;
     Mesh* m = nullptr;
     for (Mesh& e : meshes_)
@@ -84,14 +125,25 @@ class JamVtp {
       m->arrays.push_back({name, v, 1});
     };
     const std::string prefix = std::string(side) + "_triangle_";
+    if (linear_law) {  // JAM's per-face potential energy, linear law: 1/2 p d A (J)
+      std::vector<double> energy(mesh.face_count());
+      for (std::size_t i = 0; i < energy.size(); ++i)
+        energy[i] = f.pressure[i] > 0 ? 0.5 * f.pressure[i] * f.depth[i] * mesh.areas()[i] : 0.0;
+      put(prefix + "potential_energy_" + force, energy, false);
+      put(prefix + "potential_energy", energy, true);
+    } else {
+      ++no_energy_;
+    }
     put(prefix + "pressure_" + force, f.pressure, false);
-    put(prefix + "proximity_" + force, f.depth, false);
     put(prefix + "pressure", f.pressure, true);
+    put(prefix + "proximity_" + force, f.depth, false);
     put(prefix + "proximity", f.depth, true);
   }
+  /// Contact sides whose law is not linear: their potential energy is not written.
+  [[nodiscard]] std::size_t sides_without_energy() const { return no_energy_; }
   void flush() {
     for (const Mesh& m : meshes_) {
-      const std::string name = base_ + "_contact_" + m.name + "_dynamic_ground_ground_" +
+      const std::string name = base_ + "_contact_" + m.name + "_dynamic_" + tag_ + "_" +
                                std::to_string(frame_) + ".vtp";
       raycontact::write_vtp(dir_ + "/" + name, m.placed, m.arrays);
       ++files_;
@@ -106,22 +158,23 @@ class JamVtp {
     raycontact::TriangleMesh<double> placed;
     std::vector<raycontact::VtpCellArray> arrays;
   };
-  std::string dir_, base_;
+  std::string dir_, base_, tag_;
   std::vector<Mesh> meshes_;
-  std::size_t frame_ = SIZE_MAX, files_ = 0;
+  std::size_t frame_ = SIZE_MAX, files_ = 0, no_energy_ = 0;
 };
 
 /// The rest of JAM's VTP layout (JointMechanicsTool::writeLineVTPFiles and
 /// writeAttachedGeometryVTPFiles): per frame N, every reported ligament's and muscle's path as a
-/// polyline, DIR/BASE_ligament_NAME_ground_ground_N.vtp and BASE_muscle_NAME_ground_ground_N.vtp
-/// (its points in ground with each wrap's tangent points, JAM's output names as arrays: one value
-/// per line as cell data, where JAM repeats it per point), and each attached Mesh of the selected
-/// frames (bones), DIR/BASE_mesh_NAME_dynamic_ground_ground_N.vtp. A mesh file that cannot be
+/// polyline, DIR/BASE_ligament_NAME_FRAME_ORIGIN_N.vtp and BASE_muscle_NAME_FRAME_ORIGIN_N.vtp
+/// (its points with each wrap's tangent points, JAM's output names as point arrays, the value
+/// repeated per point as JAM writes them), and each attached Mesh of the selected frames (bones),
+/// DIR/BASE_mesh_NAME_dynamic_FRAME_ORIGIN_N.vtp; positions placed by OutputPlacement. A mesh file that cannot be
 /// found or read is left out, counted in one warning (attached_mesh_unread, count = meshes). Returns the files
 /// written.
 inline std::size_t write_jam_lines_and_meshes(const std::string& dir, const std::string& base,
                                               const os::Model& model, const os::JointMechanics& jm,
                                               const os::ComponentSelection& bodies,
+                                              const OutputPlacement& placement,
                                               std::vector<raycontact::Warning>& warnings) {
   struct Placed {
     std::string name;
@@ -158,24 +211,32 @@ inline std::size_t write_jam_lines_and_meshes(const std::string& dir, const std:
     throw raycontact::Error("joint-mechanics: no path named " + name);
   };
   std::size_t files = 0;
+  raycontact::Pose<double> out_of_ground = raycontact::Pose<double>::Identity();
   const auto line = [&](const std::string& kind, const std::string& name,
                         const os::GeometryPath& path, const std::vector<raycontact::Pose<double>>& x,
                         std::size_t k, std::vector<raycontact::VtpCellArray> arrays) {
     std::vector<raycontact::Vec3<double>> points;
-    for (const Eigen::Vector3d& p : os::place_path(model, x, path).nodes) points.push_back({p.x(), p.y(), p.z()});
-    raycontact::write_vtp_lines(dir + "/" + base + "_" + kind + "_" + name + "_ground_ground_" +
-                                    std::to_string(k) + ".vtp",
-                                {points}, arrays);
+    for (const Eigen::Vector3d& g : os::place_path(model, x, path).nodes) {
+      const Eigen::Vector3d p = out_of_ground * g;
+      points.push_back({p.x(), p.y(), p.z()});
+    }
+    for (raycontact::VtpCellArray& a : arrays)  // JAM: each output's value at every point
+      a.values.assign(points.size(), a.values.front());
+    raycontact::write_vtp_lines(dir + "/" + base + "_" + kind + "_" + name + "_" + placement.tag() +
+                                    "_" + std::to_string(k) + ".vtp",
+                                {points}, {}, arrays);
     ++files;
   };
   for (std::size_t k = 0; k < jm.time.size(); ++k) {
     const std::vector<raycontact::Pose<double>> x = os::body_poses(model, jm.coordinates[k]);
+    out_of_ground = placement.at(x);
     for (const os::LigamentSeries& l : jm.ligaments)
       line("ligament", l.name, find_path(model.ligaments, l.name), x, k,
            {{"spring_force", {l.spring_force[k]}, 1}, {"damping_force", {l.damping_force[k]}, 1},
             {"total_force", {l.total_force[k]}, 1}, {"length", {l.length[k]}, 1},
             {"lengthening_speed", {l.lengthening_speed[k]}, 1}, {"strain", {l.strain[k]}, 1},
-            {"strain_rate", {l.strain_rate[k]}, 1}});
+            {"strain_rate", {l.strain_rate[k]}, 1},
+            {"potential_energy", {l.potential_energy[k]}, 1}});
     for (const os::MuscleSeries& mu : jm.muscles) {
       std::vector<raycontact::VtpCellArray> arrays{{"length", {mu.length[k]}, 1}};
       if (!mu.activation.empty())
@@ -185,11 +246,11 @@ inline std::size_t write_jam_lines_and_meshes(const std::string& dir, const std:
     }
     for (const Placed& p : meshes) {
       const os::Frame& f = model.frames[std::size_t(p.frame)];
-      const raycontact::Pose<double> g = x[std::size_t(f.body)] * f.pose;
+      const raycontact::Pose<double> g = out_of_ground * x[std::size_t(f.body)] * f.pose;
       raycontact::TriangleMesh<double> placed = p.mesh;
       placed.transform(g.linear(), g.translation());
-      raycontact::write_vtp(dir + "/" + base + "_mesh_" + p.name + "_dynamic_ground_ground_" +
-                                std::to_string(k) + ".vtp",
+      raycontact::write_vtp(dir + "/" + base + "_mesh_" + p.name + "_dynamic_" + placement.tag() +
+                                "_" + std::to_string(k) + ".vtp",
                             placed);
       ++files;
     }
@@ -206,6 +267,7 @@ struct Outputs {
   bool layout_given = false;   // --vtp-layout on the command line (else jam with --settings)
   os::ComponentSelection attached_geometry;  // --attached-geometry (JAM layout: bones per frame)
   bool attached_given = false;               // the flag wins over the settings
+  std::string output_frame = "ground", output_origin = "ground";  // JAM layout (OutputPlacement)
   std::string out;
   /// With a JointMechanicsTool settings file: its selections and switches (the flags add to
   /// them), its time processing, and JAM's file names (BASENAME_ForceReporter_forces.sto with a
@@ -238,6 +300,7 @@ inline int run(const std::string& model_path, const std::string& motion_path,
     if (!js.muscles.none()) w.muscles = true, o.muscle_names = js.muscles.names;
     if (!w.attached_given) w.attached_geometry = js.attached_geometry_bodies;
     if (!w.layout_given) w.jam_vtp = true;  // JAM's settings: JAM's files
+    w.output_frame = js.output_frame, w.output_origin = js.output_origin;
     for (const std::string& u : js.unsupported)
       setting_notes.push_back({"settings_not_modelled", js.path + ": " + u, 1});
   }
@@ -278,13 +341,23 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   std::size_t frame = SIZE_MAX;
   int part = 0;  // files of this frame so far (frames come in order, contacts within them)
   const std::string base = w.basename.empty() ? "joint_mechanics" : w.basename;
-  JamVtp jam_vtp(out, base);
+  const OutputPlacement placement(model, w.output_frame, w.output_origin);
+  JamVtp jam_vtp(out, base, placement.tag());
+  const os::MotionColumns motion_columns = os::match_motion(model, motion);
+  std::size_t placed_frame = SIZE_MAX;
+  raycontact::Pose<double> out_of_ground = raycontact::Pose<double>::Identity();
   const auto maps = [&](std::size_t k, const os::ContactFrame& f) {
     const os::ContactDefinition& def = *f.definition;
     if (w.jam_vtp) {
-      jam_vtp.add(k, def.force, def.casting_mesh, "casting", def.casting, f.casting_in_ground, *f.casting);
+      if (k != placed_frame)  // the output frame's pose at this row (ground: identity)
+        placed_frame = k, out_of_ground = placement.at(os::body_poses(
+                              model, os::coordinates_at(model, motion, motion_columns, f.row)));
+      const bool linear = def.config.law == raycontact::PressureLaw::linear;
+      jam_vtp.add(k, def.force, def.casting_mesh, "casting", def.casting,
+                  out_of_ground * f.casting_in_ground, *f.casting, linear);
       if (f.target)
-        jam_vtp.add(k, def.force, def.target_mesh, "target", def.target, f.target_in_ground, *f.target);
+        jam_vtp.add(k, def.force, def.target_mesh, "target", def.target,
+                    out_of_ground * f.target_in_ground, *f.target, linear);
       return;
     }
     if (k != frame) frame = k, part = 0;
@@ -304,8 +377,14 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   std::size_t jam_files = 0;
   if (vtp && w.jam_vtp) {
     jam_vtp.flush();
+    if (jam_vtp.sides_without_energy() > 0)
+      setting_notes.push_back({"potential_energy_not_written",
+                               "JAM's triangle potential energy is written for linear elastic "
+                               "foundations only; left out for the nonlinear (log) law's contact sides",
+                               jam_vtp.sides_without_energy()});
     jam_files = jam_vtp.files() +
-                write_jam_lines_and_meshes(out, base, model, jm, w.attached_geometry, setting_notes);
+                write_jam_lines_and_meshes(out, base, model, jm, w.attached_geometry, placement,
+                                           setting_notes);
   }
   const std::string table =
       out + "/" + (w.settings && w.settings->force_reporter ? base + "_ForceReporter_forces" : base);

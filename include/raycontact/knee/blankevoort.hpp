@@ -38,6 +38,16 @@ inline double blankevoort_force(const Blankevoort& b, double strain, double stra
                            blankevoort_damping_force(b, strain, strain_rate));
 }
 
+/// The spring's potential energy (J): l0 times the integral of the spring force over strain,
+/// k l0 e^3 / (6 e_t) in the toe region, k l0 (e_t^2 / 6 + e (e - e_t) / 2) beyond (JAM's
+/// computePotentialEnergy), 0 in compression.
+inline double blankevoort_potential_energy(const Blankevoort& b, double strain) {
+  if (!(strain > 0)) return 0;
+  const double e_t = b.transition_strain, kl = b.stiffness * b.slack_length;
+  return strain < e_t ? kl * strain * strain * strain / (6 * e_t)
+                      : kl * (e_t * e_t / 6 + 0.5 * strain * (strain - e_t));
+}
+
 /// df/de of the spring force.
 inline double blankevoort_slope(const Blankevoort& b, double strain) {
   if (!(strain > 0)) return 0;

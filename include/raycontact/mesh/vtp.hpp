@@ -443,15 +443,20 @@ struct VtpCellArray {
 
 namespace detail {
 /// The XML of VTK PolyData with `cells` cells of one kind ("Polys" or "Lines"): points, the
-/// cells' connectivity and offsets, per-cell arrays.
+/// cells' connectivity and offsets, per-cell arrays and per-point arrays.
 inline void write_polydata(const std::string& path, const std::vector<Vec3<double>>& points,
                            const char* kind, const std::vector<std::size_t>& connectivity,
                            const std::vector<std::size_t>& offsets,
-                           const std::vector<VtpCellArray>& cell_arrays) {
+                           const std::vector<VtpCellArray>& cell_arrays,
+                           const std::vector<VtpCellArray>& point_arrays = {}) {
   for (const auto& a : cell_arrays)
     if (a.values.size() != offsets.size() * std::size_t(a.components))
       throw Error(path + ": cell array '" + a.name + "' has " + std::to_string(a.values.size()) +
                   " values for " + std::to_string(offsets.size()) + " cells");
+  for (const auto& a : point_arrays)
+    if (a.values.size() != points.size() * std::size_t(a.components))
+      throw Error(path + ": point array '" + a.name + "' has " + std::to_string(a.values.size()) +
+                  " values for " + std::to_string(points.size()) + " points");
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
   out << std::setprecision(std::numeric_limits<double>::max_digits10);
@@ -470,14 +475,23 @@ inline void write_polydata(const std::string& path, const std::vector<Vec3<doubl
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (std::size_t off : offsets) out << off << '\n';
   out << "</DataArray>\n</" << kind << ">\n<CellData>\n";
-  for (const auto& a : cell_arrays) {
-    out << "<DataArray type=\"Float64\" Name=\"" << a.name << "\" NumberOfComponents=\""
-        << a.components << "\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < a.values.size(); ++i)
-      out << a.values[i] << ((i + 1) % std::size_t(a.components) ? ' ' : '\n');
-    out << "</DataArray>\n";
+  const auto arrays = [&](const std::vector<VtpCellArray>& list) {
+    for (const auto& a : list) {
+      out << "<DataArray type=\"Float64\" Name=\"" << a.name << "\" NumberOfComponents=\""
+          << a.components << "\" format=\"ascii\">\n";
+      for (std::size_t i = 0; i < a.values.size(); ++i)
+        out << a.values[i] << ((i + 1) % std::size_t(a.components) ? ' ' : '\n');
+      out << "</DataArray>\n";
+    }
+  };
+  arrays(cell_arrays);
+  out << "</CellData>\n";
+  if (!point_arrays.empty()) {
+    out << "<PointData>\n";
+    arrays(point_arrays);
+    out << "</PointData>\n";
   }
-  out << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  out << "</Piece>\n</PolyData>\n</VTKFile>\n";
   if (!out) throw Error(path + ": write failed");
 }
 }  // namespace detail
@@ -500,10 +514,12 @@ void write_vtp(const std::string& path, const TriangleMesh<T>& mesh,
 }
 
 /// Writes polylines (e.g. ligament and muscle paths, in m) as ASCII VTK XML PolyData Lines with
-/// per-line (CellData) arrays, e.g. force in N and strain.
+/// per-line (CellData) arrays, e.g. force in N and strain, and per-point (PointData) arrays
+/// (values for the lines' points in order).
 inline void write_vtp_lines(const std::string& path,
                             const std::vector<std::vector<Vec3<double>>>& lines,
-                            const std::vector<VtpCellArray>& cell_arrays = {}) {
+                            const std::vector<VtpCellArray>& cell_arrays = {},
+                            const std::vector<VtpCellArray>& point_arrays = {}) {
   std::vector<Vec3<double>> points;
   std::vector<std::size_t> connectivity, offsets;
   for (const auto& line : lines) {
@@ -513,7 +529,7 @@ inline void write_vtp_lines(const std::string& path,
     }
     offsets.push_back(connectivity.size());
   }
-  detail::write_polydata(path, points, "Lines", connectivity, offsets, cell_arrays);
+  detail::write_polydata(path, points, "Lines", connectivity, offsets, cell_arrays, point_arrays);
 }
 
 /// One file of a ParaView time series: its time, its part (several files per time step), its

@@ -11,7 +11,8 @@
 ///        .../regional_{contact_area,mean_*,max_*}                                         (N, 6)
 ///        .../regional_{center_of_*,contact_force,contact_moment}/0 .. /5                  (N, 3)
 ///   /MODEL/forceset/Blankevoort1991Ligament/LIG/{length,lengthening_speed,strain,strain_rate,
-///                                               spring_force,damping_force,total_force} (N)
+///                                               spring_force,damping_force,total_force,
+///                                               potential_energy} (N)
 ///   /MODEL/forceset/Muscle/MUSCLE/length (N) [, activation, actuation (N): from a states file]
 ///   /comak/{time,converged,iterations,max_udot_error | max_residual_N}  (COMAK runs, per frame)
 ///
@@ -170,6 +171,7 @@ inline void write_jam_h5(const std::string& path, const JointMechanics& jm,
     h5.write(g + "spring_force", l.spring_force);
     h5.write(g + "damping_force", l.damping_force);
     h5.write(g + "total_force", l.total_force);
+    h5.write(g + "potential_energy", l.potential_energy);
   }
   for (const MuscleSeries& mu : jm.muscles) {
     const std::string g = forces + "/Muscle/" + mu.name + "/";

@@ -253,6 +253,7 @@ struct LigamentSeries {
   std::string name;
   std::vector<double> length, lengthening_speed, strain, strain_rate, spring_force, damping_force,
       total_force;
+  std::vector<double> potential_energy;  // J, the spring's (JAM's output; not a ForceReporter column)
 };
 
 /// A muscle along the motion: its path's length (m; OpenSim's output "length", the path points
@@ -428,7 +429,7 @@ inline JointMechanics joint_mechanics(
   const std::vector<std::size_t> muscle_index =
       opt.muscles ? pick(m.muscles, opt.muscle_names, "muscle") : std::vector<std::size_t>{};
   for (std::size_t i : ligament_index)
-    out.ligaments.push_back({m.ligaments[i].name, {}, {}, {}, {}, {}, {}, {}});
+    out.ligaments.push_back({m.ligaments[i].name, {}, {}, {}, {}, {}, {}, {}, {}});
   std::vector<std::size_t> activation_column;
   for (std::size_t i : muscle_index) {
     out.muscles.push_back({m.muscles[i].name, {}, {}, {}});
@@ -506,6 +507,7 @@ inline JointMechanics joint_mechanics(
       ls.damping_force.push_back(
           knee::blankevoort_damping_force(law, ls.strain[k], ls.strain_rate[k]));
       ls.total_force.push_back(knee::blankevoort_force(law, ls.strain[k], ls.strain_rate[k]));
+      ls.potential_energy.push_back(knee::blankevoort_potential_energy(law, ls.strain[k]));
     }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -42,6 +42,7 @@ struct JointMechanicsSettings {
   double lowpass_filter_frequency = -1;    // Hz; -1: none
   ComponentSelection contacts{true, {}}, ligaments, muscles;
   ComponentSelection attached_geometry_bodies;  // frames whose attached Mesh geometry is written
+  std::string output_frame = "ground", output_origin = "ground";  // the VTP files' frame, origin
   bool write_vtp_files = true, write_h5_file = true, force_reporter = false;
   std::vector<std::string> unsupported;
 };
@@ -106,9 +107,8 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
   for (const char* outputs : {"contact_outputs", "ligament_outputs", "muscle_outputs"})
     if (const std::string v = el.text(outputs); !v.empty() && v != "all")
       s.unsupported.push_back(std::string(outputs) + " '" + v + "' (every output is written)");
-  for (const char* frame : {"output_origin", "output_frame"})
-    if (const std::string v = el.text(frame); !v.empty() && v != "ground")
-      s.unsupported.push_back(std::string(frame) + " '" + v + "' (the VTP files are in ground)");
+  if (const std::string v = el.text("output_frame"); !v.empty()) s.output_frame = v;
+  if (const std::string v = el.text("output_origin"); !v.empty()) s.output_origin = v;
   if (const std::string v = el.text("contact_mesh_properties"); !v.empty() && v != "none")
     s.unsupported.push_back("contact_mesh_properties '" + v + "' (not written)");
   s.attached_geometry_bodies = detail::selection(tool, "attached_geometry_bodies", false);
