@@ -17,6 +17,8 @@ walking states), runs `raycontact joint-mechanics --settings` on them, and check
 3. output_origin: positions are relative to the femur's origin (output_frame ground): every femur
    bone vertex keeps its distance to the origin over the cycle (1e-9 m) while the femur rotates
    (vertices move more than 1 mm), which ground-origin output would not (the pelvis walks 1 m).
+4. bad input: an output_origin the model lacks is an error naming it; a log-law contact's energy
+   is left out with the counted warning potential_energy_not_written.
 usage: check_jam_paraview_states.py RAYCONTACT KNEE_DIR WORK_DIR
 """
 import json
@@ -29,6 +31,7 @@ import numpy as np
 
 exe, knee, work = sys.argv[1:4]
 knee = os.path.abspath(knee)
+exe = os.path.abspath(exe) if os.sep in exe else exe
 os.makedirs(work, exist_ok=True)
 failures = []
 
@@ -118,6 +121,27 @@ else:
     check(False, "femur bone files missing")
 print(f"JAM's ParaView state files ({', '.join(refs['states'])}): {series} readers, {loaded} series "
       f"found with every frame and array they enable; not shipped: {', '.join(not_shipped) or 'none'}")
+# A frame the model does not have is an error naming it, before any frame is computed.
+bad = os.path.join(work, "bad_origin.xml")
+open(bad, "w").write(settings.replace("<output_origin>/bodyset/femur_distal_r</output_origin>",
+                                      "<output_origin>/bodyset/femur_nowhere</output_origin>"))
+r = subprocess.run([exe, "joint-mechanics", "--settings", bad, "--quiet"], capture_output=True, text=True)
+check(r.returncode != 0 and "output_origin: '/bodyset/femur_nowhere' names no body or frame" in r.stderr,
+      f"an unknown output_origin: exit {r.returncode}, {r.stderr[-300:]}")
+# The log law's energy is not modelled: its arrays are left out, counted (the model's own laws are
+# linear: a copy set to nonlinear, its meshes found from the knee folder as the working directory).
+osim = open(os.path.join(knee, "lenhart2015.osim")).read()
+log_model = os.path.join(work, "lenhart2015_log.osim")
+open(log_model, "w").write(osim.replace("<elastic_foundation_formulation>linear<",
+                                        "<elastic_foundation_formulation>nonlinear<"))
+log_out = os.path.join(work, "log")
+r = subprocess.run([exe, "joint-mechanics", log_model, os.path.join(knee, "comak", "walking_values.sto"),
+                    "--out", log_out, "--frames", "58:58", "--vtp", "--vtp-layout", "jam", "--quiet"],
+                   capture_output=True, text=True, cwd=knee)
+tib = os.path.join(log_out, "joint_mechanics_contact_tibia_cartilage_dynamic_ground_ground_0.vtp")
+check(r.returncode == 0 and "[potential_energy_not_written]" in r.stderr and os.path.exists(tib) and
+      "potential_energy" not in open(tib).read() and "casting_triangle_pressure" in open(tib).read(),
+      f"the log law: pressures written, energy left out with a warning (exit {r.returncode}, {r.stderr[-300:]})")
 if failures:
     sys.exit(f"{len(failures)} failures")
 print("JAM's ParaView states: ok")
