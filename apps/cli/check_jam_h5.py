@@ -46,11 +46,11 @@ def check(ok, what):
 
 
 def jam_analysis_read(path):
-    """jam_analysis.m's reading loop for one file (the model group: the one beside /time and
-    /comak, which the script's test passes by name)."""
+    """jam_analysis.m's reading loop for one file (the model group: the one beside /time, /comak
+    and /States, which the script's test passes by name; the script reads the model group only)."""
     f = h5py.File(path, "r")
     obj = {"time": f["/time"][()], "forceset": {}, "coordinateset": {}, "comak": {}}
-    model = [k for k in f if isinstance(f[k], h5py.Group) and k != "comak"]
+    model = [k for k in f if isinstance(f[k], h5py.Group) and k not in ("comak", "States")]
     assert len(model) == 1, f"{path}: model groups {model}"
     root = "/" + model[0]
     for grp in sorted(f[root].keys()):  # h5info lists groups by name
@@ -175,6 +175,10 @@ check(np.allclose(lig["MCLs1"]["total_force"], sto["MCLs1.force_total"], rtol=1e
 peak = float(np.max(np.linalg.norm(tf["total_contact_force"], axis=1)))
 check(peak > 1000, f"the walking cycle loads the knee: peak {peak} N")
 flex = ours["coordinateset"]["knee_flex_r"]["value"]
+with h5py.File(ours_file, "r") as h:  # /States as JAM's h5_states_data writes it: rad, '/' as '_'
+    st = h["/States/_jointset_knee_r_knee_flex_r_value"][()] if "States" in h else None
+check(st is not None and np.allclose(st, np.radians(flex), rtol=1e-12, atol=1e-15),
+      "/States/_jointset_knee_r_knee_flex_r_value is knee_flex_r in radians")
 check(40 < float(np.max(flex)) < 80, f"knee_flex_r in degrees as JAM's: max {np.max(flex)}")
 print(f"ours against our table: {n} frames, contact force to {worst:.1e} relative, peak "
       f"{peak:.0f} N, {len(lig)} ligaments, {len(ours['forceset'].get('Muscle', {}))} muscles, "
@@ -304,6 +308,9 @@ try:
             same(ref[key], mine[key], os.path.basename(path) + ":" + key)
         check(np.array_equal(ref["time"], mine["time"]), "time")
     check(raycontact.read_jam_h5(jam_file)["model"] == "smith2019", "JAM's model group")
+    ours_states = raycontact.read_jam_h5(ours_file).get("states", {})
+    check("_jointset_knee_r_knee_flex_r_value" in ours_states and "states" not in raycontact.read_jam_h5(jam_file),
+          "read_jam_h5 gives /States as 'states' where the file has it")
     print("raycontact.read_jam_h5: the same structure and arrays as jam_analysis.m's reader, both files")
 except ImportError:
     print("raycontact (Python) not importable here: item 3 skipped")
@@ -326,6 +333,7 @@ jam_lig = {name: {p: f[f"/smith2019/forceset/Blankevoort1991Ligament/{name}/{p}"
                   for p in ("strain", "total_force")}
            for name in f["/smith2019/forceset/Blankevoort1991Ligament"].keys()}
 jam_msl = {n: f[f"/smith2019/forceset/Muscle/{n}/actuation"][()] for n in muscles}
+f_act = {n: f[f"/smith2019/forceset/Muscle/{n}/activation"][()] for n in muscles}
 f.close()
 s_out = os.path.join(work, "smith2019")
 subprocess.run([exe, "joint-mechanics", os.path.join(jr, "smith2019.osim"), motion, "--out", s_out,
@@ -336,6 +344,11 @@ mine = mine_all["Blankevoort1991Ligament"]
 # give that to the last bit); ours from the same activations and the .osim's forces must too, and
 # the .sto's ForceReporter column NAME must carry it.
 msl = mine_all.get("Muscle", {})
+with h5py.File(os.path.join(s_out, "joint_mechanics.h5"), "r") as h:  # the states file's columns
+    sa = {n: h[f"/States/_forceset_{n}_activation"][()] for n in muscles
+          if f"/States/_forceset_{n}_activation" in h}
+check(len(sa) == len(muscles) and all(np.array_equal(sa[n], f_act[n]) for n in sa),
+      f"/States/_forceset_NAME_activation: {len(sa)} of {len(muscles)}, equal to the activations given")
 check(sorted(msl) == muscles, f"muscle names: {len(msl)} vs JAM's {len(muscles)}")
 s_sto = read_sto(os.path.join(s_out, "joint_mechanics.sto"))
 wm = max((float(np.max(np.abs(msl[n]["actuation"] - jam_msl[n]) / np.maximum(np.abs(jam_msl[n]), 1e-9)))

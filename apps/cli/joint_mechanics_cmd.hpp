@@ -392,7 +392,11 @@ inline int run(const std::string& model_path, const std::string& motion_path,
   os::write_table(table + ".csv", jm, true, labels);
   if (vtp && !w.jam_vtp) raycontact::write_pvd(out + "/" + base + ".pvd", pvd);
 #ifdef RAYCONTACT_HAVE_HDF5
-  if (w.h5) os::write_jam_h5(out + "/" + base + ".h5", jm, {w.h5_model_group});
+  if (w.h5) {
+    const bool states = !w.settings || w.settings->h5_states_data;  // JAM's default: on
+    os::write_jam_h5(out + "/" + base + ".h5", jm,
+                     {w.h5_model_group, states ? &model : nullptr, states ? &motion : nullptr});
+  }
 #endif
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet) {

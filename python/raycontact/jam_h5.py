@@ -11,6 +11,7 @@ The structure is the one JAM's MATLAB reader builds (jam-resources matlab/analys
     c["region"][4]["regional_contact_force"]            # (N, 3): region 4 (JAM's region(5))
     jam["forceset"]["Blankevoort1991Ligament"]["MCLs1"]["total_force"]   # (N,) N
     jam["comak"]["iterations"]                          # COMAK runs only
+    jam["states"]["_jointset_knee_r_knee_flex_r_value"] # (N,) rad: with h5_states_data
 
 Regional datasets become `region`, a list of six dicts (a scalar's column r, a vector's dataset
 r); every other dataset keeps its name. Needs h5py (Debian python3-h5py).
@@ -71,9 +72,11 @@ def read_jam_h5(path) -> Dict[str, Any]:
     with f:
         if "time" not in f:
             raise Error(f"{path}: no /time dataset (not a JointMechanicsTool .h5)")
-        models = [k for k, v in f.items() if isinstance(v, h5py.Group) and k != "comak"]
+        models = [k for k, v in f.items()
+                  if isinstance(v, h5py.Group) and k not in ("comak", "States")]
         if len(models) != 1:
-            raise Error(f"{path}: expected one model group beside /time and /comak, found {models}")
+            raise Error(f"{path}: expected one model group beside /time, /comak and /States, "
+                        f"found {models}")
         g = f[models[0]]
         out: Dict[str, Any] = {"time": f["time"][()], "model": models[0], "forceset": {},
                                "coordinateset": {}, "comak": {}}
@@ -92,6 +95,8 @@ def read_jam_h5(path) -> Dict[str, Any]:
             out["frametransformsset"] = _datasets(g["frametransformsset"])
         if "comak" in f:
             out["comak"] = _datasets(f["comak"])
+        if "States" in f:  # JointMechanicsTool's h5_states_data: a state path's '/' as '_'
+            out["states"] = _datasets(f["States"])
         n = len(out["time"])
         for coord, d in out["coordinateset"].items():
             for k, v in d.items():

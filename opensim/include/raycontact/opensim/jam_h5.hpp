@@ -15,12 +15,14 @@
 ///                                               potential_energy} (N)
 ///   /MODEL/forceset/Muscle/MUSCLE/length (N) [, activation, actuation (N): from a states file]
 ///   /comak/{time,converged,iterations,max_udot_error | max_residual_N}  (COMAK runs, per frame)
+///   /States/_jointset_J_C_value, /States/_forceset_M_activation, ...      (JamH5Options::model)
 ///
 /// Doubles, row-major (time first: h5py reads (N, 3); MATLAB's h5read transposes, as JAM's).
 /// MODEL is the model's name (JAM's files: "smith2019"; jam_analysis.m's current code looks for
 /// "model": JamH5Options::model_group names it). Both meshes of a contact carry totals and regions
 /// (JAM's file has the casting mesh's regions only); moments are JAM 2021's c x F. SI units.
 /// Needs HDF5 (Debian libhdf5-dev: target raycontact::opensim_h5, defined when CMake finds it).
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -88,6 +90,13 @@ class H5Writer {
 
 struct JamH5Options {
   std::string model_group;  // empty: the model's name (JAM's files)
+  /// With both: /States as JointMechanicsTool writes it with h5_states_data (opensim-jam fb77705,
+  /// H5FileAdapter::writeStatesDataSet: one dataset per state, its path's '/' as '_'): every
+  /// coordinate's value (/jointset/J/C/value, rad or m) as posed, then the motion's other state
+  /// columns (speeds, activations: paths starting with '/') at the frames' rows. JAM records every
+  /// state of its model; states the motion does not carry (fibre lengths) are not written.
+  const Model* model = nullptr;
+  const Table* motion = nullptr;
 };
 
 /// COMAK's per-frame convergence, /comak in JAM's files (time, converged, iterations,
@@ -154,6 +163,30 @@ inline void write_jam_h5(const std::string& path, const JointMechanics& jm,
     const double scale = jm.coordinate_rotational[c] ? 180 / pi<double> : 1.0;
     for (std::size_t k = 0; k < n; ++k) buf[k] = jm.coordinates[k][c] * scale;
     h5.write(model + "/coordinateset/" + jm.coordinate_names[c] + "/value", buf);
+  }
+  if (o.model && o.motion) {
+    const auto flat = [](std::string label) {
+      std::replace(label.begin(), label.end(), '/', '_');
+      return label;
+    };
+    std::vector<std::string> written;
+    for (std::size_t c = 0; c < jm.coordinate_names.size(); ++c) {
+      const Coordinate& co = o.model->coordinates[c];
+      if (co.joint < 0) continue;  // no joint moves it: no state of OpenSim's
+      const std::string state = "/jointset/" + o.model->joints[std::size_t(co.joint)].name + "/" +
+                                co.name + "/value";
+      for (std::size_t k = 0; k < n; ++k) buf[k] = jm.coordinates[k][c];
+      h5.write("/States/" + flat(state), buf);
+      written.push_back(state);
+    }
+    for (std::size_t c = 1; c < o.motion->columns.size(); ++c) {
+      const std::string& label = o.motion->columns[c];
+      if (label.empty() || label[0] != '/' ||
+          std::find(written.begin(), written.end(), label) != written.end())
+        continue;
+      for (std::size_t k = 0; k < n; ++k) buf[k] = o.motion->rows[jm.row[k]][c];
+      h5.write("/States/" + flat(label), buf);
+    }
   }
   const std::string forces = model + "/forceset";
   for (const ContactSeries& s : jm.contacts) {

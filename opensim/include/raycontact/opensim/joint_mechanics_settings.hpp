@@ -44,6 +44,7 @@ struct JointMechanicsSettings {
   ComponentSelection attached_geometry_bodies;  // frames whose attached Mesh geometry is written
   std::string output_frame = "ground", output_origin = "ground";  // the VTP files' frame, origin
   bool write_vtp_files = true, write_h5_file = true, force_reporter = false;
+  bool h5_states_data = true;  // /States in the .h5 (JamH5Options::model)
   std::vector<std::string> unsupported;
 };
 
@@ -97,6 +98,7 @@ inline JointMechanicsSettings read_joint_mechanics_settings(const std::string& p
   s.muscles = detail::selection(tool, "muscles", false);
   s.write_vtp_files = el.flag("write_vtp_files", true);
   s.write_h5_file = el.flag("write_h5_file", true);
+  s.h5_states_data = el.flag("h5_states_data", true);
   for (const pugi::xml_node& a : tool.child("AnalysisSet").child("objects").children()) {
     if (std::string(a.name()) == "ForceReporter")
       s.force_reporter = true;
