@@ -6,3 +6,12 @@ target_link_libraries(raycontact_consumer_example PRIVATE raycontact::raycontact
 if(RAYCONTACT_BUILD_TESTS)
   add_test(NAME example_consumer COMMAND raycontact_consumer_example)
 endif()
+
+# raycontact inside Simbody (issue 28): where Simbody is found.
+if(TARGET raycontact_simbody)
+  add_executable(raycontact_simbody_drop simbody_drop.cpp)
+  target_link_libraries(raycontact_simbody_drop PRIVATE raycontact::simbody raycontact_warnings)
+  if(RAYCONTACT_BUILD_TESTS)
+    add_test(NAME example_simbody_drop COMMAND raycontact_simbody_drop)
+  endif()
+endif()

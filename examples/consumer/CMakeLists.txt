@@ -1,8 +1,9 @@
 # Out-of-tree consumer: proves that an installed raycontact works through find_package, and, when
-# the install has the CUDA component, that find_package(raycontact COMPONENTS cuda) links it.
+# the install has the CUDA component, that find_package(raycontact COMPONENTS cuda) links it, and
+# with the Simbody component, that find_package(raycontact COMPONENTS simbody) does.
 cmake_minimum_required(VERSION 3.20)
 project(raycontact_consumer LANGUAGES CXX)
-find_package(raycontact 0.13 REQUIRED OPTIONAL_COMPONENTS cuda)
+find_package(raycontact 0.13 REQUIRED OPTIONAL_COMPONENTS cuda simbody)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE raycontact::raycontact)
 if(raycontact_cuda_FOUND)
@@ -10,4 +11,9 @@ if(raycontact_cuda_FOUND)
   find_package(raycontact 0.13 REQUIRED COMPONENTS cuda)
   add_executable(consumer_cuda main_cuda.cpp)
   target_link_libraries(consumer_cuda PRIVATE raycontact::cuda)
+endif()
+if(raycontact_simbody_FOUND)
+  find_package(raycontact 0.13 REQUIRED COMPONENTS simbody)
+  add_executable(consumer_simbody main_simbody.cpp)
+  target_link_libraries(consumer_simbody PRIVATE raycontact::simbody)
 endif()
