@@ -14,6 +14,9 @@ set_target_properties(raycontact_simbody PROPERTIES EXPORT_NAME simbody)
 target_include_directories(raycontact_simbody INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(raycontact_simbody INTERFACE raycontact SimTKsimbody SimTKmath SimTKcommon)
+if(TARGET raycontact_opensim)  # model_builder.hpp: an OpenSim model as a Simbody system
+  target_link_libraries(raycontact_simbody INTERFACE raycontact_opensim)
+endif()
 install(DIRECTORY include/raycontact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS raycontact_simbody EXPORT raycontactSimbodyTargets)
 install(EXPORT raycontactSimbodyTargets NAMESPACE raycontact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)

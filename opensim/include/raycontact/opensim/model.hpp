@@ -39,6 +39,25 @@ struct Function {
   std::vector<double> m;     // spline second derivatives at the knots (natural ends)
 
   [[nodiscard]] double value(double q) const { return scale * raw(q); }
+  /// d^order value / dq^order (order 1 or 2; the spline's are its cubic's, the linear ends' the
+  /// end slope and 0).
+  [[nodiscard]] double derivative(double q, int order) const {
+    if (kind == constant || order > 2) return 0;
+    if (kind == linear) return order == 1 ? scale * a : 0;
+    const std::size_t n = x.size();
+    if (q <= x.front() || q >= x.back()) {
+      if (order == 2) return 0;
+      const bool lo = q <= x.front();
+      const std::size_t i = lo ? 0 : n - 2;
+      const double h = x[i + 1] - x[i];
+      return scale * (lo ? (y[1] - y[0]) / h - h * (2 * m[0] + m[1]) / 6
+                         : (y[n - 1] - y[n - 2]) / h + h * (m[n - 2] + 2 * m[n - 1]) / 6);
+    }
+    std::size_t i = std::size_t(std::upper_bound(x.begin(), x.end(), q) - x.begin()) - 1;
+    const double h = x[i + 1] - x[i], t = (q - x[i]) / h, u = 1 - t;
+    if (order == 2) return scale * (u * m[i] + t * m[i + 1]);
+    return scale * ((y[i + 1] - y[i]) / h + h * ((1 - 3 * u * u) * m[i] + (3 * t * t - 1) * m[i + 1]) / 6);
+  }
 
  private:
   [[nodiscard]] double raw(double q) const {

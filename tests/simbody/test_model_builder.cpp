@@ -1,0 +1,95 @@
+// simbody::build_simbody_model (issue 28 item 2, the tree): the Lenhart model's bodies placed by
+// Simbody equal raycontact's own forward kinematics (opensim::body_poses, which reproduces
+// OpenSim JAM's contact outputs), positions and velocities, along COMAK's walking solution.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include <raycontact/opensim.hpp>
+#include <raycontact/simbody/model_builder.hpp>
+
+namespace os = raycontact::opensim;
+namespace rs = raycontact::simbody;
+
+namespace {
+const std::string kKnee = RAYCONTACT_KNEE_DIR;
+}
+
+TEST_CASE("simbody model builder: the Lenhart model's bodies where opensim::body_poses puts them") {
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  const os::Table t = os::read_table(kKnee + "/comak/walking_values.sto");
+  const os::MotionColumns mc = os::match_motion(m, t);
+  std::unique_ptr<rs::SimbodyModel> s = rs::build_simbody_model(m);
+  SimTK::State state = s->system.realizeTopology();
+  CHECK(s->matter.getNumBodies() == int(m.bodies.size()));
+  double worst_r = 0, worst_p = 0, worst_v = 0, worst_w = 0, speed = 0;
+  for (std::size_t row : {std::size_t(0), std::size_t(40), std::size_t(80)}) {
+    const std::vector<double> q = os::coordinates_at(m, t, mc, row);
+    s->set_coordinates(state, q);
+    s->system.realize(state, SimTK::Stage::Position);
+    const std::vector<raycontact::Pose<double>> x = os::body_poses(m, q);
+    for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+      const SimTK::Transform& g = s->body[b].getBodyTransform(state);
+      for (int i = 0; i < 3; ++i) {
+        worst_p = std::max(worst_p, std::abs(g.p()[i] - x[b].translation()[i]));
+        for (int j = 0; j < 3; ++j) worst_r = std::max(worst_r, std::abs(g.R()[i][j] - x[b].linear()(i, j)));
+      }
+    }
+    // velocities: every coordinate moving at once (1 rad/s or 1 m/s scaled), against central
+    // differences of body_poses (h = 1e-6: error ~1e-12 of a unit speed)
+    std::vector<double> qd(q.size());
+    for (std::size_t c = 0; c < q.size(); ++c) qd[c] = 0.3 + 0.1 * double(c % 7);
+    for (std::size_t c = 0; c < q.size(); ++c)
+      if (s->coordinate[c].body >= 0) s->body[std::size_t(s->coordinate[c].body)].setOneU(state, s->coordinate[c].q, qd[c]);
+    s->system.realize(state, SimTK::Stage::Velocity);
+    const double h = 1e-6;
+    std::vector<double> qp = q, qm = q;
+    for (std::size_t c = 0; c < q.size(); ++c) qp[c] += h * qd[c], qm[c] -= h * qd[c];
+    const auto xp = os::body_poses(m, qp), xm = os::body_poses(m, qm);
+    for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+      const Eigen::Vector3d v_fd = (xp[b].translation() - xm[b].translation()) / (2 * h);
+      const Eigen::Matrix3d dr = (xp[b].linear() - xm[b].linear()) / (2 * h);
+      const Eigen::Matrix3d w_hat = dr * x[b].linear().transpose();  // skew(omega)
+      const Eigen::Vector3d w_fd(w_hat(2, 1), w_hat(0, 2), w_hat(1, 0));
+      const SimTK::Vec3 v = s->body[b].getBodyOriginVelocity(state);
+      const SimTK::Vec3 w = s->body[b].getBodyAngularVelocity(state);
+      for (int i = 0; i < 3; ++i) {
+        worst_v = std::max(worst_v, std::abs(v[i] - v_fd[i]));
+        worst_w = std::max(worst_w, std::abs(w[i] - w_fd[i]));
+      }
+      speed = std::max(speed, v_fd.norm());
+    }
+    state.invalidateAll(SimTK::Stage::Position);
+  }
+  MESSAGE(m.bodies.size(), " bodies at 3 walking frames: rotation to ", worst_r, ", position to ",
+          worst_p, " m; velocities to ", worst_v, " m/s and ", worst_w, " rad/s of speeds up to ",
+          speed, " m/s");
+  CHECK(worst_r < 1e-12);
+  CHECK(worst_p < 1e-12);
+  CHECK(speed > 0.5);          // the test moves the bodies
+  CHECK(worst_v < 1e-6);       // central differences: O(h^2) and round-off 1e-16 / h
+  CHECK(worst_w < 1e-6);
+}
+
+TEST_CASE("simbody model builder: spline derivatives (CustomJoint functions) match differences") {
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  std::size_t splines = 0;
+  double worst1 = 0, worst2 = 0;
+  for (const os::Joint& j : m.joints)
+    for (const os::TransformAxis& a : j.axes) {
+      if (a.function.kind != os::Function::spline) continue;
+      ++splines;
+      const double x0 = a.function.x.front(), x1 = a.function.x.back();
+      for (int k = -2; k <= 22; ++k) {  // inside and beyond the knots
+        const double q = x0 + (x1 - x0) * (k + 0.37) / 20, h = 1e-5;
+        const double d1 = (a.function.value(q + h) - a.function.value(q - h)) / (2 * h);
+        const double d2 = (a.function.value(q + h) - 2 * a.function.value(q) + a.function.value(q - h)) / (h * h);
+        worst1 = std::max(worst1, std::abs(a.function.derivative(q, 1) - d1));
+        worst2 = std::max(worst2, std::abs(a.function.derivative(q, 2) - d2));
+      }
+    }
+  MESSAGE(splines, " spline transform axes: first derivatives to ", worst1, ", second to ", worst2);
+  CHECK(splines > 0);
+  CHECK(worst1 < 1e-8);
+  CHECK(worst2 < 1e-3);  // second differences: round-off 1e-16 / h^2 = 1e-6 relative, cubics' kinks at knots none
+}
