@@ -37,7 +37,7 @@ foreach(h IN LISTS RAYCONTACT_HEADERS)
   if(h STREQUAL "raycontact/opensim/jam_h5.hpp" AND NOT TARGET raycontact_opensim_h5)
     continue()  # needs HDF5
   endif()
-  if(h STREQUAL "raycontact/simbody/model_builder.hpp" AND NOT TARGET raycontact_opensim)
+  if(h MATCHES "raycontact/simbody/(model_builder|ligament_force).hpp" AND NOT TARGET raycontact_opensim)
     continue()  # needs the opensim module
   endif()
   string(MAKE_C_IDENTIFIER "${h}" id)

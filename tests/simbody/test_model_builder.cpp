@@ -4,8 +4,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include <raycontact/opensim.hpp>
+#include <raycontact/simbody/ligament_force.hpp>
 #include <raycontact/simbody/model_builder.hpp>
 
 namespace os = raycontact::opensim;
@@ -59,7 +61,6 @@ TEST_CASE("simbody model builder: the Lenhart model's bodies where opensim::body
       }
       speed = std::max(speed, v_fd.norm());
     }
-    state.invalidateAll(SimTK::Stage::Position);
   }
   MESSAGE(m.bodies.size(), " bodies at 3 walking frames: rotation to ", worst_r, ", position to ",
           worst_p, " m; velocities to ", worst_v, " m/s and ", worst_w, " rad/s of speeds up to ",
@@ -92,4 +93,79 @@ TEST_CASE("simbody model builder: spline derivatives (CustomJoint functions) mat
   CHECK(splines > 0);
   CHECK(worst1 < 1e-8);
   CHECK(worst2 < 1e-3);  // second differences: round-off 1e-16 / h^2 = 1e-6 relative, cubics' kinks at knots none
+}
+
+TEST_CASE("simbody LigamentForce: the Lenhart ligaments' generalized forces are -dE/dq") {
+  // The element pulls every path point toward its neighbours with the spring tension (tangent
+  // points on the wrap bodies). Its generalized forces J^T F must be minus the gradient of its
+  // potential energy (JAM's) over every mobility, by central differences (h = 1e-7: truncation
+  // and round-off far below 1e-6 of the largest force). Straight ligaments: to 1e-6 of the
+  // largest. Wrapped ones (MCL, capsule, PT over their surfaces) to 1e-3: the tension at the
+  // tangent points is the exact gradient only for the exactly shortest path, and the wrap solver's
+  // paths are shortest to about that (it matches OpenSim's wrapped strains to 2.6e-4).
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  const os::Table t = os::read_table(kKnee + "/comak/walking_values.sto");
+  std::vector<std::size_t> straight, wrapped;
+  for (std::size_t i = 0; i < m.ligaments.size(); ++i) (m.ligaments[i].path.wraps.empty() ? straight : wrapped).push_back(i);
+  REQUIRE(!straight.empty());
+  REQUIRE(!wrapped.empty());
+  for (const auto& [name, which, bound] : {std::tuple{"straight", straight, 1e-6}, std::tuple{"wrapped", wrapped, 1e-3}}) {
+    std::unique_ptr<rs::SimbodyModel> s = rs::build_simbody_model(m);
+    rs::LigamentForce ligaments(m, *s, which);
+    s->system.realizeTopology();
+    SimTK::State state = s->system.getDefaultState();
+    s->set_coordinates(state, os::coordinates_at(m, t, os::match_motion(m, t), 40));
+    s->system.realize(state, SimTK::Stage::Position);
+    SimTK::Vector_<SimTK::SpatialVec> body(s->matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+    SimTK::Vector_<SimTK::Vec3> particles;
+    SimTK::Vector mobility(s->matter.getNumMobilities(), 0.0);
+    const rs::LigamentForceImpl& impl = ligaments.impl();
+    impl.calcForce(state, body, particles, mobility);
+    SimTK::Vector f;
+    s->matter.multiplyBySystemJacobianTranspose(state, body, f);
+    const double e = impl.calcPotentialEnergy(state);
+    double worst = 0, largest = 0;
+    // differences over the model's coordinates (by their mobilizers' setOneQ)
+    std::vector<double> q = os::coordinates_at(m, t, os::match_motion(m, t), 40);
+    for (std::size_t c = 0; c < q.size(); ++c) {
+      const rs::SimbodyModel::Slot slot = s->coordinate[c];
+      if (slot.body < 0) continue;
+      const SimTK::MobilizedBody& b = s->body[std::size_t(slot.body)];
+      const double h = 1e-7, q0 = q[c];
+      b.setOneQ(state, slot.q, q0 + h);
+      s->system.realize(state, SimTK::Stage::Position);
+      const double ep = impl.calcPotentialEnergy(state);
+      b.setOneQ(state, slot.q, q0 - h);
+      s->system.realize(state, SimTK::Stage::Position);
+      const double em = impl.calcPotentialEnergy(state);
+      b.setOneQ(state, slot.q, q0);
+      const double gradient = -(ep - em) / (2 * h);
+      const double applied = f[int(b.getFirstUIndex(state)) + slot.q];
+      worst = std::max(worst, std::abs(applied - gradient));
+      largest = std::max(largest, std::abs(gradient));
+    }
+    MESSAGE(which.size(), " ", std::string(name), " ligaments: energy ", e, " J; J^T F against -dE/dq over ",
+            q.size(), " coordinates: worst ", worst, " of the largest ", largest, " (N or N m)");
+    CHECK(e > 0.001);
+    CHECK(largest > 1);
+    CHECK(worst < bound * largest);
+  }
+}
+
+TEST_CASE("simbody headers: State code inlined in a unit built with NDEBUG matches Debian's library") {
+  // Debian's SimTKcommon is built without NDEBUG and State's cache-entry layout depends on it;
+  // contact_force.hpp includes Simbody with NDEBUG undefined. This unit is built as the project's
+  // build type says (Release: NDEBUG): updQ and invalidateAll inline StateImpl code here.
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  std::unique_ptr<rs::SimbodyModel> s = rs::build_simbody_model(m);
+  rs::LigamentForce ligaments(m, *s);
+  s->system.realizeTopology();
+  SimTK::State state = s->system.getDefaultState();
+  state.updQ()[0] = 0.1;
+  state.invalidateAll(SimTK::Stage::Position);
+  s->system.realize(state, SimTK::Stage::Dynamics);
+  CHECK(std::isfinite(s->system.calcEnergy(state)));
+#ifdef NDEBUG
+  MESSAGE("built with NDEBUG: the layout guard is what keeps this from crashing");
+#endif
 }

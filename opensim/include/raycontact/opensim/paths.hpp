@@ -18,6 +18,7 @@ namespace raycontact::opensim {
 struct PlacedPath {
   std::vector<Eigen::Vector3d> nodes;
   std::vector<double> arc;
+  std::vector<int> body;  // per node, the body it is fixed in (a tangent point: the wrap's body)
   [[nodiscard]] double length() const {
     double l = 0;
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
@@ -33,6 +34,7 @@ inline PlacedPath place_path(const Model& m, const std::vector<Pose<double>>& x,
   for (const PathPoint& p : path.points) {
     const Frame& f = m.frames[std::size_t(p.frame)];
     nodes.push_back(x[std::size_t(f.body)] * f.pose * p.location);
+    pp.body.push_back(f.body);
   }
   std::vector<double>& arc = pp.arc;  // arc[i] > 0: nodes i, i + 1 joined over a surface
   arc.assign(nodes.size(), 0.0);
@@ -47,6 +49,7 @@ inline PlacedPath place_path(const Model& m, const std::vector<Pose<double>>& x,
       if (!r.wrapped) continue;
       nodes.insert(nodes.begin() + long(k) + 1, {to_ground * r.t1, to_ground * r.t2});
       arc.insert(arc.begin() + long(k) + 1, {std::max(r.arc, 1e-300), 0.0});
+      pp.body.insert(pp.body.begin() + long(k) + 1, {w.body, w.body});
       break;
     }
   }

@@ -23,9 +23,24 @@
 /// Simbody evaluates a system's forces on one thread (shouldBeParallelIfPossible is false).
 ///
 /// Needs Simbody (Debian libsimbody-dev): target raycontact::simbody.
+///
+/// NDEBUG: Debian's SimTKcommon is built without NDEBUG, and its headers lay out a State's cache
+/// entries differently with it (StateImpl.h's debug-only members), so a Release unit that
+/// inlines State code (State::updQ, invalidateAll) corrupts the library's state. Simbody's
+/// headers are therefore included here with NDEBUG undefined, then NDEBUG and <cassert> are
+/// restored: include raycontact's simbody headers before <Simbody.h> in a unit built with NDEBUG.
 #include <utility>
 
+#ifdef NDEBUG
+#define RAYCONTACT_SIMBODY_RESTORE_NDEBUG
+#undef NDEBUG
+#endif
 #include <Simbody.h>
+#ifdef RAYCONTACT_SIMBODY_RESTORE_NDEBUG
+#define NDEBUG
+#undef RAYCONTACT_SIMBODY_RESTORE_NDEBUG
+#include <cassert>  // assert as the unit asked for (cassert has no include guard, by design)
+#endif
 
 #include <raycontact/contact.hpp>
 #include <raycontact/geometry/eigen_interop.hpp>

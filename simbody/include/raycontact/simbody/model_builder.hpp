@@ -18,8 +18,6 @@
 #include <string>
 #include <vector>
 
-#include <Simbody.h>
-
 #include <raycontact/opensim/model.hpp>
 
 #include "contact_force.hpp"
