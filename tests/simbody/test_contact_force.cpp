@@ -140,3 +140,39 @@ TEST_CASE("simbody ContactForce: refuses one body twice; the log law reports no 
                                      rc::Pose<double>::Identity(), drop_pair()),
                   rc::Error);
 }
+
+TEST_CASE("simbody ContactForce: both bodies moved together: the same forces about each body") {
+  // The layer on a slider along x, the cap carried by it on a second x slider held at 0, 2^-10 m
+  // into the layer: moving the layer moves both. Identity rotations and dyadic offsets keep the
+  // relative pose the same to the bit, so the second state reuses the first's evaluation, and each
+  // body's spatial force about its own origin must not change.
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  const SimTK::Body::Rigid unit(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::UnitInertia(1)));
+  SimTK::MobilizedBody::Slider layer(matter.Ground(), SimTK::Transform(), unit, SimTK::Transform());
+  SimTK::MobilizedBody::Slider cap(layer, SimTK::Transform(SimTK::Vec3(0, 0, -0.0009765625)), unit,
+                                   SimTK::Transform());
+  rs::ContactForce<> contact(forces, layer, rc::Pose<double>::Identity(), cap, rc::Pose<double>::Identity(),
+                             drop_pair());
+  system.realizeTopology();
+  SimTK::State s = system.getDefaultState();
+  SimTK::SpatialVec on_layer[2], on_cap[2];
+  for (int k = 0; k < 2; ++k) {
+    layer.setOneQ(s, 0, 0.5 * k);
+    system.realize(s, SimTK::Stage::Position);
+    SimTK::Vector_<SimTK::SpatialVec> body(matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+    SimTK::Vector_<SimTK::Vec3> particles;
+    SimTK::Vector mobility(matter.getNumMobilities(), 0.0);
+    contact.impl().calcForce(s, body, particles, mobility);
+    on_layer[k] = body[layer.getMobilizedBodyIndex()];
+    on_cap[k] = body[cap.getMobilizedBodyIndex()];
+  }
+  CHECK(contact.impl().evaluations() == 1);  // the second state reused the first's evaluation
+  CHECK(on_cap[0][1][2] > 100);
+  for (int a = 0; a < 2; ++a)
+    for (int i = 0; i < 3; ++i) {
+      CHECK(std::abs(on_layer[1][a][i] - on_layer[0][a][i]) < 1e-9);  // N, N m: round-off only
+      CHECK(std::abs(on_cap[1][a][i] - on_cap[0][a][i]) < 1e-9);
+    }
+}

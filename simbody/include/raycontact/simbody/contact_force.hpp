@@ -120,13 +120,14 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
     ContactReport<double> report;
     ContactFields<double> fields;
   };
-  /// One evaluation per pose: the force and the energy at the same state share it.
+  /// One evaluation per relative pose: the force and the energy at the same state share it, and
+  /// so do states where both bodies moved together (the target's ground pose is refreshed).
   const Evaluated& evaluate_at(const SimTK::State& s) const {
     const Pose<double> pose = casting_in_target(s);
+    last_.target_in_ground = to_pose(target_.getBodyTransform(s)) * target_mesh_;
     if (last_.valid && last_.pose.matrix() == pose.matrix()) return last_;
     last_.report = evaluate(pair_, pose, last_.fields, use_cache_ ? &cache_ : nullptr);
     last_.pose = pose;
-    last_.target_in_ground = to_pose(target_.getBodyTransform(s)) * target_mesh_;
     last_.valid = true;
     ++evaluations_;
     return last_;
