@@ -210,6 +210,9 @@ inline std::size_t write_jam_lines_and_meshes(const std::string& dir, const std:
       if (c.name == name) return c.path;
     throw raycontact::Error("joint-mechanics: no path named " + name);
   };
+  std::vector<const os::GeometryPath*> ligament_paths, muscle_paths;  // found once, not per frame
+  for (const os::LigamentSeries& l : jm.ligaments) ligament_paths.push_back(&find_path(model.ligaments, l.name));
+  for (const os::MuscleSeries& mu : jm.muscles) muscle_paths.push_back(&find_path(model.muscles, mu.name));
   std::size_t files = 0;
   raycontact::Pose<double> out_of_ground = raycontact::Pose<double>::Identity();
   const auto line = [&](const std::string& kind, const std::string& name,
@@ -230,19 +233,22 @@ inline std::size_t write_jam_lines_and_meshes(const std::string& dir, const std:
   for (std::size_t k = 0; k < jm.time.size(); ++k) {
     const std::vector<raycontact::Pose<double>> x = os::body_poses(model, jm.coordinates[k]);
     out_of_ground = placement.at(x);
-    for (const os::LigamentSeries& l : jm.ligaments)
-      line("ligament", l.name, find_path(model.ligaments, l.name), x, k,
+    for (std::size_t i = 0; i < jm.ligaments.size(); ++i) {
+      const os::LigamentSeries& l = jm.ligaments[i];
+      line("ligament", l.name, *ligament_paths[i], x, k,
            {{"spring_force", {l.spring_force[k]}, 1}, {"damping_force", {l.damping_force[k]}, 1},
             {"total_force", {l.total_force[k]}, 1}, {"length", {l.length[k]}, 1},
             {"lengthening_speed", {l.lengthening_speed[k]}, 1}, {"strain", {l.strain[k]}, 1},
             {"strain_rate", {l.strain_rate[k]}, 1},
             {"potential_energy", {l.potential_energy[k]}, 1}});
-    for (const os::MuscleSeries& mu : jm.muscles) {
+    }
+    for (std::size_t i = 0; i < jm.muscles.size(); ++i) {
+      const os::MuscleSeries& mu = jm.muscles[i];
       std::vector<raycontact::VtpCellArray> arrays{{"length", {mu.length[k]}, 1}};
       if (!mu.activation.empty())
         arrays.push_back({"activation", {mu.activation[k]}, 1}),
             arrays.push_back({"actuation", {mu.actuation[k]}, 1});
-      line("muscle", mu.name, find_path(model.muscles, mu.name), x, k, arrays);
+      line("muscle", mu.name, *muscle_paths[i], x, k, arrays);
     }
     for (const Placed& p : meshes) {
       const os::Frame& f = model.frames[std::size_t(p.frame)];
