@@ -27,6 +27,8 @@ import xml.etree.ElementTree as ET
 import h5py
 import numpy as np
 
+from vtp_read import vtp_arrays, vtp_points
+
 exe, knee, jr, work = sys.argv[1:5]
 os.makedirs(work, exist_ok=True)
 failures = []
@@ -192,15 +194,6 @@ jv = subprocess.run([exe, "joint-mechanics", os.path.join(knee, "lenhart2015.osi
                      "--attached-geometry", "all"], check=True, capture_output=True, text=True)
 
 
-def vtp_arrays(path, kind="CellData"):
-    text = open(path).read()
-    cells = text[text.index("<" + kind):text.index("</" + kind + ">")]
-    out = {}
-    for m in re.finditer(r'<DataArray[^>]*Name="([^"]+)"[^>]*>([^<]*)</DataArray>', cells):
-        out[m.group(1)] = np.array([float(x) for x in m.group(2).split()])
-    return out
-
-
 files = sorted(f for f in os.listdir(vout) if f.endswith(".vtp") and "_contact_" in f)
 expect = [f"joint_mechanics_contact_{mesh}_dynamic_ground_ground_{k}.vtp"
           for mesh in ("femur_cartilage", "patella_cartilage", "tibia_cartilage") for k in (0, 1)]
@@ -239,13 +232,6 @@ if files == sorted(expect):
               f"the file's 17-digit points)")
     print(f"--vtp-layout jam: {len(files)} files (3 meshes x 2 frames), JAM's names and arrays; "
           f"the femur's combined pressure is the sum of tf_contact's and pf_contact's")
-
-
-def vtp_points(path):
-    text = open(path).read()
-    pts = text[text.index("<Points>"):text.index("</Points>")]
-    body = re.search(r"<DataArray[^>]*>([^<]*)</DataArray>", pts).group(1)
-    return np.array([float(x) for x in body.split()]).reshape(-1, 3)
 
 
 # The rest of JAM's layout: ligament and muscle lines, attached meshes (bones) per frame.

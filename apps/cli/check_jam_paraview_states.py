@@ -29,6 +29,8 @@ import sys
 
 import numpy as np
 
+from vtp_read import vtp_arrays, vtp_points
+
 exe, knee, work = sys.argv[1:4]
 knee = os.path.abspath(knee)
 exe = os.path.abspath(exe) if os.sep in exe else exe
@@ -67,14 +69,6 @@ unread = re.search(r"warning \[attached_mesh_unread\]: (\d+) attached meshes not
                    run.stderr)
 
 
-def arrays(path, kind):
-    text = open(path).read()
-    if f"<{kind}>" not in text:
-        return set()
-    block = text[text.index(f"<{kind}>"):text.index(f"</{kind}>")]
-    return set(re.findall(r'Name="([^"]+)"', block))
-
-
 series = loaded = 0
 not_shipped = []
 for state, readers in refs["states"].items():
@@ -93,7 +87,7 @@ for state, readers in refs["states"].items():
         loaded += 1
         for kind, key in (("CellData", "CellArrayStatus"), ("PointData", "PointArrayStatus")):
             want = set(r.get(key, []))
-            have = arrays(present[0], kind)
+            have = set(vtp_arrays(present[0], kind))
             check(want <= have, f"{state}: {r['series']}: {kind} lacks {sorted(want - have)}")
 check(unread is not None and "fibula_bone" in (unread.group(2) if unread else ""),
       "the fibula mesh the Lenhart model names but the repository does not ship is counted in "
@@ -103,14 +97,8 @@ femur = [os.path.join(out, f"walking_muscle_weights_mesh_femur_bone_dynamic_grou
          for k in range(FRAMES)]
 
 
-def points(path):
-    text = open(path).read()
-    block = text[text.index("<Points>"):text.index("</Points>")]
-    return np.array([float(x) for x in re.search(r">([^<]*)</DataArray>", block).group(1).split()]).reshape(-1, 3)
-
-
 if all(os.path.exists(f) for f in femur):
-    p = [points(f) for f in femur]
+    p = [vtp_points(f) for f in femur]
     drift = max(float(np.max(np.abs(np.linalg.norm(q, axis=1) - np.linalg.norm(p[0], axis=1)))) for q in p)
     moved = max(float(np.max(np.abs(q - p[0]))) for q in p)
     check(drift < 1e-9, f"femur vertices' distances to the femur origin drift by {drift} m")
