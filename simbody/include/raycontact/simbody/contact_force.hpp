@@ -47,10 +47,8 @@
 
 namespace raycontact::simbody {
 
-/// Eigen <-> SimTK at the boundary.
+/// Eigen -> SimTK vectors, SimTK -> raycontact poses, at the boundary.
 inline SimTK::Vec3 to_simtk(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-inline SimTK::Vec3 to_simtk(const Vec3<double>& v) { return {v.x, v.y, v.z}; }
-inline Eigen::Vector3d to_eigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
 inline Pose<double> to_pose(const SimTK::Transform& x) {
   Pose<double> p = Pose<double>::Identity();
   for (int i = 0; i < 3; ++i) {
