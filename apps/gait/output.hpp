@@ -90,7 +90,7 @@ inline void write_csv(const std::string& path, const Model& m, const CycleResult
     for (int k = 1; k < 3; ++k) out << f.q.tf[k] / kDeg << ',';
     for (int k = 3; k < 6; ++k) out << f.q.tf[k] * 1e3 << ',';
     for (int k = 0; k < 3; ++k) out << f.q.pf[k] / kDeg << ',';
-    for (int k = 3; k < 6; ++k) out << (f.q.pf[k] + m.patella_offset[k - 3]) * 1e3 << ',';
+    for (int k = 3; k < 6; ++k) out << (f.q.pf[k] + m.patella_default[k - 3]) * 1e3 << ',';
     out << f.diag.iterations << ',' << f.diag.evaluations << ',' << f.diag.residual << ','
         << (f.diag.converged ? 1 : 0) << ',' << s.residual.segment<3>(2).norm() << ','
         << s.residual.segment<3>(8).norm() << ',' << s.tf.faces_with_hit << ',' << s.pf.faces_with_hit
@@ -116,7 +116,7 @@ inline void write_coordinates_sto(const std::string& path, const Model& m, const
     for (int k = 0; k < 3; ++k) out << '\t' << f.q.tf[k] / kDeg;
     for (int k = 3; k < 6; ++k) out << '\t' << f.q.tf[k];
     for (int k = 0; k < 3; ++k) out << '\t' << f.q.pf[k] / kDeg;
-    for (int k = 3; k < 6; ++k) out << '\t' << f.q.pf[k] + m.patella_offset[k - 3];
+    for (int k = 3; k < 6; ++k) out << '\t' << f.q.pf[k] + m.patella_default[k - 3];
     out << '\n';
   }
   if (!out) throw raycontact::Error(path + ": write failed");

@@ -184,7 +184,7 @@ inline Model make_synthetic_model(double density = 2.6) {
   m.default_posture = synthetic_posture({0, 0, 0});
   m.contact_source =
       "the example's: log law, E = 5 MPa, nu = 0.45, generated thickness, window -2..8 mm";
-  m.patella_offset = raycontact::to_eigen(knee.patella_origin);
+  m.patella_offset = m.patella_default = raycontact::to_eigen(knee.patella_origin);
   const auto cfg = paper_contact_config();
   m.tf_pair = raycontact::make_contact_pair(
       raycontact::seq, knee.tibia_cartilage, knee.femur_cartilage, paper_layer(), paper_layer(), cfg,

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include <raycontact/core/constants.hpp>
+#include <raycontact/opensim/mirror.hpp>
 #include "knee.hpp"
 #include "normative.hpp"
 #include "output.hpp"
@@ -427,7 +428,9 @@ TEST_CASE("COMAK's secondary damping: -c (q - q_prev) / dt in the residual, its 
 }
 
 #ifdef RAYCONTACT_GAIT_OSIM
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "helpers.hpp"
 #include "real_knee.hpp"
@@ -702,6 +705,212 @@ TEST_CASE("COMAK trial: what a settings file names that cannot be walked is refu
     os::ComakSettings s = example;
     s.time_step = 0;
     refused(s, "time_step");
+  }
+}
+
+namespace mirrored_trial {
+namespace os = raycontact::opensim;
+/// A motion file with its header's column names mirrored (os::mirror_name) and, in the columns
+/// `negate`, every value negated.
+void write_mirrored_table(const std::string& in, const std::string& out,
+                          const std::vector<std::size_t>& negate = {}) {
+  std::ifstream f(in);
+  std::ofstream o(out);
+  std::string line;
+  bool header = true, names = false;
+  while (std::getline(f, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (header) {
+      o << line << '\n';
+      if (line.find("endheader") != std::string::npos) header = false, names = true;
+      continue;
+    }
+    std::istringstream ls(line);
+    std::string tok;
+    std::vector<std::string> cells;
+    while (ls >> tok) cells.push_back(tok);
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (names)
+        cells[c] = os::mirror_name(cells[c]);
+      else if (std::find(negate.begin(), negate.end(), c) != negate.end())
+        cells[c] = cells[c][0] == '-' ? cells[c].substr(1) : "-" + cells[c];
+      o << (c ? "\t" : "") << cells[c];
+    }
+    o << '\n';
+    names = false;
+  }
+}
+}  // namespace mirrored_trial
+
+TEST_CASE("COMAK on a left knee: the mirrored model walks the mirrored trial to the right knee's solution") {
+  // The Lenhart model mirrored across the sagittal plane (opensim::mirror_model: z -> -z, names'
+  // _r and _l swapped, coordinates keeping their values) is a left knee; the walking trial
+  // mirrored the same way (coordinate columns renamed; the ground reactions' force and centre of
+  // pressure z and free moment x, y negated, the forces applied to the swapped feet) must walk
+  // it to the right knee's solution: the same coordinate values, muscle forces and medial /
+  // lateral forces, the centres of pressure mirrored. Everything that assumes a side (names,
+  // the joints' axes and signs, the medial compartment, wrap quadrants, mesh winding, the foot
+  // the ground reaction acts on) breaks this (a patella offset taken along the wrong axis was off
+  // by 8 mm). Tolerances: the two problems differ by rounding only (mirrored meshes and trees,
+  // the same faces in the same order): 2e-10 rad or m, 7e-7 N and 7e-12 m were measured, the
+  // bounds are 50-100x that.
+  REQUIRE_KNEE();
+  namespace os = raycontact::opensim;
+  namespace mt = mirrored_trial;
+  const std::string dir = test::knee_dir();
+  const os::ComakSettings right = os::read_comak_settings(dir + "/comak/comak_settings.xml");
+  const std::string tmp = test::tmp("mirrored_trial");
+  std::filesystem::create_directories(tmp);
+  // The trial mirrored: IK columns renamed, loads negated where the mirror flips them.
+  mt::write_mirrored_table(right.coordinates_file, tmp + "/ik.mot");
+  const os::Model model = os::read_model(right.model_file);
+  const os::ExternalLoads loads = os::read_external_loads(right.external_loads_file, model);
+  std::vector<std::size_t> negate;
+  for (const os::ExternalForce& e : loads.forces) {
+    if (e.force_col != os::Table::npos) negate.push_back(e.force_col + 2);
+    if (e.point_col != os::Table::npos) negate.push_back(e.point_col + 2);
+    if (e.torque_col != os::Table::npos) negate.push_back(e.torque_col), negate.push_back(e.torque_col + 1);
+  }
+  {
+    std::ifstream in(loads.datafile);
+    std::ofstream o(tmp + "/grf.mot");
+    std::string line;
+    bool data = false;
+    while (std::getline(in, line)) {  // the names stay: the forces' identifiers are the same
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (!data) {
+        o << line << '\n';
+        if (line.find("endheader") != std::string::npos) {
+          std::getline(in, line);
+          o << line << '\n';
+          data = true;
+        }
+        continue;
+      }
+      std::istringstream ls(line);
+      std::string tok;
+      for (std::size_t c = 0; ls >> tok; ++c) {
+        if (std::find(negate.begin(), negate.end(), c) != negate.end())
+          tok = tok[0] == '-' ? tok.substr(1) : "-" + tok;
+        o << (c ? "\t" : "") << tok;
+      }
+      o << '\n';
+    }
+  }
+  {
+    std::ifstream in(right.external_loads_file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string xml = ss.str();
+    for (const auto& [a, b] : {std::pair<std::string, std::string>{"calcn_r", "calcn_@"}, {"calcn_l", "calcn_r"}, {"calcn_@", "calcn_l"}})
+      for (std::size_t k = xml.find(a); k != std::string::npos; k = xml.find(a, k)) xml.replace(k, a.size(), b);
+    const std::size_t k = xml.find(std::filesystem::path(loads.datafile).filename().string());
+    REQUIRE(k != std::string::npos);
+    xml.replace(k, std::filesystem::path(loads.datafile).filename().string().size(), "grf.mot");
+    std::ofstream(tmp + "/loads.xml") << xml;
+  }
+  os::ComakSettings left = right;
+  left.coordinates_file = tmp + "/ik.mot";
+  left.external_loads_file = tmp + "/loads.xml";
+  for (auto* v : {&left.primary_coordinates, &left.prescribed_coordinates})
+    for (std::string& p : *v) p = os::mirror_path(p);
+  for (auto& c : left.secondary) c.name = os::mirror_name(c.name), c.coordinate = os::mirror_path(c.coordinate);
+  for (auto& c : left.cost) c.actuator = os::mirror_path(c.actuator);
+  CHECK(comak_side(left) == "l");
+
+  Problem pr = make_problem(right);
+  Problem pl = make_problem(std::make_shared<const Leg>(os::mirror_model(model), comak_side(left)), left, left);
+  // The mirrored joints: flexion keeps its axis and sign, adduction and rotation turn about the
+  // mirrored axes, the lateral translation runs the other way.
+  CHECK(pr.model->tf_axes.axis[1] == Vec3::UnitX());
+  CHECK(pl.model->tf_axes.axis[0] == Vec3::UnitZ());
+  CHECK(pl.model->tf_axes.coefficient[0] == -1);
+  CHECK(pl.model->tf_axes.axis[1] == -Vec3::UnitX());
+  CHECK(pl.model->tf_axes.axis[2] == -Vec3::UnitY());
+  CHECK(pl.model->tf_axes.axis[5] == -Vec3::UnitZ());
+  CHECK(pl.model->coordinate_names[0] == "knee_flex_l");
+  CHECK(pl.model->primary == std::vector<std::string>{"hip_flex_l", "hip_add_l", "hip_rot_l", "ankle_flex_l"});
+  REQUIRE(pl.model->muscles.size() == pr.model->muscles.size());
+  set_frames(pr, 23);
+  set_frames(pl, 23);
+  pr.cycle.progress = pl.cycle.progress = false;
+  const CycleResult cr = solve(pr), cl = solve(pl);
+  REQUIRE(cr.frames.size() == cl.frames.size());
+  double dq = 0, dmu = 0, dcomp = 0, dcop = 0;
+  for (std::size_t k = 0; k < cr.frames.size(); ++k) {
+    const FrameResult &a = cr.frames[k], &b = cl.frames[k];
+    CHECK(a.diag.converged);
+    CHECK(b.diag.converged);
+    dq = std::max({dq, (a.q.tf - b.q.tf).cwiseAbs().maxCoeff(), (a.q.pf - b.q.pf).cwiseAbs().maxCoeff()});
+    for (std::size_t i = 0; i < a.state.muscle_force.size(); ++i)
+      dmu = std::max(dmu, std::abs(a.state.muscle_force[i] - b.state.muscle_force[i]));
+    for (std::size_t r = 0; r < 2; ++r) {
+      const auto fa = a.state.tf.regions[r].force, fb = b.state.tf.regions[r].force;
+      dcomp = std::max({dcomp, std::abs(fa.x - fb.x), std::abs(fa.y - fb.y), std::abs(fa.z + fb.z)});
+      if (std::isfinite(a.cop_tibia[r].x()))
+        dcop = std::max(dcop, (a.cop_tibia[r] - Vec3(b.cop_tibia[r].x(), b.cop_tibia[r].y(), -b.cop_tibia[r].z())).norm());
+    }
+  }
+  MESSAGE("left (mirrored) vs right over 23 frames: coordinates " << dq << " (rad, m), muscle forces "
+          << dmu << " N, medial/lateral forces " << dcomp << " N, centres of pressure " << dcop << " m");
+  CHECK(dq < 1e-8);
+  CHECK(dmu < 1e-4);
+  CHECK(dcomp < 1e-4);
+  CHECK(dcop < 1e-9);
+}
+
+TEST_CASE("COMAK's knee joints come from the model: what the solver cannot pose is refused by name") {
+  REQUIRE_KNEE();
+  namespace os = raycontact::opensim;
+  const os::Model model = os::read_model(test::knee_dir() + "/lenhart2015.osim");
+  {  // The Lenhart right knee read from its CustomJoints is the solver's default joint, exactly.
+    const Leg leg(model);
+    CHECK(leg.side == "r");
+    const std::array<std::string, 6> tf{"knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r"};
+    const std::array<std::string, 6> pf{"pf_flex_r", "pf_rot_r", "pf_tilt_r", "pf_tx_r", "pf_ty_r", "pf_tz_r"};
+    const raycontact::knee::JointAxes def, a = knee_joint_axes(model, "knee_r", leg.femur_body, leg.tibia_body, tf),
+                               b = knee_joint_axes(model, "pf_r", leg.femur_body, leg.patella_body, pf);
+    CHECK(a.axis == def.axis);
+    CHECK(a.coefficient == def.coefficient);
+    CHECK(b.axis == def.axis);
+    CHECK(b.coefficient == def.coefficient);
+  }
+  auto refused = [&](os::Model m, const char* what) {
+    CHECK_THROWS_WITH(make_knee_model(Leg(std::move(m))), doctest::Contains(what));
+  };
+  const int knee = model.joint("knee_r");
+  {
+    os::Model m = model;
+    m.joints[std::size_t(knee)].axes[3].function.kind = os::Function::constant;
+    refused(m, "translation1: only a linear function through 0 of knee_tx_r");
+  }
+  {
+    os::Model m = model;
+    m.joints[std::size_t(knee)].axes[1].coordinate = m.coordinate("knee_flex_r");  // coupled
+    refused(m, "rotation2 is not a function of knee_add_r");
+  }
+  {
+    os::Model m = model;
+    m.joints[std::size_t(knee)].type = "PinJoint";
+    refused(m, "knee_r: PinJoint is not supported");
+  }
+  {
+    os::Model m = model;
+    os::Frame f = m.frames[std::size_t(m.joints[std::size_t(knee)].parent_frame)];
+    f.name = "femur_offset";
+    f.pose.translation().x() = 0.01;
+    m.frames.push_back(f);
+    m.joints[std::size_t(knee)].parent_frame = int(m.frames.size()) - 1;
+    refused(m, "parent frame femur_offset is not the body femur_distal_r itself");
+  }
+  {  // both knees in one settings file
+    os::ComakSettings s = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
+    s.primary_coordinates.push_back("/jointset/knee_l/knee_flex_l");
+    CHECK_THROWS_WITH(make_problem(s), doctest::Contains("both knees in one run are not supported"));
+  }
+  {  // a left knee asked of a model that has none of its bodies
+    CHECK_THROWS_WITH(Leg(model, "l"), doctest::Contains("no body femur_distal_l"));
+    CHECK_THROWS_WITH(Leg(model, "x"), doctest::Contains("leg side 'x'"));
   }
 }
 

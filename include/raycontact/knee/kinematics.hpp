@@ -12,18 +12,20 @@ using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat6x6 = Eigen::Matrix<double, 6, 6>;
 
 /// Twist (v at the femur origin; w) of a body per unit change of each coordinate of
-/// custom_joint(q, offset): column i moves a body point x by (v_i + w_i x x) dq_i. Analytic:
-/// w_0 = -z, w_1 = Rz(-q0) x, w_2 = Rz(-q0) Rx(q1) y, v = -w x t for the rotations; v = e_i,
-/// w = 0 for the translations.
-inline Mat6x6 joint_twists(const Vec6& q, const Vec3& offset) {
-  const Eigen::Matrix3d a = Eigen::AngleAxisd(-q[0], Vec3::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d b = a * Eigen::AngleAxisd(q[1], Vec3::UnitX()).toRotationMatrix();
-  const Vec3 t = offset + q.tail<3>();
-  const Vec3 w[3] = {-Vec3::UnitZ(), a * Vec3::UnitX(), b * Vec3::UnitY()};
+/// axes.pose(q, offset): column i moves a body point x by (v_i + w_i x x) dq_i. Analytic:
+/// w_i = R_i c_i a_i with R_i the rotation of the rotations before i, v = -w x t for the
+/// rotations; v = c_i a_i, w = 0 for the translations (the Lenhart right knee's: w_0 = -z,
+/// w_1 = Rz(-q0) x, w_2 = Rz(-q0) Rx(q1) y, v = e_i).
+inline Mat6x6 joint_twists(const Vec6& q, const Vec3& offset, const JointAxes& axes = {}) {
+  const Vec3 t = axes.translation(q, offset);
   Mat6x6 j = Mat6x6::Zero();
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
   for (int i = 0; i < 3; ++i) {
-    j.col(i) << -w[i].cross(t), w[i];
-    j(i, 3 + i) = 1;
+    const auto ui = std::size_t(i);
+    const Vec3 w = r * (axes.coefficient[ui] * axes.axis[ui]);
+    j.col(i) << -w.cross(t), w;
+    j.col(3 + i).head<3>() = axes.coefficient[ui + 3] * axes.axis[ui + 3];
+    r = r * Eigen::AngleAxisd(axes.coefficient[ui] * q[i], axes.axis[ui]).toRotationMatrix();
   }
   return j;
 }
@@ -35,7 +37,8 @@ struct Kinematics {
 };
 
 inline Kinematics kinematics(const Model& m, const Coordinates& q) {
-  return {m.poses(q), joint_twists(q.tf, Vec3::Zero()), joint_twists(q.pf, m.patella_offset)};
+  return {m.poses(q), joint_twists(q.tf, Vec3::Zero(), m.tf_axes),
+          joint_twists(q.pf, m.patella_offset, m.pf_axes)};
 }
 
 /// Derivative of a path's length with respect to the 12 coordinates: the straight segments' unit

@@ -27,10 +27,43 @@ using Pose = raycontact::Pose<double>;
 
 enum Body : int { femur = 0, tibia = 1, patella = 2 };
 
+/// A knee CustomJoint's spatial transform (the tibiofemoral or patellofemoral joint): the child
+/// frame is rotated by R = R(a0, c0 q0) R(a1, c1 q1) R(a2, c2 q2) (body-fixed, each about its axis
+/// in the frame the previous ones left) and translated by offset + sum_i c_{3+i} q_{3+i} a_{3+i}
+/// in the parent frame; q: three rotations (rad), three translations (m); c: each axis's linear
+/// coefficient. The default is the Lenhart 2015 right knee's (flexion about z with coefficient
+/// -1, adduction about x, rotation about y, translations along x, y, z); a left knee's axes are
+/// the model's own (opensim::comak reads them from the .osim).
+struct JointAxes {
+  std::array<Vec3, 6> axis{Vec3::UnitZ(), Vec3::UnitX(), Vec3::UnitY(),
+                           Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  std::array<double, 6> coefficient{-1, 1, 1, 1, 1, 1};
+  /// The translation of coordinates q (rows 3-5) plus offset.
+  [[nodiscard]] Vec3 translation(const Vec6& q, const Vec3& offset) const {
+    Vec3 t = offset;
+    for (int i = 3; i < 6; ++i) t += (coefficient[std::size_t(i)] * q[i]) * axis[std::size_t(i)];
+    return t;
+  }
+  /// The rotation after the first k of the three rotations (k = 0..3).
+  [[nodiscard]] Eigen::Matrix3d rotation(const Vec6& q, int k = 3) const {
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    for (int i = 0; i < k; ++i)
+      r = r * Eigen::AngleAxisd(coefficient[std::size_t(i)] * q[i], axis[std::size_t(i)]).toRotationMatrix();
+    return r;
+  }
+  [[nodiscard]] Pose pose(const Vec6& q, const Vec3& offset = Vec3::Zero()) const {
+    Pose p = Pose::Identity();
+    p.translate(translation(q, offset));
+    p.linear() = rotation(q);
+    return p;
+  }
+};
+
 /// OpenSim CustomJoint with the Lenhart knee's spatial transform: the child frame is rotated by
 /// R = Rz(-q0) Rx(q1) Ry(q2) (flexion about z with coefficient -1, then adduction about the new x,
 /// then internal rotation about the new y, body-fixed) and translated by offset + (q3, q4, q5) in
-/// the parent frame. q: flexion, adduction, rotation (rad), tx, ty, tz (m).
+/// the parent frame. q: flexion, adduction, rotation (rad), tx, ty, tz (m). A model's own axes:
+/// JointAxes::pose.
 inline Pose custom_joint(const Vec6& q, const Vec3& offset = Vec3::Zero()) {
   return knee_joint_pose(q[0], q[1], q[2], offset + q.tail<3>());
 }
@@ -118,6 +151,10 @@ struct Model {
   double body_mass = 0;                // kg
   double gravity = 9.81;               // m/s^2: body weight = body_mass x gravity
   Vec3 patella_offset = Vec3::Zero();  // patella frame origin in the femur frame at pf = 0
+  /// The model's patellar translation coordinates (pf_tx, pf_ty, pf_tz) at pf = 0: Coordinates::pf
+  /// holds them relative to these. patella_offset itself where the axes are x, y, z with
+  /// coefficient 1 (a right knee's); pf_axes.translation of these otherwise.
+  Vec3 patella_default = Vec3::Zero();
   raycontact::ContactPair<double> tf_pair, pf_pair;  // casting tibia / patella, target femur
   std::string contact_source;     // how the contact pairs were set up (for the summary)
   std::vector<Segment> segments;  // [0..2]: femur, tibia, patella themselves
@@ -137,8 +174,11 @@ struct Model {
   std::vector<std::string> notes;  // simplifications of a model read from a file, for the summary
   std::vector<raycontact::Warning> warnings;  // inputs taken as the reference tool takes them
 
+  /// The tibiofemoral (femur -> tibia) and patellofemoral (femur -> patella) joints' axes.
+  JointAxes tf_axes, pf_axes;
+
   [[nodiscard]] std::array<Pose, 3> poses(const Coordinates& q) const {
-    return {Pose::Identity(), custom_joint(q.tf), custom_joint(q.pf, patella_offset)};
+    return {Pose::Identity(), tf_axes.pose(q.tf), pf_axes.pose(q.pf, patella_offset)};
   }
   /// Adds the three solved bodies as segments 0-2 (identity in themselves).
   void add_solved_segments() {

@@ -462,11 +462,14 @@ class Solver {
         coord(b, c) -= h;
         if (c < 5)
           j.block<6, 1>(0, c) +=
-              (joint_twists(a.tf, Vec3::Zero()) - joint_twists(b.tf, Vec3::Zero())).transpose() *
+              (joint_twists(a.tf, Vec3::Zero(), m_.tf_axes) -
+               joint_twists(b.tf, Vec3::Zero(), m_.tf_axes))
+                  .transpose() *
               s.tf_wrench / (2 * h);
         else
           j.block<6, 1>(6, c) +=
-              (joint_twists(a.pf, m_.patella_offset) - joint_twists(b.pf, m_.patella_offset))
+              (joint_twists(a.pf, m_.patella_offset, m_.pf_axes) -
+               joint_twists(b.pf, m_.patella_offset, m_.pf_axes))
                   .transpose() *
               s.pf_wrench / (2 * h);
       }

@@ -1,8 +1,9 @@
 #pragma once
-/// COMAK on an OpenSim JAM knee model (the Lenhart 2015 knee and models like it: knee_r, pf_r,
-/// femur_distal_r, tibia_proximal_r, patella_r) and a COMAKTool settings file. What the knee model
-/// (raycontact::knee::Model) takes from the .osim:
-/// - the right leg's chain (ground, pelvis, femur, tibia, talus, calcaneus, toes) with the
+/// COMAK on an OpenSim JAM knee model (the Lenhart 2015 knee and models like it, right or left:
+/// knee_S, pf_S, femur_distal_S, tibia_proximal_S, patella_S with S = r or l) and a COMAKTool
+/// settings file. What the knee model (raycontact::knee::Model) takes from the .osim:
+/// - the knee's and the patella's CustomJoint axes and linear coefficients (knee::JointAxes);
+/// - the leg's chain (ground, pelvis, femur, tibia, talus, calcaneus, toes) with the
 ///   model's joints, driven every frame by the inverse-kinematics coordinates, so that every
 ///   path point and wrap surface sits in its body's real posture (Posture);
 /// - every Blankevoort1991Ligament and every muscle (44, hip to toes), with their wrap surfaces
@@ -75,36 +76,46 @@ using knee::kComakSpecificTension;
 using knee::paper_contact_config;
 using knee::paper_layer;
 
-/// The leg of an OpenSim knee model: which bodies ride on femur_distal_r, tibia_proximal_r and
-/// patella_r, and the posture of each at a set of coordinates.
+/// The leg of an OpenSim knee model: which bodies ride on femur_distal_S, tibia_proximal_S and
+/// patella_S (S = side: "r" or "l"), and the posture of each at a set of coordinates.
 struct Leg {
   os::Model model;
+  std::string side;  // "r" or "l": the suffix of the leg's names
   int femur_body = 0, tibia_body = 0, patella_body = 0;
-  std::vector<char> on_tibia, on_patella;  // subtrees of knee_r and pf_r
+  std::vector<char> on_tibia, on_patella;  // subtrees of knee_S and pf_S
   std::vector<int> segment_of;             // osim body -> gait segment (-1: none)
   std::vector<int> segment_body;           // gait segment -> osim body
 
-  explicit Leg(const std::string& osim) : model(os::read_model(osim)) {
-    auto need = [&](const char* name) {
+  /// The leg `side` ("r", "l"; empty: the model's knee_r, else its knee_l) of the model in `osim`.
+  explicit Leg(const std::string& osim, const std::string& leg_side = {})
+      : Leg(os::read_model(osim), leg_side) {}
+  /// The same for a model in memory (opensim::mirror_model's, say).
+  explicit Leg(os::Model m, const std::string& leg_side = {}) : model(std::move(m)), side(leg_side) {
+    if (side.empty()) side = model.joint("knee_r") >= 0 || model.joint("knee_l") < 0 ? "r" : "l";
+    if (side != "r" && side != "l")
+      throw raycontact::Error(model.path + ": leg side '" + side + "' (r or l)");
+    auto need = [&](const std::string& name) {
       const int b = model.body(name);
       if (b < 0) throw raycontact::Error(model.path + ": no body " + name);
       return b;
     };
-    femur_body = need("femur_distal_r");
-    tibia_body = need("tibia_proximal_r");
-    patella_body = need("patella_r");
-    for (const char* j : {"knee_r", "pf_r"})
+    femur_body = need(name("femur_distal"));
+    tibia_body = need(name("tibia_proximal"));
+    patella_body = need(name("patella"));
+    for (const std::string& j : {name("knee"), name("pf")})
       if (model.joint(j) < 0) throw raycontact::Error(model.path + ": no joint " + j);
-    on_tibia = os::subtree(model, model.joint("knee_r"));
-    on_patella = os::subtree(model, model.joint("pf_r"));
-    // Segments: the three solved bodies first, then the right leg's other bodies.
+    on_tibia = os::subtree(model, model.joint(name("knee")));
+    on_patella = os::subtree(model, model.joint(name("pf")));
+    // Segments: the three solved bodies first, then the leg's other bodies.
     segment_body = {femur_body, tibia_body, patella_body};
-    for (const char* b : {"pelvis", "femur_r", "tibia_r", "talus_r", "calcn_r", "toes_r"})
-      segment_body.push_back(need(b));
+    segment_body.push_back(need("pelvis"));
+    for (const char* b : {"femur", "tibia", "talus", "calcn", "toes"}) segment_body.push_back(need(name(b)));
     segment_of.assign(model.bodies.size(), -1);
     for (std::size_t s = 0; s < segment_body.size(); ++s)
       segment_of[std::size_t(segment_body[s])] = int(s);
   }
+  /// A name of this leg: name("knee_flex") = "knee_flex_r" on the right.
+  [[nodiscard]] std::string name(const std::string& base) const { return base + "_" + side; }
   [[nodiscard]] Body solved_body(int osim_body) const {
     return on_patella[std::size_t(osim_body)] ? patella
            : on_tibia[std::size_t(osim_body)] ? tibia
@@ -142,11 +153,11 @@ inline std::vector<std::vector<Vec3>> boundary_segments(const raycontact::Triang
 /// The contact pair of a Smith2018ArticularContactForce (ContactDefinition::model: the library's
 /// os::contact_definition), or the paper's settings on the same meshes (log law, E = 5 MPa,
 /// nu = 0.45, thickness from rays to the bone, window -2..8 mm). Meshes are in their bodies'
-/// frames (location and orientation applied). `compartments`: two regions, medial z < 0 and
-/// lateral (casting frame), else one.
+/// frames (location and orientation applied). `compartments`: two regions, medial (z < 0 in the
+/// casting frame for medial_z = -1, a right knee's; z > 0 for +1) and lateral, else one.
 inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std::string& force,
                                                        ContactDefinition def, bool compartments,
-                                                       std::string& description) {
+                                                       std::string& description, double medial_z = -1) {
   const os::Model& om = leg.model;
   os::ContactDefinition d = os::contact_definition(om, force);  // throws for an unknown force
   const os::ContactForce& cf = om.contact_forces[std::size_t(om.contact_force(force))];
@@ -185,7 +196,7 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
   description = buf;
   std::vector<std::int32_t> region;
   if (compartments)
-    for (const auto& c : d.casting.centroids()) region.push_back(c.z < 0 ? 0 : 1);
+    for (const auto& c : d.casting.centroids()) region.push_back(medial_z * c.z > 0 ? 0 : 1);
   raycontact::PairFaceData<double> data{std::move(d.casting_thickness),
                                         std::move(d.target_thickness), std::move(region),
                                         compartments ? 2 : 1};
@@ -193,24 +204,100 @@ inline raycontact::ContactPair<double> contact_pair_of(const Leg& leg, const std
                                        lc, lt, cfg, std::move(data));
 }
 
-/// The Lenhart 2015 knee of a Leg (data/lenhart2015/lenhart2015.osim). TF regions: medial z < 0
-/// (tibia frame).
+/// The axes and linear coefficients of a knee CustomJoint of the leg (knee_S or pf_S) whose six
+/// transform axes are functions of `coordinates` in order (three rotations, three translations)
+/// between the solved bodies' own frames. Refused by name: another joint type, a coupled or
+/// nonlinear function, a transform axis of another coordinate, an offset parent or child frame.
+inline knee::JointAxes knee_joint_axes(const os::Model& om, const std::string& joint, int parent_body,
+                                       int child_body, const std::array<std::string, 6>& coordinates) {
+  const std::string who = om.path + ": joint " + joint + ": ";
+  const int ji = om.joint(joint);
+  if (ji < 0) throw raycontact::Error(om.path + ": no joint " + joint);
+  const os::Joint& j = om.joints[std::size_t(ji)];
+  if (j.type != "CustomJoint") throw raycontact::Error(who + j.type + " is not supported (a CustomJoint)");
+  auto body_frame = [&](int frame, int body, const char* which) {
+    const os::Frame& f = om.frames[std::size_t(frame)];
+    if (f.body != body || !f.pose.isApprox(raycontact::Pose<double>::Identity(), 0.0))
+      throw raycontact::Error(who + "its " + which + " frame " + f.name + " is not the body " +
+                              om.bodies[std::size_t(body)].name +
+                              " itself (offset joint frames are not supported)");
+  };
+  body_frame(j.parent_frame, parent_body, "parent");
+  body_frame(j.child_frame, child_body, "child");
+  knee::JointAxes a;
+  for (int k = 0; k < 6; ++k) {
+    const os::TransformAxis& t = j.axes[k];
+    const std::string axis = (k < 3 ? "rotation" : "translation") + std::to_string(k % 3 + 1);
+    if (t.coordinate != om.coordinate(coordinates[std::size_t(k)]))
+      throw raycontact::Error(who + axis + " is not a function of " + coordinates[std::size_t(k)] +
+                              " (the solver's joint: " + coordinates[0] + ", ... in that order)");
+    if (t.function.kind != os::Function::linear || t.function.b != 0)
+      throw raycontact::Error(who + axis + ": only a linear function through 0 of " +
+                              coordinates[std::size_t(k)] + " is supported");
+    a.axis[std::size_t(k)] = t.axis.normalized();
+    a.coefficient[std::size_t(k)] = t.function.scale * t.function.a * t.axis.norm();
+  }
+  return a;
+}
+
+/// The leg's Smith2018 contact of a casting mesh on `body` against the femur: the one named
+/// `name` or name_S (JAM's tf_contact, pf_contact), else the only one between those bodies.
+inline std::string knee_contact(const Leg& leg, const std::string& name, int body) {
+  const os::Model& om = leg.model;
+  for (const std::string& n : {name, leg.name(name)})
+    if (om.contact_force(n) >= 0) return n;
+  std::vector<std::string> found;
+  for (const os::ContactForce& cf : om.contact_forces) {
+    const int cb = om.frames[std::size_t(om.contact_meshes[std::size_t(cf.casting)].frame)].body;
+    const int tb = om.frames[std::size_t(om.contact_meshes[std::size_t(cf.target)].frame)].body;
+    if (cb == body && tb == leg.femur_body) found.push_back(cf.name);
+  }
+  if (found.size() != 1)
+    throw raycontact::Error(om.path + ": " + (found.empty() ? "no" : std::to_string(found.size())) +
+                            " Smith2018ArticularContactForce of a mesh on " +
+                            om.bodies[std::size_t(body)].name + " against " +
+                            om.bodies[std::size_t(leg.femur_body)].name + " (and none named " +
+                            name + " or " + leg.name(name) + ")");
+  return found.front();
+}
+
+/// The knee of a Leg (the Lenhart 2015 knee, data/lenhart2015/lenhart2015.osim, and knees like
+/// it on either side). TF regions: medial and lateral (tibia frame), medial the side of the
+/// tibia's z axis where the pelvis's origin lies at the default pose (z < 0 on a right knee).
 inline Model make_knee_model(const Leg& leg, ContactDefinition def = ContactDefinition::model) {
   const os::Model& om = leg.model;
   Model m;
-  m.name = "Lenhart 2015 knee";
+  m.name = om.name.empty() ? "the knee " + leg.name("knee") : om.name + ", " + leg.name("knee");
   m.body_mass = om.total_mass();
   m.gravity = om.gravity.norm();  // as the loads' weights
   const std::vector<double> q0 = om.default_coordinates();
-  m.patella_offset =
-      Vec3(q0[std::size_t(om.coordinate("pf_tx_r"))], q0[std::size_t(om.coordinate("pf_ty_r"))],
-           q0[std::size_t(om.coordinate("pf_tz_r"))]);
+  const char* tf[6] = {"knee_flex", "knee_add", "knee_rot", "knee_tx", "knee_ty", "knee_tz"};
+  const char* pf[6] = {"pf_flex", "pf_rot", "pf_tilt", "pf_tx", "pf_ty", "pf_tz"};
+  std::array<std::string, 6> tf_names, pf_names;
+  for (std::size_t k = 0; k < 6; ++k) {
+    tf_names[k] = m.coordinate_names[k] = leg.name(tf[k]);
+    pf_names[k] = m.coordinate_names[6 + k] = leg.name(pf[k]);
+    for (const std::string& c : {tf_names[k], pf_names[k]})
+      if (om.coordinate(c) < 0) throw raycontact::Error(om.path + ": no coordinate " + c);
+  }
+  m.tf_axes = knee_joint_axes(om, leg.name("knee"), leg.femur_body, leg.tibia_body, tf_names);
+  m.pf_axes = knee_joint_axes(om, leg.name("pf"), leg.femur_body, leg.patella_body, pf_names);
+  m.patella_default = Vec3(q0[std::size_t(om.coordinate(pf_names[3]))],
+                           q0[std::size_t(om.coordinate(pf_names[4]))],
+                           q0[std::size_t(om.coordinate(pf_names[5]))]);
+  Vec6 pf0 = Vec6::Zero();
+  pf0.tail<3>() = m.patella_default;
+  m.patella_offset = m.pf_axes.translation(pf0, Vec3::Zero());
   for (int b : leg.segment_body)
     m.segments.push_back({om.bodies[std::size_t(b)].name, leg.solved_body(b)});
   m.default_posture = leg.posture(q0);
   std::string d1, d2;
-  m.tf_pair = contact_pair_of(leg, "tf_contact", def, true, d1);
-  m.pf_pair = contact_pair_of(leg, "pf_contact", def, false, d2);
+  const std::vector<raycontact::Pose<double>> x0 = os::body_poses(om, q0);
+  const double pelvis_z =
+      (x0[std::size_t(leg.tibia_body)].inverse() * x0[std::size_t(om.body("pelvis"))].translation()).z();
+  m.tf_pair = contact_pair_of(leg, knee_contact(leg, "tf_contact", leg.tibia_body), def, true, d1,
+                              pelvis_z < 0 ? -1.0 : 1.0);
+  m.pf_pair = contact_pair_of(leg, knee_contact(leg, "pf_contact", leg.patella_body), def, false, d2);
   m.contact_source = (def == ContactDefinition::model ? "the model's (lenhart2015.osim): "
                                                       : "the paper's (--paper-contact): ") +
                      d1 + "; " + d2;
@@ -257,16 +344,17 @@ inline Model make_knee_model(const Leg& leg, ContactDefinition def = ContactDefi
       ++off_leg;
   }
   if (m.ligaments.empty())
-    throw raycontact::Error(om.path + ": no Blankevoort1991Ligament on the right leg");
+    throw raycontact::Error(om.path + ": no Blankevoort1991Ligament on the leg of " + leg.name("knee"));
   // COMAK's primary coordinates in JAM's walking example (comak_settings.xml): the subtalar
   // angle is prescribed, its moment balanced by nothing (as in COMAK).
-  for (const char* c : {"hip_flex_r", "hip_add_r", "hip_rot_r", "ankle_flex_r"})
-    if (om.coordinate(c) >= 0) m.primary.push_back(c);
+  for (const char* c : {"hip_flex", "hip_add", "hip_rot", "ankle_flex"})
+    if (om.coordinate(leg.name(c)) >= 0) m.primary.push_back(leg.name(c));
   if (off_leg)
-    m.notes.push_back(std::to_string(off_leg) + " ligaments or muscles off the right leg left out");
+    m.notes.push_back(std::to_string(off_leg) + " ligaments or muscles off the leg of " +
+                      leg.name("knee") + " left out");
   for (const auto& u : om.unsupported) m.notes.push_back("not used: " + u);
   m.notes.push_back("muscle force = activation x max isometric force (no force-length-velocity)");
-  m.notes.push_back("mtp_r held (its moment is not balanced; the inverse dynamics gives < 1 N m)");
+  m.notes.push_back(leg.name("mtp") + " held (its moment is not balanced; the inverse dynamics gives < 1 N m)");
   return m;
 }
 
@@ -317,9 +405,9 @@ struct MeasuredGait {
 };
 
 /// Takes what a COMAKTool settings file (JAM's, read by opensim::read_comak_settings) says about
-/// the problem the solver solves: the primary coordinates (knee_flex_r required: the knee row;
-/// the others must be among the leg's hip_flex_r, hip_add_r, hip_rot_r, ankle_flex_r,
-/// subt_angle_r), every secondary coordinate's comak_damping (exactly the knee's and patella's 11),
+/// the problem the solver solves: the primary coordinates (the knee's flexion, knee_flex_S,
+/// required: the knee row; the others must be among the leg's hip_flex_S, hip_add_S, hip_rot_S,
+/// ankle_flex_S, subt_angle_S; S the side of the model's knee, m.coordinate_names), every secondary coordinate's comak_damping (exactly the knee's and patella's 11),
 /// the cost function's muscle weights (Constant). Refused by name: another secondary or primary
 /// coordinate, a desired activation, a contact energy weight; a weight for no muscle of the leg is
 /// ignored as COMAK ignores it, with a warning (Model::warnings). The trial it
@@ -328,22 +416,25 @@ struct MeasuredGait {
 /// (the solver's own reserves), max_change and the settle settings (solver details).
 inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOptions& opt) {
   const std::string who = cs.path + ": ";
+  const std::string& flexion = m.coordinate_names[0];  // knee_flex_S
+  const std::string side = flexion.substr(flexion.size() - 2);  // "_r" or "_l"
   bool knee = false;
   std::vector<std::string> primary;
   for (const std::string& p : cs.primary_coordinates) {
     const std::string c = os::ComakSettings::name_of(p);
-    if (c == "knee_flex_r") {
+    if (c == flexion) {
       knee = true;
       continue;
     }
-    if (c != "hip_flex_r" && c != "hip_add_r" && c != "hip_rot_r" && c != "ankle_flex_r" &&
-        c != "subt_angle_r")
+    if (c != "hip_flex" + side && c != "hip_add" + side && c != "hip_rot" + side &&
+        c != "ankle_flex" + side && c != "subt_angle" + side)
       throw raycontact::Error(who + "primary coordinate " + p +
-                              " is not supported (the gait solver's primary coordinates: knee_flex_r, "
-                              "hip_flex_r, hip_add_r, hip_rot_r, ankle_flex_r, subt_angle_r)");
+                              " is not supported (the gait solver's primary coordinates: " + flexion +
+                              ", hip_flex" + side + ", hip_add" + side + ", hip_rot" + side +
+                              ", ankle_flex" + side + ", subt_angle" + side + ")");
     primary.push_back(c);
   }
-  if (!knee) throw raycontact::Error(who + "knee_flex_r must be a primary coordinate");
+  if (!knee) throw raycontact::Error(who + flexion + " must be a primary coordinate");
   m.primary = primary;
   // The 11 secondary coordinates in Solver::coord's order: the model's names but knee flexion.
   const auto secondary = m.coordinate_names.begin() + 1;
@@ -351,13 +442,15 @@ inline void apply_comak_settings(const os::ComakSettings& cs, Model& m, SolverOp
     if (std::find(secondary, m.coordinate_names.end(), os::ComakSettings::name_of(s.coordinate)) ==
         m.coordinate_names.end())
       throw raycontact::Error(who + "secondary coordinate " + s.coordinate +
-                              " is not supported (the gait solver's: the knee_r and pf_r coordinates but flexion)");
+                              " is not supported (the gait solver's: the knee" + side + " and pf" + side +
+                              " coordinates but flexion)");
   for (int i = 0; i < 11; ++i) {
     const std::string& name = secondary[i];
     const os::ComakSecondaryCoordinate* s = cs.find_secondary(name);
     if (!s)
       throw raycontact::Error(who + name +
-                              " is not a secondary coordinate (the gait solver solves all 11 of knee_r and pf_r)");
+                              " is not a secondary coordinate (the gait solver solves all 11 of knee" + side +
+                                  " and pf" + side + ")");
     opt.damping[std::size_t(i)] = s->damping;
   }
   for (const os::ComakCostParameter& p : cs.cost) {
@@ -410,7 +503,7 @@ constexpr double kStanceForce = 20;
 
 /// Reads a COMAK trial for `leg` from COMAK settings (the leg's model must be the settings' model:
 /// its coordinates are matched by name). The ground reaction on the leg's foot is the external
-/// forces applied to calcn_r (the forces must be expressed in ground for the stance test).
+/// forces applied to calcn_S (the forces must be expressed in ground for the stance test).
 inline MeasuredGait read_comak_trial(const os::ComakSettings& cs, std::shared_ptr<const Leg> leg) {
   if (cs.external_loads_file.empty()) throw raycontact::Error(cs.path + ": no external_loads_file");
   os::ComakInputs in = os::read_comak_inputs(cs, leg->model);
@@ -420,16 +513,17 @@ inline MeasuredGait read_comak_trial(const os::ComakSettings& cs, std::shared_pt
   g.motion = std::move(in.motion);
   g.loads = std::move(*in.loads);
   g.leg = std::move(leg);
-  const int calcn = g.leg->model.body("calcn_r");
+  const std::string foot = g.leg->name("calcn");
+  const int calcn = g.leg->model.body(foot);
   for (std::size_t i = 0; i < g.loads.forces.size(); ++i)
     if (g.loads.forces[i].body == calcn) {
       if (g.loads.forces[i].force_frame != 0)
         throw raycontact::Error(g.loads.path + ": ExternalForce " + g.loads.forces[i].name +
-                                " on calcn_r: the force must be expressed in ground");
+                                " on " + foot + ": the force must be expressed in ground");
       g.foot_forces.push_back(int(i));
     }
   if (g.foot_forces.empty())
-    throw raycontact::Error(g.loads.path + ": no ExternalForce applied to calcn_r (the solved leg's foot)");
+    throw raycontact::Error(g.loads.path + ": no ExternalForce applied to " + foot + " (the solved leg's foot)");
   g.mass = g.leg->model.total_mass();
   // GRF-implied mass: mean vertical force of all forces over the trial / g.
   double sum = 0;
@@ -463,7 +557,7 @@ inline Coordinates knee_coordinates(const Model& m, const os::Model& om,
     const double v = q[std::size_t(om.coordinate(m.coordinate_names[std::size_t(k)]))];
     (k < 6 ? c.tf[k] : c.pf[k - 6]) = v;
   }
-  c.pf.tail<3>() -= m.patella_offset;
+  c.pf.tail<3>() -= m.patella_default;
   return c;
 }
 
@@ -477,7 +571,7 @@ inline void trial_state(const MeasuredGait& g, const Model& m, double t, const C
   for (int k = 0; k < 12; ++k) {
     const int ci = om.coordinate(m.coordinate_names[std::size_t(k)]);
     const Vec6& side = k < 6 ? knee->tf : knee->pf;
-    q[std::size_t(ci)] = side[k % 6] + (k >= 9 ? m.patella_offset[k - 9] : 0.0);
+    q[std::size_t(ci)] = side[k % 6] + (k >= 9 ? m.patella_default[k - 9] : 0.0);
   }
 }
 
@@ -498,7 +592,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   GaitFrame f;
   f.percent = percent;
   f.time_s = t;
-  f.flexion_deg = q[std::size_t(om.coordinate("knee_flex_r"))] * 180 / raycontact::pi<double>;
+  f.flexion_deg = q[std::size_t(om.coordinate(m.coordinate_names[0]))] * 180 / raycontact::pi<double>;
   const Vec3 grf = g.foot_force(t);
   f.stance = grf.y() > kStanceForce;
   f.grf_ap_bw = grf.x() / bw;
@@ -510,7 +604,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
   f.load.wrench = os::resultant(os::body_loads(om, motion, ext, leg.on_tibia), leg.femur_body);
   // For display: its generalized forces at the knee coordinates.
   const Coordinates qk = knee_coordinates(m, om, q);
-  const Vec6 gen = joint_twists(qk.tf, Vec3::Zero()).transpose() * f.load.wrench;
+  const Vec6 gen = joint_twists(qk.tf, Vec3::Zero(), m.tf_axes).transpose() * f.load.wrench;
   f.flexion_moment = gen[0] / g.mass;
   f.adduction_moment = gen[1] / g.mass;
   f.rotation_moment = gen[2] / g.mass;
@@ -528,7 +622,7 @@ inline GaitFrame measured_frame(const MeasuredGait& g, const Model& m, double pe
 }
 
 /// The model's coordinates over a solved cycle as a motion (time in s, every coordinate in the
-/// model's order, radians and metres): the solved knee_r and pf_r coordinates, the others the
+/// model's order, radians and metres): the solved knee_S and pf_S coordinates, the others the
 /// trial's processed kinematics at each frame's time. PREFIX_values.sto writes it (in degrees);
 /// joint_mechanics takes it to report every contact along the solution.
 inline os::Table solution_motion(const Leg& leg, const MeasuredGait& g, const Model& m, const CycleResult& c) {
@@ -553,7 +647,7 @@ inline os::Table solution_motion(const Leg& leg, const MeasuredGait& g, const Mo
 /// coordinates, then knee flexion (names without the /forceset/ and _reserve).
 inline std::vector<std::string> reserve_names(const Model& m) {
   std::vector<std::string> r = m.primary;
-  r.push_back("knee_flex_r");
+  r.push_back(m.coordinate_names[0]);
   return r;
 }
 
@@ -564,7 +658,7 @@ inline double reserve_value(const Model& m, const knee::ForceState& s, std::size
 
 /// COMAK's three result tables for a solved cycle of the real knee, named and laid out as COMAK
 /// writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
-/// model coordinate in the model's order, degrees for rotational ones: the solved knee_r and pf_r
+/// model coordinate in the model's order, degrees for rotational ones: the solved knee_S and pf_S
 /// coordinates, the others the trial's processed kinematics at that time, as COMAK writes them),
 /// DIR/PREFIX_activation.sto and DIR/PREFIX_force.sto (/forceset/<muscle> activations and forces
 /// in N, then the reserves /forceset/<coordinate>_reserve of the solved rows in N m, whose
@@ -639,11 +733,10 @@ struct Problem {
 /// volume-weighted cost and no damping) for `model_file` along the trial `trial` names, with the
 /// contact definition `def`. Throws raycontact::Error on what it
 /// cannot read or does not support (by name).
-inline Problem make_problem(const std::string& model_file, const std::optional<os::ComakSettings>& solve,
+inline Problem make_problem(std::shared_ptr<const Leg> leg, const std::optional<os::ComakSettings>& solve,
                             const os::ComakSettings& trial, ContactDefinition def = ContactDefinition::model) {
   Problem p;
-  if (model_file.empty()) throw raycontact::Error(trial.path + ": no model_file");
-  p.leg = std::make_shared<const Leg>(model_file);
+  p.leg = std::move(leg);
   Model m = make_knee_model(*p.leg, def);
   if (solve) {
     apply_comak_settings(*solve, m, p.options);
@@ -659,6 +752,30 @@ inline Problem make_problem(const std::string& model_file, const std::optional<o
     return measured_frame(*g, *m, percent, &knee);
   };
   return p;
+}
+
+/// The knee side a COMAK settings file solves: "r" or "l" where a primary coordinate is
+/// knee_flex_r or knee_flex_l, empty where neither (the model's knee_r, else knee_l). Both in one
+/// file is refused (one settings file per knee: the legs' problems are independent).
+inline std::string comak_side(const os::ComakSettings& cs) {
+  std::string side;
+  for (const std::string& p : cs.primary_coordinates) {
+    const std::string c = os::ComakSettings::name_of(p);
+    if (c != "knee_flex_r" && c != "knee_flex_l") continue;
+    if (!side.empty() && side != c.substr(c.size() - 1))
+      throw raycontact::Error(cs.path + ": knee_flex_r and knee_flex_l are both primary coordinates: "
+                                        "both knees in one run are not supported (one settings file per knee)");
+    side = c.substr(c.size() - 1);
+  }
+  return side;
+}
+
+/// The problem of `solve` for the model in `model_file` (the leg of `solve`'s knee, comak_side).
+inline Problem make_problem(const std::string& model_file, const std::optional<os::ComakSettings>& solve,
+                            const os::ComakSettings& trial, ContactDefinition def = ContactDefinition::model) {
+  if (model_file.empty()) throw raycontact::Error(trial.path + ": no model_file");
+  return make_problem(std::make_shared<const Leg>(model_file, solve ? comak_side(*solve) : std::string()),
+                      solve, trial, def);
 }
 
 /// COMAK's problem as its settings file states it: the model, trial, problem and results names.

@@ -31,14 +31,18 @@ struct ContactDefinition {
 
 /// A mesh file named in the model (a contact mesh's mesh_file or mesh_back_file, an attached
 /// geometry's), found beside the model or in its Geometry/ folder, read (STL, OBJ or VTP) and
-/// scaled by the component's scale_factors: in its mesh frame.
+/// scaled by the component's scale_factors: in its mesh frame. A mirroring scale (an odd number
+/// of negative factors, as left-leg models mirror right-leg meshes) also reverses every face's
+/// winding, so the mirror image of an outward-oriented surface stays outward-oriented.
 inline TriangleMesh<double> read_model_mesh(const Model& m, const std::string& file,
                                             const Eigen::Vector3d& scale) {
   TriangleMesh<double> mesh = read_mesh<double>(m.resolve_file(file));
   if (scale == Eigen::Vector3d(1, 1, 1)) return mesh;
   std::vector<raycontact::Vec3<double>> v = mesh.vertices();
   for (auto& p : v) p = {p.x * scale.x(), p.y * scale.y(), p.z * scale.z()};
-  return TriangleMesh<double>(std::move(v), mesh.faces());
+  TriangleMesh<double> scaled(std::move(v), mesh.faces());
+  if (scale.prod() < 0) scaled.flip_orientation();
+  return scaled;
 }
 inline TriangleMesh<double> read_contact_mesh(const Model& m, const ContactMesh& cm,
                                               const std::string& file) {
