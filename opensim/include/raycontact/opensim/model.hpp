@@ -163,11 +163,27 @@ struct Ligament {
   double linear_stiffness = 0, slack_length = 0, transition_strain = 0.06, damping = 0.003;
 };
 
+/// A muscle's path and the parameters of its fibre and tendon (Millard2012EquilibriumMuscle's,
+/// OpenSim 4 defaults where the file gives none; raycontact/opensim/muscle.hpp uses them).
 struct Muscle {
-  std::string name;
+  std::string name, type;  // type: the element, e.g. Millard2012EquilibriumMuscle
   GeometryPath path;
   double max_isometric_force = 0;
   double optimal_fiber_length = 0;  // m; 0 where the file gives none
+  double tendon_slack_length = 0;   // m
+  double pennation_angle = 0;       // rad, at the optimal fibre length
+  double max_contraction_velocity = 10;  // optimal fibre lengths per second
+  double fiber_damping = 0.1;
+  double minimum_activation = 0.01;
+  /// ActiveForceLengthCurve: min_norm_active_fiber_length, transition_norm_fiber_length,
+  /// max_norm_active_fiber_length, shallow_ascending_slope, minimum_value.
+  double active_fl[5] = {0.47 - 0.0259, 0.73, 1.8123, 0.8616, 0.1};
+  /// ForceVelocityCurve: concentric slope at and near vmax, isometric slope, eccentric slope at and
+  /// near vmax, max_eccentric_velocity_force_multiplier, concentric and eccentric curviness.
+  double force_velocity[8] = {0, 0.25, 5, 0, 0.15, 1.4, 0.6, 0.9};
+  /// FiberForceLengthCurve: strain_at_zero_force, strain_at_one_norm_force, then the optional
+  /// stiffness_at_low_force, stiffness_at_one_norm_force, curviness (-1: not given).
+  double passive_fl[5] = {0, 0.7, -1, -1, -1};
 };
 
 /// SpringGeneralizedForce: generalized force -stiffness (q - rest_length) - viscosity qdot.
@@ -722,8 +738,31 @@ inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
       mu.name = name;
       mu.max_isometric_force = rd.number(f, "max_isometric_force", 0, owner);
       if (!(mu.max_isometric_force > 0)) rd.fail(owner + ": non-positive max_isometric_force");
+      mu.type = kind;
       mu.optimal_fiber_length = rd.number(f, "optimal_fiber_length", 0, owner);
       if (mu.optimal_fiber_length < 0) rd.fail(owner + ": negative optimal_fiber_length");
+      mu.tendon_slack_length = rd.number(f, "tendon_slack_length", 0, owner);
+      mu.pennation_angle = rd.number(f, "pennation_angle_at_optimal", 0, owner);
+      mu.max_contraction_velocity = rd.number(f, "max_contraction_velocity", 10, owner);
+      mu.fiber_damping = rd.number(f, "fiber_damping", 0.1, owner);
+      mu.minimum_activation = rd.number(f, "minimum_activation", 0.01, owner);
+      if (mu.tendon_slack_length < 0 || !(mu.pennation_angle >= 0 && mu.pennation_angle < pi<double> / 2) ||
+          !(mu.max_contraction_velocity > 0) || mu.fiber_damping < 0)
+        rd.fail(owner + ": negative tendon_slack_length or fiber_damping, pennation_angle_at_optimal "
+                        "outside [0, 90) deg, or non-positive max_contraction_velocity");
+      const char* afl[5] = {"min_norm_active_fiber_length", "transition_norm_fiber_length",
+                            "max_norm_active_fiber_length", "shallow_ascending_slope", "minimum_value"};
+      const char* fv[8] = {"concentric_slope_at_vmax", "concentric_slope_near_vmax", "isometric_slope",
+                           "eccentric_slope_at_vmax", "eccentric_slope_near_vmax",
+                           "max_eccentric_velocity_force_multiplier", "concentric_curviness",
+                           "eccentric_curviness"};
+      const char* pfl[5] = {"strain_at_zero_force", "strain_at_one_norm_force", "stiffness_at_low_force",
+                            "stiffness_at_one_norm_force", "curviness"};
+      const pugi::xml_node ca = f.child("ActiveForceLengthCurve"), cv = f.child("ForceVelocityCurve"),
+                           cp = f.child("FiberForceLengthCurve");
+      for (int k = 0; k < 5; ++k) mu.active_fl[k] = rd.number(ca, afl[k], mu.active_fl[k], owner);
+      for (int k = 0; k < 8; ++k) mu.force_velocity[k] = rd.number(cv, fv[k], mu.force_velocity[k], owner);
+      for (int k = 0; k < 5; ++k) mu.passive_fl[k] = rd.number(cp, pfl[k], mu.passive_fl[k], owner);
       mu.path = read_path(m, rd, f, owner);
       m.muscles.push_back(std::move(mu));
     } else if (kind == "SpringGeneralizedForce") {

@@ -1,0 +1,147 @@
+// OpenSim's Millard2012EquilibriumMuscle with a rigid tendon (raycontact/opensim/muscle.hpp):
+// the curves' defining points and slopes, and the forces JAM's ForsimTool reported for the Lenhart
+// model's 44 muscles along its own passive-flexion states.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include <raycontact/opensim.hpp>
+#include <raycontact/opensim/muscle.hpp>
+
+#include "helpers.hpp"
+
+namespace os = raycontact::opensim;
+
+TEST_CASE("muscle curves: OpenSim's defining points, slopes and linear extensions") {
+  // Each curve passes through the points it is built from with the slopes given there (the corners
+  // join C1), and continues linearly: what OpenSim's SmoothSegmentedFunction guarantees.
+  const os::SegmentedCurve fl = os::active_force_length_curve();
+  CHECK(fl.value(1.0) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(fl.slope(1.0) == doctest::Approx(0.0).epsilon(1e-9));
+  CHECK(fl.value(0.4441) == doctest::Approx(0.1).epsilon(1e-12));  // minimum_value
+  CHECK(fl.value(0.2) == doctest::Approx(0.1).epsilon(1e-12));
+  CHECK(fl.value(2.5) == doctest::Approx(0.1).epsilon(1e-12));
+  for (double x = 0.45; x < 1.8; x += 0.01) {  // smooth: value and slope continuous everywhere
+    CHECK(std::abs(fl.value(x + 1e-7) - fl.value(x - 1e-7)) < 1e-5);
+    CHECK(fl.slope(x) == doctest::Approx((fl.value(x + 1e-6) - fl.value(x - 1e-6)) / 2e-6).epsilon(1e-5).scale(1));
+  }
+  const os::SegmentedCurve fv = os::force_velocity_curve();
+  CHECK(fv.value(0.0) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(fv.slope(0.0) == doctest::Approx(5.0).epsilon(1e-9));  // isometric_slope
+  CHECK(fv.value(-1.0) == doctest::Approx(0.0).epsilon(1e-12));
+  CHECK(fv.value(1.0) == doctest::Approx(1.4).epsilon(1e-12));
+  CHECK(fv.value(-2.0) == doctest::Approx(0.0).epsilon(1e-12));  // slope 0 beyond vmax
+  const os::SegmentedCurve pe = os::fiber_force_length_curve();
+  CHECK(pe.value(1.0) == 0.0);
+  CHECK(pe.value(0.8) == 0.0);
+  CHECK(pe.value(1.7) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(pe.slope(1.7) == doctest::Approx(2.0 / 0.7).epsilon(1e-9));
+  CHECK(pe.value(1.8) == doctest::Approx(1.0 + 0.1 * 2.0 / 0.7).epsilon(1e-12));
+  double prev = 0;
+  for (double x = 1.0; x < 1.7; x += 0.005) {  // monotonic
+    CHECK(pe.value(x) >= prev);
+    prev = pe.value(x);
+  }
+  CHECK_THROWS_WITH(os::fiber_force_length_curve(0.5, 0.2), doctest::Contains("FiberForceLengthCurve"));
+  CHECK_THROWS_WITH(os::force_velocity_curve(0, 0.25, 5, 0, 0.15, 0.9), doctest::Contains("ForceVelocityCurve"));
+  CHECK_THROWS_WITH(os::active_force_length_curve(0.8, 0.7), doctest::Contains("ActiveForceLengthCurve"));
+}
+
+namespace {
+struct Sto {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  [[nodiscard]] std::size_t col(const std::string& n) const {
+    const auto it = std::find(columns.begin(), columns.end(), n);
+    return it == columns.end() ? std::string::npos : std::size_t(it - columns.begin());
+  }
+};
+Sto read_sto(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE_MESSAGE(in, "cannot open " << path);
+  Sto s;
+  std::string line;
+  while (std::getline(in, line) && line.rfind("endheader", 0) != 0) {
+  }
+  std::getline(in, line);
+  std::istringstream h(line);
+  for (std::string c; std::getline(h, c, '\t');)
+    if (!c.empty()) s.columns.push_back(c);
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::vector<double> v;
+    for (double x; r >> x;) v.push_back(x);
+    if (!v.empty()) s.rows.push_back(v);
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every muscle's force along JAM's states") {
+  // OpenSim JAM's passive flexion example (opensim-jam fb77705, examples/passive_flexion; shipped
+  // trimmed to every 5th frame in data/lenhart2015/forsim/passive_flexion): constant control 0.02,
+  // ignore_tendon_compliance and ignore_activation_dynamics, the knee flexed 0 -> 90 deg with the
+  // hip at 90 deg. Along JAM's own states (every coordinate's value and speed), our paths (wraps
+  // included) and the rigid-tendon Millard muscle give each muscle's force; JAM's ForceReporter
+  // printed OpenSim's. Tolerance per muscle-frame: 2 % of the force or 1 N, what a 0.05 mm
+  // path-length difference makes through the passive curve's 34 N/mm (rectus femoris) at 90 deg;
+  // measured: 0.43 N worst (gasmed_r), 0.42 % worst relative above 10 N; bounds 1 N and 1 %.
+  REQUIRE_KNEE();
+  const std::string dir = test::knee_dir() + "/forsim/passive_flexion/";
+  const os::Model m = os::read_model(test::knee_dir() + "/lenhart2015.osim");
+  const Sto states = read_sto(dir + "passive_flexion_states.sto");
+  const Sto forces = read_sto(dir + "passive_flexion_ForceReporter_forces.sto");
+  REQUIRE(states.rows.size() == forces.rows.size());
+  // Each model coordinate's value and speed columns (/jointset/J/C/value, /speed).
+  std::vector<std::size_t> vc, sc;
+  for (const os::Coordinate& c : m.coordinates) {
+    const std::string p = "/jointset/" + m.joints[std::size_t(c.joint)].name + "/" + c.name;
+    vc.push_back(states.col(p + "/value"));
+    sc.push_back(states.col(p + "/speed"));
+    REQUIRE_MESSAGE(vc.back() != std::string::npos, p);
+  }
+  std::vector<os::MillardCurves> curves;
+  for (const os::Muscle& mu : m.muscles) curves.push_back(os::millard_curves(mu));
+  double worst_rel = 0, worst_abs = 0;
+  std::string worst_name;
+  int compared = 0, outside = 0;
+  for (std::size_t r = 0; r < states.rows.size(); ++r) {
+    std::vector<double> q(m.coordinates.size()), u(m.coordinates.size());
+    for (std::size_t c = 0; c < q.size(); ++c) {
+      q[c] = states.rows[r][vc[c]];
+      u[c] = sc[c] == std::string::npos ? 0.0 : states.rows[r][sc[c]];
+    }
+    const double h = 1e-6;  // path speed by a central difference along the state's velocity
+    std::vector<double> qp = q, qm = q;
+    for (std::size_t c = 0; c < q.size(); ++c) qp[c] += h * u[c], qm[c] -= h * u[c];
+    const auto x = os::body_poses(m, q), xp = os::body_poses(m, qp), xm = os::body_poses(m, qm);
+    for (std::size_t i = 0; i < m.muscles.size(); ++i) {
+      const os::Muscle& mu = m.muscles[i];
+      const std::size_t fc = forces.col(mu.name);
+      if (fc == std::string::npos) continue;
+      const double len = os::path_length(m, x, mu.path);
+      const double speed = (os::path_length(m, xp, mu.path) - os::path_length(m, xm, mu.path)) / (2 * h);
+      const double ours = os::rigid_tendon_force(mu, curves[i], 0.02, len, speed).tendon_force;
+      const double jam = forces.rows[r][fc];
+      const double err = std::abs(ours - jam);
+      ++compared;
+      if (err > std::max(0.02 * std::abs(jam), 1.0)) {
+        ++outside;
+        MESSAGE(mu.name << " at t = " << states.rows[r][0] << ": ours " << ours << " N, JAM " << jam << " N");
+      }
+      if (err > worst_abs) worst_abs = err, worst_name = mu.name;
+      if (std::abs(jam) > 10) worst_rel = std::max(worst_rel, err / std::abs(jam));
+    }
+  }
+  MESSAGE(compared << " muscle-frames against JAM's ForceReporter: worst " << worst_abs << " N (" << worst_name
+                   << "), worst relative above 10 N " << worst_rel);
+  CHECK(compared >= 44 * 51);
+  CHECK(outside == 0);
+  CHECK(worst_abs < 1.0);
+  CHECK(worst_rel < 0.01);
+}
