@@ -97,7 +97,7 @@ if(TARGET raycontact_simbody)
   add_executable(raycontact_simbody_tests simbody/test_contact_force.cpp)
   target_link_libraries(raycontact_simbody_tests PRIVATE raycontact::simbody doctest::doctest raycontact_warnings)
   if(TARGET raycontact_opensim)
-    target_sources(raycontact_simbody_tests PRIVATE simbody/test_model_builder.cpp)
+    target_sources(raycontact_simbody_tests PRIVATE simbody/test_model_builder.cpp simbody/test_forsim.cpp)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # g++ 12's -Wfree-nonheap-object false positive on a
       # std::vector<double> inlined from opensim's spline reader into this unit (not in other units)
       set_source_files_properties(simbody/test_model_builder.cpp PROPERTIES COMPILE_OPTIONS -Wno-free-nonheap-object)

@@ -6,14 +6,15 @@
 /// toward its neighbours on the bodies they are fixed in; at a wrap the two tangent points pull
 /// on the wrap surface's body (the surface's reaction on the wrapped arc, exact for a
 /// frictionless surface). The tension is the derivative of JAM's potential energy
-/// (knee::blankevoort_potential_energy) along the path length, so the element is conservative.
-/// Damping (c de/dt) is not applied yet: the element depends on positions only.
+/// (knee::blankevoort_potential_energy) along the path length, so the spring is conservative;
+/// JAM's damping c de/dt (knee::blankevoort_damping_force, the strain rate from the path's
+/// lengthening speed, path_speed) adds to it where the ligament lengthens.
 #include <vector>
 
 #include <raycontact/knee/blankevoort.hpp>
 #include <raycontact/opensim/paths.hpp>
 
-#include "model_builder.hpp"
+#include "path_force.hpp"
 
 namespace raycontact::simbody {
 
@@ -31,25 +32,21 @@ class LigamentForceImpl : public SimTK::Force::Custom::Implementation {
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
-    const std::vector<Pose<double>> x = poses(s);
+    const BodyMotion b = body_motion(*s_, s);
+    last_force_.assign(m_->ligaments.size(), 0.0);
     for (std::size_t i : which_) {
       const opensim::Ligament& l = m_->ligaments[i];
-      const opensim::PlacedPath p = opensim::place_path(*m_, x, l.path);
-      const double tension = knee::blankevoort_spring_force(law(l), p.length() / l.slack_length - 1);
-      if (!(tension > 0)) continue;
-      for (std::size_t k = 0; k < p.nodes.size(); ++k) {
-        Eigen::Vector3d pull = Eigen::Vector3d::Zero();  // toward the neighbours along the path
-        if (k > 0 && p.arc[k - 1] == 0) pull += (p.nodes[k - 1] - p.nodes[k]).normalized();
-        if (k + 1 < p.nodes.size() && p.arc[k] == 0) pull += (p.nodes[k + 1] - p.nodes[k]).normalized();
-        const SimTK::MobilizedBody& b = s_->body[std::size_t(p.body[k])];
-        const SimTK::Vec3 point_b = ~b.getBodyTransform(s) * to_simtk(p.nodes[k]);
-        b.applyForceToBodyPoint(s, point_b, to_simtk(Eigen::Vector3d(tension * pull)), body_forces);
-      }
+      const opensim::PlacedPath p = opensim::place_path(*m_, b.pose, l.path);
+      const double strain = p.length() / l.slack_length - 1;
+      const double rate = path_speed(b, p) / l.slack_length;
+      const double tension = knee::blankevoort_force(law(l), strain, rate);
+      last_force_[i] = tension;
+      apply_path_tension(b, p, tension, body_forces);
     }
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    const std::vector<Pose<double>> x = poses(s);
+    const std::vector<Pose<double>> x = body_poses(*s_, s);
     double e = 0;
     for (std::size_t i : which_) {
       const opensim::Ligament& l = m_->ligaments[i];
@@ -59,20 +56,18 @@ class LigamentForceImpl : public SimTK::Force::Custom::Implementation {
     return e;
   }
 
-  bool dependsOnlyOnPositions() const override { return true; }
+  /// Each ligament's tension (N, model order; 0 for those not in this element) at the latest
+  /// force evaluation.
+  [[nodiscard]] const std::vector<double>& last_force() const { return last_force_; }
 
  private:
   static knee::Blankevoort law(const opensim::Ligament& l) {
     return {l.linear_stiffness, l.slack_length, l.transition_strain, l.damping};
   }
-  std::vector<Pose<double>> poses(const SimTK::State& s) const {
-    std::vector<Pose<double>> x;
-    for (const SimTK::MobilizedBody& b : s_->body) x.push_back(to_pose(b.getBodyTransform(s)));
-    return x;
-  }
   const opensim::Model* m_;
   const SimbodyModel* s_;
   std::vector<std::size_t> which_;
+  mutable std::vector<double> last_force_;
 };
 
 /// The ligaments as a force element of `bodies`' force subsystem.

@@ -1,0 +1,206 @@
+#pragma once
+/// OpenSim JAM's forward simulation (ForsimTool, opensim-jam fb77705) on Simbody (issue 28 item 3):
+/// an OpenSim model built by build_simbody_model with, as ForsimTool sets them up,
+/// - every coordinate locked at its default value but the settings' unconstrained ones and those
+///   of the prescribed coordinates file (each a SimmSpline of time through the file's rows,
+///   rotational ones in degrees; opensim::CubicSpline), as Simbody PrescribedMotion constraints;
+/// - gravity, every SpringGeneralizedForce (CoordinateSprings: JAM's knee models damp each knee and
+///   patella coordinate), every Blankevoort1991Ligament with JAM's damping (LigamentForce), every muscle at the
+///   constant muscle control as a rigid-tendon Millard2012 muscle (MuscleForce), every
+///   Smith2018ArticularContactForce as a ContactForce between the bodies its meshes are on;
+/// - Simbody's CPodes BDF/Newton integrator (ForsimTool's) at the settings' accuracy and step
+///   limits, stepped to every report time.
+/// Refused by name: an actuator input file, external loads, muscles without
+/// ignore_tendon_compliance and ignore_activation_dynamics or without a constant control
+/// (not built yet), a prescribed or unconstrained coordinate the model does not have.
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <raycontact/opensim/contact.hpp>
+#include <raycontact/opensim/forsim_settings.hpp>
+#include <raycontact/opensim/signal.hpp>
+#include <raycontact/opensim/table.hpp>
+
+#include "contact_force.hpp"
+#include "coordinate_springs.hpp"
+#include "ligament_force.hpp"
+#include "muscle_force.hpp"
+
+namespace raycontact::simbody {
+
+/// A CubicSpline of time as a SimTK::Function (what a PrescribedMotion constraint follows).
+class TimeSpline : public SimTK::Function {
+ public:
+  explicit TimeSpline(opensim::CubicSpline s) : s_(std::move(s)) {}
+  SimTK::Real calcValue(const SimTK::Vector& x) const override { return s_(x[0], 0); }
+  SimTK::Real calcDerivative(const SimTK::Array_<int>& d, const SimTK::Vector& x) const override {
+    return d.size() > 2 ? 0.0 : s_(x[0], int(d.size()));
+  }
+  int getArgumentSize() const override { return 1; }
+  int getMaxDerivativeOrder() const override { return 2; }
+
+ private:
+  opensim::CubicSpline s_;
+};
+
+/// A forward simulation's outputs at the report times.
+struct ForsimResult {
+  std::vector<double> time;
+  std::vector<std::vector<double>> q, u;  // [report][model coordinate], rad or m (/s)
+  std::vector<std::vector<double>> muscle_force, ligament_force;  // [report][model order], N
+  std::vector<std::string> contact_names;
+  std::vector<std::vector<Eigen::Vector3d>> contact_force;  // [report][contact], on the casting body, ground
+  long steps = 0, contact_evaluations = 0;
+  double seconds = 0;
+  std::vector<std::string> notes;
+};
+
+namespace detail {
+inline int coordinate_of(const opensim::Model& m, const std::string& label) {
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
+    const opensim::Coordinate& co = m.coordinates[c];
+    if (label == co.name || label == "/jointset/" + m.joints[std::size_t(co.joint)].name + "/" + co.name)
+      return int(c);
+  }
+  return -1;
+}
+}  // namespace detail
+
+/// Runs the forward simulation `s` describes on model `m` (see the file comment) from its start
+/// to its stop time (`stop_override` > 0: to that time instead).
+inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSettings& s,
+                               double stop_override = -1) {
+  const std::string who = s.path + ": ";
+  if (!s.actuator_input_file.empty())
+    throw Error(who + "actuator_input_file is not supported yet (constant_muscle_control only)");
+  if (!s.external_loads_file.empty()) throw Error(who + "external_loads_file is not supported yet");
+  if (!m.muscles.empty()) {
+    if (!s.ignore_tendon_compliance || !s.ignore_activation_dynamics)
+      throw Error(who + "muscles are modelled with a rigid tendon and activation = control only: "
+                        "set ignore_tendon_compliance and ignore_activation_dynamics to true");
+    if (s.constant_muscle_control < 0)
+      throw Error(who + "no constant_muscle_control (muscle controls from a file are not supported yet)");
+  }
+  ForsimResult r;
+  for (const std::string& u : s.unsupported) r.notes.push_back("not used: " + u);
+  std::unique_ptr<SimbodyModel> sm = build_simbody_model(m);
+  SimTK::Force::UniformGravity gravity(sm->forces, sm->matter, to_simtk(m.gravity));
+  LigamentForce ligaments(m, *sm);
+  CoordinateSprings springs(m, *sm);
+  std::unique_ptr<MuscleForce> muscles;
+  if (!m.muscles.empty()) muscles = std::make_unique<MuscleForce>(m, *sm, s.constant_muscle_control);
+  std::vector<ContactForce<>> contacts;
+  for (const opensim::ContactForce& cf : m.contact_forces) {
+    const opensim::ContactDefinition d = opensim::contact_definition(m, cf.name);
+    const opensim::Frame& fc = m.frames[std::size_t(d.casting_frame)];
+    const opensim::Frame& ft = m.frames[std::size_t(d.target_frame)];
+    contacts.emplace_back(sm->forces, sm->body[std::size_t(fc.body)], fc.pose * d.casting_pose,
+                          sm->body[std::size_t(ft.body)], ft.pose * d.target_pose, opensim::pair_of(d));
+    r.contact_names.push_back(cf.name);
+  }
+  // Coordinates: unconstrained, prescribed (splines of time), the rest locked at their defaults.
+  std::vector<int> state(m.coordinates.size(), 0);  // 0 locked, 1 free, 2 prescribed
+  for (const std::string& p : s.unconstrained_coordinates) {
+    const int c = detail::coordinate_of(m, p);
+    if (c < 0) throw Error(who + "unconstrained coordinate " + p + " is not a coordinate of " + m.path);
+    state[std::size_t(c)] = 1;
+  }
+  std::vector<std::unique_ptr<opensim::CubicSpline>> prescribed(m.coordinates.size());
+  double t0 = s.start_time, t1 = s.stop_time;
+  if (!s.prescribed_coordinates_file.empty()) {
+    const opensim::Table t = opensim::read_table(s.prescribed_coordinates_file);
+    std::vector<double> time;
+    for (const auto& row : t.rows) time.push_back(row[0]);
+    if (time.size() < 2) throw Error(s.prescribed_coordinates_file + ": fewer than 2 rows");
+    if (t0 < 0) t0 = time.front();
+    if (t1 < 0) t1 = time.back();
+    for (std::size_t k = 1; k < t.columns.size(); ++k) {
+      const int c = detail::coordinate_of(m, t.columns[k]);
+      if (c < 0) {  // ForsimTool warns and goes on
+        r.notes.push_back("prescribed column " + t.columns[k] + " is not a coordinate of the model: ignored");
+        continue;
+      }
+      std::vector<double> v;
+      for (const auto& row : t.rows)
+        v.push_back(m.coordinates[std::size_t(c)].rotational() ? row[k] * pi<double> / 180 : row[k]);
+      prescribed[std::size_t(c)] = std::make_unique<opensim::CubicSpline>(time, v);
+      state[std::size_t(c)] = 2;
+    }
+  }
+  if (t0 < 0) t0 = 0;
+  if (stop_override > 0) t1 = stop_override;
+  if (!(t1 > t0)) throw Error(who + "no time range (stop_time after start_time, or a prescribed coordinates file)");
+  std::vector<double> q0 = m.default_coordinates();
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
+    const SimbodyModel::Slot& slot = sm->coordinate[c];
+    if (slot.body < 0 || state[c] == 1) continue;
+    const SimTK::Function* f = nullptr;
+    if (state[c] == 2) {
+      q0[c] = (*prescribed[c])(t0);
+      f = new TimeSpline(*prescribed[c]);
+    } else {
+      f = new SimTK::Function::Constant(q0[c], 1);
+    }
+    SimTK::Constraint::PrescribedMotion(sm->matter, f, sm->body[std::size_t(slot.body)].getMobilizedBodyIndex(),
+                                        SimTK::MobilizerQIndex(slot.q));
+  }
+  SimTK::State st = sm->system.realizeTopology();
+  sm->set_coordinates(st, q0);
+  st.setTime(t0);
+  sm->system.realize(st, SimTK::Stage::Position);
+  sm->system.project(st, 1e-10);
+
+  std::unique_ptr<SimTK::Integrator> integ_owner;
+  if (std::getenv("RAYCONTACT_FORSIM_RK"))
+    integ_owner = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sm->system);
+  else
+    integ_owner = std::make_unique<SimTK::CPodesIntegrator>(sm->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  SimTK::Integrator& integ = *integ_owner;
+  integ.setAccuracy(s.integrator_accuracy);
+  if (s.minimum_time_step > 0) integ.setMinimumStepSize(s.minimum_time_step);
+  integ.setMaximumStepSize(s.maximum_time_step);
+  if (s.internal_step_limit > 0) integ.setInternalStepLimit(s.internal_step_limit);
+  SimTK::TimeStepper ts(sm->system, integ);
+  ts.initialize(st);
+  const auto start = std::chrono::steady_clock::now();
+  const int n = int(std::lround((t1 - t0) / s.report_time_step));
+  for (int i = 0; i <= n; ++i) {
+    const double t = t0 + i * s.report_time_step;
+    if (i > 0) ts.stepTo(t);
+    const SimTK::State& a = integ.getState();
+    sm->system.realize(a, SimTK::Stage::Dynamics);  // the forces at the reported state
+    r.time.push_back(a.getTime());
+    std::vector<double> q(m.coordinates.size(), 0.0), u(m.coordinates.size(), 0.0);
+    for (std::size_t c = 0; c < q.size(); ++c) {
+      const SimbodyModel::Slot& slot = sm->coordinate[c];
+      if (slot.body < 0) {
+        q[c] = m.coordinates[c].default_value;
+        continue;
+      }
+      q[c] = sm->body[std::size_t(slot.body)].getOneQ(a, slot.q);
+      u[c] = sm->body[std::size_t(slot.body)].getOneU(a, SimTK::MobilizerUIndex(slot.q));
+    }
+    r.q.push_back(std::move(q));
+    r.u.push_back(std::move(u));
+    r.ligament_force.push_back(ligaments.impl().last_force());
+    std::vector<double> mf;
+    if (muscles)
+      for (const opensim::MuscleForce& f : muscles->impl().last()) mf.push_back(f.tendon_force);
+    r.muscle_force.push_back(std::move(mf));
+    std::vector<Eigen::Vector3d> cf;
+    for (const ContactForce<>& c : contacts) {
+      const auto& rep = c.impl().last_report();
+      cf.push_back(raycontact::to_eigen(rep.total.force));
+    }
+    r.contact_force.push_back(std::move(cf));
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.steps = long(integ.getNumStepsTaken());
+  for (const ContactForce<>& c : contacts) r.contact_evaluations += long(c.impl().evaluations());
+  return r;
+}
+
+}  // namespace raycontact::simbody

@@ -1,0 +1,73 @@
+// simbody::run_forsim (issue 28 item 3): JAM's passive flexion forward simulation of the Lenhart
+// model on Simbody, against JAM's own result (ForsimTool, opensim-jam fb77705; shipped in
+// data/lenhart2015/forsim/passive_flexion, every 5th report).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <raycontact/opensim.hpp>
+#include <raycontact/simbody/forsim.hpp>
+
+namespace os = raycontact::opensim;
+namespace rs = raycontact::simbody;
+
+namespace {
+const std::string kKnee = RAYCONTACT_KNEE_DIR;
+}
+
+TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordinates against JAM's") {
+  os::ForsimSettings s = os::read_forsim_settings(kKnee + "/forsim/passive_flexion/forsim_settings.xml");
+  CHECK(s.unconstrained_coordinates.size() == 11);
+  CHECK(s.constant_muscle_control == doctest::Approx(0.02));
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  const char* env = std::getenv("RAYCONTACT_FORSIM_STOP");
+  const double stop = env ? std::atof(env) : 0.5;
+  const rs::ForsimResult r = rs::run_forsim(m, s, stop);
+  const os::Table jam = os::read_table(kKnee + "/forsim/passive_flexion/passive_flexion_states.sto");
+  std::printf("forsim: %zu reports to t = %.2f s, %ld steps, %ld contact evaluations, %.1f s\n", r.time.size(),
+              r.time.back(), r.steps, r.contact_evaluations, r.seconds);
+  for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  if (std::getenv("RAYCONTACT_FORSIM_DEBUG")) {
+    const int pf = m.coordinate("pf_flex_r");
+    for (std::size_t k = 0; k < r.time.size(); ++k)
+    {
+      auto mi = [&](const char* n) { for (std::size_t i = 0; i < m.muscles.size(); ++i) if (m.muscles[i].name == n) return i; return std::size_t(0); };
+      auto li = [&](const char* n) { for (std::size_t i = 0; i < m.ligaments.size(); ++i) if (m.ligaments[i].name == n) return i; return std::size_t(0); };
+      std::printf("t %.3f pf_flex %.5f u %.5f | recfem %.3f vaslat %.3f vasmed %.3f vasint %.3f PT1 %.3f | contacts %.1f %.1f\n", r.time[k], r.q[k][std::size_t(pf)],
+                  r.u[k][std::size_t(pf)], r.muscle_force[k][mi("recfem_r")], r.muscle_force[k][mi("vaslat_r")], r.muscle_force[k][mi("vasmed_r")],
+                  r.muscle_force[k][mi("vasint_r")], r.ligament_force[k][li("PT1")], r.contact_force[k][0].norm(),
+                  r.contact_force[k].size() > 1 ? r.contact_force[k][1].norm() : 0.0);
+    }
+
+  }
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
+    const os::Coordinate& co = m.coordinates[c];
+    const std::string p = "/jointset/" + m.joints[std::size_t(co.joint)].name + "/" + co.name + "/value";
+    const std::size_t jc = jam.find(p);
+    if (jc == os::Table::npos) continue;
+    if (co.name.rfind("knee_", 0) != 0 && co.name.rfind("pf_", 0) != 0) continue;
+    if (co.name.back() != 'r') continue;
+    double worst = 0, sum = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < r.time.size(); ++k) {
+      // JAM's reports shipped: every 0.05 s (its rows); compare there only.
+      std::size_t row = jam.rows.size();
+      for (std::size_t j = 0; j < jam.rows.size(); ++j)
+        if (std::abs(jam.rows[j][0] - r.time[k]) < 1e-9) row = j;
+      if (row == jam.rows.size()) continue;
+      const double d = r.q[k][c] - jam.rows[row][jc];
+      worst = std::max(worst, std::abs(d));
+      sum += d * d;
+      ++n;
+    }
+    const double scale = co.rotational() ? 180 / raycontact::pi<double> : 1e3;
+    const double rms = n ? std::sqrt(sum / n) * scale : 0.0;
+    std::printf("  %-12s at t = %.2f ours %9.4f JAM %9.4f; over %d JAM reports RMS %.3f, worst %.3f %s\n", co.name.c_str(),
+                r.time.back(), r.q.back()[c] * scale, jam.at(jc, r.time.back()) * scale, n, rms, worst * scale,
+                co.rotational() ? "deg" : "mm");
+    CHECK(rms < 1.0);  // issue 28: within 1 deg and 1 mm RMS of JAM's
+  }
+}
