@@ -24,7 +24,7 @@ TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordi
   CHECK(s.constant_muscle_control == doctest::Approx(0.02));
   const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
   const char* env = std::getenv("RAYCONTACT_FORSIM_STOP");
-  const double stop = env ? std::atof(env) : 0.5;
+  const double stop = env ? std::atof(env) : 0.5;  // the settling half second by default
   const rs::ForsimResult r = rs::run_forsim(m, s, stop);
   const os::Table jam = os::read_table(kKnee + "/forsim/passive_flexion/passive_flexion_states.sto");
   std::printf("forsim: %zu reports to t = %.2f s, %ld steps, %ld contact evaluations, %.1f s\n", r.time.size(),

@@ -115,7 +115,7 @@ TEST_CASE("simbody LigamentForce: the Lenhart ligaments' generalized forces are 
     s->system.realizeTopology();
     SimTK::State state = s->system.getDefaultState();
     s->set_coordinates(state, os::coordinates_at(m, t, os::match_motion(m, t), 40));
-    s->system.realize(state, SimTK::Stage::Position);
+    s->system.realize(state, SimTK::Stage::Velocity);  // at rest: the damping adds nothing
     SimTK::Vector_<SimTK::SpatialVec> body(s->matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
     SimTK::Vector_<SimTK::Vec3> particles;
     SimTK::Vector mobility(s->matter.getNumMobilities(), 0.0);
