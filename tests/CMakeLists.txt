@@ -104,10 +104,10 @@ if(TARGET raycontact_simbody)
     endif()
     target_compile_definitions(raycontact_simbody_tests PRIVATE RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}")
   endif()
-  add_test(NAME simbody_contact_force COMMAND raycontact_simbody_tests -tce=forsim*)
+  add_test(NAME simbody_contact_force COMMAND raycontact_simbody_tests "-tce=forsim*")
   if(TARGET raycontact_opensim)
-    # JAM's passive flexion on Simbody over its settling half second (11 of JAM's reports, about
-    # 20 s in Release); RAYCONTACT_FORSIM_STOP=2.5 runs the whole 0-90 deg motion (README).
-    add_test(NAME simbody_forsim COMMAND raycontact_simbody_tests -tc=forsim*)
+    # JAM's passive flexion on Simbody over its first 0.2 s (5 of JAM's reports, about 8 s in
+    # Release; cli_forsim runs 0.5 s); RAYCONTACT_FORSIM_STOP=2.5 runs the whole 0-90 deg motion.
+    add_test(NAME simbody_forsim COMMAND raycontact_simbody_tests "-tc=forsim*")
   endif()
 endif()

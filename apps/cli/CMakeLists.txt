@@ -9,6 +9,10 @@ if(TARGET raycontact_opensim)  # joint-mechanics reads .osim models (pugixml)
   if(TARGET raycontact_opensim_h5)  # joint-mechanics --h5 (HDF5)
     target_link_libraries(raycontact_cli PRIVATE raycontact::opensim_h5)
   endif()
+  if(TARGET raycontact_simbody)  # forsim (Simbody)
+    target_link_libraries(raycontact_cli PRIVATE raycontact::simbody)
+    target_compile_definitions(raycontact_cli PRIVATE RAYCONTACT_HAVE_SIMBODY)
+  endif()
 endif()
 
 if(RAYCONTACT_BUILD_TESTS)
@@ -24,6 +28,12 @@ if(RAYCONTACT_BUILD_TESTS)
   add_test(NAME cli_mesh_info COMMAND raycontact_cli mesh-info ${demo_dir}/layer.stl --against ${demo_dir}/sphere.stl)
   set_tests_properties(cli_mesh_info PROPERTIES DEPENDS cli_demo PASS_REGULAR_EXPRESSION "boundary edges 192")
   find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND AND TARGET raycontact_simbody)
+    # `raycontact forsim` on JAM's passive flexion settings against JAM's result, over the settling
+    # half second (about 20 s; check_forsim.py ... 2.5 runs the whole motion, README)
+    add_test(NAME cli_forsim COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_forsim.py
+             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/forsim 0.5)
+  endif()
   if(Python3_FOUND)  # pose files, flag combinations, units, --joint-zxy, --frame casting, zero contact
     add_test(NAME cli_input_checks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py
              $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_checks)

@@ -29,6 +29,9 @@
 #include "pose_input.hpp"
 #include "warnings_output.hpp"
 
+#if defined(RAYCONTACT_HAVE_SIMBODY)
+#include "forsim_cmd.hpp"  // before anything includes <Simbody.h> (contact_force.hpp's NDEBUG note)
+#endif
 #if defined(RAYCONTACT_HAVE_OPENSIM)
 #include "joint_mechanics_cmd.hpp"
 #endif
@@ -791,6 +794,13 @@ int main(int argc, char** argv) {
                  "example scripts read)")
       ->type_name("YEAR");
   jm->add_flag("--strict", "any warning (unmatched columns, no inDegrees line, depth beyond thickness, ...) is an error: exit status 3");
+  CLI::App* fs = app.add_subcommand("forsim",
+      "OpenSim JAM's forward simulation (ForsimTool settings) on Simbody: DIR/BASENAME_states.sto "
+      "and DIR/BASENAME_ForceReporter_forces.sto");
+  fs->add_option("SETTINGS", "ForsimTool settings file (.xml)")->required();
+  fs->add_option("--out", "output folder (default the settings file's results_directory)")->type_name("DIR");
+  fs->add_option("--stop", "simulate to this time instead of the settings' stop time (s)")->type_name("T");
+  fs->add_flag("--quiet", "no summary");
   if (argc < 2) {
     std::fputs(app.help().c_str(), stdout);
     return 2;
@@ -809,6 +819,17 @@ int main(int argc, char** argv) {
     if (demo->parsed()) {
       Args a(*demo);
       return cmd_demo(a);
+    }
+    if (fs->parsed()) {
+#if defined(RAYCONTACT_HAVE_SIMBODY)
+      Args a(*fs);
+      const auto settings = a.positional();
+      const std::string stop = a.value("--stop").value_or("");
+      return cli_forsim::run(*settings, a.value("--out").value_or(""), stop.empty() ? -1.0 : parse_number("--stop", stop),
+                             a.flag("--quiet"));
+#else
+      throw UsageError("forsim needs Simbody (Debian libsimbody-dev) and pugixml at build time");
+#endif
     }
 #if defined(RAYCONTACT_HAVE_OPENSIM)
     Args a(*jm);

@@ -24,7 +24,7 @@ TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordi
   CHECK(s.constant_muscle_control == doctest::Approx(0.02));
   const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
   const char* env = std::getenv("RAYCONTACT_FORSIM_STOP");
-  const double stop = env ? std::atof(env) : 0.5;  // the settling half second by default
+  const double stop = env ? std::atof(env) : 0.2;  // the first 0.2 s by default (ctest)
   const rs::ForsimResult r = rs::run_forsim(m, s, stop);
   const os::Table jam = os::read_table(kKnee + "/forsim/passive_flexion/passive_flexion_states.sto");
   std::printf("forsim: %zu reports to t = %.2f s, %ld steps, %ld contact evaluations, %.1f s\n", r.time.size(),
@@ -70,4 +70,42 @@ TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordi
                 co.rotational() ? "deg" : "mm");
     CHECK(rms < 1.0);  // issue 28: within 1 deg and 1 mm RMS of JAM's
   }
+}
+
+TEST_CASE("forsim: settings it does not run are refused by name, bad files by the file") {
+  const std::string dir = kKnee + "/forsim/passive_flexion/";
+  const os::ForsimSettings good = os::read_forsim_settings(dir + "forsim_settings.xml");
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  auto refused = [&](os::ForsimSettings s, const char* what) {
+    CHECK_THROWS_WITH(rs::run_forsim(m, s, 0.01), doctest::Contains(what));
+  };
+  {
+    os::ForsimSettings s = good;
+    s.actuator_input_file = dir + "muscle_inputs.sto";
+    refused(s, "actuator_input_file is not supported yet");
+  }
+  {
+    os::ForsimSettings s = good;
+    s.ignore_tendon_compliance = false;
+    refused(s, "set ignore_tendon_compliance and ignore_activation_dynamics to true");
+  }
+  {
+    os::ForsimSettings s = good;
+    s.constant_muscle_control = -1;
+    refused(s, "no constant_muscle_control");
+  }
+  {
+    os::ForsimSettings s = good;
+    s.unconstrained_coordinates.push_back("/jointset/knee_r/knee_wobble_r");
+    refused(s, "unconstrained coordinate /jointset/knee_r/knee_wobble_r is not a coordinate");
+  }
+  {
+    os::ForsimSettings s = good;
+    s.prescribed_coordinates_file.clear();
+    CHECK_THROWS_WITH(rs::run_forsim(m, s), doctest::Contains("no time range"));
+  }
+  const std::string tmp = std::string(RAYCONTACT_KNEE_DIR) + "/../../build-forsim-test-does-not-exist.xml";
+  CHECK_THROWS_WITH(os::read_forsim_settings(tmp), doctest::Contains("cannot open"));
+  const std::string other = kKnee + "/comak/comak_settings.xml";  // another tool's file
+  CHECK_THROWS_WITH(os::read_forsim_settings(other), doctest::Contains("is this a ForsimTool settings file"));
 }

@@ -2,7 +2,7 @@
 <OpenSimDocument Version="40000">
 	<ForsimTool>
 		<!--Path to .osim model file to use in the forward simulation.-->
-		<model_file>../../../models/lenhart2015/lenhart2015.osim</model_file>
+		<model_file>../../lenhart2015.osim</model_file>
 		<!--Path to folder where all results files will be written.-->
 		<results_directory>../results/forsim</results_directory>
 		<!--Prefix to each results file name.-->

@@ -7,14 +7,17 @@
 /// - gravity, every SpringGeneralizedForce (CoordinateSprings: JAM's knee models damp each knee and
 ///   patella coordinate), every Blankevoort1991Ligament with JAM's damping (LigamentForce), every muscle at the
 ///   constant muscle control as a rigid-tendon Millard2012 muscle (MuscleForce), every
-///   Smith2018ArticularContactForce as a ContactForce between the bodies its meshes are on;
+///   Smith2018ArticularContactForce as a ContactForce between the bodies its meshes are on, the
+///   external loads file's forces (ExternalLoadsForce: linear in time between the data's rows);
 /// - Simbody's CPodes BDF/Newton integrator (ForsimTool's) at the settings' accuracy and step
 ///   limits, stepped to every report time.
-/// Refused by name: an actuator input file, external loads, muscles without
+/// Refused by name: an actuator input file, muscles without
 /// ignore_tendon_compliance and ignore_activation_dynamics or without a constant control
 /// (not built yet), a prescribed or unconstrained coordinate the model does not have.
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
+#include <iomanip>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +29,7 @@
 
 #include "contact_force.hpp"
 #include "coordinate_springs.hpp"
+#include "external_loads_force.hpp"
 #include "ligament_force.hpp"
 #include "muscle_force.hpp"
 
@@ -52,7 +56,9 @@ struct ForsimResult {
   std::vector<std::vector<double>> q, u;  // [report][model coordinate], rad or m (/s)
   std::vector<std::vector<double>> muscle_force, ligament_force;  // [report][model order], N
   std::vector<std::string> contact_names;
-  std::vector<std::vector<Eigen::Vector3d>> contact_force;  // [report][contact], on the casting body, ground
+  /// [report][contact], N: the force on the casting mesh in the casting mesh's frame (JAM's
+  /// ForceReporter casting.total.contact_force)
+  std::vector<std::vector<Eigen::Vector3d>> contact_force;
   long steps = 0, contact_evaluations = 0;
   double seconds = 0;
   std::vector<std::string> notes;
@@ -76,7 +82,6 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   const std::string who = s.path + ": ";
   if (!s.actuator_input_file.empty())
     throw Error(who + "actuator_input_file is not supported yet (constant_muscle_control only)");
-  if (!s.external_loads_file.empty()) throw Error(who + "external_loads_file is not supported yet");
   if (!m.muscles.empty()) {
     if (!s.ignore_tendon_compliance || !s.ignore_activation_dynamics)
       throw Error(who + "muscles are modelled with a rigid tendon and activation = control only: "
@@ -90,6 +95,9 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   SimTK::Force::UniformGravity gravity(sm->forces, sm->matter, to_simtk(m.gravity));
   LigamentForce ligaments(m, *sm);
   CoordinateSprings springs(m, *sm);
+  std::unique_ptr<ExternalLoadsForce> external;
+  if (!s.external_loads_file.empty())
+    external = std::make_unique<ExternalLoadsForce>(opensim::read_external_loads(s.external_loads_file, m), *sm);
   std::unique_ptr<MuscleForce> muscles;
   if (!m.muscles.empty()) muscles = std::make_unique<MuscleForce>(m, *sm, s.constant_muscle_control);
   std::vector<ContactForce<>> contacts;
@@ -170,8 +178,11 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   for (int i = 0; i <= n; ++i) {
     const double t = t0 + i * s.report_time_step;
     if (i > 0) ts.stepTo(t);
-    const SimTK::State& a = integ.getState();
-    sm->system.realize(a, SimTK::Stage::Dynamics);  // the forces at the reported state
+    // The forces at the reported state itself (the integrator's last force evaluation may have
+    // been at a trial or perturbed state): a copy with its forces invalidated, realized again.
+    SimTK::State a = integ.getState();
+    a.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+    sm->system.realize(a, SimTK::Stage::Dynamics);
     r.time.push_back(a.getTime());
     std::vector<double> q(m.coordinates.size(), 0.0), u(m.coordinates.size(), 0.0);
     for (std::size_t c = 0; c < q.size(); ++c) {
@@ -193,7 +204,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
     std::vector<Eigen::Vector3d> cf;
     for (const ContactForce<>& c : contacts) {
       const auto& rep = c.impl().last_report();
-      cf.push_back(raycontact::to_eigen(rep.total.force));
+      cf.push_back(c.impl().last_casting_in_target().linear().transpose() * raycontact::to_eigen(rep.total.force));
     }
     r.contact_force.push_back(std::move(cf));
   }
@@ -201,6 +212,51 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   r.steps = long(integ.getNumStepsTaken());
   for (const ContactForce<>& c : contacts) r.contact_evaluations += long(c.impl().evaluations());
   return r;
+}
+
+/// ForsimTool's states file (BASENAME_states.sto): time, then each coordinate's
+/// /jointset/JOINT/COORDINATE/value and /speed in the model's order (rad, m; inDegrees=no).
+inline void write_forsim_states(const std::string& path, const opensim::Model& m, const ForsimResult& r) {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  out << "States\ninDegrees=no\nnColumns=" << 2 * m.coordinates.size() + 1 << "\nnRows=" << r.time.size()
+      << "\nDataType=double\nversion=3\nendheader\ntime";
+  for (const opensim::Coordinate& c : m.coordinates) {
+    const std::string p = "/jointset/" + m.joints[std::size_t(c.joint)].name + "/" + c.name;
+    out << '\t' << p << "/value\t" << p << "/speed";
+  }
+  out << '\n' << std::setprecision(16);
+  for (std::size_t k = 0; k < r.time.size(); ++k) {
+    out << r.time[k];
+    for (std::size_t c = 0; c < m.coordinates.size(); ++c) out << '\t' << r.q[k][c] << '\t' << r.u[k][c];
+    out << '\n';
+  }
+  if (!out) throw Error(path + ": write failed");
+}
+
+/// ForceReporter's columns of what the simulation applied (BASENAME_ForceReporter_forces.sto):
+/// each muscle's force (NAME), each ligament's NAME.force_total, each contact's
+/// FORCE.casting.total.contact_force_x/_y/_z (on the casting mesh, in its frame, as JAM), in N.
+inline void write_forsim_forces(const std::string& path, const opensim::Model& m, const ForsimResult& r) {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  const std::size_t n = m.muscles.size() + m.ligaments.size() + 3 * r.contact_names.size();
+  out << "ModelForces\nversion=1\nnRows=" << r.time.size() << "\nnColumns=" << n + 1
+      << "\ninDegrees=no\nendheader\ntime";
+  for (const opensim::Muscle& mu : m.muscles) out << '\t' << mu.name;
+  for (const opensim::Ligament& l : m.ligaments) out << '\t' << l.name << ".force_total";
+  for (const std::string& c : r.contact_names)
+    for (const char* a : {"x", "y", "z"}) out << '\t' << c << ".casting.total.contact_force_" << a;
+  out << '\n' << std::setprecision(10);
+  for (std::size_t k = 0; k < r.time.size(); ++k) {
+    out << r.time[k];
+    for (std::size_t i = 0; i < m.muscles.size(); ++i)
+      out << '\t' << (i < r.muscle_force[k].size() ? r.muscle_force[k][i] : 0.0);
+    for (std::size_t i = 0; i < m.ligaments.size(); ++i) out << '\t' << r.ligament_force[k][i];
+    for (const Eigen::Vector3d& f : r.contact_force[k]) out << '\t' << f.x() << '\t' << f.y() << '\t' << f.z();
+    out << '\n';
+  }
+  if (!out) throw Error(path + ": write failed");
 }
 
 }  // namespace raycontact::simbody
