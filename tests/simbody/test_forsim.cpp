@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <raycontact/opensim.hpp>
@@ -81,8 +83,24 @@ TEST_CASE("forsim: settings it does not run are refused by name, bad files by th
   };
   {
     os::ForsimSettings s = good;
-    s.actuator_input_file = dir + "muscle_inputs.sto";
-    refused(s, "actuator_input_file is not supported yet");
+    s.actuator_input_file = (std::filesystem::temp_directory_path() / "raycontact_forsim_inputs.sto").string();
+    std::ofstream(s.actuator_input_file) << "inputs\nendheader\ntime\tkneecap_r_force\n0\t0\n1\t10\n";
+    refused(s, "column kneecap_r_force is not MUSCLE_control, MUSCLE_activation or MUSCLE_force");
+    // A muscle the model itself runs with a rigid tendon and no activation dynamics takes the
+    // file's control: at the start (the model's default pose, at rest) its force is the rigid-tendon
+    // muscle's at that control.
+    os::Model rigid = m;
+    const int vm = [&] { for (std::size_t i = 0; i < rigid.muscles.size(); ++i) if (rigid.muscles[i].name == "vasmed_r") return int(i); return -1; }();
+    REQUIRE(vm >= 0);
+    os::Muscle& mu = rigid.muscles[std::size_t(vm)];
+    mu.ignore_tendon_compliance = mu.ignore_activation_dynamics = true;
+    std::ofstream(s.actuator_input_file) << "inputs\nendheader\ntime\tvasmed_r_control\n0\t0.5\n1\t0.5\n";
+    const rs::ForsimResult r = rs::run_forsim(rigid, s, 0.01);
+    const auto x = os::body_poses(rigid, rigid.default_coordinates());
+    const double expected =
+        os::rigid_tendon_force(mu, os::millard_curves(mu), 0.5, os::path_length(rigid, x, mu.path), 0.0).tendon_force;
+    CHECK(r.muscle_force[0][std::size_t(vm)] == doctest::Approx(expected).epsilon(1e-9));
+    CHECK(expected > 100);  // half activation: the active force, not the 2 % default
   }
   {
     os::ForsimSettings s = good;
@@ -92,7 +110,7 @@ TEST_CASE("forsim: settings it does not run are refused by name, bad files by th
   {
     os::ForsimSettings s = good;
     s.constant_muscle_control = -1;
-    refused(s, "no constant_muscle_control");
+    refused(s, "no constant_muscle_control and no actuator_input_file");
   }
   {
     os::ForsimSettings s = good;
@@ -103,6 +121,13 @@ TEST_CASE("forsim: settings it does not run are refused by name, bad files by th
     os::ForsimSettings s = good;
     s.prescribed_coordinates_file.clear();
     CHECK_THROWS_WITH(rs::run_forsim(m, s), doctest::Contains("no time range"));
+  }
+  {  // JAM's isometric extension: its muscle inputs need what ForsimTool actually runs
+    os::ForsimSettings s = os::read_forsim_settings(kKnee + "/forsim/isometric_extension/forsim_settings.xml");
+    CHECK_THROWS_WITH(rs::run_forsim(m, s, 0.01), doctest::Contains("with the model's tendon compliance"));
+    s.actuator_input_file = (std::filesystem::temp_directory_path() / "raycontact_forsim_force.sto").string();
+    std::ofstream(s.actuator_input_file) << "inputs\nendheader\ntime\tvasint_r_force\n0\t0\n1\t10\n";
+    CHECK_THROWS_WITH(rs::run_forsim(m, s, 0.01), doctest::Contains("drops MUSCLE_force overrides"));
   }
   const std::string tmp = std::string(RAYCONTACT_KNEE_DIR) + "/../../build-forsim-test-does-not-exist.xml";
   CHECK_THROWS_WITH(os::read_forsim_settings(tmp), doctest::Contains("cannot open"));

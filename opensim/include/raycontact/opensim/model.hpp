@@ -175,6 +175,7 @@ struct Muscle {
   double max_contraction_velocity = 10;  // optimal fibre lengths per second
   double fiber_damping = 0.1;
   double minimum_activation = 0.01;
+  bool ignore_tendon_compliance = false, ignore_activation_dynamics = false;  // the file's flags
   /// ActiveForceLengthCurve: min_norm_active_fiber_length, transition_norm_fiber_length,
   /// max_norm_active_fiber_length, shallow_ascending_slope, minimum_value.
   double active_fl[5] = {0.47 - 0.0259, 0.73, 1.8123, 0.8616, 0.1};
@@ -746,6 +747,8 @@ inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
       mu.max_contraction_velocity = rd.number(f, "max_contraction_velocity", 10, owner);
       mu.fiber_damping = rd.number(f, "fiber_damping", 0.1, owner);
       mu.minimum_activation = rd.number(f, "minimum_activation", 0.01, owner);
+      mu.ignore_tendon_compliance = Reader::flag(f, "ignore_tendon_compliance", false);
+      mu.ignore_activation_dynamics = Reader::flag(f, "ignore_activation_dynamics", false);
       if (mu.tendon_slack_length < 0 || !(mu.pennation_angle >= 0 && mu.pennation_angle < pi<double> / 2) ||
           !(mu.max_contraction_velocity > 0) || mu.fiber_damping < 0)
         rd.fail(owner + ": negative tendon_slack_length or fiber_damping, pennation_angle_at_optimal "

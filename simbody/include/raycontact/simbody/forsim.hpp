@@ -11,7 +11,8 @@
 ///   external loads file's forces (ExternalLoadsForce: linear in time between the data's rows);
 /// - Simbody's CPodes BDF/Newton integrator (ForsimTool's) at the settings' accuracy and step
 ///   limits, stepped to every report time.
-/// Refused by name: an actuator input file, muscles without
+/// The actuator input file's muscle controls, activations and forces (ForsimTool's columns).
+/// Refused by name: muscles without
 /// ignore_tendon_compliance and ignore_activation_dynamics or without a constant control
 /// (not built yet), a prescribed or unconstrained coordinate the model does not have.
 #include <chrono>
@@ -80,14 +81,12 @@ inline int coordinate_of(const opensim::Model& m, const std::string& label) {
 inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSettings& s,
                                double stop_override = -1) {
   const std::string who = s.path + ": ";
-  if (!s.actuator_input_file.empty())
-    throw Error(who + "actuator_input_file is not supported yet (constant_muscle_control only)");
   if (!m.muscles.empty()) {
     if (!s.ignore_tendon_compliance || !s.ignore_activation_dynamics)
       throw Error(who + "muscles are modelled with a rigid tendon and activation = control only: "
                         "set ignore_tendon_compliance and ignore_activation_dynamics to true");
-    if (s.constant_muscle_control < 0)
-      throw Error(who + "no constant_muscle_control (muscle controls from a file are not supported yet)");
+    if (s.constant_muscle_control < 0 && s.actuator_input_file.empty())
+      throw Error(who + "no constant_muscle_control and no actuator_input_file: the muscles have no control");
   }
   ForsimResult r;
   for (const std::string& u : s.unsupported) r.notes.push_back("not used: " + u);
@@ -99,7 +98,54 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   if (!s.external_loads_file.empty())
     external = std::make_unique<ExternalLoadsForce>(opensim::read_external_loads(s.external_loads_file, m), *sm);
   std::unique_ptr<MuscleForce> muscles;
-  if (!m.muscles.empty()) muscles = std::make_unique<MuscleForce>(m, *sm, s.constant_muscle_control);
+  if (!m.muscles.empty())
+    muscles = std::make_unique<MuscleForce>(m, *sm, std::max(s.constant_muscle_control, 0.0));
+  // ForsimTool's actuator_input_file: NAME_control and NAME_activation columns (the muscle's
+  // control, a SimmSpline of time; with ignore_activation_dynamics the activation is the control),
+  // NAME_force columns (the muscle's force overridden at each report time, the value there, as
+  // ForsimTool sets it before stepping to that time). NAME: the muscle's name or path.
+  std::vector<std::pair<std::size_t, std::shared_ptr<opensim::CubicSpline>>> forced;
+  if (!s.actuator_input_file.empty()) {
+    if (!muscles) throw Error(who + "an actuator_input_file for a model without muscles");
+    const opensim::Table t = opensim::read_table(s.actuator_input_file);
+    std::vector<double> time;
+    for (const auto& row : t.rows) time.push_back(row[0]);
+    for (std::size_t k = 1; k < t.columns.size(); ++k) {
+      const std::string& label = t.columns[k];
+      const std::size_t us = label.find_last_of('_');
+      const std::string kind = us == std::string::npos ? "" : label.substr(us + 1);
+      std::string name = us == std::string::npos ? label : label.substr(0, us);
+      if (name.rfind("/forceset/", 0) == 0) name = name.substr(10);
+      int mi = -1;
+      for (std::size_t i = 0; i < m.muscles.size(); ++i)
+        if (m.muscles[i].name == name) mi = int(i);
+      if (mi < 0 || (kind != "control" && kind != "activation" && kind != "force"))
+        throw Error(s.actuator_input_file + ": column " + label +
+                    " is not MUSCLE_control, MUSCLE_activation or MUSCLE_force of a muscle of the model");
+      // ForsimTool leaves a listed muscle's ignore_tendon_compliance (and, for _control, its
+      // ignore_activation_dynamics) at the model's values, and its NAME_force override is set on a
+      // state its initSystem() then replaces (JAM's isometric-extension result shows vasint_r at
+      // 7-15 N where the file prescribes 0-500 N): neither can be reproduced here yet.
+      const opensim::Muscle& mu = m.muscles[std::size_t(mi)];
+      if (kind == "force")
+        throw Error(s.actuator_input_file + ": column " + label +
+                    ": ForsimTool (opensim-jam fb77705) drops MUSCLE_force overrides (set on a state its "
+                    "initSystem replaces), so no result equal to JAM's exists; not supported");
+      if (!mu.ignore_tendon_compliance || (kind == "control" && !mu.ignore_activation_dynamics))
+        throw Error(s.actuator_input_file + ": column " + label + ": ForsimTool runs " + mu.name +
+                    " with the model's tendon compliance" +
+                    (kind == "control" ? std::string(" and activation dynamics") : std::string()) +
+                    " (the .osim's ignore_tendon_compliance / ignore_activation_dynamics are false), "
+                    "which raycontact does not model yet (rigid tendon, activation = control)");
+      std::vector<double> v;
+      for (const auto& row : t.rows) v.push_back(row[k]);
+      auto spline = std::make_shared<opensim::CubicSpline>(time, v);
+      if (kind == "force")
+        forced.emplace_back(std::size_t(mi), spline);
+      else
+        muscles->impl_mut().set_control_function(std::size_t(mi), [spline](double x) { return (*spline)(x); });
+    }
+  }
   std::vector<ContactForce<>> contacts;
   for (const opensim::ContactForce& cf : m.contact_forces) {
     const opensim::ContactDefinition d = opensim::contact_definition(m, cf.name);
@@ -177,6 +223,11 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   const int n = int(std::lround((t1 - t0) / s.report_time_step));
   for (int i = 0; i <= n; ++i) {
     const double t = t0 + i * s.report_time_step;
+    if (!forced.empty()) {  // ForsimTool: the overrides at t, then the integrator re-initialized
+      for (const auto& [mi, f] : forced) muscles->impl().set_override(mi, (*f)(t));
+      SimTK::State re = integ.getState();
+      ts.initialize(re);
+    }
     if (i > 0) ts.stepTo(t);
     // The forces at the reported state itself (the integrator's last force evaluation may have
     // been at a trial or perturbed state): a copy with its forces invalidated, realized again.

@@ -5,7 +5,12 @@
 /// (opensim::rigid_tendon_force: OpenSim's curves, the activation the control clamped to
 /// [minimum_activation, 1], as ForsimTool with ignore_activation_dynamics and
 /// ignore_tendon_compliance), applied along the path (apply_path_tension). Controls are constant
-/// per muscle (ForsimTool's constant_muscle_control) unless set_controls changes them.
+/// per muscle (ForsimTool's constant_muscle_control) or functions of time (set_control_function:
+/// ForsimTool's actuator_input_file columns NAME_control / NAME_activation); a muscle's force may be
+/// overridden (set_override: NAME_force, as OpenSim's setOverrideActuation).
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <vector>
 
 #include <raycontact/opensim/muscle.hpp>
@@ -18,7 +23,8 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
  public:
   /// `model` and `bodies` must outlive the element; `controls`: one per model muscle.
   MuscleForceImpl(const opensim::Model& model, const SimbodyModel& bodies, std::vector<double> controls)
-      : m_(&model), s_(&bodies), controls_(std::move(controls)) {
+      : m_(&model), s_(&bodies), controls_(std::move(controls)),
+        functions_(controls_.size()), override_(controls_.size(), std::numeric_limits<double>::quiet_NaN()) {
     if (controls_.size() != model.muscles.size())
       throw Error("simbody::MuscleForce: " + std::to_string(controls_.size()) + " controls for " +
                   std::to_string(model.muscles.size()) + " muscles");
@@ -32,7 +38,9 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
     for (std::size_t i = 0; i < m_->muscles.size(); ++i) {
       const opensim::Muscle& mu = m_->muscles[i];
       const opensim::PlacedPath p = opensim::place_path(*m_, b.pose, mu.path);
-      last_[i] = opensim::rigid_tendon_force(mu, curves_[i], controls_[i], p.length(), path_speed(b, p));
+      const double control = functions_[i] ? functions_[i](s.getTime()) : controls_[i];
+      last_[i] = opensim::rigid_tendon_force(mu, curves_[i], control, p.length(), path_speed(b, p));
+      if (!std::isnan(override_[i])) last_[i].tendon_force = override_[i];
       apply_path_tension(b, p, last_[i].tendon_force, body_forces);
     }
   }
@@ -43,6 +51,11 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
     if (c.size() != controls_.size()) throw Error("simbody::MuscleForce: wrong number of controls");
     controls_ = std::move(c);
   }
+  /// Muscle i's control as a function of time (replaces its constant control).
+  void set_control_function(std::size_t i, std::function<double(double)> f) { functions_.at(i) = std::move(f); }
+  /// Muscle i's force along its path, whatever its state (NaN: none). Changes the forces: the
+  /// caller re-initializes its integrator, as ForsimTool does.
+  void set_override(std::size_t i, double force) const { override_.at(i) = force; }
   /// Each muscle's state and force at the latest force evaluation (model order).
   [[nodiscard]] const std::vector<opensim::MuscleForce>& last() const { return last_; }
 
@@ -50,6 +63,8 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
   const opensim::Model* m_;
   const SimbodyModel* s_;
   std::vector<double> controls_;
+  std::vector<std::function<double(double)>> functions_;
+  mutable std::vector<double> override_;
   std::vector<opensim::MillardCurves> curves_;
   mutable std::vector<opensim::MuscleForce> last_;
 };
@@ -63,6 +78,7 @@ class MuscleForce : public SimTK::Force::Custom {
   [[nodiscard]] const MuscleForceImpl& impl() const {
     return static_cast<const MuscleForceImpl&>(getImplementation());
   }
+  [[nodiscard]] MuscleForceImpl& impl_mut() { return static_cast<MuscleForceImpl&>(updImplementation()); }
 };
 
 }  // namespace raycontact::simbody
