@@ -37,8 +37,9 @@ foreach(h IN LISTS RAYCONTACT_HEADERS)
   if(h STREQUAL "raycontact/opensim/jam_h5.hpp" AND NOT TARGET raycontact_opensim_h5)
     continue()  # needs HDF5
   endif()
-  if(h MATCHES "raycontact/simbody/(model_builder|ligament_force).hpp" AND NOT TARGET raycontact_opensim)
-    continue()  # needs the opensim module
+  if(h MATCHES "raycontact/simbody/" AND NOT h STREQUAL "raycontact/simbody/contact_force.hpp"
+     AND NOT TARGET raycontact_opensim)
+    continue()  # every simbody header but the contact force needs the opensim module
   endif()
   string(MAKE_C_IDENTIFIER "${h}" id)
   set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
