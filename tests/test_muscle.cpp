@@ -3,8 +3,6 @@
 // model's 44 muscles along its own passive-flexion states.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -52,36 +50,6 @@ TEST_CASE("muscle curves: OpenSim's defining points, slopes and linear extension
   CHECK_THROWS_WITH(os::active_force_length_curve(0.8, 0.7), doctest::Contains("ActiveForceLengthCurve"));
 }
 
-namespace {
-struct Sto {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  [[nodiscard]] std::size_t col(const std::string& n) const {
-    const auto it = std::find(columns.begin(), columns.end(), n);
-    return it == columns.end() ? std::string::npos : std::size_t(it - columns.begin());
-  }
-};
-Sto read_sto(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE_MESSAGE(in, "cannot open " << path);
-  Sto s;
-  std::string line;
-  while (std::getline(in, line) && line.rfind("endheader", 0) != 0) {
-  }
-  std::getline(in, line);
-  std::istringstream h(line);
-  for (std::string c; std::getline(h, c, '\t');)
-    if (!c.empty()) s.columns.push_back(c);
-  while (std::getline(in, line)) {
-    std::istringstream r(line);
-    std::vector<double> v;
-    for (double x; r >> x;) v.push_back(x);
-    if (!v.empty()) s.rows.push_back(v);
-  }
-  return s;
-}
-}  // namespace
-
 TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every muscle's force along JAM's states") {
   // OpenSim JAM's passive flexion example (opensim-jam fb77705, examples/passive_flexion; shipped
   // trimmed to every 5th frame in data/lenhart2015/forsim/passive_flexion): constant control 0.02,
@@ -94,16 +62,16 @@ TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every musc
   REQUIRE_KNEE();
   const std::string dir = test::knee_dir() + "/forsim/passive_flexion/";
   const os::Model m = os::read_model(test::knee_dir() + "/lenhart2015.osim");
-  const Sto states = read_sto(dir + "passive_flexion_states.sto");
-  const Sto forces = read_sto(dir + "passive_flexion_ForceReporter_forces.sto");
+  const os::Table states = os::read_table(dir + "passive_flexion_states.sto");
+  const os::Table forces = os::read_table(dir + "passive_flexion_ForceReporter_forces.sto");
   REQUIRE(states.rows.size() == forces.rows.size());
   // Each model coordinate's value and speed columns (/jointset/J/C/value, /speed).
   std::vector<std::size_t> vc, sc;
   for (const os::Coordinate& c : m.coordinates) {
     const std::string p = "/jointset/" + m.joints[std::size_t(c.joint)].name + "/" + c.name;
-    vc.push_back(states.col(p + "/value"));
-    sc.push_back(states.col(p + "/speed"));
-    REQUIRE_MESSAGE(vc.back() != std::string::npos, p);
+    vc.push_back(states.find(p + "/value"));
+    sc.push_back(states.find(p + "/speed"));
+    REQUIRE_MESSAGE(vc.back() != os::Table::npos, p);
   }
   std::vector<os::MillardCurves> curves;
   for (const os::Muscle& mu : m.muscles) curves.push_back(os::millard_curves(mu));
@@ -114,7 +82,7 @@ TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every musc
     std::vector<double> q(m.coordinates.size()), u(m.coordinates.size());
     for (std::size_t c = 0; c < q.size(); ++c) {
       q[c] = states.rows[r][vc[c]];
-      u[c] = sc[c] == std::string::npos ? 0.0 : states.rows[r][sc[c]];
+      u[c] = sc[c] == os::Table::npos ? 0.0 : states.rows[r][sc[c]];
     }
     const double h = 1e-6;  // path speed by a central difference along the state's velocity
     std::vector<double> qp = q, qm = q;
@@ -122,8 +90,8 @@ TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every musc
     const auto x = os::body_poses(m, q), xp = os::body_poses(m, qp), xm = os::body_poses(m, qm);
     for (std::size_t i = 0; i < m.muscles.size(); ++i) {
       const os::Muscle& mu = m.muscles[i];
-      const std::size_t fc = forces.col(mu.name);
-      if (fc == std::string::npos) continue;
+      const std::size_t fc = forces.find(mu.name);
+      if (fc == os::Table::npos) continue;
       const double len = os::path_length(m, x, mu.path);
       const double speed = (os::path_length(m, xp, mu.path) - os::path_length(m, xm, mu.path)) / (2 * h);
       const double ours = os::rigid_tendon_force(mu, curves[i], 0.02, len, speed).tendon_force;

@@ -710,9 +710,9 @@ TEST_CASE("COMAK trial: what a settings file names that cannot be walked is refu
 
 namespace mirrored_trial {
 namespace os = raycontact::opensim;
-/// A motion file with its header's column names mirrored (os::mirror_name) and, in the columns
-/// `negate`, every value negated.
-void write_mirrored_table(const std::string& in, const std::string& out,
+/// A motion file with, optionally, its header's column names mirrored (os::mirror_name) and, in
+/// the columns `negate`, every value negated.
+void write_mirrored_table(const std::string& in, const std::string& out, bool rename,
                           const std::vector<std::size_t>& negate = {}) {
   std::ifstream f(in);
   std::ofstream o(out);
@@ -730,9 +730,9 @@ void write_mirrored_table(const std::string& in, const std::string& out,
     std::vector<std::string> cells;
     while (ls >> tok) cells.push_back(tok);
     for (std::size_t c = 0; c < cells.size(); ++c) {
-      if (names)
+      if (names && rename)
         cells[c] = os::mirror_name(cells[c]);
-      else if (std::find(negate.begin(), negate.end(), c) != negate.end())
+      else if (!names && std::find(negate.begin(), negate.end(), c) != negate.end())
         cells[c] = cells[c][0] == '-' ? cells[c].substr(1) : "-" + cells[c];
       o << (c ? "\t" : "") << cells[c];
     }
@@ -762,7 +762,7 @@ TEST_CASE("COMAK on a left knee: the mirrored model walks the mirrored trial to 
   const std::string tmp = test::tmp("mirrored_trial");
   std::filesystem::create_directories(tmp);
   // The trial mirrored: IK columns renamed, loads negated where the mirror flips them.
-  mt::write_mirrored_table(right.coordinates_file, tmp + "/ik.mot");
+  mt::write_mirrored_table(right.coordinates_file, tmp + "/ik.mot", true);
   const os::Model model = os::read_model(right.model_file);
   const os::ExternalLoads loads = os::read_external_loads(right.external_loads_file, model);
   std::vector<std::size_t> negate;
@@ -771,32 +771,8 @@ TEST_CASE("COMAK on a left knee: the mirrored model walks the mirrored trial to 
     if (e.point_col != os::Table::npos) negate.push_back(e.point_col + 2);
     if (e.torque_col != os::Table::npos) negate.push_back(e.torque_col), negate.push_back(e.torque_col + 1);
   }
-  {
-    std::ifstream in(loads.datafile);
-    std::ofstream o(tmp + "/grf.mot");
-    std::string line;
-    bool data = false;
-    while (std::getline(in, line)) {  // the names stay: the forces' identifiers are the same
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (!data) {
-        o << line << '\n';
-        if (line.find("endheader") != std::string::npos) {
-          std::getline(in, line);
-          o << line << '\n';
-          data = true;
-        }
-        continue;
-      }
-      std::istringstream ls(line);
-      std::string tok;
-      for (std::size_t c = 0; ls >> tok; ++c) {
-        if (std::find(negate.begin(), negate.end(), c) != negate.end())
-          tok = tok[0] == '-' ? tok.substr(1) : "-" + tok;
-        o << (c ? "\t" : "") << tok;
-      }
-      o << '\n';
-    }
-  }
+  // The forces' names stay (their identifiers are the same); the mirrored components change sign.
+  mt::write_mirrored_table(loads.datafile, tmp + "/grf.mot", false, negate);
   {
     std::ifstream in(right.external_loads_file);
     std::stringstream ss;

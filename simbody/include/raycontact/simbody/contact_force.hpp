@@ -106,8 +106,6 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   [[nodiscard]] const ContactFields<double>& last_fields() const { return last_.fields; }
   /// The casting mesh's pose in the target mesh's frame at the latest evaluation.
   [[nodiscard]] const Pose<double>& last_casting_in_target() const { return last_.pose; }
-  /// The target mesh's frame in ground at the latest evaluation (the report's frame).
-  [[nodiscard]] const Pose<double>& last_target_in_ground() const { return last_.target_in_ground; }
   /// The casting mesh's pose in the target mesh's frame at state `s` (what `evaluate` is given).
   [[nodiscard]] Pose<double> casting_in_target(const SimTK::State& s) const {
     return (to_pose(target_.getBodyTransform(s)) * target_mesh_).inverse() *

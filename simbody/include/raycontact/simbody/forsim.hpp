@@ -11,12 +11,12 @@
 ///   external loads file's forces (ExternalLoadsForce: linear in time between the data's rows);
 /// - Simbody's CPodes BDF/Newton integrator (ForsimTool's) at the settings' accuracy and step
 ///   limits, stepped to every report time.
-/// The actuator input file's muscle controls, activations and forces (ForsimTool's columns).
+/// The actuator input file's muscle controls and activations (ForsimTool's columns; its
+/// MUSCLE_force columns are refused, see run_forsim).
 /// Refused by name: muscles without
 /// ignore_tendon_compliance and ignore_activation_dynamics or without a constant control
 /// (not built yet), a prescribed or unconstrained coordinate the model does not have.
 #include <chrono>
-#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <memory>
@@ -101,10 +101,8 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   if (!m.muscles.empty())
     muscles = std::make_unique<MuscleForce>(m, *sm, std::max(s.constant_muscle_control, 0.0));
   // ForsimTool's actuator_input_file: NAME_control and NAME_activation columns (the muscle's
-  // control, a SimmSpline of time; with ignore_activation_dynamics the activation is the control),
-  // NAME_force columns (the muscle's force overridden at each report time, the value there, as
-  // ForsimTool sets it before stepping to that time). NAME: the muscle's name or path.
-  std::vector<std::pair<std::size_t, std::shared_ptr<opensim::CubicSpline>>> forced;
+  // control, a SimmSpline of time; with ignore_activation_dynamics the activation is the control).
+  // NAME: the muscle's name or path.
   if (!s.actuator_input_file.empty()) {
     if (!muscles) throw Error(who + "an actuator_input_file for a model without muscles");
     const opensim::Table t = opensim::read_table(s.actuator_input_file);
@@ -139,11 +137,8 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
                     "which raycontact does not model yet (rigid tendon, activation = control)");
       std::vector<double> v;
       for (const auto& row : t.rows) v.push_back(row[k]);
-      auto spline = std::make_shared<opensim::CubicSpline>(time, v);
-      if (kind == "force")
-        forced.emplace_back(std::size_t(mi), spline);
-      else
-        muscles->impl_mut().set_control_function(std::size_t(mi), [spline](double x) { return (*spline)(x); });
+      muscles->impl_mut().set_control_function(
+          std::size_t(mi), [spline = opensim::CubicSpline(time, v)](double x) { return spline(x); });
     }
   }
   std::vector<ContactForce<>> contacts;
@@ -207,12 +202,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   sm->system.realize(st, SimTK::Stage::Position);
   sm->system.project(st, 1e-10);
 
-  std::unique_ptr<SimTK::Integrator> integ_owner;
-  if (std::getenv("RAYCONTACT_FORSIM_RK"))
-    integ_owner = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sm->system);
-  else
-    integ_owner = std::make_unique<SimTK::CPodesIntegrator>(sm->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
-  SimTK::Integrator& integ = *integ_owner;
+  SimTK::CPodesIntegrator integ(sm->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   integ.setAccuracy(s.integrator_accuracy);
   if (s.minimum_time_step > 0) integ.setMinimumStepSize(s.minimum_time_step);
   integ.setMaximumStepSize(s.maximum_time_step);
@@ -223,11 +213,6 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   const int n = int(std::lround((t1 - t0) / s.report_time_step));
   for (int i = 0; i <= n; ++i) {
     const double t = t0 + i * s.report_time_step;
-    if (!forced.empty()) {  // ForsimTool: the overrides at t, then the integrator re-initialized
-      for (const auto& [mi, f] : forced) muscles->impl().set_override(mi, (*f)(t));
-      SimTK::State re = integ.getState();
-      ts.initialize(re);
-    }
     if (i > 0) ts.stepTo(t);
     // The forces at the reported state itself (the integrator's last force evaluation may have
     // been at a trial or perturbed state): a copy with its forces invalidated, realized again.

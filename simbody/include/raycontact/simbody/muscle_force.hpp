@@ -6,11 +6,8 @@
 /// [minimum_activation, 1], as ForsimTool with ignore_activation_dynamics and
 /// ignore_tendon_compliance), applied along the path (apply_path_tension). Controls are constant
 /// per muscle (ForsimTool's constant_muscle_control) or functions of time (set_control_function:
-/// ForsimTool's actuator_input_file columns NAME_control / NAME_activation); a muscle's force may be
-/// overridden (set_override: NAME_force, as OpenSim's setOverrideActuation).
-#include <cmath>
+/// ForsimTool's actuator_input_file columns NAME_control / NAME_activation).
 #include <functional>
-#include <limits>
 #include <vector>
 
 #include <raycontact/opensim/muscle.hpp>
@@ -23,8 +20,7 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
  public:
   /// `model` and `bodies` must outlive the element; `controls`: one per model muscle.
   MuscleForceImpl(const opensim::Model& model, const SimbodyModel& bodies, std::vector<double> controls)
-      : m_(&model), s_(&bodies), controls_(std::move(controls)),
-        functions_(controls_.size()), override_(controls_.size(), std::numeric_limits<double>::quiet_NaN()) {
+      : m_(&model), s_(&bodies), controls_(std::move(controls)), functions_(controls_.size()) {
     if (controls_.size() != model.muscles.size())
       throw Error("simbody::MuscleForce: " + std::to_string(controls_.size()) + " controls for " +
                   std::to_string(model.muscles.size()) + " muscles");
@@ -40,22 +36,14 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
       const opensim::PlacedPath p = opensim::place_path(*m_, b.pose, mu.path);
       const double control = functions_[i] ? functions_[i](s.getTime()) : controls_[i];
       last_[i] = opensim::rigid_tendon_force(mu, curves_[i], control, p.length(), path_speed(b, p));
-      if (!std::isnan(override_[i])) last_[i].tendon_force = override_[i];
       apply_path_tension(b, p, last_[i].tendon_force, body_forces);
     }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
   bool dependsOnlyOnPositions() const override { return false; }
 
-  void set_controls(std::vector<double> c) {
-    if (c.size() != controls_.size()) throw Error("simbody::MuscleForce: wrong number of controls");
-    controls_ = std::move(c);
-  }
   /// Muscle i's control as a function of time (replaces its constant control).
   void set_control_function(std::size_t i, std::function<double(double)> f) { functions_.at(i) = std::move(f); }
-  /// Muscle i's force along its path, whatever its state (NaN: none). Changes the forces: the
-  /// caller re-initializes its integrator, as ForsimTool does.
-  void set_override(std::size_t i, double force) const { override_.at(i) = force; }
   /// Each muscle's state and force at the latest force evaluation (model order).
   [[nodiscard]] const std::vector<opensim::MuscleForce>& last() const { return last_; }
 
@@ -64,7 +52,6 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
   const SimbodyModel* s_;
   std::vector<double> controls_;
   std::vector<std::function<double(double)>> functions_;
-  mutable std::vector<double> override_;
   std::vector<opensim::MillardCurves> curves_;
   mutable std::vector<opensim::MuscleForce> last_;
 };
