@@ -29,10 +29,13 @@ if(RAYCONTACT_BUILD_TESTS)
   set_tests_properties(cli_mesh_info PROPERTIES DEPENDS cli_demo PASS_REGULAR_EXPRESSION "boundary edges 192")
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND AND TARGET raycontact_simbody)
-    # `raycontact forsim` on JAM's passive flexion settings against JAM's result, over the settling
-    # half second (about 20 s; check_forsim.py ... 2.5 runs the whole motion, README)
+    # `raycontact forsim` on JAM's passive flexion and anterior laxity settings against JAM's
+    # results over their whole motion (issue 28's targets; about 50 s and 25 s in Release)
     add_test(NAME cli_forsim COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_forsim.py
-             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/forsim 0.5)
+             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/forsim 0)
+    add_test(NAME cli_forsim_laxity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_forsim.py
+             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/forsim_laxity 0
+             anterior_laxity)
   endif()
   if(Python3_FOUND)  # pose files, flag combinations, units, --joint-zxy, --frame casting, zero contact
     add_test(NAME cli_input_checks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py

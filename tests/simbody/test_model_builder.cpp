@@ -72,6 +72,39 @@ TEST_CASE("simbody model builder: the Lenhart model's bodies where opensim::body
   CHECK(worst_w < 1e-6);
 }
 
+TEST_CASE("simbody model builder: frozen coordinates (welds and constant axes) put the bodies where their values do") {
+  // every coordinate but the right knee's and patella's frozen at a walking frame's values (what
+  // forsim does with locked coordinates): the same body poses as opensim::body_poses, with 12
+  // mobilities instead of the model's 52
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  const os::Table t = os::read_table(kKnee + "/comak/walking_values.sto");
+  const std::vector<double> q = os::coordinates_at(m, t, os::match_motion(m, t), 40);
+  std::vector<double> frozen = q;
+  int mobile = 0;
+  for (std::size_t c = 0; c < q.size(); ++c) {
+    const std::string& j = m.joints[std::size_t(m.coordinates[c].joint)].name;
+    if (j == "knee_r" || j == "pf_r") frozen[c] = std::nan(""), ++mobile;
+  }
+  std::unique_ptr<rs::SimbodyModel> s = rs::build_simbody_model(m, frozen);
+  SimTK::State state = s->system.realizeTopology();
+  CHECK(mobile == 12);
+  CHECK(state.getNU() == mobile);
+  s->set_coordinates(state, q);
+  s->system.realize(state, SimTK::Stage::Position);
+  const std::vector<raycontact::Pose<double>> x = os::body_poses(m, q);
+  double worst = 0;
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const SimTK::Transform& g = s->body[b].getBodyTransform(state);
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max(worst, std::abs(g.p()[i] - x[b].translation()[i]));
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(g.R()[i][k] - x[b].linear()(i, k)));
+    }
+  }
+  MESSAGE(m.bodies.size(), " bodies, ", state.getNU(), " mobilities: poses to ", worst);
+  CHECK(worst < 1e-12);
+  CHECK_THROWS_AS(rs::build_simbody_model(m, std::vector<double>(3, 0.0)), raycontact::Error);
+}
+
 TEST_CASE("simbody model builder: spline derivatives (CustomJoint functions) match differences") {
   const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
   std::size_t splines = 0;

@@ -1,9 +1,10 @@
 #pragma once
 /// OpenSim JAM's forward simulation (ForsimTool, opensim-jam fb77705) on Simbody (issue 28 item 3):
 /// an OpenSim model built by build_simbody_model with, as ForsimTool sets them up,
-/// - every coordinate locked at its default value but the settings' unconstrained ones and those
-///   of the prescribed coordinates file (each a SimmSpline of time through the file's rows,
-///   rotational ones in degrees; opensim::CubicSpline), as Simbody PrescribedMotion constraints;
+/// - every coordinate locked at its default value (frozen into the tree: build_simbody_model's
+///   `frozen`) but the settings' unconstrained ones and those of the prescribed coordinates file
+///   (each a SimmSpline of time through the file's rows, rotational ones in degrees;
+///   opensim::CubicSpline, as a Simbody PrescribedMotion constraint);
 /// - gravity, every SpringGeneralizedForce (CoordinateSprings: JAM's knee models damp each knee and
 ///   patella coordinate), every Blankevoort1991Ligament with JAM's damping (LigamentForce), every muscle at the
 ///   constant muscle control as a rigid-tendon Millard2012 muscle (MuscleForce), every
@@ -17,6 +18,7 @@
 /// ignore_tendon_compliance and ignore_activation_dynamics or without a constant control
 /// (not built yet), a prescribed or unconstrained coordinate the model does not have.
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <memory>
@@ -90,7 +92,43 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   }
   ForsimResult r;
   for (const std::string& u : s.unsupported) r.notes.push_back("not used: " + u);
-  std::unique_ptr<SimbodyModel> sm = build_simbody_model(m);
+  // Coordinates: unconstrained, prescribed (splines of time), the rest locked at their defaults.
+  std::vector<int> state(m.coordinates.size(), 0);  // 0 locked, 1 free, 2 prescribed
+  for (const std::string& p : s.unconstrained_coordinates) {
+    const int c = detail::coordinate_of(m, p);
+    if (c < 0) throw Error(who + "unconstrained coordinate " + p + " is not a coordinate of " + m.path);
+    state[std::size_t(c)] = 1;
+  }
+  std::vector<std::unique_ptr<opensim::CubicSpline>> prescribed(m.coordinates.size());
+  double t0 = s.start_time, t1 = s.stop_time;
+  if (!s.prescribed_coordinates_file.empty()) {
+    const opensim::Table t = opensim::read_table(s.prescribed_coordinates_file);
+    std::vector<double> time;
+    for (const auto& row : t.rows) time.push_back(row[0]);
+    if (time.size() < 2) throw Error(s.prescribed_coordinates_file + ": fewer than 2 rows");
+    if (t0 < 0) t0 = time.front();
+    if (t1 < 0) t1 = time.back();
+    for (std::size_t k = 1; k < t.columns.size(); ++k) {
+      const int c = detail::coordinate_of(m, t.columns[k]);
+      if (c < 0) {  // ForsimTool warns and goes on
+        r.notes.push_back("prescribed column " + t.columns[k] + " is not a coordinate of the model: ignored");
+        continue;
+      }
+      std::vector<double> v;
+      for (const auto& row : t.rows)
+        v.push_back(m.coordinates[std::size_t(c)].rotational() ? row[k] * pi<double> / 180 : row[k]);
+      prescribed[std::size_t(c)] = std::make_unique<opensim::CubicSpline>(time, v);
+      state[std::size_t(c)] = 2;
+    }
+  }
+  if (t0 < 0) t0 = 0;
+  if (stop_override > 0) t1 = stop_override;
+  if (!(t1 > t0)) throw Error(who + "no time range (stop_time after start_time, or a prescribed coordinates file)");
+  // Locked coordinates are frozen into the tree (no state, no constraint; ForsimTool locks them).
+  std::vector<double> frozen(m.coordinates.size(), std::nan(""));
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c)
+    if (state[c] == 0) frozen[c] = m.coordinates[c].default_value;
+  std::unique_ptr<SimbodyModel> sm = build_simbody_model(m, frozen);
   SimTK::Force::UniformGravity gravity(sm->forces, sm->matter, to_simtk(m.gravity));
   LigamentForce ligaments(m, *sm);
   CoordinateSprings springs(m, *sm);
@@ -150,49 +188,12 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
                           sm->body[std::size_t(ft.body)], ft.pose * d.target_pose, opensim::pair_of(d));
     r.contact_names.push_back(cf.name);
   }
-  // Coordinates: unconstrained, prescribed (splines of time), the rest locked at their defaults.
-  std::vector<int> state(m.coordinates.size(), 0);  // 0 locked, 1 free, 2 prescribed
-  for (const std::string& p : s.unconstrained_coordinates) {
-    const int c = detail::coordinate_of(m, p);
-    if (c < 0) throw Error(who + "unconstrained coordinate " + p + " is not a coordinate of " + m.path);
-    state[std::size_t(c)] = 1;
-  }
-  std::vector<std::unique_ptr<opensim::CubicSpline>> prescribed(m.coordinates.size());
-  double t0 = s.start_time, t1 = s.stop_time;
-  if (!s.prescribed_coordinates_file.empty()) {
-    const opensim::Table t = opensim::read_table(s.prescribed_coordinates_file);
-    std::vector<double> time;
-    for (const auto& row : t.rows) time.push_back(row[0]);
-    if (time.size() < 2) throw Error(s.prescribed_coordinates_file + ": fewer than 2 rows");
-    if (t0 < 0) t0 = time.front();
-    if (t1 < 0) t1 = time.back();
-    for (std::size_t k = 1; k < t.columns.size(); ++k) {
-      const int c = detail::coordinate_of(m, t.columns[k]);
-      if (c < 0) {  // ForsimTool warns and goes on
-        r.notes.push_back("prescribed column " + t.columns[k] + " is not a coordinate of the model: ignored");
-        continue;
-      }
-      std::vector<double> v;
-      for (const auto& row : t.rows)
-        v.push_back(m.coordinates[std::size_t(c)].rotational() ? row[k] * pi<double> / 180 : row[k]);
-      prescribed[std::size_t(c)] = std::make_unique<opensim::CubicSpline>(time, v);
-      state[std::size_t(c)] = 2;
-    }
-  }
-  if (t0 < 0) t0 = 0;
-  if (stop_override > 0) t1 = stop_override;
-  if (!(t1 > t0)) throw Error(who + "no time range (stop_time after start_time, or a prescribed coordinates file)");
   std::vector<double> q0 = m.default_coordinates();
   for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
     const SimbodyModel::Slot& slot = sm->coordinate[c];
-    if (slot.body < 0 || state[c] == 1) continue;
-    const SimTK::Function* f = nullptr;
-    if (state[c] == 2) {
-      q0[c] = (*prescribed[c])(t0);
-      f = new TimeSpline(*prescribed[c]);
-    } else {
-      f = new SimTK::Function::Constant(q0[c], 1);
-    }
+    if (slot.body < 0 || state[c] != 2) continue;
+    q0[c] = (*prescribed[c])(t0);
+    const SimTK::Function* f = new TimeSpline(*prescribed[c]);
     SimTK::Constraint::PrescribedMotion(sm->matter, f, sm->body[std::size_t(slot.body)].getMobilizedBodyIndex(),
                                         SimTK::MobilizerQIndex(slot.q));
   }
@@ -224,7 +225,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
     for (std::size_t c = 0; c < q.size(); ++c) {
       const SimbodyModel::Slot& slot = sm->coordinate[c];
       if (slot.body < 0) {
-        q[c] = m.coordinates[c].default_value;
+        q[c] = std::isnan(sm->frozen[c]) ? m.coordinates[c].default_value : sm->frozen[c];
         continue;
       }
       q[c] = sm->body[std::size_t(slot.body)].getOneQ(a, slot.q);

@@ -5,8 +5,10 @@
 /// six axes and functions, as OpenSim itself builds a CustomJoint: rotations about the axes in
 /// turn, translations along theirs, each function of one coordinate or constant), WeldJoint as
 /// MobilizedBody::Weld; the joints' parent and child offset frames as the mobilizers' inboard and
-/// outboard frames. Other joint types are refused by name. Forces, constraints, prescribed and
-/// locked coordinates are not built here yet.
+/// outboard frames. Other joint types are refused by name. Coordinates can be frozen at a value
+/// (`frozen`): their axes become constants, a joint left with no free coordinate a Weld, so a
+/// locked coordinate costs neither a state nor a constraint (ForsimTool's locked coordinates:
+/// the same motion as a lock constraint, exactly).
 ///
 ///   const opensim::Model m = opensim::read_model("lenhart2015.osim");
 ///   std::unique_ptr<simbody::SimbodyModel> s = simbody::build_simbody_model(m);
@@ -14,6 +16,7 @@
 ///   s->set_coordinates(state, q);   // per opensim::Model coordinate, rad or m
 ///
 /// Needs the opensim module (pugixml) besides Simbody.
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,8 +31,10 @@ namespace raycontact::simbody {
 /// its first and second derivatives.
 class CoordinateFunction : public SimTK::Function {
  public:
-  CoordinateFunction(opensim::Function f, bool has_argument) : f_(std::move(f)), n_(has_argument ? 1 : 0) {}
-  SimTK::Real calcValue(const SimTK::Vector& x) const override { return f_.value(n_ ? x[0] : 0.0); }
+  /// has_argument false: the constant f(at).
+  CoordinateFunction(opensim::Function f, bool has_argument, double at = 0)
+      : f_(std::move(f)), n_(has_argument ? 1 : 0), at_(at) {}
+  SimTK::Real calcValue(const SimTK::Vector& x) const override { return f_.value(n_ ? x[0] : at_); }
   SimTK::Real calcDerivative(const SimTK::Array_<int>& components, const SimTK::Vector& x) const override {
     if (n_ == 0) return 0;
     return f_.derivative(x[0], int(components.size()));
@@ -40,6 +45,7 @@ class CoordinateFunction : public SimTK::Function {
  private:
   opensim::Function f_;
   int n_;
+  double at_;
 };
 
 /// SimTK::Transform from a raycontact pose.
@@ -57,9 +63,11 @@ struct SimbodyModel {
   SimTK::GeneralForceSubsystem forces{system};
   std::vector<SimTK::MobilizedBody> body;  // per opensim::Model body ([0]: ground)
   struct Slot {
-    int body = -1;  // index into `body` (the joint's child), -1: no mobility carries it
+    int body = -1;  // index into `body` (the joint's child), -1: no mobility carries it (frozen)
     int q = 0;      // its generalized coordinate within that mobilizer
   };
+  /// Per coordinate: the value a frozen one keeps (NaN where it is a mobility).
+  std::vector<double> frozen;
   std::vector<Slot> coordinate;  // per opensim::Model coordinate
 
   /// Sets every coordinate's value (rad or m, opensim::Model's order).
@@ -82,13 +90,22 @@ inline SimTK::Body::Rigid rigid_body(const opensim::Body& b) {
 }
 }  // namespace detail
 
-/// Builds the model's tree (see the file comment). Throws Error naming a joint whose type is not
-/// built or a body not connected to ground.
-inline std::unique_ptr<SimbodyModel> build_simbody_model(const opensim::Model& m) {
+/// Builds the model's tree (see the file comment). `frozen` (empty, or one entry per coordinate):
+/// NaN keeps a coordinate a mobility, a value freezes it there. Throws Error naming a joint whose
+/// type is not built or a body not connected to ground.
+inline std::unique_ptr<SimbodyModel> build_simbody_model(const opensim::Model& m,
+                                                         const std::vector<double>& frozen = {}) {
+  if (!frozen.empty() && frozen.size() != m.coordinates.size())
+    throw Error("simbody model: " + std::to_string(frozen.size()) + " frozen values for " +
+                std::to_string(m.coordinates.size()) + " coordinates");
   auto out = std::make_unique<SimbodyModel>();
   out->body.resize(m.bodies.size());
   out->body[0] = out->matter.updGround();
   out->coordinate.assign(m.coordinates.size(), {});
+  out->frozen = frozen.empty() ? std::vector<double>(m.coordinates.size(), std::nan("")) : frozen;
+  std::vector<double> q_frozen = m.default_coordinates();  // the welds' and constants' values
+  for (std::size_t c = 0; c < q_frozen.size(); ++c)
+    if (!std::isnan(out->frozen[c])) q_frozen[c] = out->frozen[c];
   std::vector<char> done(m.bodies.size(), 0);
   done[0] = 1;
   for (std::size_t pass = 0, left = m.joints.size(); left > 0; ++pass) {
@@ -106,26 +123,30 @@ inline std::unique_ptr<SimbodyModel> build_simbody_model(const opensim::Model& m
       SimTK::MobilizedBody& parent = out->body[std::size_t(j.parent_body)];
       const SimTK::Transform x_pf = to_transform(pf.pose), x_bm = to_transform(cf.pose);
       const SimTK::Body::Rigid info = detail::rigid_body(m.bodies[c]);
-      if (j.type == "WeldJoint" || (j.type == "CustomJoint" && j.coordinates.empty())) {
-        // a CustomJoint without coordinates is its constant transform, welded
-        const SimTK::Transform x_fm = to_transform(j.transform(m.default_coordinates()));
+      std::vector<int> mobile;  // the joint's coordinates that stay mobilities
+      for (int k : j.coordinates)
+        if (std::isnan(out->frozen[std::size_t(k)])) mobile.push_back(k);
+      const bool custom = j.type == "CustomJoint" || j.type == "PinJoint";
+      if (j.type == "WeldJoint" || (custom && mobile.empty())) {
+        // a CustomJoint without (free) coordinates is its constant transform, welded
+        const SimTK::Transform x_fm = to_transform(j.transform(q_frozen));
         out->body[c] = SimTK::MobilizedBody::Weld(parent, x_pf * x_fm, info, x_bm);
-      } else if (j.type == "CustomJoint" || j.type == "PinJoint") {
+      } else if (custom) {
         std::vector<const SimTK::Function*> functions;
         std::vector<std::vector<int>> inputs;
         std::vector<SimTK::Vec3> axes;
         for (const opensim::TransformAxis& a : j.axes) {
           int local = -1;
-          for (std::size_t k = 0; k < j.coordinates.size(); ++k)
-            if (j.coordinates[k] == a.coordinate) local = int(k);
-          functions.push_back(new CoordinateFunction(a.function, local >= 0));
+          for (std::size_t k = 0; k < mobile.size(); ++k)
+            if (mobile[k] == a.coordinate) local = int(k);
+          const double at = a.coordinate >= 0 ? q_frozen[std::size_t(a.coordinate)] : 0.0;
+          functions.push_back(new CoordinateFunction(a.function, local >= 0, at));
           inputs.push_back(local >= 0 ? std::vector<int>{local} : std::vector<int>{});
           axes.push_back(SimTK::Vec3(a.axis.x(), a.axis.y(), a.axis.z()));
         }
-        out->body[c] = SimTK::MobilizedBody::FunctionBased(parent, x_pf, info, x_bm, int(j.coordinates.size()),
+        out->body[c] = SimTK::MobilizedBody::FunctionBased(parent, x_pf, info, x_bm, int(mobile.size()),
                                                            functions, inputs, axes);
-        for (std::size_t k = 0; k < j.coordinates.size(); ++k)
-          out->coordinate[std::size_t(j.coordinates[k])] = {int(c), int(k)};
+        for (std::size_t k = 0; k < mobile.size(); ++k) out->coordinate[std::size_t(mobile[k])] = {int(c), int(k)};
       } else {
         throw Error(m.path + ": joint " + j.name + " is a " + j.type +
                     ", which the Simbody builder does not build (CustomJoint, PinJoint, WeldJoint)");
