@@ -120,6 +120,66 @@ TEST_CASE("opensim: forward kinematics at the default pose equals the chain comp
   CHECK((d - Eigen::AngleAxisd(0.5, V3::UnitZ()) * d0).norm() < 1e-12);
 }
 
+TEST_CASE("opensim: joint_coordinates inverts a joint (the knee and patella from two bone poses)") {
+  // The Lenhart knee_r and pf_r CustomJoints at a flexed, rotated, translated pose: the body poses
+  // forward kinematics gives, solved back from zero, return the coordinates to 1e-10 (Gauss-Newton
+  // converges quadratically; the limit is the finite-difference Jacobian's round-off on the step).
+  const os::Model m = os::read_model(lenhart_osim());
+  std::vector<double> q = m.default_coordinates();
+  const auto set = [&](const char* n, double v) { q[std::size_t(m.coordinate(n))] = v; };
+  set("knee_flex_r", 0.9), set("knee_add_r", 0.05), set("knee_rot_r", -0.12);
+  set("knee_tx_r", 0.002), set("knee_ty_r", -0.001), set("knee_tz_r", 0.0015);
+  set("pf_flex_r", 0.6), set("pf_rot_r", 0.04), set("pf_tilt_r", -0.07);
+  set("pf_tx_r", 0.03), set("pf_ty_r", -0.02), set("pf_tz_r", 0.004);
+  const std::vector<raycontact::Pose<double>> x = os::body_poses(m, q);
+  for (const char* joint : {"knee_r", "pf_r"}) {
+    const os::Joint& j = m.joints[std::size_t(m.joint(joint))];
+    const raycontact::Pose<double> rel = x[std::size_t(j.parent_body)].inverse() * x[std::size_t(j.child_body)];
+    std::vector<double> solved = m.default_coordinates();
+    const double residual = os::joint_coordinates(m, m.joint(joint), rel, solved);
+    double worst = 0;
+    for (int c : j.coordinates) worst = std::max(worst, std::abs(solved[std::size_t(c)] - q[std::size_t(c)]));
+    MESSAGE(std::string(joint), ": coordinates to ", worst, ", pose residual ", residual);
+    CHECK(worst < 1e-10);
+    CHECK(residual < 1e-12);
+  }
+  std::vector<double> w = m.default_coordinates();
+  CHECK_THROWS_AS(os::joint_coordinates(m, m.joint("femur_femur_distal_r"), raycontact::Pose<double>::Identity(), w),
+                  raycontact::Error);
+}
+
+TEST_CASE("opensim: body transforms (JAM's measured poses) read, and bad ones refused by row and body") {
+  const std::string dir = std::string(RAYCONTACT_KNEE_DIR) + "/../jam-resources/dynamic_mri";
+  const os::BodyTransforms bt = os::read_body_transforms(dir + "/passive_body_transformations.sto");
+  CHECK(bt.time.size() == 60);
+  CHECK(bt.bodies == std::vector<std::string>{"femur_distal_r", "tibia_proximal_r", "patella_r"});
+  const os::Model m = os::read_model(lenhart_osim());
+  const os::MeasuredJoint tf = os::transform_coordinates(m, bt, "knee_r");
+  CHECK(tf.worst_residual < 1e-9);
+  CHECK(tf.jumps.empty());
+  CHECK(tf.largest_step_degrees > 0.1);  // the knee moves
+  CHECK_THROWS_AS(os::transform_coordinates(m, bt, "ankle_r"), raycontact::Error);  // no talus poses
+  // the elastic trial's patella: a tracking failure, listed row by row
+  const os::MeasuredJoint pf =
+      os::transform_coordinates(m, os::read_body_transforms(dir + "/elastic_body_transformations.sto"), "pf_r");
+  CHECK(pf.jumps.size() == 9);
+  CHECK(pf.largest_step_degrees > 150);
+  const auto write = [](const std::string& path, const std::string& row) {
+    std::ofstream f(path);
+    f << "endheader\ntime";
+    for (int k = 0; k < 16; ++k) f << "\tb_T" << k / 4 + 1 << k % 4 + 1;
+    f << "\n0\t" << row << "\n1\t" << row << "\n";  // the table reader wants two rows, in time
+  };
+  const std::string p = "/tmp/raycontact_bad_transforms.sto";
+  write(p, "-1\t0\t0\t0\t0\t1\t0\t0\t0\t0\t1\t0\t0\t0\t0\t1");  // a mirror
+  CHECK_THROWS_WITH_AS(os::read_body_transforms(p), doctest::Contains("row 1, body b: the rotation"), raycontact::Error);
+  write(p, "1\t0\t0\t0\t0\t1\t0\t0\t0\t0\t1\t0\t0\t0\t0.5\t1");  // last row not 0 0 0 1
+  CHECK_THROWS_WITH_AS(os::read_body_transforms(p), doctest::Contains("last row"), raycontact::Error);
+  write(p, "1\t0\t0\tnan\t0\t1\t0\t0\t0\t0\t1\t0\t0\t0\t0\t1");
+  CHECK_THROWS_WITH_AS(os::read_body_transforms(p), doctest::Contains("not a finite number"), raycontact::Error);
+  std::remove(p.c_str());
+}
+
 TEST_CASE("opensim: functions (natural spline exact on a line, C1 at its knots, natural ends)") {
   os::Function f;
   f.kind = os::Function::spline;

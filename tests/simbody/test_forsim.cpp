@@ -18,6 +18,7 @@ namespace rs = raycontact::simbody;
 
 namespace {
 const std::string kKnee = RAYCONTACT_KNEE_DIR;
+const std::string kJamResources = std::string(RAYCONTACT_KNEE_DIR) + "/../jam-resources";
 }
 
 TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordinates against JAM's") {
@@ -32,19 +33,6 @@ TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordi
   std::printf("forsim: %zu reports to t = %.2f s, %ld steps, %ld contact evaluations, %.1f s\n", r.time.size(),
               r.time.back(), r.steps, r.contact_evaluations, r.seconds);
   for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
-  if (std::getenv("RAYCONTACT_FORSIM_DEBUG")) {
-    const int pf = m.coordinate("pf_flex_r");
-    for (std::size_t k = 0; k < r.time.size(); ++k)
-    {
-      auto mi = [&](const char* n) { for (std::size_t i = 0; i < m.muscles.size(); ++i) if (m.muscles[i].name == n) return i; return std::size_t(0); };
-      auto li = [&](const char* n) { for (std::size_t i = 0; i < m.ligaments.size(); ++i) if (m.ligaments[i].name == n) return i; return std::size_t(0); };
-      std::printf("t %.3f pf_flex %.5f u %.5f | recfem %.3f vaslat %.3f vasmed %.3f vasint %.3f PT1 %.3f | contacts %.1f %.1f\n", r.time[k], r.q[k][std::size_t(pf)],
-                  r.u[k][std::size_t(pf)], r.muscle_force[k][mi("recfem_r")], r.muscle_force[k][mi("vaslat_r")], r.muscle_force[k][mi("vasmed_r")],
-                  r.muscle_force[k][mi("vasint_r")], r.ligament_force[k][li("PT1")], r.contact_force[k][0].norm(),
-                  r.contact_force[k].size() > 1 ? r.contact_force[k][1].norm() : 0.0);
-    }
-
-  }
   for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
     const os::Coordinate& co = m.coordinates[c];
     const std::string p = "/jointset/" + m.joints[std::size_t(co.joint)].name + "/" + co.name + "/value";
@@ -133,4 +121,103 @@ TEST_CASE("forsim: settings it does not run are refused by name, bad files by th
   CHECK_THROWS_WITH(os::read_forsim_settings(tmp), doctest::Contains("cannot open"));
   const std::string other = kKnee + "/comak/comak_settings.xml";  // another tool's file
   CHECK_THROWS_WITH(os::read_forsim_settings(other), doctest::Contains("is this a ForsimTool settings file"));
+}
+
+TEST_CASE("dynamic MRI: JAM's three loading conditions simulated on the Lenhart model against the measurement") {
+  // Issue 28 item 4. The measurement (jam-resources, data/jam-resources/dynamic_mri): the
+  // Lenhart model's own subject's femur, tibia and patella poses over one 0.5 Hz flexion-extension
+  // cycle (60 frames) under passive, inertial and elastic loading, in the frames of the model's
+  // bone meshes, so knee_r and pf_r's own spatial transforms give the measured coordinates. The
+  // simulation: JAM's set-up (data/lenhart2015/forsim/dynamic_mri, make_inputs.py), 5 s, compared
+  // over its second cycle (3-5 s) at the measured frames' flexion angles, flexing frames against
+  // the flexing half and extending against the extending half; frames outside the simulated
+  // 5-45 deg are counted and left out. Bounds: the joints reach every measured pose (residual
+  // 1e-9), and each coordinate's RMS within the regression bounds below (README: the numbers).
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  const std::vector<std::string> secondary = {"knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r",
+                                              "knee_tz_r",  "pf_flex_r",  "pf_rot_r",  "pf_tilt_r",
+                                              "pf_tx_r",    "pf_ty_r",    "pf_tz_r"};
+  const int flex = m.coordinate("knee_flex_r");
+  REQUIRE(flex >= 0);
+  std::ofstream csv("dynamic_mri_comparison.csv");
+  csv << "condition,frame,knee_flex_r,phase";
+  for (const std::string& c : secondary) csv << "," << c << "_measured," << c << "_simulated";
+  csv << "\n";
+  for (const std::string cond : {"passive", "inertia", "elastic"}) {
+    const os::ForsimSettings s =
+        os::read_forsim_settings(kKnee + "/forsim/dynamic_mri/" + cond + "_forsim_settings.xml");
+    const rs::ForsimResult r = rs::run_forsim(m, s);
+    const os::BodyTransforms bt =
+        os::read_body_transforms(kJamResources + "/dynamic_mri/" + cond + "_body_transformations.sto");
+    const os::MeasuredJoint mtf = os::transform_coordinates(m, bt, "knee_r");
+    const os::MeasuredJoint mpf = os::transform_coordinates(m, bt, "pf_r");
+    CHECK(mtf.worst_residual < 1e-9);
+    CHECK(mpf.worst_residual < 1e-9);
+    const auto& tf = mtf.q;
+    const auto& pf = mpf.q;
+    // The elastic trial's patella poses jump by up to 158 deg between frames (9 of 60 frames over 20:
+    // a tracking failure in the shipped measurement, not a motion): its patella is reported as
+    // unusable and left out; the other trials' bones and every tibia turn by < 7 deg a frame.
+    CHECK(mtf.jumps.empty());
+    const bool pf_usable = mpf.jumps.empty();
+    CHECK(pf_usable == (cond != "elastic"));
+    if (!pf_usable)
+      std::printf("dynamic MRI, %s: the measured patella jumps by up to %.0f deg between frames at %zu of 60 frames "
+                  "(a tracking failure): patellofemoral coordinates not compared\n",
+                  cond.c_str(), mpf.largest_step_degrees, mpf.jumps.size());
+    const std::size_t n = bt.time.size();
+    REQUIRE(n == 60);
+    std::vector<double> sum(secondary.size(), 0.0), bias(secondary.size(), 0.0);
+    int matched = 0;
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double theta = tf[i][std::size_t(flex)];
+      lo = std::min(lo, theta), hi = std::max(hi, theta);
+      const bool flexing = tf[(i + 1) % n][std::size_t(flex)] > tf[(i + n - 1) % n][std::size_t(flex)];
+      // the simulated half cycle of the same direction: flexing 3-4 s, extending 4-5 s
+      const double t0 = flexing ? 3.0 : 4.0, t1 = t0 + 1.0;
+      std::size_t k = 0;
+      double w = -1;
+      for (std::size_t j = 0; j + 1 < r.time.size(); ++j) {
+        if (r.time[j] < t0 - 1e-9 || r.time[j + 1] > t1 + 1e-9) continue;
+        const double a = r.q[j][std::size_t(flex)], b = r.q[j + 1][std::size_t(flex)];
+        if ((theta - a) * (theta - b) <= 0 && a != b) {
+          k = j, w = (theta - a) / (b - a);
+          break;
+        }
+      }
+      if (w < 0) continue;  // outside the simulated range
+      ++matched;
+      csv << cond << "," << i + 1 << "," << theta * 180 / raycontact::pi<double> << ","
+          << (flexing ? "flexing" : "extending");
+      for (std::size_t c = 0; c < secondary.size(); ++c) {
+        const auto ci = std::size_t(m.coordinate(secondary[c]));
+        const double sim = (1 - w) * r.q[k][ci] + w * r.q[k + 1][ci];
+        const double meas = (secondary[c].rfind("pf_", 0) == 0 ? pf : tf)[i][ci];
+        const double scale = m.coordinates[ci].rotational() ? 180 / raycontact::pi<double> : 1e3;
+        sum[c] += (sim - meas) * (sim - meas) * scale * scale;
+        bias[c] += (sim - meas) * scale;
+        csv << "," << meas * scale << "," << sim * scale;
+      }
+      csv << "\n";
+    }
+    std::printf("dynamic MRI, %s: %d of %zu measured frames within the simulated flexion (measured %.1f-%.1f deg), "
+                "forsim %.1f s (%ld steps); RMS simulated - measured:\n ",
+                cond.c_str(), matched, n, lo * 180 / raycontact::pi<double>, hi * 180 / raycontact::pi<double>,
+                r.seconds, r.steps);
+    REQUIRE(matched >= 30);
+    for (std::size_t c = 0; c < secondary.size(); ++c) {
+      if (!pf_usable && secondary[c].rfind("pf_", 0) == 0) continue;
+      const double rms = std::sqrt(sum[c] / matched);
+      std::printf(" %s %.2f (mean %+.2f)", secondary[c].c_str(), rms, bias[c] / matched);
+      // Regression bounds over the printed numbers, not published errors: 5 deg / 5 mm for the
+      // tibia; 8 deg / 12 mm for the patella, which rides 6-10 mm lower and more posterior than
+      // measured (JAM's own passive-flexion result puts it there too: the model, not the
+      // simulator) and, in the loaded trials, lacks the quadriceps the subject contracted
+      // (a forward simulation at 2 % control; JAM's script solves those trials with COMAK).
+      const bool patella = secondary[c].rfind("pf_", 0) == 0;
+      CHECK(rms < (secondary[c] == "pf_tx_r" || secondary[c] == "pf_ty_r" ? 12.0 : patella ? 8.0 : 5.0));
+    }
+    std::printf(" (deg, mm)\n");
+  }
 }

@@ -5,6 +5,7 @@
 /// motion (OpenSim JAM's conventions), JointMechanicsTool's settings files. The core never
 /// includes it. Not in this umbrella: opensim/comak.hpp (the knee solver on a JAM model) and
 /// opensim/jam_h5.hpp (the .h5 writer: needs HDF5).
+#include "opensim/body_transforms.hpp"
 #include "opensim/comak_inputs.hpp"
 #include "opensim/comak_settings.hpp"
 #include "opensim/contact.hpp"

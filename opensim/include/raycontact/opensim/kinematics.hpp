@@ -2,8 +2,11 @@
 /// Forward kinematics of an opensim::Model: every body's pose in ground at a set of coordinate
 /// values, through the joint tree (child in ground = parent body in ground x parent frame x joint
 /// transform x child frame^-1).
+#include <cmath>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "model.hpp"
 
@@ -50,6 +53,56 @@ inline std::vector<char> subtree(const Model& m, int j) {
         in[std::size_t(k.child_body)] = 1, grew = true;
   }
   return in;
+}
+
+/// The inverse of a joint: the values of joint `j`'s coordinates that put its child body at
+/// `child_in_parent` (the child body's pose in the parent body's frame, e.g. two measured bone
+/// poses A^-1 B), written into `q` (all of the model's coordinates; the others are kept: a
+/// function of another joint's coordinate reads them). Gauss-Newton on the joint's spatial
+/// transform (rotation error as an angle-axis vector, translation in metres) from q's values;
+/// returns the remaining pose error (rad + m), so a caller can refuse a pose the joint cannot
+/// reach (a locked or coupled axis). Throws Error for a joint without coordinates.
+inline double joint_coordinates(const Model& m, int j, const Pose<double>& child_in_parent, std::vector<double>& q,
+                                int iterations = 50) {
+  const Joint& joint = m.joints[std::size_t(j)];
+  if (joint.coordinates.empty()) throw Error(m.path + ": joint " + joint.name + " has no coordinates to solve");
+  if (q.size() != m.coordinates.size())
+    throw Error(m.path + ": " + std::to_string(q.size()) + " coordinate values for " +
+                std::to_string(m.coordinates.size()) + " coordinates");
+  const Pose<double> target = m.frames[std::size_t(joint.parent_frame)].pose.inverse() * child_in_parent *
+                              m.frames[std::size_t(joint.child_frame)].pose;  // in the joint's frames
+  const auto error = [&](const std::vector<double>& x) {
+    const Pose<double> p = joint.transform(x);
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = Eigen::AngleAxisd(target.linear() * p.linear().transpose()).angle() *
+                  Eigen::AngleAxisd(target.linear() * p.linear().transpose()).axis();
+    e.tail<3>() = target.translation() - p.translation();
+    return e;
+  };
+  const std::size_t n = joint.coordinates.size();
+  double norm = error(q).norm();
+  for (int it = 0; it < iterations && norm > 1e-13; ++it) {
+    Eigen::MatrixXd jac(6, Eigen::Index(n));
+    const Eigen::Matrix<double, 6, 1> e0 = error(q);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto c = std::size_t(joint.coordinates[k]);
+      const double h = 1e-7, keep = q[c];
+      q[c] = keep + h;
+      const Eigen::Matrix<double, 6, 1> ep = error(q);
+      q[c] = keep - h;
+      const Eigen::Matrix<double, 6, 1> em = error(q);
+      q[c] = keep;
+      jac.col(Eigen::Index(k)) = -(ep - em) / (2 * h);  // d(pose)/dq: the error falls as q moves
+    }
+    const Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(e0);
+    std::vector<double> trial = q;
+    for (std::size_t k = 0; k < n; ++k) trial[std::size_t(joint.coordinates[k])] += step[Eigen::Index(k)];
+    const double tn = error(trial).norm();
+    if (!(tn < norm)) break;  // no progress: the pose is as near as this joint gets
+    q = trial;
+    norm = tn;
+  }
+  return norm;
 }
 
 }  // namespace raycontact::opensim

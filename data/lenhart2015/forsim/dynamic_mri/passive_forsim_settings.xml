@@ -1,0 +1,36 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000">
+	<ForsimTool>
+		<model_file>../../lenhart2015.osim</model_file>
+		<results_directory>results</results_directory>
+		<results_file_basename>passive</results_file_basename>
+		<start_time>-1</start_time>
+		<stop_time>-1</stop_time>
+		<minimum_time_step>-1</minimum_time_step>
+		<maximum_time_step>0.01</maximum_time_step>
+		<report_time_step>0.01</report_time_step>
+		<integrator_accuracy>1e-2</integrator_accuracy>
+		<internal_step_limit>10000</internal_step_limit>
+		<constant_muscle_control>0.02</constant_muscle_control>
+		<ignore_activation_dynamics>true</ignore_activation_dynamics>
+		<ignore_tendon_compliance>true</ignore_tendon_compliance>
+		<unconstrained_coordinates>
+			/jointset/knee_r/knee_add_r
+			/jointset/knee_r/knee_rot_r
+			/jointset/knee_r/knee_tx_r
+			/jointset/knee_r/knee_ty_r
+			/jointset/knee_r/knee_tz_r
+			/jointset/pf_r/pf_flex_r
+			/jointset/pf_r/pf_rot_r
+			/jointset/pf_r/pf_tilt_r
+			/jointset/pf_r/pf_tx_r
+			/jointset/pf_r/pf_ty_r
+			/jointset/pf_r/pf_tz_r
+		</unconstrained_coordinates>
+		<actuator_input_file></actuator_input_file>
+		<external_loads_file></external_loads_file>
+		<prescribed_coordinates_file>prescribed_coordinates.sto</prescribed_coordinates_file>
+		<use_visualizer>false</use_visualizer>
+		<verbose>0</verbose>
+	</ForsimTool>
+</OpenSimDocument>
