@@ -47,6 +47,7 @@ install(TARGETS raycontact EXPORT raycontactTargets)
 install(EXPORT raycontactTargets NAMESPACE raycontact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
 add_subdirectory(opensim)  # raycontact::opensim, where pugixml is found
 add_subdirectory(simbody)  # raycontact::simbody, where Simbody is found
+add_subdirectory(mujoco)  # raycontact::mujoco, where MuJoCo is found
 configure_package_config_file(cmake/raycontactConfig.cmake.in
   ${PROJECT_BINARY_DIR}/raycontactConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycontact)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/raycontactConfigVersion.cmake COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)

@@ -24,6 +24,11 @@ if(TARGET raycontact_simbody)  # simbody/include
        ${PROJECT_SOURCE_DIR}/simbody/include/raycontact/*.hpp)
   list(APPEND RAYCONTACT_HEADERS ${simbody_headers})
 endif()
+if(TARGET raycontact_mujoco)  # mujoco/include
+  file(GLOB_RECURSE mujoco_headers RELATIVE ${PROJECT_SOURCE_DIR}/mujoco/include
+       ${PROJECT_SOURCE_DIR}/mujoco/include/raycontact/*.hpp)
+  list(APPEND RAYCONTACT_HEADERS ${mujoco_headers})
+endif()
 set(header_tus)
 if(NOT RAYCONTACT_HEADER_CHECK)
   set(RAYCONTACT_HEADERS)
@@ -53,6 +58,9 @@ if(header_tus)
 endif()
 if(TARGET raycontact_simbody AND header_tus)
   target_link_libraries(raycontact_header_check PRIVATE raycontact::simbody)
+endif()
+if(TARGET raycontact_mujoco AND header_tus)
+  target_link_libraries(raycontact_header_check PRIVATE raycontact::mujoco)
 endif()
 if(TARGET raycontact_opensim)
   if(header_tus)
@@ -115,4 +123,11 @@ if(TARGET raycontact_simbody)
     # dynamic_mri_comparison.csv (apps/cli/plot_dynamic_mri.py plots it).
     add_test(NAME simbody_dynamic_mri COMMAND raycontact_simbody_tests "-tc=dynamic MRI*")
   endif()
+endif()
+
+# The MuJoCo passive force (issue 28 item 5), where MuJoCo is found.
+if(TARGET raycontact_mujoco)
+  add_executable(raycontact_mujoco_tests test_main.cpp mujoco/test_passive_contact.cpp)
+  target_link_libraries(raycontact_mujoco_tests PRIVATE raycontact::mujoco doctest::doctest raycontact_warnings)
+  add_test(NAME mujoco_passive_contact COMMAND raycontact_mujoco_tests)
 endif()

@@ -26,16 +26,16 @@ import sys
 import tempfile
 
 SOURCE = (".hpp", ".h", ".cpp", ".cu", ".cuh")
-INCLUDE_ROOTS = ("include", "opensim/include", "simbody/include", "cuda/include", "support")
-LIBRARY = ("include", "opensim", "simbody", "cuda", "python", "bench", "support")
+INCLUDE_ROOTS = ("include", "opensim/include", "simbody/include", "mujoco/include", "cuda/include", "support")
+LIBRARY = ("include", "opensim", "simbody", "mujoco", "cuda", "python", "bench", "support")
 CORE_LAYERS = ("core", "execution", "geometry", "mesh", "tree", "query", "contact")
-MODULES = ("synthetic", "remeshing", "wrapping", "knee", "opensim", "simbody")
+MODULES = ("synthetic", "remeshing", "wrapping", "knee", "opensim", "simbody", "mujoco")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SKIP_DIRS = {".git", "data", "corpus", "build", "__pycache__"}
 
 
 def sources(root):
-    for top in ("include", "opensim", "simbody", "cuda", "python", "bench", "support", "apps", "examples", "tests"):
+    for top in ("include", "opensim", "simbody", "mujoco", "cuda", "python", "bench", "support", "apps", "examples", "tests"):
         base = os.path.join(root, top)
         for d, dirs, files in os.walk(base):
             dirs[:] = [x for x in dirs if x not in SKIP_DIRS and not x.startswith("build")]
@@ -62,7 +62,7 @@ def room_of(path):
     parts = [p for p in path.split("/") if p != "detail"]
     if parts[0] == "cuda":
         return "cuda/src" if parts[1] == "src" else ("cuda" if parts[1] == "include" else None)
-    if parts[0] in ("opensim", "simbody") and len(parts) > 1 and parts[1] == "include":
+    if parts[0] in ("opensim", "simbody", "mujoco") and len(parts) > 1 and parts[1] == "include":
         sub = parts[4:-1]
         return "/".join([parts[0]] + sub)
     if parts[0] == "include":
@@ -97,9 +97,9 @@ def check(root):
             if top in LIBRARY and ttop in ("apps", "examples"):
                 problems.append(f"{where}: rule 1, {top}/ must not include {ttop}/ (a product)")
             if top == "apps":
-                if "/detail/" in target and ttop in ("include", "opensim", "simbody", "cuda"):
+                if "/detail/" in target and ttop in ("include", "opensim", "simbody", "mujoco", "cuda"):
                     problems.append(f"{where}: rule 2, apps include only public headers (promote it)")
-                allowed = ("apps", "include", "opensim", "simbody", "cuda", "support")
+                allowed = ("apps", "include", "opensim", "simbody", "mujoco", "cuda", "support")
                 test_helper = target == "tests/helpers.hpp" and os.path.basename(rel).startswith("test_")
                 if ttop not in allowed and not test_helper:
                     problems.append(f"{where}: rule 2, apps include nothing under {ttop}/")
