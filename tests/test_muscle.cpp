@@ -50,6 +50,63 @@ TEST_CASE("muscle curves: OpenSim's defining points, slopes and linear extension
   CHECK_THROWS_WITH(os::active_force_length_curve(0.8, 0.7), doctest::Contains("ActiveForceLengthCurve"));
 }
 
+TEST_CASE("muscle: the tendon curve, the compliant tendon's equilibrium and the activation rate") {
+  // TendonForceLengthCurve with OpenSim 4's defaults: 0 up to slack, 1 at 1 + e0 with slope
+  // 1.375 / e0, the toe's end (2/3) on the linear part, smooth between.
+  const double e0 = 0.049, k = 1.375 / e0;
+  const os::SegmentedCurve t = os::tendon_force_length_curve();
+  CHECK(t.value(1.0) == doctest::Approx(0.0).scale(1));
+  CHECK(t.value(0.9) == doctest::Approx(0.0).scale(1));
+  CHECK(t.value(1 + e0) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(t.slope(1 + e0) == doctest::Approx(k).epsilon(1e-9));
+  const double x_toe = (2.0 / 3.0 - 1) / k + 1 + e0;
+  CHECK(t.value(x_toe) == doctest::Approx(2.0 / 3.0).epsilon(1e-12));
+  for (double x = 1.0005; x < 1.06; x += 0.0005) {
+    CHECK(t.slope(x) >= 0);
+    CHECK(t.slope(x) == doctest::Approx((t.value(x + 1e-7) - t.value(x - 1e-7)) / 2e-7).epsilon(1e-4).scale(1));
+  }
+  CHECK_THROWS_AS(os::tendon_force_length_curve(0.049, 10.0, 0.5, 0.5), raycontact::Error);  // k <= 1 / e0
+
+  // The Lenhart vasmed_r with a compliant tendon: at the static equilibrium fibre length the fibre
+  // velocity that balances fibre and tendon is 0; a longer fibre in the same path leaves the
+  // tendon less stretched, so the fibre must shorten (v < 0) to pull less; a shorter one lengthens.
+  const os::Model m = os::read_model(std::string(RAYCONTACT_KNEE_DIR) + "/lenhart2015.osim");
+  const auto it = std::find_if(m.muscles.begin(), m.muscles.end(), [](const os::Muscle& x) { return x.name == "vasmed_r"; });
+  REQUIRE(it != m.muscles.end());
+  const os::Muscle& mu = *it;
+  const os::MillardCurves c = os::millard_curves(mu);
+  CHECK(mu.default_activation == doctest::Approx(0.01).epsilon(1e-9));   // the model's <defaults>
+  CHECK(mu.deactivation_time_constant == doctest::Approx(0.03).epsilon(1e-9));
+  for (double a : {0.01, 0.3, 1.0})
+    for (double stretch : {0.0, 0.01, 0.03}) {
+      const double path = mu.tendon_slack_length * (1 + stretch) + mu.optimal_fiber_length;
+      const double l = os::equilibrium_fiber_length(mu, c, a, path);
+      const os::MuscleForce f = os::compliant_tendon_force(mu, c, a, l, path);
+      CHECK(std::abs(f.norm_fiber_velocity) < 1e-9);
+      // equilibrium: the tendon carries the fibre's force along it
+      CHECK(f.tendon_force == doctest::Approx(f.fiber_force * std::cos(f.pennation)).epsilon(1e-9).scale(1));
+      if (f.tendon_force > 1) {
+        CHECK(os::compliant_tendon_force(mu, c, a, l * 1.01, path).fiber_velocity < 0);
+        CHECK(os::compliant_tendon_force(mu, c, a, l * 0.99, path).fiber_velocity > 0);
+      }
+    }
+  // the velocity solves F_T = Fmax (a f_L f_V(v) + f_PE + damping v) cos(alpha) away from equilibrium
+  const double path = mu.tendon_slack_length * 1.02 + mu.optimal_fiber_length;
+  const os::MuscleForce f = os::compliant_tendon_force(mu, c, 0.5, 0.9 * mu.optimal_fiber_length, path);
+  CHECK(f.norm_fiber_velocity != 0);
+  CHECK(f.fiber_force * std::cos(f.pennation) == doctest::Approx(f.tendon_force).epsilon(1e-9));
+  os::Muscle undamped = mu;
+  undamped.fiber_damping = 0;
+  CHECK_THROWS_AS(os::compliant_tendon_force(undamped, c, 0.5, 0.08, path), raycontact::Error);
+
+  // activation: rises with tau_act (0.5 + 1.5 a), falls with tau_deact / (0.5 + 1.5 a), the
+  // activation clamped to [a_min, 1], the control to [0, 1]
+  CHECK(os::activation_rate(mu, 0.2, 1.0) == doctest::Approx(0.8 / (0.01 * (0.5 + 0.3))));
+  CHECK(os::activation_rate(mu, 0.2, 0.0) == doctest::Approx(-0.2 / (0.03 / (0.5 + 0.3))));
+  CHECK(os::activation_rate(mu, -0.3, 0.0) == doctest::Approx(-0.01 / (0.03 / 0.515)));  // JAM's drift
+  CHECK(os::activation_rate(mu, 0.5, 0.5) == 0);
+}
+
 TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every muscle's force along JAM's states") {
   // OpenSim JAM's passive flexion example (opensim-jam fb77705, examples/passive_flexion; shipped
   // trimmed to every 5th frame in data/lenhart2015/forsim/passive_flexion): constant control 0.02,

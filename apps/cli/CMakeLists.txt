@@ -36,6 +36,10 @@ if(RAYCONTACT_BUILD_TESTS)
     add_test(NAME cli_forsim_laxity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_forsim.py
              $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/forsim_laxity 0
              anterior_laxity)
+    # the third: muscle inputs, with compliant tendons and activation dynamics (about 35 s)
+    add_test(NAME cli_forsim_isometric COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_forsim.py
+             $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/forsim_isometric 0
+             isometric_extension)
   endif()
   if(Python3_FOUND)  # pose files, flag combinations, units, --joint-zxy, --frame casting, zero contact
     add_test(NAME cli_input_checks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py

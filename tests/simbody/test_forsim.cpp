@@ -90,10 +90,12 @@ TEST_CASE("forsim: settings it does not run are refused by name, bad files by th
     CHECK(r.muscle_force[0][std::size_t(vm)] == doctest::Approx(expected).epsilon(1e-9));
     CHECK(expected > 100);  // half activation: the active force, not the 2 % default
   }
-  {
+  {  // compliant tendons need the damped Millard model (the undamped one inverts f_V: not modelled)
     os::ForsimSettings s = good;
     s.ignore_tendon_compliance = false;
-    refused(s, "set ignore_tendon_compliance and ignore_activation_dynamics to true");
+    os::Model undamped = m;
+    undamped.muscles[0].fiber_damping = 0;
+    CHECK_THROWS_WITH(rs::run_forsim(undamped, s, 0.01), doctest::Contains("needs fiber_damping > 0"));
   }
   {
     os::ForsimSettings s = good;
@@ -110,12 +112,17 @@ TEST_CASE("forsim: settings it does not run are refused by name, bad files by th
     s.prescribed_coordinates_file.clear();
     CHECK_THROWS_WITH(rs::run_forsim(m, s), doctest::Contains("no time range"));
   }
-  {  // JAM's isometric extension: its muscle inputs need what ForsimTool actually runs
-    os::ForsimSettings s = os::read_forsim_settings(kKnee + "/forsim/isometric_extension/forsim_settings.xml");
-    CHECK_THROWS_WITH(rs::run_forsim(m, s, 0.01), doctest::Contains("with the model's tendon compliance"));
-    s.actuator_input_file = (std::filesystem::temp_directory_path() / "raycontact_forsim_force.sto").string();
-    std::ofstream(s.actuator_input_file) << "inputs\nendheader\ntime\tvasint_r_force\n0\t0\n1\t10\n";
-    CHECK_THROWS_WITH(rs::run_forsim(m, s, 0.01), doctest::Contains("drops MUSCLE_force overrides"));
+  {  // JAM's isometric extension: its listed muscles keep the model's compliant tendons and
+     // activation dynamics, and the dropped force override is noted (ctest cli_forsim_isometric
+     // runs the whole example against JAM's result)
+    const os::ForsimSettings s = os::read_forsim_settings(kKnee + "/forsim/isometric_extension/forsim_settings.xml");
+    const rs::ForsimResult r = rs::run_forsim(m, s, 0.01);
+    bool noted = false;
+    for (const std::string& n : r.notes) noted = noted || n.find("drops MUSCLE_force overrides") != std::string::npos;
+    CHECK(noted);
+    int compliant = 0;
+    for (std::size_t i = 0; i < m.muscles.size(); ++i) compliant += std::isnan(r.muscle_fiber_length[0][i]) ? 0 : 1;
+    CHECK(compliant == 3);  // vasmed_r, vaslat_r, vasint_r
   }
   const std::string tmp = std::string(RAYCONTACT_KNEE_DIR) + "/../../build-forsim-test-does-not-exist.xml";
   CHECK_THROWS_WITH(os::read_forsim_settings(tmp), doctest::Contains("cannot open"));

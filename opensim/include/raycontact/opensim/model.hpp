@@ -185,6 +185,12 @@ struct Muscle {
   /// FiberForceLengthCurve: strain_at_zero_force, strain_at_one_norm_force, then the optional
   /// stiffness_at_low_force, stiffness_at_one_norm_force, curviness (-1: not given).
   double passive_fl[5] = {0, 0.7, -1, -1, -1};
+  /// TendonForceLengthCurve: strain_at_one_norm_force, then the optional
+  /// stiffness_at_one_norm_force, norm_force_at_toe_end, curviness (-1: not given).
+  double tendon_fl[4] = {0.049, -1, -1, -1};
+  /// Activation dynamics (MuscleFirstOrderActivationDynamicModel): time constants (s) and the
+  /// activation a muscle starts from.
+  double activation_time_constant = 0.01, deactivation_time_constant = 0.04, default_activation = 0.05;
 };
 
 /// SpringGeneralizedForce: generalized force -stiffness (q - rest_length) - viscosity qdot.
@@ -737,6 +743,13 @@ inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
                kind == "DeGrooteFregly2016Muscle") {
       Muscle mu;
       mu.name = name;
+      // The model's <defaults> object of this type supplies what a muscle leaves out, as OpenSim
+      // applies it (the Lenhart model's: default_activation 0.01, deactivation_time_constant 0.03).
+      const pugi::xml_node dflt = xm.child("defaults").child(kind.c_str());
+      const auto num = [&](const char* prop, double builtin) {
+        return rd.number(f, prop, rd.number(dflt, prop, builtin, "defaults " + kind), owner);
+      };
+      const auto flg = [&](const char* prop) { return Reader::flag(f, prop, Reader::flag(dflt, prop, false)); };
       mu.max_isometric_force = rd.number(f, "max_isometric_force", 0, owner);
       if (!(mu.max_isometric_force > 0)) rd.fail(owner + ": non-positive max_isometric_force");
       mu.type = kind;
@@ -744,11 +757,11 @@ inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
       if (mu.optimal_fiber_length < 0) rd.fail(owner + ": negative optimal_fiber_length");
       mu.tendon_slack_length = rd.number(f, "tendon_slack_length", 0, owner);
       mu.pennation_angle = rd.number(f, "pennation_angle_at_optimal", 0, owner);
-      mu.max_contraction_velocity = rd.number(f, "max_contraction_velocity", 10, owner);
-      mu.fiber_damping = rd.number(f, "fiber_damping", 0.1, owner);
-      mu.minimum_activation = rd.number(f, "minimum_activation", 0.01, owner);
-      mu.ignore_tendon_compliance = Reader::flag(f, "ignore_tendon_compliance", false);
-      mu.ignore_activation_dynamics = Reader::flag(f, "ignore_activation_dynamics", false);
+      mu.max_contraction_velocity = num("max_contraction_velocity", 10);
+      mu.fiber_damping = num("fiber_damping", 0.1);
+      mu.minimum_activation = num("minimum_activation", 0.01);
+      mu.ignore_tendon_compliance = flg("ignore_tendon_compliance");
+      mu.ignore_activation_dynamics = flg("ignore_activation_dynamics");
       if (mu.tendon_slack_length < 0 || !(mu.pennation_angle >= 0 && mu.pennation_angle < pi<double> / 2) ||
           !(mu.max_contraction_velocity > 0) || mu.fiber_damping < 0)
         rd.fail(owner + ": negative tendon_slack_length or fiber_damping, pennation_angle_at_optimal "
@@ -766,6 +779,17 @@ inline void read_forces(Model& m, const Reader& rd, const pugi::xml_node& xm) {
       for (int k = 0; k < 5; ++k) mu.active_fl[k] = rd.number(ca, afl[k], mu.active_fl[k], owner);
       for (int k = 0; k < 8; ++k) mu.force_velocity[k] = rd.number(cv, fv[k], mu.force_velocity[k], owner);
       for (int k = 0; k < 5; ++k) mu.passive_fl[k] = rd.number(cp, pfl[k], mu.passive_fl[k], owner);
+      const char* tfl[4] = {"strain_at_one_norm_force", "stiffness_at_one_norm_force", "norm_force_at_toe_end",
+                            "curviness"};
+      const pugi::xml_node ct = f.child("TendonForceLengthCurve");
+      for (int k = 0; k < 4; ++k) mu.tendon_fl[k] = rd.number(ct, tfl[k], mu.tendon_fl[k], owner);
+      mu.activation_time_constant = num("activation_time_constant", 0.01);
+      mu.deactivation_time_constant = num("deactivation_time_constant", 0.04);
+      mu.default_activation = num("default_activation", 0.05);
+      if (!(mu.activation_time_constant > 0) || !(mu.deactivation_time_constant > 0) ||
+          !(mu.default_activation >= 0 && mu.default_activation <= 1))
+        rd.fail(owner + ": non-positive activation or deactivation time constant, or a default_activation "
+                        "outside [0, 1]");
       mu.path = read_path(m, rd, f, owner);
       m.muscles.push_back(std::move(mu));
     } else if (kind == "SpringGeneralizedForce") {

@@ -182,4 +182,32 @@ inline SegmentedCurve fiber_force_length_curve(double e0 = 0, double e1 = 0.7, d
                         0, k_iso);
 }
 
+/// OpenSim's TendonForceLengthCurve (createTendonForceLengthCurve), the tendon force over the
+/// normalized tendon length: 0 up to 1 (slack), 1 at 1 + strain_at_one_norm_force with slope
+/// k_iso, linear from the toe's end (force norm_force_at_toe_end) on: two corners through the
+/// midpoint of the toe and a "foot" on the x axis a tenth of the toe's length past slack. Without
+/// the optional values, OpenSim 4's: k_iso = 1.375 / e0, toe end 2/3, curviness 0.5.
+inline SegmentedCurve tendon_force_length_curve(double e0 = 0.049, double k_iso = -1, double f_toe = -1,
+                                                double curviness = -1) {
+  if (k_iso < 0 && f_toe < 0 && curviness < 0) {
+    k_iso = 1.375 / e0;
+    f_toe = 2.0 / 3.0;
+    curviness = 0.5;
+  }
+  if (!(e0 > 0 && k_iso > 1 / e0 && f_toe > 0 && f_toe < 1 && curviness >= 0 && curviness <= 1))
+    throw Error("TendonForceLengthCurve: needs strain_at_one_norm_force > 0, stiffness_at_one_norm_force > "
+                "1 / strain_at_one_norm_force, 0 < norm_force_at_toe_end < 1, curviness in [0, 1] (all three "
+                "optional values set or none)");
+  const double c = detail::scale_curviness(curviness);
+  const double x_iso = 1 + e0, y_iso = 1;
+  const double y_toe = f_toe, x_toe = (y_toe - 1) / k_iso + x_iso;
+  const double x_foot = 1 + (x_toe - 1) / 10, y_foot = 0;
+  const double y_mid = 0.5 * y_toe, x_mid = (y_mid - y_iso) / k_iso + x_iso;
+  const double dydx_mid = (y_mid - y_foot) / (x_mid - x_foot);
+  const double x_ctrl = x_foot + 0.5 * (x_mid - x_foot), y_ctrl = y_foot + dydx_mid * (x_ctrl - x_foot);
+  return SegmentedCurve({detail::corner(1, 0, 0, x_ctrl, y_ctrl, dydx_mid, c),
+                         detail::corner(x_ctrl, y_ctrl, dydx_mid, x_toe, y_toe, k_iso, c)},
+                        0, k_iso);
+}
+
 }  // namespace raycontact::opensim

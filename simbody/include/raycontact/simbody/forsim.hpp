@@ -7,19 +7,21 @@
 ///   opensim::CubicSpline, as a Simbody PrescribedMotion constraint);
 /// - gravity, every SpringGeneralizedForce (CoordinateSprings: JAM's knee models damp each knee and
 ///   patella coordinate), every Blankevoort1991Ligament with JAM's damping (LigamentForce), every muscle at the
-///   constant muscle control as a rigid-tendon Millard2012 muscle (MuscleForce), every
+///   constant muscle control as a Millard2012 muscle (MuscleForce), every
 ///   Smith2018ArticularContactForce as a ContactForce between the bodies its meshes are on, the
 ///   external loads file's forces (ExternalLoadsForce: linear in time between the data's rows);
 /// - Simbody's CPodes BDF/Newton integrator (ForsimTool's) at the settings' accuracy and step
 ///   limits, stepped to every report time.
 /// The actuator input file's muscle controls and activations (ForsimTool's columns; its
 /// MUSCLE_force columns are refused, see run_forsim).
-/// Refused by name: muscles without
-/// ignore_tendon_compliance and ignore_activation_dynamics or without a constant control
-/// (not built yet), a prescribed or unconstrained coordinate the model does not have.
+/// Muscles: rigid or compliant tendons and activation dynamics as ForsimTool sets each up (see
+/// run_forsim; MuscleForce), the compliant fibres started in static equilibrium
+/// (equilibrate_muscles). Refused by name: muscles without a control, a prescribed or
+/// unconstrained coordinate the model does not have.
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <memory>
 #include <string>
@@ -62,6 +64,8 @@ struct ForsimResult {
   /// [report][contact], N: the force on the casting mesh in the casting mesh's frame (JAM's
   /// ForceReporter casting.total.contact_force)
   std::vector<std::vector<Eigen::Vector3d>> contact_force;
+  /// [report][muscle]: the fibre length (m) and activation states (NaN for a muscle without).
+  std::vector<std::vector<double>> muscle_fiber_length, muscle_activation;
   long steps = 0, contact_evaluations = 0;
   double seconds = 0;
   std::vector<std::string> notes;
@@ -83,13 +87,8 @@ inline int coordinate_of(const opensim::Model& m, const std::string& label) {
 inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSettings& s,
                                double stop_override = -1) {
   const std::string who = s.path + ": ";
-  if (!m.muscles.empty()) {
-    if (!s.ignore_tendon_compliance || !s.ignore_activation_dynamics)
-      throw Error(who + "muscles are modelled with a rigid tendon and activation = control only: "
-                        "set ignore_tendon_compliance and ignore_activation_dynamics to true");
-    if (s.constant_muscle_control < 0 && s.actuator_input_file.empty())
-      throw Error(who + "no constant_muscle_control and no actuator_input_file: the muscles have no control");
-  }
+  if (!m.muscles.empty() && s.constant_muscle_control < 0 && s.actuator_input_file.empty())
+    throw Error(who + "no constant_muscle_control and no actuator_input_file: the muscles have no control");
   ForsimResult r;
   for (const std::string& u : s.unsupported) r.notes.push_back("not used: " + u);
   // Coordinates: unconstrained, prescribed (splines of time), the rest locked at their defaults.
@@ -135,49 +134,61 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   std::unique_ptr<ExternalLoadsForce> external;
   if (!s.external_loads_file.empty())
     external = std::make_unique<ExternalLoadsForce>(opensim::read_external_loads(s.external_loads_file, m), *sm);
+  // Muscles as ForsimTool (opensim-jam fb77705, ForsimTool::initializeActuators) sets them up:
+  // those of the actuator_input_file keep the model's ignore_tendon_compliance and
+  // ignore_activation_dynamics (NAME_activation: activation dynamics off, the column is the
+  // activation), NAME_control / NAME_activation columns are SimmSplines of time, and a
+  // NAME_force column's override is set on a state its initSystem() then replaces, so that muscle
+  // runs with no controller (control 0: JAM's isometric-extension result shows vasint_r at 7-15 N
+  // where the file prescribes 0-500 N), noted; every other muscle gets the settings' flags and
+  // constant_muscle_control. NAME: the muscle's name or path.
   std::unique_ptr<MuscleForce> muscles;
-  if (!m.muscles.empty())
-    muscles = std::make_unique<MuscleForce>(m, *sm, std::max(s.constant_muscle_control, 0.0));
-  // ForsimTool's actuator_input_file: NAME_control and NAME_activation columns (the muscle's
-  // control, a SimmSpline of time; with ignore_activation_dynamics the activation is the control).
-  // NAME: the muscle's name or path.
-  if (!s.actuator_input_file.empty()) {
-    if (!muscles) throw Error(who + "an actuator_input_file for a model without muscles");
-    const opensim::Table t = opensim::read_table(s.actuator_input_file);
-    std::vector<double> time;
-    for (const auto& row : t.rows) time.push_back(row[0]);
-    for (std::size_t k = 1; k < t.columns.size(); ++k) {
-      const std::string& label = t.columns[k];
-      const std::size_t us = label.find_last_of('_');
-      const std::string kind = us == std::string::npos ? "" : label.substr(us + 1);
-      std::string name = us == std::string::npos ? label : label.substr(0, us);
-      if (name.rfind("/forceset/", 0) == 0) name = name.substr(10);
-      int mi = -1;
-      for (std::size_t i = 0; i < m.muscles.size(); ++i)
-        if (m.muscles[i].name == name) mi = int(i);
-      if (mi < 0 || (kind != "control" && kind != "activation" && kind != "force"))
-        throw Error(s.actuator_input_file + ": column " + label +
-                    " is not MUSCLE_control, MUSCLE_activation or MUSCLE_force of a muscle of the model");
-      // ForsimTool leaves a listed muscle's ignore_tendon_compliance (and, for _control, its
-      // ignore_activation_dynamics) at the model's values, and its NAME_force override is set on a
-      // state its initSystem() then replaces (JAM's isometric-extension result shows vasint_r at
-      // 7-15 N where the file prescribes 0-500 N): neither can be reproduced here yet.
-      const opensim::Muscle& mu = m.muscles[std::size_t(mi)];
-      if (kind == "force")
-        throw Error(s.actuator_input_file + ": column " + label +
-                    ": ForsimTool (opensim-jam fb77705) drops MUSCLE_force overrides (set on a state its "
-                    "initSystem replaces), so no result equal to JAM's exists; not supported");
-      if (!mu.ignore_tendon_compliance || (kind == "control" && !mu.ignore_activation_dynamics))
-        throw Error(s.actuator_input_file + ": column " + label + ": ForsimTool runs " + mu.name +
-                    " with the model's tendon compliance" +
-                    (kind == "control" ? std::string(" and activation dynamics") : std::string()) +
-                    " (the .osim's ignore_tendon_compliance / ignore_activation_dynamics are false), "
-                    "which raycontact does not model yet (rigid tendon, activation = control)");
-      std::vector<double> v;
-      for (const auto& row : t.rows) v.push_back(row[k]);
-      muscles->impl_mut().set_control_function(
-          std::size_t(mi), [spline = opensim::CubicSpline(time, v)](double x) { return spline(x); });
+  if (!m.muscles.empty()) {
+    std::vector<MuscleMode> modes(m.muscles.size(),
+                                  MuscleMode{!s.ignore_tendon_compliance, !s.ignore_activation_dynamics});
+    std::vector<double> control(m.muscles.size(), std::max(s.constant_muscle_control, 0.0));
+    std::vector<std::function<double(double)>> functions(m.muscles.size());
+    if (!s.actuator_input_file.empty()) {
+      const opensim::Table t = opensim::read_table(s.actuator_input_file);
+      std::vector<double> time;
+      for (const auto& row : t.rows) time.push_back(row[0]);
+      for (std::size_t k = 1; k < t.columns.size(); ++k) {
+        const std::string& label = t.columns[k];
+        const std::size_t us = label.find_last_of('_');
+        const std::string kind = us == std::string::npos ? "" : label.substr(us + 1);
+        std::string name = us == std::string::npos ? label : label.substr(0, us);
+        if (name.rfind("/forceset/", 0) == 0) name = name.substr(10);
+        int mi = -1;
+        for (std::size_t i = 0; i < m.muscles.size(); ++i)
+          if (m.muscles[i].name == name) mi = int(i);
+        if (mi < 0 || (kind != "control" && kind != "activation" && kind != "force"))
+          throw Error(s.actuator_input_file + ": column " + label +
+                      " is not MUSCLE_control, MUSCLE_activation or MUSCLE_force of a muscle of the model");
+        const opensim::Muscle& mu = m.muscles[std::size_t(mi)];
+        const auto i = std::size_t(mi);
+        modes[i] = MuscleMode{!mu.ignore_tendon_compliance, kind != "activation" && !mu.ignore_activation_dynamics};
+        control[i] = 0;
+        if (kind == "force") {
+          r.notes.push_back("column " + label + ": ForsimTool drops MUSCLE_force overrides (set on a state its "
+                            "initSystem replaces); " + mu.name + " runs with control 0, as in JAM's results");
+          continue;
+        }
+        std::vector<double> v;
+        for (const auto& row : t.rows) v.push_back(row[k]);
+        functions[i] = [spline = opensim::CubicSpline(time, v)](double x) { return spline(x); };
+      }
     }
+    muscles = std::make_unique<MuscleForce>(m, *sm, 0.0, modes);
+    for (std::size_t i = 0; i < m.muscles.size(); ++i) {
+      if (functions[i]) {
+        muscles->impl_mut().set_control_function(i, functions[i]);
+      } else {
+        const double u = control[i];
+        muscles->impl_mut().set_control_function(i, [u](double) { return u; });
+      }
+    }
+  } else if (!s.actuator_input_file.empty()) {
+    throw Error(who + "an actuator_input_file for a model without muscles");
   }
   std::vector<ContactForce<>> contacts;
   for (const opensim::ContactForce& cf : m.contact_forces) {
@@ -202,6 +213,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   st.setTime(t0);
   sm->system.realize(st, SimTK::Stage::Position);
   sm->system.project(st, 1e-10);
+  if (muscles && s.equilibrate_muscles) muscles->impl().equilibrate(st);
 
   SimTK::CPodesIntegrator integ(sm->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   integ.setAccuracy(s.integrator_accuracy);
@@ -234,10 +246,16 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
     r.q.push_back(std::move(q));
     r.u.push_back(std::move(u));
     r.ligament_force.push_back(ligaments.impl().last_force());
-    std::vector<double> mf;
+    std::vector<double> mf, ml, ma;
     if (muscles)
-      for (const opensim::MuscleForce& f : muscles->impl().last()) mf.push_back(f.tendon_force);
+      for (std::size_t mi = 0; mi < m.muscles.size(); ++mi) {
+        mf.push_back(muscles->impl().last()[mi].tendon_force);
+        ml.push_back(muscles->impl().fiber_length_state(a, mi));
+        ma.push_back(muscles->impl().activation_state(a, mi));
+      }
     r.muscle_force.push_back(std::move(mf));
+    r.muscle_fiber_length.push_back(std::move(ml));
+    r.muscle_activation.push_back(std::move(ma));
     std::vector<Eigen::Vector3d> cf;
     for (const ContactForce<>& c : contacts) {
       const auto& rep = c.impl().last_report();
@@ -256,16 +274,27 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
 inline void write_forsim_states(const std::string& path, const opensim::Model& m, const ForsimResult& r) {
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
-  out << "States\ninDegrees=no\nnColumns=" << 2 * m.coordinates.size() + 1 << "\nnRows=" << r.time.size()
-      << "\nDataType=double\nversion=3\nendheader\ntime";
+  // muscles with states: /forceset/M/activation and /forceset/M/fiber_length, as OpenSim names them
+  std::vector<std::pair<std::size_t, bool>> muscle_states;  // (muscle, activation?)
+  if (!r.time.empty())
+    for (std::size_t i = 0; i < m.muscles.size() && i < r.muscle_activation[0].size(); ++i) {
+      if (!std::isnan(r.muscle_activation[0][i])) muscle_states.emplace_back(i, true);
+      if (!std::isnan(r.muscle_fiber_length[0][i])) muscle_states.emplace_back(i, false);
+    }
+  out << "States\ninDegrees=no\nnColumns=" << 2 * m.coordinates.size() + muscle_states.size() + 1
+      << "\nnRows=" << r.time.size() << "\nDataType=double\nversion=3\nendheader\ntime";
   for (const opensim::Coordinate& c : m.coordinates) {
     const std::string p = "/jointset/" + m.joints[std::size_t(c.joint)].name + "/" + c.name;
     out << '\t' << p << "/value\t" << p << "/speed";
   }
+  for (const auto& [i, act] : muscle_states)
+    out << "\t/forceset/" << m.muscles[i].name << (act ? "/activation" : "/fiber_length");
   out << '\n' << std::setprecision(16);
   for (std::size_t k = 0; k < r.time.size(); ++k) {
     out << r.time[k];
     for (std::size_t c = 0; c < m.coordinates.size(); ++c) out << '\t' << r.q[k][c] << '\t' << r.u[k][c];
+    for (const auto& [i, act] : muscle_states)
+      out << '\t' << (act ? r.muscle_activation[k][i] : r.muscle_fiber_length[k][i]);
     out << '\n';
   }
   if (!out) throw Error(path + ": write failed");
