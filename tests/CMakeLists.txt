@@ -118,8 +118,8 @@ if(TARGET raycontact_simbody)
     # JAM's passive flexion on Simbody over its first 0.2 s (5 of JAM's reports, about 8 s in
     # Release; cli_forsim runs 0.5 s); RAYCONTACT_FORSIM_STOP=2.5 runs the whole 0-90 deg motion.
     add_test(NAME simbody_forsim COMMAND raycontact_simbody_tests "-tc=forsim*")
-    # Issue 28 item 4: the three dynamic-MRI conditions (5 s each at JAM's accuracy 1e-2, about
-    # 10 s in all) against the measured bone poses; prints the RMS per coordinate and writes
+    # Issue 28 item 4: the three dynamic-MRI conditions (5 s each at JAM's accuracy 1e-2, compliant
+    # tendons: about 35 s in all) against the measured bone poses; prints the RMS per coordinate and writes
     # dynamic_mri_comparison.csv (apps/cli/plot_dynamic_mri.py plots it).
     add_test(NAME simbody_dynamic_mri COMMAND raycontact_simbody_tests "-tc=dynamic MRI*")
   endif()

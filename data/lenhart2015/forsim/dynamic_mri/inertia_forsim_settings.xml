@@ -12,8 +12,8 @@
 		<integrator_accuracy>1e-2</integrator_accuracy>
 		<internal_step_limit>10000</internal_step_limit>
 		<constant_muscle_control>0.02</constant_muscle_control>
-		<ignore_activation_dynamics>true</ignore_activation_dynamics>
-		<ignore_tendon_compliance>true</ignore_tendon_compliance>
+		<ignore_activation_dynamics>false</ignore_activation_dynamics>
+		<ignore_tendon_compliance>false</ignore_tendon_compliance>
 		<unconstrained_coordinates>
 			/jointset/knee_r/knee_add_r
 			/jointset/knee_r/knee_rot_r

@@ -11,12 +11,11 @@ exampleValidationHealthyKnee.m (Apache-2.0), transcribed:
 - the loads on tibia_r (expressed in tibia_r, at 0.35 m below its origin, along its x axis), zero
   for the first second and then F = M cos(pi tp) / 0.35 - 3 / 0.35 N: inertia M = 15 N m, elastic
   M = -17 N m (JAM's inputs.inertia_magnitude and inputs.elastic_magnitude);
-- the forward simulation: muscles at a constant 2 % control (JAM: passive), the 11 knee and
+- the forward simulation: muscles at a constant 2 % control (JAM: passive) with compliant tendons
+  and activation dynamics (JAM's useTendonCompliance, useActivationDynamics), the 11 knee and
   patella secondary coordinates unconstrained, integrator accuracy 1e-2 as in JAM's script, report
-  every 0.01 s. Differences from JAM's script: the muscles have rigid tendons and no activation
-  dynamics (raycontact does not model compliant tendons yet; at a constant 2 % control the
-  activation is the control and the muscles are passive), and the inertia and elastic conditions
-  are forward simulations here too (JAM's script solves them with COMAK).
+  every 0.01 s. Difference from JAM's script: the inertia and elastic conditions are forward
+  simulations here too (JAM's script solves them with COMAK).
 Run it again to regenerate the files (no dependencies beyond Python 3).
 """
 import math
@@ -101,8 +100,8 @@ def main():
 		<integrator_accuracy>1e-2</integrator_accuracy>
 		<internal_step_limit>10000</internal_step_limit>
 		<constant_muscle_control>0.02</constant_muscle_control>
-		<ignore_activation_dynamics>true</ignore_activation_dynamics>
-		<ignore_tendon_compliance>true</ignore_tendon_compliance>
+		<ignore_activation_dynamics>false</ignore_activation_dynamics>
+		<ignore_tendon_compliance>false</ignore_tendon_compliance>
 		<unconstrained_coordinates>
 {unconstrained}
 		</unconstrained_coordinates>
