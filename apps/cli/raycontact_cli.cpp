@@ -800,6 +800,8 @@ int main(int argc, char** argv) {
   fs->add_option("SETTINGS", "ForsimTool settings file (.xml)")->required();
   fs->add_option("--out", "output folder (default the settings file's results_directory)")->type_name("DIR");
   fs->add_option("--stop", "simulate to this time instead of the settings' stop time (s)")->type_name("T");
+  fs->add_flag("--no-contact-cache", "each contact evaluation searches from the tree's root (the same answer, "
+                                     "to time the temporal-coherence cache)");
   fs->add_flag("--quiet", "no summary");
   if (argc < 2) {
     std::fputs(app.help().c_str(), stdout);
@@ -826,7 +828,7 @@ int main(int argc, char** argv) {
       const auto settings = a.positional();
       const std::string stop = a.value("--stop").value_or("");
       return cli_forsim::run(*settings, a.value("--out").value_or(""), stop.empty() ? -1.0 : parse_number("--stop", stop),
-                             a.flag("--quiet"));
+                             a.flag("--quiet"), !a.flag("--no-contact-cache"));
 #else
       throw UsageError("forsim needs Simbody (Debian libsimbody-dev) and pugixml at build time");
 #endif

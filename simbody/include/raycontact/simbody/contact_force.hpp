@@ -29,6 +29,7 @@
 /// inlines State code (State::updQ, invalidateAll) corrupts the library's state. Simbody's
 /// headers are therefore included here with NDEBUG undefined, then NDEBUG and <cassert> are
 /// restored: include raycontact's simbody headers before <Simbody.h> in a unit built with NDEBUG.
+#include <chrono>
 #include <utility>
 
 #ifdef NDEBUG
@@ -112,6 +113,8 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
            (to_pose(casting_.getBodyTransform(s)) * casting_mesh_);
   }
   [[nodiscard]] std::size_t evaluations() const { return evaluations_; }
+  /// Wall time spent inside `evaluate` over all evaluations (s).
+  [[nodiscard]] double evaluation_seconds() const { return seconds_; }
 
  private:
   struct Evaluated {
@@ -126,7 +129,9 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
     const Pose<double> pose = casting_in_target(s);
     last_.target_in_ground = to_pose(target_.getBodyTransform(s)) * target_mesh_;
     if (last_.valid && last_.pose.matrix() == pose.matrix()) return last_;
+    const auto t0 = std::chrono::steady_clock::now();
     last_.report = evaluate(pair_, pose, last_.fields, use_cache_ ? &cache_ : nullptr);
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     last_.pose = pose;
     last_.valid = true;
     ++evaluations_;
@@ -140,6 +145,7 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   mutable ContactCache cache_;
   mutable Evaluated last_;
   mutable std::size_t evaluations_ = 0;
+  mutable double seconds_ = 0;
 };
 
 /// The contact of `pair` between two bodies as a Simbody force element (see the file comment).

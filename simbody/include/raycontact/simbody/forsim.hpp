@@ -67,7 +67,7 @@ struct ForsimResult {
   /// [report][muscle]: the fibre length (m) and activation states (NaN for a muscle without).
   std::vector<std::vector<double>> muscle_fiber_length, muscle_activation;
   long steps = 0, contact_evaluations = 0;
-  double seconds = 0;
+  double seconds = 0, contact_seconds = 0;  // wall time in all, and inside the contact evaluations
   std::vector<std::string> notes;
 };
 
@@ -83,9 +83,10 @@ inline int coordinate_of(const opensim::Model& m, const std::string& label) {
 }  // namespace detail
 
 /// Runs the forward simulation `s` describes on model `m` (see the file comment) from its start
-/// to its stop time (`stop_override` > 0: to that time instead).
+/// to its stop time (`stop_override` > 0: to that time instead). `contact_cache` false: every
+/// contact evaluation searches from the tree's root (the same answer; for timing the cache).
 inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSettings& s,
-                               double stop_override = -1) {
+                               double stop_override = -1, bool contact_cache = true) {
   const std::string who = s.path + ": ";
   if (!m.muscles.empty() && s.constant_muscle_control < 0 && s.actuator_input_file.empty())
     throw Error(who + "no constant_muscle_control and no actuator_input_file: the muscles have no control");
@@ -196,7 +197,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
     const opensim::Frame& fc = m.frames[std::size_t(d.casting_frame)];
     const opensim::Frame& ft = m.frames[std::size_t(d.target_frame)];
     contacts.emplace_back(sm->forces, sm->body[std::size_t(fc.body)], fc.pose * d.casting_pose,
-                          sm->body[std::size_t(ft.body)], ft.pose * d.target_pose, opensim::pair_of(d));
+                          sm->body[std::size_t(ft.body)], ft.pose * d.target_pose, opensim::pair_of(d), contact_cache);
     r.contact_names.push_back(cf.name);
   }
   std::vector<double> q0 = m.default_coordinates();
@@ -265,7 +266,10 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.steps = long(integ.getNumStepsTaken());
-  for (const ContactForce<>& c : contacts) r.contact_evaluations += long(c.impl().evaluations());
+  for (const ContactForce<>& c : contacts) {
+    r.contact_evaluations += long(c.impl().evaluations());
+    r.contact_seconds += c.impl().evaluation_seconds();
+  }
   return r;
 }
 
