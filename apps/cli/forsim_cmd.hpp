@@ -13,12 +13,13 @@ namespace cli_forsim {
 
 /// Runs the settings' simulation (to `stop` if > 0) and writes DIR/BASENAME_states.sto and
 /// DIR/BASENAME_ForceReporter_forces.sto (DIR: `out`, else the settings' results_directory).
-inline int run(const std::string& settings, const std::string& out, double stop, bool quiet, bool contact_cache = true) {
+inline int run(const std::string& settings, const std::string& out, double stop, bool quiet, bool contact_cache = true,
+               unsigned threads = 1) {
   const raycontact::opensim::ForsimSettings s = raycontact::opensim::read_forsim_settings(settings);
   const raycontact::opensim::Model m = raycontact::opensim::read_model(s.model_file);
   const std::string dir = !out.empty() ? out : !s.results_directory.empty() ? s.results_directory : "results";
   std::filesystem::create_directories(dir);
-  const raycontact::simbody::ForsimResult r = raycontact::simbody::run_forsim(m, s, stop, contact_cache);
+  const raycontact::simbody::ForsimResult r = raycontact::simbody::run_forsim(m, s, stop, contact_cache, threads);
   const std::string base = dir + "/" + s.results_file_basename;
   raycontact::simbody::write_forsim_states(base + "_states.sto", m, r);
   raycontact::simbody::write_forsim_forces(base + "_ForceReporter_forces.sto", m, r);

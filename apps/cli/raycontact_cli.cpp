@@ -802,6 +802,8 @@ int main(int argc, char** argv) {
   fs->add_option("--stop", "simulate to this time instead of the settings' stop time (s)")->type_name("T");
   fs->add_flag("--no-contact-cache", "each contact evaluation searches from the tree's root (the same answer, "
                                      "to time the temporal-coherence cache)");
+  fs->add_option("--threads", "threads per contact evaluation (default 1; the same results for any count)")
+      ->type_name("N");
   fs->add_flag("--quiet", "no summary");
   if (argc < 2) {
     std::fputs(app.help().c_str(), stdout);
@@ -827,8 +829,12 @@ int main(int argc, char** argv) {
       Args a(*fs);
       const auto settings = a.positional();
       const std::string stop = a.value("--stop").value_or("");
+      const double threads = parse_number("--threads", a.value("--threads").value_or("1"));
+      if (!(threads >= 1 && threads <= 1024 && threads == std::floor(threads)))
+        throw UsageError("--threads must be a whole number from 1 to 1024");
       return cli_forsim::run(*settings, a.value("--out").value_or(""), stop.empty() ? -1.0 : parse_number("--stop", stop),
-                             a.flag("--quiet"), !a.flag("--no-contact-cache"));
+                             a.flag("--quiet"), !a.flag("--no-contact-cache"),
+                             unsigned(threads));
 #else
       throw UsageError("forsim needs Simbody (Debian libsimbody-dev) and pugixml at build time");
 #endif

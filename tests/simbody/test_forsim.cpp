@@ -62,6 +62,23 @@ TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordi
   }
 }
 
+TEST_CASE("forsim: contact evaluations on two threads and without the cache give the same bits") {
+  const os::ForsimSettings s = os::read_forsim_settings(kKnee + "/forsim/passive_flexion/forsim_settings.xml");
+  const os::Model m = os::read_model(kKnee + "/lenhart2015.osim");
+  const rs::ForsimResult one = rs::run_forsim(m, s, 0.05);
+  const rs::ForsimResult two = rs::run_forsim(m, s, 0.05, true, 2);
+  const rs::ForsimResult cold = rs::run_forsim(m, s, 0.05, false);
+  REQUIRE(one.q.size() == two.q.size());
+  REQUIRE(one.q.size() == cold.q.size());
+  CHECK(one.steps == two.steps);
+  CHECK(one.steps == cold.steps);
+  for (std::size_t k = 0; k < one.q.size(); ++k) {
+    CHECK(one.q[k] == two.q[k]);
+    CHECK(one.q[k] == cold.q[k]);
+    for (std::size_t c = 0; c < one.contact_force[k].size(); ++c) CHECK(one.contact_force[k][c] == two.contact_force[k][c]);
+  }
+}
+
 TEST_CASE("forsim: settings it does not run are refused by name, bad files by the file") {
   const std::string dir = kKnee + "/forsim/passive_flexion/";
   const os::ForsimSettings good = os::read_forsim_settings(dir + "forsim_settings.xml");

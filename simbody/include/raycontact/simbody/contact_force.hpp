@@ -29,6 +29,7 @@
 /// inlines State code (State::updQ, invalidateAll) corrupts the library's state. Simbody's
 /// headers are therefore included here with NDEBUG undefined, then NDEBUG and <cassert> are
 /// restored: include raycontact's simbody headers before <Simbody.h> in a unit built with NDEBUG.
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -113,6 +114,9 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
            (to_pose(casting_.getBodyTransform(s)) * casting_mesh_);
   }
   [[nodiscard]] std::size_t evaluations() const { return evaluations_; }
+  /// Threads each evaluation uses (1: the calling thread only; the faces are independent and summed
+  /// in face order, so any count gives the same bits).
+  void set_threads(unsigned threads) { threads_ = std::max(1u, threads); }
   /// Wall time spent inside `evaluate` over all evaluations (s).
   [[nodiscard]] double evaluation_seconds() const { return seconds_; }
 
@@ -130,7 +134,9 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
     last_.target_in_ground = to_pose(target_.getBodyTransform(s)) * target_mesh_;
     if (last_.valid && last_.pose.matrix() == pose.matrix()) return last_;
     const auto t0 = std::chrono::steady_clock::now();
-    last_.report = evaluate(pair_, pose, last_.fields, use_cache_ ? &cache_ : nullptr);
+    last_.report = threads_ > 1
+                       ? evaluate(ParallelPolicy(threads_), pair_, pose, last_.fields, use_cache_ ? &cache_ : nullptr)
+                       : evaluate(pair_, pose, last_.fields, use_cache_ ? &cache_ : nullptr);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     last_.pose = pose;
     last_.valid = true;
@@ -146,6 +152,7 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   mutable Evaluated last_;
   mutable std::size_t evaluations_ = 0;
   mutable double seconds_ = 0;
+  unsigned threads_ = 1;
 };
 
 /// The contact of `pair` between two bodies as a Simbody force element (see the file comment).
@@ -161,6 +168,9 @@ class ContactForce : public SimTK::Force::Custom {
                                                                     use_cache)) {}
   [[nodiscard]] const ContactForceImpl<TreeKind>& impl() const {
     return static_cast<const ContactForceImpl<TreeKind>&>(getImplementation());
+  }
+  [[nodiscard]] ContactForceImpl<TreeKind>& impl_mut() {
+    return static_cast<ContactForceImpl<TreeKind>&>(updImplementation());
   }
 };
 

@@ -85,8 +85,10 @@ inline int coordinate_of(const opensim::Model& m, const std::string& label) {
 /// Runs the forward simulation `s` describes on model `m` (see the file comment) from its start
 /// to its stop time (`stop_override` > 0: to that time instead). `contact_cache` false: every
 /// contact evaluation searches from the tree's root (the same answer; for timing the cache).
+/// `contact_threads` > 1: each contact evaluation on that many threads (the same bits).
 inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSettings& s,
-                               double stop_override = -1, bool contact_cache = true) {
+                               double stop_override = -1, bool contact_cache = true,
+                               unsigned contact_threads = 1) {
   const std::string who = s.path + ": ";
   if (!m.muscles.empty() && s.constant_muscle_control < 0 && s.actuator_input_file.empty())
     throw Error(who + "no constant_muscle_control and no actuator_input_file: the muscles have no control");
@@ -198,6 +200,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
     const opensim::Frame& ft = m.frames[std::size_t(d.target_frame)];
     contacts.emplace_back(sm->forces, sm->body[std::size_t(fc.body)], fc.pose * d.casting_pose,
                           sm->body[std::size_t(ft.body)], ft.pose * d.target_pose, opensim::pair_of(d), contact_cache);
+    contacts.back().impl_mut().set_threads(contact_threads);
     r.contact_names.push_back(cf.name);
   }
   std::vector<double> q0 = m.default_coordinates();
