@@ -12,16 +12,15 @@ import sys
 
 import matplotlib
 
+import check_forsim  # this folder: the .sto reader the comparison uses
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read_sto(path):
-    with open(path) as f:
-        lines = f.read().split("\n")
-    i = next(k for k, l in enumerate(lines) if l.strip() == "endheader")
-    cols = lines[i + 1].rstrip("\t").split("\t")
-    rows = [[float(x) for x in l.rstrip("\t").split("\t")] for l in lines[i + 2:] if l.strip()]
+    """check_forsim.py's reader, as {column: values}."""
+    cols, rows = check_forsim.read_sto(path)
     return {c: [r[k] for r in rows] for k, c in enumerate(cols)}
 
 

@@ -111,7 +111,13 @@ TEST_CASE("mujoco: the passive callback applies evaluate's wrench, generalized t
   CHECK(worst <= 1e-9 * scale);
   CHECK((ball.last_wrench().force + f).norm() <= 1e-12 * f.norm());  // last_wrench: on the casting body
 
-  // the same generalized forces without the cache
+  // the same generalized forces from a second evaluation (its search seeded by the first's hits)
+  // and from a contact without the cache
+  rc::mujoco::PassiveCallback::install({&ball});
+  mj_forward(m, d);
+  CHECK(ball.evaluations() == 2);
+  CHECK(ball.last_report().cache_seeds > 0);  // the cache was used
+  for (int k = 0; k < m->nv; ++k) CHECK(d->qfrc_passive[k] == with[std::size_t(k)]);
   rc::mujoco::PassiveCallback::install({&uncached});
   mj_forward(m, d);
   rc::mujoco::PassiveCallback::uninstall();

@@ -102,10 +102,13 @@ inline MeasuredJoint transform_coordinates(const Model& m, const BodyTransforms&
   const auto rel = [&](std::size_t r) {
     return Pose<double>(bt.pose[r][std::size_t(parent)].inverse() * bt.pose[r][std::size_t(child)]);
   };
+  Pose<double> previous = n ? rel(n - 1) : Pose<double>::Identity();  // cyclically, row 0 follows the last
   for (std::size_t r = 0; r < n; ++r) {
-    out.worst_residual = std::max(out.worst_residual, joint_coordinates(m, j, rel(r), q));
+    const Pose<double> now = rel(r);
+    out.worst_residual = std::max(out.worst_residual, joint_coordinates(m, j, now, q));
     out.q.push_back(q);
-    const Eigen::Matrix3d step = rel((r + n - 1) % n).linear().transpose() * rel(r).linear();
+    const Eigen::Matrix3d step = previous.linear().transpose() * now.linear();
+    previous = now;
     const double deg = Eigen::AngleAxisd(step).angle() * 180 / pi<double>;
     out.largest_step_degrees = std::max(out.largest_step_degrees, deg);
     if (deg > jump_degrees) out.jumps.push_back(r);

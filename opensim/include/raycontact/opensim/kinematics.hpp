@@ -73,17 +73,17 @@ inline double joint_coordinates(const Model& m, int j, const Pose<double>& child
                               m.frames[std::size_t(joint.child_frame)].pose;  // in the joint's frames
   const auto error = [&](const std::vector<double>& x) {
     const Pose<double> p = joint.transform(x);
+    const Eigen::AngleAxisd turn(target.linear() * p.linear().transpose());
     Eigen::Matrix<double, 6, 1> e;
-    e.head<3>() = Eigen::AngleAxisd(target.linear() * p.linear().transpose()).angle() *
-                  Eigen::AngleAxisd(target.linear() * p.linear().transpose()).axis();
+    e.head<3>() = turn.angle() * turn.axis();
     e.tail<3>() = target.translation() - p.translation();
     return e;
   };
   const std::size_t n = joint.coordinates.size();
-  double norm = error(q).norm();
+  Eigen::Matrix<double, 6, 1> e0 = error(q);
+  double norm = e0.norm();
   for (int it = 0; it < iterations && norm > 1e-13; ++it) {
     Eigen::MatrixXd jac(6, Eigen::Index(n));
-    const Eigen::Matrix<double, 6, 1> e0 = error(q);
     for (std::size_t k = 0; k < n; ++k) {
       const auto c = std::size_t(joint.coordinates[k]);
       const double h = 1e-7, keep = q[c];
@@ -97,10 +97,11 @@ inline double joint_coordinates(const Model& m, int j, const Pose<double>& child
     const Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(e0);
     std::vector<double> trial = q;
     for (std::size_t k = 0; k < n; ++k) trial[std::size_t(joint.coordinates[k])] += step[Eigen::Index(k)];
-    const double tn = error(trial).norm();
-    if (!(tn < norm)) break;  // no progress: the pose is as near as this joint gets
+    const Eigen::Matrix<double, 6, 1> et = error(trial);
+    if (!(et.norm() < norm)) break;  // no progress: the pose is as near as this joint gets
     q = trial;
-    norm = tn;
+    e0 = et;
+    norm = et.norm();
   }
   return norm;
 }

@@ -57,44 +57,14 @@ struct MuscleForce {
   double active_force_length = 0, force_velocity = 0, passive_force_length = 0;  // f_L, f_V, f_PE
   double fiber_force = 0;   // N, along the fibre
   double tendon_force = 0;  // N, along the path: what OpenSim reports as the muscle's force
-  double tendon_length = 0;   // m (compliant tendon; the slack length with a rigid one)
+  double tendon_length = 0;   // m (the slack length with a rigid tendon)
   double fiber_velocity = 0;  // m/s, the fibre's lengthening speed (compliant: its state's rate)
 };
 
-/// The muscle's force at path length `path_length` (m) lengthening at `path_speed` (m/s) with
-/// `control` (activation, clamped to [minimum_activation, 1]).
-inline MuscleForce rigid_tendon_force(const Muscle& m, const MillardCurves& c, double control,
-                                      double path_length, double path_speed) {
-  if (!std::isfinite(path_length) || !std::isfinite(path_speed) || !std::isfinite(control))
-    throw Error("muscle " + m.name + ": non-finite path length, speed or control");
-  MuscleForce f;
-  const double l0 = m.optimal_fiber_length;
-  const double h = l0 * std::sin(m.pennation_angle);
-  const double max_pennation = std::acos(0.1);
-  const double min_length = std::max(0.01 * l0, h / std::sin(max_pennation));
-  const double along = path_length - m.tendon_slack_length;  // fibre length along the tendon
-  f.activation = std::clamp(control, m.minimum_activation, 1.0);
-  f.fiber_length = std::max(std::sqrt(h * h + along * along), min_length);
-  const double cos_a = std::clamp(along / f.fiber_length, std::cos(max_pennation), 1.0);
-  f.pennation = std::acos(cos_a);
-  f.norm_fiber_length = f.fiber_length / l0;
-  f.norm_fiber_velocity = path_speed * cos_a / (m.max_contraction_velocity * l0);
-  f.active_force_length = c.active_force_length.value(f.norm_fiber_length);
-  f.force_velocity = c.force_velocity.value(f.norm_fiber_velocity);
-  f.passive_force_length = c.passive_force_length.value(f.norm_fiber_length);
-  f.fiber_force = m.max_isometric_force *
-                  (f.activation * f.active_force_length * f.force_velocity + f.passive_force_length +
-                   m.fiber_damping * f.norm_fiber_velocity);
-  // A muscle pulls only: where the damping of a fast-shortening fibre outweighs its tension the
-  // force is 0 (OpenSim prints 0 there: JAM's passive flexion, 25 muscle-frames of 2,244).
-  f.fiber_force = std::max(f.fiber_force, 0.0);
-  f.tendon_force = f.fiber_force * cos_a;
-  return f;
-}
-
 namespace detail {
 /// The constant-height pennation model's height, and the shortest fibre (OpenSim's: 0.01 l0, or the
-/// length at its default maximum pennation acos(0.1)).
+/// length at its default maximum pennation acos(0.1)). at_fiber_length: the compliant muscle's
+/// state at one fibre length and velocity.
 inline double pennation_height(const Muscle& m) { return m.optimal_fiber_length * std::sin(m.pennation_angle); }
 inline double min_fiber_length(const Muscle& m) {
   return std::max(0.01 * m.optimal_fiber_length, pennation_height(m) / std::sin(std::acos(0.1)));
@@ -124,6 +94,37 @@ inline MuscleForce at_fiber_length(const Muscle& m, const MillardCurves& c, doub
 }
 }  // namespace detail
 
+/// The muscle's force at path length `path_length` (m) lengthening at `path_speed` (m/s) with
+/// `control` (activation, clamped to [minimum_activation, 1]).
+inline MuscleForce rigid_tendon_force(const Muscle& m, const MillardCurves& c, double control,
+                                      double path_length, double path_speed) {
+  if (!std::isfinite(path_length) || !std::isfinite(path_speed) || !std::isfinite(control))
+    throw Error("muscle " + m.name + ": non-finite path length, speed or control");
+  MuscleForce f;
+  const double l0 = m.optimal_fiber_length, h = detail::pennation_height(m);
+  const double along = path_length - m.tendon_slack_length;  // fibre length along the tendon
+  f.activation = std::clamp(control, m.minimum_activation, 1.0);
+  f.fiber_length = std::max(std::sqrt(h * h + along * along), detail::min_fiber_length(m));
+  f.tendon_length = m.tendon_slack_length;
+  const double cos_a = std::clamp(along / f.fiber_length, std::cos(std::acos(0.1)), 1.0);  // OpenSim's maximum pennation
+  f.pennation = std::acos(cos_a);
+  f.norm_fiber_length = f.fiber_length / l0;
+  f.norm_fiber_velocity = path_speed * cos_a / (m.max_contraction_velocity * l0);
+  f.fiber_velocity = path_speed * cos_a;
+  f.active_force_length = c.active_force_length.value(f.norm_fiber_length);
+  f.force_velocity = c.force_velocity.value(f.norm_fiber_velocity);
+  f.passive_force_length = c.passive_force_length.value(f.norm_fiber_length);
+  f.fiber_force = m.max_isometric_force *
+                  (f.activation * f.active_force_length * f.force_velocity + f.passive_force_length +
+                   m.fiber_damping * f.norm_fiber_velocity);
+  // A muscle pulls only: where the damping of a fast-shortening fibre outweighs its tension the
+  // force is 0 (OpenSim prints 0 there: JAM's passive flexion, 25 muscle-frames of 2,244).
+  f.fiber_force = std::max(f.fiber_force, 0.0);
+  f.tendon_force = f.fiber_force * cos_a;
+  return f;
+}
+
+
 /// A Millard2012EquilibriumMuscle with a compliant tendon (OpenSim 4's damped model, as ForsimTool
 /// runs a muscle whose ignore_tendon_compliance is false): at fibre length `fiber_length` (the
 /// muscle's state) inside a path of length `path_length`, the tendon's length and force
@@ -143,9 +144,13 @@ inline MuscleForce compliant_tendon_force(const Muscle& m, const MillardCurves& 
     throw Error("muscle " + m.name + ": a compliant tendon needs fiber_damping > 0 (the undamped "
                 "Millard model is not modelled)");
   if (!(m.tendon_slack_length > 0)) throw Error("muscle " + m.name + ": a compliant tendon needs a tendon_slack_length");
+  // Everything but f_V(v) and the damping term is independent of v: computed once.
+  const MuscleForce at0 = detail::at_fiber_length(m, c, activation, fiber_length, path_length, 0);
+  const double fmax = m.max_isometric_force, cos_a = std::cos(at0.pennation);
+  const double afl = at0.activation * at0.active_force_length;
   const auto residual = [&](double v) {
-    const MuscleForce f = detail::at_fiber_length(m, c, activation, fiber_length, path_length, v);
-    return f.fiber_force * std::cos(f.pennation) - f.tendon_force;
+    return fmax * (afl * c.force_velocity.value(v) + at0.passive_force_length + m.fiber_damping * v) * cos_a -
+           at0.tendon_force;
   };
   double lo = -1, hi = 1;
   for (int k = 0; k < 60 && residual(lo) > 0; ++k) lo *= 2;
@@ -154,9 +159,9 @@ inline MuscleForce compliant_tendon_force(const Muscle& m, const MillardCurves& 
   for (int it = 0; it < 200; ++it) {
     const double g = residual(v);
     if (g > 0) hi = v; else lo = v;
-    if (std::abs(g) < 1e-12 * m.max_isometric_force || hi - lo < 1e-15) break;
-    const double h = 1e-7, slope = (residual(v + h) - residual(v - h)) / (2 * h);
-    double next = slope > 0 ? v - g / slope : 0.5 * (lo + hi);
+    if (std::abs(g) < 1e-12 * fmax || hi - lo < 1e-15) break;
+    const double slope = fmax * (afl * c.force_velocity.slope(v) + m.fiber_damping) * cos_a;  // > 0
+    double next = v - g / slope;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     v = next;
   }

@@ -12,8 +12,8 @@
 ///   external loads file's forces (ExternalLoadsForce: linear in time between the data's rows);
 /// - Simbody's CPodes BDF/Newton integrator (ForsimTool's) at the settings' accuracy and step
 ///   limits, stepped to every report time.
-/// The actuator input file's muscle controls and activations (ForsimTool's columns; its
-/// MUSCLE_force columns are refused, see run_forsim).
+/// The actuator input file's muscle controls and activations (ForsimTool's columns; a MUSCLE_force
+/// column is noted and its muscle runs at control 0, as ForsimTool drops the override: run_forsim).
 /// Muscles: rigid or compliant tendons and activation dynamics as ForsimTool sets each up (see
 /// run_forsim; MuscleForce), the compliant fibres started in static equilibrium
 /// (equilibrate_muscles). Refused by name: muscles without a control, a prescribed or
@@ -21,10 +21,10 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <iomanip>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <raycontact/opensim/contact.hpp>
@@ -150,7 +150,7 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
     std::vector<MuscleMode> modes(m.muscles.size(),
                                   MuscleMode{!s.ignore_tendon_compliance, !s.ignore_activation_dynamics});
     std::vector<double> control(m.muscles.size(), std::max(s.constant_muscle_control, 0.0));
-    std::vector<std::function<double(double)>> functions(m.muscles.size());
+    std::vector<std::pair<std::size_t, opensim::CubicSpline>> splines;  // the file's columns
     if (!s.actuator_input_file.empty()) {
       const opensim::Table t = opensim::read_table(s.actuator_input_file);
       std::vector<double> time;
@@ -178,18 +178,12 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
         }
         std::vector<double> v;
         for (const auto& row : t.rows) v.push_back(row[k]);
-        functions[i] = [spline = opensim::CubicSpline(time, v)](double x) { return spline(x); };
+        splines.emplace_back(i, opensim::CubicSpline(time, v));
       }
     }
-    muscles = std::make_unique<MuscleForce>(m, *sm, 0.0, modes);
-    for (std::size_t i = 0; i < m.muscles.size(); ++i) {
-      if (functions[i]) {
-        muscles->impl_mut().set_control_function(i, functions[i]);
-      } else {
-        const double u = control[i];
-        muscles->impl_mut().set_control_function(i, [u](double) { return u; });
-      }
-    }
+    muscles = std::make_unique<MuscleForce>(m, *sm, std::move(control), std::move(modes));
+    for (auto& [i, spline] : splines)
+      muscles->impl_mut().set_control_function(i, [f = std::move(spline)](double x) { return f(x); });
   } else if (!s.actuator_input_file.empty()) {
     throw Error(who + "an actuator_input_file for a model without muscles");
   }

@@ -110,7 +110,6 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
   void set_control_function(std::size_t i, std::function<double(double)> f) { functions_.at(i) = std::move(f); }
   /// Each muscle's state and force at the latest force evaluation (model order).
   [[nodiscard]] const std::vector<opensim::MuscleForce>& last() const { return last_; }
-  [[nodiscard]] const std::vector<MuscleMode>& modes() const { return modes_; }
   /// Muscle i's fibre length and activation states (NaN where it has none), at state `s`.
   [[nodiscard]] double fiber_length_state(const SimTK::State& s, std::size_t i) const {
     return fiber_z_.at(i) >= 0 ? z(s, fiber_z_[i]) : std::nan("");
@@ -149,9 +148,11 @@ class MuscleForceImpl : public SimTK::Force::Custom::Implementation {
 class MuscleForce : public SimTK::Force::Custom {
  public:
   MuscleForce(const opensim::Model& model, SimbodyModel& bodies, double control, std::vector<MuscleMode> modes = {})
-      : SimTK::Force::Custom(bodies.forces,
-                             new MuscleForceImpl(model, bodies, std::vector<double>(model.muscles.size(), control),
-                                                 std::move(modes))) {}
+      : MuscleForce(model, bodies, std::vector<double>(model.muscles.size(), control), std::move(modes)) {}
+  /// One constant control per model muscle.
+  MuscleForce(const opensim::Model& model, SimbodyModel& bodies, std::vector<double> controls,
+              std::vector<MuscleMode> modes = {})
+      : SimTK::Force::Custom(bodies.forces, new MuscleForceImpl(model, bodies, std::move(controls), std::move(modes))) {}
   [[nodiscard]] const MuscleForceImpl& impl() const {
     return static_cast<const MuscleForceImpl&>(getImplementation());
   }
