@@ -2,7 +2,7 @@ find_package(doctest REQUIRED)
 
 add_executable(raycontact_tests
   test_main.cpp test_execution.cpp test_geometry.cpp test_query.cpp test_io.cpp test_contact.cpp test_diagnostics.cpp
-  test_synthetic.cpp test_remesh.cpp test_bad_input.cpp test_stiffness.cpp test_plausibility.cpp)
+  test_synthetic.cpp test_remesh.cpp test_bad_input.cpp test_stiffness.cpp test_plausibility.cpp test_packet.cpp)
 target_link_libraries(raycontact_tests PRIVATE raycontact::raycontact doctest::doctest raycontact_warnings)
 target_compile_definitions(raycontact_tests PRIVATE
   RAYCONTACT_KNEE_DIR="${RAYCONTACT_KNEE_DIR}" RAYCONTACT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"

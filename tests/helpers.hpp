@@ -91,4 +91,18 @@ raycontact::Ray<T> random_ray(std::mt19937& rng, T size = T(0.03)) {
   return {{T(size * u(rng)), T(size * u(rng)), T(size * u(rng))}, raycontact::normalized(d)};
 }
 
+/// Every SIMD path this CPU runs (execution/simd.hpp), the baseline first: tests run each one.
+inline std::vector<raycontact::SimdPath> simd_paths() {
+  using raycontact::SimdPath;
+  std::vector<SimdPath> p;
+  for (int i = 0; i <= int(raycontact::detected_simd_path()); ++i) p.push_back(SimdPath(i));
+  return p;
+}
+
+/// Restores the process-wide SIMD path when a test that sets one ends.
+struct SimdPathGuard {
+  raycontact::SimdPath saved = raycontact::simd_path();
+  ~SimdPathGuard() { raycontact::set_simd_path(saved); }
+};
+
 }  // namespace test

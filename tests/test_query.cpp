@@ -131,6 +131,41 @@ void compare_with_brute_force(const TriangleMesh<T>& mesh, unsigned seed, const 
     REQUIRE(got[i].face == expected[i].face);
     if (got[i].valid()) CHECK(got[i].t == expected[i].t);
   }
+  // Packets (these random rays are incoherent: the hard case for lanes that share a walk) on every
+  // SIMD path, 8 and 16 lanes, unseeded and seeded (every third ray with its own answer), and a
+  // count that leaves the last packet partly empty.
+  std::vector<RayHit<T>> seeds(batch.size(), RayHit<T>::none());
+  for (std::size_t i = 0; i < batch.size(); i += 3) seeds[i] = expected[i];
+  const std::size_t n = batch.size() - 3;
+  for (SimdPath path : test::simd_paths())
+    for (bool seeded : {false, true})
+      for (int lanes : {8, 16}) {
+        std::fill(got.begin(), got.end(), RayHit<T>::none());
+        QueryStats stats;
+        if (lanes == 8)
+          nearest_hits_packet<T, 8>(wide.view(), batch.data(), n, T(-0.03), T(0.03),
+                                    seeded ? seeds.data() : nullptr, got.data(), {}, &stats, path);
+        else
+          nearest_hits_packet<T, 16>(wide.view(), batch.data(), n, T(-0.03), T(0.03),
+                                     seeded ? seeds.data() : nullptr, got.data(), {}, &stats, path);
+        CAPTURE(std::string(simd_path_name(path)));
+        CAPTURE(lanes);
+        for (std::size_t i = 0; i < n; ++i) {
+          REQUIRE(got[i].face == expected[i].face);
+          if (got[i].valid()) CHECK(got[i].t == expected[i].t);
+        }
+        CHECK(got[n].face == -1);  // rays past n are not written
+        CHECK(stats.boxes_tested >= stats.boxes_hit);
+      }
+  // The facing filter through packets.
+  std::vector<RayHit<T>> facing(batch.size());
+  for (std::size_t i = 0; i < batch.size(); ++i)
+    facing[i] = nearest_hit_brute_force(mesh, batch[i], T(-0.03), T(0.03), QueryOptions{true});
+  for (SimdPath path : test::simd_paths()) {
+    nearest_hits_packet<T>(wide.view(), batch.data(), batch.size(), T(-0.03), T(0.03), nullptr,
+                           got.data(), QueryOptions{true}, nullptr, path);
+    for (std::size_t i = 0; i < batch.size(); ++i) REQUIRE(got[i].face == facing[i].face);
+  }
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 #pragma once
-/// Layer `geometry`: device-safe vectors, rays, bounding volumes and their ray tests; rotation_xyz
-/// and the Vec3 <-> Eigen converters (host).
+/// Layer `geometry`: device-safe vectors, rays, bounding volumes and their ray tests; rotation_xyz,
+/// the Vec3 <-> Eigen converters and Morton order (host).
 #include "geometry/aabb.hpp"
 #include "geometry/eigen_interop.hpp"
+#include "geometry/morton.hpp"
 #include "geometry/obb.hpp"
 #include "geometry/ray.hpp"
 #include "geometry/ray_triangle.hpp"

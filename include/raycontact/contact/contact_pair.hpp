@@ -7,6 +7,7 @@
 
 #include "../core/error.hpp"
 #include "../execution/policy.hpp"
+#include "../geometry/morton.hpp"
 #include "../geometry/obb.hpp"
 #include "../mesh/require_valid.hpp"
 #include "../mesh/triangle_mesh.hpp"
@@ -75,6 +76,10 @@ struct ContactPair {
   /// Per-casting-face region label in [0, region_count) (empty: one region).
   std::vector<std::int32_t> casting_region;
   std::int32_t region_count = 1;
+  /// The order in which evaluate casts the faces' rays: a permutation of the casting faces, by
+  /// default the Morton order of their centroids, so that consecutive rays are coherent packets
+  /// (query/nearest_hit_packet.hpp). Empty: face order. Results do not depend on it.
+  std::vector<std::uint32_t> casting_order;
   ContactConfig<T> config;
   /// Input plausibility warnings (contact/plausibility.hpp), set by make_contact_pair and copied
   /// into every report.
@@ -127,6 +132,19 @@ void validate(const ContactPair<T, BV>& pair) {
   }
   if (pair.target_tree.face_ids.size() != pair.target.face_count())
     throw Error("target tree was not built from the target mesh (face counts differ)");
+  if (!pair.casting_order.empty()) {
+    const std::size_t n = pair.casting.face_count();
+    if (pair.casting_order.size() != n)
+      throw Error("casting_order has " + std::to_string(pair.casting_order.size()) +
+                  " entries for " + std::to_string(n) + " casting faces");
+    std::vector<char> seen(n, 0);
+    for (std::uint32_t f : pair.casting_order) {
+      if (f >= n || seen[f])
+        throw Error("casting_order is not a permutation of the casting faces (face " +
+                    std::to_string(f) + ")");
+      seen[f] = 1;
+    }
+  }
 }
 
 /// Optional per-face data of a pair; empty vectors mean the layer's uniform thickness and one
@@ -165,6 +183,7 @@ template <class TreeKind = void, class Policy, class T>
   pair.target_thickness = std::move(face_data.target_thickness);
   pair.casting_region = std::move(face_data.casting_region);
   pair.region_count = face_data.region_count;
+  pair.casting_order = morton_order(pair.casting.centroids());
   validate(pair);
   pair.warnings = pair_warnings(pair);
   return pair;

@@ -6,6 +6,7 @@
 
 #include "../execution/policy.hpp"
 #include "../query/nearest_hit.hpp"
+#include "../query/nearest_hit_packet.hpp"
 #include "../query/nearest_hit_wide.hpp"
 #include "accumulator.hpp"
 #include "contact_pair.hpp"
@@ -18,11 +19,14 @@ namespace raycontact {
 
 namespace detail {
 /// Nearest hits of a block of rays: interleaved traversal on wide trees, one by one otherwise.
+/// Nearest hits of a block of rays on a wide tree: packets of 8 on the AVX2 and AVX-512 paths,
+/// the interleaved single-ray walk on the baseline (SSE2), where it is the faster one (bench/NOTES.md
+/// v0.22). Both return exactly nearest_hit's answers.
 template <class T>
 void block_hits(const WideTreeView<T>& tree, const Ray<T>* rays, std::size_t n, T t_min, T t_max,
                 const RayHit<T>* seeds, RayHit<T>* hits, const QueryOptions& opt,
                 QueryStats* stats) {
-  nearest_hits<T, 4>(tree, rays, n, t_min, t_max, seeds, hits, opt, stats);
+  nearest_hits_packet<T, packet_width>(tree, rays, n, t_min, t_max, seeds, hits, opt, stats);
 }
 template <class BV>
 void block_hits(const TreeView<BV>& tree, const Ray<typename BV::Scalar>* rays, std::size_t n,
@@ -65,7 +69,8 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
     const QueryOptions opt{k.facing_only};
     for (std::size_t b0 = begin; b0 < end; b0 += block) {
       std::size_t m = 0;
-      for (std::size_t f = b0; f < std::min(end, b0 + block); ++f) {
+      for (std::size_t j = b0; j < std::min(end, b0 + block); ++j) {
+        const std::size_t f = pair.casting_order.empty() ? j : pair.casting_order[j];
         if (!(pair.casting.areas()[f] > T(0))) {  // degenerate: no normal, no ray
           fields.depth[f] = fields.pressure[f] = fields.thickness[f] = T(0);
           fields.target_face[f] = -1;

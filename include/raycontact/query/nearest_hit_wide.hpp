@@ -32,21 +32,31 @@ struct WideRay {
 #endif
 };
 
+/// The float values of a WideRay, one per axis (the packet queries hold them per lane).
 template <class T>
-RAYCONTACT_HD RAYCONTACT_INLINE WideRay make_wide_ray(const Ray<T>& ray, T w) {
-  WideRay r;
+RAYCONTACT_HD RAYCONTACT_INLINE void wide_ray_values(const Ray<T>& ray, T w, float o_lo[3],
+                                                     float o_hi[3], float inv[3]) {
   const double big = double(
       std::max(std::abs(ray.origin.x), std::max(std::abs(ray.origin.y), std::abs(ray.origin.z))));
   const double e = 4.0 * double(std::numeric_limits<float>::epsilon()) * (big + double(w)) + 1e-30;
   for (int k = 0; k < 3; ++k) {
     // Converting to float moves these by at most half an ulp of |o| < e: padding 2e keeps >= e.
-    const float o_lo = float(double(ray.origin[k]) + 2 * e);
-    const float o_hi = float(double(ray.origin[k]) - 2 * e);
-    const float inv = float(T(1) / ray.dir[k]);
+    o_lo[k] = float(double(ray.origin[k]) + 2 * e);
+    o_hi[k] = float(double(ray.origin[k]) - 2 * e);
+    inv[k] = float(T(1) / ray.dir[k]);
+  }
+}
+
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE WideRay make_wide_ray(const Ray<T>& ray, T w) {
+  WideRay r;
+  float o_lo[3], o_hi[3], inv[3];
+  wide_ray_values(ray, w, o_lo, o_hi, inv);
+  for (int k = 0; k < 3; ++k) {
 #if defined(RAYCONTACT_WIDE_SSE)
-    r.o_lo[k] = _mm_set1_ps(o_lo), r.o_hi[k] = _mm_set1_ps(o_hi), r.inv[k] = _mm_set1_ps(inv);
+    r.o_lo[k] = _mm_set1_ps(o_lo[k]), r.o_hi[k] = _mm_set1_ps(o_hi[k]), r.inv[k] = _mm_set1_ps(inv[k]);
 #else
-    r.o_lo[k] = o_lo, r.o_hi[k] = o_hi, r.inv[k] = inv;
+    r.o_lo[k] = o_lo[k], r.o_hi[k] = o_hi[k], r.inv[k] = inv[k];
 #endif
   }
   return r;
@@ -217,6 +227,35 @@ RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, cons
 }
 
 
+/// The part of [t_min, t_max] a wide-tree search still covers, given the best |t| so far: clipped
+/// to |t| <= best_abs, and an unbounded window to the tree's bounds; w = the largest |t| searched
+/// (what the float box tests' padding is computed for). empty: the ray misses the tree's bounds.
+template <class T>
+struct SearchWindow {
+  T lo, hi, w;
+  bool empty;
+};
+template <class T>
+RAYCONTACT_HD RAYCONTACT_INLINE SearchWindow<T> search_window(const WideTreeView<T>& tree,
+                                                             const Ray<T>& ray, T t_min, T t_max,
+                                                             T best_abs) {
+  SearchWindow<T> s;
+  s.lo = t_min > -best_abs ? t_min : -best_abs;
+  s.hi = t_max < best_abs ? t_max : best_abs;
+  s.empty = false;
+  s.w = std::max(std::abs(s.lo), std::abs(s.hi));
+  if (!(s.w < infinity<T>())) {
+    const Interval<T> root = intersect(tree.bounds, ray, s.lo, s.hi);
+    if (root.empty()) {
+      s.empty = true;
+      return s;
+    }
+    s.lo = root.t0, s.hi = root.t1;
+    s.w = std::max(std::abs(s.lo), std::abs(s.hi));
+  }
+  return s;
+}
+
 /// One nearest-hit traversal of a wide tree as a resumable state machine: step() visits one node.
 /// nearest_hit runs one to completion; nearest_hits interleaves several, so that the CPU overlaps
 /// their (otherwise serial) node-to-node latency chains. Same code, so the same answers.
@@ -237,17 +276,10 @@ class WideTraversal {
     if (tree.node_count == 0) return;
     if (!(is_finite(ray.origin) && is_finite(ray.dir))) return;  // NaN means no hit
     best_abs_ = best_.valid() ? (best_.t < T(0) ? -best_.t : best_.t) : infinity<T>();
-    lo_ = t_min > -best_abs_ ? t_min : -best_abs_;
-    hi_ = t_max < best_abs_ ? t_max : best_abs_;
-    // W: the largest |t| still searched; an unbounded window is bounded by the tree's bounds.
-    T w = std::max(std::abs(lo_), std::abs(hi_));
-    if (!(w < infinity<T>())) {
-      const Interval<T> root = intersect(tree.bounds, ray, lo_, hi_);
-      if (root.empty()) return;
-      lo_ = root.t0, hi_ = root.t1;
-      w = std::max(std::abs(lo_), std::abs(hi_));
-    }
-    wr_ = make_wide_ray(ray, w);
+    const SearchWindow<T> win = search_window(tree, ray, t_min, t_max, best_abs_);
+    if (win.empty) return;
+    lo_ = win.lo, hi_ = win.hi;
+    wr_ = make_wide_ray(ray, win.w);
     br_ = make_block_ray(ray, tree.coord_bound);
     lo_f_ = float_below(lo_);
     hi_f_ = float_above(hi_);
