@@ -158,6 +158,37 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     char mem[64];
     std::snprintf(mem, sizeof mem, "tree %.1f MB", tree_mb);
     rows.push_back({"raycontact seq, cold (wide tree)", b, cold, mem});
+    {  // Packets, as evaluate casts them: the casting faces' Morton order (ContactPair::casting_order).
+      std::vector<Vec3<double>> origins;
+      for (const Ray<double>& r : c.rays) origins.push_back(r.origin);
+      const std::vector<std::uint32_t> order = morton_order(origins);
+      std::vector<Ray<double>> mrays;
+      for (std::uint32_t i : order) mrays.push_back(c.rays[i]);
+      std::vector<RayHit<double>> mhits(n), mseeds(n);
+      const std::string path = simd_path_name(simd_path());
+      const Timing pk = time_it(
+          [&] {
+            nearest_hits_packet<double>(view, mrays.data(), n, -kWindow, kWindow, nullptr,
+                                        mhits.data());
+          },
+          repeats);
+      for (std::size_t k = 0; k < n; ++k) hits[order[k]] = mhits[k];
+      agree("seq cold, packets");
+      rows.push_back({"raycontact seq, cold, packets of 8 (" + path + ", Morton order)", b, pk, ""});
+      const Timing pw = time_it(
+          [&] {
+            for (std::size_t k = 0; k < n; ++k)
+              mseeds[k] = mhits[k].valid()
+                              ? intersect_face(view, mrays[k], -kWindow, kWindow, mhits[k].face)
+                              : RayHit<double>::none();
+            nearest_hits_packet<double>(view, mrays.data(), n, -kWindow, kWindow, mseeds.data(),
+                                        mhits.data());
+          },
+          repeats);
+      for (std::size_t k = 0; k < n; ++k) hits[order[k]] = mhits[k];
+      agree("seq warm, packets");
+      rows.push_back({"raycontact seq, warm (cached face), packets of 8 (" + path + ")", b, pw, ""});
+    }
     const Timing single = time_it(
         [&] {
           for (std::size_t i = 0; i < n; ++i)
