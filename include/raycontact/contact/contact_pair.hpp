@@ -78,7 +78,8 @@ struct ContactPair {
   std::int32_t region_count = 1;
   /// The order in which evaluate casts the faces' rays: a permutation of the casting faces, by
   /// default the Morton order of their centroids, so that consecutive rays are coherent packets
-  /// (query/nearest_hit_packet.hpp). Empty: face order. Results do not depend on it.
+  /// (query/nearest_hit_packet.hpp). Empty (or of another size than the casting mesh, e.g. after
+  /// replacing it): face order. Results do not depend on it.
   std::vector<std::uint32_t> casting_order;
   ContactConfig<T> config;
   /// Input plausibility warnings (contact/plausibility.hpp), set by make_contact_pair and copied

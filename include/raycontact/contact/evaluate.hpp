@@ -58,6 +58,9 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
   const detail::FaceKernelParams<T> k = detail::face_kernel_params(pair);
   const auto tree = pair.target_tree.view();
   enum : char { beyond = 1, extrapolated = 2, seeded = 4, degenerate = 8, facing_away = 16 };
+  // The casting order (validate checks it is a permutation); one left stale by replacing the
+  // casting mesh afterwards (another size) is ignored: the order changes speed, never results.
+  const bool use_order = pair.casting_order.size() == n;
   std::vector<char> flags(n);
   std::mutex stats_mutex;
   for_each_range(policy.derived(), n, [&](std::size_t begin, std::size_t end) {
@@ -70,7 +73,7 @@ ContactReport<T> evaluate(const ExecutionPolicy<Policy>& policy,
     for (std::size_t b0 = begin; b0 < end; b0 += block) {
       std::size_t m = 0;
       for (std::size_t j = b0; j < std::min(end, b0 + block); ++j) {
-        const std::size_t f = pair.casting_order.empty() ? j : pair.casting_order[j];
+        const std::size_t f = use_order ? pair.casting_order[j] : j;
         if (!(pair.casting.areas()[f] > T(0))) {  // degenerate: no normal, no ray
           fields.depth[f] = fields.pressure[f] = fields.thickness[f] = T(0);
           fields.target_face[f] = -1;

@@ -124,6 +124,11 @@ class PacketTraversal {
       const I live = e.key <= best_;  // NaN keys compare false
       const unsigned live_bits = bits(live);
       if (live_bits == 0) continue;
+      if (__builtin_popcount(live_bits) <= 2) {  // one or two lanes left: single-ray walks
+        for (unsigned m = live_bits; m != 0; m &= m - 1)
+          single_lane(tree, __builtin_ctz(m), e.node, t_min, t_max, opt);
+        continue;
+      }
       const WideNode& nd = tree.nodes[e.node];
       nodes_ += std::uint32_t(__builtin_popcount(live_bits));  // one visit per live lane
       const F lo = select(live, lo_, splat(inf));
@@ -172,6 +177,57 @@ class PacketTraversal {
           pend_key[b] = pend_key[b - 1], pend_key[b - 1] = tk;
         }
       for (int a = 0; a < np; ++a) stack_[top++] = pend[a];
+    }
+  }
+
+  /// Lane l alone through the subtree of `node` (no other lane is in its box), four children per
+  /// SSE test as the single-ray walk (WideTraversal) does, with the lane's own window and bound.
+  RAYCONTACT_INLINE void single_lane(const WideTreeView<T>& tree, int l, std::uint32_t node,
+                                     T t_min, T t_max, const QueryOptions& opt) {
+    WideRay wr;
+    for (int k = 0; k < 3; ++k) {
+#if defined(RAYCONTACT_WIDE_SSE)
+      wr.o_lo[k] = _mm_set1_ps(o_lo_[k][l]), wr.o_hi[k] = _mm_set1_ps(o_hi_[k][l]),
+      wr.inv[k] = _mm_set1_ps(inv_[k][l]);
+#else
+      wr.o_lo[k] = o_lo_[k][l], wr.o_hi[k] = o_hi_[k][l], wr.inv[k] = inv_[k][l];
+#endif
+    }
+    struct One {
+      std::uint32_t node;
+      float key;
+    };
+    One st[3 * max_tree_depth + 4];
+    int top = 0;
+    st[top++] = {node, 0.0f};
+    while (top > 0) {
+      const One e = st[--top];
+      if (!(e.key <= best_[l])) continue;
+      const WideNode& nd = tree.nodes[e.node];
+      ++nodes_;
+      float key[4];
+      const int mask = test_lanes(nd, wr, lo_[l], hi_[l], key);
+      const int first = top;
+      for (int bits = mask; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctz(unsigned(bits));
+        ++boxes_hit_;
+        if (nd.count[i] == 0) {
+          st[top++] = {nd.child[i], key[i]};
+          continue;
+        }
+        const std::uint32_t end = nd.child[i] + (nd.count[i] + 3) / 4;
+        for (std::uint32_t b = nd.child[i]; b < end; ++b) {
+          const LeafBlock<T>& blk = tree.blocks[b];
+          tris_ += blk.count;
+          for (int c = block_candidates<T>(blk, lane_[l].br); c != 0; c &= c - 1)
+            candidate(tree, l, blk.face[__builtin_ctz(unsigned(c))], t_min, t_max, opt);
+        }
+      }
+      for (int a = first + 1; a < top; ++a)  // nearest on top
+        for (int b = a; b > first && st[b - 1].key < st[b].key; --b) {
+          const One t = st[b];
+          st[b] = st[b - 1], st[b - 1] = t;
+        }
     }
   }
 
