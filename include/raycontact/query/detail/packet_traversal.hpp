@@ -132,20 +132,16 @@ class PacketTraversal {
       const WideNode& nd = tree.nodes[e.node];
       nodes_ += std::uint32_t(__builtin_popcount(live_bits));  // one visit per live lane
       const F lo = select(live, lo_, splat(inf));
+      // Every child's per-lane hits and keys first (no branch), then the hit children in order.
+      I hits[4];
+      F keys[4];
+      test_children(nd, lo, hits, keys);
       Entry pend[4];
       float pend_key[4];
       int np = 0;
       for (int i = 0; i < 4; ++i) {
-        if (nd.child[i] == UINT32_MAX) continue;  // an empty lane
-        F t0 = lo, t1 = hi_;
-        for (int k = 0; k < 3; ++k) {
-          const F a = (splat(nd.lo[k][i]) - o_lo_[k]) * inv_[k];
-          const F b = (splat(nd.hi[k][i]) - o_hi_[k]) * inv_[k];
-          t0 = vmax(vmin(a, b), t0);
-          t1 = vmin(vmax(a, b), t1);
-        }
-        const F key = vmax(vmax(t0, -t1), splat(0.0f));
-        const I hit = (t0 <= t1) & (key <= best_);
+        const I hit = hits[i];
+        const F key = keys[i];
         const unsigned hb = bits(hit);
         if (hb == 0) continue;
         boxes_hit_ += std::uint32_t(__builtin_popcount(hb));
@@ -177,6 +173,24 @@ class PacketTraversal {
           pend_key[b] = pend_key[b - 1], pend_key[b - 1] = tk;
         }
       for (int a = 0; a < np; ++a) stack_[top++] = pend[a];
+    }
+  }
+
+  /// The four children's boxes against the lanes' intervals [lo, hi_] (lo: +inf where a lane is
+  /// not live): per child, the lanes whose interval is not empty and whose nearest |t| in it does
+  /// not exceed their best (hits), and that |t| (keys). An empty child (+inf box) is hit by no
+  /// lane. (Two children per 16-lane AVX-512 register measured 10 % slower: bench/NOTES.md v0.22.)
+  RAYCONTACT_INLINE void test_children(const WideNode& nd, F lo, I hits[4], F keys[4]) const {
+    for (int i = 0; i < 4; ++i) {
+      F t0 = lo, t1 = hi_;
+      for (int k = 0; k < 3; ++k) {
+        const F a = (splat(nd.lo[k][i]) - o_lo_[k]) * inv_[k];
+        const F b = (splat(nd.hi[k][i]) - o_hi_[k]) * inv_[k];
+        t0 = vmax(vmin(a, b), t0);
+        t1 = vmin(vmax(a, b), t1);
+      }
+      keys[i] = vmax(vmax(t0, -t1), splat(0.0f));
+      hits[i] = (t0 <= t1) & (keys[i] <= best_);
     }
   }
 
