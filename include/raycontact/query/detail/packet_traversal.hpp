@@ -1,8 +1,8 @@
 // The packet traversal of query/nearest_hit_packet.hpp, included once per SIMD code path (no include
 // guard, on purpose): each inclusion defines namespace detail::RAYCONTACT_PACKET_NS with the
 // traversal compiled for the instruction set in effect (the includer wraps it in a target pragma)
-// and RAYCONTACT_PACKET_ISA (0 portable, 1 AVX2, 2 AVX-512) picking the lane-mask instructions.
-// Only nearest_hit_packet.hpp includes it.
+// and RAYCONTACT_PACKET_ISA (1 AVX2, 2 AVX-512) picking the lane-mask instructions (the loops
+// below them serve the widths without one). Only nearest_hit_packet.hpp includes it.
 
 namespace raycontact::detail::RAYCONTACT_PACKET_NS {
 
