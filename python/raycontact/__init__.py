@@ -35,14 +35,15 @@ import numpy as np
 
 from ._core import __version__  # include/raycontact/core/version.hpp
 from ._core import (Cache, ContactConfig, Error, Layer, Mesh, cuda_available, cuda_status,
-                    opensim_available)
+                    opensim_available, set_simd_path, simd_path)
 from . import _core
 from .jam_h5 import read_jam_h5  # JointMechanicsTool .h5 files (h5py)
 
 __all__ = ["Mesh", "Layer", "ContactConfig", "ContactPair", "Cache", "Report", "Summary", "Error",
            "WarningRecord", "PlausibilityWarning", "PlausibilityError", "comak",
            "read_mesh", "write_vtp", "synthetic_knee", "diagnose", "SyntheticKnee", "cuda_available",
-           "cuda_status", "joint_mechanics", "opensim_available", "comak_inputs", "read_jam_h5"]
+           "cuda_status", "joint_mechanics", "opensim_available", "comak_inputs", "read_jam_h5",
+           "simd_path", "set_simd_path"]
 
 
 class WarningRecord(NamedTuple):

@@ -347,6 +347,16 @@ void bind_contact(py::module_& m) {
   m.def("cuda_available", &cuda_available,
         "True when this module has the CUDA back end and the CUDA runtime finds a device.");
   m.def("cuda_status", &cuda_status, "The device's name, or why there is none.");
+  m.def(
+      "simd_path", [] { return std::string(simd_path_name(simd_path())); },
+      "The SIMD code path of the CPU queries now: 'sse2' (the interleaved single-ray walk), 'avx2' or "
+      "'avx512' (packets of 8 rays); chosen from the CPU unless RAYCONTACT_SIMD or set_simd_path "
+      "says otherwise. Results are the same on every path.");
+  m.def(
+      "set_simd_path", [](const std::string& name) { set_simd_path(parse_simd_path(name)); },
+      py::arg("name"),
+      "Selects the SIMD path for this process: 'sse2', 'avx2', 'avx512' or 'auto'; raises "
+      "raycontact.Error for an unknown name or a path this CPU lacks.");
 }
 
 }  // namespace raycontact_python

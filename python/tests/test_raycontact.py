@@ -234,6 +234,28 @@ def test_the_gil_is_released_during_a_long_evaluation(knee):
     assert during > 10000, f"{during} ticks in {elapsed:.2f} s"
 
 
+def test_every_simd_path_gives_the_same_contact(knee):
+    _, _, pair = knee
+    first = rc.simd_path()
+    assert first in ("sse2", "avx2", "avx512")
+    ref = pair.evaluate(lift(1e-3)).total
+    try:
+        for path in ("sse2", "avx2", "avx512"):
+            try:
+                rc.set_simd_path(path)
+            except rc.Error as e:  # a path this CPU lacks is refused by name
+                assert "asked for, but this CPU runs" in str(e)
+                continue
+            assert rc.simd_path() == path
+            got = pair.evaluate(lift(1e-3)).total
+            assert got.contacting_faces == ref.contacting_faces
+            assert np.array_equal(got.force, ref.force)  # bit for bit
+        with pytest.raises(rc.Error, match="unknown SIMD path 'avx9'"):
+            rc.set_simd_path("avx9")
+    finally:
+        rc.set_simd_path(first)
+
+
 def test_gpu_batch_equals_the_cpu_or_says_why_not(knee):
     _, _, pair = knee
     poses = np.stack([lift(0.5e-3 + 0.1e-3 * i) for i in range(8)])
