@@ -67,7 +67,9 @@ struct PacketLane {
   bool active;
 };
 
-/// Sets up lane `l` for `ray` (baseline target: the arithmetic in T stays the single-ray walk's).
+/// Sets up one lane's state `s` for `ray` (baseline target: the arithmetic in T stays the
+/// single-ray walk's); s.active is false where the ray has nothing to search (NaN, an empty tree,
+/// an unbounded window that misses the tree's bounds).
 template <class T>
 [[gnu::noinline]] void packet_lane_start(const WideTreeView<T>& tree, const Ray<T>& ray,
                                          T t_min, T t_max, RayHit<T> seed, PacketLane<T>& s) {
@@ -129,7 +131,6 @@ template <class T>
 #endif  // RAYCONTACT_PACKET_QUERIES
 
 namespace raycontact {
-
 
 /// Default packet width of the packet queries (8 or 16; 16 is AVX-512 only, AVX2 runs packets of 8).
 inline constexpr int packet_width = 8;

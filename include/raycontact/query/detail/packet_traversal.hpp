@@ -194,8 +194,9 @@ class PacketTraversal {
     }
   }
 
-  /// Lane l alone through the subtree of `node` (no other lane is in its box), four children per
-  /// SSE test as the single-ray walk (WideTraversal) does, with the lane's own window and bound.
+  /// Lane l alone through the subtree of `node` (called for each of the at most two lanes still
+  /// live there), four children per SSE test as the single-ray walk (WideTraversal) does, with the
+  /// lane's own window and bound.
   RAYCONTACT_INLINE void single_lane(const WideTreeView<T>& tree, int l, std::uint32_t node,
                                      T t_min, T t_max, const QueryOptions& opt) {
     WideRay wr;
