@@ -66,8 +66,8 @@ TEST_CASE_TEMPLATE("degenerate packets: empty tree, NaN rays among good ones, em
 }
 
 namespace {
-template <class F>
-void in_morton_order(std::vector<Ray<double>>& rays, F&&) {
+/// Reorders rays by the Morton order of their origins (as evaluate orders the casting faces).
+void in_morton_order(std::vector<Ray<double>>& rays) {
   std::vector<Vec3<double>> o;
   for (const auto& r : rays) o.push_back(r.origin);
   const std::vector<std::uint32_t> order = morton_order(o);
@@ -90,7 +90,7 @@ TEST_CASE("real knee: packets of the tibia's and patella's rays equal the single
     for (std::size_t f = 0; f < cast.face_count(); ++f)
       rays.push_back({cast.centroids()[f] + shift, cast.normals()[f]});
     for (bool morton : {false, true}) {
-      if (morton) in_morton_order(rays, 0);
+      if (morton) in_morton_order(rays);
       std::vector<RayHit<double>> ref(rays.size()), got(rays.size());
       std::size_t hits = 0;
       for (std::size_t i = 0; i < rays.size(); ++i) {
