@@ -142,7 +142,15 @@ std::vector<Row> run_case(const Case& c, int repeats) {
               throw Error(c.name + ": " + who + " differs from the reference on ray " +
                           std::to_string(i));
         };
-    // The library's batch call (interleaved traversals, as evaluate() uses), then one call per ray.
+    // Each ray's previous hit as its seed (the temporal-coherence cache at an unchanged pose).
+    auto seed_with = [&](const std::vector<Ray<double>>& rays,
+                         const std::vector<RayHit<double>>& prev, std::vector<RayHit<double>>& s) {
+      for (std::size_t i = 0; i < n; ++i)
+        s[i] = prev[i].valid() ? intersect_face(view, rays[i], -kWindow, kWindow, prev[i].face)
+                               : RayHit<double>::none();
+    };
+    // The interleaved batch call (evaluate's walk on the SSE2 path), then packets as evaluate casts
+    // them on the AVX2 / AVX-512 paths, then one call per ray.
     const Timing cold = time_it(
         [&] {
           nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, nullptr, hits.data());
@@ -165,7 +173,10 @@ std::vector<Row> run_case(const Case& c, int repeats) {
       std::vector<Ray<double>> mrays;
       for (std::uint32_t i : order) mrays.push_back(c.rays[i]);
       std::vector<RayHit<double>> mhits(n), mseeds(n);
-      const std::string path = simd_path_name(simd_path());
+      const std::string walk =
+          simd_path() == SimdPath::generic
+              ? std::string("interleaved walk (sse2 path)")
+              : std::string("packets of 8 (") + simd_path_name(simd_path()) + ")";
       const Timing pk = time_it(
           [&] {
             nearest_hits_packet<double>(view, mrays.data(), n, -kWindow, kWindow, nullptr,
@@ -174,20 +185,17 @@ std::vector<Row> run_case(const Case& c, int repeats) {
           repeats);
       for (std::size_t k = 0; k < n; ++k) hits[order[k]] = mhits[k];
       agree("seq cold, packets");
-      rows.push_back({"raycontact seq, cold, packets of 8 (" + path + ", Morton order)", b, pk, ""});
+      rows.push_back({"raycontact seq, cold, " + walk + ", Morton order", b, pk, ""});
       const Timing pw = time_it(
           [&] {
-            for (std::size_t k = 0; k < n; ++k)
-              mseeds[k] = mhits[k].valid()
-                              ? intersect_face(view, mrays[k], -kWindow, kWindow, mhits[k].face)
-                              : RayHit<double>::none();
+            seed_with(mrays, mhits, mseeds);
             nearest_hits_packet<double>(view, mrays.data(), n, -kWindow, kWindow, mseeds.data(),
                                         mhits.data());
           },
           repeats);
       for (std::size_t k = 0; k < n; ++k) hits[order[k]] = mhits[k];
       agree("seq warm, packets");
-      rows.push_back({"raycontact seq, warm (cached face), packets of 8 (" + path + ")", b, pw, ""});
+      rows.push_back({"raycontact seq, warm (cached face), " + walk, b, pw, ""});
     }
     const Timing single = time_it(
         [&] {
@@ -200,10 +208,7 @@ std::vector<Row> run_case(const Case& c, int repeats) {
     std::vector<RayHit<double>> seeds(n);
     const Timing warm = time_it(
         [&] {
-          for (std::size_t i = 0; i < n; ++i)
-            seeds[i] = hits[i].valid()
-                           ? intersect_face(view, c.rays[i], -kWindow, kWindow, hits[i].face)
-                           : RayHit<double>::none();
+          seed_with(c.rays, hits, seeds);
           nearest_hits<double, 4>(view, c.rays.data(), n, -kWindow, kWindow, seeds.data(),
                                   hits.data());
         },

@@ -57,6 +57,15 @@ enum class SimdPath { generic = 0, avx2 = 1, avx512 = 2 };
 #endif
 }
 
+namespace detail {
+/// Throws unless this CPU runs path p.
+inline void require_simd_path(SimdPath p) {
+  if (int(p) > int(detected_simd_path()))
+    throw Error(std::string("SIMD path ") + simd_path_name(p) + " asked for, but this CPU runs " +
+                simd_path_name(detected_simd_path()) + " at most");
+}
+}  // namespace detail
+
 /// Parses a path name (`sse2` or `generic`, `avx2`, `avx512`, `auto` = detected); throws on an
 /// unknown name or a path this CPU lacks.
 [[nodiscard]] inline SimdPath parse_simd_path(const std::string& name) {
@@ -71,9 +80,7 @@ enum class SimdPath { generic = 0, avx2 = 1, avx512 = 2 };
     p = SimdPath::avx512;
   else
     throw Error("unknown SIMD path '" + name + "' (use sse2, avx2, avx512 or auto)");
-  if (int(p) > int(detected_simd_path()))
-    throw Error(std::string("SIMD path ") + simd_path_name(p) + " asked for, but this CPU runs " +
-                simd_path_name(detected_simd_path()) + " at most");
+  detail::require_simd_path(p);
   return p;
 }
 
@@ -86,9 +93,7 @@ inline std::atomic<int>& simd_path_state() {
 
 /// Makes every later packet query use path `p` (process-wide); throws if the CPU lacks it.
 inline void set_simd_path(SimdPath p) {
-  if (int(p) > int(detected_simd_path()))
-    throw Error(std::string("SIMD path ") + simd_path_name(p) + " asked for, but this CPU runs " +
-                simd_path_name(detected_simd_path()) + " at most");
+  detail::require_simd_path(p);
   detail::simd_path_state().store(int(p), std::memory_order_relaxed);
 }
 

@@ -227,6 +227,35 @@ RAYCONTACT_HD RAYCONTACT_INLINE int block_candidates(const LeafBlock<T>& b, cons
 }
 
 
+/// Index of the lowest set bit of v (v != 0), on host and device.
+RAYCONTACT_HD RAYCONTACT_INLINE int lowest_bit(unsigned v) {
+#if defined(__CUDA_ARCH__)
+  return __ffs(int(v)) - 1;
+#else
+  return __builtin_ctz(v);
+#endif
+}
+
+/// The candidates of leaf lane i of wide node n for one ray: every triangle of the lane's leaf
+/// blocks that the float pre-test (block_candidates) keeps, passed to on_face(mesh face index)
+/// in block order for the exact test. Returns how many triangles were pre-tested. The one leaf
+/// loop of the single-ray walk, its interleaved form and the packets' lanes.
+template <class T, class OnFace>
+RAYCONTACT_HD RAYCONTACT_INLINE std::uint32_t leaf_candidates(const WideTreeView<T>& tree,
+                                                              const WideNode& n, int i,
+                                                              const BlockRay& br,
+                                                              OnFace&& on_face) {
+  std::uint32_t tested = 0;
+  const std::uint32_t end = n.child[i] + (n.count[i] + 3) / 4;
+  for (std::uint32_t b = n.child[i]; b < end; ++b) {
+    const LeafBlock<T>& blk = tree.blocks[b];
+    tested += blk.count;
+    for (int c = block_candidates<T>(blk, br); c != 0; c &= c - 1)
+      on_face(blk.face[lowest_bit(unsigned(c))]);
+  }
+  return tested;
+}
+
 /// The part of [t_min, t_max] a wide-tree search still covers, given the best |t| so far: clipped
 /// to |t| <= best_abs, and an unbounded window to the tree's bounds; w = the largest |t| searched
 /// (what the float box tests' padding is computed for). empty: the ray misses the tree's bounds.
@@ -302,21 +331,15 @@ class WideTraversal {
     // the bound before the pushed nodes pop.
     const int first_push = top_;
     for (int bits = mask; bits != 0; bits &= bits - 1) {
-      const int i = ctz(unsigned(bits));
+      const int i = lowest_bit(unsigned(bits));
       ++boxes_hit_;
       if (n.count[i] == 0) {
         stack_[top_++] = {n.child[i], key[i]};
         continue;
       }
-      const std::uint32_t end = n.child[i] + (n.count[i] + 3) / 4;
-      for (std::uint32_t b = n.child[i]; b < end; ++b) {
-        const LeafBlock<T>& blk = tree_->blocks[b];
-        tris_ += blk.count;
-        for (int c = block_candidates<T>(blk, br_); c != 0; c &= c - 1) {
-          const int k = ctz(unsigned(c));
-          leaf_triangle(triangle_of(*tree_, std::uint32_t(blk.face[k])), blk.face[k]);
-        }
-      }
+      tris_ += leaf_candidates(*tree_, n, i, br_, [&](std::int32_t face) {
+        leaf_triangle(triangle_of(*tree_, std::uint32_t(face)), face);
+      });
     }
     if (top_ - first_push == 2 && stack_[top_ - 1].key > stack_[top_ - 2].key) {
       const Entry t = stack_[top_ - 1];
@@ -338,13 +361,6 @@ class WideTraversal {
     std::uint32_t node;
     float key;
   };
-  RAYCONTACT_HD static RAYCONTACT_INLINE int ctz(unsigned v) {
-#if defined(__CUDA_ARCH__)
-    return __ffs(int(v)) - 1;
-#else
-    return __builtin_ctz(v);
-#endif
-  }
   RAYCONTACT_HD RAYCONTACT_INLINE void leaf_triangle(const TriangleEdges<T>& tri,
                                                      std::int32_t face) {
     ++exact_;

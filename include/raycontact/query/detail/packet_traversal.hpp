@@ -126,7 +126,7 @@ class PacketTraversal {
       if (live_bits == 0) continue;
       if (__builtin_popcount(live_bits) <= 2) {  // one or two lanes left: single-ray walks
         for (unsigned m = live_bits; m != 0; m &= m - 1)
-          single_lane(tree, __builtin_ctz(m), e.node, t_min, t_max, opt);
+          single_lane(tree, lowest_bit(m), e.node, t_min, t_max, opt);
         continue;
       }
       const WideNode& nd = tree.nodes[e.node];
@@ -151,17 +151,11 @@ class PacketTraversal {
           pend_key[np++] = hmin(select(hit, key, splat(inf)));
           continue;
         }
-        const std::uint32_t end = nd.child[i] + (nd.count[i] + 3) / 4;
         for (unsigned m = hb; m != 0; m &= m - 1) {
-          const int l = __builtin_ctz(m);
-          for (std::uint32_t b = nd.child[i]; b < end; ++b) {
-            const LeafBlock<T>& blk = tree.blocks[b];
-            tris_ += blk.count;
-            for (int c = block_candidates<T>(blk, lane_[l].br); c != 0; c &= c - 1) {
-              const int k = __builtin_ctz(unsigned(c));
-              candidate(tree, l, blk.face[k], t_min, t_max, opt);
-            }
-          }
+          const int l = lowest_bit(m);
+          tris_ += leaf_candidates(tree, nd, i, lane_[l].br, [&](std::int32_t face) {
+            candidate(tree, l, face, t_min, t_max, opt);
+          });
         }
       }
       // Push the farther entries first: the nearest (smallest key over its lanes) pops first.
@@ -224,19 +218,15 @@ class PacketTraversal {
       const int mask = test_lanes(nd, wr, lo_[l], hi_[l], key);
       const int first = top;
       for (int bits = mask; bits != 0; bits &= bits - 1) {
-        const int i = __builtin_ctz(unsigned(bits));
+        const int i = lowest_bit(unsigned(bits));
         ++boxes_hit_;
         if (nd.count[i] == 0) {
           st[top++] = {nd.child[i], key[i]};
           continue;
         }
-        const std::uint32_t end = nd.child[i] + (nd.count[i] + 3) / 4;
-        for (std::uint32_t b = nd.child[i]; b < end; ++b) {
-          const LeafBlock<T>& blk = tree.blocks[b];
-          tris_ += blk.count;
-          for (int c = block_candidates<T>(blk, lane_[l].br); c != 0; c &= c - 1)
-            candidate(tree, l, blk.face[__builtin_ctz(unsigned(c))], t_min, t_max, opt);
-        }
+        tris_ += leaf_candidates(tree, nd, i, lane_[l].br, [&](std::int32_t face) {
+          candidate(tree, l, face, t_min, t_max, opt);
+        });
       }
       for (int a = first + 1; a < top; ++a)  // nearest on top
         for (int b = a; b > first && st[b - 1].key < st[b].key; --b) {
