@@ -119,7 +119,7 @@ if(RAYCONTACT_BUILD_TESTS)
       add_test(NAME gait_comak_muscle_weights_vs_comak COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_comak.py
                $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${gait_weights_dir}
                ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_muscle_weights_vs_comak
-               --comak ${weights_data} --prefix walking_muscle_weights --known-miss vasti_peak_rel)
+               --comak ${weights_data} --prefix walking_muscle_weights)
       set_tests_properties(gait_comak_muscle_weights_vs_comak PROPERTIES DEPENDS gait_comak_muscle_weights)
       # `comak SETTINGS.xml` on the shipped settings is --real-knee, byte for byte.
       set(gait_comak_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_walking)

@@ -190,6 +190,22 @@ if os.path.exists(prefix + "_values.sto"):
     ov, of, oa = (read_sto(f"{prefix}_{k}.sto") for k in ("values", "force", "activation"))
     if list(ov) != list(values):
         failures.append("walking_values.sto: columns differ from COMAK's")
+    # The comparison rests on the same input: every coordinate COMAK did not solve (prescribed and
+    # primary: the processed trial) must be COMAK's own, or the reference ran on another trial.
+    solved = {c for c in values if c.startswith(("knee_", "pf_")) and c.endswith("_r")
+              and c != "knee_flex_r"}
+    inputs = [c for c in values if c != "time" and c not in solved and c in ov]
+    worst_input, worst_name = 0.0, ""
+    for c in inputs:
+        for i in range(min(len(ov[c]), len(values[c]))):
+            d = abs(ov[c][i] - values[c][i])
+            if d > worst_input:
+                worst_input, worst_name = d, c
+    print(f"inputs: {len(inputs)} prescribed and primary coordinates, worst difference to COMAK's "
+          f"{worst_input:.1e} ({worst_name or '-'}; degrees or m)")
+    if worst_input > 1e-6:
+        failures.append(f"the trial differs from the one COMAK solved: {worst_name} by {worst_input:.3g} "
+                        "(another coordinates file or filter)")
     muscles = [c for c in of if c.startswith("/forceset/") and not c.endswith("_reserve")]
     if sorted(muscles) != sorted(c for c in forces if c.startswith("/forceset/") and not c.endswith("_reserve")):
         failures.append("walking_force.sto: muscle columns differ from COMAK's")

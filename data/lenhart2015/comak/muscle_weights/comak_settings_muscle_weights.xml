@@ -4,7 +4,7 @@
     <!--Path to .osim model to use in COMAK simulation.-->
     <model_file>../../lenhart2015.osim</model_file>
     <!--Path to input .sto file containing joint angles vs time for all prescribed, primary, and secondary coordinates.-->
-    <coordinates_file>../../walking/overground_17_ik.mot</coordinates_file>
+    <coordinates_file>overground_17_ik_dd483ab.mot</coordinates_file>
     <!--Path to .xml file that defines the ExternalLoads applied to the model.-->
     <external_loads_file>../../walking/overground_17_ext_loads.xml</external_loads_file>
     <!--Path to folder where all results files will be written.-->
