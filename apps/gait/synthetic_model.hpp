@@ -1,6 +1,7 @@
 #pragma once
-/// The built-in knee: the library's synthetic knee (raycontact/mesh/synthetic_knee.hpp) with 14
-/// ligament bundles and 8 muscles placed by the team on its geometry (millimetres below, in the
+/// The built-in knee: the library's synthetic knee (raycontact/mesh/synthetic_knee.hpp) with 18
+/// ligament bundles and 19 muscle lines (every muscle of the Lenhart 2015 model that crosses the
+/// knee, the hip's and the ankle's main ones) placed on its geometry (millimetres below, in the
 /// frame of the body each point is fixed in; see apps/gait/README.md for the sources of the
 /// stiffnesses and forces). Nothing here is fitted to the paper's results.
 #include <cmath>
@@ -134,6 +135,14 @@ inline void add_synthetic_soft_tissue(Model& m) {
        mm(femur, -6, 315, 19)},
       4404);                                                                  // iliacus, psoas
   mus("adductors", {mm(pelvis, 33, -20, -71), mm(femur, 6, 210, 24)}, 2000);  // addbrev, long, mag
+  // The knee-crossing muscles of the pes anserinus and the iliotibial tract (2026-12-22): every
+  // path point from the Lenhart model at its model pose, relative to its hip centre (pelvis,
+  // femur) and to tibia_proximal_r (tibia: tibia_r + 6 mm anterior, as the ankle centre above),
+  // via points only.
+  mus("tfl", {mm(pelvis, 30, 106, 56), mm(femur, 33, 282, 56), mm(tibia, 17, -41, 35)}, 155);
+  mus("sart", {mm(pelvis, 44, 67, 34), mm(femur, 3, 44, -38), mm(tibia, -19, -40, -37), mm(tibia, -10, -60, -27),
+               mm(tibia, 20, -82, -3)}, 113.5);
+  mus("grac", {mm(pelvis, 11, -54, -63), mm(tibia, -13, -48, -30), mm(tibia, 8, -70, -16)}, 137.3);
   // Ankle.
   mus("soleus", {mm(tibia, -2, -92, 10), mm(foot, -45, -11, 3)}, 3586);
   mus("tibant", {mm(tibia, 22, -132, 16), mm(tibia, 29, -369, -13), mm(foot, 68, -25, -23)}, 674);
@@ -161,7 +170,10 @@ inline void add_synthetic_soft_tissue(Model& m) {
        {{0.10463770501709857, 303.7}, {0.10293757599702238, 399.5}, {0.1119573343808325, 324.2},
         {0.13041476997913204, 324.2}, {0.16174126038329398, 324.2}, {0.14198799416063607, 324.2}}},
       {"soleus", {{0.04436373983187291, 3586}}},
-      {"tibant", {{0.068864623420839113, 674}}}};
+      {"tibant", {{0.068864623420839113, 674}}},
+      {"tfl", {{0.09071373110273924, 155}}},
+      {"sart", {{0.38651764683799261, 113.5}}},
+      {"grac", {{0.21126978228147855, 137.3}}}};
   for (Muscle& mu : m.muscles) {
     for (const auto& [name, parts] : bundles)
       if (mu.name == name)
