@@ -29,6 +29,9 @@ inline int run(const std::string& settings, const std::string& out, double stop,
                 r.time.size(), r.time.front(), r.time.back(), r.steps, r.contact_evaluations,
                 r.contact_evaluations ? 1e3 * r.contact_seconds / double(r.contact_evaluations) : 0.0,
                 contact_cache ? "on" : "off", r.seconds);
+    std::printf("  integrator: %ld steps attempted (%ld error-test failures), %ld Newton iterations, %ld "
+                "realizations\n",
+                r.steps_attempted, r.error_test_failures, r.newton_iterations, r.realizations);
     for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
     std::printf("wrote %s_states.sto and %s_ForceReporter_forces.sto\n", base.c_str(), base.c_str());
   }

@@ -67,6 +67,9 @@ struct ForsimResult {
   /// [report][muscle]: the fibre length (m) and activation states (NaN for a muscle without).
   std::vector<std::vector<double>> muscle_fiber_length, muscle_activation;
   long steps = 0, contact_evaluations = 0;
+  /// The integrator's own counts (SimTK::Integrator): steps attempted (taken + rejected), error-
+  /// test failures, Newton iterations, realizations of the system.
+  long steps_attempted = 0, error_test_failures = 0, newton_iterations = 0, realizations = 0;
   double seconds = 0, contact_seconds = 0;  // wall time in all, and inside the contact evaluations
   std::vector<std::string> notes;
 };
@@ -263,6 +266,10 @@ inline ForsimResult run_forsim(const opensim::Model& m, const opensim::ForsimSet
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.steps = long(integ.getNumStepsTaken());
+  r.steps_attempted = long(integ.getNumStepsAttempted());
+  r.error_test_failures = long(integ.getNumErrorTestFailures());
+  r.newton_iterations = long(integ.getNumIterations());
+  r.realizations = long(integ.getNumRealizations());
   for (const ContactForce<>& c : contacts) {
     r.contact_evaluations += long(c.impl().evaluations());
     r.contact_seconds += c.impl().evaluation_seconds();
