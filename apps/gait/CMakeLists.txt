@@ -149,6 +149,13 @@ if(RAYCONTACT_BUILD_TESTS)
       add_test(NAME gait_comak_acld_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gait.py
                ${gait_acld_dir} --against-intact ${gait_real_dir})
       set_tests_properties(gait_comak_acld_check PROPERTIES DEPENDS "gait_comak_acld;gait_real")
+      # Both knees from one settings file (issue 26 item 1): the Lenhart model with its right leg
+      # mirrored onto the left (data/lenhart2015/make_bilateral.py, written into the build tree),
+      # the right knee equal to the one-knee run, every frame of both converged.
+      add_test(NAME gait_comak_both_knees COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_both_knees.py
+               $<TARGET_FILE:raycontact_gait> $<TARGET_FILE:raycontact_cli> ${RAYCONTACT_KNEE_DIR} ${gait_real_dir}
+               ${CMAKE_CURRENT_BINARY_DIR}/gait_comak_both_knees)
+      set_tests_properties(gait_comak_both_knees PROPERTIES DEPENDS gait_real)
       add_test(NAME cli_joint_mechanics COMMAND ${Python3_EXECUTABLE}
                ${PROJECT_SOURCE_DIR}/apps/cli/check_joint_mechanics.py $<TARGET_FILE:raycontact_cli>
                ${RAYCONTACT_KNEE_DIR} ${gait_real_dir} ${CMAKE_CURRENT_BINARY_DIR}/cli_joint_mechanics)

@@ -101,8 +101,10 @@ int main(int argc, char** argv) {
       "start_time/stop_time; primary coordinates, secondary damping, cost weights) and writes "
       "COMAK's PREFIX_values.sto, PREFIX_activation.sto, PREFIX_force.sto with the gait outputs "
       "into --out (default: the settings' results_directory). The model must be a Lenhart-type "
-      "right knee (knee_r, pf_r, femur_distal_r, tibia_proximal_r, patella_r); what the settings "
-      "ask that the solver does not model is refused by name.");
+      "knee (knee_S, pf_S, femur_distal_S, tibia_proximal_S, patella_S; S = r or l); a file "
+      "solving both knees writes COMAK's tables for both and each knee's gait outputs in "
+      "DIR/knee_r and DIR/knee_l; what the settings ask that the solver does not model is "
+      "refused by name.");
   comak->fallthrough();  // the program's own flags (--no-vtp, --quiet, ...) after the file too
   comak->add_option("settings", o.comak_file, "COMAKTool settings file (.xml)")
       ->required()->check(CLI::ExistingFile)->type_name("SETTINGS.xml");
@@ -161,11 +163,10 @@ int main(int argc, char** argv) {
 #endif
     using clock = std::chrono::steady_clock;
     const auto t_build = clock::now();
-    gait::CycleSettings settings;
-    std::string mass_note;  // where the body mass and the stance phase come from (summary)
 #ifdef RAYCONTACT_GAIT_OSIM
-    // A model from a file is the library's COMAK problem (raycontact/opensim/comak.hpp).
-    std::optional<gait::Problem> problem;
+    // A model from a file is the library's COMAK problem (raycontact/opensim/comak.hpp); a
+    // both-knees settings file is one problem per knee (make_problems).
+    std::vector<gait::Problem> problems;
     const auto def = o.paper_contact ? gait::ContactDefinition::paper : gait::ContactDefinition::model;
     if (comak->parsed()) {
       if (!o.real_knee.empty() || app.count("--comak-settings"))
@@ -179,88 +180,162 @@ int main(int argc, char** argv) {
       if (comak->count("--stop")) cs.stop_time = ov.stop;
       if (comak->count("--time-step")) cs.time_step = ov.step;
       if (comak->count("--lowpass")) cs.lowpass_filter_frequency = ov.lowpass > 0 ? ov.lowpass : -1;
-      problem = gait::make_problem(cs, def);
+      problems = gait::make_problems(cs, def);
       if (!comak_out.empty()) o.out = comak_out;  // comak FILE --out DIR
-      else if (!app.count("--out") && !problem->results_directory.empty()) o.out = problem->results_directory;
+      else if (!app.count("--out") && !problems[0].results_directory.empty()) o.out = problems[0].results_directory;
     } else if (!o.real_knee.empty()) {
       // The settings' problem and trial; with --comak-settings none, the shipped settings' trial.
       const auto solve = gait::comak_settings_for(o.real_knee, o.comak_settings);
-      problem = gait::make_problem(o.real_knee + "/lenhart2015.osim", solve,
-                                   solve ? *solve : raycontact::opensim::read_comak_settings(
-                                                        gait::shipped_comak_settings(o.real_knee)),
-                                   def);
+      problems.push_back(gait::make_problem(o.real_knee + "/lenhart2015.osim", solve,
+                                            solve ? *solve : raycontact::opensim::read_comak_settings(
+                                                                 gait::shipped_comak_settings(o.real_knee)),
+                                            def));
     } else if (!o.comak_settings.empty() && o.comak_settings != "none") {
       throw raycontact::Error("--comak-settings: only with --real-knee");
-    }
-    std::shared_ptr<const gait::Model> model_ptr =
-        problem ? problem->model : std::make_shared<const gait::Model>(gait::make_synthetic_model(o.density));
-    const gait::Model& model = *model_ptr;
-    gait::SolverOptions sopt = problem ? problem->options : gait::SolverOptions{};
-    for (const raycontact::Warning& w : model.warnings)  // also in summary.md, counted
-      std::fprintf(stderr, "raycontact-gait: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
-    if (problem) {
-      if (frames_given) gait::set_frames(*problem, o.frames);
-      o.frames = problem->cycle.frames;
-      settings = problem->cycle;
-      const gait::MeasuredGait& measured = *problem->trial;
-      char note[320];
-      std::snprintf(note, sizeof note,
-                    "trial %.3f-%.3f s of %s (%d frames of the processed kinematics); mass %.2f kg "
-                    "(the model's bodies; the ground reaction implies %.2f kg); toe-off at %.1f %%",
-                    measured.t0(), measured.t1(), measured.settings_path.c_str(), measured.frames(),
-                    measured.mass, measured.grf_mass, measured.toe_off);
-      mass_note = note;
-    } else {
-      settings = gait::normative_cycle(model);
     }
 #else
     if (real || o.paper_contact)
       throw raycontact::Error(
           "--real-knee, comak: this gait was built without pugixml (apt-get install libpugixml-dev)");
-    const gait::Model model = gait::make_synthetic_model(o.density);
-    gait::SolverOptions sopt;
-    settings = gait::normative_cycle(model);
 #endif
-    const double build_s = std::chrono::duration<double>(clock::now() - t_build).count();
-    const double density =
-        raycontact::diagnose(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
-    std::filesystem::create_directories(o.out);
-    if (!o.quiet)
-      std::printf(
-          "raycontact-gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f "
-          "s), %d frames\n",
-          model.name.c_str(), density, model.tf_pair.casting.face_count(),
-          model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, o.frames);
-
-    settings.frames = o.frames;
-    if (!real) settings.frame_dt = gait::use_synthetic_damping(sopt, o.frames);
-    settings.progress = !o.quiet;
-    settings.vtp_dir = o.vtp ? o.out + "/vtp" : "";
-    sopt.analytic_stiffness = !o.fd_stiffness;
-    const gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
-    gait::write_csv(o.out + "/gait.csv", model, cycle);
-    if (real) gait::write_coordinates_sto(o.out + "/coordinates.sto", model, cycle);
+    const double problems_build_s = std::chrono::duration<double>(clock::now() - t_build).count();
+    // One knee's cycle and its gait outputs (gait.csv, summary.md, plots, ParaView files) in
+    // `dir`: the synthetic knee (problem null) or a problem's.
+    auto run_knee = [&](const void* problem_ptr, const std::string& dir) -> gait::CycleResult {
+      gait::CycleSettings settings;
+      std::string mass_note;  // where the body mass and the stance phase come from (summary)
+      int frames = o.frames;
 #ifdef RAYCONTACT_GAIT_OSIM
-    if (problem) {
-      gait::write_comak_outputs(o.out, *problem, cycle);
+      std::optional<gait::Problem> problem;
+      if (problem_ptr) problem = *static_cast<const gait::Problem*>(problem_ptr);
+      std::shared_ptr<const gait::Model> model_ptr =
+          problem ? problem->model : std::make_shared<const gait::Model>(gait::make_synthetic_model(o.density));
+      const gait::Model& model = *model_ptr;
+      gait::SolverOptions sopt = problem ? problem->options : gait::SolverOptions{};
+      for (const raycontact::Warning& w : model.warnings)  // also in summary.md, counted
+        std::fprintf(stderr, "raycontact-gait: warning [%s]: %s\n", w.code.c_str(), w.message.c_str());
+      if (problem) {
+        frames = problem->cycle.frames;
+        settings = problem->cycle;
+        const gait::MeasuredGait& measured = *problem->trial;
+        char note[320];
+        std::snprintf(note, sizeof note,
+                      "trial %.3f-%.3f s of %s (%d frames of the processed kinematics); mass %.2f kg "
+                      "(the model's bodies; the ground reaction implies %.2f kg); toe-off at %.1f %%",
+                      measured.t0(), measured.t1(), measured.settings_path.c_str(), measured.frames(),
+                      measured.mass, measured.grf_mass, measured.toe_off);
+        mass_note = note;
+      } else {
+        settings = gait::normative_cycle(model);
+      }
+#else
+      (void)problem_ptr;
+      const gait::Model model = gait::make_synthetic_model(o.density);
+      gait::SolverOptions sopt;
+      settings = gait::normative_cycle(model);
+#endif
+      // The model's build time: the problems' (read before any knee is solved), else the
+      // synthetic knee's, built just above.
+      const double build_s = problem_ptr ? problems_build_s
+                                         : std::chrono::duration<double>(clock::now() - t_build).count();
+      const double density =
+          raycontact::diagnose(model.tf_pair.casting).density_per_mm2;  // reached, triangles/mm^2
+      std::filesystem::create_directories(dir);
+      if (!o.quiet)
+        std::printf(
+            "raycontact-gait: %s at %.2f triangles/mm^2 (tibia %zu, patella %zu, femur %zu faces; built in %.2f "
+            "s), %d frames\n",
+            model.name.c_str(), density, model.tf_pair.casting.face_count(),
+            model.pf_pair.casting.face_count(), model.tf_pair.target.face_count(), build_s, frames);
+
+      settings.frames = frames;
+      if (!real) settings.frame_dt = gait::use_synthetic_damping(sopt, frames);
+      settings.progress = !o.quiet;
+      settings.vtp_dir = o.vtp ? dir + "/vtp" : "";
+      sopt.analytic_stiffness = !o.fd_stiffness;
+      gait::CycleResult cycle = gait::run_cycle(model, sopt, settings);
+      gait::write_csv(dir + "/gait.csv", model, cycle);
+      if (real) gait::write_coordinates_sto(dir + "/coordinates.sto", model, cycle);
+      gait::write_outline(dir + "/plateau_outline.csv", model);
+      if (o.vtp) gait::write_pvd(dir + "/knee.pvd", cycle);
+
+      std::string compare;
+      if (o.compare_stiffness) {
+        gait::SolverOptions fd = sopt;
+        fd.analytic_stiffness = !sopt.analytic_stiffness;
+        gait::CycleSettings quiet = settings;
+        quiet.progress = false;
+        quiet.vtp_dir.clear();
+        if (!o.quiet)
+          std::printf("raycontact-gait: the same cycle with the %s contact Jacobian...\n",
+                      fd.analytic_stiffness ? "analytic" : "finite-difference");
+        const gait::CycleResult other = gait::run_cycle(model, fd, quiet);
+        const gait::CycleResult& an = sopt.analytic_stiffness ? cycle : other;
+        const gait::CycleResult& fdr = sopt.analytic_stiffness ? other : cycle;
+        std::ostringstream s;
+        s << "| contact Jacobian | cycle (s) | contact evaluations | iterations | frames converged "
+             "|\n|---|---|---|---|---|\n";
+        for (const auto* r : {&an, &fdr})
+          s << "| " << (r == &an ? "analytic stiffness" : "forward differences") << " | "
+            << r->seconds << " | " << r->evaluations << " | " << r->iterations << " | "
+            << r->converged << " / " << r->frames.size() << " |\n";
+        s << "\nSpeed-up of the analytic stiffness: " << fdr.seconds / an.seconds
+          << "x on the cycle time.\n";
+        compare = s.str();
+        if (!o.quiet) std::printf("%s", compare.c_str());
+      }
+      gait::write_summary(dir + "/summary.md", model, cycle, density, build_s, compare, mass_note);
+      if (!o.quiet) {
+        std::ifstream in(dir + "/summary.md");
+        std::cout << in.rdbuf();
+      }
+      if (o.plots) {
+        const std::string plot_problem = raycontact::support::run_plot_script(
+            std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", dir);
+        if (!plot_problem.empty()) std::fprintf(stderr, "raycontact-gait: %s\n", plot_problem.c_str());
+      }
+      return cycle;
+    };
+
+    std::vector<gait::CycleResult> cycles;
+    bool all_converged = true;
+#ifdef RAYCONTACT_GAIT_OSIM
+    if (problems.empty()) {
+      cycles.push_back(run_knee(nullptr, o.out));
+    } else {
+      // Both knees: each knee's gait outputs in DIR/knee_S, COMAK's tables (both knees' columns)
+      // and the joint mechanics (every contact of the model) in DIR.
+      for (gait::Problem& p : problems) {
+        if (frames_given) gait::set_frames(p, o.frames);
+        cycles.push_back(run_knee(&p, problems.size() > 1 ? o.out + "/knee_" + p.leg->side : o.out));
+      }
+      gait::write_comak_outputs(o.out, problems, cycles);
       // The contacts along the solution, as JAM's JointMechanicsTool reports them after COMAK.
       if (jm_sides != "none") {
         raycontact::opensim::JointMechanicsOptions jo;
         jo.target_side = jm_sides == "both";
-        const raycontact::opensim::JointMechanics jm = gait::solution_joint_mechanics(*problem, cycle, jo);
+        const raycontact::opensim::JointMechanics jm = gait::solution_joint_mechanics(problems, cycles, jo);
         raycontact::opensim::write_table(o.out + "/joint_mechanics.sto", jm, false);
         raycontact::opensim::write_table(o.out + "/joint_mechanics.csv", jm, true);
         if (h5) {
 #ifdef RAYCONTACT_HAVE_HDF5  // (refused before the run without HDF5)
-          // COMAK's convergence per frame, as JAM's files carry it; the residual is ours (the
+          // COMAK's convergence per frame, as JAM's files carry it (both knees: a frame converged
+          // where both did, the larger residual, the iterations summed); the residual is ours (the
           // largest generalized-force imbalance in N, moments over the solver's 5 cm lever), not
           // COMAK's udot error.
           raycontact::opensim::ComakConvergence cc;
-          for (const gait::FrameResult& f : cycle.frames) {
-            cc.time.push_back(f.input.time_s);
-            cc.converged.push_back(f.diag.converged ? 1.0 : 0.0);
-            cc.iterations.push_back(double(f.diag.iterations));
-            cc.max_residual.push_back(f.diag.residual);
+          for (std::size_t f = 0; f < cycles[0].frames.size(); ++f) {
+            bool converged = true;
+            double iterations = 0, residual = 0;
+            for (const gait::CycleResult& c : cycles) {
+              converged = converged && c.frames[f].diag.converged;
+              iterations += double(c.frames[f].diag.iterations);
+              residual = std::max(residual, c.frames[f].diag.residual);
+            }
+            cc.time.push_back(cycles[0].frames[f].input.time_s);
+            cc.converged.push_back(converged ? 1.0 : 0.0);
+            cc.iterations.push_back(iterations);
+            cc.max_residual.push_back(residual);
           }
           raycontact::opensim::write_jam_h5(o.out + "/joint_mechanics.h5", jm, {}, &cc);
 #endif
@@ -269,49 +344,17 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "raycontact-gait: joint mechanics: warning [%s] (%zu): %s\n", w.code.c_str(),
                        w.count, w.message.c_str());
       }
-      for (const std::string& f : gait::unconverged_frames(cycle))
-        std::fprintf(stderr, "raycontact-gait: %s\n", f.c_str());
+      for (std::size_t k = 0; k < problems.size(); ++k)
+        for (const std::string& f : gait::unconverged_frames(cycles[k]))
+          std::fprintf(stderr, "raycontact-gait: %s%s\n",
+                       problems.size() > 1 ? ("knee " + problems[k].leg->side + ": ").c_str() : "", f.c_str());
     }
+#else
+    (void)frames_given, (void)jm_sides, (void)h5;
+    cycles.push_back(run_knee(nullptr, o.out));
 #endif
-    gait::write_outline(o.out + "/plateau_outline.csv", model);
-    if (o.vtp) gait::write_pvd(o.out + "/knee.pvd", cycle);
-
-    std::string compare;
-    if (o.compare_stiffness) {
-      gait::SolverOptions fd = sopt;
-      fd.analytic_stiffness = !sopt.analytic_stiffness;
-      gait::CycleSettings quiet = settings;
-      quiet.progress = false;
-      quiet.vtp_dir.clear();
-      if (!o.quiet)
-        std::printf("raycontact-gait: the same cycle with the %s contact Jacobian...\n",
-                    fd.analytic_stiffness ? "analytic" : "finite-difference");
-      const gait::CycleResult other = gait::run_cycle(model, fd, quiet);
-      const gait::CycleResult& an = sopt.analytic_stiffness ? cycle : other;
-      const gait::CycleResult& fdr = sopt.analytic_stiffness ? other : cycle;
-      std::ostringstream s;
-      s << "| contact Jacobian | cycle (s) | contact evaluations | iterations | frames converged "
-           "|\n|---|---|---|---|---|\n";
-      for (const auto* r : {&an, &fdr})
-        s << "| " << (r == &an ? "analytic stiffness" : "forward differences") << " | "
-          << r->seconds << " | " << r->evaluations << " | " << r->iterations << " | "
-          << r->converged << " / " << r->frames.size() << " |\n";
-      s << "\nSpeed-up of the analytic stiffness: " << fdr.seconds / an.seconds
-        << "x on the cycle time.\n";
-      compare = s.str();
-      if (!o.quiet) std::printf("%s", compare.c_str());
-    }
-    gait::write_summary(o.out + "/summary.md", model, cycle, density, build_s, compare, mass_note);
-    if (!o.quiet) {
-      std::ifstream in(o.out + "/summary.md");
-      std::cout << in.rdbuf();
-    }
-    if (o.plots) {
-      const std::string plot_problem = raycontact::support::run_plot_script(
-          std::string(RAYCONTACT_GAIT_SOURCE_DIR) + "/plot_gait.py", o.out);
-      if (!plot_problem.empty()) std::fprintf(stderr, "raycontact-gait: %s\n", plot_problem.c_str());
-    }
-    return cycle.converged == int(cycle.frames.size()) ? 0 : 3;
+    for (const gait::CycleResult& c : cycles) all_converged = all_converged && c.converged == int(c.frames.size());
+    return all_converged ? 0 : 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "raycontact-gait: %s\n", e.what());
     return 1;

@@ -879,10 +879,40 @@ TEST_CASE("COMAK's knee joints come from the model: what the solver cannot pose 
     m.joints[std::size_t(knee)].parent_frame = int(m.frames.size()) - 1;
     refused(m, "parent frame femur_offset is not the body femur_distal_r itself");
   }
-  {  // both knees in one settings file
+  {  // both knees in one settings file: one problem per knee, split by side
     os::ComakSettings s = os::read_comak_settings(test::knee_dir() + "/comak/comak_settings.xml");
-    s.primary_coordinates.push_back("/jointset/knee_l/knee_flex_l");
-    CHECK_THROWS_WITH(make_problem(s), doctest::Contains("both knees in one run are not supported"));
+    for (const char* c : {"/jointset/hip_l/hip_flex_l", "/jointset/knee_l/knee_flex_l", "/jointset/ankle_l/ankle_flex_l"})
+      s.primary_coordinates.push_back(c);
+    const std::size_t right_secondary = s.secondary.size();
+    for (std::size_t i = 0; i < right_secondary; ++i) {
+      os::ComakSecondaryCoordinate c = s.secondary[i];
+      c.coordinate = os::mirror_path(c.coordinate);
+      c.damping += 1;  // tell the sides apart
+      s.secondary.push_back(c);
+    }
+    s.cost.push_back({"/forceset/gasmed_r", 4, 0});
+    s.cost.push_back({"/forceset/gasmed_l", 7, 0});
+    CHECK(comak_knees(s) == std::vector<std::string>{"r", "l"});
+    CHECK_THROWS_WITH(make_problem(s), doctest::Contains("a one-knee problem (make_problems solves both knees)"));
+    const os::ComakSettings r = knee_settings(s, "r"), l = knee_settings(s, "l");
+    CHECK(r.primary_coordinates.size() == s.primary_coordinates.size() - 3);
+    CHECK(l.primary_coordinates == std::vector<std::string>{"/jointset/hip_l/hip_flex_l", "/jointset/knee_l/knee_flex_l",
+                                                            "/jointset/ankle_l/ankle_flex_l"});
+    REQUIRE(r.secondary.size() == right_secondary);
+    REQUIRE(l.secondary.size() == right_secondary);
+    CHECK(l.secondary[0].coordinate == "/jointset/knee_l/knee_add_l");
+    CHECK(l.secondary[0].damping == r.secondary[0].damping + 1);
+    REQUIRE(r.cost.size() == 1);
+    CHECK(r.cost[0].actuator == "/forceset/gasmed_r");
+    REQUIRE(l.cost.size() == 1);
+    CHECK(l.cost[0].weight == 7);
+    CHECK(comak_side(l) == "l");
+    CHECK_THROWS_WITH(knee_settings(s, "x"), doctest::Contains("knee side 'x'"));
+    s.primary_coordinates.push_back("/jointset/gnd_pelvis/pelvis_tilt");
+    CHECK_THROWS_WITH(knee_settings(s, "r"), doctest::Contains("pelvis_tilt belongs to neither leg"));
+    s.primary_coordinates.pop_back();
+    // The Lenhart model has no left knee to solve: refused by the body it lacks.
+    CHECK_THROWS_WITH(make_problems(s), doctest::Contains("no body femur_distal_l"));
   }
   {  // a left knee asked of a model that has none of its bodies
     CHECK_THROWS_WITH(Leg(model, "l"), doctest::Contains("no body femur_distal_l"));

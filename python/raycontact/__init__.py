@@ -291,12 +291,14 @@ def joint_mechanics(model, motion, *, contacts: Optional[List[str]] = None,
     return out
 
 
-def comak(settings, *, frames: Optional[int] = None, strict: bool = False) -> Dict[str, Any]:
+def comak(settings, *, frames: Optional[int] = None, knee: Optional[str] = None,
+          strict: bool = False) -> Dict[str, Any]:
     """OpenSim JAM's COMAK on a COMAKTool settings file (opensim-jam fb77705), as
     `raycontact-gait comak SETTINGS.xml` solves it: the model, the trial prepared as COMAK prepares
     it, the primary coordinates, the secondary damping and the cost weights the file names
     (raycontact/opensim/comak.hpp). `frames`: resample the trial to that many frames (default: the
-    trial's own, one per time_step).
+    trial's own, one per time_step). `knee`: "r" or "l", the knee of a both-knees settings file to
+    solve (required there; the legs' problems are independent, make_problems splits them).
 
     Returns a dict of numpy arrays over the frames: "time" (s), "percent" (of the time range),
     "coordinates" (the model's names) and "q" (frames x coordinates, rad or m: the solved knee_r and
@@ -313,7 +315,9 @@ def comak(settings, *, frames: Optional[int] = None, strict: bool = False) -> Di
                     "(apt-get install libpugixml-dev and rebuild)")
     if frames is not None and (not isinstance(frames, (int, np.integer)) or frames < 2):
         raise Error(f"comak: frames must be an integer >= 2, not {frames!r}")
-    r = _core._comak(os.fspath(settings), int(frames or 0))
+    if knee not in (None, "r", "l"):
+        raise Error(f"comak: knee must be 'r' or 'l', not {knee!r}")
+    r = _core._comak(os.fspath(settings), int(frames or 0), knee or "")
     for k in ("time", "percent", "converged", "iterations", "residual"):
         r[k] = np.asarray(r[k])
     r["warnings"] = [WarningRecord(*w) for w in r["warnings"]]

@@ -113,10 +113,21 @@ void bind_opensim(py::module_& m) {
   // COMAK on a JAM settings file (raycontact/opensim/comak.hpp): the solved cycle as arrays.
   m.def(
       "_comak",
-      [](const std::string& settings, int frames) {
+      [](const std::string& settings, int frames, const std::string& knee) {
         namespace os = raycontact::opensim;
         namespace comak = raycontact::opensim::comak;
-        comak::Problem p = comak::make_problem(os::read_comak_settings(settings));
+        const os::ComakSettings cs = os::read_comak_settings(settings);
+        const std::vector<std::string> knees = comak::comak_knees(cs);
+        if (knees.size() > 1 && knee.empty())
+          throw raycontact::Error(settings + ": both knees are primary coordinates: pass knee='r' or knee='l' "
+                                             "(the legs' problems are independent; raycontact-gait comak solves both)");
+        if (!knee.empty() && std::find(knees.begin(), knees.end(), knee) == knees.end())
+          throw raycontact::Error(settings + ": knee '" + knee + "' is not solved by this file (knee_flex_" + knee +
+                                  " is not a primary coordinate)");
+        comak::Problem p = knees.size() > 1
+                               ? comak::make_problem(std::make_shared<const comak::Leg>(cs.model_file, knee),
+                                                     comak::knee_settings(cs, knee), cs)
+                               : comak::make_problem(cs);
         if (frames > 0) comak::set_frames(p, frames);
         p.cycle.progress = false;
         raycontact::knee::CycleResult c;
@@ -188,7 +199,7 @@ void bind_opensim(py::module_& m) {
         out["warnings"] = warning_list(p.model->warnings);
         return out;
       },
-      py::arg("settings"), py::arg("frames"));
+      py::arg("settings"), py::arg("frames"), py::arg("knee"));
 #endif
   m.def(
       "opensim_available",

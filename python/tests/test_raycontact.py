@@ -523,6 +523,28 @@ def test_comak_refuses_bad_input_by_name(tmp_path):
         rc.comak(str(bad))
 
 
+@pytest.mark.skipif(not rc.opensim_available(), reason="built without pugixml")
+def test_comak_solves_one_knee_of_a_both_knees_file(tmp_path):
+    # data/lenhart2015/make_bilateral.py: the Lenhart model with its right leg mirrored onto the
+    # left, and JAM's walking settings with both knees. Either knee is solved on request; the right
+    # one is the shipped model's one-knee problem (the legs are independent).
+    subprocess.run([sys.executable, os.path.join(KNEE, "make_bilateral.py"), KNEE, str(tmp_path)], check=True)
+    both = tmp_path / "comak_settings_both_knees.xml"
+    with pytest.raises(rc.Error, match="pass knee='r' or knee='l'"):
+        rc.comak(both, frames=4)
+    with pytest.raises(rc.Error, match="knee must be 'r' or 'l'"):
+        rc.comak(both, frames=4, knee="left")
+    r = rc.comak(both, frames=4, knee="r")
+    l = rc.comak(both, frames=4, knee="l")
+    assert r["muscles"][0].endswith("_r") and l["muscles"][0].endswith("_l")
+    assert bool(np.all(r["converged"])) and bool(np.all(l["converged"]))
+    with pytest.raises(rc.Error, match="knee 'l' is not solved by this file"):
+        rc.comak(os.path.join(KNEE, "comak", "comak_settings.xml"), frames=4, knee="l")
+    one = rc.comak(os.path.join(KNEE, "comak", "comak_settings.xml"), frames=4)
+    assert one["muscles"] == r["muscles"]
+    assert np.max(np.abs(one["muscle_force"] - r["muscle_force"])) < 1e-4  # the model's bodies summed in another order
+
+
 def test_read_jam_h5_reads_jams_file_and_refuses_bad_files(tmp_path):
     h5py = pytest.importorskip("h5py")
     jam_file = os.path.join(KNEE, "..", "jam-resources", "smith2019_walking.h5")

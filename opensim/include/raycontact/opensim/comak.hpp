@@ -15,7 +15,8 @@
 /// The load on the tibia side and the primary coordinates' demands at each frame are the model's
 /// own inverse dynamics at the solver's knee state (measured_frame: weights, the settings'
 /// external loads, linear and rotational inertia from the processed trial), as COMAK's equations
-/// of motion. One call: make_problem, solve, write_comak_outputs.
+/// of motion. One call: make_problem, solve, write_comak_outputs; a settings file solving both
+/// knees: make_problems (one Problem per knee, knee_settings), then write_comak_outputs over both.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -656,61 +657,107 @@ inline double reserve_value(const Model& m, const knee::ForceState& s, std::size
   return j < m.primary.size() ? s.primary_reserve[j] : s.reserve;
 }
 
-/// COMAK's three result tables for a solved cycle of the real knee, named and laid out as COMAK
-/// writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
+/// One solved knee of a COMAK run: its leg, trial, knee model and cycle (all must outlive it).
+struct SolvedKnee {
+  const Leg* leg;
+  const MeasuredGait* trial;
+  const Model* model;
+  const CycleResult* cycle;
+};
+
+/// The model's coordinates over solved knees of one model and trial (a both-knees run: one per
+/// knee, the same frames): solution_motion of the first with each other knee's 12 solved
+/// coordinates (knee_S, pf_S) taken from its own solution.
+inline os::Table solution_motion(const std::vector<SolvedKnee>& knees) {
+  if (knees.empty()) throw raycontact::Error("comak: no solved knee");
+  const SolvedKnee& k0 = knees[0];
+  os::Table t = solution_motion(*k0.leg, *k0.trial, *k0.model, *k0.cycle);
+  for (std::size_t j = 1; j < knees.size(); ++j) {
+    const SolvedKnee& k = knees[j];
+    if (k.cycle->frames.size() != k0.cycle->frames.size())
+      throw raycontact::Error("comak: the knees' cycles have different frame counts");
+    const os::Table other = solution_motion(*k.leg, *k.trial, *k.model, *k.cycle);
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      if (std::abs(other.rows[r][0] - t.rows[r][0]) > 1e-12)
+        throw raycontact::Error("comak: the knees' cycles have different frame times");
+      for (const std::string& name : k.model->coordinate_names) {
+        const int c = k.leg->model.coordinate(name);
+        t.rows[r][std::size_t(c) + 1] = other.rows[r][std::size_t(c) + 1];
+      }
+    }
+  }
+  return t;
+}
+
+/// COMAK's three result tables for solved knees of one model and trial, named and laid out as
+/// COMAK writes them (COMAKTool, opensim-jam fb77705): DIR/PREFIX_values.sto (time in s, then every
 /// model coordinate in the model's order, degrees for rotational ones: the solved knee_S and pf_S
 /// coordinates, the others the trial's processed kinematics at that time, as COMAK writes them),
 /// DIR/PREFIX_activation.sto and DIR/PREFIX_force.sto (/forceset/<muscle> activations and forces
-/// in N, then the reserves /forceset/<coordinate>_reserve of the solved rows in N m, whose
-/// optimal force is 1 as in JAM's reserve set, so activation = moment). Frames the solver did not
-/// converge are written too; the gait's CSV says which.
-inline void write_comak_outputs(const std::string& dir, const std::string& prefix, const Leg& leg,
-                                const MeasuredGait& g, const Model& m, const CycleResult& c) {
-  const os::Model& om = leg.model;
+/// in N, each knee's muscles in turn, then the reserves /forceset/<coordinate>_reserve of the
+/// solved rows in N m, whose optimal force is 1 as in JAM's reserve set, so activation = moment).
+/// Frames the solver did not converge are written too; the gait's CSV says which.
+inline void write_comak_outputs(const std::string& dir, const std::string& prefix,
+                                const std::vector<SolvedKnee>& knees) {
+  const os::Table motion = solution_motion(knees);
+  const os::Model& om = knees[0].leg->model;
+  const std::size_t frames = motion.rows.size();
   auto open = [&](const std::string& name, const char* title, std::size_t columns, bool degrees) {
     auto out = std::make_unique<std::ofstream>(dir + "/" + prefix + "_" + name + ".sto");
     if (!*out) throw raycontact::Error(dir + "/" + prefix + "_" + name + ".sto: cannot open for writing");
-    *out << title << "\nnColumns=" << columns + 1 << "\nnRows=" << c.frames.size()
+    *out << title << "\nnColumns=" << columns + 1 << "\nnRows=" << frames
          << "\nDataType=double\nversion=3\n" << (degrees ? "inDegrees=yes\n" : "") << "endheader\ntime";
     *out << std::setprecision(12);
     return out;
   };
-  const std::vector<std::string> reserves = reserve_names(m);
-  const std::size_t nm = m.muscles.size();
+  std::size_t actuators = 0;
+  for (const SolvedKnee& k : knees) actuators += k.model->muscles.size() + reserve_names(*k.model).size();
   auto values = open("values", "raycontact-gait Model Values", om.coordinates.size(), true);
   for (const auto& co : om.coordinates) *values << '\t' << co.name;
   *values << '\n';
-  auto act = open("activation", "raycontact-gait Actuator Activations", nm + reserves.size(), false);
-  auto force = open("force", "raycontact-gait Actuator Forces", nm + reserves.size(), false);
+  auto act = open("activation", "raycontact-gait Actuator Activations", actuators, false);
+  auto force = open("force", "raycontact-gait Actuator Forces", actuators, false);
   for (auto* out : {act.get(), force.get()}) {
-    for (const Muscle& mu : m.muscles) *out << "\t/forceset/" << mu.name;
-    for (const std::string& r : reserves) *out << "\t/forceset/" << r << "_reserve";
+    for (const SolvedKnee& k : knees)
+      for (const Muscle& mu : k.model->muscles) *out << "\t/forceset/" << mu.name;
+    for (const SolvedKnee& k : knees)
+      for (const std::string& r : reserve_names(*k.model)) *out << "\t/forceset/" << r << "_reserve";
     *out << '\n';
   }
-  const os::Table motion = solution_motion(leg, g, m, c);
-  for (std::size_t k = 0; k < c.frames.size(); ++k) {
-    const FrameResult& f = c.frames[k];
-    const std::vector<double>& row = motion.rows[k];
+  for (std::size_t f = 0; f < frames; ++f) {
+    const std::vector<double>& row = motion.rows[f];
     *values << row[0];
     for (std::size_t i = 0; i < om.coordinates.size(); ++i)
       *values << '\t' << (om.coordinates[i].rotational() ? row[i + 1] * 180 / raycontact::pi<double> : row[i + 1]);
     *values << '\n';
     *act << row[0];
     *force << row[0];
-    for (std::size_t i = 0; i < nm; ++i) {
-      *act << '\t' << f.state.activation[i];
-      *force << '\t' << f.state.muscle_force[i];
+    for (const SolvedKnee& k : knees) {
+      const knee::ForceState& st = k.cycle->frames[f].state;
+      for (std::size_t i = 0; i < k.model->muscles.size(); ++i) {
+        *act << '\t' << st.activation[i];
+        *force << '\t' << st.muscle_force[i];
+      }
     }
-    for (std::size_t j = 0; j < reserves.size(); ++j) {
-      const double r = reserve_value(m, f.state, j);
-      *act << '\t' << r;
-      *force << '\t' << r;
+    for (const SolvedKnee& k : knees) {
+      const knee::ForceState& st = k.cycle->frames[f].state;
+      for (std::size_t j = 0; j < reserve_names(*k.model).size(); ++j) {
+        const double r = reserve_value(*k.model, st, j);
+        *act << '\t' << r;
+        *force << '\t' << r;
+      }
     }
     *act << '\n';
     *force << '\n';
   }
   for (auto* out : {values.get(), act.get(), force.get()})
     if (!*out) throw raycontact::Error(dir + "/" + prefix + "_*.sto: write failed");
+}
+
+/// The same for one solved knee.
+inline void write_comak_outputs(const std::string& dir, const std::string& prefix, const Leg& leg,
+                                const MeasuredGait& g, const Model& m, const CycleResult& c) {
+  write_comak_outputs(dir, prefix, {SolvedKnee{&leg, &g, &m, &c}});
 }
 
 /// A COMAK problem read and ready to solve: the leg of the settings' model, the knee model built
@@ -754,20 +801,60 @@ inline Problem make_problem(std::shared_ptr<const Leg> leg, const std::optional<
   return p;
 }
 
-/// The knee side a COMAK settings file solves: "r" or "l" where a primary coordinate is
-/// knee_flex_r or knee_flex_l, empty where neither (the model's knee_r, else knee_l). Both in one
-/// file is refused (one settings file per knee: the legs' problems are independent).
+/// The knees a COMAK settings file solves, in the order "r", "l": the sides whose knee_flex_S is a
+/// primary coordinate (none: an empty list).
+inline std::vector<std::string> comak_knees(const os::ComakSettings& cs) {
+  std::vector<std::string> sides;
+  for (const char* side : {"r", "l"})
+    for (const std::string& p : cs.primary_coordinates)
+      if (os::ComakSettings::name_of(p) == std::string("knee_flex_") + side) {
+        sides.emplace_back(side);
+        break;
+      }
+  return sides;
+}
+
+/// The knee side a one-knee COMAK settings file solves: "r" or "l" where a primary coordinate is
+/// knee_flex_r or knee_flex_l, empty where neither (the model's knee_r, else knee_l). Both knees
+/// are refused here: make_problems splits such a file into one problem per knee.
 inline std::string comak_side(const os::ComakSettings& cs) {
-  std::string side;
+  const std::vector<std::string> sides = comak_knees(cs);
+  if (sides.size() > 1)
+    throw raycontact::Error(cs.path + ": knee_flex_r and knee_flex_l are both primary coordinates: "
+                                      "a one-knee problem (make_problems solves both knees)");
+  return sides.empty() ? std::string() : sides[0];
+}
+
+/// The part of a both-knees COMAK settings file that concerns the knee `side` ("r" or "l"): its
+/// primary and secondary coordinates (names ending in _S) and the cost parameters of all but the
+/// other leg's actuators; the trial, the prescribed coordinates and the results names unchanged.
+/// COMAK solves both knees in one optimization, but with the pelvis prescribed (as COMAK
+/// requires: a primary or secondary coordinate of the pelvis is refused) the two legs are separate
+/// subtrees whose coordinates' equations involve only their own leg's muscles, ligaments,
+/// contacts, reserves and external loads, and the cost is a sum over actuators: the joint
+/// optimum is the two legs' optima.
+inline os::ComakSettings knee_settings(const os::ComakSettings& cs, const std::string& side) {
+  if (side != "r" && side != "l") throw raycontact::Error(cs.path + ": knee side '" + side + "' (r or l)");
+  const std::string own = "_" + side, other = side == "r" ? "_l" : "_r";
+  auto ends = [](const std::string& s, const std::string& t) {
+    return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+  };
+  os::ComakSettings k = cs;
+  k.primary_coordinates.clear();
   for (const std::string& p : cs.primary_coordinates) {
     const std::string c = os::ComakSettings::name_of(p);
-    if (c != "knee_flex_r" && c != "knee_flex_l") continue;
-    if (!side.empty() && side != c.substr(c.size() - 1))
-      throw raycontact::Error(cs.path + ": knee_flex_r and knee_flex_l are both primary coordinates: "
-                                        "both knees in one run are not supported (one settings file per knee)");
-    side = c.substr(c.size() - 1);
+    if (ends(c, own)) k.primary_coordinates.push_back(p);
+    else if (!ends(c, other))
+      throw raycontact::Error(cs.path + ": primary coordinate " + p +
+                              " belongs to neither leg (both knees: each primary coordinate ends in _r or _l)");
   }
-  return side;
+  k.secondary.clear();
+  for (const os::ComakSecondaryCoordinate& s : cs.secondary)
+    if (!ends(os::ComakSettings::name_of(s.coordinate), other)) k.secondary.push_back(s);
+  k.cost.clear();
+  for (const os::ComakCostParameter& c : cs.cost)
+    if (!ends(c.actuator, other)) k.cost.push_back(c);
+  return k;
 }
 
 /// The problem of `solve` for the model in `model_file` (the leg of `solve`'s knee, comak_side).
@@ -781,6 +868,20 @@ inline Problem make_problem(const std::string& model_file, const std::optional<o
 /// COMAK's problem as its settings file states it: the model, trial, problem and results names.
 inline Problem make_problem(const os::ComakSettings& cs, ContactDefinition def = ContactDefinition::model) {
   return make_problem(cs.model_file, cs, cs, def);
+}
+
+/// COMAK's problem as its settings file states it, one Problem per knee it solves (knee_settings:
+/// a both-knees file gives the right knee's, then the left's, each on the same model and trial;
+/// a one-knee file gives make_problem's).
+inline std::vector<Problem> make_problems(const os::ComakSettings& cs, ContactDefinition def = ContactDefinition::model) {
+  const std::vector<std::string> sides = comak_knees(cs);
+  if (sides.size() < 2) return {make_problem(cs, def)};
+  if (cs.model_file.empty()) throw raycontact::Error(cs.path + ": no model_file");
+  const os::Model model = os::read_model(cs.model_file);
+  std::vector<Problem> out;
+  for (const std::string& side : sides)
+    out.push_back(make_problem(std::make_shared<const Leg>(model, side), knee_settings(cs, side), cs, def));
+  return out;
 }
 
 /// Sets the frame count (the trial's by default): the damping's time step follows.
@@ -798,11 +899,32 @@ inline void write_comak_outputs(const std::string& dir, const Problem& p, const 
   write_comak_outputs(dir, p.results_prefix, *p.leg, *p.trial, *p.model, c);
 }
 
+/// Solved knees of problems (make_problems) and their cycles, in the same order.
+inline std::vector<SolvedKnee> solved_knees(const std::vector<Problem>& ps, const std::vector<CycleResult>& cs) {
+  if (ps.size() != cs.size() || ps.empty()) throw raycontact::Error("comak: one cycle per problem");
+  std::vector<SolvedKnee> k;
+  for (std::size_t i = 0; i < ps.size(); ++i) k.push_back({ps[i].leg.get(), ps[i].trial.get(), ps[i].model.get(), &cs[i]});
+  return k;
+}
+
+/// COMAK's three result tables of solved problems of one settings file (both knees: one file
+/// each, both knees' columns).
+inline void write_comak_outputs(const std::string& dir, const std::vector<Problem>& ps,
+                                const std::vector<CycleResult>& cs) {
+  write_comak_outputs(dir, ps.at(0).results_prefix, solved_knees(ps, cs));
+}
+
 /// Every Smith2018 contact of the model along the solved cycle (joint_mechanics: OpenSim JAM's
 /// statistics and column names), what JAM's JointMechanicsTool reports after COMAK.
 inline os::JointMechanics solution_joint_mechanics(const Problem& p, const CycleResult& c,
                                                    const os::JointMechanicsOptions& o = {}) {
   return os::joint_mechanics(p.leg->model, solution_motion(*p.leg, *p.trial, *p.model, c), o);
+}
+
+/// The same along both knees' solutions of one model (solution_motion of the solved knees).
+inline os::JointMechanics solution_joint_mechanics(const std::vector<Problem>& ps, const std::vector<CycleResult>& cs,
+                                                   const os::JointMechanicsOptions& o = {}) {
+  return os::joint_mechanics(ps.at(0).leg->model, solution_motion(solved_knees(ps, cs)), o);
 }
 
 /// Frames of a solved cycle that did not converge, with the reason (the residual left, the
