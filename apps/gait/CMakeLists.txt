@@ -65,6 +65,11 @@ if(RAYCONTACT_BUILD_TESTS)
   # CI smoke: a few frames of the cycle with every output, then a check of the CSV and files.
   set(gait_dir ${CMAKE_CURRENT_BINARY_DIR}/gait_smoke)
   add_test(NAME gait_smoke COMMAND raycontact_gait --frames 6 --out ${gait_dir})
+  # A bad RAYCONTACT_SIMD is a clear error naming the variable (BAD_INPUT 90), not a crash.
+  add_test(NAME gait_bad_simd_env COMMAND raycontact_gait --frames 2 --no-vtp --no-plots --quiet
+           --out ${CMAKE_CURRENT_BINARY_DIR}/gait_bad_simd_env)
+  set_tests_properties(gait_bad_simd_env PROPERTIES ENVIRONMENT RAYCONTACT_SIMD=avx3
+                       PASS_REGULAR_EXPRESSION "environment variable RAYCONTACT_SIMD: unknown SIMD path 'avx3'")
   if(RAYCONTACT_PLOT_PYTHON)
     # The plots use the Python found at configure time, not the python3 first on PATH: a python3
     # without matplotlib (pyenv, conda, a venv) put first on PATH must not stop them.

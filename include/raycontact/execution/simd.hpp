@@ -103,7 +103,12 @@ inline void set_simd_path(SimdPath p) {
   const int s = detail::simd_path_state().load(std::memory_order_relaxed);
   if (s >= 0) return SimdPath(s);
   const char* env = std::getenv("RAYCONTACT_SIMD");
-  const SimdPath p = parse_simd_path(env ? env : "auto");
+  SimdPath p;
+  try {
+    p = parse_simd_path(env ? env : "auto");
+  } catch (const Error& e) {  // the variable named, so a script sees where the bad name came from
+    throw Error(std::string("environment variable RAYCONTACT_SIMD: ") + e.what());
+  }
   int expected = -1;
   detail::simd_path_state().compare_exchange_strong(expected, int(p));
   return SimdPath(detail::simd_path_state().load(std::memory_order_relaxed));
