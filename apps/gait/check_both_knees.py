@@ -25,6 +25,8 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+from sto import read_sto  # this folder
+
 gait_exe, cli_exe, knee, gait_real, work = sys.argv[1:6]
 os.makedirs(work, exist_ok=True)
 failures = []
@@ -33,15 +35,6 @@ failures = []
 def check(ok, what):
     if not ok:
         failures.append(what)
-
-
-def read_sto(path):
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    end = next(i for i, l in enumerate(lines) if l.strip() == "endheader")
-    names = lines[end + 1].split("\t")
-    rows = [[float(x) for x in l.split("\t")] for l in lines[end + 2:] if l.strip()]
-    return {n: [r[i] for r in rows] for i, n in enumerate(names)}
 
 
 model_dir = os.path.join(work, "model")

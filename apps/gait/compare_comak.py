@@ -27,6 +27,8 @@ import os
 import subprocess
 import sys
 
+from sto import read_sto  # this folder
+
 exe, knee, gait_dir, work = sys.argv[1:5]
 plot = sys.argv[sys.argv.index("--plot") + 1] if "--plot" in sys.argv else None
 os.makedirs(work, exist_ok=True)
@@ -35,15 +37,6 @@ run_prefix = sys.argv[sys.argv.index("--prefix") + 1] if "--prefix" in sys.argv 
 # --known-miss NAME: a bound this case is known to miss (printed NOT met, not failed): for a held-back
 # case, where a miss is a finding to report, not a reason to tune.
 known = {sys.argv[i + 1] for i, a in enumerate(sys.argv) if a == "--known-miss"}
-
-
-def read_sto(path):
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    end = next(i for i, l in enumerate(lines) if l.strip() == "endheader")
-    names = lines[end + 1].split("\t")
-    rows = [[float(x) for x in l.split("\t")] for l in lines[end + 2:] if l.strip()]
-    return {n: [r[i] for r in rows] for i, n in enumerate(names)}
 
 
 def interp(ts, xs, t):
