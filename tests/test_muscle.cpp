@@ -125,7 +125,7 @@ TEST_CASE("muscle: JAM's passive flexion (ForsimTool, Lenhart model): every musc
   // Each model coordinate's value and speed columns (/jointset/J/C/value, /speed).
   std::vector<std::size_t> vc, sc;
   for (const os::Coordinate& c : m.coordinates) {
-    const std::string p = "/jointset/" + m.joints[std::size_t(c.joint)].name + "/" + c.name;
+    const std::string p = m.coordinate_path(c);
     vc.push_back(states.find(p + "/value"));
     sc.push_back(states.find(p + "/speed"));
     REQUIRE_MESSAGE(vc.back() != os::Table::npos, p);

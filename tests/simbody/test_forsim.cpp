@@ -35,7 +35,7 @@ TEST_CASE("forsim: JAM's passive flexion on Simbody, the knee's secondary coordi
   for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
   for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
     const os::Coordinate& co = m.coordinates[c];
-    const std::string p = "/jointset/" + m.joints[std::size_t(co.joint)].name + "/" + co.name + "/value";
+    const std::string p = m.coordinate_path(co) + "/value";
     const std::size_t jc = jam.find(p);
     if (jc == os::Table::npos) continue;
     if (co.name.rfind("knee_", 0) != 0 && co.name.rfind("pf_", 0) != 0) continue;

@@ -173,8 +173,7 @@ inline void write_jam_h5(const std::string& path, const JointMechanics& jm,
     for (std::size_t c = 0; c < jm.coordinate_names.size(); ++c) {
       const Coordinate& co = o.model->coordinates[c];
       if (co.joint < 0) continue;  // no joint moves it: no state of OpenSim's
-      const std::string state = "/jointset/" + o.model->joints[std::size_t(co.joint)].name + "/" +
-                                co.name + "/value";
+      const std::string state = o.model->coordinate_path(co) + "/value";
       for (std::size_t k = 0; k < n; ++k) buf[k] = jm.coordinates[k][c];
       h5.write("/States/" + flat(state), buf);
       written.push_back(state);

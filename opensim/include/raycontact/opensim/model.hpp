@@ -258,6 +258,11 @@ struct Model {
     for (const Coordinate& c : coordinates) q.push_back(c.default_value);
     return q;
   }
+  /// A coordinate's OpenSim component path, /jointset/JOINT/COORDINATE (empty for one no joint
+  /// moves: it has no state of OpenSim's).
+  [[nodiscard]] std::string coordinate_path(const Coordinate& c) const {
+    return c.joint < 0 ? std::string() : "/jointset/" + joints[std::size_t(c.joint)].name + "/" + c.name;
+  }
   /// A mesh file named in the model, looked up as OpenSim does: beside the model file, then in
   /// its Geometry folder. Throws naming both places if neither exists.
   [[nodiscard]] std::string resolve_file(const std::string& f) const {

@@ -78,7 +78,7 @@ namespace detail {
 inline int coordinate_of(const opensim::Model& m, const std::string& label) {
   for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
     const opensim::Coordinate& co = m.coordinates[c];
-    if (label == co.name || label == "/jointset/" + m.joints[std::size_t(co.joint)].name + "/" + co.name)
+    if (label == co.name || (co.joint >= 0 && label == m.coordinate_path(co)))
       return int(c);
   }
   return -1;
@@ -292,7 +292,7 @@ inline void write_forsim_states(const std::string& path, const opensim::Model& m
   out << "States\ninDegrees=no\nnColumns=" << 2 * m.coordinates.size() + muscle_states.size() + 1
       << "\nnRows=" << r.time.size() << "\nDataType=double\nversion=3\nendheader\ntime";
   for (const opensim::Coordinate& c : m.coordinates) {
-    const std::string p = "/jointset/" + m.joints[std::size_t(c.joint)].name + "/" + c.name;
+    const std::string p = m.coordinate_path(c);
     out << '\t' << p << "/value\t" << p << "/speed";
   }
   for (const auto& [i, act] : muscle_states)
