@@ -206,8 +206,7 @@ int main(int argc, char** argv) {
       std::string mass_note;  // where the body mass and the stance phase come from (summary)
       int frames = o.frames;
 #ifdef RAYCONTACT_GAIT_OSIM
-      std::optional<gait::Problem> problem;
-      if (problem_ptr) problem = *static_cast<const gait::Problem*>(problem_ptr);
+      const auto* problem = static_cast<const gait::Problem*>(problem_ptr);
       std::shared_ptr<const gait::Model> model_ptr =
           problem ? problem->model : std::make_shared<const gait::Model>(gait::make_synthetic_model(o.density));
       const gait::Model& model = *model_ptr;

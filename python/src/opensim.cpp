@@ -124,10 +124,8 @@ void bind_opensim(py::module_& m) {
         if (!knee.empty() && std::find(knees.begin(), knees.end(), knee) == knees.end())
           throw raycontact::Error(settings + ": knee '" + knee + "' is not solved by this file (knee_flex_" + knee +
                                   " is not a primary coordinate)");
-        comak::Problem p = knees.size() > 1
-                               ? comak::make_problem(std::make_shared<const comak::Leg>(cs.model_file, knee),
-                                                     comak::knee_settings(cs, knee), cs)
-                               : comak::make_problem(cs);
+        comak::Problem p = knees.size() > 1 ? comak::make_knee_problem(os::read_model(cs.model_file), cs, knee)
+                                            : comak::make_problem(cs);
         if (frames > 0) comak::set_frames(p, frames);
         p.cycle.progress = false;
         raycontact::knee::CycleResult c;

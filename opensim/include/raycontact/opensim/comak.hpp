@@ -710,8 +710,12 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
     *out << std::setprecision(12);
     return out;
   };
+  std::vector<std::vector<std::string>> reserves;  // each knee's (reserve_names)
   std::size_t actuators = 0;
-  for (const SolvedKnee& k : knees) actuators += k.model->muscles.size() + reserve_names(*k.model).size();
+  for (const SolvedKnee& k : knees) {
+    reserves.push_back(reserve_names(*k.model));
+    actuators += k.model->muscles.size() + reserves.back().size();
+  }
   auto values = open("values", "raycontact-gait Model Values", om.coordinates.size(), true);
   for (const auto& co : om.coordinates) *values << '\t' << co.name;
   *values << '\n';
@@ -720,8 +724,8 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
   for (auto* out : {act.get(), force.get()}) {
     for (const SolvedKnee& k : knees)
       for (const Muscle& mu : k.model->muscles) *out << "\t/forceset/" << mu.name;
-    for (const SolvedKnee& k : knees)
-      for (const std::string& r : reserve_names(*k.model)) *out << "\t/forceset/" << r << "_reserve";
+    for (const std::vector<std::string>& rs : reserves)
+      for (const std::string& r : rs) *out << "\t/forceset/" << r << "_reserve";
     *out << '\n';
   }
   for (std::size_t f = 0; f < frames; ++f) {
@@ -739,10 +743,10 @@ inline void write_comak_outputs(const std::string& dir, const std::string& prefi
         *force << '\t' << st.muscle_force[i];
       }
     }
-    for (const SolvedKnee& k : knees) {
-      const knee::ForceState& st = k.cycle->frames[f].state;
-      for (std::size_t j = 0; j < reserve_names(*k.model).size(); ++j) {
-        const double r = reserve_value(*k.model, st, j);
+    for (std::size_t n = 0; n < knees.size(); ++n) {
+      const knee::ForceState& st = knees[n].cycle->frames[f].state;
+      for (std::size_t j = 0; j < reserves[n].size(); ++j) {
+        const double r = reserve_value(*knees[n].model, st, j);
         *act << '\t' << r;
         *force << '\t' << r;
       }
@@ -870,6 +874,13 @@ inline Problem make_problem(const os::ComakSettings& cs, ContactDefinition def =
   return make_problem(cs.model_file, cs, cs, def);
 }
 
+/// The problem of one knee (`side`) of a settings file that may solve both: its leg of `model`
+/// (the settings' model, read), knee_settings' part of the file, the file's trial.
+inline Problem make_knee_problem(const os::Model& model, const os::ComakSettings& cs, const std::string& side,
+                                 ContactDefinition def = ContactDefinition::model) {
+  return make_problem(std::make_shared<const Leg>(model, side), knee_settings(cs, side), cs, def);
+}
+
 /// COMAK's problem as its settings file states it, one Problem per knee it solves (knee_settings:
 /// a both-knees file gives the right knee's, then the left's, each on the same model and trial;
 /// a one-knee file gives make_problem's).
@@ -879,8 +890,7 @@ inline std::vector<Problem> make_problems(const os::ComakSettings& cs, ContactDe
   if (cs.model_file.empty()) throw raycontact::Error(cs.path + ": no model_file");
   const os::Model model = os::read_model(cs.model_file);
   std::vector<Problem> out;
-  for (const std::string& side : sides)
-    out.push_back(make_problem(std::make_shared<const Leg>(model, side), knee_settings(cs, side), cs, def));
+  for (const std::string& side : sides) out.push_back(make_knee_problem(model, cs, side, def));
   return out;
 }
 
